@@ -1,0 +1,132 @@
+//! Mirror of `glsl/curve.glsl`: evaluation of a [`Curve`] of any kind, and the sample
+//! parameters `t_i = i / (n - 1)`.
+
+use super::bezier::*;
+use super::hermite::{hermite_spline, hermite_spline_d1, hermite_spline_d2};
+use super::line::*;
+use super::spline::*;
+use super::Vector;
+use crate::curve::{Curve, CurveKind};
+use glam::{DVec4, Vec4};
+
+/// Position and first and second derivatives with respect to the global t.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Eval<V> {
+    pub p: V,
+    pub d1: V,
+    pub d2: V,
+}
+
+/// `t_i = i / (n - 1)`; `t = 0` for a single sample. Same float operations as the shader.
+pub fn sample_param(i: u32, n: u32) -> f32 {
+    if n <= 1 {
+        0.0
+    } else {
+        i as f32 / (n - 1) as f32
+    }
+}
+
+/// The same parameter in f64, for accurate reference values.
+pub fn sample_param_f64(i: u32, n: u32) -> f64 {
+    if n <= 1 {
+        0.0
+    } else {
+        f64::from(i) / f64::from(n - 1)
+    }
+}
+
+fn evaluate_generic<V: Vector>(kind: CurveKind, p: &[V], v: &[V], t: V::S) -> Eval<V> {
+    match kind {
+        CurveKind::Line => Eval {
+            p: linear_bezier(p[0], p[1], t),
+            d1: linear_bezier_d1(p[0], p[1], t),
+            d2: linear_bezier_d2(p[0], p[1], t),
+        },
+        CurveKind::Quadratic => Eval {
+            p: quadratic_bezier(p[0], p[1], p[2], t),
+            d1: quadratic_bezier_d1(p[0], p[1], p[2], t),
+            d2: quadratic_bezier_d2(p[0], p[1], p[2], t),
+        },
+        CurveKind::Cubic => Eval {
+            p: cubic_bezier(p[0], p[1], p[2], p[3], t),
+            d1: cubic_bezier_d1(p[0], p[1], p[2], p[3], t),
+            d2: cubic_bezier_d2(p[0], p[1], p[2], p[3], t),
+        },
+        CurveKind::Quintic => Eval {
+            p: quintic_bezier(p[0], p[1], p[2], p[3], p[4], t),
+            d1: quintic_bezier_d1(p[0], p[1], p[2], p[3], p[4], t),
+            d2: quintic_bezier_d2(p[0], p[1], p[2], p[3], p[4], t),
+        },
+        CurveKind::BezierSpline => match <&[V; 10]>::try_from(p) {
+            Ok(cp) => Eval {
+                p: cubic_bspline_10(cp, t),
+                d1: cubic_bspline_10_d1(cp, t),
+                d2: cubic_bspline_10_d2(cp, t),
+            },
+            Err(_) => Eval {
+                p: bezier_spline(p, t),
+                d1: bezier_spline_d1(p, t),
+                d2: bezier_spline_d2(p, t),
+            },
+        },
+        CurveKind::Hermite => Eval {
+            p: hermite_spline(p, v, t),
+            d1: hermite_spline_d1(p, v, t),
+            d2: hermite_spline_d2(p, v, t),
+        },
+    }
+}
+
+/// f32 evaluation, operation for operation as on the GPU.
+pub fn evaluate(curve: &Curve, t: f32) -> Eval<Vec4> {
+    evaluate_generic(curve.kind(), curve.points(), curve.velocities(), t)
+}
+
+/// f64 evaluation of the same control points: the accurate value for error bounds.
+pub fn evaluate_f64(curve: &Curve, t: f64) -> Eval<DVec4> {
+    let p: Vec<DVec4> = curve.points().iter().map(|p| p.as_dvec4()).collect();
+    let v: Vec<DVec4> = curve.velocities().iter().map(|p| p.as_dvec4()).collect();
+    evaluate_generic(curve.kind(), &p, &v, t)
+}
+
+/// Evaluates `samples` parameters of one curve on the CPU, in sample order.
+pub fn evaluate_samples(curve: &Curve, samples: u32) -> impl Iterator<Item = (f32, Eval<Vec4>)> + '_ {
+    (0..samples).map(move |i| {
+        let t = sample_param(i, samples);
+        (t, evaluate(curve, t))
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sample_params() {
+        assert_eq!(sample_param(0, 1), 0.0);
+        assert_eq!(sample_param(0, 5), 0.0);
+        assert_eq!(sample_param(2, 5), 0.5);
+        assert_eq!(sample_param(4, 5), 1.0);
+    }
+
+    /// The f32 mirror stays within a few ulp-scaled units of the f64 value.
+    #[test]
+    fn f32_tracks_f64() {
+        let c = Curve::new(
+            CurveKind::Cubic,
+            vec![
+                Vec4::new(1.0, 1.0, 0.0, 1.0),
+                Vec4::new(2.0, 5.0, 0.0, 1.0),
+                Vec4::new(6.0, 5.0, 0.0, 1.0),
+                Vec4::new(7.0, 1.0, 0.0, 1.0),
+            ],
+            vec![],
+        )
+        .unwrap();
+        for (i, (t, e)) in evaluate_samples(&c, 101).enumerate() {
+            let r = evaluate_f64(&c, f64::from(t));
+            let err = (e.p.as_dvec4() - r.p).abs().max_element();
+            assert!(err < 1e-5, "sample {i}: {err}");
+        }
+    }
+}

@@ -1,0 +1,128 @@
+//! CPU reference of the GLSL curve library: one module per include under `glsl/curves/`, with
+//! the same function names and the same operation order, so that on a driver that evaluates
+//! `mix` as `x * (1 - a) + y * a` without fusing (lavapipe does) the GPU result is bit-identical.
+//!
+//! Every function is generic over [`Vector`], so the same code runs in `f32` (the mirror of the
+//! shader) and in `f64` (the accurate value that error bounds are measured against).
+
+pub mod bezier;
+pub mod curve;
+pub mod hermite;
+pub mod line;
+pub mod spline;
+
+use glam::{DVec4, Vec4};
+use std::ops::{Add, Mul, Sub};
+
+/// Scalar of a [`Vector`]: `f32` or `f64`.
+pub trait Scalar: Copy + PartialOrd + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> {
+    fn from_u32(v: u32) -> Self;
+    /// `floor` then conversion to an index, like GLSL `int(floor(x))` for x >= 0.
+    fn floor_index(self) -> u32;
+    fn clamp01(self) -> Self;
+}
+
+impl Scalar for f32 {
+    fn from_u32(v: u32) -> Self {
+        v as f32
+    }
+    fn floor_index(self) -> u32 {
+        self.floor() as u32
+    }
+    fn clamp01(self) -> Self {
+        self.clamp(0.0, 1.0)
+    }
+}
+
+impl Scalar for f64 {
+    fn from_u32(v: u32) -> Self {
+        v as f64
+    }
+    fn floor_index(self) -> u32 {
+        self.floor() as u32
+    }
+    fn clamp01(self) -> Self {
+        self.clamp(0.0, 1.0)
+    }
+}
+
+/// A point or vector of the curve library: GLSL `vec4`, here `Vec4` or `DVec4`.
+pub trait Vector: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Self::S, Output = Self> {
+    type S: Scalar;
+    /// GLSL `mix(self, other, t) = self * (1 - t) + other * t`.
+    fn mix(self, other: Self, t: Self::S) -> Self;
+    /// Component-wise division by a scalar, GLSL `v / s`.
+    fn div(self, s: Self::S) -> Self;
+    fn zero() -> Self;
+}
+
+impl Vector for Vec4 {
+    type S = f32;
+    fn mix(self, other: Self, t: f32) -> Self {
+        self.lerp(other, t)
+    }
+    fn div(self, s: f32) -> Self {
+        self / s
+    }
+    fn zero() -> Self {
+        Vec4::ZERO
+    }
+}
+
+impl Vector for DVec4 {
+    type S = f64;
+    fn mix(self, other: Self, t: f64) -> Self {
+        self.lerp(other, t)
+    }
+    fn div(self, s: f64) -> Self {
+        self / s
+    }
+    fn zero() -> Self {
+        DVec4::ZERO
+    }
+}
+
+/// `n * v` for a small integer factor, written as in the GLSL (`3.0 * v`).
+pub(crate) fn times<V: Vector>(n: u32, v: V) -> V {
+    v * V::S::from_u32(n)
+}
+
+#[cfg(test)]
+pub(crate) mod testutil {
+    use glam::DVec4;
+
+    /// Small deterministic generator (xorshift64*) for seeded property tests.
+    pub struct Rng(u64);
+
+    impl Rng {
+        pub fn new(seed: u64) -> Self {
+            Rng(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1)
+        }
+        pub fn next_u64(&mut self) -> u64 {
+            self.0 ^= self.0 >> 12;
+            self.0 ^= self.0 << 25;
+            self.0 ^= self.0 >> 27;
+            self.0.wrapping_mul(0x2545_F491_4F6C_DD1D)
+        }
+        /// Uniform in [lo, hi).
+        pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
+            lo + (hi - lo) * ((self.next_u64() >> 11) as f64 / (1u64 << 53) as f64)
+        }
+        pub fn point(&mut self) -> DVec4 {
+            DVec4::new(
+                self.range(-10.0, 10.0),
+                self.range(-10.0, 10.0),
+                self.range(-10.0, 10.0),
+                1.0,
+            )
+        }
+        pub fn points(&mut self, n: usize) -> Vec<DVec4> {
+            (0..n).map(|_| self.point()).collect()
+        }
+    }
+
+    pub fn assert_close(a: DVec4, b: DVec4, tol: f64, what: &str) {
+        let err = (a - b).abs().max_element();
+        assert!(err <= tol, "{what}: {a} vs {b} (error {err:e} > {tol:e})");
+    }
+}

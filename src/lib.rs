@@ -1,0 +1,19 @@
+//! vkcurves: the curve functions of the OpenGL SuperBible, chapter 4 ("Interpolation, Lines,
+//! Curves, and Splines") as a GLSL library, run by a raw Vulkan 1.3 engine (ash) in compute and
+//! vertex stages, and checked against a CPU reference ([`cpu`]).
+//!
+//! * [`curve`]: curve kinds and validated curves.
+//! * [`cpu`]: the CPU mirror of `glsl/`, function for function.
+//! * [`vk`]: the Vulkan engine; all `unsafe` Vulkan code lives there.
+//! * [`eval`]: evaluating batches of curves on the GPU (compute) or the CPU.
+//! * [`scene`]: the TOML scene file.
+
+pub mod cpu;
+pub mod curve;
+pub mod eval;
+pub mod scene;
+pub mod shader_types;
+pub mod shaders;
+pub mod vk;
+
+pub use curve::{Curve, CurveError, CurveKind};

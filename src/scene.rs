@@ -1,0 +1,477 @@
+//! The TOML scene file shared by `vkcurves eval` and `vkcurves render`.
+//!
+//! ```toml
+//! [canvas]
+//! width = 800
+//! height = 600
+//! background = "#ffffff"
+//! view = { left = 0.0, right = 8.0, bottom = 0.0, top = 6.0 }  # near/far default -1, 1
+//! samples = 128
+//!
+//! [[curve]]
+//! kind = "cubic"
+//! points = [[1, 1], [2, 5], [6, 5], [7, 1]]
+//! color = "#1f77b4"
+//! width = 4.0
+//! ```
+//!
+//! Errors name the file, the line and column, and the curve index where they apply.
+
+use crate::curve::{Curve, CurveKind};
+use crate::eval::MAX_SAMPLES;
+use glam::Vec4;
+use serde::Deserialize;
+use std::ops::Range;
+use std::path::Path;
+use thiserror::Error;
+use toml::Spanned;
+
+/// Largest canvas side a scene may ask for (the renderer also checks the device's limit).
+pub const MAX_CANVAS: u32 = 16_384;
+/// Widest stroke, in pixels.
+pub const MAX_STROKE_WIDTH: f32 = 1_000.0;
+
+/// A scene that failed to load: where and why.
+#[derive(Debug, Error)]
+#[error("{file}{}: {}{message}", location(*.line, *.column), curve.map(|c| format!("curve {c}: ")).unwrap_or_default())]
+pub struct SceneError {
+    pub file: String,
+    /// 1-based line and column, where known.
+    pub line: Option<usize>,
+    pub column: Option<usize>,
+    /// Index of the `[[curve]]` table in file order, where the error is in one.
+    pub curve: Option<usize>,
+    pub message: String,
+}
+
+fn location(line: Option<usize>, column: Option<usize>) -> String {
+    match (line, column) {
+        (Some(l), Some(c)) => format!(":{l}:{c}"),
+        (Some(l), None) => format!(":{l}"),
+        _ => String::new(),
+    }
+}
+
+/// RGBA color, straight alpha, components 0..1 (as written in the file, sRGB-encoded).
+pub type Color = [f32; 4];
+
+/// The book's `ortho(left, right, bottom, top, near, far)` view volume, world +y up.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct View {
+    pub left: f32,
+    pub right: f32,
+    pub bottom: f32,
+    pub top: f32,
+    pub near: f32,
+    pub far: f32,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Canvas {
+    pub width: u32,
+    pub height: u32,
+    pub background: Color,
+    pub view: View,
+    /// Default sample count of a curve.
+    pub samples: u32,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct SceneCurve {
+    pub curve: Curve,
+    pub color: Color,
+    /// Stroke width in pixels.
+    pub width: f32,
+    pub samples: u32,
+    /// Draw the control polygon of this curve.
+    pub show_control: bool,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scene {
+    pub canvas: Canvas,
+    pub curves: Vec<SceneCurve>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawScene {
+    canvas: Option<Spanned<RawCanvas>>,
+    #[serde(default)]
+    curve: Vec<Spanned<RawCurve>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawCanvas {
+    width: Option<Spanned<i64>>,
+    height: Option<Spanned<i64>>,
+    background: Option<Spanned<String>>,
+    view: Option<Spanned<RawView>>,
+    samples: Option<Spanned<i64>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawView {
+    left: f32,
+    right: f32,
+    bottom: f32,
+    top: f32,
+    near: Option<f32>,
+    far: Option<f32>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawCurve {
+    kind: Spanned<String>,
+    points: Spanned<Vec<Vec<f64>>>,
+    velocities: Option<Spanned<Vec<Vec<f64>>>>,
+    color: Option<Spanned<String>>,
+    width: Option<Spanned<f64>>,
+    samples: Option<Spanned<i64>>,
+    show_control: Option<bool>,
+}
+
+/// Parses `#rrggbb` or `#rrggbbaa`.
+pub fn parse_color(s: &str) -> Option<Color> {
+    let hex = s.strip_prefix('#')?;
+    if !(hex.len() == 6 || hex.len() == 8) || !hex.is_ascii() {
+        return None;
+    }
+    let mut c = [1.0; 4];
+    for (i, slot) in c.iter_mut().enumerate().take(hex.len() / 2) {
+        *slot = f32::from(u8::from_str_radix(&hex[2 * i..2 * i + 2], 16).ok()?) / 255.0;
+    }
+    Some(c)
+}
+
+struct Ctx<'a> {
+    file: &'a str,
+    text: &'a str,
+}
+
+impl Ctx<'_> {
+    fn err(&self, span: Option<Range<usize>>, curve: Option<usize>, message: String) -> SceneError {
+        let (line, column) = match span {
+            Some(r) => {
+                let before = &self.text[..r.start.min(self.text.len())];
+                let line = before.matches('\n').count() + 1;
+                let column = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
+                (Some(line), Some(column))
+            }
+            None => (None, None),
+        };
+        SceneError {
+            file: self.file.to_string(),
+            line,
+            column,
+            curve,
+            message,
+        }
+    }
+}
+
+fn to_vec4(c: &[f64], w: f32) -> Option<Vec4> {
+    match c {
+        [x, y] => Some(Vec4::new(*x as f32, *y as f32, 0.0, w)),
+        [x, y, z] => Some(Vec4::new(*x as f32, *y as f32, *z as f32, w)),
+        [x, y, z, w] => Some(Vec4::new(*x as f32, *y as f32, *z as f32, *w as f32)),
+        _ => None,
+    }
+}
+
+impl Scene {
+    /// Reads and validates a scene file.
+    pub fn load(path: &Path) -> Result<Scene, SceneError> {
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| SceneError {
+            file: file.clone(),
+            line: None,
+            column: None,
+            curve: None,
+            message: format!("cannot read the scene file: {e}"),
+        })?;
+        Scene::parse(&text, &file)
+    }
+
+    /// Parses and validates scene text; `file` names it in errors.
+    pub fn parse(text: &str, file: &str) -> Result<Scene, SceneError> {
+        let cx = Ctx { file, text };
+        let raw: RawScene =
+            toml::from_str(text).map_err(|e| cx.err(e.span(), None, e.message().to_string()))?;
+        let canvas = Self::canvas(&cx, raw.canvas)?;
+        if raw.curve.is_empty() {
+            return Err(cx.err(None, None, "the scene has no [[curve]] tables".into()));
+        }
+        let curves = raw
+            .curve
+            .into_iter()
+            .enumerate()
+            .map(|(i, c)| Self::curve(&cx, i, c, canvas.samples))
+            .collect::<Result<_, _>>()?;
+        Ok(Scene { canvas, curves })
+    }
+
+    fn canvas(cx: &Ctx<'_>, raw: Option<Spanned<RawCanvas>>) -> Result<Canvas, SceneError> {
+        let Some(raw) = raw else {
+            return Ok(Canvas {
+                width: 800,
+                height: 600,
+                background: [1.0; 4],
+                view: View {
+                    left: 0.0,
+                    right: 800.0,
+                    bottom: 0.0,
+                    top: 600.0,
+                    near: -1.0,
+                    far: 1.0,
+                },
+                samples: 128,
+            });
+        };
+        let raw = raw.into_inner();
+        let side = |v: Option<Spanned<i64>>, name: &str, default: u32| match v {
+            None => Ok(default),
+            Some(s) if (1..=i64::from(MAX_CANVAS)).contains(s.get_ref()) => Ok(*s.get_ref() as u32),
+            Some(s) => Err(cx.err(
+                Some(s.span()),
+                None,
+                format!("canvas {name} must be 1 to {MAX_CANVAS} pixels, got {}", s.get_ref()),
+            )),
+        };
+        let width = side(raw.width, "width", 800)?;
+        let height = side(raw.height, "height", 600)?;
+        let background = match raw.background {
+            None => [1.0; 4],
+            Some(s) => parse_color(s.get_ref()).ok_or_else(|| {
+                cx.err(Some(s.span()), None, format!("background {:?} is not #rrggbb or #rrggbbaa", s.get_ref()))
+            })?,
+        };
+        let view = match raw.view {
+            None => View {
+                left: 0.0,
+                right: width as f32,
+                bottom: 0.0,
+                top: height as f32,
+                near: -1.0,
+                far: 1.0,
+            },
+            Some(s) => {
+                let span = s.span();
+                let v = s.into_inner();
+                let view = View {
+                    left: v.left,
+                    right: v.right,
+                    bottom: v.bottom,
+                    top: v.top,
+                    near: v.near.unwrap_or(-1.0),
+                    far: v.far.unwrap_or(1.0),
+                };
+                let all = [view.left, view.right, view.bottom, view.top, view.near, view.far];
+                if all.iter().any(|x| !x.is_finite()) {
+                    return Err(cx.err(Some(span), None, "view bounds must be finite".into()));
+                }
+                if view.left == view.right || view.bottom == view.top || view.near == view.far {
+                    return Err(cx.err(
+                        Some(span),
+                        None,
+                        "view is empty: left/right, bottom/top and near/far must differ".into(),
+                    ));
+                }
+                view
+            }
+        };
+        let samples = match raw.samples {
+            None => 128,
+            Some(s) => sample_count(cx, &s, None)?,
+        };
+        Ok(Canvas {
+            width,
+            height,
+            background,
+            view,
+            samples,
+        })
+    }
+
+    fn curve(
+        cx: &Ctx<'_>,
+        index: usize,
+        raw: Spanned<RawCurve>,
+        default_samples: u32,
+    ) -> Result<SceneCurve, SceneError> {
+        let table_span = raw.span();
+        let raw = raw.into_inner();
+        let here = Some(index);
+        let kind = CurveKind::from_name(raw.kind.get_ref()).ok_or_else(|| {
+            cx.err(
+                Some(raw.kind.span()),
+                here,
+                format!(
+                    "unknown kind {:?}; expected one of line, quadratic, cubic, quintic \
+                     (alias quartic), bezier-spline, hermite",
+                    raw.kind.get_ref()
+                ),
+            )
+        })?;
+        let vectors = |list: &Spanned<Vec<Vec<f64>>>, what: &str, w: f32| {
+            list.get_ref()
+                .iter()
+                .enumerate()
+                .map(|(j, c)| {
+                    if let Some(bad) = c.iter().find(|x| !x.is_finite()) {
+                        return Err(format!("{what} {j} has a non-finite coordinate ({bad})"));
+                    }
+                    if let Some(bad) = c.iter().find(|x| x.abs() > f64::from(f32::MAX)) {
+                        return Err(format!("{what} {j} has a coordinate beyond f32 range ({bad})"));
+                    }
+                    to_vec4(c, w).ok_or_else(|| {
+                        format!("{what} {j} has {} components; give 2, 3 or 4", c.len())
+                    })
+                })
+                .collect::<Result<Vec<_>, _>>()
+                .map_err(|m| cx.err(Some(list.span()), here, m))
+        };
+        // Points default w = 1; velocities are vectors, w = 0.
+        let points = vectors(&raw.points, "point", 1.0)?;
+        let velocities = match &raw.velocities {
+            Some(v) => vectors(v, "velocity", 0.0)?,
+            None => Vec::new(),
+        };
+        let span = match (&raw.velocities, kind) {
+            (Some(v), _) if kind != CurveKind::Hermite || v.get_ref().len() != points.len() => {
+                v.span()
+            }
+            _ => raw.points.span(),
+        };
+        let curve = Curve::new(kind, points, velocities)
+            .map_err(|e| cx.err(Some(span), here, e.to_string()))?;
+        let color = match &raw.color {
+            None => [0.0, 0.0, 0.0, 1.0],
+            Some(s) => parse_color(s.get_ref()).ok_or_else(|| {
+                cx.err(Some(s.span()), here, format!("color {:?} is not #rrggbb or #rrggbbaa", s.get_ref()))
+            })?,
+        };
+        let width = match &raw.width {
+            None => 2.0,
+            Some(w) => {
+                let v = *w.get_ref();
+                if !(v > 0.0 && v <= f64::from(MAX_STROKE_WIDTH)) {
+                    return Err(cx.err(
+                        Some(w.span()),
+                        here,
+                        format!("width must be above 0 and at most {MAX_STROKE_WIDTH} pixels, got {v}"),
+                    ));
+                }
+                v as f32
+            }
+        };
+        let samples = match &raw.samples {
+            None => default_samples,
+            Some(s) => sample_count(cx, s, here)?,
+        };
+        let _ = table_span;
+        Ok(SceneCurve {
+            curve,
+            color,
+            width,
+            samples,
+            show_control: raw.show_control.unwrap_or(false),
+        })
+    }
+}
+
+fn sample_count(cx: &Ctx<'_>, s: &Spanned<i64>, curve: Option<usize>) -> Result<u32, SceneError> {
+    let v = *s.get_ref();
+    if (1..=i64::from(MAX_SAMPLES)).contains(&v) {
+        Ok(v as u32)
+    } else {
+        Err(cx.err(
+            Some(s.span()),
+            curve,
+            format!("samples must be 1 to {MAX_SAMPLES}, got {v}"),
+        ))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const GOOD: &str = r##"
+[canvas]
+width = 80
+height = 60
+background = "#ffffff80"
+view = { left = 0.0, right = 8.0, bottom = 0.0, top = 6.0 }
+samples = 16
+
+[[curve]]
+kind = "cubic"
+points = [[1, 1], [2, 5], [6, 5], [7, 1]]
+color = "#1f77b4"
+width = 4.0
+
+[[curve]]
+kind = "hermite"
+points = [[1, 1, 0.5], [4, 2]]
+velocities = [[1, 0], [0, 1]]
+samples = 9
+"##;
+
+    #[test]
+    fn parses_a_scene() {
+        let s = Scene::parse(GOOD, "good.toml").unwrap();
+        assert_eq!(s.canvas.width, 80);
+        assert_eq!(s.canvas.background[3], 128.0 / 255.0);
+        assert_eq!(s.canvas.view.near, -1.0);
+        assert_eq!(s.curves[0].samples, 16);
+        assert_eq!(s.curves[1].samples, 9);
+        assert_eq!(s.curves[1].curve.points()[0], Vec4::new(1.0, 1.0, 0.5, 1.0));
+        assert_eq!(s.curves[1].curve.velocities()[1], Vec4::new(0.0, 1.0, 0.0, 0.0));
+    }
+
+    fn error(text: &str) -> String {
+        Scene::parse(text, "s.toml").unwrap_err().to_string()
+    }
+
+    #[test]
+    fn errors_name_file_line_and_curve() {
+        let bad_count = GOOD.replace("[7, 1]]\ncolor", "]\ncolor").replace(", [6, 5]]", "]");
+        let e = error(&bad_count);
+        assert!(e.starts_with("s.toml:11:10: curve 0: a cubic curve needs 4 points, got 3"), "{e}");
+        let e = error(&GOOD.replace("\"cubic\"", "\"bspline\""));
+        assert!(e.contains("s.toml:10:8: curve 0: unknown kind \"bspline\""), "{e}");
+        let e = error(&GOOD.replace("width = 4.0", "widht = 4.0"));
+        assert!(e.contains("s.toml:13:1") && e.contains("unknown field `widht`"), "{e}");
+        let e = error(&GOOD.replace("width = 4.0", "width = 0.0"));
+        assert!(e.contains("curve 0: width must be above 0"), "{e}");
+        let e = error(&GOOD.replace("samples = 9", "samples = 0"));
+        assert!(e.contains("curve 1: samples must be 1 to"), "{e}");
+        let e = error(&GOOD.replace("[4, 2]]", "[4, nan]]"));
+        assert!(e.contains("curve 1: point 1 has a non-finite coordinate"), "{e}");
+        let e = error(&GOOD.replace("[[1, 0], [0, 1]]", "[[1, 0]]"));
+        assert!(e.contains("2 welds, 1 velocities"), "{e}");
+        let e = error(&GOOD.replace("color = \"#1f77b4\"", "velocities = [[1, 1]]"));
+        assert!(e.contains("curve 0: velocities are only used by hermite"), "{e}");
+        let e = error("[canvas]\nwidth = 0\n[[curve]]\nkind = \"line\"\npoints = [[0,0],[1,1]]\n");
+        assert!(e.starts_with("s.toml:2:9: canvas width must be 1 to"), "{e}");
+        let e = error("[[curve]\n");
+        assert!(e.starts_with("s.toml:1:"), "{e}");
+        let e = error("");
+        assert!(e.contains("no [[curve]]"), "{e}");
+        let e = Scene::load(Path::new("/nonexistent/x.toml")).unwrap_err().to_string();
+        assert!(e.starts_with("/nonexistent/x.toml: cannot read"), "{e}");
+    }
+
+    #[test]
+    fn colors() {
+        assert_eq!(parse_color("#ff0000"), Some([1.0, 0.0, 0.0, 1.0]));
+        assert_eq!(parse_color("#00000000"), Some([0.0; 4]));
+        assert_eq!(parse_color("ff0000"), None);
+        assert_eq!(parse_color("#ff00"), None);
+        assert_eq!(parse_color("#gg0000"), None);
+    }
+}

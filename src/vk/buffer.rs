@@ -1,0 +1,111 @@
+//! [`Buffer`]: a `VkBuffer` with its gpu-allocator memory, freed on Drop.
+
+use super::{Check, Context, VkError};
+use ash::vk;
+use gpu_allocator::vulkan::{Allocation, AllocationCreateDesc, AllocationScheme};
+use gpu_allocator::MemoryLocation;
+
+/// A buffer and its memory. Borrows the [`Context`], so it cannot outlive the device.
+pub struct Buffer<'c> {
+    ctx: &'c Context,
+    raw: vk::Buffer,
+    allocation: Option<Allocation>,
+    size: u64,
+}
+
+impl<'c> Buffer<'c> {
+    /// A buffer of `size` bytes (at least 1) in `location`.
+    pub fn new(
+        ctx: &'c Context,
+        name: &str,
+        size: u64,
+        usage: vk::BufferUsageFlags,
+        location: MemoryLocation,
+    ) -> Result<Buffer<'c>, VkError> {
+        let size = size.max(16);
+        let info = vk::BufferCreateInfo::default()
+            .size(size)
+            .usage(usage)
+            .sharing_mode(vk::SharingMode::EXCLUSIVE);
+        let device = ctx.device();
+        // SAFETY: valid create info; the buffer is destroyed in Drop or on the error path below.
+        let raw = unsafe { device.create_buffer(&info, None) }.check("vkCreateBuffer")?;
+        let requirements = unsafe { device.get_buffer_memory_requirements(raw) };
+        let allocation = ctx.allocator().allocate(&AllocationCreateDesc {
+            name,
+            requirements,
+            location,
+            linear: true,
+            allocation_scheme: AllocationScheme::GpuAllocatorManaged,
+        });
+        let allocation = match allocation {
+            Ok(a) => a,
+            Err(e) => {
+                // SAFETY: the buffer is unused.
+                unsafe { device.destroy_buffer(raw, None) };
+                return Err(e.into());
+            }
+        };
+        let mut buffer = Buffer {
+            ctx,
+            raw,
+            allocation: Some(allocation),
+            size,
+        };
+        let a = buffer.allocation.as_ref().unwrap();
+        // SAFETY: memory from the allocator satisfies the buffer's requirements.
+        unsafe { device.bind_buffer_memory(raw, a.memory(), a.offset()) }
+            .check("vkBindBufferMemory")?;
+        buffer.size = size;
+        Ok(buffer)
+    }
+
+    /// A host-visible storage buffer holding `data`.
+    pub fn with_data<T: bytemuck::Pod>(
+        ctx: &'c Context,
+        name: &str,
+        usage: vk::BufferUsageFlags,
+        data: &[T],
+    ) -> Result<Buffer<'c>, VkError> {
+        let bytes: &[u8] = bytemuck::cast_slice(data);
+        let mut b = Buffer::new(ctx, name, bytes.len() as u64, usage, MemoryLocation::CpuToGpu)?;
+        b.mapped_mut()[..bytes.len()].copy_from_slice(bytes);
+        Ok(b)
+    }
+
+    pub fn raw(&self) -> vk::Buffer {
+        self.raw
+    }
+
+    pub fn size(&self) -> u64 {
+        self.size
+    }
+
+    /// The mapped bytes of a host-visible buffer.
+    ///
+    /// # Panics
+    /// If the buffer is not host-visible (made with `MemoryLocation::GpuOnly`).
+    pub fn mapped(&self) -> &[u8] {
+        let a = self.allocation.as_ref().unwrap();
+        &a.mapped_slice().expect("buffer is not host-visible")[..self.size as usize]
+    }
+
+    /// The mapped bytes of a host-visible buffer, for writing.
+    pub fn mapped_mut(&mut self) -> &mut [u8] {
+        let size = self.size as usize;
+        let a = self.allocation.as_mut().unwrap();
+        &mut a.mapped_slice_mut().expect("buffer is not host-visible")[..size]
+    }
+}
+
+impl Drop for Buffer<'_> {
+    fn drop(&mut self) {
+        // SAFETY: callers wait for the GPU work using the buffer before dropping it (every
+        // submission in this crate waits on its fence).
+        unsafe { self.ctx.device().destroy_buffer(self.raw, None) };
+        if let Some(a) = self.allocation.take() {
+            // Freeing can only fail for a foreign allocation; nothing useful to do in Drop.
+            let _ = self.ctx.allocator().free(a);
+        }
+    }
+}

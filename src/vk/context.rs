@@ -1,0 +1,467 @@
+//! [`Context`]: Vulkan entry, instance, debug messenger, physical device, device, queue and
+//! the gpu-allocator [`Allocator`], destroyed in reverse order of creation.
+
+use super::debug::{self, Messages};
+use super::{conv, Check, VkError};
+use ash::vk;
+use gpu_allocator::vulkan::{Allocator, AllocatorCreateDesc};
+use gpu_allocator::{AllocationSizes, AllocatorDebugSettings};
+use std::ffi::CStr;
+use std::mem::ManuallyDrop;
+use std::sync::{Mutex, MutexGuard};
+
+const VALIDATION_LAYER: &CStr = c"VK_LAYER_KHRONOS_validation";
+
+/// How to create a [`Context`].
+#[derive(Clone, Debug, Default)]
+pub struct ContextOptions {
+    /// Enable `VK_LAYER_KHRONOS_validation` (core and synchronization validation) and collect
+    /// its warnings and errors ([`Context::take_validation_messages`]).
+    pub validation: bool,
+    /// Device index (as `vkcurves info` lists them) or part of the device name.
+    pub device: Option<String>,
+}
+
+impl ContextOptions {
+    /// `VKCURVES_VALIDATION=1` and `VKCURVES_DEVICE`.
+    pub fn from_env() -> ContextOptions {
+        ContextOptions {
+            validation: std::env::var("VKCURVES_VALIDATION").is_ok_and(|v| v == "1"),
+            device: std::env::var("VKCURVES_DEVICE").ok().filter(|s| !s.is_empty()),
+        }
+    }
+}
+
+/// What `vkcurves info` shows of a physical device.
+#[derive(Clone, Debug)]
+pub struct DeviceInfo {
+    pub index: usize,
+    pub name: String,
+    pub device_type: vk::PhysicalDeviceType,
+    pub api_version: u32,
+    pub driver_name: String,
+    pub driver_info: String,
+    pub driver_id: vk::DriverId,
+    /// Vulkan 1.3 and a queue family with graphics and compute.
+    pub usable: bool,
+    pub limits: vk::PhysicalDeviceLimits,
+}
+
+impl DeviceInfo {
+    /// "llvmpipe (LLVM 15.0.6, 256 bits), Mesa 22.3.6 (LLVM 15.0.6)": what a reference image
+    /// records as the driver it was made with.
+    pub fn driver_description(&self) -> String {
+        format!("{}, {} {}", self.name, self.driver_name, self.driver_info)
+    }
+
+    pub fn is_lavapipe(&self) -> bool {
+        self.driver_id == vk::DriverId::MESA_LLVMPIPE
+    }
+}
+
+/// The devices of a Vulkan instance and which one [`Context::new`] would choose.
+#[derive(Debug)]
+pub struct Probe {
+    pub instance_version: u32,
+    pub devices: Vec<DeviceInfo>,
+    pub chosen: Result<usize, String>,
+}
+
+/// Owns every Vulkan object that lives as long as the engine.
+pub struct Context {
+    // Field order is irrelevant: Drop below destroys explicitly, allocator before device.
+    allocator: ManuallyDrop<Mutex<Allocator>>,
+    device: ash::Device,
+    queue: Mutex<vk::Queue>,
+    queue_family: u32,
+    physical: vk::PhysicalDevice,
+    info: DeviceInfo,
+    sample_rate_shading: bool,
+    debug: Option<(ash::ext::debug_utils::Instance, vk::DebugUtilsMessengerEXT)>,
+    instance: ash::Instance,
+    // Boxed so the messenger's user-data pointer stays valid; outlives the messenger.
+    messages: Box<Messages>,
+    _entry: ash::Entry,
+}
+
+fn c_str(bytes: Result<&CStr, std::ffi::FromBytesUntilNulError>) -> String {
+    bytes.map(|s| s.to_string_lossy().into_owned()).unwrap_or_default()
+}
+
+/// Creates an instance (with validation and a messenger chained in if asked).
+fn create_instance(
+    entry: &ash::Entry,
+    validation: bool,
+    messages: &Messages,
+) -> Result<ash::Instance, VkError> {
+    // SAFETY: plain queries on a loaded entry.
+    let version = unsafe { entry.try_enumerate_instance_version() }
+        .check("vkEnumerateInstanceVersion")?
+        .unwrap_or(vk::API_VERSION_1_0);
+    if version < vk::API_VERSION_1_3 {
+        return Err(VkError::NoDevice);
+    }
+    let app = vk::ApplicationInfo::default()
+        .application_name(c"vkcurves")
+        .engine_name(c"vkcurves")
+        .api_version(vk::API_VERSION_1_3);
+    let mut layers = Vec::new();
+    let mut extensions = Vec::new();
+    if validation {
+        // SAFETY: plain query.
+        let available = unsafe { entry.enumerate_instance_layer_properties() }
+            .check("vkEnumerateInstanceLayerProperties")?;
+        if !available
+            .iter()
+            .any(|l| l.layer_name_as_c_str() == Ok(VALIDATION_LAYER))
+        {
+            return Err(VkError::NoValidationLayer);
+        }
+        layers.push(VALIDATION_LAYER.as_ptr());
+        extensions.push(ash::ext::debug_utils::NAME.as_ptr());
+    }
+    let enables = [vk::ValidationFeatureEnableEXT::SYNCHRONIZATION_VALIDATION];
+    let mut features = vk::ValidationFeaturesEXT::default().enabled_validation_features(&enables);
+    let mut messenger = debug::create_info(messages);
+    let mut info = vk::InstanceCreateInfo::default()
+        .application_info(&app)
+        .enabled_layer_names(&layers)
+        .enabled_extension_names(&extensions);
+    if validation {
+        info = info.push_next(&mut features).push_next(&mut messenger);
+    }
+    // SAFETY: every pointer in `info` refers to locals that outlive the call.
+    unsafe { entry.create_instance(&info, None) }.check("vkCreateInstance")
+}
+
+fn describe(instance: &ash::Instance, index: usize, pd: vk::PhysicalDevice) -> DeviceInfo {
+    let mut driver = vk::PhysicalDeviceDriverProperties::default();
+    let mut props2 = vk::PhysicalDeviceProperties2::default().push_next(&mut driver);
+    // SAFETY: `pd` came from this instance; the chain is valid for Vulkan 1.1+.
+    let queues = unsafe {
+        instance.get_physical_device_properties2(pd, &mut props2);
+        instance.get_physical_device_queue_family_properties(pd)
+    };
+    let props = props2.properties;
+    let usable = props.api_version >= vk::API_VERSION_1_3 && graphics_compute_queue(&queues).is_some();
+    DeviceInfo {
+        index,
+        name: c_str(props.device_name_as_c_str()),
+        device_type: props.device_type,
+        api_version: props.api_version,
+        driver_name: c_str(driver.driver_name_as_c_str()),
+        driver_info: c_str(driver.driver_info_as_c_str()),
+        driver_id: driver.driver_id,
+        usable,
+        limits: props.limits,
+    }
+}
+
+fn graphics_compute_queue(queues: &[vk::QueueFamilyProperties]) -> Option<u32> {
+    let want = vk::QueueFlags::GRAPHICS | vk::QueueFlags::COMPUTE;
+    queues
+        .iter()
+        .position(|q| q.queue_flags.contains(want) && q.queue_count > 0)
+        .map(|i| i as u32)
+}
+
+/// Picks a device: the selector (index or case-insensitive name part) if given, else the best
+/// usable device by type (discrete first).
+pub fn choose_device(devices: &[DeviceInfo], selector: Option<&str>) -> Result<usize, String> {
+    let usable = || devices.iter().filter(|d| d.usable);
+    match selector {
+        Some(sel) => {
+            let found = match sel.parse::<usize>() {
+                Ok(i) => devices.iter().find(|d| d.index == i),
+                Err(_) => {
+                    let lower = sel.to_lowercase();
+                    devices.iter().find(|d| d.name.to_lowercase().contains(&lower))
+                }
+            };
+            match found {
+                Some(d) if d.usable => Ok(d.index),
+                Some(d) => Err(format!("device {} ({}) lacks Vulkan 1.3", d.index, d.name)),
+                None => Err(format!("no device matches {sel:?}")),
+            }
+        }
+        None => usable()
+            .min_by_key(|d| (conv::device_type_rank(d.device_type), d.index))
+            .map(|d| d.index)
+            .ok_or_else(|| "no usable device".to_string()),
+    }
+}
+
+fn device_list(devices: &[DeviceInfo]) -> String {
+    if devices.is_empty() {
+        return "none".into();
+    }
+    devices
+        .iter()
+        .map(|d| format!("{}: {}", d.index, d.name))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// Lists the devices without creating a [`Context`] (for `vkcurves info`).
+pub fn probe(options: &ContextOptions) -> Result<Probe, VkError> {
+    // SAFETY: loading the system Vulkan loader; its symbols are used only through ash.
+    let entry = unsafe { ash::Entry::load() }?;
+    let messages = Messages::default();
+    let instance = create_instance(&entry, false, &messages)?;
+    // SAFETY: the instance is valid until destroyed at the end of this function.
+    let result = unsafe { instance.enumerate_physical_devices() }
+        .check("vkEnumeratePhysicalDevices")
+        .map(|pds| {
+            let devices: Vec<_> = pds
+                .iter()
+                .enumerate()
+                .map(|(i, &pd)| describe(&instance, i, pd))
+                .collect();
+            let chosen = choose_device(&devices, options.device.as_deref());
+            (devices, chosen)
+        });
+    let version = unsafe { entry.try_enumerate_instance_version() }
+        .ok()
+        .flatten()
+        .unwrap_or(vk::API_VERSION_1_0);
+    // SAFETY: nothing created from the instance is alive.
+    unsafe { instance.destroy_instance(None) };
+    let (devices, chosen) = result?;
+    Ok(Probe {
+        instance_version: version,
+        devices,
+        chosen,
+    })
+}
+
+impl Context {
+    pub fn new(options: &ContextOptions) -> Result<Context, VkError> {
+        // SAFETY: loading the system Vulkan loader; its symbols are used only through ash.
+        let entry = unsafe { ash::Entry::load() }?;
+        let messages = Box::new(Messages::default());
+        let instance = create_instance(&entry, options.validation, &messages)?;
+        // From here on, a failure must destroy what was created: `Partial` does that.
+        let mut partial = Partial {
+            instance: Some(&instance),
+            debug: None,
+        };
+        if options.validation {
+            let loader = ash::ext::debug_utils::Instance::new(&entry, &instance);
+            let info = debug::create_info(&messages);
+            // SAFETY: valid instance with VK_EXT_debug_utils enabled; `messages` outlives it.
+            let messenger = unsafe { loader.create_debug_utils_messenger(&info, None) }
+                .check("vkCreateDebugUtilsMessengerEXT")?;
+            partial.debug = Some((loader, messenger));
+        }
+        // SAFETY: valid instance.
+        let pds = unsafe { instance.enumerate_physical_devices() }
+            .check("vkEnumeratePhysicalDevices")?;
+        let devices: Vec<_> = pds
+            .iter()
+            .enumerate()
+            .map(|(i, &pd)| describe(&instance, i, pd))
+            .collect();
+        let index = match choose_device(&devices, options.device.as_deref()) {
+            Ok(i) => i,
+            Err(_) if options.device.is_none() => return Err(VkError::NoDevice),
+            Err(_) => {
+                return Err(VkError::DeviceNotFound {
+                    selector: options.device.clone().unwrap_or_default(),
+                    available: device_list(&devices),
+                })
+            }
+        };
+        let physical = pds[index];
+        let info = devices[index].clone();
+
+        // SAFETY: queries on a device of this instance.
+        let (queues, features, mut v13) = unsafe {
+            let queues = instance.get_physical_device_queue_family_properties(physical);
+            let mut v13 = vk::PhysicalDeviceVulkan13Features::default();
+            let mut f2 = vk::PhysicalDeviceFeatures2::default().push_next(&mut v13);
+            instance.get_physical_device_features2(physical, &mut f2);
+            let features = f2.features;
+            (queues, features, v13)
+        };
+        v13.p_next = std::ptr::null_mut();
+        if v13.synchronization2 == vk::FALSE {
+            return Err(VkError::MissingFeature("synchronization2"));
+        }
+        if v13.dynamic_rendering == vk::FALSE {
+            return Err(VkError::MissingFeature("dynamicRendering"));
+        }
+        let queue_family = graphics_compute_queue(&queues).ok_or(VkError::NoDevice)?;
+        let sample_rate_shading = features.sample_rate_shading == vk::TRUE;
+        let enabled = vk::PhysicalDeviceFeatures::default().sample_rate_shading(sample_rate_shading);
+        let mut enabled13 = vk::PhysicalDeviceVulkan13Features::default()
+            .synchronization2(true)
+            .dynamic_rendering(true);
+        let mut enabled2 = vk::PhysicalDeviceFeatures2::default()
+            .features(enabled)
+            .push_next(&mut enabled13);
+        let priorities = [1.0];
+        let queue_info = [vk::DeviceQueueCreateInfo::default()
+            .queue_family_index(queue_family)
+            .queue_priorities(&priorities)];
+        let device_info = vk::DeviceCreateInfo::default()
+            .queue_create_infos(&queue_info)
+            .push_next(&mut enabled2);
+        // SAFETY: the create info points at locals that outlive the call.
+        let device = unsafe { instance.create_device(physical, &device_info, None) }
+            .check("vkCreateDevice")?;
+        // SAFETY: family and index exist (one queue requested).
+        let queue = unsafe { device.get_device_queue(queue_family, 0) };
+        let allocator = Allocator::new(&AllocatorCreateDesc {
+            instance: instance.clone(),
+            device: device.clone(),
+            physical_device: physical,
+            debug_settings: AllocatorDebugSettings::default(),
+            buffer_device_address: false,
+            allocation_sizes: AllocationSizes::default(),
+        });
+        let allocator = match allocator {
+            Ok(a) => a,
+            Err(e) => {
+                // SAFETY: nothing was created from the device.
+                unsafe { device.destroy_device(None) };
+                return Err(e.into());
+            }
+        };
+        let debug = partial.debug.take();
+        partial.instance = None;
+        drop(partial);
+        Ok(Context {
+            allocator: ManuallyDrop::new(Mutex::new(allocator)),
+            device,
+            queue: Mutex::new(queue),
+            queue_family,
+            physical,
+            info,
+            sample_rate_shading,
+            debug,
+            instance,
+            messages,
+            _entry: entry,
+        })
+    }
+
+    pub fn device(&self) -> &ash::Device {
+        &self.device
+    }
+
+    pub fn instance(&self) -> &ash::Instance {
+        &self.instance
+    }
+
+    pub fn physical_device(&self) -> vk::PhysicalDevice {
+        self.physical
+    }
+
+    pub fn queue_family(&self) -> u32 {
+        self.queue_family
+    }
+
+    /// The queue, locked: Vulkan requires external synchronisation of submissions.
+    pub(crate) fn queue(&self) -> MutexGuard<'_, vk::Queue> {
+        self.queue.lock().unwrap_or_else(|e| e.into_inner())
+    }
+
+    pub(crate) fn allocator(&self) -> MutexGuard<'_, Allocator> {
+        self.allocator.lock().unwrap_or_else(|e| e.into_inner())
+    }
+
+    /// The chosen device.
+    pub fn info(&self) -> &DeviceInfo {
+        &self.info
+    }
+
+    pub fn limits(&self) -> &vk::PhysicalDeviceLimits {
+        &self.info.limits
+    }
+
+    /// Whether per-sample shading is available (MSAA strokes need it for exact coverage).
+    pub fn sample_rate_shading(&self) -> bool {
+        self.sample_rate_shading
+    }
+
+    /// Whether the validation layer is on.
+    pub fn validation(&self) -> bool {
+        self.debug.is_some()
+    }
+
+    /// Validation warnings and errors since the last call.
+    pub fn take_validation_messages(&self) -> Vec<String> {
+        self.messages.take()
+    }
+}
+
+impl Drop for Context {
+    fn drop(&mut self) {
+        // SAFETY: every resource borrowing the Context is gone (the borrow checker ensures it),
+        // so after the device is idle nothing uses these objects. Order: allocator (frees its
+        // memory blocks with the device), device, messenger, instance.
+        unsafe {
+            let _ = self.device.device_wait_idle();
+            ManuallyDrop::drop(&mut self.allocator);
+            self.device.destroy_device(None);
+            if let Some((loader, messenger)) = self.debug.take() {
+                loader.destroy_debug_utils_messenger(messenger, None);
+            }
+            self.instance.destroy_instance(None);
+        }
+    }
+}
+
+/// Destroys a half-made context's instance-level objects on an early return.
+struct Partial<'a> {
+    instance: Option<&'a ash::Instance>,
+    debug: Option<(ash::ext::debug_utils::Instance, vk::DebugUtilsMessengerEXT)>,
+}
+
+impl Drop for Partial<'_> {
+    fn drop(&mut self) {
+        if let Some(instance) = self.instance {
+            // SAFETY: called only on failure paths, before anything else was made from them.
+            unsafe {
+                if let Some((loader, m)) = self.debug.take() {
+                    loader.destroy_debug_utils_messenger(m, None);
+                }
+                instance.destroy_instance(None);
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn dev(index: usize, name: &str, t: vk::PhysicalDeviceType, usable: bool) -> DeviceInfo {
+        DeviceInfo {
+            index,
+            name: name.into(),
+            device_type: t,
+            api_version: vk::API_VERSION_1_3,
+            driver_name: String::new(),
+            driver_info: String::new(),
+            driver_id: vk::DriverId::MESA_LLVMPIPE,
+            usable,
+            limits: vk::PhysicalDeviceLimits::default(),
+        }
+    }
+
+    #[test]
+    fn device_choice() {
+        let d = [
+            dev(0, "llvmpipe (LLVM 15)", vk::PhysicalDeviceType::CPU, true),
+            dev(1, "NVIDIA H100", vk::PhysicalDeviceType::DISCRETE_GPU, true),
+            dev(2, "Old GPU", vk::PhysicalDeviceType::DISCRETE_GPU, false),
+        ];
+        assert_eq!(choose_device(&d, None), Ok(1));
+        assert_eq!(choose_device(&d, Some("0")), Ok(0));
+        assert_eq!(choose_device(&d, Some("LLVMpipe")), Ok(0));
+        assert!(choose_device(&d, Some("old")).is_err());
+        assert!(choose_device(&d, Some("7")).is_err());
+        assert!(choose_device(&d[2..], None).is_err());
+    }
+}

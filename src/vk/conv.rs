@@ -1,0 +1,72 @@
+//! Pure conversions between Vulkan values and ours: no Vulkan calls, unit-tested.
+
+use ash::vk;
+
+/// `major.minor.patch` of a Vulkan API version number.
+pub fn api_version_string(v: u32) -> String {
+    format!(
+        "{}.{}.{}",
+        vk::api_version_major(v),
+        vk::api_version_minor(v),
+        vk::api_version_patch(v)
+    )
+}
+
+pub fn device_type_name(t: vk::PhysicalDeviceType) -> &'static str {
+    match t {
+        vk::PhysicalDeviceType::DISCRETE_GPU => "discrete GPU",
+        vk::PhysicalDeviceType::INTEGRATED_GPU => "integrated GPU",
+        vk::PhysicalDeviceType::VIRTUAL_GPU => "virtual GPU",
+        vk::PhysicalDeviceType::CPU => "CPU (software)",
+        _ => "other",
+    }
+}
+
+/// Preference when no device is named: discrete, then integrated, then anything else.
+pub fn device_type_rank(t: vk::PhysicalDeviceType) -> u32 {
+    match t {
+        vk::PhysicalDeviceType::DISCRETE_GPU => 0,
+        vk::PhysicalDeviceType::INTEGRATED_GPU => 1,
+        vk::PhysicalDeviceType::VIRTUAL_GPU => 2,
+        vk::PhysicalDeviceType::CPU => 3,
+        _ => 4,
+    }
+}
+
+/// MSAA sample count as Vulkan flags; `None` for a count Vulkan does not have.
+pub fn sample_count_flags(samples: u32) -> Option<vk::SampleCountFlags> {
+    Some(match samples {
+        1 => vk::SampleCountFlags::TYPE_1,
+        2 => vk::SampleCountFlags::TYPE_2,
+        4 => vk::SampleCountFlags::TYPE_4,
+        8 => vk::SampleCountFlags::TYPE_8,
+        16 => vk::SampleCountFlags::TYPE_16,
+        _ => return None,
+    })
+}
+
+/// Sample counts in a flags value, ascending.
+pub fn sample_counts(flags: vk::SampleCountFlags) -> Vec<u32> {
+    [1, 2, 4, 8, 16, 32, 64]
+        .into_iter()
+        .filter(|&n| sample_count_flags(n).is_some_and(|f| flags.contains(f)))
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn versions_and_samples() {
+        assert_eq!(api_version_string(vk::make_api_version(0, 1, 3, 230)), "1.3.230");
+        assert_eq!(sample_count_flags(4), Some(vk::SampleCountFlags::TYPE_4));
+        assert_eq!(sample_count_flags(3), None);
+        let f = vk::SampleCountFlags::TYPE_1 | vk::SampleCountFlags::TYPE_4;
+        assert_eq!(sample_counts(f), vec![1, 4]);
+        assert!(
+            device_type_rank(vk::PhysicalDeviceType::DISCRETE_GPU)
+                < device_type_rank(vk::PhysicalDeviceType::CPU)
+        );
+    }
+}

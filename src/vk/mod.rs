@@ -1,0 +1,67 @@
+//! The Vulkan engine: raw Vulkan 1.3 through ash, memory through gpu-allocator.
+//!
+//! All `unsafe` Vulkan code of the crate lives under this module, behind RAII types that borrow
+//! the [`Context`] they were made from (so they cannot outlive it) and free themselves in Drop.
+//! One file per object family: [`context`] (instance, device, queue, allocator), [`debug`]
+//! (validation messenger), [`buffer`], [`image`], [`command`] (one-shot submissions),
+//! [`pipeline`] (shader modules, layouts, pipelines), and [`conv`] (pure conversions).
+
+pub mod buffer;
+pub mod command;
+pub mod context;
+pub mod conv;
+pub mod debug;
+pub mod image;
+pub mod pipeline;
+
+pub use buffer::Buffer;
+pub use context::{Context, ContextOptions, DeviceInfo, Probe};
+pub use image::Image;
+
+use ash::vk;
+use thiserror::Error;
+
+/// What went wrong in the engine, naming the Vulkan call where one failed.
+#[derive(Debug, Error)]
+pub enum VkError {
+    #[error(
+        "could not load the Vulkan loader (libvulkan.so.1): {0}. \
+         Install it and a driver: apt-get install -y libvulkan1 mesa-vulkan-drivers"
+    )]
+    Loader(#[from] ash::LoadingError),
+    #[error("{call} failed: {result}")]
+    Call {
+        call: &'static str,
+        result: vk::Result,
+    },
+    #[error(
+        "no Vulkan 1.3 device with a graphics+compute queue was found. For the software \
+         driver lavapipe: apt-get install -y mesa-vulkan-drivers (and check `vkcurves info`)"
+    )]
+    NoDevice,
+    #[error(
+        "no Vulkan device matches {selector:?} (from --device or VKCURVES_DEVICE); \
+         available: {available}. Give an index or a part of the device name"
+    )]
+    DeviceNotFound { selector: String, available: String },
+    #[error(
+        "validation was requested but the layer VK_LAYER_KHRONOS_validation is not \
+         installed: apt-get install -y vulkan-validationlayers"
+    )]
+    NoValidationLayer,
+    #[error("the device lacks {0}, which vkcurves needs")]
+    MissingFeature(&'static str),
+    #[error("device memory: {0}")]
+    Allocation(#[from] gpu_allocator::AllocationError),
+}
+
+/// Attaches the name of the Vulkan call to a failed [`vk::Result`].
+pub(crate) trait Check<T> {
+    fn check(self, call: &'static str) -> Result<T, VkError>;
+}
+
+impl<T> Check<T> for Result<T, vk::Result> {
+    fn check(self, call: &'static str) -> Result<T, VkError> {
+        self.map_err(|result| VkError::Call { call, result })
+    }
+}

@@ -1,0 +1,259 @@
+//! Shader modules, descriptor set layouts of storage buffers, pipeline layouts with push
+//! constants, compute and graphics pipelines, and per-call descriptor sets.
+
+use super::{Buffer, Check, Context, VkError};
+use ash::vk;
+
+/// A pipeline with its layout and descriptor set layout (all storage buffers, one set).
+pub struct Pipeline<'c> {
+    ctx: &'c Context,
+    pub(crate) set_layout: vk::DescriptorSetLayout,
+    pub(crate) layout: vk::PipelineLayout,
+    pub(crate) raw: vk::Pipeline,
+    bindings: u32,
+}
+
+/// What a pipeline binds: `storage_buffers` bindings 0..n in set 0, visible to `stages`, and
+/// `push_constant_size` bytes of push constants.
+pub struct Interface {
+    pub storage_buffers: u32,
+    pub stages: vk::ShaderStageFlags,
+    pub push_constant_size: u32,
+}
+
+/// The graphics state [`Pipeline::graphics`] takes: stroke-style pipelines draw triangle
+/// lists without vertex buffers into one color attachment (plus an optional stencil one).
+pub struct GraphicsDesc<'a> {
+    pub vertex: &'a [u32],
+    pub fragment: &'a [u32],
+    pub color_format: vk::Format,
+    pub stencil_format: Option<vk::Format>,
+    pub samples: vk::SampleCountFlags,
+    /// Run the fragment shader per sample (exact coverage of analytic shapes under MSAA).
+    pub sample_shading: bool,
+    pub stencil: Option<vk::StencilOpState>,
+    pub blend: vk::PipelineColorBlendAttachmentState,
+}
+
+fn shader_module(device: &ash::Device, words: &[u32]) -> Result<vk::ShaderModule, VkError> {
+    let info = vk::ShaderModuleCreateInfo::default().code(words);
+    // SAFETY: `words` is SPIR-V produced by build.rs.
+    unsafe { device.create_shader_module(&info, None) }.check("vkCreateShaderModule")
+}
+
+impl<'c> Pipeline<'c> {
+    fn layouts(ctx: &'c Context, iface: &Interface) -> Result<Pipeline<'c>, VkError> {
+        let device = ctx.device();
+        let bindings: Vec<_> = (0..iface.storage_buffers)
+            .map(|i| {
+                vk::DescriptorSetLayoutBinding::default()
+                    .binding(i)
+                    .descriptor_type(vk::DescriptorType::STORAGE_BUFFER)
+                    .descriptor_count(1)
+                    .stage_flags(iface.stages)
+            })
+            .collect();
+        let info = vk::DescriptorSetLayoutCreateInfo::default().bindings(&bindings);
+        // SAFETY: valid create infos; objects are destroyed in Drop (null handles are ignored).
+        let set_layout = unsafe { device.create_descriptor_set_layout(&info, None) }
+            .check("vkCreateDescriptorSetLayout")?;
+        let mut p = Pipeline {
+            ctx,
+            set_layout,
+            layout: vk::PipelineLayout::null(),
+            raw: vk::Pipeline::null(),
+            bindings: iface.storage_buffers,
+        };
+        let ranges = [vk::PushConstantRange::default()
+            .stage_flags(iface.stages)
+            .offset(0)
+            .size(iface.push_constant_size)];
+        let set_layouts = [set_layout];
+        let info = vk::PipelineLayoutCreateInfo::default()
+            .set_layouts(&set_layouts)
+            .push_constant_ranges(&ranges);
+        p.layout = unsafe { device.create_pipeline_layout(&info, None) }
+            .check("vkCreatePipelineLayout")?;
+        Ok(p)
+    }
+
+    /// A compute pipeline from SPIR-V with entry point `main`.
+    pub fn compute(ctx: &'c Context, spirv: &[u32], iface: &Interface) -> Result<Self, VkError> {
+        let mut p = Self::layouts(ctx, iface)?;
+        let device = ctx.device();
+        let module = shader_module(device, spirv)?;
+        let stage = vk::PipelineShaderStageCreateInfo::default()
+            .stage(vk::ShaderStageFlags::COMPUTE)
+            .module(module)
+            .name(c"main");
+        let info = [vk::ComputePipelineCreateInfo::default()
+            .stage(stage)
+            .layout(p.layout)];
+        // SAFETY: valid module and layout; the module may be destroyed after creation.
+        let result =
+            unsafe { device.create_compute_pipelines(vk::PipelineCache::null(), &info, None) };
+        unsafe { device.destroy_shader_module(module, None) };
+        p.raw = result.map_err(|(_, e)| e).check("vkCreateComputePipelines")?[0];
+        Ok(p)
+    }
+
+    /// A graphics pipeline for dynamic rendering: triangle list, no vertex input, dynamic
+    /// viewport and scissor.
+    pub fn graphics(
+        ctx: &'c Context,
+        desc: &GraphicsDesc<'_>,
+        iface: &Interface,
+    ) -> Result<Self, VkError> {
+        let mut p = Self::layouts(ctx, iface)?;
+        let device = ctx.device();
+        let vs = shader_module(device, desc.vertex)?;
+        let fs = match shader_module(device, desc.fragment) {
+            Ok(m) => m,
+            Err(e) => {
+                unsafe { device.destroy_shader_module(vs, None) };
+                return Err(e);
+            }
+        };
+        let stages = [
+            vk::PipelineShaderStageCreateInfo::default()
+                .stage(vk::ShaderStageFlags::VERTEX)
+                .module(vs)
+                .name(c"main"),
+            vk::PipelineShaderStageCreateInfo::default()
+                .stage(vk::ShaderStageFlags::FRAGMENT)
+                .module(fs)
+                .name(c"main"),
+        ];
+        let vertex_input = vk::PipelineVertexInputStateCreateInfo::default();
+        let input_assembly = vk::PipelineInputAssemblyStateCreateInfo::default()
+            .topology(vk::PrimitiveTopology::TRIANGLE_LIST);
+        let viewport = vk::PipelineViewportStateCreateInfo::default()
+            .viewport_count(1)
+            .scissor_count(1);
+        let raster = vk::PipelineRasterizationStateCreateInfo::default()
+            .polygon_mode(vk::PolygonMode::FILL)
+            .cull_mode(vk::CullModeFlags::NONE)
+            .line_width(1.0);
+        let multisample = vk::PipelineMultisampleStateCreateInfo::default()
+            .rasterization_samples(desc.samples)
+            .sample_shading_enable(desc.sample_shading)
+            .min_sample_shading(1.0);
+        let mut depth_stencil = vk::PipelineDepthStencilStateCreateInfo::default();
+        if let Some(op) = desc.stencil {
+            depth_stencil = depth_stencil.stencil_test_enable(true).front(op).back(op);
+        }
+        let attachments = [desc.blend];
+        let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&attachments);
+        let dynamic_states = [
+            vk::DynamicState::VIEWPORT,
+            vk::DynamicState::SCISSOR,
+            vk::DynamicState::STENCIL_REFERENCE,
+        ];
+        let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);
+        let formats = [desc.color_format];
+        let mut rendering =
+            vk::PipelineRenderingCreateInfo::default().color_attachment_formats(&formats);
+        if let Some(f) = desc.stencil_format {
+            rendering = rendering.stencil_attachment_format(f);
+        }
+        let info = [vk::GraphicsPipelineCreateInfo::default()
+            .stages(&stages)
+            .vertex_input_state(&vertex_input)
+            .input_assembly_state(&input_assembly)
+            .viewport_state(&viewport)
+            .rasterization_state(&raster)
+            .multisample_state(&multisample)
+            .depth_stencil_state(&depth_stencil)
+            .color_blend_state(&blend)
+            .dynamic_state(&dynamic)
+            .layout(p.layout)
+            .push_next(&mut rendering)];
+        // SAFETY: every pointer in `info` refers to locals that outlive the call.
+        let result =
+            unsafe { device.create_graphics_pipelines(vk::PipelineCache::null(), &info, None) };
+        unsafe {
+            device.destroy_shader_module(vs, None);
+            device.destroy_shader_module(fs, None);
+        }
+        p.raw = result.map_err(|(_, e)| e).check("vkCreateGraphicsPipelines")?[0];
+        Ok(p)
+    }
+
+    /// A descriptor set binding `buffers` to bindings 0.., in a pool of its own.
+    pub fn bind(&self, buffers: &[&Buffer<'_>]) -> Result<DescriptorSet<'c>, VkError> {
+        assert_eq!(buffers.len() as u32, self.bindings, "one buffer per binding");
+        let device = self.ctx.device();
+        let sizes = [vk::DescriptorPoolSize {
+            ty: vk::DescriptorType::STORAGE_BUFFER,
+            descriptor_count: self.bindings,
+        }];
+        let info = vk::DescriptorPoolCreateInfo::default()
+            .max_sets(1)
+            .pool_sizes(&sizes);
+        // SAFETY: valid create info; destroyed by DescriptorSet's Drop.
+        let pool = unsafe { device.create_descriptor_pool(&info, None) }
+            .check("vkCreateDescriptorPool")?;
+        let mut set = DescriptorSet {
+            ctx: self.ctx,
+            pool,
+            raw: vk::DescriptorSet::null(),
+        };
+        let layouts = [self.set_layout];
+        let alloc = vk::DescriptorSetAllocateInfo::default()
+            .descriptor_pool(pool)
+            .set_layouts(&layouts);
+        set.raw = unsafe { device.allocate_descriptor_sets(&alloc) }
+            .check("vkAllocateDescriptorSets")?[0];
+        let raw = set.raw;
+        let infos: Vec<[vk::DescriptorBufferInfo; 1]> = buffers
+            .iter()
+            .map(|b| {
+                [vk::DescriptorBufferInfo {
+                    buffer: b.raw(),
+                    offset: 0,
+                    range: vk::WHOLE_SIZE,
+                }]
+            })
+            .collect();
+        let writes: Vec<_> = infos
+            .iter()
+            .enumerate()
+            .map(|(i, info)| {
+                vk::WriteDescriptorSet::default()
+                    .dst_set(raw)
+                    .dst_binding(i as u32)
+                    .descriptor_type(vk::DescriptorType::STORAGE_BUFFER)
+                    .buffer_info(info)
+            })
+            .collect();
+        // SAFETY: the set is not in use by any command buffer yet.
+        unsafe { device.update_descriptor_sets(&writes, &[]) };
+        Ok(set)
+    }
+}
+
+impl Drop for Pipeline<'_> {
+    fn drop(&mut self) {
+        let device = self.ctx.device();
+        // SAFETY: submissions are synchronous, so the pipeline is idle; null handles are no-ops.
+        unsafe {
+            device.destroy_pipeline(self.raw, None);
+            device.destroy_pipeline_layout(self.layout, None);
+            device.destroy_descriptor_set_layout(self.set_layout, None);
+        }
+    }
+}
+
+/// A descriptor set and the pool it came from.
+pub struct DescriptorSet<'c> {
+    ctx: &'c Context,
+    pool: vk::DescriptorPool,
+    pub(crate) raw: vk::DescriptorSet,
+}
+
+impl Drop for DescriptorSet<'_> {
+    fn drop(&mut self) {
+        // SAFETY: submissions are synchronous, so the set is idle; this frees it too.
+        unsafe { self.ctx.device().destroy_descriptor_pool(self.pool, None) };
+    }
+}
