@@ -84,7 +84,9 @@ pub enum CurveError {
     PointCount { kind: CurveKind, got: usize },
     #[error("a {kind} spline may have at most {MAX_SEGMENTS} segments, got {got}")]
     TooManySegments { kind: CurveKind, got: usize },
-    #[error("a hermite spline needs one velocity per weld: {welds} welds, {velocities} velocities")]
+    #[error(
+        "a hermite spline needs one velocity per weld: {welds} welds, {velocities} velocities"
+    )]
     VelocityCount { welds: usize, velocities: usize },
     #[error("velocities are only used by hermite splines, not by a {kind} curve")]
     UnexpectedVelocities { kind: CurveKind },
@@ -269,8 +271,12 @@ mod tests {
 
     #[test]
     fn hermite_control_polygon_has_handles_at_v_over_3() {
-        let c = Curve::new(CurveKind::Hermite, pts(2), vec![Vec4::new(3.0, 0.0, 0.0, 0.0); 2])
-            .unwrap();
+        let c = Curve::new(
+            CurveKind::Hermite,
+            pts(2),
+            vec![Vec4::new(3.0, 0.0, 0.0, 0.0); 2],
+        )
+        .unwrap();
         let poly = c.control_polygon();
         assert_eq!(poly.len(), 4);
         assert_eq!(poly[1], (Vec4::new(1.0, 0.0, 0.0, 1.0), false));

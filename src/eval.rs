@@ -272,7 +272,10 @@ impl<'c> GpuEvaluator<'c> {
                 device,
                 cmd,
                 (compute, vk::AccessFlags2::SHADER_STORAGE_WRITE),
-                (vk::PipelineStageFlags2::COPY, vk::AccessFlags2::TRANSFER_READ),
+                (
+                    vk::PipelineStageFlags2::COPY,
+                    vk::AccessFlags2::TRANSFER_READ,
+                ),
             );
             let region = [vk::BufferCopy {
                 src_offset: 0,
@@ -283,7 +286,10 @@ impl<'c> GpuEvaluator<'c> {
             memory_barrier(
                 device,
                 cmd,
-                (vk::PipelineStageFlags2::COPY, vk::AccessFlags2::TRANSFER_WRITE),
+                (
+                    vk::PipelineStageFlags2::COPY,
+                    vk::AccessFlags2::TRANSFER_WRITE,
+                ),
                 (vk::PipelineStageFlags2::HOST, vk::AccessFlags2::HOST_READ),
             );
         })?;
@@ -310,9 +316,18 @@ mod tests {
         assert_eq!(packed.points.len(), 4 + 6 + 4);
         assert_eq!(packed.total_samples, 13);
         let d = &packed.descs;
-        assert_eq!((d[0].first_point, d[0].first_sample, d[0].segments), (0, 0, 1));
-        assert_eq!((d[1].first_point, d[1].first_velocity, d[1].segments), (4, 7, 2));
-        assert_eq!((d[1].first_sample, d[2].first_sample, d[2].first_point), (5, 12, 10));
+        assert_eq!(
+            (d[0].first_point, d[0].first_sample, d[0].segments),
+            (0, 0, 1)
+        );
+        assert_eq!(
+            (d[1].first_point, d[1].first_velocity, d[1].segments),
+            (4, 7, 2)
+        );
+        assert_eq!(
+            (d[1].first_sample, d[2].first_sample, d[2].first_point),
+            (5, 12, 10)
+        );
     }
 
     #[test]

@@ -1,1 +1,192 @@
-fn main() {}
+//! The `vkcurves` command line: evaluate, render and compare curves of the OpenGL
+//! SuperBible's chapter 4 on Vulkan.
+
+use anyhow::{bail, Context as _, Result};
+use clap::{Parser, Subcommand, ValueEnum};
+use std::io::Write;
+use std::path::PathBuf;
+use vkcurves::eval::{evaluate_cpu, GpuEvaluator};
+use vkcurves::scene::Scene;
+use vkcurves::shaders::Variant;
+use vkcurves::vk::{context, Context, ContextOptions};
+
+#[derive(Parser)]
+#[command(
+    name = "vkcurves",
+    version,
+    about = "The OpenGL SuperBible's curves (ch. 4) evaluated and drawn on Vulkan",
+    long_about = "vkcurves runs the curve functions of the OpenGL SuperBible, chapter 4 \
+(linear interpolation with mix, quadratic, cubic and \"quintic\" Bezier curves, the ten-point \
+cubic Bezier spline and the cubic Hermite spline) as GLSL on Vulkan: in a compute shader \
+(`eval`) or in the vertex shader of a stroke renderer (`render`).\n\n\
+Scenes are TOML files; see examples/*.toml and the README.\n\n\
+Environment:\n  VKCURVES_DEVICE      device index or name part (as `vkcurves info` lists)\n  \
+VKCURVES_VALIDATION  1 = enable the Khronos validation layer and report its messages\n  \
+VK_DRIVER_FILES      pick a Vulkan driver, e.g. /usr/share/vulkan/icd.d/lvp_icd.x86_64.json",
+    after_help = "Examples:\n  vkcurves eval examples/cubic.toml --samples 5\n  \
+vkcurves eval examples/all-kinds.toml --backend cpu --derivatives\n  vkcurves info"
+)]
+struct Cli {
+    /// Vulkan device: index or part of its name (overrides VKCURVES_DEVICE).
+    #[arg(long, global = true)]
+    device: Option<String>,
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum Backend {
+    /// Vulkan compute shader (glsl/eval.comp)
+    Gpu,
+    /// CPU reference (src/cpu), f32, same operations as the shader
+    Cpu,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Evaluate every curve of a scene and print CSV: curve,sample,t,x,y,z,w[,dx..ddw].
+    ///
+    /// One row per sample; `curve` is the curve's index in file order, t_i = i/(n-1).
+    /// Numbers are printed in the shortest form that reads back as the same f32.
+    Eval {
+        /// Scene file (TOML)
+        scene: PathBuf,
+        /// Sample count for every curve (overrides the file's samples)
+        #[arg(long)]
+        samples: Option<u32>,
+        /// Where to evaluate
+        #[arg(long, value_enum, default_value = "gpu")]
+        backend: Backend,
+        /// Also print first and second derivatives with respect to t
+        #[arg(long)]
+        derivatives: bool,
+    },
+    /// List Vulkan devices, drivers and API versions, and which device would be chosen.
+    Info,
+}
+
+fn context_options(cli_device: Option<String>) -> ContextOptions {
+    let mut o = ContextOptions::from_env();
+    if cli_device.is_some() {
+        o.device = cli_device;
+    }
+    o
+}
+
+fn main() {
+    let cli = Cli::parse();
+    if let Err(e) = run(cli) {
+        eprintln!("vkcurves: error: {e:#}");
+        std::process::exit(1);
+    }
+}
+
+fn run(cli: Cli) -> Result<()> {
+    let options = context_options(cli.device);
+    match cli.command {
+        Command::Eval {
+            scene,
+            samples,
+            backend,
+            derivatives,
+        } => eval(&options, &scene, samples, backend, derivatives),
+        Command::Info => info(&options),
+    }
+}
+
+fn eval(
+    options: &ContextOptions,
+    path: &std::path::Path,
+    samples: Option<u32>,
+    backend: Backend,
+    derivatives: bool,
+) -> Result<()> {
+    let scene = Scene::load(path)?;
+    if let Some(n) = samples {
+        if n == 0 || n > vkcurves::eval::MAX_SAMPLES {
+            bail!(
+                "--samples must be 1 to {}, got {n}",
+                vkcurves::eval::MAX_SAMPLES
+            );
+        }
+    }
+    let batch: Vec<_> = scene
+        .curves
+        .iter()
+        .map(|c| (&c.curve, samples.unwrap_or(c.samples)))
+        .collect();
+    let result = match backend {
+        Backend::Cpu => evaluate_cpu(&batch, derivatives)?,
+        Backend::Gpu => {
+            let ctx = Context::new(options)?;
+            let r = GpuEvaluator::new(&ctx, Variant::Fixed)?.evaluate(&batch, derivatives)?;
+            let messages = ctx.take_validation_messages();
+            if !messages.is_empty() {
+                bail!("{} Vulkan validation message(s), see above", messages.len());
+            }
+            r
+        }
+    };
+    let stdout = std::io::stdout();
+    let mut out = std::io::BufWriter::new(stdout.lock());
+    write!(out, "curve,sample,t,x,y,z,w")?;
+    if derivatives {
+        write!(out, ",dx,dy,dz,dw,ddx,ddy,ddz,ddw")?;
+    }
+    writeln!(out)?;
+    for c in 0..result.curve_count() {
+        let n = result.sample_count(c);
+        for i in 0..n {
+            let t = vkcurves::cpu::curve::sample_param(i, n);
+            let e = result.get(c, i);
+            let p = e.p;
+            write!(out, "{c},{i},{t},{},{},{},{}", p.x, p.y, p.z, p.w)?;
+            if derivatives {
+                for v in [e.d1, e.d2] {
+                    write!(out, ",{},{},{},{}", v.x, v.y, v.z, v.w)?;
+                }
+            }
+            writeln!(out)?;
+        }
+    }
+    out.flush().context("writing CSV to stdout")?;
+    Ok(())
+}
+
+fn info(options: &ContextOptions) -> Result<()> {
+    let probe = context::probe(options)?;
+    println!(
+        "Vulkan instance version {}",
+        vkcurves::vk::conv::api_version_string(probe.instance_version)
+    );
+    if probe.devices.is_empty() {
+        println!("no devices (install a driver: apt-get install -y mesa-vulkan-drivers)");
+    }
+    for d in &probe.devices {
+        let chosen = if probe.chosen.as_ref().ok() == Some(&d.index) {
+            "  <- chosen"
+        } else {
+            ""
+        };
+        println!(
+            "{}: {} [{}], Vulkan {}, driver {} ({}){}{}",
+            d.index,
+            d.name,
+            vkcurves::vk::conv::device_type_name(d.device_type),
+            vkcurves::vk::conv::api_version_string(d.api_version),
+            d.driver_name,
+            d.driver_info,
+            if d.usable {
+                ""
+            } else {
+                ", unusable: needs Vulkan 1.3"
+            },
+            chosen
+        );
+    }
+    if let Err(e) = &probe.chosen {
+        println!("no device chosen: {e}");
+    }
+    println!("choose with --device INDEX|NAME or VKCURVES_DEVICE");
+    Ok(())
+}

@@ -163,6 +163,13 @@ impl Ctx<'_> {
             }
             None => (None, None),
         };
+        // One line per error: toml's messages can span several.
+        let message = message
+            .lines()
+            .map(str::trim)
+            .filter(|l| !l.is_empty())
+            .collect::<Vec<_>>()
+            .join("; ");
         SceneError {
             file: self.file.to_string(),
             line,
@@ -238,7 +245,10 @@ impl Scene {
             Some(s) => Err(cx.err(
                 Some(s.span()),
                 None,
-                format!("canvas {name} must be 1 to {MAX_CANVAS} pixels, got {}", s.get_ref()),
+                format!(
+                    "canvas {name} must be 1 to {MAX_CANVAS} pixels, got {}",
+                    s.get_ref()
+                ),
             )),
         };
         let width = side(raw.width, "width", 800)?;
@@ -246,7 +256,11 @@ impl Scene {
         let background = match raw.background {
             None => [1.0; 4],
             Some(s) => parse_color(s.get_ref()).ok_or_else(|| {
-                cx.err(Some(s.span()), None, format!("background {:?} is not #rrggbb or #rrggbbaa", s.get_ref()))
+                cx.err(
+                    Some(s.span()),
+                    None,
+                    format!("background {:?} is not #rrggbb or #rrggbbaa", s.get_ref()),
+                )
             })?,
         };
         let view = match raw.view {
@@ -269,7 +283,14 @@ impl Scene {
                     near: v.near.unwrap_or(-1.0),
                     far: v.far.unwrap_or(1.0),
                 };
-                let all = [view.left, view.right, view.bottom, view.top, view.near, view.far];
+                let all = [
+                    view.left,
+                    view.right,
+                    view.bottom,
+                    view.top,
+                    view.near,
+                    view.far,
+                ];
                 if all.iter().any(|x| !x.is_finite()) {
                     return Err(cx.err(Some(span), None, "view bounds must be finite".into()));
                 }
@@ -325,7 +346,9 @@ impl Scene {
                         return Err(format!("{what} {j} has a non-finite coordinate ({bad})"));
                     }
                     if let Some(bad) = c.iter().find(|x| x.abs() > f64::from(f32::MAX)) {
-                        return Err(format!("{what} {j} has a coordinate beyond f32 range ({bad})"));
+                        return Err(format!(
+                            "{what} {j} has a coordinate beyond f32 range ({bad})"
+                        ));
                     }
                     to_vec4(c, w).ok_or_else(|| {
                         format!("{what} {j} has {} components; give 2, 3 or 4", c.len())
@@ -351,7 +374,11 @@ impl Scene {
         let color = match &raw.color {
             None => [0.0, 0.0, 0.0, 1.0],
             Some(s) => parse_color(s.get_ref()).ok_or_else(|| {
-                cx.err(Some(s.span()), here, format!("color {:?} is not #rrggbb or #rrggbbaa", s.get_ref()))
+                cx.err(
+                    Some(s.span()),
+                    here,
+                    format!("color {:?} is not #rrggbb or #rrggbbaa", s.get_ref()),
+                )
             })?,
         };
         let width = match &raw.width {
@@ -362,7 +389,9 @@ impl Scene {
                     return Err(cx.err(
                         Some(w.span()),
                         here,
-                        format!("width must be above 0 and at most {MAX_STROKE_WIDTH} pixels, got {v}"),
+                        format!(
+                            "width must be above 0 and at most {MAX_STROKE_WIDTH} pixels, got {v}"
+                        ),
                     ));
                 }
                 v as f32
@@ -430,7 +459,10 @@ samples = 9
         assert_eq!(s.curves[0].samples, 16);
         assert_eq!(s.curves[1].samples, 9);
         assert_eq!(s.curves[1].curve.points()[0], Vec4::new(1.0, 1.0, 0.5, 1.0));
-        assert_eq!(s.curves[1].curve.velocities()[1], Vec4::new(0.0, 1.0, 0.0, 0.0));
+        assert_eq!(
+            s.curves[1].curve.velocities()[1],
+            Vec4::new(0.0, 1.0, 0.0, 0.0)
+        );
     }
 
     fn error(text: &str) -> String {
@@ -439,30 +471,52 @@ samples = 9
 
     #[test]
     fn errors_name_file_line_and_curve() {
-        let bad_count = GOOD.replace("[7, 1]]\ncolor", "]\ncolor").replace(", [6, 5]]", "]");
+        let bad_count = GOOD
+            .replace("[7, 1]]\ncolor", "]\ncolor")
+            .replace(", [6, 5]]", "]");
         let e = error(&bad_count);
-        assert!(e.starts_with("s.toml:11:10: curve 0: a cubic curve needs 4 points, got 3"), "{e}");
+        assert!(
+            e.starts_with("s.toml:11:10: curve 0: a cubic curve needs 4 points, got 3"),
+            "{e}"
+        );
         let e = error(&GOOD.replace("\"cubic\"", "\"bspline\""));
-        assert!(e.contains("s.toml:10:8: curve 0: unknown kind \"bspline\""), "{e}");
+        assert!(
+            e.contains("s.toml:10:8: curve 0: unknown kind \"bspline\""),
+            "{e}"
+        );
         let e = error(&GOOD.replace("width = 4.0", "widht = 4.0"));
-        assert!(e.contains("s.toml:13:1") && e.contains("unknown field `widht`"), "{e}");
+        assert!(
+            e.contains("s.toml:13:1") && e.contains("unknown field `widht`"),
+            "{e}"
+        );
         let e = error(&GOOD.replace("width = 4.0", "width = 0.0"));
         assert!(e.contains("curve 0: width must be above 0"), "{e}");
         let e = error(&GOOD.replace("samples = 9", "samples = 0"));
         assert!(e.contains("curve 1: samples must be 1 to"), "{e}");
         let e = error(&GOOD.replace("[4, 2]]", "[4, nan]]"));
-        assert!(e.contains("curve 1: point 1 has a non-finite coordinate"), "{e}");
+        assert!(
+            e.contains("curve 1: point 1 has a non-finite coordinate"),
+            "{e}"
+        );
         let e = error(&GOOD.replace("[[1, 0], [0, 1]]", "[[1, 0]]"));
         assert!(e.contains("2 welds, 1 velocities"), "{e}");
         let e = error(&GOOD.replace("color = \"#1f77b4\"", "velocities = [[1, 1]]"));
-        assert!(e.contains("curve 0: velocities are only used by hermite"), "{e}");
+        assert!(
+            e.contains("curve 0: velocities are only used by hermite"),
+            "{e}"
+        );
         let e = error("[canvas]\nwidth = 0\n[[curve]]\nkind = \"line\"\npoints = [[0,0],[1,1]]\n");
-        assert!(e.starts_with("s.toml:2:9: canvas width must be 1 to"), "{e}");
+        assert!(
+            e.starts_with("s.toml:2:9: canvas width must be 1 to"),
+            "{e}"
+        );
         let e = error("[[curve]\n");
         assert!(e.starts_with("s.toml:1:"), "{e}");
         let e = error("");
         assert!(e.contains("no [[curve]]"), "{e}");
-        let e = Scene::load(Path::new("/nonexistent/x.toml")).unwrap_err().to_string();
+        let e = Scene::load(Path::new("/nonexistent/x.toml"))
+            .unwrap_err()
+            .to_string();
         assert!(e.starts_with("/nonexistent/x.toml: cannot read"), "{e}");
     }
 

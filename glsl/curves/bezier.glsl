@@ -3,6 +3,11 @@
 // Derivatives use the hodograph: the derivative of a degree-n Bezier curve on points P_j is
 // n times the degree-(n-1) Bezier curve on the differences (P_{j+1} - P_j).
 // Keep in sync with src/cpu/bezier.rs (same names, same operation order).
+//
+// The derivatives are `precise`: without it Mesa folds the differences algebraically, e.g. a
+// Hermite handle's (P + V/3) - P into V/3, so lavapipe no longer matched the CPU mirror
+// (measured: 710 of 19332 values differed in tests/gpu/eval.rs; 0 with precise). `mix` itself
+// needs no qualifier: lavapipe already evaluates it exactly as written.
 #ifndef VKCURVES_BEZIER_GLSL
 #define VKCURVES_BEZIER_GLSL
 
@@ -19,13 +24,15 @@ vec4 quadratic_bezier(vec4 A, vec4 B, vec4 C, float t)
 // P'(t) = 2 [(1-t)(B - A) + t(C - B)]
 vec4 quadratic_bezier_d1(vec4 A, vec4 B, vec4 C, float t)
 {
-    return 2.0 * linear_bezier(B - A, C - B, t);
+    precise vec4 d = 2.0 * linear_bezier(B - A, C - B, t);
+    return d;
 }
 
 // P''(t) = 2 (C - 2B + A), written as a difference of differences.
 vec4 quadratic_bezier_d2(vec4 A, vec4 B, vec4 C, float t)
 {
-    return 2.0 * ((C - B) - (B - A));
+    precise vec4 d = 2.0 * ((C - B) - (B - A));
+    return d;
 }
 
 // P(t) = (1-t)^3 A + 3t(1-t)^2 B + 3t^2(1-t) C + t^3 D
@@ -40,13 +47,15 @@ vec4 cubic_bezier(vec4 A, vec4 B, vec4 C, vec4 D, float t)
 // P'(t) = 3 Q(t) with Q the quadratic on (B - A, C - B, D - C)
 vec4 cubic_bezier_d1(vec4 A, vec4 B, vec4 C, vec4 D, float t)
 {
-    return 3.0 * quadratic_bezier(B - A, C - B, D - C, t);
+    precise vec4 d = 3.0 * quadratic_bezier(B - A, C - B, D - C, t);
+    return d;
 }
 
 // P''(t) = 6 L(t) with L the line on the second differences (C - 2B + A, D - 2C + B)
 vec4 cubic_bezier_d2(vec4 A, vec4 B, vec4 C, vec4 D, float t)
 {
-    return 6.0 * linear_bezier((C - B) - (B - A), (D - C) - (C - B), t);
+    precise vec4 d = 6.0 * linear_bezier((C - B) - (B - A), (D - C) - (C - B), t);
+    return d;
 }
 
 // Five control points, so this is the degree-4 (quartic) curve, not a quintic (erratum 2); the
@@ -63,13 +72,15 @@ vec4 quintic_bezier(vec4 A, vec4 B, vec4 C, vec4 D, vec4 E, float t)
 // P'(t) = 4 K(t) with K the cubic on the first differences
 vec4 quintic_bezier_d1(vec4 A, vec4 B, vec4 C, vec4 D, vec4 E, float t)
 {
-    return 4.0 * cubic_bezier(B - A, C - B, D - C, E - D, t);
+    precise vec4 d = 4.0 * cubic_bezier(B - A, C - B, D - C, E - D, t);
+    return d;
 }
 
 // P''(t) = 12 Q(t) with Q the quadratic on the second differences
 vec4 quintic_bezier_d2(vec4 A, vec4 B, vec4 C, vec4 D, vec4 E, float t)
 {
-    return 12.0 * quadratic_bezier((C - B) - (B - A), (D - C) - (C - B), (E - D) - (D - C), t);
+    precise vec4 d = 12.0 * quadratic_bezier((C - B) - (B - A), (D - C) - (C - B), (E - D) - (D - C), t);
+    return d;
 }
 
 #endif

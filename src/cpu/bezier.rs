@@ -68,7 +68,7 @@ pub fn quintic_bezier_d2<V: Vector>(a: V, b: V, c: V, d: V, e: V, t: V::S) -> V 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::cpu::testutil::{assert_close, Rng};
+    use crate::cpu::testing::{assert_close, Rng};
     use glam::{DVec4, Vec4};
 
     fn binomial(n: u32, k: u32) -> f64 {
@@ -125,7 +125,10 @@ mod tests {
         let c = Vec4::new(2.0, 0.0, 0.0, 1.0);
         let d = Vec4::new(3.0, 2.0, 0.0, 1.0);
         // (A + 2B + C) / 4
-        assert_eq!(quadratic_bezier(a, b, c, 0.5), Vec4::new(1.0, 1.0, 0.0, 1.0));
+        assert_eq!(
+            quadratic_bezier(a, b, c, 0.5),
+            Vec4::new(1.0, 1.0, 0.0, 1.0)
+        );
         // (A + 3B + 3C + D) / 8
         assert_eq!(cubic_bezier(a, b, c, d, 0.5), Vec4::new(1.5, 1.0, 0.0, 1.0));
         // (A + 4B + 6C + 4D + E) / 16 with E = (4, 0)
@@ -143,7 +146,12 @@ mod tests {
             for _ in 0..200 {
                 let p = rng.points(n);
                 let t = rng.range(0.0, 1.0);
-                assert_close(f(&p, t), bernstein(&p, t), 1e-12, "de Casteljau vs Bernstein");
+                assert_close(
+                    f(&p, t),
+                    bernstein(&p, t),
+                    1e-12,
+                    "de Casteljau vs Bernstein",
+                );
             }
         }
     }

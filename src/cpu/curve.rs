@@ -90,7 +90,10 @@ pub fn evaluate_f64(curve: &Curve, t: f64) -> Eval<DVec4> {
 }
 
 /// Evaluates `samples` parameters of one curve on the CPU, in sample order.
-pub fn evaluate_samples(curve: &Curve, samples: u32) -> impl Iterator<Item = (f32, Eval<Vec4>)> + '_ {
+pub fn evaluate_samples(
+    curve: &Curve,
+    samples: u32,
+) -> impl Iterator<Item = (f32, Eval<Vec4>)> + '_ {
     (0..samples).map(move |i| {
         let t = sample_param(i, samples);
         (t, evaluate(curve, t))

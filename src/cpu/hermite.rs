@@ -59,7 +59,7 @@ pub fn hermite_spline_d2<V: Vector>(welds: &[V], velocities: &[V], t: V::S) -> V
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::cpu::testutil::{assert_close, Rng};
+    use crate::cpu::testing::{assert_close, Rng};
     use glam::DVec4;
 
     fn random(rng: &mut Rng, welds: usize) -> (Vec<DVec4>, Vec<DVec4>) {
@@ -76,9 +76,24 @@ mod tests {
         let mut rng = Rng::new(20);
         for _ in 0..50 {
             let (p, v) = random(&mut rng, 2);
-            assert_close(hermite_segment_d1(p[0], v[0], p[1], v[1], 0.0), v[0], 1e-12, "V0");
-            assert_close(hermite_segment_d1(p[0], v[0], p[1], v[1], 1.0), v[1], 1e-12, "V1");
-            assert_close(hermite_segment(p[0], v[0], p[1], v[1], 1.0), p[1], 1e-12, "P1");
+            assert_close(
+                hermite_segment_d1(p[0], v[0], p[1], v[1], 0.0),
+                v[0],
+                1e-12,
+                "V0",
+            );
+            assert_close(
+                hermite_segment_d1(p[0], v[0], p[1], v[1], 1.0),
+                v[1],
+                1e-12,
+                "V1",
+            );
+            assert_close(
+                hermite_segment(p[0], v[0], p[1], v[1], 1.0),
+                p[1],
+                1e-12,
+                "P1",
+            );
         }
         // The book's handles at D + V would give 3V: the check above would catch that.
         let (p, v) = random(&mut rng, 2);

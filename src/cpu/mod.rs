@@ -15,7 +15,9 @@ use glam::{DVec4, Vec4};
 use std::ops::{Add, Mul, Sub};
 
 /// Scalar of a [`Vector`]: `f32` or `f64`.
-pub trait Scalar: Copy + PartialOrd + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> {
+pub trait Scalar:
+    Copy + PartialOrd + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self>
+{
     fn from_u32(v: u32) -> Self;
     /// `floor` then conversion to an index, like GLSL `int(floor(x))` for x >= 0.
     fn floor_index(self) -> u32;
@@ -47,7 +49,9 @@ impl Scalar for f64 {
 }
 
 /// A point or vector of the curve library: GLSL `vec4`, here `Vec4` or `DVec4`.
-pub trait Vector: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Self::S, Output = Self> {
+pub trait Vector:
+    Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Self::S, Output = Self>
+{
     type S: Scalar;
     /// GLSL `mix(self, other, t) = self * (1 - t) + other * t`.
     fn mix(self, other: Self, t: Self::S) -> Self;
@@ -87,8 +91,9 @@ pub(crate) fn times<V: Vector>(n: u32, v: V) -> V {
     v * V::S::from_u32(n)
 }
 
-#[cfg(test)]
-pub(crate) mod testutil {
+/// Helpers for seeded property tests (here and in `tests/`).
+#[doc(hidden)]
+pub mod testing {
     use glam::DVec4;
 
     /// Small deterministic generator (xorshift64*) for seeded property tests.

@@ -35,7 +35,10 @@ pub fn cubic_bspline_10_d2<V: Vector>(cp: &[V; 10], t: V::S) -> V {
 
 /// Number of segments of a spline on `points` control points (`3k + 1`).
 fn segments(points: usize) -> u32 {
-    debug_assert!(points >= 4 && (points - 1) % 3 == 0, "bezier spline needs 3k + 1 points");
+    debug_assert!(
+        points >= 4 && (points - 1) % 3 == 0,
+        "bezier spline needs 3k + 1 points"
+    );
     ((points - 1) / 3) as u32
 }
 
@@ -67,7 +70,7 @@ pub fn bezier_spline_d2<V: Vector>(cp: &[V], t: V::S) -> V {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::cpu::testutil::{assert_close, Rng};
+    use crate::cpu::testing::{assert_close, Rng};
     use glam::DVec4;
 
     #[test]
@@ -105,7 +108,10 @@ mod tests {
                 let s = t.fract();
                 cubic_bezier(cp[3 * i], cp[3 * i + 1], cp[3 * i + 2], cp[3 * i + 3], s)
             };
-            assert!((book(w + e) - book(w - e)).length() > 1e-3, "book's bug shows a jump");
+            assert!(
+                (book(w + e) - book(w - e)).length() > 1e-3,
+                "book's bug shows a jump"
+            );
         }
     }
 

@@ -68,7 +68,13 @@ impl<'c> Buffer<'c> {
         data: &[T],
     ) -> Result<Buffer<'c>, VkError> {
         let bytes: &[u8] = bytemuck::cast_slice(data);
-        let mut b = Buffer::new(ctx, name, bytes.len() as u64, usage, MemoryLocation::CpuToGpu)?;
+        let mut b = Buffer::new(
+            ctx,
+            name,
+            bytes.len() as u64,
+            usage,
+            MemoryLocation::CpuToGpu,
+        )?;
         b.mapped_mut()[..bytes.len()].copy_from_slice(bytes);
         Ok(b)
     }

@@ -15,16 +15,16 @@ pub fn submit_and_wait(
         .flags(vk::CommandPoolCreateFlags::TRANSIENT)
         .queue_family_index(ctx.queue_family());
     // SAFETY: valid create info; the pool is destroyed by the guard.
-    let pool = unsafe { device.create_command_pool(&pool_info, None) }
-        .check("vkCreateCommandPool")?;
+    let pool =
+        unsafe { device.create_command_pool(&pool_info, None) }.check("vkCreateCommandPool")?;
     let guard = PoolGuard { device, pool };
     let alloc = vk::CommandBufferAllocateInfo::default()
         .command_pool(pool)
         .level(vk::CommandBufferLevel::PRIMARY)
         .command_buffer_count(1);
     // SAFETY: the pool is valid; buffers are freed with the pool.
-    let cmd = unsafe { device.allocate_command_buffers(&alloc) }
-        .check("vkAllocateCommandBuffers")?[0];
+    let cmd =
+        unsafe { device.allocate_command_buffers(&alloc) }.check("vkAllocateCommandBuffers")?[0];
     let begin =
         vk::CommandBufferBeginInfo::default().flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
     unsafe { device.begin_command_buffer(cmd, &begin) }.check("vkBeginCommandBuffer")?;

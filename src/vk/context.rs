@@ -27,7 +27,9 @@ impl ContextOptions {
     pub fn from_env() -> ContextOptions {
         ContextOptions {
             validation: std::env::var("VKCURVES_VALIDATION").is_ok_and(|v| v == "1"),
-            device: std::env::var("VKCURVES_DEVICE").ok().filter(|s| !s.is_empty()),
+            device: std::env::var("VKCURVES_DEVICE")
+                .ok()
+                .filter(|s| !s.is_empty()),
         }
     }
 }
@@ -85,7 +87,9 @@ pub struct Context {
 }
 
 fn c_str(bytes: Result<&CStr, std::ffi::FromBytesUntilNulError>) -> String {
-    bytes.map(|s| s.to_string_lossy().into_owned()).unwrap_or_default()
+    bytes
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default()
 }
 
 /// Creates an instance (with validation and a messenger chained in if asked).
@@ -131,7 +135,12 @@ fn create_instance(
         info = info.push_next(&mut features).push_next(&mut messenger);
     }
     // SAFETY: every pointer in `info` refers to locals that outlive the call.
-    unsafe { entry.create_instance(&info, None) }.check("vkCreateInstance")
+    match unsafe { entry.create_instance(&info, None) } {
+        Err(
+            e @ (vk::Result::ERROR_INCOMPATIBLE_DRIVER | vk::Result::ERROR_INITIALIZATION_FAILED),
+        ) => Err(VkError::NoDriver(e)),
+        r => r.check("vkCreateInstance"),
+    }
 }
 
 fn describe(instance: &ash::Instance, index: usize, pd: vk::PhysicalDevice) -> DeviceInfo {
@@ -143,7 +152,8 @@ fn describe(instance: &ash::Instance, index: usize, pd: vk::PhysicalDevice) -> D
         instance.get_physical_device_queue_family_properties(pd)
     };
     let props = props2.properties;
-    let usable = props.api_version >= vk::API_VERSION_1_3 && graphics_compute_queue(&queues).is_some();
+    let usable =
+        props.api_version >= vk::API_VERSION_1_3 && graphics_compute_queue(&queues).is_some();
     DeviceInfo {
         index,
         name: c_str(props.device_name_as_c_str()),
@@ -175,7 +185,9 @@ pub fn choose_device(devices: &[DeviceInfo], selector: Option<&str>) -> Result<u
                 Ok(i) => devices.iter().find(|d| d.index == i),
                 Err(_) => {
                     let lower = sel.to_lowercase();
-                    devices.iter().find(|d| d.name.to_lowercase().contains(&lower))
+                    devices
+                        .iter()
+                        .find(|d| d.name.to_lowercase().contains(&lower))
                 }
             };
             match found {
@@ -254,8 +266,8 @@ impl Context {
             partial.debug = Some((loader, messenger));
         }
         // SAFETY: valid instance.
-        let pds = unsafe { instance.enumerate_physical_devices() }
-            .check("vkEnumeratePhysicalDevices")?;
+        let pds =
+            unsafe { instance.enumerate_physical_devices() }.check("vkEnumeratePhysicalDevices")?;
         let devices: Vec<_> = pds
             .iter()
             .enumerate()
@@ -290,12 +302,18 @@ impl Context {
         if v13.dynamic_rendering == vk::FALSE {
             return Err(VkError::MissingFeature("dynamicRendering"));
         }
+        // glslang's SPIR-V 1.6 output declares workgroup sizes with LocalSizeId.
+        if v13.maintenance4 == vk::FALSE {
+            return Err(VkError::MissingFeature("maintenance4"));
+        }
         let queue_family = graphics_compute_queue(&queues).ok_or(VkError::NoDevice)?;
         let sample_rate_shading = features.sample_rate_shading == vk::TRUE;
-        let enabled = vk::PhysicalDeviceFeatures::default().sample_rate_shading(sample_rate_shading);
+        let enabled =
+            vk::PhysicalDeviceFeatures::default().sample_rate_shading(sample_rate_shading);
         let mut enabled13 = vk::PhysicalDeviceVulkan13Features::default()
             .synchronization2(true)
-            .dynamic_rendering(true);
+            .dynamic_rendering(true)
+            .maintenance4(true);
         let mut enabled2 = vk::PhysicalDeviceFeatures2::default()
             .features(enabled)
             .push_next(&mut enabled13);

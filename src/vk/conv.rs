@@ -59,7 +59,10 @@ mod tests {
 
     #[test]
     fn versions_and_samples() {
-        assert_eq!(api_version_string(vk::make_api_version(0, 1, 3, 230)), "1.3.230");
+        assert_eq!(
+            api_version_string(vk::make_api_version(0, 1, 3, 230)),
+            "1.3.230"
+        );
         assert_eq!(sample_count_flags(4), Some(vk::SampleCountFlags::TYPE_4));
         assert_eq!(sample_count_flags(3), None);
         let f = vk::SampleCountFlags::TYPE_1 | vk::SampleCountFlags::TYPE_4;

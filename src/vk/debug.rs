@@ -45,7 +45,9 @@ unsafe extern "system" fn callback(
         let text = if data.p_message.is_null() {
             "(no message)".to_string()
         } else {
-            CStr::from_ptr(data.p_message).to_string_lossy().into_owned()
+            CStr::from_ptr(data.p_message)
+                .to_string_lossy()
+                .into_owned()
         };
         (text, &*(user as *const Messages))
     };
@@ -56,6 +58,10 @@ unsafe extern "system" fn callback(
     };
     let line = format!("vulkan validation {level}: {text}");
     eprintln!("{line}");
-    messages.0.lock().unwrap_or_else(|e| e.into_inner()).push(line);
+    messages
+        .0
+        .lock()
+        .unwrap_or_else(|e| e.into_inner())
+        .push(line);
     vk::FALSE
 }

@@ -29,6 +29,11 @@ pub enum VkError {
          Install it and a driver: apt-get install -y libvulkan1 mesa-vulkan-drivers"
     )]
     Loader(#[from] ash::LoadingError),
+    #[error(
+        "no Vulkan driver could be loaded ({0}). Install one, e.g. the software driver \
+         lavapipe: apt-get install -y mesa-vulkan-drivers; VK_DRIVER_FILES picks a driver"
+    )]
+    NoDriver(vk::Result),
     #[error("{call} failed: {result}")]
     Call {
         call: &'static str,

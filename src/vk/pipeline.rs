@@ -93,7 +93,9 @@ impl<'c> Pipeline<'c> {
         let result =
             unsafe { device.create_compute_pipelines(vk::PipelineCache::null(), &info, None) };
         unsafe { device.destroy_shader_module(module, None) };
-        p.raw = result.map_err(|(_, e)| e).check("vkCreateComputePipelines")?[0];
+        p.raw = result
+            .map_err(|(_, e)| e)
+            .check("vkCreateComputePipelines")?[0];
         Ok(p)
     }
 
@@ -175,13 +177,19 @@ impl<'c> Pipeline<'c> {
             device.destroy_shader_module(vs, None);
             device.destroy_shader_module(fs, None);
         }
-        p.raw = result.map_err(|(_, e)| e).check("vkCreateGraphicsPipelines")?[0];
+        p.raw = result
+            .map_err(|(_, e)| e)
+            .check("vkCreateGraphicsPipelines")?[0];
         Ok(p)
     }
 
     /// A descriptor set binding `buffers` to bindings 0.., in a pool of its own.
     pub fn bind(&self, buffers: &[&Buffer<'_>]) -> Result<DescriptorSet<'c>, VkError> {
-        assert_eq!(buffers.len() as u32, self.bindings, "one buffer per binding");
+        assert_eq!(
+            buffers.len() as u32,
+            self.bindings,
+            "one buffer per binding"
+        );
         let device = self.ctx.device();
         let sizes = [vk::DescriptorPoolSize {
             ty: vk::DescriptorType::STORAGE_BUFFER,

@@ -1,0 +1,185 @@
+//! The `vkcurves` binary: eval on the examples with both backends, info, and bad input.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn vkcurves(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_vkcurves"))
+        .args(args)
+        .env("VKCURVES_VALIDATION", "1")
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("run vkcurves")
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8(o.stdout.clone()).unwrap()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8(o.stderr.clone()).unwrap()
+}
+
+/// Parses `eval` CSV into rows of numbers.
+fn rows(csv: &str) -> Vec<Vec<f32>> {
+    csv.lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect()
+}
+
+/// Every example evaluates identically on both backends, validation-clean, and the CSV
+/// round-trips the f32 values of the library evaluation.
+#[test]
+fn eval_examples_on_both_backends() {
+    let mut examples: Vec<_> =
+        std::fs::read_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("examples"))
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+            .collect();
+    examples.sort();
+    assert!(!examples.is_empty());
+    for ex in examples {
+        let ex = ex.to_str().unwrap();
+        let gpu = vkcurves(&["eval", ex, "--derivatives"]);
+        assert!(gpu.status.success(), "{ex}: {}", stderr(&gpu));
+        assert!(
+            !stderr(&gpu).contains("validation"),
+            "{ex}: {}",
+            stderr(&gpu)
+        );
+        let cpu = vkcurves(&["eval", ex, "--derivatives", "--backend", "cpu"]);
+        assert!(cpu.status.success(), "{ex}: {}", stderr(&cpu));
+        assert_eq!(stdout(&gpu), stdout(&cpu), "{ex}: GPU and CPU CSV differ");
+        let scene = vkcurves::scene::Scene::load(Path::new(ex)).unwrap();
+        let r = rows(&stdout(&gpu));
+        assert_eq!(
+            r.len(),
+            scene
+                .curves
+                .iter()
+                .map(|c| c.samples as usize)
+                .sum::<usize>()
+        );
+        let row = &r[r.len() / 2];
+        let (c, i) = (row[0] as usize, row[1] as u32);
+        let sc = &scene.curves[c];
+        let t = vkcurves::cpu::curve::sample_param(i, sc.samples);
+        let e = vkcurves::cpu::curve::evaluate(&sc.curve, t);
+        assert_eq!(row[2], t);
+        assert_eq!(&row[3..7], e.p.to_array().as_slice(), "{ex}: round trip");
+        assert_eq!(&row[7..11], e.d1.to_array().as_slice());
+    }
+}
+
+#[test]
+fn eval_csv_shape_and_known_values() {
+    let o = vkcurves(&["eval", "examples/fig-4-15-cubic.toml", "--samples", "3"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    let mut lines = out.lines();
+    assert_eq!(lines.next(), Some("curve,sample,t,x,y,z,w"));
+    // Cubic (1,1) (2,5) (6,5) (7,1): P(1/2) = (A + 3B + 3C + D) / 8 = (4, 4).
+    assert_eq!(lines.nth(1), Some("0,1,0.5,4,4,0,1"));
+    let o = vkcurves(&[
+        "eval",
+        "examples/fig-4-15-cubic.toml",
+        "--samples",
+        "1",
+        "--derivatives",
+    ]);
+    let out = stdout(&o);
+    assert!(
+        out.starts_with("curve,sample,t,x,y,z,w,dx,dy,dz,dw,ddx,ddy,ddz,ddw\n0,0,0,1,1,0,1,3,12,"),
+        "{out}"
+    );
+}
+
+#[test]
+fn info_lists_the_chosen_device() {
+    let o = vkcurves(&["info"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("<- chosen"), "{}", stdout(&o));
+}
+
+/// Bad input: one line on stderr naming the problem, exit code 1, no panic, no CSV.
+#[test]
+fn bad_input_is_one_clear_line() {
+    let dir = std::env::temp_dir().join(format!("vkcurves-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let cases = [
+        (
+            "kind = \"cubic\"\npoints = [[0,0],[1,1],[2,2]]\n",
+            "bad.toml:3:10: curve 0: a cubic curve needs 4 points, got 3",
+        ),
+        (
+            "kind = \"spline\"\npoints = [[0,0],[1,1]]\n",
+            "curve 0: unknown kind \"spline\"",
+        ),
+        (
+            "kind = \"line\"\npoints = [[0,0],[1,inf]]\n",
+            "curve 0: point 1 has a non-finite coordinate",
+        ),
+        (
+            "kind = \"line\"\npoints = [[0,0],[1,1]]\nsamples = 0\n",
+            "bad.toml:4:11: curve 0: samples must be 1 to",
+        ),
+        (
+            "kind = \"line\"\npoints = [[0,0],[1,1]]\ncolour = \"#000000\"\n",
+            "unknown field `colour`",
+        ),
+        (
+            "kind = \"hermite\"\npoints = [[0,0],[1,1]]\n",
+            "2 welds, 0 velocities",
+        ),
+        (
+            "kind = \"line\"\npoints = [[0,0],[1,1]\n",
+            "bad.toml:4:1: invalid array; expected `]`",
+        ),
+    ];
+    for (body, want) in cases {
+        let path = dir.join("bad.toml");
+        std::fs::write(&path, format!("[[curve]]\n{body}")).unwrap();
+        let o = Command::new(env!("CARGO_BIN_EXE_vkcurves"))
+            .args(["eval", "bad.toml"])
+            .current_dir(&dir)
+            .output()
+            .unwrap();
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(1), "{body}: {err}");
+        assert!(err.contains(want), "{body}: want {want:?}, got {err:?}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+        assert!(!err.contains("panicked"), "{err}");
+        assert!(o.stdout.is_empty());
+    }
+    let o = vkcurves(&["eval", "no-such-file.toml"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("no-such-file.toml: cannot read the scene file"));
+    let o = vkcurves(&["eval", "examples/all-kinds.toml", "--samples", "0"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("--samples must be 1 to"));
+    let o = vkcurves(&["eval", "examples/all-kinds.toml", "--device", "no-such-gpu"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).contains("no Vulkan device matches \"no-such-gpu\""),
+        "{}",
+        stderr(&o)
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Without a Vulkan driver the error says what to install.
+#[test]
+fn no_driver_says_what_to_install() {
+    let o = Command::new(env!("CARGO_BIN_EXE_vkcurves"))
+        .args(["eval", "examples/all-kinds.toml"])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .env("VK_DRIVER_FILES", "/nonexistent/icd.json")
+        .env("VK_ICD_FILENAMES", "/nonexistent/icd.json")
+        .output()
+        .unwrap();
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains("mesa-vulkan-drivers"), "{err}");
+}

@@ -1,0 +1,184 @@
+//! Shared GPU state for the tests: one Context with validation, created on first use.
+
+use glam::Vec4;
+use std::sync::{Mutex, MutexGuard, OnceLock};
+use vkcurves::cpu::testing::Rng;
+use vkcurves::eval::{GpuEvaluator, Samples};
+use vkcurves::shaders::Variant;
+use vkcurves::vk::{Context, ContextOptions};
+use vkcurves::{Curve, CurveKind};
+
+pub struct Gpu {
+    pub ctx: &'static Context,
+    pub eval: GpuEvaluator<'static>,
+    pub eval_book_bug: GpuEvaluator<'static>,
+}
+
+static GPU: OnceLock<Mutex<Gpu>> = OnceLock::new();
+
+/// Locks the shared GPU state. Tests run in parallel threads; GPU work is serialised here so
+/// that validation messages can be attributed to the test that holds the lock.
+pub fn gpu() -> GpuGuard {
+    let m = GPU.get_or_init(|| {
+        let options = ContextOptions {
+            validation: true,
+            device: std::env::var("VKCURVES_DEVICE").ok(),
+        };
+        let ctx = Context::new(&options).unwrap_or_else(|e| {
+            panic!("GPU tests need a Vulkan device with validation layers: {e}")
+        });
+        // Leaked: the context lives for the whole test process.
+        let ctx: &'static Context = Box::leak(Box::new(ctx));
+        eprintln!("GPU tests on {}", ctx.info().driver_description());
+        Mutex::new(Gpu {
+            ctx,
+            eval: GpuEvaluator::new(ctx, Variant::Fixed).unwrap(),
+            eval_book_bug: GpuEvaluator::new(ctx, Variant::BookFractBug).unwrap(),
+        })
+    });
+    let guard = m.lock().unwrap_or_else(|e| e.into_inner());
+    let stale = guard.ctx.take_validation_messages();
+    assert!(
+        stale.is_empty(),
+        "validation messages from earlier work: {stale:#?}"
+    );
+    GpuGuard(guard)
+}
+
+/// Fails the test on any validation message raised while it held the GPU.
+pub struct GpuGuard(MutexGuard<'static, Gpu>);
+
+impl std::ops::Deref for GpuGuard {
+    type Target = Gpu;
+    fn deref(&self) -> &Gpu {
+        &self.0
+    }
+}
+
+impl std::ops::DerefMut for GpuGuard {
+    fn deref_mut(&mut self) -> &mut Gpu {
+        &mut self.0
+    }
+}
+
+impl Drop for GpuGuard {
+    fn drop(&mut self) {
+        let messages = self.0.ctx.take_validation_messages();
+        if !messages.is_empty() && !std::thread::panicking() {
+            panic!("{} validation message(s): {messages:#?}", messages.len());
+        }
+    }
+}
+
+/// A random curve of `kind` with `segments` segments (splines) and coordinates in [-10, 10].
+pub fn random_curve(rng: &mut Rng, kind: CurveKind, segments: usize) -> Curve {
+    let n = match kind {
+        CurveKind::Line => 2,
+        CurveKind::Quadratic => 3,
+        CurveKind::Cubic => 4,
+        CurveKind::Quintic => 5,
+        CurveKind::BezierSpline => 3 * segments + 1,
+        CurveKind::Hermite => segments + 1,
+    };
+    let points = rng.points(n).iter().map(|p| p.as_vec4()).collect();
+    let velocities = if kind == CurveKind::Hermite {
+        (0..n)
+            .map(|_| rng.point().as_vec4() * Vec4::new(1.0, 1.0, 1.0, 0.0))
+            .collect()
+    } else {
+        vec![]
+    };
+    Curve::new(kind, points, velocities).unwrap()
+}
+
+/// Largest difference between two evaluations of the same batch, per derivative order,
+/// relative to the bound [`bound`] allows for that curve: > 1 means out of bounds.
+#[derive(Debug, Default)]
+pub struct Diff {
+    pub worst_ratio: f64,
+    pub worst: String,
+    pub max_abs: [f32; 3],
+    pub differing: usize,
+    pub total: usize,
+}
+
+/// The bound asserted between GPU and CPU f32 evaluation of derivative `order`.
+///
+/// Both run the same sequence of f32 operations; a driver may still differ where it fuses
+/// `a * (1 - t) + b * t` into an FMA or rounds a division differently. Each such change moves
+/// one intermediate by about 1 ulp of its magnitude. De Casteljau's convex combinations do not
+/// amplify such errors, but the spline parameter `s = t k - i` does: an error in `s` moves the
+/// result by the next derivative's magnitude. So we allow 16 ulp of both terms:
+/// `16 eps M (F_order + F_(order+1))`, with M the largest control coordinate and
+/// `F_j = 2^j k^j n!/(n-j)!` bounding the j-th derivative of a degree-n, k-segment curve
+/// (each difference of control points at most doubles M).
+///
+/// On lavapipe we additionally require bit equality, which is what we measure there.
+pub fn bound(curve: &Curve, order: usize) -> f32 {
+    let m = curve
+        .points()
+        .iter()
+        .chain(curve.velocities())
+        .map(|p| p.abs().max_element())
+        .fold(1.0f32, f32::max);
+    let n: u32 = match curve.kind() {
+        CurveKind::Line => 1,
+        CurveKind::Quadratic => 2,
+        CurveKind::Quintic => 4,
+        _ => 3,
+    };
+    let k = curve.segments() as f32;
+    let f = |j: u32| -> f32 {
+        if j > n {
+            return 0.0;
+        }
+        let falling: u32 = (n - j + 1..=n).product();
+        2f32.powi(j as i32) * k.powi(j as i32) * falling as f32
+    };
+    16.0 * f32::EPSILON * m * (f(order as u32) + f(order as u32 + 1))
+}
+
+/// Asserts that `gpu` matches the CPU reference for `batch`: within [`bound`] everywhere,
+/// and bit for bit on lavapipe. Returns the comparison for reporting.
+pub fn assert_matches_cpu(ctx: &Context, batch: &[(&Curve, u32)], gpu: &Samples) -> Diff {
+    let cpu = vkcurves::eval::evaluate_cpu(batch, gpu.has_derivatives()).unwrap();
+    let d = compare(batch, gpu, &cpu);
+    assert!(d.worst_ratio <= 1.0, "GPU outside the bound: {}", d.worst);
+    if ctx.info().is_lavapipe() {
+        assert_eq!(d.differing, 0, "lavapipe should be bit-exact: {}", d.worst);
+    }
+    d
+}
+
+pub fn compare(batch: &[(&Curve, u32)], a: &Samples, b: &Samples) -> Diff {
+    let mut d = Diff::default();
+    for (c, &(curve, n)) in batch.iter().enumerate() {
+        for i in 0..n {
+            let (x, y) = (a.get(c, i), b.get(c, i));
+            for (order, (u, v)) in [(x.p, y.p), (x.d1, y.d1), (x.d2, y.d2)]
+                .into_iter()
+                .enumerate()
+            {
+                let err = (u - v).abs().max_element();
+                d.total += 1;
+                if u != v {
+                    d.differing += 1;
+                }
+                d.max_abs[order] = d.max_abs[order].max(err);
+                let ratio = if err == 0.0 {
+                    0.0
+                } else {
+                    f64::from(err) / f64::from(bound(curve, order))
+                };
+                if ratio > d.worst_ratio || ratio.is_nan() {
+                    d.worst_ratio = if ratio.is_nan() { f64::INFINITY } else { ratio };
+                    d.worst = format!(
+                        "curve {c} ({}), sample {i}, order {order}: {u} vs {v}",
+                        curve.kind()
+                    );
+                }
+            }
+        }
+    }
+    d
+}

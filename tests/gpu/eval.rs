@@ -1,0 +1,158 @@
+//! GPU compute evaluation against the CPU reference.
+
+use crate::common::{assert_matches_cpu, bound, compare, gpu, random_curve};
+use vkcurves::cpu::curve::evaluate_f64;
+use vkcurves::cpu::testing::Rng;
+use vkcurves::eval::evaluate_cpu;
+use vkcurves::{Curve, CurveKind};
+
+/// Seeded random curves of every kind, several spline lengths, and awkward sample counts.
+fn batch(seed: u64) -> Vec<(Curve, u32)> {
+    let mut rng = Rng::new(seed);
+    let mut out = Vec::new();
+    for kind in CurveKind::ALL {
+        for (j, &segments) in [1usize, 2, 3, 5, 17].iter().enumerate() {
+            let n = [1u32, 2, 7, 64, 1000][j];
+            out.push((random_curve(&mut rng, kind, segments), n));
+        }
+    }
+    out
+}
+
+fn as_refs(b: &[(Curve, u32)]) -> Vec<(&Curve, u32)> {
+    b.iter().map(|(c, n)| (c, *n)).collect()
+}
+
+/// Every kind: GPU positions and derivatives equal the CPU reference within the stated bound,
+/// and bit for bit on lavapipe (whose `mix` is not fused).
+#[test]
+fn gpu_equals_cpu_for_every_kind() {
+    let g = gpu();
+    for seed in [1, 2, 3] {
+        let owned = batch(seed);
+        let b = as_refs(&owned);
+        let gpu = g.eval.evaluate(&b, true).unwrap();
+        let d = assert_matches_cpu(g.ctx, &b, &gpu);
+        println!(
+            "seed {seed}: {} of {} values differ, max |gpu - cpu| = {:?} (pos, d1, d2), worst {:.3} of bound",
+            d.differing, d.total, d.max_abs, d.worst_ratio
+        );
+    }
+}
+
+/// The bound is not vacuous: the f32 reference itself stays inside it against f64.
+#[test]
+fn bound_holds_for_f32_against_f64() {
+    let owned = batch(4);
+    for (curve, n) in &owned {
+        for i in 0..*n {
+            let t = vkcurves::cpu::curve::sample_param(i, *n);
+            let exact = evaluate_f64(curve, f64::from(t));
+            let f = vkcurves::cpu::curve::evaluate(curve, t);
+            for (order, (a, e)) in [(f.p, exact.p), (f.d1, exact.d1), (f.d2, exact.d2)]
+                .into_iter()
+                .enumerate()
+            {
+                let err = (a.as_dvec4() - e).abs().max_element();
+                assert!(
+                    err <= f64::from(bound(curve, order)),
+                    "{} order {order}: {err}",
+                    curve.kind()
+                );
+            }
+        }
+    }
+}
+
+/// Negative control: the book's `fract(t)` spline bug, compiled into a test-only shader
+/// variant, is caught by the same comparison for both spline kinds.
+#[test]
+fn book_fract_bug_is_caught() {
+    let g = gpu();
+    let owned = batch(1);
+    for kind in [CurveKind::BezierSpline, CurveKind::Hermite] {
+        let b: Vec<_> = as_refs(&owned)
+            .into_iter()
+            .filter(|(c, n)| c.kind() == kind && c.segments() > 1 && *n > 2)
+            .collect();
+        let bad = g.eval_book_bug.evaluate(&b, true).unwrap();
+        let cpu = evaluate_cpu(&b, true).unwrap();
+        let d = compare(&b, &bad, &cpu);
+        println!(
+            "{kind} with the book's bug: worst {:.3e} of bound ({})",
+            d.worst_ratio, d.worst
+        );
+        assert!(
+            d.worst_ratio > 1.0,
+            "{kind}: the comparison missed the book's bug"
+        );
+    }
+    // Single-segment curves do not depend on the spline lookup: the variant agrees there.
+    let single: Vec<_> = as_refs(&owned)
+        .into_iter()
+        .filter(|(c, _)| c.segments() == 1)
+        .collect();
+    let d = compare(
+        &single,
+        &g.eval_book_bug.evaluate(&single, true).unwrap(),
+        &evaluate_cpu(&single, true).unwrap(),
+    );
+    assert!(d.worst_ratio <= 1.0, "{}", d.worst);
+}
+
+/// A batch split over many dispatches (two workgroups each) gives the same result.
+#[test]
+fn batches_beyond_one_dispatch() {
+    let mut g = gpu();
+    let owned = batch(5);
+    let b = as_refs(&owned);
+    let whole = g.eval.evaluate(&b, false).unwrap();
+    g.eval.set_max_groups_per_dispatch(2);
+    let split = g.eval.evaluate(&b, false);
+    g.eval.set_max_groups_per_dispatch(u32::MAX);
+    let split = split.unwrap();
+    assert_eq!(split, whole);
+    assert_matches_cpu(g.ctx, &b, &split);
+    assert!(!split.has_derivatives());
+}
+
+/// One curve at the most samples allowed, and a batch of many small curves.
+#[test]
+fn large_and_many() {
+    let g = gpu();
+    let mut rng = Rng::new(6);
+    let c = random_curve(&mut rng, CurveKind::Hermite, 40);
+    let b = [(&c, vkcurves::eval::MAX_SAMPLES)];
+    assert_matches_cpu(g.ctx, &b, &g.eval.evaluate(&b, false).unwrap());
+    let many: Vec<_> = (0..2000)
+        .map(|i| random_curve(&mut rng, CurveKind::ALL[i % 6], 1 + i % 4))
+        .collect();
+    let b: Vec<_> = many
+        .iter()
+        .enumerate()
+        .map(|(i, c)| (c, 1 + (i % 5) as u32))
+        .collect();
+    assert_matches_cpu(g.ctx, &b, &g.eval.evaluate(&b, true).unwrap());
+}
+
+/// Negative control for the validation check itself: an invalid call is reported.
+#[test]
+fn validation_messages_are_caught() {
+    let g = gpu();
+    assert!(g.ctx.validation());
+    let info = ash::vk::BufferCreateInfo::default()
+        .size(0)
+        .usage(ash::vk::BufferUsageFlags::STORAGE_BUFFER);
+    // SAFETY: deliberately invalid (size 0) to provoke VUID-VkBufferCreateInfo-size-00912;
+    // the buffer, if any, is destroyed at once.
+    unsafe {
+        if let Ok(b) = g.ctx.device().create_buffer(&info, None) {
+            g.ctx.device().destroy_buffer(b, None);
+        }
+    }
+    let messages = g.ctx.take_validation_messages();
+    assert!(
+        messages.iter().any(|m| m.contains("size-00912")),
+        "validation did not report a zero-size buffer: {messages:?}"
+    );
+}

@@ -1,0 +1,7 @@
+//! The one test binary that touches Vulkan. All tests share one [`Context`] (validation on)
+//! through [`common::gpu`]; any validation warning or error fails the test that caused it.
+//! Without a Vulkan device these tests fail: they are never skipped.
+
+mod cli;
+mod common;
+mod eval;
