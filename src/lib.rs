@@ -6,11 +6,15 @@
 //! * [`cpu`]: the CPU mirror of `glsl/`, function for function.
 //! * [`vk`]: the Vulkan engine; all `unsafe` Vulkan code lives there.
 //! * [`eval`]: evaluating batches of curves on the GPU (compute) or the CPU.
+//! * [`render`]: stroking curves in the vertex stage to an image.
 //! * [`scene`]: the TOML scene file.
 
 pub mod cpu;
 pub mod curve;
 pub mod eval;
+pub mod png_io;
+pub mod projection;
+pub mod render;
 pub mod scene;
 pub mod shader_types;
 pub mod shaders;

@@ -6,6 +6,8 @@ use clap::{Parser, Subcommand, ValueEnum};
 use std::io::Write;
 use std::path::PathBuf;
 use vkcurves::eval::{evaluate_cpu, GpuEvaluator};
+use vkcurves::png_io::write_png_atomic;
+use vkcurves::render::{RenderOptions, Renderer};
 use vkcurves::scene::Scene;
 use vkcurves::shaders::Variant;
 use vkcurves::vk::{context, Context, ContextOptions};
@@ -23,7 +25,9 @@ Scenes are TOML files; see examples/*.toml and the README.\n\n\
 Environment:\n  VKCURVES_DEVICE      device index or name part (as `vkcurves info` lists)\n  \
 VKCURVES_VALIDATION  1 = enable the Khronos validation layer and report its messages\n  \
 VK_DRIVER_FILES      pick a Vulkan driver, e.g. /usr/share/vulkan/icd.d/lvp_icd.x86_64.json",
-    after_help = "Examples:\n  vkcurves eval examples/cubic.toml --samples 5\n  \
+    after_help = "Examples:\n  vkcurves render examples/all-kinds.toml -o all-kinds.png\n  \
+vkcurves render examples/fig-4-16-spline.toml -o spline.png --control-polygon --scale 2\n  \
+vkcurves eval examples/fig-4-15-cubic.toml --samples 5\n  \
 vkcurves eval examples/all-kinds.toml --backend cpu --derivatives\n  vkcurves info"
 )]
 struct Cli {
@@ -61,6 +65,27 @@ enum Command {
         #[arg(long)]
         derivatives: bool,
     },
+    /// Draw a scene to a PNG: each curve is evaluated and stroked in the vertex shader.
+    ///
+    /// Strokes are `width` pixels wide with round caps and joins, anti-aliased with MSAA.
+    /// The PNG is written atomically: on any failure OUT is left as it was.
+    Render {
+        /// Scene file (TOML)
+        scene: PathBuf,
+        /// Output PNG
+        #[arg(short, long)]
+        output: PathBuf,
+        /// MSAA samples per pixel (lavapipe offers 1 and 4)
+        #[arg(long, default_value_t = 4)]
+        msaa: u32,
+        /// Multiply the canvas size and stroke widths by K (e.g. 2 for a high-DPI image)
+        #[arg(long, default_value_t = 1.0, value_name = "K")]
+        scale: f32,
+        /// Draw every curve's control polygon: dots at end points and welds, rings at
+        /// interior control points (Hermite: the handles P +- V/3)
+        #[arg(long)]
+        control_polygon: bool,
+    },
     /// List Vulkan devices, drivers and API versions, and which device would be chosen.
     Info,
 }
@@ -90,6 +115,23 @@ fn run(cli: Cli) -> Result<()> {
             backend,
             derivatives,
         } => eval(&options, &scene, samples, backend, derivatives),
+        Command::Render {
+            scene,
+            output,
+            msaa,
+            scale,
+            control_polygon,
+        } => render(
+            &options,
+            &scene,
+            &output,
+            &RenderOptions {
+                msaa,
+                scale,
+                control_polygon,
+                variant: Variant::Fixed,
+            },
+        ),
         Command::Info => info(&options),
     }
 }
@@ -150,6 +192,28 @@ fn eval(
         }
     }
     out.flush().context("writing CSV to stdout")?;
+    Ok(())
+}
+
+fn render(
+    options: &ContextOptions,
+    path: &std::path::Path,
+    output: &std::path::Path,
+    render_options: &RenderOptions,
+) -> Result<()> {
+    let scene = Scene::load(path)?;
+    if output.is_dir() {
+        bail!("{}: is a directory; give a PNG file path with -o", output.display());
+    }
+    let ctx = Context::new(options)?;
+    let renderer = Renderer::new(&ctx)?;
+    let image = renderer.render(&scene, render_options)?;
+    let messages = ctx.take_validation_messages();
+    if !messages.is_empty() {
+        bail!("{} Vulkan validation message(s), see above; nothing written", messages.len());
+    }
+    let driver = ctx.info().driver_description();
+    write_png_atomic(output, &image, &[("Software", "vkcurves"), ("vkcurves-driver", &driver)])?;
     Ok(())
 }
 

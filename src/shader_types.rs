@@ -4,6 +4,11 @@
 
 use bytemuck::{Pod, Zeroable};
 
+/// Renderer-only kind (`glsl/stroke.vert`): sample i is control point i itself.
+pub const KIND_POLYLINE: u32 = 6;
+/// `CurveDesc::flags` (`glsl/stroke.vert`): one disc per sample instead of segments.
+pub const FLAG_DISCS: u32 = 1;
+
 /// One curve in the `Curves` storage buffer (`glsl/curve.glsl`), 64 bytes.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
