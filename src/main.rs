@@ -203,17 +203,27 @@ fn render(
 ) -> Result<()> {
     let scene = Scene::load(path)?;
     if output.is_dir() {
-        bail!("{}: is a directory; give a PNG file path with -o", output.display());
+        bail!(
+            "{}: is a directory; give a PNG file path with -o",
+            output.display()
+        );
     }
     let ctx = Context::new(options)?;
     let renderer = Renderer::new(&ctx)?;
     let image = renderer.render(&scene, render_options)?;
     let messages = ctx.take_validation_messages();
     if !messages.is_empty() {
-        bail!("{} Vulkan validation message(s), see above; nothing written", messages.len());
+        bail!(
+            "{} Vulkan validation message(s), see above; nothing written",
+            messages.len()
+        );
     }
     let driver = ctx.info().driver_description();
-    write_png_atomic(output, &image, &[("Software", "vkcurves"), ("vkcurves-driver", &driver)])?;
+    write_png_atomic(
+        output,
+        &image,
+        &[("Software", "vkcurves"), ("vkcurves-driver", &driver)],
+    )?;
     Ok(())
 }
 

@@ -29,7 +29,11 @@ fn io(path: &Path) -> impl FnOnce(std::io::Error) -> PngError + '_ {
 /// Writes `image` to `path` atomically: the PNG goes to a temporary file beside it, which is
 /// renamed over `path` only once complete. On failure `path` is untouched and no temporary
 /// file remains. `text` becomes tEXt chunks (keyword, value).
-pub fn write_png_atomic(path: &Path, image: &RgbaImage, text: &[(&str, &str)]) -> Result<(), PngError> {
+pub fn write_png_atomic(
+    path: &Path,
+    image: &RgbaImage,
+    text: &[(&str, &str)],
+) -> Result<(), PngError> {
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => PathBuf::from("."),
@@ -43,7 +47,8 @@ pub fn write_png_atomic(path: &Path, image: &RgbaImage, text: &[(&str, &str)]) -
         name.to_string_lossy(),
         std::process::id()
     ));
-    let result = write_png(&tmp, image, text).and_then(|()| std::fs::rename(&tmp, path).map_err(io(path)));
+    let result =
+        write_png(&tmp, image, text).and_then(|()| std::fs::rename(&tmp, path).map_err(io(path)));
     if result.is_err() {
         let _ = std::fs::remove_file(&tmp);
     }
@@ -63,7 +68,8 @@ fn write_png(path: &Path, image: &RgbaImage, text: &[(&str, &str)]) -> Result<()
         enc.set_depth(png::BitDepth::Eight);
         enc.set_compression(png::Compression::High);
         for (k, v) in text {
-            enc.add_text_chunk(k.to_string(), v.to_string()).map_err(enc_err)?;
+            enc.add_text_chunk(k.to_string(), v.to_string())
+                .map_err(enc_err)?;
         }
         let mut writer = enc.write_header().map_err(enc_err)?;
         writer.write_image_data(image.as_raw()).map_err(enc_err)?;
@@ -104,15 +110,23 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("vkcurves-png-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let path = dir.join("a.png");
-        let img = RgbaImage::from_fn(3, 2, |x, y| image::Rgba([x as u8 * 80, y as u8 * 100, 7, 255]));
+        let img = RgbaImage::from_fn(3, 2, |x, y| {
+            image::Rgba([x as u8 * 80, y as u8 * 100, 7, 255])
+        });
         write_png_atomic(&path, &img, &[("vkcurves-driver", "test driver")]).unwrap();
         let (back, text) = read_png(&path).unwrap();
         assert_eq!(back, img);
-        assert_eq!(text, vec![("vkcurves-driver".to_string(), "test driver".to_string())]);
+        assert_eq!(
+            text,
+            vec![("vkcurves-driver".to_string(), "test driver".to_string())]
+        );
         // Writing into a missing directory fails and leaves the old file and no temp file.
         let bad = dir.join("missing").join("b.png");
         assert!(write_png_atomic(&bad, &img, &[]).is_err());
-        let names: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).collect();
+        let names: Vec<_> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
         assert_eq!(names, vec![std::ffi::OsString::from("a.png")]);
         std::fs::remove_dir_all(&dir).unwrap();
     }

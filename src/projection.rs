@@ -16,7 +16,12 @@ pub fn ortho_gl(v: &View) -> Mat4 {
         Vec4::new(2.0 / (r - l), 0.0, 0.0, 0.0),
         Vec4::new(0.0, 2.0 / (t - b), 0.0, 0.0),
         Vec4::new(0.0, 0.0, -2.0 / (f - n), 0.0),
-        Vec4::new(-(r + l) / (r - l), -(t + b) / (t - b), -(f + n) / (f - n), 1.0),
+        Vec4::new(
+            -(r + l) / (r - l),
+            -(t + b) / (t - b),
+            -(f + n) / (f - n),
+            1.0,
+        ),
     )
 }
 

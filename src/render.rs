@@ -15,6 +15,7 @@ use ash::vk;
 use glam::Vec4;
 use gpu_allocator::MemoryLocation;
 use image::RgbaImage;
+use std::collections::hash_map::Entry;
 use std::collections::HashMap;
 use std::sync::Mutex;
 use thiserror::Error;
@@ -89,7 +90,11 @@ impl DrawList {
         let first_point = self.points.len() as u32;
         self.points.extend_from_slice(points);
         let n = desc.sample_count;
-        let quads = if desc.flags & FLAG_DISCS != 0 { n } else { n.saturating_sub(1).max(1) };
+        let quads = if desc.flags & FLAG_DISCS != 0 {
+            n
+        } else {
+            n.saturating_sub(1).max(1)
+        };
         self.vertices.push(6 * quads);
         let first_velocity = if desc.first_velocity != 0 {
             first_point + desc.first_velocity
@@ -176,8 +181,12 @@ pub fn output_size(scene: &Scene, scale: f32, side_limit: u32) -> Result<(u32, u
     if !(scale > 0.0 && scale <= MAX_SCALE) {
         return Err(RenderError::Scale(scale));
     }
-    let w = (f64::from(scene.canvas.width) * f64::from(scale)).round().max(1.0) as u64;
-    let h = (f64::from(scene.canvas.height) * f64::from(scale)).round().max(1.0) as u64;
+    let w = (f64::from(scene.canvas.width) * f64::from(scale))
+        .round()
+        .max(1.0) as u64;
+    let h = (f64::from(scene.canvas.height) * f64::from(scale))
+        .round()
+        .max(1.0) as u64;
     let limit = side_limit.min(MAX_CANVAS);
     if w > u64::from(limit) || h > u64::from(limit) || w * h > MAX_PIXELS {
         return Err(RenderError::TooLarge {
@@ -246,47 +255,51 @@ impl<'c> Renderer<'c> {
         f: impl FnOnce(&Pipeline<'c>) -> R,
     ) -> Result<R, VkError> {
         let mut map = self.pipelines.lock().unwrap_or_else(|e| e.into_inner());
-        if !map.contains_key(&(msaa, variant)) {
-            let stencil = vk::StencilOpState {
-                fail_op: vk::StencilOp::KEEP,
-                pass_op: vk::StencilOp::REPLACE,
-                depth_fail_op: vk::StencilOp::KEEP,
-                compare_op: vk::CompareOp::NOT_EQUAL,
-                compare_mask: 0xff,
-                write_mask: 0xff,
-                reference: 0,
-            };
-            let blend = vk::PipelineColorBlendAttachmentState {
-                blend_enable: vk::TRUE,
-                src_color_blend_factor: vk::BlendFactor::ONE,
-                dst_color_blend_factor: vk::BlendFactor::ONE_MINUS_SRC_ALPHA,
-                color_blend_op: vk::BlendOp::ADD,
-                src_alpha_blend_factor: vk::BlendFactor::ONE,
-                dst_alpha_blend_factor: vk::BlendFactor::ONE_MINUS_SRC_ALPHA,
-                alpha_blend_op: vk::BlendOp::ADD,
-                color_write_mask: vk::ColorComponentFlags::RGBA,
-            };
-            let p = Pipeline::graphics(
-                self.ctx,
-                &GraphicsDesc {
-                    vertex: shaders::spirv("stroke.vert", variant),
-                    fragment: shaders::spirv("stroke.frag", variant),
-                    color_format: COLOR_FORMAT,
-                    stencil_format: Some(self.stencil_format),
-                    samples: conv::sample_count_flags(msaa).unwrap(),
-                    sample_shading: msaa > 1,
-                    stencil: Some(stencil),
-                    blend,
-                },
-                &Interface {
-                    storage_buffers: 2,
-                    stages: vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT,
-                    push_constant_size: std::mem::size_of::<StrokePush>() as u32,
-                },
-            )?;
-            map.insert((msaa, variant), p);
-        }
-        Ok(f(&map[&(msaa, variant)]))
+        let pipeline = match map.entry((msaa, variant)) {
+            Entry::Occupied(e) => e.into_mut(),
+            Entry::Vacant(e) => e.insert(self.create_pipeline(msaa, variant)?),
+        };
+        Ok(f(pipeline))
+    }
+
+    fn create_pipeline(&self, msaa: u32, variant: Variant) -> Result<Pipeline<'c>, VkError> {
+        let stencil = vk::StencilOpState {
+            fail_op: vk::StencilOp::KEEP,
+            pass_op: vk::StencilOp::REPLACE,
+            depth_fail_op: vk::StencilOp::KEEP,
+            compare_op: vk::CompareOp::NOT_EQUAL,
+            compare_mask: 0xff,
+            write_mask: 0xff,
+            reference: 0,
+        };
+        let blend = vk::PipelineColorBlendAttachmentState {
+            blend_enable: vk::TRUE,
+            src_color_blend_factor: vk::BlendFactor::ONE,
+            dst_color_blend_factor: vk::BlendFactor::ONE_MINUS_SRC_ALPHA,
+            color_blend_op: vk::BlendOp::ADD,
+            src_alpha_blend_factor: vk::BlendFactor::ONE,
+            dst_alpha_blend_factor: vk::BlendFactor::ONE_MINUS_SRC_ALPHA,
+            alpha_blend_op: vk::BlendOp::ADD,
+            color_write_mask: vk::ColorComponentFlags::RGBA,
+        };
+        Pipeline::graphics(
+            self.ctx,
+            &GraphicsDesc {
+                vertex: shaders::spirv("stroke.vert", variant),
+                fragment: shaders::spirv("stroke.frag", variant),
+                color_format: COLOR_FORMAT,
+                stencil_format: Some(self.stencil_format),
+                samples: conv::sample_count_flags(msaa).unwrap(),
+                sample_shading: msaa > 1,
+                stencil: Some(stencil),
+                blend,
+            },
+            &Interface {
+                storage_buffers: 2,
+                stages: vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT,
+                push_constant_size: std::mem::size_of::<StrokePush>() as u32,
+            },
+        )
     }
 
     /// Renders `scene` to an image of the canvas size times `options.scale`.
@@ -298,8 +311,11 @@ impl<'c> Renderer<'c> {
                 supported,
             });
         }
-        let (width, height) =
-            output_size(scene, options.scale, self.ctx.limits().max_image_dimension2_d)?;
+        let (width, height) = output_size(
+            scene,
+            options.scale,
+            self.ctx.limits().max_image_dimension2_d,
+        )?;
         let list = DrawList::for_scene(scene, options);
         let pixels = self.with_pipeline(options.msaa, options.variant, |p| {
             self.draw(p, scene, &list, width, height, options.msaa)
@@ -524,7 +540,10 @@ impl<'c> Renderer<'c> {
                 vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
                 vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
                 (attach, vk::AccessFlags2::COLOR_ATTACHMENT_WRITE),
-                (vk::PipelineStageFlags2::COPY, vk::AccessFlags2::TRANSFER_READ),
+                (
+                    vk::PipelineStageFlags2::COPY,
+                    vk::AccessFlags2::TRANSFER_READ,
+                ),
             )];
             let region = [vk::BufferImageCopy {
                 buffer_offset: 0,
@@ -559,7 +578,10 @@ impl<'c> Renderer<'c> {
             memory_barrier(
                 device,
                 cmd,
-                (vk::PipelineStageFlags2::COPY, vk::AccessFlags2::TRANSFER_WRITE),
+                (
+                    vk::PipelineStageFlags2::COPY,
+                    vk::AccessFlags2::TRANSFER_WRITE,
+                ),
                 (vk::PipelineStageFlags2::HOST, vk::AccessFlags2::HOST_READ),
             );
         })?;
@@ -638,9 +660,18 @@ mod tests {
         let s = scene(CUBIC);
         assert_eq!(output_size(&s, 1.0, 16384).unwrap(), (100, 50));
         assert_eq!(output_size(&s, 2.5, 16384).unwrap(), (250, 125));
-        assert!(matches!(output_size(&s, 0.0, 16384), Err(RenderError::Scale(_))));
-        assert!(matches!(output_size(&s, f32::NAN, 16384), Err(RenderError::Scale(_))));
-        assert!(matches!(output_size(&s, 1.0, 64), Err(RenderError::TooLarge { .. })));
+        assert!(matches!(
+            output_size(&s, 0.0, 16384),
+            Err(RenderError::Scale(_))
+        ));
+        assert!(matches!(
+            output_size(&s, f32::NAN, 16384),
+            Err(RenderError::Scale(_))
+        ));
+        assert!(matches!(
+            output_size(&s, 1.0, 64),
+            Err(RenderError::TooLarge { .. })
+        ));
     }
 
     #[test]

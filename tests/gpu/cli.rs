@@ -183,3 +183,109 @@ fn no_driver_says_what_to_install() {
     assert_eq!(o.status.code(), Some(1), "{err}");
     assert!(err.contains("mesa-vulkan-drivers"), "{err}");
 }
+
+/// `render` writes a PNG with the driver recorded; bad input fails with one line and leaves
+/// the output path as it was.
+#[test]
+fn render_writes_atomically_and_rejects_bad_input() {
+    let dir = std::env::temp_dir().join(format!("vkcurves-render-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("out.png");
+    let ex = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/fig-4-15-cubic.toml");
+    let o = vkcurves(&[
+        "render",
+        ex.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--msaa",
+        "1",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (img, text) = vkcurves::png_io::read_png(&out).unwrap();
+    assert_eq!(img.dimensions(), (400, 300));
+    assert!(text
+        .iter()
+        .any(|(k, v)| k == "vkcurves-driver" && !v.is_empty()));
+    let before = std::fs::read(&out).unwrap();
+
+    let curve = "[[curve]]\nkind = \"line\"\npoints = [[0,0],[1,1]]\n";
+    let ex_text = std::fs::read_to_string(&ex).unwrap();
+    let cases: Vec<(String, Vec<&str>, &str)> = vec![
+        (
+            format!("{curve}width = 0\n"),
+            vec![],
+            "width must be above 0",
+        ),
+        (
+            format!("{curve}width = 1e9\n"),
+            vec![],
+            "at most 1000 pixels",
+        ),
+        (
+            format!("[canvas]\nwidth = 0\n{curve}"),
+            vec![],
+            "canvas width must be 1 to 16384",
+        ),
+        (
+            format!("[canvas]\nheight = 99999\n{curve}"),
+            vec![],
+            "canvas height must be 1 to 16384",
+        ),
+        (
+            format!("[canvas]\nwidth = 9000\nheight = 10\n{curve}"),
+            vec!["--scale", "2"],
+            "limit is",
+        ),
+        (
+            ex_text.clone(),
+            vec!["--msaa", "3"],
+            "MSAA 3x is not supported",
+        ),
+        (ex_text, vec!["--scale", "0"], "--scale must be above 0"),
+    ];
+    let path = dir.join("s.toml");
+    for (body, extra, want) in cases {
+        std::fs::write(&path, body).unwrap();
+        let mut args = vec![
+            "render",
+            path.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+        ];
+        args.extend(extra);
+        let o = vkcurves(&args);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(1), "{want}: {err}");
+        assert!(err.contains(want), "want {want:?}, got {err:?}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+        assert_eq!(
+            std::fs::read(&out).unwrap(),
+            before,
+            "{want}: output was touched"
+        );
+    }
+    // Unwritable outputs: a missing directory, and a directory itself.
+    let missing = dir.join("no-such-dir").join("x.png");
+    let o = vkcurves(&[
+        "render",
+        ex.to_str().unwrap(),
+        "-o",
+        missing.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("no-such-dir"), "{}", stderr(&o));
+    let o = vkcurves(&["render", ex.to_str().unwrap(), "-o", dir.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("is a directory"), "{}", stderr(&o));
+    let mut left: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    left.sort();
+    assert_eq!(
+        left,
+        vec![std::ffi::OsString::from("out.png"), "s.toml".into()],
+        "stray files"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -4,6 +4,7 @@ use glam::Vec4;
 use std::sync::{Mutex, MutexGuard, OnceLock};
 use vkcurves::cpu::testing::Rng;
 use vkcurves::eval::{GpuEvaluator, Samples};
+use vkcurves::render::Renderer;
 use vkcurves::shaders::Variant;
 use vkcurves::vk::{Context, ContextOptions};
 use vkcurves::{Curve, CurveKind};
@@ -12,6 +13,7 @@ pub struct Gpu {
     pub ctx: &'static Context,
     pub eval: GpuEvaluator<'static>,
     pub eval_book_bug: GpuEvaluator<'static>,
+    pub renderer: Renderer<'static>,
 }
 
 static GPU: OnceLock<Mutex<Gpu>> = OnceLock::new();
@@ -34,6 +36,7 @@ pub fn gpu() -> GpuGuard {
             ctx,
             eval: GpuEvaluator::new(ctx, Variant::Fixed).unwrap(),
             eval_book_bug: GpuEvaluator::new(ctx, Variant::BookFractBug).unwrap(),
+            renderer: Renderer::new(ctx).unwrap(),
         })
     });
     let guard = m.lock().unwrap_or_else(|e| e.into_inner());

@@ -1,0 +1,335 @@
+//! The vertex-stage stroke renderer: coverage against tiny-skia, orientation, determinism,
+//! translucency, degenerate curves.
+
+use crate::common::gpu;
+use image::RgbaImage;
+use vkcurves::cpu::curve::evaluate_samples;
+use vkcurves::projection::ortho_vk;
+use vkcurves::render::RenderOptions;
+use vkcurves::scene::Scene;
+
+fn scene(text: &str) -> Scene {
+    Scene::parse(text, "test.toml").unwrap()
+}
+
+/// Pixels whose ink coverage (black on white: 1 - luma) exceeds `coverage`.
+fn inked(img: &RgbaImage, coverage: f32) -> Vec<bool> {
+    img.pixels()
+        .map(|p| {
+            let [r, g, b, _] = p.0;
+            let luma = (f32::from(r) + f32::from(g) + f32::from(b)) / (3.0 * 255.0);
+            1.0 - luma > coverage
+        })
+        .collect()
+}
+
+/// The same scene stroked by tiny-skia: each curve's samples (from the CPU reference, at the
+/// same parameters) projected with the same matrix, stroked with round caps and joins.
+fn tiny_skia_reference(s: &Scene, width_delta: f32, shift: (f32, f32)) -> RgbaImage {
+    let (w, h) = (s.canvas.width, s.canvas.height);
+    let mut pixmap = tiny_skia::Pixmap::new(w, h).unwrap();
+    pixmap.fill(tiny_skia::Color::WHITE);
+    let m = ortho_vk(&s.canvas.view);
+    for c in &s.curves {
+        let mut pb = tiny_skia::PathBuilder::new();
+        for (i, (_, e)) in evaluate_samples(&c.curve, c.samples).enumerate() {
+            let clip = m * e.p;
+            let x = (clip.x / clip.w * 0.5 + 0.5) * w as f32 + shift.0;
+            let y = (clip.y / clip.w * 0.5 + 0.5) * h as f32 + shift.1;
+            if i == 0 {
+                pb.move_to(x, y);
+            } else {
+                pb.line_to(x, y);
+            }
+        }
+        let path = pb.finish().expect("path");
+        let mut paint = tiny_skia::Paint::default();
+        let [r, g, b, a] = c.color.map(|v| (v * 255.0).round() as u8);
+        paint.set_color_rgba8(r, g, b, a);
+        paint.anti_alias = true;
+        let stroke = tiny_skia::Stroke {
+            width: c.width + width_delta,
+            line_cap: tiny_skia::LineCap::Round,
+            line_join: tiny_skia::LineJoin::Round,
+            ..Default::default()
+        };
+        pixmap.stroke_path(
+            &path,
+            &paint,
+            &stroke,
+            tiny_skia::Transform::identity(),
+            None,
+        );
+    }
+    RgbaImage::from_raw(w, h, pixmap.data().to_vec()).unwrap()
+}
+
+/// Pixels of `a` more than half covered with no pixel of `b` at least a quarter covered
+/// within 1 px (Chebyshev), and vice versa; and the count of `a`'s inked pixels. The two
+/// thresholds keep a stroke edge that falls exactly on a pixel boundary (50% coverage in two
+/// rows, which 4x MSAA and analytic coverage round differently) from counting as a miss.
+fn mismatches(a: &RgbaImage, b: &RgbaImage) -> (usize, usize, usize) {
+    let (w, h) = (a.width() as i64, a.height() as i64);
+    let (ia, ib) = (inked(a, 0.5), inked(b, 0.5));
+    let (wa, wb) = (inked(a, 0.25), inked(b, 0.25));
+    let near = |m: &[bool], x: i64, y: i64| {
+        (-1..=1).any(|dy| {
+            (-1..=1).any(|dx| {
+                let (u, v) = (x + dx, y + dy);
+                u >= 0 && v >= 0 && u < w && v < h && m[(v * w + u) as usize]
+            })
+        })
+    };
+    let mut out = (0, 0, 0);
+    for y in 0..h {
+        for x in 0..w {
+            let i = (y * w + x) as usize;
+            out.2 += usize::from(ia[i]);
+            if ia[i] && !near(&wb, x, y) {
+                out.0 += 1;
+            }
+            if ib[i] && !near(&wa, x, y) {
+                out.1 += 1;
+            }
+        }
+    }
+    out
+}
+
+const STROKES: &str = r##"
+[canvas]
+width = 320
+height = 240
+view = { left = 0.0, right = 8.0, bottom = 0.0, top = 6.0 }
+samples = 96
+
+[[curve]]
+kind = "cubic"
+points = [[1, 1], [2, 5], [6, 5], [7, 1]]
+width = 6.0
+
+[[curve]]
+kind = "hermite"
+points = [[1, 4.5], [4, 3], [7, 5.5]]
+velocities = [[3, -6], [9, 0], [3, 6]]
+width = 1.0
+
+[[curve]]
+kind = "cubic"                                  # a cusp: zero derivative at t = 1/2
+points = [[3, 0.5], [5, 3.5], [3, 3.5], [5, 0.5]]
+width = 10.0
+
+[[curve]]
+kind = "quintic"
+points = [[0.5, 5.5], [2, 2], [4, 6], [6, 2], [7.5, 5.5]]
+width = 3.0
+"##;
+
+/// Inked pixels agree with tiny-skia within 1 px both ways, at MSAA 4 and 1; a stroke 4 px
+/// too wide, and one shifted by 2 px, are caught (negative controls).
+#[test]
+fn strokes_match_tiny_skia() {
+    let g = gpu();
+    let s = scene(STROKES);
+    let reference = tiny_skia_reference(&s, 0.0, (0.0, 0.0));
+    for msaa in [4, 1] {
+        let o = RenderOptions {
+            msaa,
+            ..RenderOptions::default()
+        };
+        let img = g.renderer.render(&s, &o).unwrap();
+        let (ours, theirs, total) = mismatches(&img, &reference);
+        println!(
+            "msaa {msaa}: {total} inked, {ours} ours-only, {theirs} tiny-skia-only beyond 1 px"
+        );
+        assert!(total > 3000, "too little ink: {total}");
+        if (ours, theirs) != (0, 0) {
+            let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"));
+            img.save(dir.join(format!("strokes-msaa{msaa}.png")))
+                .unwrap();
+            reference.save(dir.join("strokes-tiny-skia.png")).unwrap();
+            panic!(
+                "msaa {msaa}: coverage differs from tiny-skia; images in {}",
+                dir.display()
+            );
+        }
+    }
+    let img = g.renderer.render(&s, &RenderOptions::default()).unwrap();
+    let wide = tiny_skia_reference(&s, 4.0, (0.0, 0.0));
+    assert_ne!(
+        mismatches(&img, &wide).1,
+        0,
+        "a 4 px wider reference must not match"
+    );
+    let shifted = tiny_skia_reference(&s, 0.0, (2.0, 0.0));
+    let m = mismatches(&img, &shifted);
+    assert!(
+        m.0 > 0 && m.1 > 0,
+        "a 2 px shifted reference must not match: {m:?}"
+    );
+}
+
+const ORIENTATION: &str = r##"
+[canvas]
+width = 200
+height = 100
+view = { left = 0.0, right = 4.0, bottom = 0.0, top = 2.0 }
+
+[[curve]]
+kind = "line"                      # red dot near world (0.5, 1.5): top left of the image
+points = [[0.5, 1.5], [0.5, 1.5]]
+color = "#ff0000"
+width = 10.0
+
+[[curve]]
+kind = "line"                      # blue dot near world (3.5, 0.5): bottom right
+points = [[3.5, 0.5], [3.5, 0.5]]
+color = "#0000ff"
+width = 10.0
+"##;
+
+fn orientation_ok(img: &RgbaImage) -> bool {
+    let px = |x, y| img.get_pixel(x, y).0;
+    px(25, 25) == [255, 0, 0, 255]
+        && px(175, 75) == [0, 0, 255, 255]
+        && px(25, 75) == [255, 255, 255, 255]
+        && px(175, 25) == [255, 255, 255, 255]
+}
+
+/// World +y is up and the view's left/top is the image's left/top; a flipped image fails.
+#[test]
+fn orientation_is_asymmetric_and_right() {
+    let g = gpu();
+    let img = g
+        .renderer
+        .render(&scene(ORIENTATION), &RenderOptions::default())
+        .unwrap();
+    assert!(orientation_ok(&img));
+    assert!(!orientation_ok(&image::imageops::flip_vertical(&img)));
+    assert!(!orientation_ok(&image::imageops::flip_horizontal(&img)));
+}
+
+/// The same scene renders to the same bytes twice, and `--scale 2` doubles the size.
+#[test]
+fn renders_are_deterministic() {
+    let g = gpu();
+    let s = scene(STROKES);
+    let o = RenderOptions {
+        control_polygon: true,
+        ..RenderOptions::default()
+    };
+    let a = g.renderer.render(&s, &o).unwrap();
+    let b = g.renderer.render(&s, &o).unwrap();
+    assert!(a == b, "two renders differ");
+    let c = g.renderer.render(&s, &RenderOptions::default()).unwrap();
+    assert!(a != c, "the overlay must change the image");
+    let big = g
+        .renderer
+        .render(&s, &RenderOptions { scale: 2.0, ..o })
+        .unwrap();
+    assert_eq!(big.dimensions(), (640, 480));
+}
+
+const TRANSLUCENT: &str = r##"
+[canvas]
+width = 120
+height = 120
+view = { left = 0.0, right = 12.0, bottom = 0.0, top = 12.0 }
+samples = 200
+
+[[curve]]
+kind = "cubic"                     # a self-intersecting loop, drawn once
+points = [[1, 2], [14, 12], [-2, 12], [11, 2]]
+color = "#ff000080"
+width = 9.0
+"##;
+
+/// A translucent stroke covers each pixel once, even where its capsules and its own loop
+/// overlap: every fully covered pixel has the single-blend color. Two overlapping curves,
+/// by contrast, do blend twice (the check can see double blending).
+#[test]
+fn translucent_strokes_blend_once_per_curve() {
+    let g = gpu();
+    let once = [255u8, 127, 127, 255];
+    let count = |img: &RgbaImage, c: [u8; 4]| img.pixels().filter(|p| p.0 == c).count();
+    let img = g
+        .renderer
+        .render(&scene(TRANSLUCENT), &RenderOptions::default())
+        .unwrap();
+    let darker = img.pixels().filter(|p| p.0[1] < 120).count();
+    assert!(count(&img, once) > 1500, "{}", count(&img, once));
+    assert_eq!(darker, 0, "some pixels were blended twice");
+    let two = format!("{TRANSLUCENT}\n[[curve]]\nkind = \"line\"\npoints = [[0, 7], [12, 7]]\ncolor = \"#ff000080\"\nwidth = 9.0\n");
+    let img = g
+        .renderer
+        .render(&scene(&two), &RenderOptions::default())
+        .unwrap();
+    assert!(
+        img.pixels().any(|p| p.0 == [255, 63, 63, 255]),
+        "two curves blend twice"
+    );
+}
+
+const DEGENERATE: &str = r##"
+[canvas]
+width = 100
+height = 100
+view = { left = 0.0, right = 10.0, bottom = 0.0, top = 10.0 }
+
+[[curve]]
+kind = "cubic"                     # all control points equal: a dot
+points = [[3, 3], [3, 3], [3, 3], [3, 3]]
+width = 10.0
+
+[[curve]]
+kind = "bezier-spline"             # repeated welds and handles
+points = [[6, 6], [6, 6], [8, 8], [8, 8], [8, 8], [8, 8], [8, 8]]
+width = 4.0
+"##;
+
+/// Coincident control points draw a round dot of the stroke width, without holes or spikes.
+#[test]
+fn degenerate_curves_draw_dots() {
+    let g = gpu();
+    let img = g
+        .renderer
+        .render(&scene(DEGENERATE), &RenderOptions::default())
+        .unwrap();
+    // Dot of diameter 10 px centred on pixel (30, 70): inked inside radius 4, clear beyond 6.
+    for y in 0..100i32 {
+        for x in 0..30i32 {
+            let d = ((x as f32 + 0.5 - 30.0).powi(2) + (y as f32 + 0.5 - 70.0).powi(2)).sqrt();
+            let ink = img.get_pixel(x as u32, y as u32).0[0] < 128;
+            if d < 4.0 {
+                assert!(ink, "hole at ({x}, {y})");
+            } else if d > 6.0 {
+                assert!(!ink, "spike at ({x}, {y})");
+            }
+        }
+    }
+    // The spline with repeated points is still a 4 px line from (60, 40) to (80, 20).
+    assert!(img.get_pixel(70, 29).0[0] < 128);
+    assert!(img.get_pixel(60, 30).0[0] > 128);
+}
+
+/// More than 255 draws: the stencil is cleared when its values wrap, so draw 255 (which
+/// reuses draw 0's stencil value) still shows where it overlaps draw 0.
+#[test]
+fn many_curves_wrap_the_stencil() {
+    let g = gpu();
+    let mut text = String::from("[canvas]\nwidth = 64\nheight = 64\nview = { left = 0.0, right = 64.0, bottom = 0.0, top = 64.0 }\n");
+    for i in 0..300 {
+        let color = if i == 255 { "#00ff00" } else { "#ff0000" };
+        let y = if i == 0 || i == 255 {
+            32.0
+        } else {
+            2.0 + (i % 10) as f32
+        };
+        text += &format!("[[curve]]\nkind = \"line\"\npoints = [[8, {y}], [56, {y}]]\ncolor = \"{color}\"\nwidth = 4\n");
+    }
+    let img = g
+        .renderer
+        .render(&scene(&text), &RenderOptions::default())
+        .unwrap();
+    assert_eq!(img.get_pixel(32, 31).0, [0, 255, 0, 255]);
+}
