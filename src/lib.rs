@@ -9,6 +9,7 @@
 //! * [`render`]: stroking curves in the vertex stage to an image.
 //! * [`scene`]: the TOML scene file.
 
+pub mod compare;
 pub mod cpu;
 pub mod curve;
 pub mod eval;

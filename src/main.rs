@@ -5,8 +5,9 @@ use anyhow::{bail, Context as _, Result};
 use clap::{Parser, Subcommand, ValueEnum};
 use std::io::Write;
 use std::path::PathBuf;
+use vkcurves::compare::{diff_image, Budget, Threshold};
 use vkcurves::eval::{evaluate_cpu, GpuEvaluator};
-use vkcurves::png_io::write_png_atomic;
+use vkcurves::png_io::{read_png, write_png_atomic};
 use vkcurves::render::{RenderOptions, Renderer};
 use vkcurves::scene::Scene;
 use vkcurves::shaders::Variant;
@@ -28,7 +29,8 @@ VK_DRIVER_FILES      pick a Vulkan driver, e.g. /usr/share/vulkan/icd.d/lvp_icd.
     after_help = "Examples:\n  vkcurves render examples/all-kinds.toml -o all-kinds.png\n  \
 vkcurves render examples/fig-4-16-spline.toml -o spline.png --control-polygon --scale 2\n  \
 vkcurves eval examples/fig-4-15-cubic.toml --samples 5\n  \
-vkcurves eval examples/all-kinds.toml --backend cpu --derivatives\n  vkcurves info"
+vkcurves eval examples/all-kinds.toml --backend cpu --derivatives\n  \
+vkcurves compare tests/golden/fig-4-15-cubic.png out.png --diff diff.png\n  vkcurves info"
 )]
 struct Cli {
     /// Vulkan device: index or part of its name (overrides VKCURVES_DEVICE).
@@ -86,8 +88,31 @@ enum Command {
         #[arg(long)]
         control_polygon: bool,
     },
+    /// Compare two PNGs with the golden-test metric: exit 0 on match, 1 on mismatch, 2 on error.
+    ///
+    /// A pixel differs when any channel differs by more than --threshold; the images match
+    /// when at most --budget pixels differ. Prints one summary line on stdout.
+    Compare {
+        /// Reference image
+        expected: PathBuf,
+        /// Image to check
+        actual: PathBuf,
+        /// Per-channel tolerance, 0-255
+        #[arg(long, default_value_t = Threshold::default().tolerance, value_name = "0-255")]
+        threshold: u8,
+        /// Differing pixels allowed: a count (25) or a percentage of the image (0.05%)
+        #[arg(long, default_value = "0.05%", value_parser = parse_budget)]
+        budget: Budget,
+        /// Write a picture of the differences here (PNG; red = over the threshold)
+        #[arg(long, value_name = "OUT.png")]
+        diff: Option<PathBuf>,
+    },
     /// List Vulkan devices, drivers and API versions, and which device would be chosen.
     Info,
+}
+
+fn parse_budget(s: &str) -> Result<Budget, String> {
+    Budget::parse(s).ok_or_else(|| format!("{s:?} is not a pixel count or a percentage like 0.1%"))
 }
 
 fn context_options(cli_device: Option<String>) -> ContextOptions {
@@ -100,14 +125,41 @@ fn context_options(cli_device: Option<String>) -> ContextOptions {
 
 fn main() {
     let cli = Cli::parse();
-    if let Err(e) = run(cli) {
-        eprintln!("vkcurves: error: {e:#}");
-        std::process::exit(1);
+    // `compare` has its own exit codes: 1 is a mismatch, so its errors exit with 2.
+    let error_code = if matches!(cli.command, Command::Compare { .. }) {
+        2
+    } else {
+        1
+    };
+    match run(cli) {
+        Ok(code) => std::process::exit(code),
+        Err(e) => {
+            eprintln!("vkcurves: error: {e:#}");
+            std::process::exit(error_code);
+        }
     }
 }
 
-fn run(cli: Cli) -> Result<()> {
+fn run(cli: Cli) -> Result<i32> {
     let options = context_options(cli.device);
+    if let Command::Compare {
+        expected,
+        actual,
+        threshold,
+        budget,
+        diff,
+    } = &cli.command
+    {
+        return compare(
+            expected,
+            actual,
+            Threshold {
+                tolerance: *threshold,
+                budget: *budget,
+            },
+            diff.as_deref(),
+        );
+    }
     match cli.command {
         Command::Eval {
             scene,
@@ -133,7 +185,26 @@ fn run(cli: Cli) -> Result<()> {
             },
         ),
         Command::Info => info(&options),
+        Command::Compare { .. } => unreachable!("handled above"),
     }
+    .map(|()| 0)
+}
+
+fn compare(
+    expected: &std::path::Path,
+    actual: &std::path::Path,
+    threshold: Threshold,
+    diff: Option<&std::path::Path>,
+) -> Result<i32> {
+    let (e, _) = read_png(expected)?;
+    let (a, _) = read_png(actual)?;
+    let c = vkcurves::compare::compare(&e, &a, threshold)
+        .with_context(|| format!("{} vs {}", expected.display(), actual.display()))?;
+    if let Some(path) = diff {
+        write_png_atomic(path, &diff_image(&e, &a, threshold.tolerance), &[])?;
+    }
+    println!("{c}");
+    Ok(if c.matches() { 0 } else { 1 })
 }
 
 fn eval(

@@ -289,3 +289,58 @@ fn render_writes_atomically_and_rejects_bad_input() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// `compare`: exit 0 on match, 1 on mismatch, 2 on error, one summary line, optional diff.
+#[test]
+fn compare_exit_codes_and_diff() {
+    let dir = std::env::temp_dir().join(format!("vkcurves-compare-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let golden = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden");
+    let a = golden.join("kind-cubic.png");
+    let b = golden.join("kind-line.png");
+    let diff = dir.join("diff.png");
+    let run = |args: &[&str]| {
+        let o = vkcurves(args);
+        (o.status.code(), stdout(&o), stderr(&o))
+    };
+    let (code, out, _) = run(&["compare", a.to_str().unwrap(), a.to_str().unwrap()]);
+    assert_eq!(code, Some(0));
+    assert!(out.starts_with("match: 0 of 19200 pixels differ"), "{out}");
+    assert_eq!(out.lines().count(), 1);
+    let (code, out, _) = run(&[
+        "compare",
+        a.to_str().unwrap(),
+        b.to_str().unwrap(),
+        "--diff",
+        diff.to_str().unwrap(),
+    ]);
+    assert_eq!(code, Some(1), "{out}");
+    assert!(out.starts_with("MISMATCH: "), "{out}");
+    assert_eq!(image::open(&diff).unwrap().width(), 160);
+    // A huge budget turns the mismatch into a match.
+    let (code, _, _) = run(&[
+        "compare",
+        a.to_str().unwrap(),
+        b.to_str().unwrap(),
+        "--budget",
+        "50%",
+    ]);
+    assert_eq!(code, Some(0));
+    // Errors: different sizes, unreadable file, bad budget.
+    let big = golden.join("widths.png");
+    let (code, _, err) = run(&["compare", a.to_str().unwrap(), big.to_str().unwrap()]);
+    assert_eq!(code, Some(2));
+    assert!(err.contains("differ in size"), "{err}");
+    let (code, _, err) = run(&["compare", a.to_str().unwrap(), "missing.png"]);
+    assert_eq!(code, Some(2));
+    assert!(err.contains("missing.png"), "{err}");
+    let (code, _, _) = run(&[
+        "compare",
+        a.to_str().unwrap(),
+        a.to_str().unwrap(),
+        "--budget",
+        "lots",
+    ]);
+    assert_eq!(code, Some(2));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
