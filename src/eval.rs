@@ -26,10 +26,14 @@ pub enum EvalError {
     #[error("nothing to evaluate: the batch has no curves")]
     Empty,
     #[error(
-        "the batch needs {bytes} bytes of output, more than this device allows in one \
-         buffer ({limit} bytes): evaluate fewer samples or fewer curves at a time"
+        "curve {curve} needs {bytes} bytes of output, more than this device allows in one \
+         buffer ({limit} bytes): evaluate it at fewer samples"
     )]
-    TooLarge { bytes: u64, limit: u64 },
+    TooLarge {
+        curve: usize,
+        bytes: u64,
+        limit: u64,
+    },
     #[error(transparent)]
     Vulkan(#[from] VkError),
 }
@@ -163,6 +167,7 @@ pub struct GpuEvaluator<'c> {
     ctx: &'c Context,
     pipeline: Pipeline<'c>,
     max_groups: u32,
+    max_chunk_bytes: u64,
 }
 
 impl<'c> GpuEvaluator<'c> {
@@ -181,7 +186,15 @@ impl<'c> GpuEvaluator<'c> {
             ctx,
             pipeline,
             max_groups: ctx.limits().max_compute_work_group_count[0],
+            max_chunk_bytes: u64::from(ctx.limits().max_storage_buffer_range),
         })
+    }
+
+    /// Caps the output bytes of one submission below the device's `maxStorageBufferRange`,
+    /// so tests can exercise the split of a batch into several submissions.
+    pub fn set_max_chunk_bytes(&mut self, bytes: u64) {
+        self.max_chunk_bytes =
+            bytes.clamp(1, u64::from(self.ctx.limits().max_storage_buffer_range));
     }
 
     /// Caps workgroups per dispatch below the device limit, so tests can exercise the split
@@ -190,22 +203,58 @@ impl<'c> GpuEvaluator<'c> {
         self.max_groups = groups.clamp(1, self.ctx.limits().max_compute_work_group_count[0]);
     }
 
-    /// Evaluates every curve at its own sample count in one submission: all dispatches, then
-    /// one copy of the whole result into a host-visible buffer.
+    /// Evaluates every curve at its own sample count. The output of one submission must fit
+    /// one storage buffer (`maxStorageBufferRange`, at least 128 MiB), so larger batches are
+    /// split into runs of whole curves, each one submission: all its dispatches, then one copy
+    /// of its result into a host-visible buffer.
     pub fn evaluate(
         &self,
         curves: &[(&Curve, u32)],
         derivatives: bool,
     ) -> Result<Samples, EvalError> {
         check_batch(curves)?;
-        let packed = pack(curves.iter().copied());
         let (stride, first, counts) = layout(curves, derivatives);
-        let bytes = packed.total_samples * stride as u64 * 16;
-        let limits = self.ctx.limits();
-        let limit = u64::from(limits.max_storage_buffer_range);
-        if bytes > limit || packed.total_samples * stride as u64 > u64::from(u32::MAX) {
-            return Err(EvalError::TooLarge { bytes, limit });
+        let per_sample = stride as u64 * 16;
+        let limit = self.max_chunk_bytes.min(u64::from(u32::MAX));
+        let mut data =
+            Vec::with_capacity(counts.iter().map(|&n| n as usize).sum::<usize>() * stride);
+        let mut start = 0;
+        while start < curves.len() {
+            let mut end = start;
+            let mut bytes = 0;
+            while end < curves.len() {
+                let b = u64::from(curves[end].1) * per_sample;
+                if b > limit {
+                    return Err(EvalError::TooLarge {
+                        curve: end,
+                        bytes: b,
+                        limit,
+                    });
+                }
+                if bytes + b > limit {
+                    break;
+                }
+                bytes += b;
+                end += 1;
+            }
+            data.extend(self.evaluate_chunk(&curves[start..end], stride)?);
+            start = end;
         }
+        Ok(Samples {
+            stride,
+            first,
+            counts,
+            data,
+        })
+    }
+
+    fn evaluate_chunk(
+        &self,
+        curves: &[(&Curve, u32)],
+        stride: usize,
+    ) -> Result<Vec<Vec4>, EvalError> {
+        let packed = pack(curves.iter().copied());
+        let bytes = packed.total_samples * stride as u64 * 16;
         let ctx = self.ctx;
         let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
         let points = Buffer::with_data(ctx, "eval points", storage, &packed.points)?;
@@ -293,13 +342,9 @@ impl<'c> GpuEvaluator<'c> {
                 (vk::PipelineStageFlags2::HOST, vk::AccessFlags2::HOST_READ),
             );
         })?;
-        let data: Vec<Vec4> = bytemuck::pod_collect_to_vec(&readback.mapped()[..bytes as usize]);
-        Ok(Samples {
-            stride,
-            first,
-            counts,
-            data,
-        })
+        Ok(bytemuck::pod_collect_to_vec(
+            &readback.mapped()[..bytes as usize],
+        ))
     }
 }
 

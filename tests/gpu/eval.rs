@@ -100,7 +100,8 @@ fn book_fract_bug_is_caught() {
     assert!(d.worst_ratio <= 1.0, "{}", d.worst);
 }
 
-/// A batch split over many dispatches (two workgroups each) gives the same result.
+/// A batch split over many dispatches (two workgroups each), or over many submissions (48 kB
+/// of output each), gives the same result.
 #[test]
 fn batches_beyond_one_dispatch() {
     let mut g = gpu();
@@ -114,6 +115,16 @@ fn batches_beyond_one_dispatch() {
     assert_eq!(split, whole);
     assert_matches_cpu(g.ctx, &b, &split);
     assert!(!split.has_derivatives());
+    // The largest curve (1000 samples, 48 bytes each with derivatives) just fits.
+    g.eval.set_max_chunk_bytes(48_000);
+    let chunked = g.eval.evaluate(&b, true);
+    let too_big = g.eval.evaluate(&[(b[0].0, 3001)], false);
+    g.eval.set_max_chunk_bytes(u64::MAX);
+    assert_eq!(chunked.unwrap(), g.eval.evaluate(&b, true).unwrap());
+    assert!(matches!(
+        too_big,
+        Err(vkcurves::eval::EvalError::TooLarge { curve: 0, .. })
+    ));
 }
 
 /// One curve at the most samples allowed, and a batch of many small curves.

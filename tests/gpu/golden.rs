@@ -77,8 +77,10 @@ fn cases() -> Vec<Case> {
         std("fig-4-16-spline", "examples/fig-4-16-spline.toml"),
         std("hermite", "examples/hermite.toml"),
         Case {
+            // Half size keeps the reference small (18 KB at full size).
             options: RenderOptions {
                 control_polygon: true,
+                scale: 0.5,
                 ..RenderOptions::default()
             },
             ..std("all-kinds-control-polygon", "examples/all-kinds.toml")
@@ -336,6 +338,6 @@ fn references_are_complete_and_small() {
         let size = std::fs::metadata(root().join("tests/golden").join(&n))
             .unwrap()
             .len();
-        assert!(size < 24 * 1024, "{n} is {size} bytes");
+        assert!(size < 12 * 1024, "{n} is {size} bytes");
     }
 }
