@@ -5,7 +5,7 @@ use crate::cpu::curve::{evaluate_samples, Eval};
 use crate::curve::{Curve, CurveKind};
 use crate::shader_types::{CurveDesc, EvalPush};
 use crate::shaders::{self, Variant};
-use crate::vk::command::{memory_barrier, submit_and_wait};
+use crate::vk::command::submit_and_wait;
 use crate::vk::pipeline::{Interface, Pipeline};
 use crate::vk::{Buffer, Context, VkError};
 use ash::vk;
@@ -277,70 +277,40 @@ impl<'c> GpuEvaluator<'c> {
         let total = packed.total_samples as u32;
         let groups_total = total.div_ceil(LOCAL_SIZE);
         let per_dispatch = self.max_groups;
-        submit_and_wait(ctx, |device, cmd| {
-            let compute = vk::PipelineStageFlags2::COMPUTE_SHADER;
-            // SAFETY: recording state; pipeline, set and buffers outlive the submission.
-            unsafe {
-                device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.pipeline.raw);
-                device.cmd_bind_descriptor_sets(
-                    cmd,
-                    vk::PipelineBindPoint::COMPUTE,
-                    self.pipeline.layout,
-                    0,
-                    &[set.raw],
-                    &[],
-                );
-            }
+        submit_and_wait(ctx, |rec| {
+            let write = (
+                vk::PipelineStageFlags2::COMPUTE_SHADER,
+                vk::AccessFlags2::SHADER_STORAGE_WRITE,
+            );
+            rec.bind(&self.pipeline, &set);
             let mut group = 0;
             while group < groups_total {
                 let n = per_dispatch.min(groups_total - group);
                 if group > 0 {
                     // Dispatches write disjoint ranges, but validation tracks whole bindings.
-                    let w = (compute, vk::AccessFlags2::SHADER_STORAGE_WRITE);
-                    memory_barrier(device, cmd, w, w);
+                    rec.barrier(write, write);
                 }
-                let push = EvalPush {
-                    sample_base: group * LOCAL_SIZE,
-                    sample_count: total,
-                    curve_count: packed.descs.len() as u32,
-                    stride: stride as u32,
-                };
-                unsafe {
-                    device.cmd_push_constants(
-                        cmd,
-                        self.pipeline.layout,
-                        vk::ShaderStageFlags::COMPUTE,
-                        0,
-                        bytemuck::bytes_of(&push),
-                    );
-                    device.cmd_dispatch(cmd, n, 1, 1);
-                }
+                rec.push_constants(
+                    &self.pipeline,
+                    &EvalPush {
+                        sample_base: group * LOCAL_SIZE,
+                        sample_count: total,
+                        curve_count: packed.descs.len() as u32,
+                        stride: stride as u32,
+                    },
+                );
+                rec.dispatch(n);
                 group += n;
             }
-            memory_barrier(
-                device,
-                cmd,
-                (compute, vk::AccessFlags2::SHADER_STORAGE_WRITE),
+            rec.barrier(
+                write,
                 (
                     vk::PipelineStageFlags2::COPY,
                     vk::AccessFlags2::TRANSFER_READ,
                 ),
             );
-            let region = [vk::BufferCopy {
-                src_offset: 0,
-                dst_offset: 0,
-                size: bytes,
-            }];
-            unsafe { device.cmd_copy_buffer(cmd, output.raw(), readback.raw(), &region) };
-            memory_barrier(
-                device,
-                cmd,
-                (
-                    vk::PipelineStageFlags2::COPY,
-                    vk::AccessFlags2::TRANSFER_WRITE,
-                ),
-                (vk::PipelineStageFlags2::HOST, vk::AccessFlags2::HOST_READ),
-            );
+            rec.copy_buffer(&output, &readback, bytes);
+            rec.transfer_to_host();
         })?;
         Ok(bytemuck::pod_collect_to_vec(
             &readback.mapped()[..bytes as usize],

@@ -9,6 +9,10 @@
 //! * [`render`]: stroking curves in the vertex stage to an image.
 //! * [`scene`]: the TOML scene file.
 
+// `unsafe` is allowed in `vk` alone: the rest of the crate records and submits GPU work
+// through its safe API.
+#![deny(unsafe_code)]
+
 pub mod compare;
 pub mod cpu;
 pub mod curve;
@@ -19,6 +23,7 @@ pub mod render;
 pub mod scene;
 pub mod shader_types;
 pub mod shaders;
+#[allow(unsafe_code)]
 pub mod vk;
 
 pub use curve::{Curve, CurveError, CurveKind};

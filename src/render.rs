@@ -7,8 +7,7 @@ use crate::projection::ortho_vk;
 use crate::scene::{Color, Scene, MAX_CANVAS};
 use crate::shader_types::{CurveDesc, StrokePush, FLAG_DISCS, KIND_POLYLINE};
 use crate::shaders::{self, Variant};
-use crate::vk::command::{memory_barrier, submit_and_wait};
-use crate::vk::image::subresource_range;
+use crate::vk::command::{submit_and_wait, Target, Transition, NONE};
 use crate::vk::pipeline::{GraphicsDesc, Interface, Pipeline};
 use crate::vk::{conv, Buffer, Context, Image, VkError};
 use ash::vk;
@@ -224,16 +223,7 @@ impl<'c> Renderer<'c> {
             vk::Format::D32_SFLOAT_S8_UINT,
         ]
         .into_iter()
-        .find(|&f| {
-            // SAFETY: plain query.
-            let props = unsafe {
-                ctx.instance()
-                    .get_physical_device_format_properties(ctx.physical_device(), f)
-            };
-            props
-                .optimal_tiling_features
-                .contains(vk::FormatFeatureFlags::DEPTH_STENCIL_ATTACHMENT)
-        })
+        .find(|&f| ctx.optimal_tiling_supports(f, vk::FormatFeatureFlags::DEPTH_STENCIL_ATTACHMENT))
         .ok_or(VkError::MissingFeature("a stencil attachment format"))?;
         Ok(Renderer {
             ctx,
@@ -390,200 +380,74 @@ impl<'c> Renderer<'c> {
             pad0: 0,
         };
 
-        submit_and_wait(ctx, |device, cmd| {
-            let attach = vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT;
-            let tests = vk::PipelineStageFlags2::EARLY_FRAGMENT_TESTS
-                | vk::PipelineStageFlags2::LATE_FRAGMENT_TESTS;
-            let mut barriers = vec![layout_barrier(
-                resolved.raw(),
-                color_aspect,
-                vk::ImageLayout::UNDEFINED,
-                vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
-                (vk::PipelineStageFlags2::NONE, vk::AccessFlags2::NONE),
-                (attach, vk::AccessFlags2::COLOR_ATTACHMENT_WRITE),
-            )];
-            if let Some(ms) = &multisampled {
-                barriers.push(layout_barrier(
-                    ms.raw(),
-                    color_aspect,
-                    vk::ImageLayout::UNDEFINED,
-                    vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
-                    (vk::PipelineStageFlags2::NONE, vk::AccessFlags2::NONE),
-                    (attach, vk::AccessFlags2::COLOR_ATTACHMENT_WRITE),
-                ));
-            }
-            barriers.push(layout_barrier(
-                stencil.raw(),
-                stencil_aspect,
-                vk::ImageLayout::UNDEFINED,
-                vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL,
-                (vk::PipelineStageFlags2::NONE, vk::AccessFlags2::NONE),
-                (
-                    tests,
-                    vk::AccessFlags2::DEPTH_STENCIL_ATTACHMENT_READ
-                        | vk::AccessFlags2::DEPTH_STENCIL_ATTACHMENT_WRITE,
-                ),
-            ));
-            // SAFETY (whole closure): recording into a fresh command buffer; every object
-            // used lives until submit_and_wait has waited for the GPU.
-            unsafe {
-                device.cmd_pipeline_barrier2(
-                    cmd,
-                    &vk::DependencyInfo::default().image_memory_barriers(&barriers),
-                );
-            }
-            let clear_color = vk::ClearValue {
-                color: vk::ClearColorValue { float32: clear },
-            };
-            let mut color = vk::RenderingAttachmentInfo::default()
-                .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
-                .load_op(vk::AttachmentLoadOp::CLEAR)
-                .clear_value(clear_color);
-            color = match &multisampled {
-                Some(ms) => color
-                    .image_view(ms.view())
-                    .store_op(vk::AttachmentStoreOp::DONT_CARE)
-                    .resolve_mode(vk::ResolveModeFlags::AVERAGE)
-                    .resolve_image_view(resolved.view())
-                    .resolve_image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL),
-                None => color
-                    .image_view(resolved.view())
-                    .store_op(vk::AttachmentStoreOp::STORE),
-            };
-            let stencil_clear = vk::ClearValue {
-                depth_stencil: vk::ClearDepthStencilValue {
-                    depth: 1.0,
-                    stencil: 0,
-                },
-            };
-            let stencil_attachment = vk::RenderingAttachmentInfo::default()
-                .image_view(stencil.view())
-                .image_layout(vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL)
-                .load_op(vk::AttachmentLoadOp::CLEAR)
-                .store_op(vk::AttachmentStoreOp::DONT_CARE)
-                .clear_value(stencil_clear);
-            let area = vk::Rect2D {
-                offset: vk::Offset2D::default(),
-                extent,
-            };
-            let colors = [color];
-            let rendering = vk::RenderingInfo::default()
-                .render_area(area)
-                .layer_count(1)
-                .color_attachments(&colors)
-                .stencil_attachment(&stencil_attachment);
-            let viewport = vk::Viewport {
-                x: 0.0,
-                y: 0.0,
-                width: width as f32,
-                height: height as f32,
-                min_depth: 0.0,
-                max_depth: 1.0,
-            };
-            unsafe {
-                device.cmd_begin_rendering(cmd, &rendering);
-                device.cmd_set_viewport(cmd, 0, &[viewport]);
-                device.cmd_set_scissor(cmd, 0, &[area]);
-                device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline.raw);
-                device.cmd_bind_descriptor_sets(
-                    cmd,
-                    vk::PipelineBindPoint::GRAPHICS,
-                    pipeline.layout,
-                    0,
-                    &[set.raw],
-                    &[],
-                );
-            }
+        let attach = (
+            vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT,
+            vk::AccessFlags2::COLOR_ATTACHMENT_WRITE,
+        );
+        let to_attachment = |image| Transition {
+            image,
+            old: vk::ImageLayout::UNDEFINED,
+            new: vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
+            src: NONE,
+            dst: attach,
+        };
+        let mut transitions: Vec<_> = [Some(&resolved), multisampled.as_ref()]
+            .into_iter()
+            .flatten()
+            .map(to_attachment)
+            .collect();
+        transitions.push(Transition {
+            image: &stencil,
+            old: vk::ImageLayout::UNDEFINED,
+            new: vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL,
+            src: NONE,
+            dst: (
+                vk::PipelineStageFlags2::EARLY_FRAGMENT_TESTS
+                    | vk::PipelineStageFlags2::LATE_FRAGMENT_TESTS,
+                vk::AccessFlags2::DEPTH_STENCIL_ATTACHMENT_READ
+                    | vk::AccessFlags2::DEPTH_STENCIL_ATTACHMENT_WRITE,
+            ),
+        });
+        let target = Target {
+            color: multisampled.as_ref().unwrap_or(&resolved),
+            resolve: multisampled.as_ref().map(|_| &resolved),
+            stencil: &stencil,
+            clear,
+            extent,
+        };
+        submit_and_wait(ctx, |rec| {
+            rec.transitions(&transitions);
+            rec.begin_rendering(&target);
+            rec.bind(pipeline, &set);
             for (i, &vertices) in list.vertices.iter().enumerate() {
                 // Each draw marks the samples it covers with its own stencil value and skips
                 // samples it already marked. 255 values, then the stencil is cleared.
-                let reference = (i % 255) as u32 + 1;
-                let push = StrokePush {
-                    curve: i as u32,
-                    ..push_base
-                };
-                unsafe {
-                    if i > 0 && i % 255 == 0 {
-                        device.cmd_clear_attachments(
-                            cmd,
-                            &[vk::ClearAttachment {
-                                aspect_mask: vk::ImageAspectFlags::STENCIL,
-                                color_attachment: 0,
-                                clear_value: stencil_clear,
-                            }],
-                            &[vk::ClearRect {
-                                rect: area,
-                                base_array_layer: 0,
-                                layer_count: 1,
-                            }],
-                        );
-                    }
-                    device.cmd_set_stencil_reference(
-                        cmd,
-                        vk::StencilFaceFlags::FRONT_AND_BACK,
-                        reference,
-                    );
-                    device.cmd_push_constants(
-                        cmd,
-                        pipeline.layout,
-                        vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT,
-                        0,
-                        bytemuck::bytes_of(&push),
-                    );
-                    device.cmd_draw(cmd, vertices, 1, 0, 0);
+                if i > 0 && i % 255 == 0 {
+                    rec.clear_stencil(extent);
                 }
+                rec.set_stencil_reference((i % 255) as u32 + 1);
+                rec.push_constants(
+                    pipeline,
+                    &StrokePush {
+                        curve: i as u32,
+                        ..push_base
+                    },
+                );
+                rec.draw(vertices);
             }
-            unsafe { device.cmd_end_rendering(cmd) };
-            let to_copy = [layout_barrier(
-                resolved.raw(),
-                color_aspect,
-                vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
-                vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-                (attach, vk::AccessFlags2::COLOR_ATTACHMENT_WRITE),
-                (
+            rec.end_rendering();
+            rec.transitions(&[Transition {
+                image: &resolved,
+                old: vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
+                new: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+                src: attach,
+                dst: (
                     vk::PipelineStageFlags2::COPY,
                     vk::AccessFlags2::TRANSFER_READ,
                 ),
-            )];
-            let region = [vk::BufferImageCopy {
-                buffer_offset: 0,
-                buffer_row_length: 0,
-                buffer_image_height: 0,
-                image_subresource: vk::ImageSubresourceLayers {
-                    aspect_mask: color_aspect,
-                    mip_level: 0,
-                    base_array_layer: 0,
-                    layer_count: 1,
-                },
-                image_offset: vk::Offset3D::default(),
-                image_extent: vk::Extent3D {
-                    width,
-                    height,
-                    depth: 1,
-                },
-            }];
-            unsafe {
-                device.cmd_pipeline_barrier2(
-                    cmd,
-                    &vk::DependencyInfo::default().image_memory_barriers(&to_copy),
-                );
-                device.cmd_copy_image_to_buffer(
-                    cmd,
-                    resolved.raw(),
-                    vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-                    readback.raw(),
-                    &region,
-                );
-            }
-            memory_barrier(
-                device,
-                cmd,
-                (
-                    vk::PipelineStageFlags2::COPY,
-                    vk::AccessFlags2::TRANSFER_WRITE,
-                ),
-                (vk::PipelineStageFlags2::HOST, vk::AccessFlags2::HOST_READ),
-            );
+            }]);
+            rec.copy_image_to_buffer(&resolved, &readback, extent);
+            rec.transfer_to_host();
         })?;
         let mut rgba = readback.mapped()[..bytes as usize].to_vec();
         unpremultiply(&mut rgba);
@@ -601,27 +465,6 @@ fn unpremultiply(rgba: &mut [u8]) {
             }
         }
     }
-}
-
-fn layout_barrier(
-    image: vk::Image,
-    aspect: vk::ImageAspectFlags,
-    old: vk::ImageLayout,
-    new: vk::ImageLayout,
-    src: (vk::PipelineStageFlags2, vk::AccessFlags2),
-    dst: (vk::PipelineStageFlags2, vk::AccessFlags2),
-) -> vk::ImageMemoryBarrier2<'static> {
-    vk::ImageMemoryBarrier2::default()
-        .src_stage_mask(src.0)
-        .src_access_mask(src.1)
-        .dst_stage_mask(dst.0)
-        .dst_access_mask(dst.1)
-        .old_layout(old)
-        .new_layout(new)
-        .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
-        .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
-        .image(image)
-        .subresource_range(subresource_range(aspect))
 }
 
 #[cfg(test)]

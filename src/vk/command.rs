@@ -1,14 +1,20 @@
-//! One-shot command submission: record, submit, wait. Every GPU job of vkcurves is
-//! synchronous, which keeps resource lifetimes simple (a resource may be dropped once the
-//! call that used it returns).
+//! One-shot command submission ([`submit_and_wait`]) and the [`Recorder`] through which the
+//! rest of the crate records commands without `unsafe`.
+//!
+//! Every GPU job of vkcurves is synchronous: record, submit, wait. Resources used by the
+//! commands are borrowed by the recording closure, so they outlive the wait, which is what
+//! makes the recorder's methods sound to call. Whether a command sequence is *valid* (a draw
+//! inside rendering, barriers before reads) stays the caller's job; the test suite runs with
+//! core and synchronization validation and fails on any message.
 
-use super::{Check, Context, VkError};
+use super::pipeline::{DescriptorSet, Pipeline};
+use super::{Buffer, Check, Context, Image, VkError};
 use ash::vk;
 
 /// Records commands with `record`, submits them on the context's queue and waits.
-pub fn submit_and_wait(
+pub(crate) fn submit_and_wait(
     ctx: &Context,
-    record: impl FnOnce(&ash::Device, vk::CommandBuffer),
+    record: impl FnOnce(&Recorder<'_>),
 ) -> Result<(), VkError> {
     let device = ctx.device();
     let pool_info = vk::CommandPoolCreateInfo::default()
@@ -28,7 +34,7 @@ pub fn submit_and_wait(
     let begin =
         vk::CommandBufferBeginInfo::default().flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
     unsafe { device.begin_command_buffer(cmd, &begin) }.check("vkBeginCommandBuffer")?;
-    record(device, cmd);
+    record(&Recorder { device, cmd });
     unsafe { device.end_command_buffer(cmd) }.check("vkEndCommandBuffer")?;
 
     let fence = unsafe { device.create_fence(&vk::FenceCreateInfo::default(), None) }
@@ -68,19 +74,252 @@ impl Drop for PoolGuard<'_> {
     }
 }
 
-/// A global memory barrier (synchronization2).
-pub fn memory_barrier(
-    device: &ash::Device,
-    cmd: vk::CommandBuffer,
-    src: (vk::PipelineStageFlags2, vk::AccessFlags2),
-    dst: (vk::PipelineStageFlags2, vk::AccessFlags2),
-) {
-    let barrier = [vk::MemoryBarrier2::default()
-        .src_stage_mask(src.0)
-        .src_access_mask(src.1)
-        .dst_stage_mask(dst.0)
-        .dst_access_mask(dst.1)];
-    let info = vk::DependencyInfo::default().memory_barriers(&barrier);
-    // SAFETY: recording into a command buffer in the recording state.
-    unsafe { device.cmd_pipeline_barrier2(cmd, &info) };
+/// A pipeline stage and the accesses made there, one side of a barrier.
+pub(crate) type Scope = (vk::PipelineStageFlags2, vk::AccessFlags2);
+
+/// Nothing before: the first use of a resource.
+pub(crate) const NONE: Scope = (vk::PipelineStageFlags2::NONE, vk::AccessFlags2::NONE);
+
+/// A layout transition of a whole single-level image.
+pub(crate) struct Transition<'a> {
+    pub image: &'a Image<'a>,
+    pub old: vk::ImageLayout,
+    pub new: vk::ImageLayout,
+    pub src: Scope,
+    pub dst: Scope,
 }
+
+/// Where a rendering pass draws: a color image (multisampled, then resolved into `resolve`,
+/// or drawn directly), cleared to `clear`, and a stencil image cleared to 0.
+pub(crate) struct Target<'a> {
+    pub color: &'a Image<'a>,
+    pub resolve: Option<&'a Image<'a>>,
+    pub stencil: &'a Image<'a>,
+    pub clear: [f32; 4],
+    pub extent: vk::Extent2D,
+}
+
+/// Records into one command buffer in the recording state (see the module docs).
+pub(crate) struct Recorder<'a> {
+    device: &'a ash::Device,
+    cmd: vk::CommandBuffer,
+}
+
+// SAFETY (every method): `cmd` is in the recording state for the life of the Recorder, and
+// every handle passed in is borrowed from an object that outlives the submission.
+impl Recorder<'_> {
+    /// A global memory barrier.
+    pub fn barrier(&self, src: Scope, dst: Scope) {
+        let barrier = [vk::MemoryBarrier2::default()
+            .src_stage_mask(src.0)
+            .src_access_mask(src.1)
+            .dst_stage_mask(dst.0)
+            .dst_access_mask(dst.1)];
+        let info = vk::DependencyInfo::default().memory_barriers(&barrier);
+        unsafe { self.device.cmd_pipeline_barrier2(self.cmd, &info) };
+    }
+
+    /// Makes transfer writes visible to the host after the fence wait.
+    pub fn transfer_to_host(&self) {
+        self.barrier(
+            (
+                vk::PipelineStageFlags2::COPY,
+                vk::AccessFlags2::TRANSFER_WRITE,
+            ),
+            (vk::PipelineStageFlags2::HOST, vk::AccessFlags2::HOST_READ),
+        );
+    }
+
+    pub fn transitions(&self, transitions: &[Transition<'_>]) {
+        let barriers: Vec<_> = transitions
+            .iter()
+            .map(|t| {
+                vk::ImageMemoryBarrier2::default()
+                    .src_stage_mask(t.src.0)
+                    .src_access_mask(t.src.1)
+                    .dst_stage_mask(t.dst.0)
+                    .dst_access_mask(t.dst.1)
+                    .old_layout(t.old)
+                    .new_layout(t.new)
+                    .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+                    .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+                    .image(t.image.raw())
+                    .subresource_range(t.image.range())
+            })
+            .collect();
+        let info = vk::DependencyInfo::default().image_memory_barriers(&barriers);
+        unsafe { self.device.cmd_pipeline_barrier2(self.cmd, &info) };
+    }
+
+    /// Binds `pipeline` and its descriptor set.
+    pub fn bind(&self, pipeline: &Pipeline<'_>, set: &DescriptorSet<'_>) {
+        unsafe {
+            self.device
+                .cmd_bind_pipeline(self.cmd, pipeline.bind_point, pipeline.raw);
+            self.device.cmd_bind_descriptor_sets(
+                self.cmd,
+                pipeline.bind_point,
+                pipeline.layout,
+                0,
+                &[set.raw],
+                &[],
+            );
+        }
+    }
+
+    pub fn push_constants<T: bytemuck::Pod>(&self, pipeline: &Pipeline<'_>, value: &T) {
+        unsafe {
+            self.device.cmd_push_constants(
+                self.cmd,
+                pipeline.layout,
+                pipeline.push_stages,
+                0,
+                bytemuck::bytes_of(value),
+            );
+        }
+    }
+
+    pub fn dispatch(&self, groups_x: u32) {
+        unsafe { self.device.cmd_dispatch(self.cmd, groups_x, 1, 1) };
+    }
+
+    pub fn copy_buffer(&self, src: &Buffer<'_>, dst: &Buffer<'_>, size: u64) {
+        let region = [vk::BufferCopy {
+            src_offset: 0,
+            dst_offset: 0,
+            size,
+        }];
+        unsafe {
+            self.device
+                .cmd_copy_buffer(self.cmd, src.raw(), dst.raw(), &region)
+        };
+    }
+
+    /// Copies a color image in TRANSFER_SRC_OPTIMAL layout into a tightly packed buffer.
+    pub fn copy_image_to_buffer(&self, image: &Image<'_>, dst: &Buffer<'_>, extent: vk::Extent2D) {
+        let region = [vk::BufferImageCopy {
+            buffer_offset: 0,
+            buffer_row_length: 0,
+            buffer_image_height: 0,
+            image_subresource: vk::ImageSubresourceLayers {
+                aspect_mask: vk::ImageAspectFlags::COLOR,
+                mip_level: 0,
+                base_array_layer: 0,
+                layer_count: 1,
+            },
+            image_offset: vk::Offset3D::default(),
+            image_extent: vk::Extent3D {
+                width: extent.width,
+                height: extent.height,
+                depth: 1,
+            },
+        }];
+        unsafe {
+            self.device.cmd_copy_image_to_buffer(
+                self.cmd,
+                image.raw(),
+                vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+                dst.raw(),
+                &region,
+            );
+        }
+    }
+
+    /// Begins dynamic rendering into `target` (images in attachment layouts) and sets the
+    /// viewport and scissor to the whole target.
+    pub fn begin_rendering(&self, target: &Target<'_>) {
+        let color = vk::RenderingAttachmentInfo::default()
+            .image_view(target.color.view())
+            .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
+            .load_op(vk::AttachmentLoadOp::CLEAR)
+            .clear_value(vk::ClearValue {
+                color: vk::ClearColorValue {
+                    float32: target.clear,
+                },
+            });
+        let color = match target.resolve {
+            Some(resolve) => color
+                .store_op(vk::AttachmentStoreOp::DONT_CARE)
+                .resolve_mode(vk::ResolveModeFlags::AVERAGE)
+                .resolve_image_view(resolve.view())
+                .resolve_image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL),
+            None => color.store_op(vk::AttachmentStoreOp::STORE),
+        };
+        let stencil = vk::RenderingAttachmentInfo::default()
+            .image_view(target.stencil.view())
+            .image_layout(vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL)
+            .load_op(vk::AttachmentLoadOp::CLEAR)
+            .store_op(vk::AttachmentStoreOp::DONT_CARE)
+            .clear_value(STENCIL_CLEAR);
+        let area = vk::Rect2D {
+            offset: vk::Offset2D::default(),
+            extent: target.extent,
+        };
+        let colors = [color];
+        let info = vk::RenderingInfo::default()
+            .render_area(area)
+            .layer_count(1)
+            .color_attachments(&colors)
+            .stencil_attachment(&stencil);
+        let viewport = vk::Viewport {
+            x: 0.0,
+            y: 0.0,
+            width: target.extent.width as f32,
+            height: target.extent.height as f32,
+            min_depth: 0.0,
+            max_depth: 1.0,
+        };
+        unsafe {
+            self.device.cmd_begin_rendering(self.cmd, &info);
+            self.device.cmd_set_viewport(self.cmd, 0, &[viewport]);
+            self.device.cmd_set_scissor(self.cmd, 0, &[area]);
+        }
+    }
+
+    pub fn end_rendering(&self) {
+        unsafe { self.device.cmd_end_rendering(self.cmd) };
+    }
+
+    /// Clears the stencil attachment of the current rendering to 0.
+    pub fn clear_stencil(&self, extent: vk::Extent2D) {
+        let attachment = [vk::ClearAttachment {
+            aspect_mask: vk::ImageAspectFlags::STENCIL,
+            color_attachment: 0,
+            clear_value: STENCIL_CLEAR,
+        }];
+        let rect = [vk::ClearRect {
+            rect: vk::Rect2D {
+                offset: vk::Offset2D::default(),
+                extent,
+            },
+            base_array_layer: 0,
+            layer_count: 1,
+        }];
+        unsafe {
+            self.device
+                .cmd_clear_attachments(self.cmd, &attachment, &rect)
+        };
+    }
+
+    pub fn set_stencil_reference(&self, reference: u32) {
+        unsafe {
+            self.device.cmd_set_stencil_reference(
+                self.cmd,
+                vk::StencilFaceFlags::FRONT_AND_BACK,
+                reference,
+            );
+        }
+    }
+
+    /// Draws `vertices` vertices of one instance, without vertex buffers.
+    pub fn draw(&self, vertices: u32) {
+        unsafe { self.device.cmd_draw(self.cmd, vertices, 1, 0, 0) };
+    }
+}
+
+const STENCIL_CLEAR: vk::ClearValue = vk::ClearValue {
+    depth_stencil: vk::ClearDepthStencilValue {
+        depth: 1.0,
+        stencil: 0,
+    },
+};

@@ -402,6 +402,20 @@ impl Context {
         self.sample_rate_shading
     }
 
+    /// Whether images of `format` with optimal tiling support `features`.
+    pub fn optimal_tiling_supports(
+        &self,
+        format: vk::Format,
+        features: vk::FormatFeatureFlags,
+    ) -> bool {
+        // SAFETY: plain query on this instance's physical device.
+        let props = unsafe {
+            self.instance
+                .get_physical_device_format_properties(self.physical, format)
+        };
+        props.optimal_tiling_features.contains(features)
+    }
+
     /// Whether the validation layer is on.
     pub fn validation(&self) -> bool {
         self.debug.is_some()

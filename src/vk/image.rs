@@ -9,6 +9,7 @@ pub struct Image<'c> {
     ctx: &'c Context,
     raw: vk::Image,
     view: vk::ImageView,
+    aspect: vk::ImageAspectFlags,
     allocation: Option<Allocation>,
 }
 
@@ -45,6 +46,7 @@ impl<'c> Image<'c> {
             ctx,
             raw,
             view: vk::ImageView::null(),
+            aspect,
             allocation: None,
         };
         let requirements = unsafe { device.get_image_memory_requirements(raw) };
@@ -75,6 +77,11 @@ impl<'c> Image<'c> {
 
     pub fn view(&self) -> vk::ImageView {
         self.view
+    }
+
+    /// The whole image, with the aspect it was made with.
+    pub fn range(&self) -> vk::ImageSubresourceRange {
+        subresource_range(self.aspect)
     }
 }
 

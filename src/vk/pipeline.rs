@@ -10,6 +10,8 @@ pub struct Pipeline<'c> {
     pub(crate) set_layout: vk::DescriptorSetLayout,
     pub(crate) layout: vk::PipelineLayout,
     pub(crate) raw: vk::Pipeline,
+    pub(crate) bind_point: vk::PipelineBindPoint,
+    pub(crate) push_stages: vk::ShaderStageFlags,
     bindings: u32,
 }
 
@@ -62,6 +64,8 @@ impl<'c> Pipeline<'c> {
             set_layout,
             layout: vk::PipelineLayout::null(),
             raw: vk::Pipeline::null(),
+            bind_point: vk::PipelineBindPoint::COMPUTE,
+            push_stages: iface.stages,
             bindings: iface.storage_buffers,
         };
         let ranges = [vk::PushConstantRange::default()
@@ -107,6 +111,7 @@ impl<'c> Pipeline<'c> {
         iface: &Interface,
     ) -> Result<Self, VkError> {
         let mut p = Self::layouts(ctx, iface)?;
+        p.bind_point = vk::PipelineBindPoint::GRAPHICS;
         let device = ctx.device();
         let vs = shader_module(device, desc.vertex)?;
         let fs = match shader_module(device, desc.fragment) {
