@@ -90,6 +90,21 @@ fn main() {
     vkcurves::eval::evaluate_cpu(&batch, true).unwrap();
     let cpu = t.elapsed();
     let samples = batch.len() as f64 * f64::from(1u32 << 20);
+    for c in &scene.curves {
+        let one = [(&c.curve, 1u32 << 20)];
+        eval.evaluate(&one, false).unwrap();
+        let t = Instant::now();
+        eval.evaluate(&one, false).unwrap();
+        let g = t.elapsed();
+        let t = Instant::now();
+        vkcurves::eval::evaluate_cpu(&one, false).unwrap();
+        println!(
+            "eval {:<14} 2^20 samples, positions only: gpu {:7.1} ms, cpu reference {:6.1} ms",
+            c.curve.kind().name(),
+            ms(g),
+            ms(t.elapsed())
+        );
+    }
     println!(
         "eval {} curves x 2^20 samples with derivatives: gpu {:.1} ms ({:.1} Msamples/s), cpu reference {:.1} ms",
         batch.len(),
