@@ -22,7 +22,14 @@ use vkcurves::vk::{context, Context, ContextOptions};
 (linear interpolation with mix, quadratic, cubic and \"quintic\" Bezier curves, the ten-point \
 cubic Bezier spline and the cubic Hermite spline) as GLSL on Vulkan: in a compute shader \
 (`eval`) or in the vertex shader of a stroke renderer (`render`).\n\n\
-Scenes are TOML files; see examples/*.toml and the README.\n\n\
+Scenes are TOML files (examples/*.toml; README):\n\n  \
+[canvas]\n  width = 800\n  height = 600\n  background = \"#ffffff\"\n  \
+view = { left = 0.0, right = 8.0, bottom = 0.0, top = 6.0 }   # the book's ortho(); +y up\n  \
+samples = 128\n\n  [[curve]]\n  \
+kind = \"cubic\"     # line | quadratic | cubic | quintic (quartic) | bezier-spline | hermite\n  \
+points = [[1, 1], [2, 5], [6, 5], [7, 1]]   # 2, 3, 4, 5, 3k+1, or k+1 welds\n  \
+velocities = []    # hermite: one dP/ds per weld\n  \
+color = \"#1f77b4\"\n  width = 4.0        # pixels\n  show_control = true\n\n\
 Environment:\n  VKCURVES_DEVICE      device index or name part (as `vkcurves info` lists)\n  \
 VKCURVES_VALIDATION  1 = enable the Khronos validation layer and report its messages\n  \
 VK_DRIVER_FILES      pick a Vulkan driver, e.g. /usr/share/vulkan/icd.d/lvp_icd.x86_64.json",
