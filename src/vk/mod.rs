@@ -41,7 +41,8 @@ pub enum VkError {
     },
     #[error(
         "no Vulkan 1.3 device with a graphics+compute queue was found. For the software \
-         driver lavapipe: apt-get install -y mesa-vulkan-drivers (and check `vkcurves info`)"
+         driver lavapipe: apt-get install -y mesa-vulkan-drivers; `vkcurves info` lists the \
+         devices, and --device or VKCURVES_DEVICE picks one"
     )]
     NoDevice,
     #[error(
