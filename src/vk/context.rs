@@ -302,9 +302,14 @@ impl Context {
         if v13.dynamic_rendering == vk::FALSE {
             return Err(VkError::MissingFeature("dynamicRendering"));
         }
-        // glslang's SPIR-V 1.6 output declares workgroup sizes with LocalSizeId.
+        // glslang's SPIR-V 1.6 output declares workgroup sizes with LocalSizeId, and newer
+        // glslang (shaderc-from-source) turns `discard` into OpDemoteToHelperInvocation.
+        // Both features are required of every Vulkan 1.3 device, but must be enabled.
         if v13.maintenance4 == vk::FALSE {
             return Err(VkError::MissingFeature("maintenance4"));
+        }
+        if v13.shader_demote_to_helper_invocation == vk::FALSE {
+            return Err(VkError::MissingFeature("shaderDemoteToHelperInvocation"));
         }
         let queue_family = graphics_compute_queue(&queues).ok_or(VkError::NoDevice)?;
         let sample_rate_shading = features.sample_rate_shading == vk::TRUE;
@@ -313,7 +318,8 @@ impl Context {
         let mut enabled13 = vk::PhysicalDeviceVulkan13Features::default()
             .synchronization2(true)
             .dynamic_rendering(true)
-            .maintenance4(true);
+            .maintenance4(true)
+            .shader_demote_to_helper_invocation(true);
         let mut enabled2 = vk::PhysicalDeviceFeatures2::default()
             .features(enabled)
             .push_next(&mut enabled13);
