@@ -3,7 +3,7 @@
 
 use crate::cpu::curve::{evaluate_samples, Eval};
 use crate::curve::{Curve, CurveKind};
-use crate::shader_types::{CurveDesc, EvalPush, Run};
+use crate::shader_types::{CurveDesc, EvalPush};
 use crate::shaders::{self, Variant};
 use crate::vk::command::submit_and_wait;
 use crate::vk::pipeline::{Interface, Pipeline};
@@ -71,40 +71,6 @@ pub fn pack<'a>(curves: impl IntoIterator<Item = (&'a Curve, u32)>) -> Packed {
         out.total_samples += u64::from(samples);
     }
     out
-}
-
-/// The curves of one kind in a batch, for one dispatch range of `eval.comp`.
-#[derive(Debug, PartialEq)]
-struct KindGroup {
-    kind: u32,
-    runs: Vec<Run>,
-    samples: u32,
-}
-
-/// Groups the batch's curves by kind (in kind order; batch order within a kind), with each
-/// curve's first sample counted within its kind.
-fn kind_groups(descs: &[CurveDesc]) -> Vec<KindGroup> {
-    let mut kinds: Vec<u32> = descs.iter().map(|d| d.kind).collect();
-    kinds.sort_unstable();
-    kinds.dedup();
-    kinds
-        .into_iter()
-        .map(|kind| {
-            let mut g = KindGroup {
-                kind,
-                runs: Vec::new(),
-                samples: 0,
-            };
-            for (i, d) in descs.iter().enumerate().filter(|(_, d)| d.kind == kind) {
-                g.runs.push(Run {
-                    curve: i as u32,
-                    first: g.samples,
-                });
-                g.samples += d.sample_count;
-            }
-            g
-        })
-        .collect()
 }
 
 /// Evaluation results: per curve, per sample, the position and (if asked) derivatives.
@@ -211,7 +177,7 @@ impl<'c> GpuEvaluator<'c> {
             ctx,
             shaders::spirv("eval.comp", variant),
             &Interface {
-                storage_buffers: 4,
+                storage_buffers: 3,
                 stages: vk::ShaderStageFlags::COMPUTE,
                 push_constant_size: std::mem::size_of::<EvalPush>() as u32,
             },
@@ -307,12 +273,9 @@ impl<'c> GpuEvaluator<'c> {
             vk::BufferUsageFlags::TRANSFER_DST,
             MemoryLocation::GpuToCpu,
         )?;
-        let groups = kind_groups(&packed.descs);
-        let runs: Vec<Run> = groups.iter().flat_map(|g| g.runs.iter().copied()).collect();
-        let runs_buffer = Buffer::with_data(ctx, "eval runs", storage, &runs)?;
-        let set = self
-            .pipeline
-            .bind(&[&points, &descs, &runs_buffer, &output])?;
+        let set = self.pipeline.bind(&[&points, &descs, &output])?;
+        let total = packed.total_samples as u32;
+        let groups_total = total.div_ceil(LOCAL_SIZE);
         let per_dispatch = self.max_groups;
         submit_and_wait(ctx, |rec| {
             let write = (
@@ -320,35 +283,24 @@ impl<'c> GpuEvaluator<'c> {
                 vk::AccessFlags2::SHADER_STORAGE_WRITE,
             );
             rec.bind(&self.pipeline, &set);
-            let mut first_run = 0;
-            let mut first_dispatch = true;
-            for kind in &groups {
-                let groups_total = kind.samples.div_ceil(LOCAL_SIZE);
-                let mut group = 0;
-                while group < groups_total {
-                    let n = per_dispatch.min(groups_total - group);
-                    if !first_dispatch {
-                        // Dispatches write disjoint samples, but validation tracks whole
-                        // bindings.
-                        rec.barrier(write, write);
-                    }
-                    first_dispatch = false;
-                    rec.push_constants(
-                        &self.pipeline,
-                        &EvalPush {
-                            kind: kind.kind,
-                            run_first: first_run,
-                            run_count: kind.runs.len() as u32,
-                            sample_base: group * LOCAL_SIZE,
-                            sample_count: kind.samples,
-                            stride: stride as u32,
-                            ..EvalPush::default()
-                        },
-                    );
-                    rec.dispatch(n);
-                    group += n;
+            let mut group = 0;
+            while group < groups_total {
+                let n = per_dispatch.min(groups_total - group);
+                if group > 0 {
+                    // Dispatches write disjoint ranges, but validation tracks whole bindings.
+                    rec.barrier(write, write);
                 }
-                first_run += kind.runs.len() as u32;
+                rec.push_constants(
+                    &self.pipeline,
+                    &EvalPush {
+                        sample_base: group * LOCAL_SIZE,
+                        sample_count: total,
+                        curve_count: packed.descs.len() as u32,
+                        stride: stride as u32,
+                    },
+                );
+                rec.dispatch(n);
+                group += n;
             }
             rec.barrier(
                 write,
@@ -390,30 +342,6 @@ mod tests {
         assert_eq!(
             (d[1].first_sample, d[2].first_sample, d[2].first_point),
             (5, 12, 10)
-        );
-    }
-
-    #[test]
-    fn kind_groups_keep_batch_order_within_a_kind() {
-        let d = |kind, sample_count| CurveDesc {
-            kind,
-            sample_count,
-            ..CurveDesc::default()
-        };
-        let groups = kind_groups(&[d(2, 5), d(0, 3), d(2, 7), d(5, 1)]);
-        let run = |curve, first| Run { curve, first };
-        let group = |kind, runs, samples| KindGroup {
-            kind,
-            runs,
-            samples,
-        };
-        assert_eq!(
-            groups,
-            vec![
-                group(0, vec![run(1, 0)], 3),
-                group(2, vec![run(0, 0), run(2, 5)], 12),
-                group(5, vec![run(3, 0)], 1),
-            ]
         );
     }
 

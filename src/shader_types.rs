@@ -26,27 +26,14 @@ pub struct CurveDesc {
     pub pad1: [f32; 3],
 }
 
-/// Push constants of `glsl/eval.comp`: one dispatch evaluates one curve kind.
+/// Push constants of `glsl/eval.comp`.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct EvalPush {
-    pub kind: u32,
-    pub run_first: u32,
-    pub run_count: u32,
     pub sample_base: u32,
     pub sample_count: u32,
+    pub curve_count: u32,
     pub stride: u32,
-    pub pad0: u32,
-    pub pad1: u32,
-}
-
-/// An entry of the `Runs` buffer of `glsl/eval.comp`: a curve of the dispatch's kind and its
-/// first sample counted within that kind.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
-pub struct Run {
-    pub curve: u32,
-    pub first: u32,
 }
 
 /// Push constants of `glsl/stroke.vert` and `glsl/stroke.frag`.
@@ -80,10 +67,8 @@ mod tests {
 
     #[test]
     fn push_constants() {
-        assert_eq!(size_of::<EvalPush>(), 32);
-        assert_eq!(offset_of!(EvalPush, sample_base), 12);
-        assert_eq!(offset_of!(EvalPush, stride), 20);
-        assert_eq!(size_of::<Run>(), 8);
+        assert_eq!(size_of::<EvalPush>(), 16);
+        assert_eq!(offset_of!(EvalPush, stride), 12);
         assert_eq!(size_of::<StrokePush>(), 80);
         assert_eq!(offset_of!(StrokePush, viewport), 64);
         assert_eq!(offset_of!(StrokePush, curve), 72);
