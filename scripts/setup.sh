@@ -51,8 +51,11 @@ case "${1:-}" in
     ;;
   test)
     export VKCURVES_VALIDATION=1
-    cargo fmt --all -- --check
-    cargo clippy --locked --all-targets -- -D warnings
+    # Lints run where the toolchain has them (rustup's default profile does); the tests always run.
+    if cargo fmt --version >/dev/null 2>&1; then cargo fmt --all -- --check
+    else echo "setup: rustfmt not installed, skipping the format check"; fi
+    if cargo clippy --version >/dev/null 2>&1; then cargo clippy --locked --all-targets -- -D warnings
+    else echo "setup: clippy not installed, skipping lints"; fi
     cargo test --locked
     ;;
   "") ;;
