@@ -47,15 +47,15 @@ pub struct Packed {
     pub total_samples: u64,
 }
 
-/// Packs `(curve, sample count)` pairs. Rendering fields of the descs are left zero.
-pub fn pack<'a>(curves: impl IntoIterator<Item = (&'a Curve, u32)>) -> Packed {
-    let mut out = Packed::default();
-    for (curve, samples) in curves {
-        let first_point = out.points.len() as u32;
-        out.points.extend_from_slice(curve.points());
-        let first_velocity = out.points.len() as u32;
-        out.points.extend_from_slice(curve.velocities());
-        out.descs.push(CurveDesc {
+impl Packed {
+    /// Appends `curve`'s points (then its velocities) and its desc, and returns the desc so a
+    /// caller can fill in the rendering fields.
+    pub fn push_curve(&mut self, curve: &Curve, samples: u32) -> &mut CurveDesc {
+        let first_point = self.points.len() as u32;
+        self.points.extend_from_slice(curve.points());
+        let first_velocity = self.points.len() as u32;
+        self.points.extend_from_slice(curve.velocities());
+        self.push_desc(CurveDesc {
             kind: curve.kind().gpu_id(),
             first_point,
             segments: curve.segments(),
@@ -65,10 +65,36 @@ pub fn pack<'a>(curves: impl IntoIterator<Item = (&'a Curve, u32)>) -> Packed {
                 0
             },
             sample_count: samples,
-            first_sample: out.total_samples as u32,
             ..CurveDesc::default()
+        })
+    }
+
+    /// Appends `points` and a desc drawing them (its `first_point` is set here).
+    pub fn push_points(&mut self, points: &[Vec4], desc: CurveDesc) -> &mut CurveDesc {
+        let first_point = self.points.len() as u32;
+        self.points.extend_from_slice(points);
+        self.push_desc(CurveDesc {
+            first_point,
+            ..desc
+        })
+    }
+
+    fn push_desc(&mut self, desc: CurveDesc) -> &mut CurveDesc {
+        let first_sample = self.total_samples as u32;
+        self.total_samples += u64::from(desc.sample_count);
+        self.descs.push(CurveDesc {
+            first_sample,
+            ..desc
         });
-        out.total_samples += u64::from(samples);
+        self.descs.last_mut().unwrap()
+    }
+}
+
+/// Packs `(curve, sample count)` pairs. Rendering fields of the descs are left zero.
+pub fn pack<'a>(curves: impl IntoIterator<Item = (&'a Curve, u32)>) -> Packed {
+    let mut out = Packed::default();
+    for (curve, samples) in curves {
+        out.push_curve(curve, samples);
     }
     out
 }

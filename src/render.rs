@@ -3,6 +3,7 @@
 //! MSAA color image, resolved, and read back as an [`RgbaImage`].
 
 use crate::curve::Curve;
+use crate::eval::Packed;
 use crate::projection::ortho_vk;
 use crate::scene::{Color, Scene, MAX_CANVAS};
 use crate::shader_types::{CurveDesc, StrokePush, FLAG_DISCS, KIND_POLYLINE};
@@ -79,15 +80,14 @@ const HOLE_COLOR: Color = [1.0, 1.0, 1.0, 1.0];
 /// desc, in drawing order.
 #[derive(Debug, Default)]
 pub struct DrawList {
-    pub points: Vec<Vec4>,
-    pub descs: Vec<CurveDesc>,
+    pub packed: Packed,
     pub vertices: Vec<u32>,
 }
 
 impl DrawList {
-    fn push(&mut self, points: &[Vec4], desc: CurveDesc) {
-        let first_point = self.points.len() as u32;
-        self.points.extend_from_slice(points);
+    /// Six vertices (a quad) per segment between samples, or per sample for discs.
+    fn count_vertices(&mut self) {
+        let desc = self.packed.descs.last().unwrap();
         let n = desc.sample_count;
         let quads = if desc.flags & FLAG_DISCS != 0 {
             n
@@ -95,45 +95,20 @@ impl DrawList {
             n.saturating_sub(1).max(1)
         };
         self.vertices.push(6 * quads);
-        let first_velocity = if desc.first_velocity != 0 {
-            first_point + desc.first_velocity
-        } else {
-            0
-        };
-        self.descs.push(CurveDesc {
-            first_point,
-            first_velocity,
-            ..desc
-        });
     }
 
     fn curve(&mut self, curve: &Curve, samples: u32, color: Color, half_width: f32) {
-        let mut pts = curve.points().to_vec();
-        let first_velocity = if curve.velocities().is_empty() {
-            0
-        } else {
-            pts.len() as u32
-        };
-        pts.extend_from_slice(curve.velocities());
-        self.push(
-            &pts,
-            CurveDesc {
-                kind: curve.kind().gpu_id(),
-                segments: curve.segments(),
-                first_velocity,
-                sample_count: samples,
-                color,
-                half_width,
-                ..CurveDesc::default()
-            },
-        );
+        let desc = self.packed.push_curve(curve, samples);
+        desc.color = color;
+        desc.half_width = half_width;
+        self.count_vertices();
     }
 
     fn polyline(&mut self, points: &[Vec4], color: Color, half_width: f32, discs: bool) {
         if points.is_empty() {
             return;
         }
-        self.push(
+        self.packed.push_points(
             points,
             CurveDesc {
                 kind: KIND_POLYLINE,
@@ -145,6 +120,7 @@ impl DrawList {
                 ..CurveDesc::default()
             },
         );
+        self.count_vertices();
     }
 
     /// Every curve of the scene, each with its overlay if asked: the control polygon under
@@ -326,8 +302,8 @@ impl<'c> Renderer<'c> {
         let extent = vk::Extent2D { width, height };
         let samples = conv::sample_count_flags(msaa).unwrap();
         let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
-        let points = Buffer::with_data(ctx, "stroke points", storage, &list.points)?;
-        let descs = Buffer::with_data(ctx, "stroke curves", storage, &list.descs)?;
+        let points = Buffer::with_data(ctx, "stroke points", storage, &list.packed.points)?;
+        let descs = Buffer::with_data(ctx, "stroke curves", storage, &list.packed.descs)?;
         let set = pipeline.bind(&[&points, &descs])?;
         let color_aspect = vk::ImageAspectFlags::COLOR;
         let resolved = Image::new(
@@ -481,9 +457,9 @@ mod tests {
     fn draw_list_without_and_with_overlay() {
         let s = scene(CUBIC);
         let plain = DrawList::for_scene(&s, &RenderOptions::default());
-        assert_eq!(plain.descs.len(), 1);
+        assert_eq!(plain.packed.descs.len(), 1);
         assert_eq!(plain.vertices, vec![6 * 9]);
-        assert_eq!(plain.descs[0].half_width, 1.5);
+        assert_eq!(plain.packed.descs[0].half_width, 1.5);
         let o = RenderOptions {
             control_polygon: true,
             scale: 2.0,
@@ -491,11 +467,11 @@ mod tests {
         };
         let l = DrawList::for_scene(&s, &o);
         // polygon, curve, handle rings (outer, hole), end points
-        assert_eq!(l.descs.len(), 5);
-        assert_eq!(l.descs[1].half_width, 3.0);
+        assert_eq!(l.packed.descs.len(), 5);
+        assert_eq!(l.packed.descs[1].half_width, 3.0);
         assert_eq!(l.vertices, vec![6 * 3, 6 * 9, 6 * 2, 6 * 2, 6 * 2]);
-        assert_eq!(l.descs[2].flags, FLAG_DISCS);
-        assert_eq!(l.descs[4].first_point, 4 + 4 + 2 + 2);
+        assert_eq!(l.packed.descs[2].flags, FLAG_DISCS);
+        assert_eq!(l.packed.descs[4].first_point, 4 + 4 + 2 + 2);
     }
 
     #[test]

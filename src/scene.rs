@@ -323,7 +323,6 @@ impl Scene {
         raw: Spanned<RawCurve>,
         default_samples: u32,
     ) -> Result<SceneCurve, SceneError> {
-        let table_span = raw.span();
         let raw = raw.into_inner();
         let here = Some(index);
         let kind = CurveKind::from_name(raw.kind.get_ref()).ok_or_else(|| {
@@ -401,7 +400,6 @@ impl Scene {
             None => default_samples,
             Some(s) => sample_count(cx, s, here)?,
         };
-        let _ = table_span;
         Ok(SceneCurve {
             curve,
             color,
