@@ -149,38 +149,21 @@ fn main() {
 
 fn run(cli: Cli) -> Result<i32> {
     let options = context_options(cli.device);
-    if let Command::Compare {
-        expected,
-        actual,
-        threshold,
-        budget,
-        diff,
-    } = &cli.command
-    {
-        return compare(
-            expected,
-            actual,
-            Threshold {
-                tolerance: *threshold,
-                budget: *budget,
-            },
-            diff.as_deref(),
-        );
-    }
+    let done = |r: Result<()>| r.map(|()| 0);
     match cli.command {
         Command::Eval {
             scene,
             samples,
             backend,
             derivatives,
-        } => eval(&options, &scene, samples, backend, derivatives),
+        } => done(eval(&options, &scene, samples, backend, derivatives)),
         Command::Render {
             scene,
             output,
             msaa,
             scale,
             control_polygon,
-        } => render(
+        } => done(render(
             &options,
             &scene,
             &output,
@@ -190,11 +173,24 @@ fn run(cli: Cli) -> Result<i32> {
                 control_polygon,
                 variant: Variant::Fixed,
             },
+        )),
+        Command::Compare {
+            expected,
+            actual,
+            threshold,
+            budget,
+            diff,
+        } => compare(
+            &expected,
+            &actual,
+            Threshold {
+                tolerance: threshold,
+                budget,
+            },
+            diff.as_deref(),
         ),
-        Command::Info => info(&options),
-        Command::Compare { .. } => unreachable!("handled above"),
+        Command::Info => done(info(&options)),
     }
-    .map(|()| 0)
 }
 
 fn compare(

@@ -46,7 +46,7 @@ impl<'c> Buffer<'c> {
                 return Err(e.into());
             }
         };
-        let mut buffer = Buffer {
+        let buffer = Buffer {
             ctx,
             raw,
             allocation: Some(allocation),
@@ -56,7 +56,6 @@ impl<'c> Buffer<'c> {
         // SAFETY: memory from the allocator satisfies the buffer's requirements.
         unsafe { device.bind_buffer_memory(raw, a.memory(), a.offset()) }
             .check("vkBindBufferMemory")?;
-        buffer.size = size;
         Ok(buffer)
     }
 

@@ -62,7 +62,7 @@ fn msaa1() -> RenderOptions {
 }
 
 fn cases() -> Vec<Case> {
-    let std = |name, scene| Case {
+    let case = |name, scene| Case {
         name,
         scene,
         options: RenderOptions::default(),
@@ -70,12 +70,12 @@ fn cases() -> Vec<Case> {
         why: STANDARD_WHY,
     };
     vec![
-        std("all-kinds", "examples/all-kinds.toml"),
-        std("fig-4-13-line", "examples/fig-4-13-line.toml"),
-        std("fig-4-14-quadratic", "examples/fig-4-14-quadratic.toml"),
-        std("fig-4-15-cubic", "examples/fig-4-15-cubic.toml"),
-        std("fig-4-16-spline", "examples/fig-4-16-spline.toml"),
-        std("hermite", "examples/hermite.toml"),
+        case("all-kinds", "examples/all-kinds.toml"),
+        case("fig-4-13-line", "examples/fig-4-13-line.toml"),
+        case("fig-4-14-quadratic", "examples/fig-4-14-quadratic.toml"),
+        case("fig-4-15-cubic", "examples/fig-4-15-cubic.toml"),
+        case("fig-4-16-spline", "examples/fig-4-16-spline.toml"),
+        case("hermite", "examples/hermite.toml"),
         Case {
             // Half size keeps the reference small (18 KB at full size).
             options: RenderOptions {
@@ -83,29 +83,29 @@ fn cases() -> Vec<Case> {
                 scale: 0.5,
                 ..RenderOptions::default()
             },
-            ..std("all-kinds-control-polygon", "examples/all-kinds.toml")
+            ..case("all-kinds-control-polygon", "examples/all-kinds.toml")
         },
-        std("kind-line", "tests/golden/scenes/kind-line.toml"),
-        std("kind-quadratic", "tests/golden/scenes/kind-quadratic.toml"),
-        std("kind-cubic", "tests/golden/scenes/kind-cubic.toml"),
-        std("kind-quintic", "tests/golden/scenes/kind-quintic.toml"),
-        std(
+        case("kind-line", "tests/golden/scenes/kind-line.toml"),
+        case("kind-quadratic", "tests/golden/scenes/kind-quadratic.toml"),
+        case("kind-cubic", "tests/golden/scenes/kind-cubic.toml"),
+        case("kind-quintic", "tests/golden/scenes/kind-quintic.toml"),
+        case(
             "kind-bezier-spline",
             "tests/golden/scenes/kind-bezier-spline.toml",
         ),
-        std("kind-hermite", "tests/golden/scenes/kind-hermite.toml"),
-        std("widths", "tests/golden/scenes/widths.toml"),
+        case("kind-hermite", "tests/golden/scenes/kind-hermite.toml"),
+        case("widths", "tests/golden/scenes/widths.toml"),
         Case {
             options: msaa1(),
             threshold: ALIASED,
             why: ALIASED_WHY,
-            ..std("widths-msaa1", "tests/golden/scenes/widths.toml")
+            ..case("widths-msaa1", "tests/golden/scenes/widths.toml")
         },
-        std("orientation", "tests/golden/scenes/orientation.toml"),
-        std("degenerate", "tests/golden/scenes/degenerate.toml"),
-        std("points-3d", "tests/golden/scenes/points-3d.toml"),
-        std("view-offset", "tests/golden/scenes/view-offset.toml"),
-        std("translucent", "tests/golden/scenes/translucent.toml"),
+        case("orientation", "tests/golden/scenes/orientation.toml"),
+        case("degenerate", "tests/golden/scenes/degenerate.toml"),
+        case("points-3d", "tests/golden/scenes/points-3d.toml"),
+        case("view-offset", "tests/golden/scenes/view-offset.toml"),
+        case("translucent", "tests/golden/scenes/translucent.toml"),
         Case {
             options: RenderOptions {
                 scale: 0.5,
@@ -113,7 +113,7 @@ fn cases() -> Vec<Case> {
             },
             threshold: ALIASED,
             why: ALIASED_WHY,
-            ..std(
+            ..case(
                 "fig-4-16-spline-half-msaa1",
                 "examples/fig-4-16-spline.toml",
             )
