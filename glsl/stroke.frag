@@ -1,25 +1,66 @@
 #version 460
-// Keeps the samples within half the stroke width of the segment (a capsule: round ends).
-// Runs per sample under MSAA (sample shading), so coverage is exact at every sample position;
-// the stencil test lets each sample take a curve's color once, so translucent strokes do not
-// darken where capsules overlap.
+// Keeps the pixels (or MSAA samples) within half the stroke width of the segment: a capsule
+// with round ends. Each curve has its own depth, written here, and the depth test is LESS with
+// later curves nearer: the first fragment of a curve at a pixel (or sample) wins and the
+// curve's other capsules there fail the test, so a translucent stroke blends once per curve
+// even where its capsules overlap, and all curves go in one draw.
+//
+// Because the first fragment wins, its coverage must be the stroke's, not its own capsule's:
+// near a join the neighbouring capsule may cover a pixel more. So the distance is the least to
+// this segment and its two neighbours, which is the stroke's wherever a pixel's nearest
+// segment is one of those three. Where segments are much shorter than the stroke is wide
+// (cusps of thick strokes), a farther capsule's edge can reach a pixel first: see the depth
+// rule at the end for how opaque curves recover.
+
+layout(constant_id = 1) const bool ANALYTIC = true;
 
 layout(location = 0) sample in vec2 v_pixel;
-layout(location = 1) flat in vec2 v_a;
-layout(location = 2) flat in vec2 v_b;
+layout(location = 1) flat in vec4 v_segment;    // a.xy, b.xy
+layout(location = 2) flat in vec4 v_neighbours; // prev.xy, next.xy
 layout(location = 3) flat in vec4 v_color;
-layout(location = 4) flat in float v_radius;
+layout(location = 4) flat in vec2 v_radius_depth;
 
 layout(location = 0) out vec4 out_color;
 
+// Distance from p to the segment a-b (a point when a == b).
+float segment_distance(vec2 p, vec2 a, vec2 b)
+{
+    vec2 pa = p - a;
+    vec2 ba = b - a;
+    float h = clamp(dot(pa, ba) / max(dot(ba, ba), 1e-12), 0.0, 1.0);
+    return length(pa - ba * h);
+}
+
 void main()
 {
-    vec2 pa = v_pixel - v_a;
-    vec2 ba = v_b - v_a;
-    float h = clamp(dot(pa, ba) / max(dot(ba, ba), 1e-12), 0.0, 1.0);
-    if (length(pa - ba * h) > v_radius) {
-        discard;
+    vec2 a = v_segment.xy, b = v_segment.zw;
+    float d = min(segment_distance(v_pixel, a, b),
+                  min(segment_distance(v_pixel, v_neighbours.xy, a),
+                      segment_distance(v_pixel, b, v_neighbours.zw)));
+    float r = v_radius_depth.x;
+    float coverage;
+    if (ANALYTIC) {
+        // The share of a one-pixel box, across the edge, that the band of half-width r at
+        // distance d covers: 1 inside, 1/2 on the edge, 0 half a pixel outside. Exact for a
+        // straight edge crossing the pixel perpendicular to an axis, close to it otherwise.
+        coverage = clamp(min(d + r, 0.5) - max(d - r, -0.5), 0.0, 1.0);
+        if (coverage <= 0.0) {
+            discard;
+        }
+    } else {
+        if (d > r) {
+            discard;
+        }
+        coverage = 1.0;
     }
     // Premultiplied alpha: blending is ONE, ONE_MINUS_SRC_ALPHA.
-    out_color = vec4(v_color.rgb * v_color.a, v_color.a);
+    float alpha = v_color.a * coverage;
+    out_color = vec4(v_color.rgb * alpha, alpha);
+    // An opaque curve's fragment also passes where it covers a pixel more than the curve's
+    // earlier fragments did: its depth sits up to 255 steps of 2^-24 below the curve's (curves
+    // are 2^-16 apart). Over an opaque stroke of the same color, blending again only raises
+    // coverage, so partial edges of short capsules cannot leave holes. Translucent curves keep
+    // the first fragment, so they blend once.
+    float level = (ANALYTIC && v_color.a == 1.0) ? round(coverage * 255.0) : 0.0;
+    gl_FragDepth = v_radius_depth.y - level * (1.0 / 16777216.0);
 }

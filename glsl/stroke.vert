@@ -1,72 +1,106 @@
 #version 460
-// Strokes a curve in the vertex stage: no vertex buffer. Vertex 6s..6s+5 is a quad around
-// the capsule of segment s, from sample s to sample s + 1, both evaluated here with the same
-// curve library as the compute path. The fragment shader keeps the pixels within half the
-// stroke width of the segment, so the union of capsules is the polyline's exact stroke with
-// round joins and round caps, and zero-length segments (coincident points, cusps) become
-// discs instead of NaNs.
+// Strokes curves as chains of capsules, one quad per segment between consecutive samples; no
+// vertex buffer. The fragment shader keeps the pixels within half the stroke width of the
+// segment, so the union of capsules is the polyline's exact stroke with round joins and caps,
+// and zero-length segments (coincident points, cusps) become discs instead of NaNs.
+//
+// Two ways to get the samples (specialization constant EVAL_IN_VERTEX):
+// * false (the default path): eval.comp has evaluated every curve's samples in pixels, in draw
+//   order, each tagged with its curve; vertex 6g..6g+5 is the quad from sample g to sample g+1
+//   (nothing where g is a curve's last sample). One draw covers every curve.
+// * true: one draw per curve (push constant `curve`) and this shader evaluates samples s and
+//   s + 1 itself with the curve library: the book's "curves in the vertex shader".
 // Keep the push constants in sync with src/shader_types.rs (StrokePush).
 
-layout(std430, set = 0, binding = 0) readonly buffer Points { vec4 points[]; };
+layout(constant_id = 0) const bool EVAL_IN_VERTEX = false;
+// Analytic coverage at one sample per pixel (true) or exact coverage per MSAA sample (false).
+layout(constant_id = 1) const bool ANALYTIC = true;
+
+layout(set = 0, binding = 0) uniform samplerBuffer points;
+layout(set = 0, binding = 1) uniform usamplerBuffer curves;
+// EVAL_IN_VERTEX false: eval.comp's output, (pixel x, pixel y, depth, curve index bits).
+layout(set = 0, binding = 2) uniform samplerBuffer samples;
 
 vec4 curve_point(int index)
 {
-    return points[index];
+    return texelFetch(points, index);
 }
 
 #include "curve.glsl"
-
-layout(std430, set = 0, binding = 1) readonly buffer Curves { CurveDesc curves[]; };
+#include "stroke.glsl"
 
 layout(push_constant) uniform StrokePush {
     mat4 clip_from_world;
     vec2 viewport;
-    uint curve;
-    uint pad0;
+    uint curve;         // EVAL_IN_VERTEX: the curve this draw strokes
+    uint sample_total;  // otherwise: samples in the `samples` buffer
 } pc;
 
-// Renderer-only kinds and flags. Keep in sync with src/shader_types.rs.
-const uint KIND_POLYLINE = 6u;     // sample i is control point i itself
-const uint FLAG_DISCS = 1u;        // one disc per sample instead of segments between them
-
+// Packed into few vec4s: lavapipe stores every input of every triangle while binning, so
+// each one costs memory and time in proportion to the triangle count.
 layout(location = 0) out vec2 v_pixel;
-layout(location = 1) flat out vec2 v_a;
-layout(location = 2) flat out vec2 v_b;
+layout(location = 1) flat out vec4 v_segment;    // a.xy, b.xy
+// The neighbouring segments' far ends (equal to a / b at a curve's ends).
+layout(location = 2) flat out vec4 v_neighbours; // prev.xy, next.xy
 layout(location = 3) flat out vec4 v_color;
-layout(location = 4) flat out float v_radius;
+layout(location = 4) flat out vec2 v_radius_depth;
 
-// Sample i of the curve in pixels (y down) and its depth.
-vec3 sample_pixel(CurveDesc c, uint i)
+vec3 evaluate_pixel(CurveDesc c, uint i)
 {
-    vec4 p;
-    if (c.kind == KIND_POLYLINE) {
-        p = curve_point(int(c.first_point + i));
-    } else {
-        vec4 d1, d2;
-        evaluate_curve(c, sample_param(i, c.sample_count), p, d1, d2);
-    }
-    vec4 clip = pc.clip_from_world * p;
-    vec3 ndc = clip.xyz / clip.w;
-    return vec3((ndc.xy * 0.5 + 0.5) * pc.viewport, ndc.z);
+    vec4 p, d1, d2;
+    evaluate_curve(c.kind, c, i, sample_param(i, c.sample_count), p, d1, d2);
+    return pixel_from_world(pc.clip_from_world, pc.viewport, p);
 }
 
 void main()
 {
-    CurveDesc c = curves[pc.curve];
-    uint seg = uint(gl_VertexIndex) / 6u;
+    uint quad_index = uint(gl_VertexIndex) / 6u;
     uint corner = uint(gl_VertexIndex) % 6u;
-    uint last = c.sample_count - 1u;
-    uint i0 = min(seg, last);
-    uint i1 = (c.flags & FLAG_DISCS) != 0u ? i0 : min(seg + 1u, last);
-    vec3 a = sample_pixel(c, i0);
-    vec3 b = sample_pixel(c, i1);
+    uint id;
+    vec3 a, b;
+    vec2 prev, next;
+    bool draw = true;
+    if (EVAL_IN_VERTEX) {
+        id = pc.curve;
+        CurveDesc c = load_curve(id);
+        uint last = c.sample_count - 1u;
+        uint i0 = min(quad_index, last);
+        bool discs = (c.flags & FLAG_DISCS) != 0u;
+        uint i1 = discs ? i0 : min(quad_index + 1u, last);
+        a = evaluate_pixel(c, i0);
+        b = i1 == i0 ? a : evaluate_pixel(c, i1);
+        prev = discs || i0 == 0u ? a.xy : evaluate_pixel(c, i0 - 1u).xy;
+        next = discs || i1 == last ? b.xy : evaluate_pixel(c, i1 + 1u).xy;
+    } else {
+        uint n = pc.sample_total;
+        vec4 sa = texelFetch(samples, int(quad_index));
+        id = floatBitsToUint(sa.w);
+        CurveDesc c = load_curve(id);
+        a = sa.xyz;
+        b = a;
+        prev = a.xy;
+        next = a.xy;
+        if ((c.flags & FLAG_DISCS) == 0u && c.sample_count > 1u) {
+            vec4 sb = texelFetch(samples, int(min(quad_index + 1u, n - 1u)));
+            // A curve's last sample starts no segment.
+            draw = quad_index + 1u < n && floatBitsToUint(sb.w) == id;
+            b = sb.xyz;
+            vec4 sp = texelFetch(samples, int(max(quad_index, 1u) - 1u));
+            vec4 sn = texelFetch(samples, int(min(quad_index + 2u, n - 1u)));
+            prev = quad_index > 0u && floatBitsToUint(sp.w) == id ? sp.xy : a.xy;
+            next = quad_index + 2u < n && floatBitsToUint(sn.w) == id ? sn.xy : b.xy;
+        }
+    }
+    uvec4 style = texelFetch(curves, int(4u * id + 3u));
+    float half_width = uintBitsToFloat(style.x);
 
     vec2 chord = b.xy - a.xy;
     float len = length(chord);
     vec2 T = len > 1e-6 ? chord / len : vec2(1.0, 0.0);
     vec2 N = vec2(-T.y, T.x);
-    // One pixel of margin so every covered sample position lies inside the quad.
-    float R = c.half_width + 1.0;
+    // Margin so every pixel center (analytic: coverage reaches 0 half a pixel out) or MSAA
+    // sample position that can be covered lies inside the quad.
+    float R = half_width + (ANALYTIC ? 0.5 : 1.0);
     // Corners: 0 = start, right side; 1 = end, right; 2 = end, left; 3 = start, left.
     const uint quad[6] = uint[6](0u, 1u, 2u, 0u, 2u, 3u);
     uint q = quad[corner];
@@ -76,9 +110,11 @@ void main()
     vec2 pixel = base.xy + T * (at_end ? R : -R) + N * (side * R);
 
     v_pixel = pixel;
-    v_a = a.xy;
-    v_b = b.xy;
-    v_color = c.color;
-    v_radius = c.half_width;
-    gl_Position = vec4(pixel / pc.viewport * 2.0 - 1.0, base.z, 1.0);
+    v_segment = vec4(a.xy, b.xy);
+    v_neighbours = vec4(prev, next);
+    v_color = uintBitsToFloat(texelFetch(curves, int(4u * id + 2u)));
+    v_radius_depth = vec2(half_width, uintBitsToFloat(style.y));
+    // A skipped quad collapses to a point: no fragments. The point is inside the view volume,
+    // since a primitive that needs clipping sends lavapipe down its slow path.
+    gl_Position = draw ? vec4(pixel / pc.viewport * 2.0 - 1.0, base.z, 1.0) : vec4(0.0, 0.0, 0.5, 1.0);
 }

@@ -1,25 +1,32 @@
 //! Evaluating a batch of curves at many parameters: on the GPU with `glsl/eval.comp`, or on
-//! the CPU with [`crate::cpu`]. Both return the same [`Samples`] layout.
+//! the CPU with [`crate::cpu`]. Both return the same [`Samples`] layout; GPU results are read
+//! in place from the memory the shader wrote, without a copy where the device allows it.
 
 use crate::cpu::curve::{evaluate_samples, Eval};
 use crate::curve::{Curve, CurveKind};
-use crate::shader_types::{CurveDesc, EvalPush};
+use crate::shader_types::{eval_spec, CurveDesc, EvalPush, ScheduleEntry, KIND_POLYLINE};
 use crate::shaders::{self, Variant};
-use crate::vk::command::submit_and_wait;
-use crate::vk::pipeline::{Interface, Pipeline};
+use crate::vk::command::{submit_and_wait, Recorder, Scope};
+use crate::vk::pipeline::{BindingKind, DescriptorSet, Interface, Pipeline, Resource};
 use crate::vk::{Buffer, Context, VkError};
 use ash::vk;
 use glam::Vec4;
 use gpu_allocator::MemoryLocation;
+use std::sync::OnceLock;
 use thiserror::Error;
 
 /// Most samples one curve may be evaluated at.
 pub const MAX_SAMPLES: u32 = 1 << 20;
 
-/// Invocations per workgroup of `eval.comp` (its `local_size_x`).
-const LOCAL_SIZE: u32 = 64;
+/// Invocations per workgroup of `eval.comp` (its `local_size_x`), where the device allows.
+const LOCAL_SIZE: u32 = 256;
+
+/// GPU kind ids `eval.comp` has a pipeline for: the six curve kinds and the renderer's
+/// polylines.
+const KINDS: usize = KIND_POLYLINE as usize + 1;
 
 #[derive(Debug, Error)]
+#[non_exhaustive]
 pub enum EvalError {
     #[error("curve {curve}: sample count must be 1 to {MAX_SAMPLES}, got {got}")]
     SampleCount { curve: usize, got: u32 },
@@ -90,6 +97,54 @@ impl Packed {
     }
 }
 
+impl Packed {
+    /// The curves grouped by kind for `eval.comp`: one dispatch per kind, so each pipeline
+    /// runs one kind's code. Within a kind, curves keep their order.
+    pub fn schedule(&self) -> Schedule {
+        let mut entries = Vec::with_capacity(self.descs.len());
+        let mut groups = Vec::new();
+        for kind in 0..KINDS as u32 {
+            let entry_base = entries.len() as u32;
+            let mut samples = 0u32;
+            for (i, d) in self.descs.iter().enumerate() {
+                if d.kind == kind {
+                    entries.push(ScheduleEntry {
+                        first_sample: samples,
+                        curve: i as u32,
+                    });
+                    samples += d.sample_count;
+                }
+            }
+            let entry_count = entries.len() as u32 - entry_base;
+            if entry_count > 0 {
+                groups.push(KindGroup {
+                    kind,
+                    entry_base,
+                    entry_count,
+                    samples,
+                });
+            }
+        }
+        Schedule { entries, groups }
+    }
+}
+
+/// [`Packed::schedule`]: the `schedule` texel buffer's entries and one group per kind.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Schedule {
+    pub entries: Vec<ScheduleEntry>,
+    pub groups: Vec<KindGroup>,
+}
+
+/// The curves of one kind: `entries[entry_base..entry_base + entry_count]`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct KindGroup {
+    pub kind: u32,
+    pub entry_base: u32,
+    pub entry_count: u32,
+    pub samples: u32,
+}
+
 /// Packs `(curve, sample count)` pairs. Rendering fields of the descs are left zero.
 pub fn pack<'a>(curves: impl IntoIterator<Item = (&'a Curve, u32)>) -> Packed {
     let mut out = Packed::default();
@@ -99,16 +154,23 @@ pub fn pack<'a>(curves: impl IntoIterator<Item = (&'a Curve, u32)>) -> Packed {
     out
 }
 
-/// Evaluation results: per curve, per sample, the position and (if asked) derivatives.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Samples {
-    stride: usize,
-    first: Vec<usize>,
-    counts: Vec<u32>,
-    data: Vec<Vec4>,
+/// Where evaluation results live: a vector (CPU backend) or the mapped GPU buffer the
+/// shader wrote (or the staging copy, on devices without unified memory).
+enum Values<'c> {
+    Host(Vec<Vec4>),
+    Mapped(Buffer<'c>),
 }
 
-impl Samples {
+/// Evaluation results: per curve, per sample, the position and (if asked) derivatives.
+pub struct Samples<'c> {
+    stride: usize,
+    /// Per curve, the index of its first value in [`Samples::values`].
+    first: Vec<usize>,
+    counts: Vec<u32>,
+    values: Values<'c>,
+}
+
+impl Samples<'_> {
     pub fn curve_count(&self) -> usize {
         self.counts.len()
     }
@@ -121,22 +183,56 @@ impl Samples {
         self.stride == 3
     }
 
+    /// Every value, without a copy: per sample its position, then (with derivatives) the first
+    /// and second derivative. Curves follow each other in batch order, possibly with unused
+    /// values between them where a device aligns buffer ranges; [`Samples::curve`] gives one
+    /// curve's values alone.
+    pub fn values(&self) -> &[Vec4] {
+        match &self.values {
+            Values::Host(v) => v,
+            Values::Mapped(b) => b.mapped_as::<Vec4>(),
+        }
+    }
+
+    /// The values of `curve`: `sample_count * (1 or 3)` of them.
+    pub fn curve(&self, curve: usize) -> &[Vec4] {
+        let at = self.first[curve];
+        &self.values()[at..at + self.counts[curve] as usize * self.stride]
+    }
+
     /// Sample `i` of `curve`; derivatives are zero unless the batch was evaluated with them.
     pub fn get(&self, curve: usize, i: u32) -> Eval<Vec4> {
-        let at = (self.first[curve] + i as usize) * self.stride;
+        let v = &self.curve(curve)[i as usize * self.stride..];
         if self.stride == 3 {
             Eval {
-                p: self.data[at],
-                d1: self.data[at + 1],
-                d2: self.data[at + 2],
+                p: v[0],
+                d1: v[1],
+                d2: v[2],
             }
         } else {
             Eval {
-                p: self.data[at],
+                p: v[0],
                 d1: Vec4::ZERO,
                 d2: Vec4::ZERO,
             }
         }
+    }
+}
+
+impl PartialEq for Samples<'_> {
+    fn eq(&self, other: &Self) -> bool {
+        self.stride == other.stride
+            && self.counts == other.counts
+            && (0..self.curve_count()).all(|c| self.curve(c) == other.curve(c))
+    }
+}
+
+impl std::fmt::Debug for Samples<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Samples")
+            .field("stride", &self.stride)
+            .field("counts", &self.counts)
+            .finish_non_exhaustive()
     }
 }
 
@@ -152,26 +248,18 @@ fn check_batch(curves: &[(&Curve, u32)]) -> Result<(), EvalError> {
     Ok(())
 }
 
-fn layout(curves: &[(&Curve, u32)], derivatives: bool) -> (usize, Vec<usize>, Vec<u32>) {
-    let counts: Vec<u32> = curves.iter().map(|&(_, n)| n).collect();
-    let first = counts
-        .iter()
-        .scan(0usize, |acc, &n| {
-            let f = *acc;
-            *acc += n as usize;
-            Some(f)
-        })
-        .collect();
-    (if derivatives { 3 } else { 1 }, first, counts)
-}
-
 /// Evaluates the batch on the CPU with the f32 reference.
-pub fn evaluate_cpu(curves: &[(&Curve, u32)], derivatives: bool) -> Result<Samples, EvalError> {
+pub fn evaluate_cpu(
+    curves: &[(&Curve, u32)],
+    derivatives: bool,
+) -> Result<Samples<'static>, EvalError> {
     check_batch(curves)?;
-    let (stride, first, counts) = layout(curves, derivatives);
-    let total: usize = counts.iter().map(|&n| n as usize).sum();
+    let stride = if derivatives { 3 } else { 1 };
+    let total: usize = curves.iter().map(|&(_, n)| n as usize).sum();
     let mut data = Vec::with_capacity(total * stride);
+    let mut first = Vec::with_capacity(curves.len());
     for &(curve, n) in curves {
+        first.push(data.len());
         for (_, e) in evaluate_samples(curve, n) {
             data.push(e.p);
             if derivatives {
@@ -183,36 +271,220 @@ pub fn evaluate_cpu(curves: &[(&Curve, u32)], derivatives: bool) -> Result<Sampl
     Ok(Samples {
         stride,
         first,
-        counts,
-        data,
+        counts: curves.iter().map(|&(_, n)| n).collect(),
+        values: Values::Host(data),
     })
+}
+
+/// How results reach host memory.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Readback {
+    /// The shader writes into host-visible memory the caller reads in place (devices with
+    /// [`Context::unified_memory`], like lavapipe).
+    Direct,
+    /// The shader writes device-local memory, copied into a host buffer afterwards.
+    Copy,
+}
+
+/// `eval.comp` with its pipelines (one per kind and output, made at first use), shared by
+/// [`GpuEvaluator`] and the renderer's compute pass.
+pub(crate) struct EvalKernel<'c> {
+    ctx: &'c Context,
+    variant: Variant,
+    local_size: u32,
+    max_groups: u32,
+    pipelines: [[OnceLock<Pipeline<'c>>; 3]; KINDS],
+}
+
+/// Compute-shader writes to the sample buffer, one side of a barrier.
+pub(crate) const SHADER_WRITE: Scope = (
+    vk::PipelineStageFlags2::COMPUTE_SHADER,
+    vk::AccessFlags2::SHADER_STORAGE_WRITE,
+);
+
+/// The buffers `eval.comp` reads, for one packed batch.
+pub(crate) struct KernelInputs<'c> {
+    points: Buffer<'c>,
+    curves: Buffer<'c>,
+    schedule: Buffer<'c>,
+    pub(crate) groups: Vec<KindGroup>,
+}
+
+impl<'c> KernelInputs<'c> {
+    pub(crate) fn new(ctx: &'c Context, packed: &Packed) -> Result<Self, VkError> {
+        let usage = vk::BufferUsageFlags::UNIFORM_TEXEL_BUFFER;
+        let schedule = packed.schedule();
+        // A texel view may not be empty; a scene without curves still binds one point.
+        let points: &[Vec4] = if packed.points.is_empty() {
+            &[Vec4::ZERO]
+        } else {
+            &packed.points
+        };
+        Ok(KernelInputs {
+            points: Buffer::with_data(ctx, "eval points", usage, points)?,
+            curves: Buffer::with_data(ctx, "eval curves", usage, &packed.descs)?,
+            schedule: Buffer::with_data(ctx, "eval schedule", usage, &schedule.entries)?,
+            groups: schedule.groups,
+        })
+    }
+}
+
+/// Texel views of [`KernelInputs`]: points (RGBA32F), curves (RGBA32UI), schedule (RG32UI).
+pub(crate) fn texel_views<'a>(
+    inputs: &'a KernelInputs<'_>,
+    packed: &Packed,
+) -> Result<[crate::vk::buffer::TexelView<'a>; 3], VkError> {
+    let points = (packed.points.len().max(1) * 16) as u64;
+    let curves = (packed.descs.len() * std::mem::size_of::<CurveDesc>()) as u64;
+    let schedule = (packed.descs.len() * std::mem::size_of::<ScheduleEntry>()) as u64;
+    Ok([
+        inputs
+            .points
+            .texel_view(vk::Format::R32G32B32A32_SFLOAT, 0, points)?,
+        inputs
+            .curves
+            .texel_view(vk::Format::R32G32B32A32_UINT, 0, curves)?,
+        inputs
+            .schedule
+            .texel_view(vk::Format::R32G32_UINT, 0, schedule)?,
+    ])
+}
+
+impl<'c> EvalKernel<'c> {
+    pub(crate) fn new(ctx: &'c Context, variant: Variant) -> Self {
+        let l = ctx.limits();
+        EvalKernel {
+            ctx,
+            variant,
+            local_size: LOCAL_SIZE
+                .min(l.max_compute_work_group_size[0])
+                .min(l.max_compute_work_group_invocations),
+            max_groups: l.max_compute_work_group_count[0],
+            pipelines: Default::default(),
+        }
+    }
+
+    fn interface() -> Interface<'static> {
+        Interface {
+            bindings: &[
+                BindingKind::UniformTexelBuffer,
+                BindingKind::UniformTexelBuffer,
+                BindingKind::UniformTexelBuffer,
+                BindingKind::StorageBuffer,
+            ],
+            stages: vk::ShaderStageFlags::COMPUTE,
+            push_constant_size: std::mem::size_of::<EvalPush>() as u32,
+        }
+    }
+
+    /// The pipeline for `kind` writing `output` (an `eval_spec::OUTPUT_*`), made at first use.
+    fn pipeline(&self, kind: u32, output: u32) -> Result<&Pipeline<'c>, VkError> {
+        let cell = &self.pipelines[kind as usize][output as usize];
+        if let Some(p) = cell.get() {
+            return Ok(p);
+        }
+        let p = Pipeline::compute(
+            self.ctx,
+            shaders::spirv("eval.comp", self.variant),
+            &[
+                (eval_spec::LOCAL_SIZE, self.local_size),
+                (eval_spec::KIND, kind),
+                (eval_spec::OUTPUT, output),
+            ],
+            &Self::interface(),
+        )?;
+        // Another thread may have made it meanwhile; either is fine.
+        let _ = cell.set(p);
+        Ok(cell.get().expect("set above"))
+    }
+
+    /// Makes the pipelines `groups` need, so that recording cannot fail.
+    pub(crate) fn prepare(&self, groups: &[KindGroup], output: u32) -> Result<(), VkError> {
+        for g in groups {
+            self.pipeline(g.kind, output)?;
+        }
+        Ok(())
+    }
+
+    /// A descriptor set for the kernel: the inputs and `output` as the samples buffer.
+    pub(crate) fn bind(
+        &self,
+        views: &[crate::vk::buffer::TexelView<'_>; 3],
+        output: Resource<'_>,
+    ) -> Result<DescriptorSet<'c>, VkError> {
+        // Any kind's pipeline will do: all share one set layout.
+        self.pipeline(KIND_POLYLINE, eval_spec::OUTPUT_POSITIONS)?
+            .bind(&[
+                Resource::Texel(&views[0]),
+                Resource::Texel(&views[1]),
+                Resource::Texel(&views[2]),
+                output,
+            ])
+    }
+
+    /// Records one dispatch per kind group (split at the device's workgroup-count limit),
+    /// with barriers between them. [`EvalKernel::prepare`] must have been called for `groups`.
+    pub(crate) fn record(
+        &self,
+        rec: &Recorder<'_>,
+        set: &DescriptorSet<'_>,
+        groups: &[KindGroup],
+        output: u32,
+        push: EvalPush,
+    ) {
+        let mut first = true;
+        for g in groups {
+            let pipeline = self
+                .pipeline(g.kind, output)
+                .expect("EvalKernel::prepare made it");
+            rec.bind(pipeline, set);
+            let groups_total = g.samples.div_ceil(self.local_size);
+            let mut group = 0;
+            while group < groups_total {
+                let n = self.max_groups.min(groups_total - group);
+                if !first {
+                    // Dispatches write disjoint ranges, but validation tracks whole bindings.
+                    rec.barrier(SHADER_WRITE, SHADER_WRITE);
+                }
+                first = false;
+                rec.push_constants(
+                    pipeline,
+                    &EvalPush {
+                        entry_base: g.entry_base,
+                        entry_count: g.entry_count,
+                        sample_base: group * self.local_size,
+                        sample_count: g.samples,
+                        ..push
+                    },
+                );
+                rec.dispatch(n);
+                group += n;
+            }
+        }
+    }
 }
 
 /// Runs `glsl/eval.comp`. Reusable: create once, evaluate many batches.
 pub struct GpuEvaluator<'c> {
     ctx: &'c Context,
-    pipeline: Pipeline<'c>,
-    max_groups: u32,
+    kernel: EvalKernel<'c>,
     max_chunk_bytes: u64,
+    readback: Readback,
 }
 
 impl<'c> GpuEvaluator<'c> {
     /// The evaluator for `variant` ([`Variant::Fixed`] unless you want the book's bug).
+    /// Pipelines are made at first use, one per curve kind in a batch.
     pub fn new(ctx: &'c Context, variant: Variant) -> Result<Self, VkError> {
-        let pipeline = Pipeline::compute(
-            ctx,
-            shaders::spirv("eval.comp", variant),
-            &Interface {
-                storage_buffers: 3,
-                stages: vk::ShaderStageFlags::COMPUTE,
-                push_constant_size: std::mem::size_of::<EvalPush>() as u32,
-            },
-        )?;
         Ok(GpuEvaluator {
             ctx,
-            pipeline,
-            max_groups: ctx.limits().max_compute_work_group_count[0],
+            kernel: EvalKernel::new(ctx, variant),
             max_chunk_bytes: u64::from(ctx.limits().max_storage_buffer_range),
+            readback: if ctx.unified_memory() {
+                Readback::Direct
+            } else {
+                Readback::Copy
+            },
         })
     }
 
@@ -220,30 +492,47 @@ impl<'c> GpuEvaluator<'c> {
     /// so tests can exercise the split of a batch into several submissions.
     pub fn set_max_chunk_bytes(&mut self, bytes: u64) {
         self.max_chunk_bytes =
-            bytes.clamp(1, u64::from(self.ctx.limits().max_storage_buffer_range));
+            bytes.clamp(16, u64::from(self.ctx.limits().max_storage_buffer_range));
     }
 
     /// Caps workgroups per dispatch below the device limit, so tests can exercise the split
     /// of a batch over several dispatches without huge buffers.
     pub fn set_max_groups_per_dispatch(&mut self, groups: u32) {
-        self.max_groups = groups.clamp(1, self.ctx.limits().max_compute_work_group_count[0]);
+        self.kernel.max_groups = groups.clamp(1, self.ctx.limits().max_compute_work_group_count[0]);
     }
 
-    /// Evaluates every curve at its own sample count. The output of one submission must fit
-    /// one storage buffer (`maxStorageBufferRange`, at least 128 MiB), so larger batches are
-    /// split into runs of whole curves, each one submission: all its dispatches, then one copy
-    /// of its result into a host-visible buffer.
+    /// How results reach the host: [`Readback::Direct`] where the device has unified memory
+    /// (the default there), else [`Readback::Copy`]. Tests force `Copy` to cover both paths.
+    pub fn set_readback(&mut self, readback: Readback) {
+        self.readback = if self.ctx.unified_memory() {
+            readback
+        } else {
+            Readback::Copy
+        };
+    }
+
+    /// Evaluates every curve at its own sample count. One storage-buffer range
+    /// (`maxStorageBufferRange`, at least 128 MiB) bounds a submission's output, so larger
+    /// batches are split into runs of whole curves, one submission each, all writing into
+    /// one host-visible buffer that the result reads in place.
     pub fn evaluate(
         &self,
         curves: &[(&Curve, u32)],
         derivatives: bool,
-    ) -> Result<Samples, EvalError> {
+    ) -> Result<Samples<'c>, EvalError> {
         check_batch(curves)?;
-        let (stride, first, counts) = layout(curves, derivatives);
+        let stride = if derivatives { 3 } else { 1 };
         let per_sample = stride as u64 * 16;
         let limit = self.max_chunk_bytes.min(u64::from(u32::MAX));
-        let mut data =
-            Vec::with_capacity(counts.iter().map(|&n| n as usize).sum::<usize>() * stride);
+        let align = self
+            .ctx
+            .limits()
+            .min_storage_buffer_offset_alignment
+            .max(16);
+        // Runs of whole curves, each within `limit` bytes, at aligned offsets.
+        let mut chunks: Vec<(std::ops::Range<usize>, u64, u64)> = Vec::new();
+        let mut first = Vec::with_capacity(curves.len());
+        let mut offset = 0u64;
         let mut start = 0;
         while start < curves.len() {
             let mut end = start;
@@ -260,87 +549,97 @@ impl<'c> GpuEvaluator<'c> {
                 if bytes + b > limit {
                     break;
                 }
+                first.push(((offset + bytes) / 16) as usize);
                 bytes += b;
                 end += 1;
             }
-            data.extend(self.evaluate_chunk(&curves[start..end], stride)?);
+            chunks.push((start..end, offset, bytes));
+            offset = (offset + bytes).next_multiple_of(align);
             start = end;
+        }
+        let total_bytes = chunks.last().map_or(0, |c| c.1 + c.2);
+        let host = Buffer::new(
+            self.ctx,
+            "eval samples (host)",
+            total_bytes,
+            vk::BufferUsageFlags::STORAGE_BUFFER | vk::BufferUsageFlags::TRANSFER_DST,
+            MemoryLocation::GpuToCpu,
+        )?;
+        let output = if derivatives {
+            eval_spec::OUTPUT_DERIVATIVES
+        } else {
+            eval_spec::OUTPUT_POSITIONS
+        };
+        for (range, offset, bytes) in chunks {
+            self.evaluate_chunk(&curves[range], output, &host, offset, bytes)?;
         }
         Ok(Samples {
             stride,
             first,
-            counts,
-            data,
+            counts: curves.iter().map(|&(_, n)| n).collect(),
+            values: Values::Mapped(host),
         })
     }
 
+    /// Evaluates `curves` into `bytes` bytes of `host` from `offset`.
     fn evaluate_chunk(
         &self,
         curves: &[(&Curve, u32)],
-        stride: usize,
-    ) -> Result<Vec<Vec4>, EvalError> {
+        output: u32,
+        host: &Buffer<'_>,
+        offset: u64,
+        bytes: u64,
+    ) -> Result<(), EvalError> {
         let packed = pack(curves.iter().copied());
-        let bytes = packed.total_samples * stride as u64 * 16;
         let ctx = self.ctx;
-        let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
-        let points = Buffer::with_data(ctx, "eval points", storage, &packed.points)?;
-        let descs = Buffer::with_data(ctx, "eval curves", storage, &packed.descs)?;
-        let output = Buffer::new(
-            ctx,
-            "eval samples",
-            bytes,
-            storage | vk::BufferUsageFlags::TRANSFER_SRC,
-            MemoryLocation::GpuOnly,
-        )?;
-        let readback = Buffer::new(
-            ctx,
-            "eval readback",
-            bytes,
-            vk::BufferUsageFlags::TRANSFER_DST,
-            MemoryLocation::GpuToCpu,
-        )?;
-        let set = self.pipeline.bind(&[&points, &descs, &output])?;
-        let total = packed.total_samples as u32;
-        let groups_total = total.div_ceil(LOCAL_SIZE);
-        let per_dispatch = self.max_groups;
+        let inputs = KernelInputs::new(ctx, &packed)?;
+        let views = texel_views(&inputs, &packed)?;
+        self.kernel.prepare(&inputs.groups, output)?;
+        let device_side = match self.readback {
+            Readback::Direct => None,
+            Readback::Copy => Some(Buffer::new(
+                ctx,
+                "eval samples (device)",
+                bytes,
+                vk::BufferUsageFlags::STORAGE_BUFFER | vk::BufferUsageFlags::TRANSFER_SRC,
+                MemoryLocation::GpuOnly,
+            )?),
+        };
+        let target = match &device_side {
+            Some(b) => Resource::Storage {
+                buffer: b,
+                offset: 0,
+                range: bytes,
+            },
+            None => Resource::Storage {
+                buffer: host,
+                offset,
+                range: bytes,
+            },
+        };
+        let set = self.kernel.bind(&views, target)?;
         submit_and_wait(ctx, |rec| {
-            let write = (
-                vk::PipelineStageFlags2::COMPUTE_SHADER,
-                vk::AccessFlags2::SHADER_STORAGE_WRITE,
-            );
-            rec.bind(&self.pipeline, &set);
-            let mut group = 0;
-            while group < groups_total {
-                let n = per_dispatch.min(groups_total - group);
-                if group > 0 {
-                    // Dispatches write disjoint ranges, but validation tracks whole bindings.
-                    rec.barrier(write, write);
+            self.kernel
+                .record(rec, &set, &inputs.groups, output, EvalPush::default());
+            match &device_side {
+                Some(b) => {
+                    rec.barrier(
+                        SHADER_WRITE,
+                        (
+                            vk::PipelineStageFlags2::COPY,
+                            vk::AccessFlags2::TRANSFER_READ,
+                        ),
+                    );
+                    rec.copy_buffer(b, host, offset, bytes);
+                    rec.transfer_to_host();
                 }
-                rec.push_constants(
-                    &self.pipeline,
-                    &EvalPush {
-                        sample_base: group * LOCAL_SIZE,
-                        sample_count: total,
-                        curve_count: packed.descs.len() as u32,
-                        stride: stride as u32,
-                    },
-                );
-                rec.dispatch(n);
-                group += n;
-            }
-            rec.barrier(
-                write,
-                (
-                    vk::PipelineStageFlags2::COPY,
-                    vk::AccessFlags2::TRANSFER_READ,
+                None => rec.barrier(
+                    SHADER_WRITE,
+                    (vk::PipelineStageFlags2::HOST, vk::AccessFlags2::HOST_READ),
                 ),
-            );
-            rec.copy_buffer(&output, &readback, bytes);
-            rec.transfer_to_host();
+            }
         })?;
-        Ok(bytemuck::pod_collect_to_vec(
-            &readback.mapped()[..bytes as usize],
-        ))
+        Ok(())
     }
 }
 
@@ -383,5 +682,36 @@ mod tests {
         let s = evaluate_cpu(&[(&c, 3)], true).unwrap();
         assert_eq!(s.get(0, 1).p, Vec4::splat(0.5));
         assert_eq!(s.get(0, 1).d1, Vec4::ONE);
+    }
+
+    #[test]
+    fn schedule_groups_by_kind_in_order() {
+        let p = |n: usize| (0..n).map(|i| Vec4::splat(i as f32)).collect::<Vec<_>>();
+        let cubic = Curve::new(CurveKind::Cubic, p(4), vec![]).unwrap();
+        let line = Curve::new(CurveKind::Line, p(2), vec![]).unwrap();
+        let packed = pack([(&cubic, 5), (&line, 7), (&cubic, 3), (&line, 1)]);
+        let s = packed.schedule();
+        let e = |first_sample, curve| ScheduleEntry {
+            first_sample,
+            curve,
+        };
+        assert_eq!(s.entries, vec![e(0, 1), e(7, 3), e(0, 0), e(5, 2)]);
+        assert_eq!(
+            s.groups,
+            vec![
+                KindGroup {
+                    kind: 0,
+                    entry_base: 0,
+                    entry_count: 2,
+                    samples: 8
+                },
+                KindGroup {
+                    kind: 2,
+                    entry_base: 2,
+                    entry_count: 2,
+                    samples: 8
+                },
+            ]
+        );
     }
 }

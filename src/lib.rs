@@ -6,7 +6,8 @@
 //! * [`cpu`]: the CPU mirror of `glsl/`, function for function.
 //! * [`vk`]: the Vulkan engine; all `unsafe` Vulkan code lives there.
 //! * [`eval`]: evaluating batches of curves on the GPU (compute) or the CPU.
-//! * [`render`]: stroking curves in the vertex stage to an image.
+//! * [`render`]: stroking curves to an image (samples from a compute pass or the vertex stage).
+//! * [`samples_io`]: evaluation results as CSV or NumPy `.npy`; [`output_file`]: atomic writes.
 //! * [`scene`]: the TOML scene file.
 
 // `unsafe` is allowed in `vk` alone: the rest of the crate records and submits GPU work
@@ -17,9 +18,12 @@ pub mod compare;
 pub mod cpu;
 pub mod curve;
 pub mod eval;
+pub mod output_file;
 pub mod png_io;
 pub mod projection;
 pub mod render;
+pub mod samples_io;
+pub mod sampling;
 pub mod scene;
 pub mod shader_types;
 pub mod shaders;

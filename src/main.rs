@@ -4,11 +4,12 @@
 use anyhow::{bail, Context as _, Result};
 use clap::{Parser, Subcommand, ValueEnum};
 use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use vkcurves::compare::{diff_image, Budget, Threshold};
 use vkcurves::eval::{evaluate_cpu, GpuEvaluator};
-use vkcurves::png_io::{read_png, write_png_atomic};
-use vkcurves::render::{RenderOptions, Renderer};
+use vkcurves::output_file::OutputFile;
+use vkcurves::png_io::{read_png, write_png, write_png_atomic, PngCompression};
+use vkcurves::render::{EvalStage, RenderOptions, Renderer};
 use vkcurves::scene::Scene;
 use vkcurves::shaders::Variant;
 use vkcurves::vk::{context, Context, ContextOptions};
@@ -55,12 +56,40 @@ enum Backend {
     Cpu,
 }
 
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum Format {
+    /// curve,sample,t,x,y,z,w[,dx..ddw], numbers in the shortest form that reads back as
+    /// the same f32
+    Csv,
+    /// NumPy structured array with the CSV's columns (curve, sample: <u4; the rest <f4):
+    /// numpy.load(FILE), pandas.DataFrame(numpy.load(FILE))
+    Npy,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum Stage {
+    /// A compute pass evaluates every sample on all cores; the vertex shader only strokes
+    Compute,
+    /// The vertex shader evaluates the curve itself, as in the book (slower on lavapipe)
+    Vertex,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum Compression {
+    /// Fast to write (tens of ms for 2048x2048), files somewhat larger
+    Fast,
+    /// zlib's default level
+    Balanced,
+    /// Smallest files; seconds for large images
+    High,
+}
+
 #[derive(Subcommand)]
 enum Command {
-    /// Evaluate every curve of a scene and print CSV: curve,sample,t,x,y,z,w[,dx..ddw].
+    /// Evaluate every curve of a scene: one row per sample (CSV on stdout, or -o FILE).
     ///
-    /// One row per sample; `curve` is the curve's index in file order, t_i = i/(n-1).
-    /// Numbers are printed in the shortest form that reads back as the same f32.
+    /// Columns: curve,sample,t,x,y,z,w (plus dx..dw,ddx..ddw with --derivatives); `curve`
+    /// is the curve's index in file order, t_i = i/(n-1).
     Eval {
         /// Scene file (TOML)
         scene: PathBuf,
@@ -70,23 +99,47 @@ enum Command {
         /// Where to evaluate
         #[arg(long, value_enum, default_value = "gpu")]
         backend: Backend,
-        /// Also print first and second derivatives with respect to t
+        /// Also write first and second derivatives with respect to t
         #[arg(long)]
         derivatives: bool,
+        /// Write to FILE (atomically) instead of stdout; checked before any work
+        #[arg(short, long, value_name = "FILE")]
+        output: Option<PathBuf>,
+        /// Output format
+        #[arg(long, value_enum, default_value = "csv")]
+        format: Format,
     },
-    /// Draw a scene to a PNG: each curve is evaluated and stroked in the vertex shader.
+    /// Draw scenes to PNGs: curves are evaluated on the GPU and stroked as capsules.
     ///
-    /// Strokes are `width` pixels wide with round caps and joins, anti-aliased with MSAA.
-    /// The PNG is written atomically: on any failure OUT is left as it was.
+    /// Strokes are `width` pixels wide with round caps and joins, anti-aliased. Each PNG is
+    /// written atomically: on any failure its path is left as it was. With several scenes
+    /// (one process, one Vulkan context), each goes to --out-dir/NAME.png; a failing scene
+    /// reports its error, the others still render, and the exit code is 1.
     Render {
-        /// Scene file (TOML)
-        scene: PathBuf,
-        /// Output PNG
-        #[arg(short, long)]
-        output: PathBuf,
-        /// MSAA samples per pixel (lavapipe offers 1 and 4)
-        #[arg(long, default_value_t = 4)]
+        /// Scene files (TOML)
+        #[arg(required = true)]
+        scenes: Vec<PathBuf>,
+        /// Output PNG (one scene)
+        #[arg(
+            short,
+            long,
+            conflicts_with = "out_dir",
+            required_unless_present = "out_dir"
+        )]
+        output: Option<PathBuf>,
+        /// Output directory: each scene becomes DIR/NAME.png
+        #[arg(long, value_name = "DIR")]
+        out_dir: Option<PathBuf>,
+        /// Samples per pixel: 1 = analytic coverage (fast, smooth); 4 = MSAA with exact
+        /// coverage per sample (lavapipe offers 1 and 4)
+        #[arg(long, default_value_t = 1)]
         msaa: u32,
+        /// Where curve samples are evaluated
+        #[arg(long, value_enum, default_value = "compute")]
+        eval_stage: Stage,
+        /// PNG compression
+        #[arg(long, value_enum, default_value = "fast")]
+        png_compression: Compression,
         /// Multiply the canvas size and stroke widths by K (e.g. 2 for a high-DPI image)
         #[arg(long, default_value_t = 1.0, value_name = "K")]
         scale: f32,
@@ -156,24 +209,47 @@ fn run(cli: Cli) -> Result<i32> {
             samples,
             backend,
             derivatives,
-        } => done(eval(&options, &scene, samples, backend, derivatives)),
-        Command::Render {
-            scene,
             output,
-            msaa,
-            scale,
-            control_polygon,
-        } => done(render(
+            format,
+        } => done(eval(
             &options,
             &scene,
-            &output,
+            samples,
+            backend,
+            derivatives,
+            output.as_deref(),
+            format,
+        )),
+        Command::Render {
+            scenes,
+            output,
+            out_dir,
+            msaa,
+            eval_stage,
+            png_compression,
+            scale,
+            control_polygon,
+        } => render(
+            &options,
+            &scenes,
+            output.as_deref(),
+            out_dir.as_deref(),
             &RenderOptions {
                 msaa,
                 scale,
                 control_polygon,
                 variant: Variant::Fixed,
+                eval_stage: match eval_stage {
+                    Stage::Compute => EvalStage::Compute,
+                    Stage::Vertex => EvalStage::Vertex,
+                },
             },
-        )),
+            match png_compression {
+                Compression::Fast => PngCompression::Fast,
+                Compression::Balanced => PngCompression::Balanced,
+                Compression::High => PngCompression::High,
+            },
+        ),
         Command::Compare {
             expected,
             actual,
@@ -204,7 +280,12 @@ fn compare(
     let c = vkcurves::compare::compare(&e, &a, threshold)
         .with_context(|| format!("{} vs {}", expected.display(), actual.display()))?;
     if let Some(path) = diff {
-        write_png_atomic(path, &diff_image(&e, &a, threshold.tolerance), &[])?;
+        write_png_atomic(
+            path,
+            &diff_image(&e, &a, threshold.tolerance),
+            &[],
+            PngCompression::Fast,
+        )?;
     }
     println!("{c}");
     Ok(if c.matches() { 0 } else { 1 })
@@ -212,11 +293,15 @@ fn compare(
 
 fn eval(
     options: &ContextOptions,
-    path: &std::path::Path,
+    path: &Path,
     samples: Option<u32>,
     backend: Backend,
     derivatives: bool,
+    output: Option<&Path>,
+    format: Format,
 ) -> Result<()> {
+    // A bad -o fails before any work.
+    let mut file = output.map(OutputFile::create).transpose()?;
     let scene = Scene::load(path)?;
     if let Some(n) = samples {
         if n == 0 || n > vkcurves::eval::MAX_SAMPLES {
@@ -229,12 +314,18 @@ fn eval(
     let batch: Vec<_> = scene
         .curves
         .iter()
-        .map(|c| (&c.curve, samples.unwrap_or(c.samples)))
+        .map(|c| {
+            (
+                &c.curve,
+                samples.unwrap_or_else(|| c.sample_count(&scene.canvas, 1.0)),
+            )
+        })
         .collect();
+    let ctx;
     let result = match backend {
         Backend::Cpu => evaluate_cpu(&batch, derivatives)?,
         Backend::Gpu => {
-            let ctx = Context::new(options)?;
+            ctx = Context::new(options)?;
             let r = GpuEvaluator::new(&ctx, Variant::Fixed)?.evaluate(&batch, derivatives)?;
             let messages = ctx.take_validation_messages();
             if !messages.is_empty() {
@@ -243,62 +334,108 @@ fn eval(
             r
         }
     };
-    let stdout = std::io::stdout();
-    let mut out = std::io::BufWriter::new(stdout.lock());
-    write!(out, "curve,sample,t,x,y,z,w")?;
-    if derivatives {
-        write!(out, ",dx,dy,dz,dw,ddx,ddy,ddz,ddw")?;
-    }
-    writeln!(out)?;
-    for c in 0..result.curve_count() {
-        let n = result.sample_count(c);
-        for i in 0..n {
-            let t = vkcurves::cpu::curve::sample_param(i, n);
-            let e = result.get(c, i);
-            let p = e.p;
-            write!(out, "{c},{i},{t},{},{},{},{}", p.x, p.y, p.z, p.w)?;
-            if derivatives {
-                for v in [e.d1, e.d2] {
-                    write!(out, ",{},{},{},{}", v.x, v.y, v.z, v.w)?;
-                }
-            }
-            writeln!(out)?;
+    let write = |out: &mut dyn Write| -> std::io::Result<()> {
+        let mut out = out;
+        match format {
+            Format::Csv => vkcurves::samples_io::write_csv(&mut out, &result),
+            Format::Npy => vkcurves::samples_io::write_npy(&mut out, &result),
+        }?;
+        out.flush()
+    };
+    match &mut file {
+        Some(f) => {
+            let shown = f.path().display().to_string();
+            write(f.file()).with_context(|| format!("writing {shown}"))?;
         }
+        None => write(&mut std::io::stdout().lock()).context("writing to stdout")?,
     }
-    out.flush().context("writing CSV to stdout")?;
+    if let Some(f) = file {
+        f.commit()?;
+    }
     Ok(())
 }
 
+/// Renders each scene with one context and renderer. Returns exit code 1 if any failed.
 fn render(
     options: &ContextOptions,
-    path: &std::path::Path,
-    output: &std::path::Path,
+    scenes: &[PathBuf],
+    output: Option<&Path>,
+    out_dir: Option<&Path>,
     render_options: &RenderOptions,
-) -> Result<()> {
-    let scene = Scene::load(path)?;
-    if output.is_dir() {
+    compression: PngCompression,
+) -> Result<i32> {
+    if output.is_some() && scenes.len() > 1 {
         bail!(
-            "{}: is a directory; give a PNG file path with -o",
-            output.display()
+            "{} scenes but one -o file: use --out-dir DIR for several",
+            scenes.len()
         );
     }
+    if let Some(dir) = out_dir {
+        if !dir.is_dir() {
+            bail!("--out-dir {}: not a directory", dir.display());
+        }
+    }
+    let target = |scene: &Path| -> PathBuf {
+        match (output, out_dir) {
+            (Some(o), _) => o.to_path_buf(),
+            (None, Some(d)) => {
+                let stem = scene.file_stem().unwrap_or(scene.as_os_str());
+                d.join(Path::new(stem).with_extension("png"))
+            }
+            (None, None) => unreachable!("clap requires -o or --out-dir"),
+        }
+    };
+    // With one scene, a bad -o fails before the context is made.
+    let mut first_out = if scenes.len() == 1 {
+        Some(OutputFile::create(&target(&scenes[0]))?)
+    } else {
+        None
+    };
     let ctx = Context::new(options)?;
     let renderer = Renderer::new(&ctx)?;
-    let image = renderer.render(&scene, render_options)?;
-    let messages = ctx.take_validation_messages();
-    if !messages.is_empty() {
-        bail!(
-            "{} Vulkan validation message(s), see above; nothing written",
-            messages.len()
-        );
-    }
     let driver = ctx.info().driver_description();
-    write_png_atomic(
-        output,
-        &image,
-        &[("Software", "vkcurves"), ("vkcurves-driver", &driver)],
-    )?;
-    Ok(())
+    let mut failed = 0;
+    for scene_path in scenes {
+        let mut one = || -> Result<()> {
+            let out = match first_out.take() {
+                Some(o) => o,
+                None => OutputFile::create(&target(scene_path))?,
+            };
+            let mut out = out;
+            let scene = Scene::load(scene_path)?;
+            let image = renderer.render(&scene, render_options)?;
+            let messages = ctx.take_validation_messages();
+            if !messages.is_empty() {
+                bail!(
+                    "{} Vulkan validation message(s), see above; nothing written",
+                    messages.len()
+                );
+            }
+            write_png(
+                &mut out,
+                &image,
+                &[("Software", "vkcurves"), ("vkcurves-driver", &driver)],
+                compression,
+            )?;
+            out.commit()?;
+            Ok(())
+        };
+        if let Err(e) = one() {
+            if scenes.len() == 1 {
+                return Err(e);
+            }
+            eprintln!("vkcurves: error: {}: {e:#}", scene_path.display());
+            failed += 1;
+        }
+    }
+    if failed > 0 {
+        eprintln!(
+            "vkcurves: {failed} of {} scenes failed; the others were written",
+            scenes.len()
+        );
+        return Ok(1);
+    }
+    Ok(0)
 }
 
 fn info(options: &ContextOptions) -> Result<()> {

@@ -1,9 +1,10 @@
 //! PNG files: atomic writes (temporary file + rename) with optional text chunks, and reading
 //! an image with its text chunks.
 
+use crate::output_file::{OutputError, OutputFile};
 use image::RgbaImage;
 use std::io::{BufWriter, Write};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use thiserror::Error;
 
 #[derive(Debug, Error)]
@@ -17,6 +18,8 @@ pub enum PngError {
     Decode { path: String, message: String },
     #[error("{path}: encoding PNG failed: {message}")]
     Encode { path: String, message: String },
+    #[error(transparent)]
+    Output(#[from] OutputError),
 }
 
 fn io(path: &Path) -> impl FnOnce(std::io::Error) -> PngError + '_ {
@@ -26,58 +29,77 @@ fn io(path: &Path) -> impl FnOnce(std::io::Error) -> PngError + '_ {
     }
 }
 
-/// Writes `image` to `path` atomically: the PNG goes to a temporary file beside it, which is
-/// renamed over `path` only once complete. On failure `path` is untouched and no temporary
-/// file remains. `text` becomes tEXt chunks (keyword, value).
+/// How hard to compress PNGs. Measured on a 2048x2048 render of 5,000 thin curves (lavapipe
+/// machine, `cargo bench --bench perf`): see the README's performance table.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum PngCompression {
+    /// fdeflate: tens of milliseconds for a large image, files somewhat larger.
+    #[default]
+    Fast,
+    /// zlib-style default level.
+    Balanced,
+    /// Smallest files, seconds for a large image: what the golden references use.
+    High,
+}
+
+impl PngCompression {
+    fn to_png(self) -> png::Compression {
+        match self {
+            PngCompression::Fast => png::Compression::Fast,
+            PngCompression::Balanced => png::Compression::Balanced,
+            PngCompression::High => png::Compression::High,
+        }
+    }
+}
+
+/// Writes `image` to `path` atomically ([`OutputFile`]): on failure `path` is untouched and
+/// no temporary file remains. `text` becomes tEXt chunks (keyword, value).
 pub fn write_png_atomic(
     path: &Path,
     image: &RgbaImage,
     text: &[(&str, &str)],
+    compression: PngCompression,
 ) -> Result<(), PngError> {
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let name = path.file_name().ok_or_else(|| PngError::Io {
-        path: path.display().to_string(),
-        source: std::io::Error::new(std::io::ErrorKind::InvalidInput, "not a file path"),
-    })?;
-    let tmp = dir.join(format!(
-        ".{}.tmp-{}",
-        name.to_string_lossy(),
-        std::process::id()
-    ));
-    let result =
-        write_png(&tmp, image, text).and_then(|()| std::fs::rename(&tmp, path).map_err(io(path)));
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result
+    let mut out = OutputFile::create(path)?;
+    write_png(&mut out, image, text, compression)?;
+    out.commit()?;
+    Ok(())
 }
 
-fn write_png(path: &Path, image: &RgbaImage, text: &[(&str, &str)]) -> Result<(), PngError> {
-    let file = std::fs::File::create(path).map_err(io(path))?;
-    let mut w = BufWriter::new(file);
-    let enc_err = |e: png::EncodingError| PngError::Encode {
-        path: path.display().to_string(),
+/// Writes `image` into an [`OutputFile`] opened before the work that made it.
+pub fn write_png(
+    out: &mut OutputFile,
+    image: &RgbaImage,
+    text: &[(&str, &str)],
+    compression: PngCompression,
+) -> Result<(), PngError> {
+    let path = out.path().display().to_string();
+    let mut w = BufWriter::new(out.file());
+    encode_png(&mut w, image, text, compression).map_err(|e| PngError::Encode {
+        path: path.clone(),
         message: e.to_string(),
-    };
-    {
-        let mut enc = png::Encoder::new(&mut w, image.width(), image.height());
-        enc.set_color(png::ColorType::Rgba);
-        enc.set_depth(png::BitDepth::Eight);
-        enc.set_compression(png::Compression::High);
-        for (k, v) in text {
-            enc.add_text_chunk(k.to_string(), v.to_string())
-                .map_err(enc_err)?;
-        }
-        let mut writer = enc.write_header().map_err(enc_err)?;
-        writer.write_image_data(image.as_raw()).map_err(enc_err)?;
-        writer.finish().map_err(enc_err)?;
-    }
-    w.flush().map_err(io(path))?;
-    w.get_ref().sync_all().map_err(io(path))?;
+    })?;
+    w.flush().map_err(|source| PngError::Io { path, source })?;
     Ok(())
+}
+
+/// Encodes `image` as PNG into `out`.
+pub fn encode_png(
+    out: impl Write,
+    image: &RgbaImage,
+    text: &[(&str, &str)],
+    compression: PngCompression,
+) -> Result<(), png::EncodingError> {
+    let mut enc = png::Encoder::new(out, image.width(), image.height());
+    enc.set_color(png::ColorType::Rgba);
+    enc.set_depth(png::BitDepth::Eight);
+    enc.set_compression(compression.to_png());
+    for (k, v) in text {
+        enc.add_text_chunk(k.to_string(), v.to_string())?;
+    }
+    let mut writer = enc.write_header()?;
+    writer.write_image_data(image.as_raw())?;
+    writer.finish()
 }
 
 /// Reads a PNG as RGBA8 and its tEXt chunks.
@@ -113,7 +135,13 @@ mod tests {
         let img = RgbaImage::from_fn(3, 2, |x, y| {
             image::Rgba([x as u8 * 80, y as u8 * 100, 7, 255])
         });
-        write_png_atomic(&path, &img, &[("vkcurves-driver", "test driver")]).unwrap();
+        write_png_atomic(
+            &path,
+            &img,
+            &[("vkcurves-driver", "test driver")],
+            PngCompression::High,
+        )
+        .unwrap();
         let (back, text) = read_png(&path).unwrap();
         assert_eq!(back, img);
         assert_eq!(
@@ -122,7 +150,7 @@ mod tests {
         );
         // Writing into a missing directory fails and leaves the old file and no temp file.
         let bad = dir.join("missing").join("b.png");
-        assert!(write_png_atomic(&bad, &img, &[]).is_err());
+        assert!(write_png_atomic(&bad, &img, &[], PngCompression::Fast).is_err());
         let names: Vec<_> = std::fs::read_dir(&dir)
             .unwrap()
             .map(|e| e.unwrap().file_name())

@@ -1,23 +1,24 @@
-//! The stroke renderer: every curve of a [`Scene`] evaluated and stroked in the vertex stage
-//! (`glsl/stroke.vert`, `glsl/stroke.frag`), drawn headless with dynamic rendering into an
-//! MSAA color image, resolved, and read back as an [`RgbaImage`].
+//! The stroke renderer: every curve of a [`Scene`] evaluated (in a compute pass by default,
+//! or in the vertex stage) and stroked as capsules (`glsl/stroke.vert`, `glsl/stroke.frag`),
+//! drawn headless with dynamic rendering, and read back as an [`RgbaImage`].
 
 use crate::curve::Curve;
-use crate::eval::Packed;
+use crate::eval::{texel_views, EvalKernel, KernelInputs, Packed, SHADER_WRITE};
 use crate::projection::ortho_vk;
 use crate::scene::{Color, Scene, MAX_CANVAS};
-use crate::shader_types::{CurveDesc, StrokePush, FLAG_DISCS, KIND_POLYLINE};
+use crate::shader_types::{
+    eval_spec, stroke_spec, CurveDesc, EvalPush, StrokePush, FLAG_DISCS, KIND_POLYLINE,
+};
 use crate::shaders::{self, Variant};
 use crate::vk::command::{submit_and_wait, Target, Transition, NONE};
-use crate::vk::pipeline::{GraphicsDesc, Interface, Pipeline};
+use crate::vk::pipeline::{BindingKind, GraphicsDesc, Interface, Pipeline, Resource};
 use crate::vk::{conv, Buffer, Context, Image, VkError};
 use ash::vk;
 use glam::Vec4;
 use gpu_allocator::MemoryLocation;
 use image::RgbaImage;
-use std::collections::hash_map::Entry;
 use std::collections::HashMap;
-use std::sync::Mutex;
+use std::sync::{Arc, Mutex};
 use thiserror::Error;
 
 /// Most pixels one image may have (64 Mpx: 1 GiB of 4x MSAA color).
@@ -38,14 +39,40 @@ pub enum RenderError {
     Scale(f32),
     #[error("MSAA {requested}x is not supported here; this device offers {supported:?}")]
     Msaa { requested: u32, supported: Vec<u32> },
+    #[error(
+        "the scene needs {samples} samples (with overlays), more than this device's {limit} \
+         for one image: use fewer samples or a larger tolerance"
+    )]
+    TooManySamples { samples: u64, limit: u64 },
+    #[error("the scene draws {0} curves (with overlays); the limit is {MAX_DRAWN_CURVES}")]
+    TooManyCurves(usize),
     #[error(transparent)]
     Vulkan(#[from] VkError),
+}
+
+/// Most curves (overlays included) one image may draw: curve i gets the depth
+/// `1 - (i + 1) 2^-16`, with 256 steps of 2^-24 below it for its coverage levels
+/// (`glsl/stroke.frag`), exact in D32 and D24.
+pub const MAX_DRAWN_CURVES: usize = (1 << 16) - 2;
+
+/// Where curve samples are evaluated.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum EvalStage {
+    /// In a compute pass (`eval.comp`) on every core; the vertex shader only expands them.
+    #[default]
+    Compute,
+    /// In the vertex shader, as the book does: one draw per curve. Slower on lavapipe, whose
+    /// vertex stage runs on one thread; kept to show the curve library in a vertex shader.
+    Vertex,
 }
 
 /// How to render.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RenderOptions {
-    /// MSAA samples per pixel: 1 or 4 (lavapipe offers only these).
+    /// 1: analytic coverage at one sample per pixel (the default: fast, 256 levels of
+    /// anti-aliasing; scenes with translucent strokes are drawn with 4x MSAA instead, see
+    /// [`Renderer::render`]). 2 or more: MSAA with exact coverage at every sample (lavapipe
+    /// offers 4).
     pub msaa: u32,
     /// Multiplies the canvas size and every stroke width.
     pub scale: f32,
@@ -53,15 +80,18 @@ pub struct RenderOptions {
     pub control_polygon: bool,
     /// Shader variant ([`Variant::BookFractBug`] draws splines with the book's bug).
     pub variant: Variant,
+    /// Where samples are evaluated.
+    pub eval_stage: EvalStage,
 }
 
 impl Default for RenderOptions {
     fn default() -> Self {
         RenderOptions {
-            msaa: 4,
+            msaa: 1,
             scale: 1.0,
             control_polygon: false,
             variant: Variant::Fixed,
+            eval_stage: EvalStage::Compute,
         }
     }
 }
@@ -136,7 +166,8 @@ impl DrawList {
                 let all: Vec<Vec4> = poly.iter().map(|p| p.0).collect();
                 list.polyline(&all, POLYGON_COLOR, POLYGON_WIDTH * s / 2.0, false);
             }
-            list.curve(&c.curve, c.samples, c.color, c.width * s / 2.0);
+            let samples = c.sample_count(&scene.canvas, s);
+            list.curve(&c.curve, samples, c.color, c.width * s / 2.0);
             if overlay {
                 let pick = |on: bool| -> Vec<Vec4> {
                     poly.iter().filter(|p| p.1 == on).map(|p| p.0).collect()
@@ -146,6 +177,10 @@ impl DrawList {
                 list.polyline(&interior, HOLE_COLOR, HANDLE_HOLE * s, true);
                 list.polyline(&pick(true), WELD_COLOR, WELD_RADIUS * s, true);
             }
+        }
+        // Later curves nearer: with the depth test LESS, each curve covers a pixel once.
+        for (i, d) in list.packed.descs.iter_mut().enumerate() {
+            d.depth = 1.0 - (i + 1) as f32 * (1.0 / 65536.0);
         }
         list
     }
@@ -173,18 +208,18 @@ pub fn output_size(scene: &Scene, scale: f32, side_limit: u32) -> Result<(u32, u
     Ok((w as u32, h as u32))
 }
 
-/// Renders scenes; keeps its pipelines (one per MSAA count and shader variant) for reuse.
+/// Renders scenes; keeps its pipelines for reuse.
 pub struct Renderer<'c> {
     ctx: &'c Context,
-    stencil_format: vk::Format,
-    pipelines: Mutex<HashMap<(u32, Variant), Pipeline<'c>>>,
+    depth_format: vk::Format,
+    pipelines: Mutex<HashMap<(u32, Variant, EvalStage), Arc<Pipeline<'c>>>>,
+    kernels: [EvalKernel<'c>; 2],
 }
 
-fn stencil_aspect(format: vk::Format) -> vk::ImageAspectFlags {
-    if format == vk::Format::S8_UINT {
-        vk::ImageAspectFlags::STENCIL
-    } else {
-        vk::ImageAspectFlags::DEPTH | vk::ImageAspectFlags::STENCIL
+fn variant_index(v: Variant) -> usize {
+    match v {
+        Variant::Fixed => 0,
+        Variant::BookFractBug => 1,
     }
 }
 
@@ -193,51 +228,58 @@ impl<'c> Renderer<'c> {
         if !ctx.sample_rate_shading() {
             return Err(VkError::MissingFeature("sampleRateShading"));
         }
-        let stencil_format = [
-            vk::Format::S8_UINT,
+        // Every Vulkan device supports one of the first two as a depth attachment.
+        let depth_format = [
+            vk::Format::D32_SFLOAT,
+            vk::Format::X8_D24_UNORM_PACK32,
             vk::Format::D24_UNORM_S8_UINT,
-            vk::Format::D32_SFLOAT_S8_UINT,
         ]
         .into_iter()
         .find(|&f| ctx.optimal_tiling_supports(f, vk::FormatFeatureFlags::DEPTH_STENCIL_ATTACHMENT))
-        .ok_or(VkError::MissingFeature("a stencil attachment format"))?;
+        .ok_or(VkError::MissingFeature("a depth attachment format"))?;
         Ok(Renderer {
             ctx,
-            stencil_format,
+            depth_format,
             pipelines: Mutex::new(HashMap::new()),
+            kernels: [
+                EvalKernel::new(ctx, Variant::Fixed),
+                EvalKernel::new(ctx, Variant::BookFractBug),
+            ],
         })
     }
 
-    /// MSAA counts usable for both color and stencil.
+    /// Sample counts usable for both color and depth; 1 is analytic coverage.
     pub fn supported_msaa(&self) -> Vec<u32> {
         let l = self.ctx.limits();
-        conv::sample_counts(l.framebuffer_color_sample_counts & l.framebuffer_stencil_sample_counts)
+        conv::sample_counts(l.framebuffer_color_sample_counts & l.framebuffer_depth_sample_counts)
     }
 
-    fn with_pipeline<R>(
+    fn pipeline(
         &self,
         msaa: u32,
         variant: Variant,
-        f: impl FnOnce(&Pipeline<'c>) -> R,
-    ) -> Result<R, VkError> {
+        stage: EvalStage,
+    ) -> Result<Arc<Pipeline<'c>>, VkError> {
+        let key = (msaa, variant, stage);
+        if let Some(p) = self
+            .pipelines
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .get(&key)
+        {
+            return Ok(Arc::clone(p));
+        }
+        let p = Arc::new(self.create_pipeline(msaa, variant, stage)?);
         let mut map = self.pipelines.lock().unwrap_or_else(|e| e.into_inner());
-        let pipeline = match map.entry((msaa, variant)) {
-            Entry::Occupied(e) => e.into_mut(),
-            Entry::Vacant(e) => e.insert(self.create_pipeline(msaa, variant)?),
-        };
-        Ok(f(pipeline))
+        Ok(Arc::clone(map.entry(key).or_insert(p)))
     }
 
-    fn create_pipeline(&self, msaa: u32, variant: Variant) -> Result<Pipeline<'c>, VkError> {
-        let stencil = vk::StencilOpState {
-            fail_op: vk::StencilOp::KEEP,
-            pass_op: vk::StencilOp::REPLACE,
-            depth_fail_op: vk::StencilOp::KEEP,
-            compare_op: vk::CompareOp::NOT_EQUAL,
-            compare_mask: 0xff,
-            write_mask: 0xff,
-            reference: 0,
-        };
+    fn create_pipeline(
+        &self,
+        msaa: u32,
+        variant: Variant,
+        stage: EvalStage,
+    ) -> Result<Pipeline<'c>, VkError> {
         let blend = vk::PipelineColorBlendAttachmentState {
             blend_enable: vk::TRUE,
             src_color_blend_factor: vk::BlendFactor::ONE,
@@ -253,15 +295,22 @@ impl<'c> Renderer<'c> {
             &GraphicsDesc {
                 vertex: shaders::spirv("stroke.vert", variant),
                 fragment: shaders::spirv("stroke.frag", variant),
+                specialization: &[
+                    (
+                        stroke_spec::EVAL_IN_VERTEX,
+                        u32::from(stage == EvalStage::Vertex),
+                    ),
+                    (stroke_spec::ANALYTIC, u32::from(msaa == 1)),
+                ],
                 color_format: COLOR_FORMAT,
-                stencil_format: Some(self.stencil_format),
+                depth_format: Some(self.depth_format),
                 samples: conv::sample_count_flags(msaa).unwrap(),
                 sample_shading: msaa > 1,
-                stencil: Some(stencil),
+                depth_test: Some(vk::CompareOp::LESS),
                 blend,
             },
             &Interface {
-                storage_buffers: 2,
+                bindings: &[BindingKind::UniformTexelBuffer; 3],
                 stages: vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT,
                 push_constant_size: std::mem::size_of::<StrokePush>() as u32,
             },
@@ -283,10 +332,34 @@ impl<'c> Renderer<'c> {
             self.ctx.limits().max_image_dimension2_d,
         )?;
         let list = DrawList::for_scene(scene, options);
-        let pixels = self.with_pipeline(options.msaa, options.variant, |p| {
-            self.draw(p, scene, &list, width, height, options.msaa)
-        })??;
-        Ok(pixels)
+        if list.packed.descs.len() > MAX_DRAWN_CURVES {
+            return Err(RenderError::TooManyCurves(list.packed.descs.len()));
+        }
+        let limit = u64::from(self.ctx.limits().max_storage_buffer_range / 16)
+            .min(u64::from(self.ctx.limits().max_texel_buffer_elements));
+        if list.packed.total_samples > limit {
+            return Err(RenderError::TooManySamples {
+                samples: list.packed.total_samples,
+                limit,
+            });
+        }
+        // Analytic coverage lets an opaque curve raise a pixel's coverage with a later capsule
+        // (glsl/stroke.frag); a translucent curve cannot blend twice, and would keep the first
+        // capsule's partial coverage, which leaves light spots where segments are much shorter
+        // than the stroke is wide. So scenes with translucent strokes use 4x MSAA, whose exact
+        // per-sample coverage needs no second blend.
+        let translucent = scene.curves.iter().any(|c| c.color[3] < 1.0);
+        let msaa = if options.msaa == 1 && translucent && supported.contains(&4) {
+            4
+        } else {
+            options.msaa
+        };
+        let options = &RenderOptions {
+            msaa,
+            ..options.clone()
+        };
+        let pipeline = self.pipeline(options.msaa, options.variant, options.eval_stage)?;
+        self.draw(&pipeline, scene, &list, width, height, options)
     }
 
     fn draw(
@@ -296,15 +369,44 @@ impl<'c> Renderer<'c> {
         list: &DrawList,
         width: u32,
         height: u32,
-        msaa: u32,
+        options: &RenderOptions,
     ) -> Result<RgbaImage, RenderError> {
         let ctx = self.ctx;
+        let msaa = options.msaa;
         let extent = vk::Extent2D { width, height };
         let samples = conv::sample_count_flags(msaa).unwrap();
-        let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
-        let points = Buffer::with_data(ctx, "stroke points", storage, &list.packed.points)?;
-        let descs = Buffer::with_data(ctx, "stroke curves", storage, &list.packed.descs)?;
-        let set = pipeline.bind(&[&points, &descs])?;
+        let clip_from_world = ortho_vk(&scene.canvas.view).to_cols_array_2d();
+        let viewport = [width as f32, height as f32];
+
+        // Inputs of both stages, and (compute path) the samples eval.comp writes for the
+        // vertex stage: (pixel x, pixel y, depth, curve index).
+        let packed = &list.packed;
+        let inputs = KernelInputs::new(ctx, packed)?;
+        let views = texel_views(&inputs, packed)?;
+        let compute = options.eval_stage == EvalStage::Compute && !packed.descs.is_empty();
+        let kernel = &self.kernels[variant_index(options.variant)];
+        let sample_bytes = packed.total_samples.max(1) * 16;
+        let sample_buffer = Buffer::new(
+            ctx,
+            "stroke samples",
+            sample_bytes,
+            vk::BufferUsageFlags::STORAGE_BUFFER | vk::BufferUsageFlags::UNIFORM_TEXEL_BUFFER,
+            MemoryLocation::GpuOnly,
+        )?;
+        let sample_view =
+            sample_buffer.texel_view(vk::Format::R32G32B32A32_SFLOAT, 0, sample_bytes)?;
+        let eval_set = if compute {
+            kernel.prepare(&inputs.groups, eval_spec::OUTPUT_STROKE)?;
+            Some(kernel.bind(&views, Resource::WholeStorage(&sample_buffer))?)
+        } else {
+            None
+        };
+        let set = pipeline.bind(&[
+            Resource::Texel(&views[0]),
+            Resource::Texel(&views[1]),
+            Resource::Texel(&sample_view),
+        ])?;
+
         let color_aspect = vk::ImageAspectFlags::COLOR;
         let resolved = Image::new(
             ctx,
@@ -328,16 +430,15 @@ impl<'c> Renderer<'c> {
         } else {
             None
         };
-        let stencil_aspect = stencil_aspect(self.stencil_format);
-        let stencil = Image::new(
+        let depth = Image::new(
             ctx,
-            "stencil",
+            "depth",
             extent,
-            self.stencil_format,
+            self.depth_format,
             samples,
             vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT
                 | vk::ImageUsageFlags::TRANSIENT_ATTACHMENT,
-            stencil_aspect,
+            vk::ImageAspectFlags::DEPTH,
         )?;
         let bytes = u64::from(width) * u64::from(height) * 4;
         let readback = Buffer::new(
@@ -350,10 +451,10 @@ impl<'c> Renderer<'c> {
         let bg = scene.canvas.background;
         let clear = [bg[0] * bg[3], bg[1] * bg[3], bg[2] * bg[3], bg[3]];
         let push_base = StrokePush {
-            clip_from_world: ortho_vk(&scene.canvas.view).to_cols_array_2d(),
-            viewport: [width as f32, height as f32],
+            clip_from_world,
+            viewport,
             curve: 0,
-            pad0: 0,
+            sample_total: packed.total_samples as u32,
         };
 
         let attach = (
@@ -373,9 +474,9 @@ impl<'c> Renderer<'c> {
             .map(to_attachment)
             .collect();
         transitions.push(Transition {
-            image: &stencil,
+            image: &depth,
             old: vk::ImageLayout::UNDEFINED,
-            new: vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL,
+            new: vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL,
             src: NONE,
             dst: (
                 vk::PipelineStageFlags2::EARLY_FRAGMENT_TESTS
@@ -387,29 +488,49 @@ impl<'c> Renderer<'c> {
         let target = Target {
             color: multisampled.as_ref().unwrap_or(&resolved),
             resolve: multisampled.as_ref().map(|_| &resolved),
-            stencil: &stencil,
+            depth: &depth,
             clear,
             extent,
         };
         submit_and_wait(ctx, |rec| {
+            if let Some(eval_set) = &eval_set {
+                kernel.record(
+                    rec,
+                    eval_set,
+                    &inputs.groups,
+                    eval_spec::OUTPUT_STROKE,
+                    EvalPush {
+                        clip_from_world,
+                        viewport,
+                        ..EvalPush::default()
+                    },
+                );
+                rec.barrier(
+                    SHADER_WRITE,
+                    (
+                        vk::PipelineStageFlags2::VERTEX_SHADER,
+                        vk::AccessFlags2::SHADER_SAMPLED_READ,
+                    ),
+                );
+            }
             rec.transitions(&transitions);
             rec.begin_rendering(&target);
             rec.bind(pipeline, &set);
-            for (i, &vertices) in list.vertices.iter().enumerate() {
-                // Each draw marks the samples it covers with its own stencil value and skips
-                // samples it already marked. 255 values, then the stencil is cleared.
-                if i > 0 && i % 255 == 0 {
-                    rec.clear_stencil(extent);
+            if compute {
+                // Every curve in one draw: a quad per sample (none after a curve's last).
+                rec.push_constants(pipeline, &push_base);
+                rec.draw(0, 6 * packed.total_samples as u32);
+            } else {
+                for (i, &vertices) in list.vertices.iter().enumerate() {
+                    rec.push_constants(
+                        pipeline,
+                        &StrokePush {
+                            curve: i as u32,
+                            ..push_base
+                        },
+                    );
+                    rec.draw(0, vertices);
                 }
-                rec.set_stencil_reference((i % 255) as u32 + 1);
-                rec.push_constants(
-                    pipeline,
-                    &StrokePush {
-                        curve: i as u32,
-                        ..push_base
-                    },
-                );
-                rec.draw(vertices);
             }
             rec.end_rendering();
             rec.transitions(&[Transition {

@@ -19,6 +19,7 @@
 
 use crate::curve::{Curve, CurveKind};
 use crate::eval::MAX_SAMPLES;
+use crate::sampling::{SampleCount, DEFAULT_TOLERANCE, MIN_TOLERANCE};
 use glam::Vec4;
 use serde::Deserialize;
 use std::ops::Range;
@@ -72,8 +73,8 @@ pub struct Canvas {
     pub height: u32,
     pub background: Color,
     pub view: View,
-    /// Default sample count of a curve.
-    pub samples: u32,
+    /// Default sample count of a curve (`auto` unless the file says otherwise).
+    pub samples: SampleCount,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -82,7 +83,7 @@ pub struct SceneCurve {
     pub color: Color,
     /// Stroke width in pixels.
     pub width: f32,
-    pub samples: u32,
+    pub samples: SampleCount,
     /// Draw the control polygon of this curve.
     pub show_control: bool,
 }
@@ -108,7 +109,16 @@ struct RawCanvas {
     height: Option<Spanned<i64>>,
     background: Option<Spanned<String>>,
     view: Option<Spanned<RawView>>,
-    samples: Option<Spanned<i64>>,
+    samples: Option<Spanned<RawSamples>>,
+    tolerance: Option<Spanned<f64>>,
+}
+
+/// `samples = 64` or `samples = "auto"`.
+#[derive(Deserialize)]
+#[serde(untagged)]
+enum RawSamples {
+    Count(i64),
+    Word(String),
 }
 
 #[derive(Deserialize)]
@@ -130,7 +140,8 @@ struct RawCurve {
     velocities: Option<Spanned<Vec<Vec<f64>>>>,
     color: Option<Spanned<String>>,
     width: Option<Spanned<f64>>,
-    samples: Option<Spanned<i64>>,
+    samples: Option<Spanned<RawSamples>>,
+    tolerance: Option<Spanned<f64>>,
     show_control: Option<bool>,
 }
 
@@ -235,7 +246,9 @@ impl Scene {
                     near: -1.0,
                     far: 1.0,
                 },
-                samples: 128,
+                samples: SampleCount::Auto {
+                    tolerance: DEFAULT_TOLERANCE,
+                },
             });
         };
         let raw = raw.into_inner();
@@ -304,9 +317,13 @@ impl Scene {
                 view
             }
         };
+        let tolerance = match &raw.tolerance {
+            None => DEFAULT_TOLERANCE,
+            Some(t) => tolerance(cx, t, None)?,
+        };
         let samples = match raw.samples {
-            None => 128,
-            Some(s) => sample_count(cx, &s, None)?,
+            None => SampleCount::Auto { tolerance },
+            Some(s) => sample_count(cx, &s, None, tolerance)?,
         };
         Ok(Canvas {
             width,
@@ -321,7 +338,7 @@ impl Scene {
         cx: &Ctx<'_>,
         index: usize,
         raw: Spanned<RawCurve>,
-        default_samples: u32,
+        default_samples: SampleCount,
     ) -> Result<SceneCurve, SceneError> {
         let raw = raw.into_inner();
         let here = Some(index);
@@ -396,9 +413,23 @@ impl Scene {
                 v as f32
             }
         };
+        // A curve's tolerance overrides the canvas's, for the canvas default and its own auto.
+        let own_tolerance = raw
+            .tolerance
+            .as_ref()
+            .map(|t| tolerance(cx, t, here))
+            .transpose()?;
+        let canvas_tolerance = match default_samples {
+            SampleCount::Auto { tolerance } => tolerance,
+            SampleCount::Fixed(_) => DEFAULT_TOLERANCE,
+        };
+        let tol = own_tolerance.unwrap_or(canvas_tolerance);
         let samples = match &raw.samples {
-            None => default_samples,
-            Some(s) => sample_count(cx, s, here)?,
+            None => match (default_samples, own_tolerance) {
+                (SampleCount::Auto { .. }, Some(t)) => SampleCount::Auto { tolerance: t },
+                (d, _) => d,
+            },
+            Some(s) => sample_count(cx, s, here, tol)?,
         };
         Ok(SceneCurve {
             curve,
@@ -410,16 +441,59 @@ impl Scene {
     }
 }
 
-fn sample_count(cx: &Ctx<'_>, s: &Spanned<i64>, curve: Option<usize>) -> Result<u32, SceneError> {
-    let v = *s.get_ref();
-    if (1..=i64::from(MAX_SAMPLES)).contains(&v) {
-        Ok(v as u32)
-    } else {
-        Err(cx.err(
+fn sample_count(
+    cx: &Ctx<'_>,
+    s: &Spanned<RawSamples>,
+    curve: Option<usize>,
+    tolerance: f32,
+) -> Result<SampleCount, SceneError> {
+    match s.get_ref() {
+        RawSamples::Count(v) if (1..=i64::from(MAX_SAMPLES)).contains(v) => {
+            Ok(SampleCount::Fixed(*v as u32))
+        }
+        RawSamples::Word(w) if w == "auto" => Ok(SampleCount::Auto { tolerance }),
+        RawSamples::Count(v) => Err(cx.err(
             Some(s.span()),
             curve,
-            format!("samples must be 1 to {MAX_SAMPLES}, got {v}"),
+            format!("samples must be 1 to {MAX_SAMPLES} or \"auto\", got {v}"),
+        )),
+        RawSamples::Word(w) => Err(cx.err(
+            Some(s.span()),
+            curve,
+            format!("samples must be 1 to {MAX_SAMPLES} or \"auto\", got {w:?}"),
+        )),
+    }
+}
+
+fn tolerance(cx: &Ctx<'_>, t: &Spanned<f64>, curve: Option<usize>) -> Result<f32, SceneError> {
+    let v = *t.get_ref();
+    if v.is_finite() && v >= f64::from(MIN_TOLERANCE) && v <= 100.0 {
+        Ok(v as f32)
+    } else {
+        Err(cx.err(
+            Some(t.span()),
+            curve,
+            format!("tolerance must be {MIN_TOLERANCE} to 100 pixels, got {v}"),
         ))
+    }
+}
+
+impl Canvas {
+    /// The size of the image at `scale` (as the renderer makes it) in pixels.
+    pub fn viewport(&self, scale: f32) -> glam::Vec2 {
+        let side = |v: u32| (f64::from(v) * f64::from(scale)).round().max(1.0) as f32;
+        glam::Vec2::new(side(self.width), side(self.height))
+    }
+}
+
+impl SceneCurve {
+    /// This curve's sample count when drawn at `scale` (or evaluated, at scale 1).
+    pub fn sample_count(&self, canvas: &Canvas, scale: f32) -> u32 {
+        self.samples.resolve(
+            &self.curve,
+            &crate::projection::ortho_vk(&canvas.view),
+            canvas.viewport(scale),
+        )
     }
 }
 
@@ -449,13 +523,38 @@ samples = 9
 "##;
 
     #[test]
+    fn samples_auto_and_tolerance() {
+        let base = "[canvas]\nwidth = 80\nheight = 60\n";
+        let curve = "[[curve]]\nkind = \"line\"\npoints = [[0,0],[1,1]]\n";
+        let auto = |t| SampleCount::Auto { tolerance: t };
+        let s = Scene::parse(&format!("{base}{curve}"), "a.toml").unwrap();
+        assert_eq!(s.curves[0].samples, auto(DEFAULT_TOLERANCE));
+        let s = Scene::parse(&format!("{base}tolerance = 0.5\n{curve}"), "a.toml").unwrap();
+        assert_eq!(s.curves[0].samples, auto(0.5));
+        let s = Scene::parse(
+            &format!("{base}samples = 64\n{curve}samples = \"auto\"\ntolerance = 2\n"),
+            "a.toml",
+        )
+        .unwrap();
+        assert_eq!(s.curves[0].samples, auto(2.0));
+        let e = Scene::parse(&format!("{base}{curve}samples = \"many\"\n"), "a.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("curve 0: samples must be 1 to"), "{e}");
+        let e = Scene::parse(&format!("{base}{curve}tolerance = 0\n"), "a.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("curve 0: tolerance must be"), "{e}");
+    }
+
+    #[test]
     fn parses_a_scene() {
         let s = Scene::parse(GOOD, "good.toml").unwrap();
         assert_eq!(s.canvas.width, 80);
         assert_eq!(s.canvas.background[3], 128.0 / 255.0);
         assert_eq!(s.canvas.view.near, -1.0);
-        assert_eq!(s.curves[0].samples, 16);
-        assert_eq!(s.curves[1].samples, 9);
+        assert_eq!(s.curves[0].samples, SampleCount::Fixed(16));
+        assert_eq!(s.curves[1].samples, SampleCount::Fixed(9));
         assert_eq!(s.curves[1].curve.points()[0], Vec4::new(1.0, 1.0, 0.5, 1.0));
         assert_eq!(
             s.curves[1].curve.velocities()[1],

@@ -1,39 +1,85 @@
-//! Rust mirrors of the structs and push constants the shaders use (std430 / push-constant
-//! layout). Keep in sync with `glsl/curve.glsl` (CurveDesc), `glsl/eval.comp` (EvalPush) and
-//! `glsl/stroke.vert` (StrokePush); the tests below pin sizes and offsets.
+//! Rust mirrors of the structs, push constants and specialization constants the shaders use.
+//! Keep in sync with `glsl/curve.glsl` (CurveDesc), `glsl/eval.comp` (EvalPush, its
+//! specialization constants) and `glsl/stroke.vert` (StrokePush); the tests below pin sizes
+//! and offsets.
 
 use bytemuck::{Pod, Zeroable};
 
-/// Renderer-only kind (`glsl/stroke.vert`): sample i is control point i itself.
+/// Renderer-only kind (`glsl/curve.glsl`): sample i is control point i itself.
 pub const KIND_POLYLINE: u32 = 6;
-/// `CurveDesc::flags` (`glsl/stroke.vert`): one disc per sample instead of segments.
+/// `CurveDesc::flags` (`glsl/curve.glsl`): one disc per sample instead of segments.
 pub const FLAG_DISCS: u32 = 1;
 
-/// One curve in the `Curves` storage buffer (`glsl/curve.glsl`), 64 bytes.
+/// One curve in the `curves` texel buffer (`glsl/curve.glsl`): four RGBA32UI texels.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct CurveDesc {
-    pub kind: u32,
     pub first_point: u32,
     pub segments: u32,
     pub first_velocity: u32,
     pub sample_count: u32,
+    /// Index of the curve's first sample in the output (per sample, not per vec4).
     pub first_sample: u32,
+    pub kind: u32,
     pub flags: u32,
     pub pad0: u32,
+    /// Renderer: straight (not premultiplied) RGBA.
     pub color: [f32; 4],
+    /// Renderer: half the stroke width, pixels.
     pub half_width: f32,
-    pub pad1: [f32; 3],
+    /// Renderer: the depth every fragment of this curve writes (later curves nearer).
+    pub depth: f32,
+    pub pad1: [f32; 2],
+}
+
+/// One entry of `eval.comp`'s `schedule` texel buffer (RG32UI).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct ScheduleEntry {
+    /// The curve's first sample counted within its kind's dispatch.
+    pub first_sample: u32,
+    /// Index of the curve in the `curves` buffer.
+    pub curve: u32,
+}
+
+/// Specialization constant ids of `glsl/eval.comp`.
+pub mod eval_spec {
+    /// `local_size_x`.
+    pub const LOCAL_SIZE: u32 = 0;
+    /// The curve kind the pipeline evaluates.
+    pub const KIND: u32 = 1;
+    /// What a sample writes: one of the `OUTPUT_*` values.
+    pub const OUTPUT: u32 = 2;
+    pub const OUTPUT_POSITIONS: u32 = 0;
+    pub const OUTPUT_DERIVATIVES: u32 = 1;
+    pub const OUTPUT_STROKE: u32 = 2;
+}
+
+/// Specialization constant ids of `glsl/stroke.vert` and `glsl/stroke.frag`.
+pub mod stroke_spec {
+    /// The vertex shader evaluates the curve itself (one draw per curve).
+    pub const EVAL_IN_VERTEX: u32 = 0;
+    /// Analytic coverage at one sample per pixel (else exact per-MSAA-sample coverage).
+    pub const ANALYTIC: u32 = 1;
 }
 
 /// Push constants of `glsl/eval.comp`.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct EvalPush {
+    /// World to Vulkan clip space, column-major (`OUTPUT_STROKE` only).
+    pub clip_from_world: [[f32; 4]; 4],
+    /// Render target size in pixels (`OUTPUT_STROKE` only).
+    pub viewport: [f32; 2],
+    /// First schedule entry of this kind.
+    pub entry_base: u32,
+    /// Curves of this kind.
+    pub entry_count: u32,
+    /// First sample (within the kind) of this dispatch.
     pub sample_base: u32,
+    /// Samples of this kind.
     pub sample_count: u32,
-    pub curve_count: u32,
-    pub stride: u32,
+    pub pad: [u32; 2],
 }
 
 /// Push constants of `glsl/stroke.vert` and `glsl/stroke.frag`.
@@ -44,9 +90,10 @@ pub struct StrokePush {
     pub clip_from_world: [[f32; 4]; 4],
     /// Render target size in pixels.
     pub viewport: [f32; 2],
-    /// Index of the curve to draw in the `Curves` buffer.
+    /// `EVAL_IN_VERTEX`: index of the curve this draw strokes.
     pub curve: u32,
-    pub pad0: u32,
+    /// Otherwise: samples in the `samples` buffer.
+    pub sample_total: u32,
 }
 
 #[cfg(test)]
@@ -55,22 +102,28 @@ mod tests {
     use std::mem::{offset_of, size_of};
 
     #[test]
-    fn curve_desc_is_std430() {
+    fn curve_desc_is_four_texels() {
         assert_eq!(size_of::<CurveDesc>(), 64);
-        assert_eq!(offset_of!(CurveDesc, kind), 0);
-        assert_eq!(offset_of!(CurveDesc, first_velocity), 12);
-        assert_eq!(offset_of!(CurveDesc, sample_count), 16);
-        assert_eq!(offset_of!(CurveDesc, first_sample), 20);
+        assert_eq!(offset_of!(CurveDesc, first_point), 0);
+        assert_eq!(offset_of!(CurveDesc, sample_count), 12);
+        assert_eq!(offset_of!(CurveDesc, first_sample), 16);
+        assert_eq!(offset_of!(CurveDesc, kind), 20);
+        assert_eq!(offset_of!(CurveDesc, flags), 24);
         assert_eq!(offset_of!(CurveDesc, color), 32);
         assert_eq!(offset_of!(CurveDesc, half_width), 48);
+        assert_eq!(offset_of!(CurveDesc, depth), 52);
+        assert_eq!(size_of::<ScheduleEntry>(), 8);
     }
 
     #[test]
     fn push_constants() {
-        assert_eq!(size_of::<EvalPush>(), 16);
-        assert_eq!(offset_of!(EvalPush, stride), 12);
+        assert_eq!(size_of::<EvalPush>(), 96);
+        assert_eq!(offset_of!(EvalPush, viewport), 64);
+        assert_eq!(offset_of!(EvalPush, entry_base), 72);
+        assert_eq!(offset_of!(EvalPush, sample_count), 84);
         assert_eq!(size_of::<StrokePush>(), 80);
         assert_eq!(offset_of!(StrokePush, viewport), 64);
         assert_eq!(offset_of!(StrokePush, curve), 72);
+        assert_eq!(offset_of!(StrokePush, sample_total), 76);
     }
 }

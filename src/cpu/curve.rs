@@ -57,17 +57,12 @@ fn evaluate_generic<V: Vector>(kind: CurveKind, p: &[V], v: &[V], t: V::S) -> Ev
             d1: quintic_bezier_d1(p[0], p[1], p[2], p[3], p[4], t),
             d2: quintic_bezier_d2(p[0], p[1], p[2], p[3], p[4], t),
         },
-        CurveKind::BezierSpline => match <&[V; 10]>::try_from(p) {
-            Ok(cp) => Eval {
-                p: cubic_bspline_10(cp, t),
-                d1: cubic_bspline_10_d1(cp, t),
-                d2: cubic_bspline_10_d2(cp, t),
-            },
-            Err(_) => Eval {
-                p: bezier_spline(p, t),
-                d1: bezier_spline_d1(p, t),
-                d2: bezier_spline_d2(p, t),
-            },
+        // Every k, the book's ten-point spline included, as in glsl/curve.glsl; the test below
+        // shows cubic_bspline_10 gives the same bits.
+        CurveKind::BezierSpline => Eval {
+            p: bezier_spline(p, t),
+            d1: bezier_spline_d1(p, t),
+            d2: bezier_spline_d2(p, t),
         },
         CurveKind::Hermite => Eval {
             p: hermite_spline(p, v, t),
@@ -110,6 +105,23 @@ mod tests {
         assert_eq!(sample_param(0, 5), 0.0);
         assert_eq!(sample_param(2, 5), 0.5);
         assert_eq!(sample_param(4, 5), 1.0);
+    }
+
+    /// The book's fixed-size ten-point function and the general spline agree bit for bit, so
+    /// evaluate_curve may route k = 3 through bezier_spline (fast on the GPU).
+    #[test]
+    fn cubic_bspline_10_equals_bezier_spline() {
+        let mut rng = crate::cpu::testing::Rng::new(3);
+        for _ in 0..50 {
+            let p: Vec<Vec4> = rng.points(10).iter().map(|p| p.as_vec4()).collect();
+            let cp: &[Vec4; 10] = p.as_slice().try_into().unwrap();
+            for i in 0..=64 {
+                let t = sample_param(i, 65);
+                assert_eq!(cubic_bspline_10(cp, t), bezier_spline(&p, t));
+                assert_eq!(cubic_bspline_10_d1(cp, t), bezier_spline_d1(&p, t));
+                assert_eq!(cubic_bspline_10_d2(cp, t), bezier_spline_d2(&p, t));
+            }
+        }
     }
 
     /// The f32 mirror stays within a few ulp-scaled units of the f64 value.

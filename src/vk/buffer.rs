@@ -1,4 +1,5 @@
-//! [`Buffer`]: a `VkBuffer` with its gpu-allocator memory, freed on Drop.
+//! [`Buffer`]: a `VkBuffer` with its gpu-allocator memory, freed on Drop; [`TexelView`]: a
+//! `VkBufferView` that lets shaders read a buffer as a texel buffer.
 
 use super::{Check, Context, VkError};
 use ash::vk;
@@ -14,7 +15,8 @@ pub struct Buffer<'c> {
 }
 
 impl<'c> Buffer<'c> {
-    /// A buffer of `size` bytes (at least 1) in `location`.
+    /// A buffer of `size` bytes in `location`. Sizes under 16 bytes are rounded up to 16, so
+    /// an empty batch still has a valid buffer to bind.
     pub fn new(
         ctx: &'c Context,
         name: &str,
@@ -59,7 +61,7 @@ impl<'c> Buffer<'c> {
         Ok(buffer)
     }
 
-    /// A host-visible storage buffer holding `data`.
+    /// A host-visible buffer with `usage` holding `data`.
     pub fn with_data<T: bytemuck::Pod>(
         ctx: &'c Context,
         name: &str,
@@ -95,6 +97,37 @@ impl<'c> Buffer<'c> {
         &a.mapped_slice().expect("buffer is not host-visible")[..self.size as usize]
     }
 
+    /// The mapped memory of a host-visible buffer as `T`s (as many as fit).
+    ///
+    /// # Panics
+    /// If the buffer is not host-visible, or its mapping is not aligned for `T` (allocations
+    /// are aligned to at least the buffer's required alignment, 16 bytes or more on every
+    /// device we know).
+    pub fn mapped_as<T: bytemuck::Pod>(&self) -> &[T] {
+        let bytes = self.mapped();
+        let n = bytes.len() / std::mem::size_of::<T>();
+        bytemuck::cast_slice(&bytes[..n * std::mem::size_of::<T>()])
+    }
+
+    /// A view of `range` bytes from `offset` as a texel buffer of `format` (the buffer needs
+    /// `UNIFORM_TEXEL_BUFFER` usage).
+    pub fn texel_view(
+        &self,
+        format: vk::Format,
+        offset: u64,
+        range: u64,
+    ) -> Result<TexelView<'_>, VkError> {
+        let info = vk::BufferViewCreateInfo::default()
+            .buffer(self.raw)
+            .format(format)
+            .offset(offset)
+            .range(range);
+        // SAFETY: valid create info on a live buffer; the view borrows the buffer.
+        let raw = unsafe { self.ctx.device().create_buffer_view(&info, None) }
+            .check("vkCreateBufferView")?;
+        Ok(TexelView { ctx: self.ctx, raw })
+    }
+
     /// The mapped bytes of a host-visible buffer, for writing.
     pub fn mapped_mut(&mut self) -> &mut [u8] {
         let size = self.size as usize;
@@ -112,5 +145,24 @@ impl Drop for Buffer<'_> {
             // Freeing can only fail for a foreign allocation; nothing useful to do in Drop.
             let _ = self.ctx.allocator().free(a);
         }
+    }
+}
+
+/// A texel-buffer view of (part of) a [`Buffer`], which it borrows.
+pub struct TexelView<'a> {
+    ctx: &'a Context,
+    raw: vk::BufferView,
+}
+
+impl TexelView<'_> {
+    pub fn raw(&self) -> vk::BufferView {
+        self.raw
+    }
+}
+
+impl Drop for TexelView<'_> {
+    fn drop(&mut self) {
+        // SAFETY: submissions are synchronous, so the view is idle.
+        unsafe { self.ctx.device().destroy_buffer_view(self.raw, None) };
     }
 }

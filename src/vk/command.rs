@@ -90,11 +90,11 @@ pub(crate) struct Transition<'a> {
 }
 
 /// Where a rendering pass draws: a color image (multisampled, then resolved into `resolve`,
-/// or drawn directly), cleared to `clear`, and a stencil image cleared to 0.
+/// or drawn directly), cleared to `clear`, and a depth image cleared to 1.
 pub(crate) struct Target<'a> {
     pub color: &'a Image<'a>,
     pub resolve: Option<&'a Image<'a>>,
-    pub stencil: &'a Image<'a>,
+    pub depth: &'a Image<'a>,
     pub clear: [f32; 4],
     pub extent: vk::Extent2D,
 }
@@ -183,10 +183,11 @@ impl Recorder<'_> {
         unsafe { self.device.cmd_dispatch(self.cmd, groups_x, 1, 1) };
     }
 
-    pub fn copy_buffer(&self, src: &Buffer<'_>, dst: &Buffer<'_>, size: u64) {
+    /// Copies `size` bytes from the start of `src` to `dst` at `dst_offset`.
+    pub fn copy_buffer(&self, src: &Buffer<'_>, dst: &Buffer<'_>, dst_offset: u64, size: u64) {
         let region = [vk::BufferCopy {
             src_offset: 0,
-            dst_offset: 0,
+            dst_offset,
             size,
         }];
         unsafe {
@@ -245,12 +246,17 @@ impl Recorder<'_> {
                 .resolve_image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL),
             None => color.store_op(vk::AttachmentStoreOp::STORE),
         };
-        let stencil = vk::RenderingAttachmentInfo::default()
-            .image_view(target.stencil.view())
-            .image_layout(vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL)
+        let depth = vk::RenderingAttachmentInfo::default()
+            .image_view(target.depth.view())
+            .image_layout(vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL)
             .load_op(vk::AttachmentLoadOp::CLEAR)
             .store_op(vk::AttachmentStoreOp::DONT_CARE)
-            .clear_value(STENCIL_CLEAR);
+            .clear_value(vk::ClearValue {
+                depth_stencil: vk::ClearDepthStencilValue {
+                    depth: 1.0,
+                    stencil: 0,
+                },
+            });
         let area = vk::Rect2D {
             offset: vk::Offset2D::default(),
             extent: target.extent,
@@ -260,7 +266,7 @@ impl Recorder<'_> {
             .render_area(area)
             .layer_count(1)
             .color_attachments(&colors)
-            .stencil_attachment(&stencil);
+            .depth_attachment(&depth);
         let viewport = vk::Viewport {
             x: 0.0,
             y: 0.0,
@@ -280,46 +286,8 @@ impl Recorder<'_> {
         unsafe { self.device.cmd_end_rendering(self.cmd) };
     }
 
-    /// Clears the stencil attachment of the current rendering to 0.
-    pub fn clear_stencil(&self, extent: vk::Extent2D) {
-        let attachment = [vk::ClearAttachment {
-            aspect_mask: vk::ImageAspectFlags::STENCIL,
-            color_attachment: 0,
-            clear_value: STENCIL_CLEAR,
-        }];
-        let rect = [vk::ClearRect {
-            rect: vk::Rect2D {
-                offset: vk::Offset2D::default(),
-                extent,
-            },
-            base_array_layer: 0,
-            layer_count: 1,
-        }];
-        unsafe {
-            self.device
-                .cmd_clear_attachments(self.cmd, &attachment, &rect)
-        };
-    }
-
-    pub fn set_stencil_reference(&self, reference: u32) {
-        unsafe {
-            self.device.cmd_set_stencil_reference(
-                self.cmd,
-                vk::StencilFaceFlags::FRONT_AND_BACK,
-                reference,
-            );
-        }
-    }
-
-    /// Draws `vertices` vertices of one instance, without vertex buffers.
-    pub fn draw(&self, vertices: u32) {
-        unsafe { self.device.cmd_draw(self.cmd, vertices, 1, 0, 0) };
+    /// Draws vertices `first..first + count` of one instance, without vertex buffers.
+    pub fn draw(&self, first: u32, count: u32) {
+        unsafe { self.device.cmd_draw(self.cmd, count, 1, first, 0) };
     }
 }
-
-const STENCIL_CLEAR: vk::ClearValue = vk::ClearValue {
-    depth_stencil: vk::ClearDepthStencilValue {
-        depth: 1.0,
-        stencil: 0,
-    },
-};

@@ -12,6 +12,9 @@ use std::sync::{Mutex, MutexGuard};
 
 const VALIDATION_LAYER: &CStr = c"VK_LAYER_KHRONOS_validation";
 
+/// gpu-allocator memory block size; larger allocations get blocks of their own.
+const BLOCK_SIZE: u64 = 8 << 20;
+
 /// How to create a [`Context`].
 #[derive(Clone, Debug, Default)]
 pub struct ContextOptions {
@@ -341,7 +344,10 @@ impl Context {
             physical_device: physical,
             debug_settings: AllocatorDebugSettings::default(),
             buffer_device_address: false,
-            allocation_sizes: AllocationSizes::default(),
+            // gpu-allocator's default blocks are 256 MiB (device) and 64 MiB (host); lavapipe
+            // backs memory with zeroed host pages, so a large block costs its full size in
+            // page clearing and resident memory even for one small image.
+            allocation_sizes: AllocationSizes::new(BLOCK_SIZE, BLOCK_SIZE),
         });
         let allocator = match allocator {
             Ok(a) => a,
@@ -420,6 +426,23 @@ impl Context {
                 .get_physical_device_format_properties(self.physical, format)
         };
         props.optimal_tiling_features.contains(features)
+    }
+
+    /// Whether the device has memory that is device-local, host-visible and host-cached (as
+    /// lavapipe's only memory type is, and integrated GPUs' often are): then shaders write
+    /// results straight into memory the CPU reads, with no staging copy.
+    pub fn unified_memory(&self) -> bool {
+        let wanted = vk::MemoryPropertyFlags::DEVICE_LOCAL
+            | vk::MemoryPropertyFlags::HOST_VISIBLE
+            | vk::MemoryPropertyFlags::HOST_CACHED;
+        // SAFETY: plain query on this instance's physical device.
+        let props = unsafe {
+            self.instance
+                .get_physical_device_memory_properties(self.physical)
+        };
+        props.memory_types[..props.memory_type_count as usize]
+            .iter()
+            .any(|t| t.property_flags.contains(wanted))
     }
 
     /// Whether the validation layer is on.

@@ -1,10 +1,11 @@
-//! Shader modules, descriptor set layouts of storage buffers, pipeline layouts with push
-//! constants, compute and graphics pipelines, and per-call descriptor sets.
+//! Shader modules, descriptor set layouts, pipeline layouts with push constants, compute and
+//! graphics pipelines with specialization constants, and per-call descriptor sets.
 
+use super::buffer::TexelView;
 use super::{Buffer, Check, Context, VkError};
 use ash::vk;
 
-/// A pipeline with its layout and descriptor set layout (all storage buffers, one set).
+/// A pipeline with its layout and descriptor set layout (one set).
 pub struct Pipeline<'c> {
     ctx: &'c Context,
     pub(crate) set_layout: vk::DescriptorSetLayout,
@@ -12,15 +13,82 @@ pub struct Pipeline<'c> {
     pub(crate) raw: vk::Pipeline,
     pub(crate) bind_point: vk::PipelineBindPoint,
     pub(crate) push_stages: vk::ShaderStageFlags,
-    bindings: u32,
+    bindings: Vec<BindingKind>,
 }
 
-/// What a pipeline binds: `storage_buffers` bindings 0..n in set 0, visible to `stages`, and
+/// The descriptor type of one binding.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BindingKind {
+    /// `buffer { ... }` in GLSL.
+    StorageBuffer,
+    /// `samplerBuffer` / `usamplerBuffer` read with `texelFetch`: on lavapipe about five
+    /// times cheaper per load than a storage buffer.
+    UniformTexelBuffer,
+}
+
+impl BindingKind {
+    fn descriptor_type(self) -> vk::DescriptorType {
+        match self {
+            BindingKind::StorageBuffer => vk::DescriptorType::STORAGE_BUFFER,
+            BindingKind::UniformTexelBuffer => vk::DescriptorType::UNIFORM_TEXEL_BUFFER,
+        }
+    }
+}
+
+/// What a pipeline binds: `bindings[i]` at binding i of set 0, visible to `stages`, and
 /// `push_constant_size` bytes of push constants.
-pub struct Interface {
-    pub storage_buffers: u32,
+pub struct Interface<'a> {
+    pub bindings: &'a [BindingKind],
     pub stages: vk::ShaderStageFlags,
     pub push_constant_size: u32,
+}
+
+/// One resource for [`Pipeline::bind`], in binding order.
+pub enum Resource<'a> {
+    /// `range` bytes of a buffer from `offset` (a multiple of minStorageBufferOffsetAlignment).
+    Storage {
+        buffer: &'a Buffer<'a>,
+        offset: u64,
+        range: u64,
+    },
+    /// A whole storage buffer.
+    WholeStorage(&'a Buffer<'a>),
+    Texel(&'a TexelView<'a>),
+}
+
+/// Specialization constants: `(constant_id, value)`, every constant 32 bits wide (GLSL `uint`,
+/// `int`, or `bool` as 0/1).
+pub type Specialization<'a> = &'a [(u32, u32)];
+
+/// Keeps the data a `vk::SpecializationInfo` points at.
+struct SpecData {
+    entries: Vec<vk::SpecializationMapEntry>,
+    data: Vec<u8>,
+}
+
+impl SpecData {
+    fn new(constants: Specialization<'_>) -> SpecData {
+        let entries = constants
+            .iter()
+            .enumerate()
+            .map(|(i, &(id, _))| vk::SpecializationMapEntry {
+                constant_id: id,
+                offset: 4 * i as u32,
+                size: 4,
+            })
+            .collect();
+        let data = constants
+            .iter()
+            .flat_map(|&(_, v)| v.to_ne_bytes())
+            .collect();
+        SpecData { entries, data }
+    }
+
+    fn info(&self) -> vk::SpecializationInfo<'_> {
+        vk::SpecializationInfo::default()
+            .map_entries(&self.entries)
+            .data(&self.data)
+    }
 }
 
 /// The graphics state [`Pipeline::graphics`] takes: stroke-style pipelines draw triangle
@@ -28,12 +96,15 @@ pub struct Interface {
 pub struct GraphicsDesc<'a> {
     pub vertex: &'a [u32],
     pub fragment: &'a [u32],
+    /// Applied to both stages.
+    pub specialization: Specialization<'a>,
     pub color_format: vk::Format,
-    pub stencil_format: Option<vk::Format>,
+    pub depth_format: Option<vk::Format>,
     pub samples: vk::SampleCountFlags,
     /// Run the fragment shader per sample (exact coverage of analytic shapes under MSAA).
     pub sample_shading: bool,
-    pub stencil: Option<vk::StencilOpState>,
+    /// Depth test with this compare op, depth writes on.
+    pub depth_test: Option<vk::CompareOp>,
     pub blend: vk::PipelineColorBlendAttachmentState,
 }
 
@@ -44,13 +115,14 @@ fn shader_module(device: &ash::Device, words: &[u32]) -> Result<vk::ShaderModule
 }
 
 impl<'c> Pipeline<'c> {
-    fn layouts(ctx: &'c Context, iface: &Interface) -> Result<Pipeline<'c>, VkError> {
+    fn layouts(ctx: &'c Context, iface: &Interface<'_>) -> Result<Pipeline<'c>, VkError> {
         let device = ctx.device();
-        let bindings: Vec<_> = (0..iface.storage_buffers)
-            .map(|i| {
+        let bindings: Vec<_> = (0..)
+            .zip(iface.bindings)
+            .map(|(i, kind)| {
                 vk::DescriptorSetLayoutBinding::default()
                     .binding(i)
-                    .descriptor_type(vk::DescriptorType::STORAGE_BUFFER)
+                    .descriptor_type(kind.descriptor_type())
                     .descriptor_count(1)
                     .stage_flags(iface.stages)
             })
@@ -66,7 +138,7 @@ impl<'c> Pipeline<'c> {
             raw: vk::Pipeline::null(),
             bind_point: vk::PipelineBindPoint::COMPUTE,
             push_stages: iface.stages,
-            bindings: iface.storage_buffers,
+            bindings: iface.bindings.to_vec(),
         };
         let ranges = [vk::PushConstantRange::default()
             .stage_flags(iface.stages)
@@ -82,14 +154,22 @@ impl<'c> Pipeline<'c> {
     }
 
     /// A compute pipeline from SPIR-V with entry point `main`.
-    pub fn compute(ctx: &'c Context, spirv: &[u32], iface: &Interface) -> Result<Self, VkError> {
+    pub fn compute(
+        ctx: &'c Context,
+        spirv: &[u32],
+        specialization: Specialization<'_>,
+        iface: &Interface<'_>,
+    ) -> Result<Self, VkError> {
         let mut p = Self::layouts(ctx, iface)?;
         let device = ctx.device();
         let module = shader_module(device, spirv)?;
+        let spec = SpecData::new(specialization);
+        let spec_info = spec.info();
         let stage = vk::PipelineShaderStageCreateInfo::default()
             .stage(vk::ShaderStageFlags::COMPUTE)
             .module(module)
-            .name(c"main");
+            .name(c"main")
+            .specialization_info(&spec_info);
         let info = [vk::ComputePipelineCreateInfo::default()
             .stage(stage)
             .layout(p.layout)];
@@ -108,7 +188,7 @@ impl<'c> Pipeline<'c> {
     pub fn graphics(
         ctx: &'c Context,
         desc: &GraphicsDesc<'_>,
-        iface: &Interface,
+        iface: &Interface<'_>,
     ) -> Result<Self, VkError> {
         let mut p = Self::layouts(ctx, iface)?;
         p.bind_point = vk::PipelineBindPoint::GRAPHICS;
@@ -121,15 +201,19 @@ impl<'c> Pipeline<'c> {
                 return Err(e);
             }
         };
+        let spec = SpecData::new(desc.specialization);
+        let spec_info = spec.info();
         let stages = [
             vk::PipelineShaderStageCreateInfo::default()
                 .stage(vk::ShaderStageFlags::VERTEX)
                 .module(vs)
-                .name(c"main"),
+                .name(c"main")
+                .specialization_info(&spec_info),
             vk::PipelineShaderStageCreateInfo::default()
                 .stage(vk::ShaderStageFlags::FRAGMENT)
                 .module(fs)
-                .name(c"main"),
+                .name(c"main")
+                .specialization_info(&spec_info),
         ];
         let vertex_input = vk::PipelineVertexInputStateCreateInfo::default();
         let input_assembly = vk::PipelineInputAssemblyStateCreateInfo::default()
@@ -146,22 +230,21 @@ impl<'c> Pipeline<'c> {
             .sample_shading_enable(desc.sample_shading)
             .min_sample_shading(1.0);
         let mut depth_stencil = vk::PipelineDepthStencilStateCreateInfo::default();
-        if let Some(op) = desc.stencil {
-            depth_stencil = depth_stencil.stencil_test_enable(true).front(op).back(op);
+        if let Some(op) = desc.depth_test {
+            depth_stencil = depth_stencil
+                .depth_test_enable(true)
+                .depth_write_enable(true)
+                .depth_compare_op(op);
         }
         let attachments = [desc.blend];
         let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&attachments);
-        let dynamic_states = [
-            vk::DynamicState::VIEWPORT,
-            vk::DynamicState::SCISSOR,
-            vk::DynamicState::STENCIL_REFERENCE,
-        ];
+        let dynamic_states = [vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];
         let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);
         let formats = [desc.color_format];
         let mut rendering =
             vk::PipelineRenderingCreateInfo::default().color_attachment_formats(&formats);
-        if let Some(f) = desc.stencil_format {
-            rendering = rendering.stencil_attachment_format(f);
+        if let Some(f) = desc.depth_format {
+            rendering = rendering.depth_attachment_format(f);
         }
         let info = [vk::GraphicsPipelineCreateInfo::default()
             .stages(&stages)
@@ -188,18 +271,25 @@ impl<'c> Pipeline<'c> {
         Ok(p)
     }
 
-    /// A descriptor set binding `buffers` to bindings 0.., in a pool of its own.
-    pub fn bind(&self, buffers: &[&Buffer<'_>]) -> Result<DescriptorSet<'c>, VkError> {
+    /// A descriptor set binding `resources` to bindings 0.., in a pool of its own.
+    ///
+    /// # Panics
+    /// If the resources do not match the pipeline's [`Interface`] one for one.
+    pub fn bind(&self, resources: &[Resource<'_>]) -> Result<DescriptorSet<'c>, VkError> {
         assert_eq!(
-            buffers.len() as u32,
-            self.bindings,
-            "one buffer per binding"
+            resources.len(),
+            self.bindings.len(),
+            "one resource per binding"
         );
         let device = self.ctx.device();
-        let sizes = [vk::DescriptorPoolSize {
-            ty: vk::DescriptorType::STORAGE_BUFFER,
-            descriptor_count: self.bindings,
-        }];
+        let sizes: Vec<_> = self
+            .bindings
+            .iter()
+            .map(|k| vk::DescriptorPoolSize {
+                ty: k.descriptor_type(),
+                descriptor_count: 1,
+            })
+            .collect();
         let info = vk::DescriptorPoolCreateInfo::default()
             .max_sets(1)
             .pool_sizes(&sizes);
@@ -218,25 +308,52 @@ impl<'c> Pipeline<'c> {
         set.raw = unsafe { device.allocate_descriptor_sets(&alloc) }
             .check("vkAllocateDescriptorSets")?[0];
         let raw = set.raw;
-        let infos: Vec<[vk::DescriptorBufferInfo; 1]> = buffers
+        let buffer_infos: Vec<[vk::DescriptorBufferInfo; 1]> = resources
             .iter()
-            .map(|b| {
-                [vk::DescriptorBufferInfo {
-                    buffer: b.raw(),
+            .map(|r| match *r {
+                Resource::Storage {
+                    buffer,
+                    offset,
+                    range,
+                } => [vk::DescriptorBufferInfo {
+                    buffer: buffer.raw(),
+                    offset,
+                    range,
+                }],
+                Resource::WholeStorage(buffer) => [vk::DescriptorBufferInfo {
+                    buffer: buffer.raw(),
                     offset: 0,
                     range: vk::WHOLE_SIZE,
-                }]
+                }],
+                Resource::Texel(_) => [vk::DescriptorBufferInfo::default()],
             })
             .collect();
-        let writes: Vec<_> = infos
+        let views: Vec<[vk::BufferView; 1]> = resources
+            .iter()
+            .map(|r| match r {
+                Resource::Texel(v) => [v.raw()],
+                _ => [vk::BufferView::null()],
+            })
+            .collect();
+        let writes: Vec<_> = resources
             .iter()
             .enumerate()
-            .map(|(i, info)| {
-                vk::WriteDescriptorSet::default()
+            .map(|(i, r)| {
+                let expected = self.bindings[i];
+                let w = vk::WriteDescriptorSet::default()
                     .dst_set(raw)
                     .dst_binding(i as u32)
-                    .descriptor_type(vk::DescriptorType::STORAGE_BUFFER)
-                    .buffer_info(info)
+                    .descriptor_type(expected.descriptor_type());
+                match r {
+                    Resource::Texel(_) => {
+                        assert_eq!(expected, BindingKind::UniformTexelBuffer, "binding {i}");
+                        w.texel_buffer_view(&views[i])
+                    }
+                    _ => {
+                        assert_eq!(expected, BindingKind::StorageBuffer, "binding {i}");
+                        w.buffer_info(&buffer_infos[i])
+                    }
+                }
             })
             .collect();
         // SAFETY: the set is not in use by any command buffer yet.

@@ -59,13 +59,13 @@ fn eval_examples_on_both_backends() {
             scene
                 .curves
                 .iter()
-                .map(|c| c.samples as usize)
+                .map(|c| c.sample_count(&scene.canvas, 1.0) as usize)
                 .sum::<usize>()
         );
         let row = &r[r.len() / 2];
         let (c, i) = (row[0] as usize, row[1] as u32);
         let sc = &scene.curves[c];
-        let t = vkcurves::cpu::curve::sample_param(i, sc.samples);
+        let t = vkcurves::cpu::curve::sample_param(i, sc.sample_count(&scene.canvas, 1.0));
         let e = vkcurves::cpu::curve::evaluate(&sc.curve, t);
         assert_eq!(row[2], t);
         assert_eq!(&row[3..7], e.p.to_array().as_slice(), "{ex}: round trip");

@@ -12,7 +12,7 @@ use crate::common::gpu;
 use image::RgbaImage;
 use std::path::{Path, PathBuf};
 use vkcurves::compare::{compare, diff_image, Budget, Threshold};
-use vkcurves::png_io::{read_png, write_png_atomic};
+use vkcurves::png_io::{read_png, write_png_atomic, PngCompression};
 use vkcurves::render::{RenderOptions, Renderer};
 use vkcurves::scene::Scene;
 use vkcurves::shaders::Variant;
@@ -32,31 +32,20 @@ struct Case {
 
 /// Thresholds, from measurement (`negative_controls` prints these numbers): on lavapipe a
 /// re-render differs from its reference in 0 pixels. The regressions we guard against change
-/// far more pixels by more than 2/255: a 1-pixel shift of the view 1.6% to 6.9% of the
-/// pixels at MSAA 4 (0.71% at MSAA 1), a 1 px wider stroke 0.9% to 5.9%, a color 10% off in
-/// one channel 0.97% to 4.7% (0.57% at MSAA 1), the book's fract(t) bug 2.1% to 9.2%.
-/// A driver whose FMA-contracted evaluation moves edges by a fraction of a pixel flips
-/// isolated edge pixels by one MSAA step (64 of 255 on black-on-white). So: tolerance 2
-/// (rounding), budget 0.1% of pixels at MSAA 4 (5.7x below the smallest regression measured)
-/// and 0.2% at MSAA 1 (2.8x below it), room for ~100 flipped edge pixels on 320x240.
+/// far more pixels by more than 2/255 (see the README's golden section for the measured
+/// shares). A driver whose FMA-contracted evaluation moves edges by a fraction of a pixel
+/// changes analytic coverage by a level or two, or flips an MSAA sample on some edge pixels.
+/// So: tolerance 2 (rounding), budget 0.1% of pixels, well below the smallest regression.
 const STANDARD: Threshold = Threshold {
     tolerance: 2,
     budget: Budget::Percent(0.1),
 };
-const STANDARD_WHY: &str = "lavapipe is deterministic (0 px differ); 0.1% absorbs edge flips \
-     of other drivers and is 5.7x below the smallest regression measured";
+const STANDARD_WHY: &str = "lavapipe is deterministic (0 px differ); 0.1% absorbs edge changes \
+     of other drivers and is well below the smallest regression measured";
 
-/// Without MSAA an edge flip is a whole pixel, so allow twice the budget.
-const ALIASED: Threshold = Threshold {
-    tolerance: 2,
-    budget: Budget::Percent(0.2),
-};
-const ALIASED_WHY: &str = "MSAA 1: edge pixels flip fully between drivers; 0.2% is still 2.8x \
-     below the smallest regression measured";
-
-fn msaa1() -> RenderOptions {
+fn msaa4() -> RenderOptions {
     RenderOptions {
-        msaa: 1,
+        msaa: 4,
         ..RenderOptions::default()
     }
 }
@@ -96,10 +85,8 @@ fn cases() -> Vec<Case> {
         case("kind-hermite", "tests/golden/scenes/kind-hermite.toml"),
         case("widths", "tests/golden/scenes/widths.toml"),
         Case {
-            options: msaa1(),
-            threshold: ALIASED,
-            why: ALIASED_WHY,
-            ..case("widths-msaa1", "tests/golden/scenes/widths.toml")
+            options: msaa4(),
+            ..case("widths-msaa4", "tests/golden/scenes/widths.toml")
         },
         case("orientation", "tests/golden/scenes/orientation.toml"),
         case("degenerate", "tests/golden/scenes/degenerate.toml"),
@@ -109,14 +96,20 @@ fn cases() -> Vec<Case> {
         Case {
             options: RenderOptions {
                 scale: 0.5,
-                ..msaa1()
+                ..msaa4()
             },
-            threshold: ALIASED,
-            why: ALIASED_WHY,
             ..case(
-                "fig-4-16-spline-half-msaa1",
+                "fig-4-16-spline-half-msaa4",
                 "examples/fig-4-16-spline.toml",
             )
+        },
+        Case {
+            // Adaptive sampling: at 16x a fixed count would show facets; auto shows none.
+            options: RenderOptions {
+                scale: 16.0,
+                ..RenderOptions::default()
+            },
+            ..case("auto-samples-scale-16", "tests/golden/scenes/scale-16.toml")
         },
     ]
 }
@@ -191,7 +184,13 @@ fn golden_images_match() {
         let actual = render(&g.renderer, &scene, &case.options);
         let path = reference_path(case.name);
         if blessing() {
-            write_png_atomic(&path, &actual, &[(DRIVER_KEY, &driver)]).unwrap();
+            write_png_atomic(
+                &path,
+                &actual,
+                &[(DRIVER_KEY, &driver)],
+                PngCompression::High,
+            )
+            .unwrap();
             let size = std::fs::metadata(&path).unwrap().len();
             println!(
                 "[{}/{}] blessed {} ({size} bytes)",
@@ -267,7 +266,7 @@ fn negative_controls() {
         "fig-4-15-cubic",
         "kind-hermite",
         "widths",
-        "widths-msaa1",
+        "widths-msaa4",
         "orientation",
     ] {
         let c = case(name);
@@ -338,6 +337,8 @@ fn references_are_complete_and_small() {
         let size = std::fs::metadata(root().join("tests/golden").join(&n))
             .unwrap()
             .len();
-        assert!(size < 12 * 1024, "{n} is {size} bytes");
+        // Analytic anti-aliasing has 256 levels per edge, so references are larger than
+        // MSAA 4 ones (5 levels); 32 KiB still keeps the suite small.
+        assert!(size < 32 * 1024, "{n} is {size} bytes");
     }
 }

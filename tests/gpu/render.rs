@@ -32,7 +32,7 @@ fn tiny_skia_reference(s: &Scene, width_delta: f32, shift: (f32, f32)) -> RgbaIm
     let m = ortho_vk(&s.canvas.view);
     for c in &s.curves {
         let mut pb = tiny_skia::PathBuilder::new();
-        for (i, (_, e)) in evaluate_samples(&c.curve, c.samples).enumerate() {
+        for (i, (_, e)) in evaluate_samples(&c.curve, c.sample_count(&s.canvas, 1.0)).enumerate() {
             let clip = m * e.p;
             let x = (clip.x / clip.w * 0.5 + 0.5) * w as f32 + shift.0;
             let y = (clip.y / clip.w * 0.5 + 0.5) * h as f32 + shift.1;
@@ -332,4 +332,67 @@ fn many_curves_wrap_the_stencil() {
         .render(&scene(&text), &RenderOptions::default())
         .unwrap();
     assert_eq!(img.get_pixel(32, 31).0, [0, 255, 0, 255]);
+}
+
+/// Both places to evaluate samples draw the same image: the compute pass and the vertex
+/// shader run the same curve library and the same pixel mapping (`glsl/stroke.glsl`), so on
+/// lavapipe the pixels are identical; elsewhere they must at least pass the golden metric.
+/// Negative control: the vertex stage with the book's fract(t) bug does not match.
+#[test]
+fn compute_and_vertex_stages_agree() {
+    use vkcurves::compare::{compare, Budget, Threshold};
+    use vkcurves::render::EvalStage;
+    let g = gpu();
+    let s = scene(STROKES);
+    let lavapipe = g.ctx.info().is_lavapipe();
+    let threshold = Threshold {
+        tolerance: 2,
+        budget: Budget::Percent(0.1),
+    };
+    for msaa in [1, 4] {
+        let o = RenderOptions {
+            msaa,
+            ..RenderOptions::default()
+        };
+        let compute = g.renderer.render(&s, &o).unwrap();
+        let vertex = g
+            .renderer
+            .render(
+                &s,
+                &RenderOptions {
+                    eval_stage: EvalStage::Vertex,
+                    ..o.clone()
+                },
+            )
+            .unwrap();
+        let c = compare(&compute, &vertex, threshold).unwrap();
+        println!("msaa {msaa}: compute vs vertex stage: {c}");
+        assert!(c.matches(), "msaa {msaa}: {c}");
+        if lavapipe {
+            assert!(compute == vertex, "msaa {msaa}: not pixel-identical: {c}");
+        }
+        let bug = g
+            .renderer
+            .render(
+                &scene(&format!(
+                    "{STROKES}\n[[curve]]\nkind = \"bezier-spline\"\npoints = [[0,0],[1,5],[2,0],[3,5],[4,0],[5,5],[6,0]]\nwidth = 3\n"
+                )),
+                &RenderOptions {
+                    eval_stage: EvalStage::Vertex,
+                    variant: vkcurves::shaders::Variant::BookFractBug,
+                    ..o.clone()
+                },
+            )
+            .unwrap();
+        let fixed = g
+            .renderer
+            .render(
+                &scene(&format!(
+                    "{STROKES}\n[[curve]]\nkind = \"bezier-spline\"\npoints = [[0,0],[1,5],[2,0],[3,5],[4,0],[5,5],[6,0]]\nwidth = 3\n"
+                )),
+                &o,
+            )
+            .unwrap();
+        assert!(!compare(&fixed, &bug, threshold).unwrap().matches());
+    }
 }

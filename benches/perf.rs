@@ -1,0 +1,488 @@
+//! Side-by-side benchmark (release: `cargo bench --bench perf`). Every comparison runs ours
+//! and its anchor alternately on the same work in one process and reports medians and their
+//! ratio, because this machine is shared and noisy; absolute times alone mean little.
+//!
+//! * eval: GPU (`GpuEvaluator`, end to end into host memory) vs the CPU reference vs a memcpy
+//!   of the same bytes, on mixed-kind batches of 2^20 and 2^22 samples.
+//! * render: `Renderer::render` + PNG encoding vs tiny-skia stroking the same flattened
+//!   curves (same samples, round caps and joins, anti-aliased) + the same PNG encoding.
+//! * whole process: `vkcurves render` vs `resvg` (if on PATH or in ~/.cargo/bin) on the same
+//!   curves as SVG, with peak memory; one curve at 2^20 samples; the marginal time per small
+//!   scene when many render in one process.
+//!
+//! `VKCURVES_BENCH_ROUNDS` sets the rounds (default 9).
+
+use glam::Vec4;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::{Duration, Instant};
+use vkcurves::cpu::testing::Rng;
+use vkcurves::eval::{evaluate_cpu, GpuEvaluator};
+use vkcurves::png_io::{encode_png, PngCompression};
+use vkcurves::render::{RenderOptions, Renderer};
+use vkcurves::scene::Scene;
+use vkcurves::shaders::Variant;
+use vkcurves::vk::{Context, ContextOptions};
+use vkcurves::{Curve, CurveKind};
+
+fn ms(d: Duration) -> f64 {
+    d.as_secs_f64() * 1e3
+}
+
+fn median(mut v: Vec<Duration>) -> Duration {
+    v.sort();
+    v[v.len() / 2]
+}
+
+/// Runs every job once per round, in turn, and returns each job's median.
+fn alternate(rounds: usize, jobs: &mut [&mut dyn FnMut()]) -> Vec<Duration> {
+    for job in jobs.iter_mut() {
+        job(); // warm-up: pipelines, shader JIT, page faults of reused memory
+    }
+    let mut times = vec![Vec::new(); jobs.len()];
+    for _ in 0..rounds {
+        for (job, t) in jobs.iter_mut().zip(&mut times) {
+            let start = Instant::now();
+            job();
+            t.push(start.elapsed());
+        }
+    }
+    times.into_iter().map(median).collect()
+}
+
+fn random_curve(rng: &mut Rng, kind: CurveKind) -> Curve {
+    let n = match kind {
+        CurveKind::Line => 2,
+        CurveKind::Quadratic => 3,
+        CurveKind::Cubic => 4,
+        CurveKind::Quintic => 5,
+        CurveKind::BezierSpline => 10,
+        CurveKind::Hermite => 4,
+    };
+    let points = rng.points(n).iter().map(|p| p.as_vec4()).collect();
+    let velocities = if kind == CurveKind::Hermite {
+        (0..n)
+            .map(|_| rng.point().as_vec4() * Vec4::new(1.0, 1.0, 1.0, 0.0))
+            .collect()
+    } else {
+        vec![]
+    };
+    Curve::new(kind, points, velocities).unwrap()
+}
+
+fn eval_section(ctx: &Context, rounds: usize) {
+    let gpu = GpuEvaluator::new(ctx, Variant::Fixed).unwrap();
+    let mut rng = Rng::new(42);
+    // 16 curves of each kind, in mixed order.
+    let curves: Vec<Curve> = (0..96)
+        .map(|i| random_curve(&mut rng, CurveKind::ALL[i % 6]))
+        .collect();
+    println!(
+        "\n## eval: {} curves of 6 kinds, mixed order, end to end into host memory",
+        curves.len()
+    );
+    println!(
+        "| samples | output | GPU ms | CPU ref ms | memcpy ms | GPU Msamples/s | GPU vs CPU | GPU / memcpy throughput |"
+    );
+    println!("|---|---|---|---|---|---|---|---|");
+    for log2 in [20u32, 22] {
+        let total = 1u32 << log2;
+        let per = total / curves.len() as u32;
+        let batch: Vec<(&Curve, u32)> = curves
+            .iter()
+            .enumerate()
+            .map(|(i, c)| {
+                let extra = if i == 0 {
+                    total - per * curves.len() as u32
+                } else {
+                    0
+                };
+                (c, per + extra)
+            })
+            .collect();
+        for derivatives in [false, true] {
+            let values = total as usize * if derivatives { 3 } else { 1 };
+            let src = vec![Vec4::ONE; values];
+            let mut dst = vec![Vec4::ZERO; values];
+            let t = alternate(
+                rounds,
+                &mut [
+                    &mut || {
+                        let s = gpu.evaluate(&batch, derivatives).unwrap();
+                        std::hint::black_box(s.values()[0]);
+                    },
+                    &mut || {
+                        let s = evaluate_cpu(&batch, derivatives).unwrap();
+                        std::hint::black_box(s.values()[0]);
+                    },
+                    &mut || {
+                        dst.copy_from_slice(std::hint::black_box(&src));
+                        std::hint::black_box(&dst);
+                    },
+                ],
+            );
+            println!(
+                "| 2^{log2} | {} | {:.1} | {:.1} | {:.2} | {:.0} | {:.2}x | {:.2} |",
+                if derivatives {
+                    "p, d1, d2"
+                } else {
+                    "positions"
+                },
+                ms(t[0]),
+                ms(t[1]),
+                ms(t[2]),
+                f64::from(total) / t[0].as_secs_f64() / 1e6,
+                t[1].as_secs_f64() / t[0].as_secs_f64(),
+                t[2].as_secs_f64() / t[0].as_secs_f64(),
+            );
+        }
+    }
+}
+
+/// tiny-skia strokes the polyline through the same samples our renderer strokes.
+fn tiny_skia_render(scene: &Scene, options: &RenderOptions) -> tiny_skia::Pixmap {
+    let c = &scene.canvas;
+    let viewport = c.viewport(options.scale);
+    let mut pixmap = tiny_skia::Pixmap::new(viewport.x as u32, viewport.y as u32).unwrap();
+    let bg = c.background;
+    pixmap.fill(tiny_skia::Color::from_rgba(bg[0], bg[1], bg[2], bg[3]).unwrap());
+    let m = vkcurves::projection::ortho_vk(&c.view);
+    for sc in &scene.curves {
+        let n = sc.sample_count(c, options.scale);
+        let mut pb = tiny_skia::PathBuilder::new();
+        for (i, (_, e)) in vkcurves::cpu::curve::evaluate_samples(&sc.curve, n).enumerate() {
+            let p = vkcurves::sampling::pixel(&m, viewport, e.p);
+            if i == 0 {
+                pb.move_to(p.x, p.y);
+            } else {
+                pb.line_to(p.x, p.y);
+            }
+        }
+        let Some(path) = pb.finish() else { continue };
+        let mut paint = tiny_skia::Paint::default();
+        let [r, g, b, a] = sc.color;
+        paint.set_color(tiny_skia::Color::from_rgba(r, g, b, a).unwrap());
+        paint.anti_alias = true;
+        let stroke = tiny_skia::Stroke {
+            width: sc.width * options.scale,
+            line_cap: tiny_skia::LineCap::Round,
+            line_join: tiny_skia::LineJoin::Round,
+            ..tiny_skia::Stroke::default()
+        };
+        pixmap.stroke_path(
+            &path,
+            &paint,
+            &stroke,
+            tiny_skia::Transform::identity(),
+            None,
+        );
+    }
+    pixmap
+}
+
+/// The 5,000-cubic scene: fixed seed, control points anywhere on a 2048x2048 canvas, 2 px
+/// strokes, `samples = "auto"` (the default); written as TOML for vkcurves and as SVG for
+/// resvg.
+fn write_cubics(dir: &Path) -> (PathBuf, PathBuf) {
+    let mut rng = Rng::new(5000);
+    let mut toml = String::from(
+        "[canvas]\nwidth = 2048\nheight = 2048\nbackground = \"#ffffff\"\n\
+         view = { left = 0.0, right = 2048.0, bottom = 0.0, top = 2048.0 }\n\n",
+    );
+    let mut svg = String::from(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"2048\" height=\"2048\" \
+         viewBox=\"0 0 2048 2048\">\n<rect width=\"2048\" height=\"2048\" fill=\"#ffffff\"/>\n",
+    );
+    for _ in 0..5000 {
+        let p: Vec<(f64, f64)> = (0..4)
+            .map(|_| {
+                (
+                    (rng.range(0.0, 2048.0) * 4.0).round() / 4.0,
+                    (rng.range(0.0, 2048.0) * 4.0).round() / 4.0,
+                )
+            })
+            .collect();
+        let color = format!(
+            "#{:02x}{:02x}{:02x}",
+            rng.next_u64() % 200,
+            rng.next_u64() % 200,
+            rng.next_u64() % 200
+        );
+        toml += &format!(
+            "[[curve]]\nkind = \"cubic\"\npoints = [[{}, {}], [{}, {}], [{}, {}], [{}, {}]]\n\
+             color = \"{color}\"\nwidth = 2.0\n\n",
+            p[0].0, p[0].1, p[1].0, p[1].1, p[2].0, p[2].1, p[3].0, p[3].1
+        );
+        // SVG y runs down; the scene's view has +y up.
+        let y = |v: f64| 2048.0 - v;
+        svg += &format!(
+            "<path d=\"M{} {} C{} {} {} {} {} {}\" fill=\"none\" stroke=\"{color}\" \
+             stroke-width=\"2\" stroke-linecap=\"round\" stroke-linejoin=\"round\"/>\n",
+            p[0].0,
+            y(p[0].1),
+            p[1].0,
+            y(p[1].1),
+            p[2].0,
+            y(p[2].1),
+            p[3].0,
+            y(p[3].1)
+        );
+    }
+    svg += "</svg>\n";
+    let t = dir.join("cubics-5000.toml");
+    let s = dir.join("cubics-5000.svg");
+    std::fs::write(&t, toml).unwrap();
+    std::fs::write(&s, svg).unwrap();
+    (t, s)
+}
+
+fn render_section(ctx: &Context, rounds: usize, scenes: &[(&str, PathBuf)]) {
+    let renderer = Renderer::new(ctx).unwrap();
+    let options = RenderOptions::default();
+    println!(
+        "\n## render in one process: Renderer::render + PNG (fast) vs tiny-skia + the same PNG encoding"
+    );
+    println!("| scene | size | samples | ours ms | tiny-skia ms | speed-up |");
+    println!("|---|---|---|---|---|---|");
+    for (name, path) in scenes {
+        let scene = Scene::load(path).unwrap();
+        let samples: u64 = scene
+            .curves
+            .iter()
+            .map(|c| u64::from(c.sample_count(&scene.canvas, options.scale)))
+            .sum();
+        let t = alternate(
+            rounds,
+            &mut [
+                &mut || {
+                    let img = renderer.render(&scene, &options).unwrap();
+                    let mut png = Vec::new();
+                    encode_png(&mut png, &img, &[], PngCompression::Fast).unwrap();
+                    std::hint::black_box(png);
+                },
+                &mut || {
+                    let pixmap = tiny_skia_render(&scene, &options);
+                    let img =
+                        image::RgbaImage::from_raw(pixmap.width(), pixmap.height(), pixmap.take())
+                            .unwrap();
+                    let mut png = Vec::new();
+                    encode_png(&mut png, &img, &[], PngCompression::Fast).unwrap();
+                    std::hint::black_box(png);
+                },
+            ],
+        );
+        println!(
+            "| {name} | {}x{} | {samples} | {:.1} | {:.1} | {:.2}x |",
+            scene.canvas.width,
+            scene.canvas.height,
+            ms(t[0]),
+            ms(t[1]),
+            t[1].as_secs_f64() / t[0].as_secs_f64()
+        );
+    }
+}
+
+/// Runs `program args` to completion: its wall time, and its peak resident memory in KiB
+/// as GNU time reports it (0 without /usr/bin/time). The child's own rusage would not do:
+/// Linux counts the benchmark's memory at fork, before the exec.
+fn run_measured(program: &Path, args: &[&std::ffi::OsStr]) -> (Duration, u64) {
+    let gnu_time = Path::new("/usr/bin/time");
+    let mem_file = std::env::temp_dir().join(format!("vkcurves-bench-{}.mem", std::process::id()));
+    let mut cmd = if gnu_time.exists() {
+        let mut c = Command::new(gnu_time);
+        c.arg("-f").arg("%M").arg("-o").arg(&mem_file).arg(program);
+        c
+    } else {
+        Command::new(program)
+    };
+    cmd.args(args).stdout(std::process::Stdio::null());
+    let start = Instant::now();
+    let status = cmd.status().expect("spawn");
+    let elapsed = start.elapsed();
+    assert!(status.success(), "{cmd:?} failed");
+    let mem = std::fs::read_to_string(&mem_file)
+        .ok()
+        .and_then(|s| s.trim().parse().ok())
+        .unwrap_or(0);
+    (elapsed, mem)
+}
+
+fn resvg_binary() -> Option<PathBuf> {
+    let home = std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".cargo/bin/resvg"));
+    std::env::var_os("PATH")
+        .into_iter()
+        .flat_map(|p| std::env::split_paths(&p).collect::<Vec<_>>())
+        .map(|d| d.join("resvg"))
+        .chain(home)
+        .find(|p| p.is_file())
+}
+
+/// The bench spline as SVG: its cubic segments mapped to the canvas.
+fn spline_svg(scene: &Scene, path: &Path) {
+    let c = &scene.canvas;
+    let m = vkcurves::projection::ortho_vk(&c.view);
+    let viewport = c.viewport(1.0);
+    let sc = &scene.curves[0];
+    let pts: Vec<_> = sc
+        .curve
+        .points()
+        .iter()
+        .map(|&p| vkcurves::sampling::pixel(&m, viewport, p))
+        .collect();
+    let mut d = format!("M{} {}", pts[0].x, pts[0].y);
+    for s in pts[1..].chunks(3) {
+        d += &format!(
+            " C{} {} {} {} {} {}",
+            s[0].x, s[0].y, s[1].x, s[1].y, s[2].x, s[2].y
+        );
+    }
+    std::fs::write(
+        path,
+        format!(
+            "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\">\
+             <rect width=\"{w}\" height=\"{h}\" fill=\"#ffffff\"/><path d=\"{d}\" fill=\"none\" \
+             stroke=\"#9467bd\" stroke-width=\"{sw}\" stroke-linecap=\"round\" \
+             stroke-linejoin=\"round\"/></svg>\n",
+            w = c.width,
+            h = c.height,
+            sw = sc.width
+        ),
+    )
+    .unwrap();
+}
+
+fn process_section(rounds: usize, dir: &Path, cubics: (&Path, &Path)) {
+    let bin = env!("CARGO_BIN_EXE_vkcurves");
+    let out = dir.join("out.png");
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let spline = root.join("examples/bench/one-spline.toml");
+    let spline_svg_path = dir.join("one-spline.svg");
+    spline_svg(&Scene::load(&spline).unwrap(), &spline_svg_path);
+    let big = dir.join("one-curve-2-20.toml");
+    std::fs::write(
+        &big,
+        "[canvas]\nwidth = 800\nheight = 600\n\
+         view = { left = 0.0, right = 8.0, bottom = 0.0, top = 6.0 }\n\
+         [[curve]]\nkind = \"cubic\"\npoints = [[1, 1], [2, 5], [6, 5], [7, 1]]\n\
+         width = 3\nsamples = 1048576\n",
+    )
+    .unwrap();
+    let resvg = resvg_binary();
+    println!(
+        "\n## whole process: `vkcurves render SCENE -o OUT.png` vs `resvg IN.svg OUT.png` ({})",
+        resvg.as_ref().map_or(
+            "not found: install with `cargo install resvg@0.45.1`".into(),
+            |p| p.display().to_string()
+        )
+    );
+    println!("| scene | vkcurves ms | peak MiB | resvg ms | peak MiB | speed-up |");
+    println!("|---|---|---|---|---|---|");
+    let cases: [(&str, &Path, Option<&Path>); 3] = [
+        ("one-spline 600x600", &spline, Some(&spline_svg_path)),
+        ("cubics-5000 2048x2048", cubics.0, Some(cubics.1)),
+        ("one cubic at 2^20 samples", &big, None),
+    ];
+    for (name, toml, svg) in cases {
+        let mut ours = Vec::new();
+        let mut theirs = Vec::new();
+        let (mut ours_mem, mut theirs_mem) = (0, 0);
+        // One untimed run each: Mesa's shader cache and the page cache.
+        let args = [
+            "render".as_ref(),
+            toml.as_os_str(),
+            "-o".as_ref(),
+            out.as_os_str(),
+        ];
+        run_measured(bin.as_ref(), &args);
+        for _ in 0..rounds.min(5) {
+            let (t, m) = run_measured(bin.as_ref(), &args);
+            ours.push(t);
+            ours_mem = ours_mem.max(m);
+            if let (Some(r), Some(svg)) = (&resvg, svg) {
+                let (t, m) = run_measured(r, &[svg.as_os_str(), out.as_os_str()]);
+                theirs.push(t);
+                theirs_mem = theirs_mem.max(m);
+            }
+        }
+        let o = median(ours);
+        if theirs.is_empty() {
+            println!(
+                "| {name} | {:.0} | {:.0} | - | - | - |",
+                ms(o),
+                ours_mem as f64 / 1024.0
+            );
+        } else {
+            let r = median(theirs);
+            println!(
+                "| {name} | {:.0} | {:.0} | {:.0} | {:.0} | {:.2}x |",
+                ms(o),
+                ours_mem as f64 / 1024.0,
+                ms(r),
+                theirs_mem as f64 / 1024.0,
+                r.as_secs_f64() / o.as_secs_f64()
+            );
+        }
+    }
+    // Marginal time per small scene: 1 vs 21 scenes in one process.
+    let mut small: Vec<PathBuf> = std::fs::read_dir(root.join("examples"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    small.sort();
+    let many_dir = dir.join("many");
+    std::fs::create_dir_all(&many_dir).unwrap();
+    let list: Vec<PathBuf> = (0..21)
+        .map(|i| {
+            let dst = many_dir.join(format!("scene-{i:02}.toml"));
+            std::fs::copy(&small[i % small.len()], &dst).unwrap();
+            dst
+        })
+        .collect();
+    let render_all = |scenes: &[PathBuf]| {
+        let mut args: Vec<&std::ffi::OsStr> = vec!["render".as_ref()];
+        args.extend(scenes.iter().map(|p| p.as_os_str()));
+        args.extend(["--out-dir".as_ref(), many_dir.as_os_str()]);
+        run_measured(bin.as_ref(), &args).0
+    };
+    let (mut one, mut many) = (Vec::new(), Vec::new());
+    for _ in 0..rounds.min(5) {
+        one.push(render_all(&list[..1]));
+        many.push(render_all(&list));
+    }
+    let (one, many) = (median(one), median(many));
+    println!(
+        "\nmany scenes in one process (examples/*.toml): 1 scene {:.0} ms, 21 scenes {:.0} ms: \
+         {:.1} ms per additional scene",
+        ms(one),
+        ms(many),
+        (ms(many) - ms(one)) / 20.0
+    );
+}
+
+fn main() {
+    let rounds: usize = std::env::var("VKCURVES_BENCH_ROUNDS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(9);
+    let ctx = Context::new(&ContextOptions::from_env()).expect("Vulkan context");
+    let cpus = std::thread::available_parallelism().map_or(0, |n| n.get());
+    println!(
+        "device: {}; {cpus} CPUs; medians of {rounds} alternating rounds",
+        ctx.info().driver_description()
+    );
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let dir = root.join("target/bench");
+    std::fs::create_dir_all(&dir).unwrap();
+    let (cubics_toml, cubics_svg) = write_cubics(&dir);
+    eval_section(&ctx, rounds);
+    render_section(
+        &ctx,
+        rounds,
+        &[
+            ("one-spline", root.join("examples/bench/one-spline.toml")),
+            ("cubics-5000", cubics_toml.clone()),
+        ],
+    );
+    process_section(rounds, &dir, (&cubics_toml, &cubics_svg));
+}

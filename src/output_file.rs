@@ -1,0 +1,134 @@
+//! Output files written atomically: the data goes to a fresh temporary file beside the target
+//! (created with O_EXCL and a random name by `tempfile`, so a planted file or symlink cannot
+//! redirect it) and is renamed over the target only once complete. On any failure the target
+//! is left as it was and the temporary file is removed.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use thiserror::Error;
+
+#[derive(Debug, Error)]
+pub enum OutputError {
+    #[error("{path}: {source}")]
+    Io {
+        path: String,
+        source: std::io::Error,
+    },
+    #[error("{0}: is a directory; give a file path")]
+    IsDirectory(String),
+    #[error("{0}: exists and is not a regular file; refusing to replace it")]
+    NotRegular(String),
+}
+
+fn io(path: &Path) -> impl FnOnce(std::io::Error) -> OutputError + '_ {
+    move |source| OutputError::Io {
+        path: path.display().to_string(),
+        source,
+    }
+}
+
+/// A file being written; [`OutputFile::commit`] puts it in place.
+pub struct OutputFile {
+    tmp: tempfile::NamedTempFile,
+    path: PathBuf,
+}
+
+impl OutputFile {
+    /// Checks `path` (its directory exists; it is not a directory or a special file) and
+    /// opens the temporary file, so a bad path fails before any work is done.
+    pub fn create(path: &Path) -> Result<OutputFile, OutputError> {
+        let shown = || path.display().to_string();
+        let existing_mode = match std::fs::symlink_metadata(path) {
+            Ok(m) if m.is_dir() => return Err(OutputError::IsDirectory(shown())),
+            Ok(m) if !m.file_type().is_file() => return Err(OutputError::NotRegular(shown())),
+            Ok(m) => Some(m.permissions()),
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => None,
+            Err(e) => return Err(io(path)(e)),
+        };
+        let dir = match path.parent() {
+            Some(d) if !d.as_os_str().is_empty() => d,
+            _ => Path::new("."),
+        };
+        let name = path.file_name().ok_or_else(|| OutputError::Io {
+            path: shown(),
+            source: std::io::Error::new(std::io::ErrorKind::InvalidInput, "not a file path"),
+        })?;
+        let tmp = tempfile::Builder::new()
+            .prefix(&format!(".{}.", name.to_string_lossy()))
+            .suffix(".tmp")
+            .tempfile_in(dir)
+            .map_err(io(path))?;
+        // A replaced file keeps its permissions (tempfile creates 0600).
+        if let Some(p) = existing_mode {
+            tmp.as_file().set_permissions(p).map_err(io(path))?;
+        } else {
+            #[cfg(unix)]
+            {
+                use std::os::unix::fs::PermissionsExt;
+                // What a plain create would give under the usual umask.
+                let _ = tmp
+                    .as_file()
+                    .set_permissions(std::fs::Permissions::from_mode(0o644));
+            }
+        }
+        Ok(OutputFile {
+            tmp,
+            path: path.to_path_buf(),
+        })
+    }
+
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// The temporary file, for writing.
+    pub fn file(&mut self) -> &mut std::fs::File {
+        self.tmp.as_file_mut()
+    }
+
+    /// Flushes to disk and renames over the target.
+    pub fn commit(mut self) -> Result<(), OutputError> {
+        let path = self.path.clone();
+        self.tmp.as_file_mut().flush().map_err(io(&path))?;
+        self.tmp.as_file().sync_all().map_err(io(&path))?;
+        self.tmp.persist(&path).map_err(|e| io(&path)(e.error))?;
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn writes_atomically_and_refuses_bad_targets() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("out.txt");
+        std::fs::write(&path, "old").unwrap();
+        let mut f = OutputFile::create(&path).unwrap();
+        f.file().write_all(b"new").unwrap();
+        assert_eq!(std::fs::read_to_string(&path).unwrap(), "old");
+        f.commit().unwrap();
+        assert_eq!(std::fs::read_to_string(&path).unwrap(), "new");
+        // Dropped without commit: target untouched, no temporary file left.
+        let mut f = OutputFile::create(&path).unwrap();
+        f.file().write_all(b"half").unwrap();
+        drop(f);
+        assert_eq!(std::fs::read_to_string(&path).unwrap(), "new");
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+        assert!(matches!(
+            OutputFile::create(dir.path()),
+            Err(OutputError::IsDirectory(_))
+        ));
+        assert!(OutputFile::create(&dir.path().join("missing/x.txt")).is_err());
+        #[cfg(unix)]
+        {
+            let link = dir.path().join("link");
+            std::os::unix::fs::symlink(&path, &link).unwrap();
+            assert!(matches!(
+                OutputFile::create(&link),
+                Err(OutputError::NotRegular(_))
+            ));
+        }
+    }
+}

@@ -1,0 +1,309 @@
+//! Writing evaluation results as CSV or as a NumPy `.npy` structured array.
+//!
+//! CSV numbers are in the shortest form that reads back as the same f32, exactly as Rust's
+//! `{}` prints them (plain decimal, never an exponent): [`write_f32`] produces those bytes from
+//! `ryu`'s shortest digits, several times faster than `fmt`.
+
+use crate::cpu::curve::sample_param;
+use crate::eval::Samples;
+use std::io::{self, Write};
+
+/// Column names, shared by CSV and NPY.
+const POSITION_COLUMNS: [&str; 7] = ["curve", "sample", "t", "x", "y", "z", "w"];
+const DERIVATIVE_COLUMNS: [&str; 8] = ["dx", "dy", "dz", "dw", "ddx", "ddy", "ddz", "ddw"];
+
+fn columns(derivatives: bool) -> Vec<&'static str> {
+    let mut c = POSITION_COLUMNS.to_vec();
+    if derivatives {
+        c.extend(DERIVATIVE_COLUMNS);
+    }
+    c
+}
+
+/// Appends `v` as Rust's `Display` for f32 would: shortest round-trip digits, plain decimal.
+pub fn write_f32(out: &mut Vec<u8>, v: f32) {
+    if !v.is_finite() {
+        out.extend_from_slice(v.to_string().as_bytes());
+        return;
+    }
+    let mut buf = ryu::Buffer::new();
+    let s = buf.format_finite(v).as_bytes();
+    let (neg, s) = match s.split_first() {
+        Some((b'-', rest)) => (true, rest),
+        _ => (false, s),
+    };
+    // ryu writes "d.ddd", "0.000ddd" or "d.ddde±x": collect the significant digits and the
+    // position of the decimal point relative to them.
+    let (mantissa, exp) = match s.iter().position(|&c| c == b'e') {
+        Some(e) => (
+            &s[..e],
+            std::str::from_utf8(&s[e + 1..])
+                .unwrap()
+                .parse::<i32>()
+                .unwrap(),
+        ),
+        None => (s, 0),
+    };
+    let mut digits = [0u8; 24];
+    let mut n = 0;
+    let mut point = mantissa.len() as i32;
+    for (i, &c) in mantissa.iter().enumerate() {
+        if c == b'.' {
+            point = i as i32;
+        } else {
+            digits[n] = c;
+            n += 1;
+        }
+    }
+    // Strip leading zeros (moving the point) and trailing zeros.
+    let mut start = 0;
+    while start < n && digits[start] == b'0' {
+        start += 1;
+        point -= 1;
+    }
+    let mut end = n;
+    while end > start && digits[end - 1] == b'0' {
+        end -= 1;
+    }
+    if neg {
+        out.push(b'-');
+    }
+    if start == end {
+        out.push(b'0');
+        return;
+    }
+    // Where two shortest forms are equally close (v is exactly halfway), ryu rounds the last
+    // digit to even and Rust's `Display` rounds it up: follow Rust.
+    if is_tie(v, &digits[start..end], point + exp) {
+        let mut i = end;
+        loop {
+            if i == start {
+                // 9.99 -> 10.0: a new leading digit.
+                digits.copy_within(start..end, start + 1);
+                digits[start] = b'1';
+                end += 1;
+                point += 1;
+                break;
+            }
+            i -= 1;
+            if digits[i] == b'9' {
+                digits[i] = b'0';
+            } else {
+                digits[i] += 1;
+                break;
+            }
+        }
+        while end > start && digits[end - 1] == b'0' {
+            end -= 1;
+        }
+    }
+    let d = &digits[start..end];
+    let point = point + exp;
+    if point <= 0 {
+        out.extend_from_slice(b"0.");
+        out.extend(std::iter::repeat(b'0').take((-point) as usize));
+        out.extend_from_slice(d);
+    } else if point as usize >= d.len() {
+        out.extend_from_slice(d);
+        out.extend(std::iter::repeat(b'0').take(point as usize - d.len()));
+    } else {
+        out.extend_from_slice(&d[..point as usize]);
+        out.push(b'.');
+        out.extend_from_slice(&d[point as usize..]);
+    }
+}
+
+/// Whether |v| lies exactly halfway between the decimal `0.digits * 10^point` and the next one
+/// up in the last digit, by exact integer arithmetic: v = m 2^e, the midpoint (2D + 1) 10^q / 2
+/// with D the digits as an integer and q the exponent of the last digit.
+fn is_tie(v: f32, digits: &[u8], point: i32) -> bool {
+    let bits = v.abs().to_bits();
+    let (mut m, mut e) = match bits >> 23 {
+        0 => (u128::from(bits & 0x7f_ffff), -149i32),
+        x => (u128::from(bits & 0x7f_ffff | 0x80_0000), x as i32 - 150),
+    };
+    if m == 0 {
+        return false;
+    }
+    while m % 2 == 0 {
+        m /= 2;
+        e += 1;
+    }
+    let d = digits
+        .iter()
+        .fold(0u128, |acc, &c| acc * 10 + u128::from(c - b'0'));
+    let odd = 2 * d + 1;
+    let q = point - digits.len() as i32;
+    let pow5 = |n: u32| 5u128.checked_pow(n);
+    if q >= 0 {
+        // m 2^(e+1) = odd 5^q 2^q with m odd: the powers of two must cancel.
+        e + 1 == q && pow5(q as u32).and_then(|p| p.checked_mul(odd)) == Some(m)
+    } else {
+        // m 2^(e+1) 10^r = odd, r = -q.
+        let r = -q;
+        e + 1 + r == 0 && pow5(r as u32).and_then(|p| p.checked_mul(m)) == Some(odd)
+    }
+}
+
+/// Writes `curve,sample,t,x,y,z,w[,dx..ddw]` with one row per sample.
+pub fn write_csv(out: &mut impl Write, samples: &Samples<'_>) -> io::Result<()> {
+    let derivatives = samples.has_derivatives();
+    let mut buf = Vec::with_capacity(1 << 20);
+    buf.extend_from_slice(columns(derivatives).join(",").as_bytes());
+    buf.push(b'\n');
+    let mut int = itoa::Buffer::new();
+    for c in 0..samples.curve_count() {
+        let n = samples.sample_count(c);
+        let curve = int.format(c).as_bytes().to_vec();
+        for i in 0..n {
+            let e = samples.get(c, i);
+            buf.extend_from_slice(&curve);
+            buf.push(b',');
+            buf.extend_from_slice(int.format(i).as_bytes());
+            buf.push(b',');
+            write_f32(&mut buf, sample_param(i, n));
+            let vectors: &[glam::Vec4] = if derivatives {
+                &[e.p, e.d1, e.d2]
+            } else {
+                &[e.p]
+            };
+            for v in vectors {
+                for x in v.to_array() {
+                    buf.push(b',');
+                    write_f32(&mut buf, x);
+                }
+            }
+            buf.push(b'\n');
+            if buf.len() > (1 << 20) - 512 {
+                out.write_all(&buf)?;
+                buf.clear();
+            }
+        }
+    }
+    out.write_all(&buf)
+}
+
+/// The `.npy` (format 1.0) header of a 1-D structured array of `rows` records with the
+/// CSV's columns: `curve` and `sample` as `<u4`, the rest `<f4`.
+fn npy_header(rows: u64, derivatives: bool) -> Vec<u8> {
+    let fields: Vec<String> = columns(derivatives)
+        .iter()
+        .map(|&c| {
+            let ty = if c == "curve" || c == "sample" {
+                "<u4"
+            } else {
+                "<f4"
+            };
+            format!("('{c}', '{ty}')")
+        })
+        .collect();
+    let mut dict = format!(
+        "{{'descr': [{}], 'fortran_order': False, 'shape': ({rows},), }}",
+        fields.join(", ")
+    );
+    // Magic (6) + version (2) + length (2) + dict + '\n' is padded to a multiple of 64.
+    let unpadded = 10 + dict.len() + 1;
+    dict.extend(std::iter::repeat(' ').take(unpadded.next_multiple_of(64) - unpadded));
+    dict.push('\n');
+    let mut h = b"\x93NUMPY\x01\x00".to_vec();
+    h.extend_from_slice(&(dict.len() as u16).to_le_bytes());
+    h.extend_from_slice(dict.as_bytes());
+    h
+}
+
+/// Writes a NumPy structured array (`numpy.load` reads it; `pandas.DataFrame(array)` makes
+/// a table with the CSV's columns).
+pub fn write_npy(out: &mut impl Write, samples: &Samples<'_>) -> io::Result<()> {
+    let derivatives = samples.has_derivatives();
+    let rows: u64 = (0..samples.curve_count())
+        .map(|c| u64::from(samples.sample_count(c)))
+        .sum();
+    out.write_all(&npy_header(rows, derivatives))?;
+    let mut buf = Vec::with_capacity(1 << 20);
+    for c in 0..samples.curve_count() {
+        let n = samples.sample_count(c);
+        for i in 0..n {
+            let e = samples.get(c, i);
+            buf.extend_from_slice(&(c as u32).to_le_bytes());
+            buf.extend_from_slice(&i.to_le_bytes());
+            buf.extend_from_slice(&sample_param(i, n).to_le_bytes());
+            let vectors: &[glam::Vec4] = if derivatives {
+                &[e.p, e.d1, e.d2]
+            } else {
+                &[e.p]
+            };
+            for v in vectors {
+                for x in v.to_array() {
+                    buf.extend_from_slice(&x.to_le_bytes());
+                }
+            }
+            if buf.len() > (1 << 20) - 64 {
+                out.write_all(&buf)?;
+                buf.clear();
+            }
+        }
+    }
+    out.write_all(&buf)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn shown(v: f32) -> String {
+        let mut b = Vec::new();
+        write_f32(&mut b, v);
+        String::from_utf8(b).unwrap()
+    }
+
+    /// Byte-identical to `format!("{v}")`: edge cases and a spread of random bit patterns.
+    #[test]
+    fn f32_matches_display() {
+        let mut cases = vec![
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            0.1,
+            0.5,
+            100.0,
+            1e7,
+            1.5e-7,
+            1e-45,
+            f32::MIN_POSITIVE,
+            f32::MAX,
+            f32::MIN,
+            f32::EPSILON,
+            123456.79,
+            f32::from_bits(0xca00_d289), // -2110626.25, a tie: ryu says .2, Rust .3
+            f32::NAN,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+        ];
+        // xorshift: 400,000 bit patterns over every exponent.
+        let mut x = 0x9E37_79B9u32;
+        for _ in 0..400_000 {
+            x ^= x << 13;
+            x ^= x >> 17;
+            x ^= x << 5;
+            cases.push(f32::from_bits(x));
+        }
+        for v in cases {
+            assert_eq!(shown(v), format!("{v}"), "bits {:#010x}", v.to_bits());
+        }
+    }
+
+    #[test]
+    fn npy_header_is_aligned_and_names_columns() {
+        for d in [false, true] {
+            let h = npy_header(12345, d);
+            assert_eq!(h.len() % 64, 0);
+            assert_eq!(&h[..8], b"\x93NUMPY\x01\x00");
+            let text = std::str::from_utf8(&h[10..]).unwrap();
+            assert!(text.ends_with('\n'));
+            assert!(text.contains("('curve', '<u4'), ('sample', '<u4'), ('t', '<f4')"));
+            assert!(text.contains("'shape': (12345,)"));
+            assert_eq!(text.contains("('ddw', '<f4')"), d);
+        }
+    }
+}
