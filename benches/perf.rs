@@ -16,7 +16,7 @@ use glam::Vec4;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::{Duration, Instant};
-use vkcurves::cpu::testing::Rng;
+use vkcurves::cpu::testing::{random_curve, Rng};
 use vkcurves::eval::{evaluate_cpu, GpuEvaluator};
 use vkcurves::png_io::{encode_png, PngCompression};
 use vkcurves::render::{RenderOptions, Renderer};
@@ -50,32 +50,12 @@ fn alternate(rounds: usize, jobs: &mut [&mut dyn FnMut()]) -> Vec<Duration> {
     times.into_iter().map(median).collect()
 }
 
-fn random_curve(rng: &mut Rng, kind: CurveKind) -> Curve {
-    let n = match kind {
-        CurveKind::Line => 2,
-        CurveKind::Quadratic => 3,
-        CurveKind::Cubic => 4,
-        CurveKind::Quintic => 5,
-        CurveKind::BezierSpline => 10,
-        CurveKind::Hermite => 4,
-    };
-    let points = rng.points(n).iter().map(|p| p.as_vec4()).collect();
-    let velocities = if kind == CurveKind::Hermite {
-        (0..n)
-            .map(|_| rng.point().as_vec4() * Vec4::new(1.0, 1.0, 1.0, 0.0))
-            .collect()
-    } else {
-        vec![]
-    };
-    Curve::new(kind, points, velocities).unwrap()
-}
-
 fn eval_section(ctx: &Context, rounds: usize) {
     let gpu = GpuEvaluator::new(ctx, Variant::Fixed).unwrap();
     let mut rng = Rng::new(42);
     // 16 curves of each kind, in mixed order.
     let curves: Vec<Curve> = (0..96)
-        .map(|i| random_curve(&mut rng, CurveKind::ALL[i % 6]))
+        .map(|i| random_curve(&mut rng, CurveKind::ALL[i % 6], 3))
         .collect();
     println!(
         "\n## eval: {} curves of 6 kinds, mixed order, end to end into host memory",
@@ -136,6 +116,68 @@ fn eval_section(ctx: &Context, rounds: usize) {
                 t[2].as_secs_f64() / t[0].as_secs_f64(),
             );
         }
+    }
+}
+
+/// The CSV writer `vkcurves eval` had before (fmt's `{}` per number), as the anchor.
+fn csv_with_fmt(out: &mut impl std::io::Write, s: &vkcurves::eval::Samples<'_>) {
+    use std::io::Write as _;
+    let mut out = std::io::BufWriter::new(out);
+    let d = s.has_derivatives();
+    write!(out, "curve,sample,t,x,y,z,w").unwrap();
+    if d {
+        write!(out, ",dx,dy,dz,dw,ddx,ddy,ddz,ddw").unwrap();
+    }
+    writeln!(out).unwrap();
+    for c in 0..s.curve_count() {
+        let n = s.sample_count(c);
+        for i in 0..n {
+            let t = vkcurves::cpu::curve::sample_param(i, n);
+            let e = s.get(c, i);
+            let p = e.p;
+            write!(out, "{c},{i},{t},{},{},{},{}", p.x, p.y, p.z, p.w).unwrap();
+            if d {
+                for v in [e.d1, e.d2] {
+                    write!(out, ",{},{},{},{}", v.x, v.y, v.z, v.w).unwrap();
+                }
+            }
+            writeln!(out).unwrap();
+        }
+    }
+    out.flush().unwrap();
+}
+
+fn csv_section(rounds: usize) {
+    let mut rng = Rng::new(7);
+    let curves: Vec<Curve> = (0..96)
+        .map(|i| random_curve(&mut rng, CurveKind::ALL[i % 6], 3))
+        .collect();
+    let batch: Vec<(&Curve, u32)> = curves.iter().map(|c| (c, (1 << 20) / 96)).collect();
+    println!("\n## eval output: 1,048,512 rows into a sink (bytes identical, checked)");
+    println!("| columns | fmt ms | write_csv ms | speed-up | write_npy ms |");
+    println!("|---|---|---|---|---|");
+    for derivatives in [false, true] {
+        let s = evaluate_cpu(&batch, derivatives).unwrap();
+        let (mut a, mut b) = (Vec::new(), Vec::new());
+        csv_with_fmt(&mut a, &s);
+        vkcurves::samples_io::write_csv(&mut b, &s).unwrap();
+        assert!(a == b, "CSV bytes differ");
+        let t = alternate(
+            rounds,
+            &mut [
+                &mut || csv_with_fmt(&mut std::io::sink(), &s),
+                &mut || vkcurves::samples_io::write_csv(&mut std::io::sink(), &s).unwrap(),
+                &mut || vkcurves::samples_io::write_npy(&mut std::io::sink(), &s).unwrap(),
+            ],
+        );
+        println!(
+            "| {} | {:.0} | {:.0} | {:.2}x | {:.1} |",
+            if derivatives { "15" } else { "7" },
+            ms(t[0]),
+            ms(t[1]),
+            t[0].as_secs_f64() / t[1].as_secs_f64(),
+            ms(t[2])
+        );
     }
 }
 
@@ -476,6 +518,7 @@ fn main() {
     std::fs::create_dir_all(&dir).unwrap();
     let (cubics_toml, cubics_svg) = write_cubics(&dir);
     eval_section(&ctx, rounds);
+    csv_section(rounds);
     render_section(
         &ctx,
         rounds,

@@ -8,9 +8,10 @@ cd "$(dirname "$0")/.."
 
 # Vulkan loader, lavapipe (Mesa's software driver), the Khronos validation layer, shaderc and
 # the static glslang/SPIRV-Tools archives that Debian's libshaderc.so needs at link time
-# (see build-support/shaderc-debian-link), and vulkaninfo for diagnosis.
+# (see build-support/shaderc-debian-link), vulkaninfo for diagnosis, and NumPy, with which a
+# test loads `eval --format npy` output.
 packages=(libvulkan1 mesa-vulkan-drivers vulkan-validationlayers vulkan-tools
-          libshaderc-dev glslang-dev spirv-tools pkg-config gcc g++)
+          libshaderc-dev glslang-dev spirv-tools pkg-config gcc g++ python3-numpy)
 
 missing=()
 for p in "${packages[@]}"; do

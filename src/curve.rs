@@ -58,6 +58,19 @@ impl CurveKind {
         self as u32
     }
 
+    /// Points (welds, for hermite) a curve of this kind with `segments` segments has;
+    /// `segments` matters for splines only.
+    pub fn point_count(self, segments: usize) -> usize {
+        match self {
+            CurveKind::Line => 2,
+            CurveKind::Quadratic => 3,
+            CurveKind::Cubic => 4,
+            CurveKind::Quintic => 5,
+            CurveKind::BezierSpline => 3 * segments + 1,
+            CurveKind::Hermite => segments + 1,
+        }
+    }
+
     /// What a point count must be, in words, for error messages.
     pub fn expected_points(self) -> &'static str {
         match self {

@@ -399,31 +399,35 @@ impl<'c> EvalKernel<'c> {
     }
 
     /// Makes the pipelines `groups` need, so that recording cannot fail.
-    pub(crate) fn prepare(&self, groups: &[KindGroup], output: u32) -> Result<(), VkError> {
+    fn prepare(&self, groups: &[KindGroup], output: u32) -> Result<(), VkError> {
         for g in groups {
             self.pipeline(g.kind, output)?;
         }
         Ok(())
     }
 
-    /// A descriptor set for the kernel: the inputs and `output` as the samples buffer.
+    /// A descriptor set for the kernel: the inputs and `output` as the samples buffer, for
+    /// the pipelines of `groups` with `output_mode` (made here if needed; all share one set
+    /// layout, so the first group's will do).
     pub(crate) fn bind(
         &self,
         views: &[crate::vk::buffer::TexelView<'_>; 3],
+        groups: &[KindGroup],
+        output_mode: u32,
         output: Resource<'_>,
     ) -> Result<DescriptorSet<'c>, VkError> {
-        // Any kind's pipeline will do: all share one set layout.
-        self.pipeline(KIND_POLYLINE, eval_spec::OUTPUT_POSITIONS)?
-            .bind(&[
-                Resource::Texel(&views[0]),
-                Resource::Texel(&views[1]),
-                Resource::Texel(&views[2]),
-                output,
-            ])
+        self.prepare(groups, output_mode)?;
+        let kind = groups.first().map_or(KIND_POLYLINE, |g| g.kind);
+        self.pipeline(kind, output_mode)?.bind(&[
+            Resource::Texel(&views[0]),
+            Resource::Texel(&views[1]),
+            Resource::Texel(&views[2]),
+            output,
+        ])
     }
 
     /// Records one dispatch per kind group (split at the device's workgroup-count limit),
-    /// with barriers between them. [`EvalKernel::prepare`] must have been called for `groups`.
+    /// with barriers between them. `set` must come from [`EvalKernel::bind`] for `groups`.
     pub(crate) fn record(
         &self,
         rec: &Recorder<'_>,
@@ -436,7 +440,7 @@ impl<'c> EvalKernel<'c> {
         for g in groups {
             let pipeline = self
                 .pipeline(g.kind, output)
-                .expect("EvalKernel::prepare made it");
+                .expect("EvalKernel::bind made it");
             rec.bind(pipeline, set);
             let groups_total = g.samples.div_ceil(self.local_size);
             let mut group = 0;
@@ -501,14 +505,18 @@ impl<'c> GpuEvaluator<'c> {
         self.kernel.max_groups = groups.clamp(1, self.ctx.limits().max_compute_work_group_count[0]);
     }
 
+    /// How results reach the host.
+    pub fn readback(&self) -> Readback {
+        self.readback
+    }
+
     /// How results reach the host: [`Readback::Direct`] where the device has unified memory
     /// (the default there), else [`Readback::Copy`]. Tests force `Copy` to cover both paths.
     pub fn set_readback(&mut self, readback: Readback) {
-        self.readback = if self.ctx.unified_memory() {
-            readback
-        } else {
-            Readback::Copy
-        };
+        // Direct needs host-visible device memory; Copy works everywhere.
+        if readback == Readback::Copy || self.ctx.unified_memory() {
+            self.readback = readback;
+        }
     }
 
     /// Evaluates every curve at its own sample count. One storage-buffer range
@@ -594,7 +602,6 @@ impl<'c> GpuEvaluator<'c> {
         let ctx = self.ctx;
         let inputs = KernelInputs::new(ctx, &packed)?;
         let views = texel_views(&inputs, &packed)?;
-        self.kernel.prepare(&inputs.groups, output)?;
         let device_side = match self.readback {
             Readback::Direct => None,
             Readback::Copy => Some(Buffer::new(
@@ -617,7 +624,7 @@ impl<'c> GpuEvaluator<'c> {
                 range: bytes,
             },
         };
-        let set = self.kernel.bind(&views, target)?;
+        let set = self.kernel.bind(&views, &inputs.groups, output, target)?;
         submit_and_wait(ctx, |rec| {
             self.kernel
                 .record(rec, &set, &inputs.groups, output, EvalPush::default());

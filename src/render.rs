@@ -385,7 +385,12 @@ impl<'c> Renderer<'c> {
         let views = texel_views(&inputs, packed)?;
         let compute = options.eval_stage == EvalStage::Compute && !packed.descs.is_empty();
         let kernel = &self.kernels[variant_index(options.variant)];
-        let sample_bytes = packed.total_samples.max(1) * 16;
+        // The vertex-stage path binds a one-texel buffer here: it reads no samples.
+        let sample_bytes = if compute {
+            packed.total_samples * 16
+        } else {
+            16
+        };
         let sample_buffer = Buffer::new(
             ctx,
             "stroke samples",
@@ -396,8 +401,12 @@ impl<'c> Renderer<'c> {
         let sample_view =
             sample_buffer.texel_view(vk::Format::R32G32B32A32_SFLOAT, 0, sample_bytes)?;
         let eval_set = if compute {
-            kernel.prepare(&inputs.groups, eval_spec::OUTPUT_STROKE)?;
-            Some(kernel.bind(&views, Resource::WholeStorage(&sample_buffer))?)
+            Some(kernel.bind(
+                &views,
+                &inputs.groups,
+                eval_spec::OUTPUT_STROKE,
+                Resource::WholeStorage(&sample_buffer),
+            )?)
         } else {
             None
         };

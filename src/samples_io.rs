@@ -114,73 +114,118 @@ pub fn write_f32(out: &mut Vec<u8>, v: f32) {
 }
 
 /// Whether |v| lies exactly halfway between the decimal `0.digits * 10^point` and the next one
-/// up in the last digit, by exact integer arithmetic: v = m 2^e, the midpoint (2D + 1) 10^q / 2
-/// with D the digits as an integer and q the exponent of the last digit.
+/// up in the last digit, by exact integer arithmetic (D: the digits as an integer, q: the
+/// exponent of the last digit).
 fn is_tie(v: f32, digits: &[u8], point: i32) -> bool {
     let bits = v.abs().to_bits();
-    let (mut m, mut e) = match bits >> 23 {
-        0 => (u128::from(bits & 0x7f_ffff), -149i32),
-        x => (u128::from(bits & 0x7f_ffff | 0x80_0000), x as i32 - 150),
+    let (m, e) = match bits >> 23 {
+        0 => (u64::from(bits & 0x7f_ffff), -149i32),
+        x => (u64::from(bits & 0x7f_ffff | 0x80_0000), x as i32 - 150),
     };
     if m == 0 {
         return false;
     }
-    while m % 2 == 0 {
-        m /= 2;
-        e += 1;
+    // v = m 2^e with m odd.
+    let (m, e) = (m >> m.trailing_zeros(), e + m.trailing_zeros() as i32);
+    let q = point - digits.len() as i32;
+    // The midpoint is odd 10^q / 2 = odd 5^q 2^(q-1) (odd = 2D + 1): for q >= 0 it equals
+    // m 2^e only if e = q - 1 and m = odd 5^q; for q < 0, odd / (2^(1-q) 5^(-q)), only if
+    // e = q - 1 and m 5^(-q) = odd. Either way the exponents of 2 must match first, which
+    // rules out almost every value without further arithmetic.
+    if e != q - 1 {
+        return false;
     }
     let d = digits
         .iter()
-        .fold(0u128, |acc, &c| acc * 10 + u128::from(c - b'0'));
+        .fold(0u64, |acc, &c| acc * 10 + u64::from(c - b'0'));
     let odd = 2 * d + 1;
-    let q = point - digits.len() as i32;
-    let pow5 = |n: u32| 5u128.checked_pow(n);
+    let pow5 = |n: i32| 5u64.checked_pow(n.unsigned_abs());
     if q >= 0 {
-        // m 2^(e+1) = odd 5^q 2^q with m odd: the powers of two must cancel.
-        e + 1 == q && pow5(q as u32).and_then(|p| p.checked_mul(odd)) == Some(m)
+        pow5(q).and_then(|p| p.checked_mul(odd)) == Some(m)
     } else {
-        // m 2^(e+1) 10^r = odd, r = -q.
-        let r = -q;
-        e + 1 + r == 0 && pow5(r as u32).and_then(|p| p.checked_mul(m)) == Some(odd)
+        pow5(q).and_then(|p| p.checked_mul(m)) == Some(odd)
     }
 }
 
-/// Writes `curve,sample,t,x,y,z,w[,dx..ddw]` with one row per sample.
-pub fn write_csv(out: &mut impl Write, samples: &Samples<'_>) -> io::Result<()> {
-    let derivatives = samples.has_derivatives();
-    let mut buf = Vec::with_capacity(1 << 20);
-    buf.extend_from_slice(columns(derivatives).join(",").as_bytes());
-    buf.push(b'\n');
-    let mut int = itoa::Buffer::new();
+/// Writes `header`, then one row per sample through `row(buf, curve, sample, t, values)`
+/// (`values`: x y z w, then the derivatives if evaluated), in 1 MiB writes.
+fn write_rows(
+    out: &mut impl Write,
+    samples: &Samples<'_>,
+    header: &[u8],
+    mut row: impl FnMut(&mut Vec<u8>, u32, u32, f32, &[f32]),
+) -> io::Result<()> {
+    const CHUNK: usize = 1 << 20;
+    let mut buf = Vec::with_capacity(CHUNK + 1024);
+    buf.extend_from_slice(header);
+    let stride = if samples.has_derivatives() { 12 } else { 4 };
     for c in 0..samples.curve_count() {
         let n = samples.sample_count(c);
-        let curve = int.format(c).as_bytes().to_vec();
-        for i in 0..n {
-            let e = samples.get(c, i);
-            buf.extend_from_slice(&curve);
-            buf.push(b',');
-            buf.extend_from_slice(int.format(i).as_bytes());
-            buf.push(b',');
-            write_f32(&mut buf, sample_param(i, n));
-            let vectors: &[glam::Vec4] = if derivatives {
-                &[e.p, e.d1, e.d2]
-            } else {
-                &[e.p]
-            };
-            for v in vectors {
-                for x in v.to_array() {
-                    buf.push(b',');
-                    write_f32(&mut buf, x);
-                }
-            }
-            buf.push(b'\n');
-            if buf.len() > (1 << 20) - 512 {
+        let values: &[f32] = bytemuck::cast_slice(samples.curve(c));
+        for (i, v) in (0..n).zip(values.chunks_exact(stride)) {
+            row(&mut buf, c as u32, i, sample_param(i, n), v);
+            if buf.len() >= CHUNK {
                 out.write_all(&buf)?;
                 buf.clear();
             }
         }
     }
     out.write_all(&buf)
+}
+
+/// Appends the CSV rows of samples `rows` of `curve`.
+fn csv_rows(buf: &mut Vec<u8>, samples: &Samples<'_>, curve: usize, rows: std::ops::Range<u32>) {
+    let stride = if samples.has_derivatives() { 12 } else { 4 };
+    let n = samples.sample_count(curve);
+    let values: &[f32] = bytemuck::cast_slice(samples.curve(curve));
+    let mut int = itoa::Buffer::new();
+    let c = int.format(curve).as_bytes().to_vec();
+    for i in rows {
+        buf.extend_from_slice(&c);
+        buf.push(b',');
+        buf.extend_from_slice(int.format(i).as_bytes());
+        buf.push(b',');
+        write_f32(buf, sample_param(i, n));
+        let at = i as usize * stride;
+        for &x in &values[at..at + stride] {
+            buf.push(b',');
+            write_f32(buf, x);
+        }
+        buf.push(b'\n');
+    }
+}
+
+/// Writes `curve,sample,t,x,y,z,w[,dx..ddw]` with one row per sample. Rows are formatted in
+/// blocks on every core and written in order.
+pub fn write_csv(out: &mut impl Write, samples: &Samples<'_>) -> io::Result<()> {
+    const BLOCK: u32 = 1 << 15;
+    let header = columns(samples.has_derivatives()).join(",") + "\n";
+    out.write_all(header.as_bytes())?;
+    let blocks: Vec<(usize, std::ops::Range<u32>)> = (0..samples.curve_count())
+        .flat_map(|c| {
+            let n = samples.sample_count(c);
+            (0..n.div_ceil(BLOCK)).map(move |b| (c, b * BLOCK..((b + 1) * BLOCK).min(n)))
+        })
+        .collect();
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get().min(8));
+    let mut bufs = vec![Vec::new(); threads];
+    for round in blocks.chunks(threads * 4) {
+        let per = round.len().div_ceil(threads);
+        std::thread::scope(|scope| {
+            for (buf, part) in bufs.iter_mut().zip(round.chunks(per)) {
+                scope.spawn(move || {
+                    buf.clear();
+                    for (c, rows) in part {
+                        csv_rows(buf, samples, *c, rows.clone());
+                    }
+                });
+            }
+        });
+        for buf in &bufs[..round.len().div_ceil(per)] {
+            out.write_all(buf)?;
+        }
+    }
+    Ok(())
 }
 
 /// The `.npy` (format 1.0) header of a 1-D structured array of `rows` records with the
@@ -214,36 +259,18 @@ fn npy_header(rows: u64, derivatives: bool) -> Vec<u8> {
 /// Writes a NumPy structured array (`numpy.load` reads it; `pandas.DataFrame(array)` makes
 /// a table with the CSV's columns).
 pub fn write_npy(out: &mut impl Write, samples: &Samples<'_>) -> io::Result<()> {
-    let derivatives = samples.has_derivatives();
     let rows: u64 = (0..samples.curve_count())
         .map(|c| u64::from(samples.sample_count(c)))
         .sum();
-    out.write_all(&npy_header(rows, derivatives))?;
-    let mut buf = Vec::with_capacity(1 << 20);
-    for c in 0..samples.curve_count() {
-        let n = samples.sample_count(c);
-        for i in 0..n {
-            let e = samples.get(c, i);
-            buf.extend_from_slice(&(c as u32).to_le_bytes());
-            buf.extend_from_slice(&i.to_le_bytes());
-            buf.extend_from_slice(&sample_param(i, n).to_le_bytes());
-            let vectors: &[glam::Vec4] = if derivatives {
-                &[e.p, e.d1, e.d2]
-            } else {
-                &[e.p]
-            };
-            for v in vectors {
-                for x in v.to_array() {
-                    buf.extend_from_slice(&x.to_le_bytes());
-                }
-            }
-            if buf.len() > (1 << 20) - 64 {
-                out.write_all(&buf)?;
-                buf.clear();
-            }
+    let header = npy_header(rows, samples.has_derivatives());
+    write_rows(out, samples, &header, |buf, c, i, t, values| {
+        buf.extend_from_slice(&c.to_le_bytes());
+        buf.extend_from_slice(&i.to_le_bytes());
+        buf.extend_from_slice(&t.to_le_bytes());
+        for &x in values {
+            buf.extend_from_slice(&x.to_le_bytes());
         }
-    }
-    out.write_all(&buf)
+    })
 }
 
 #[cfg(test)]

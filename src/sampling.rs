@@ -116,7 +116,7 @@ impl SampleCount {
 mod tests {
     use super::*;
     use crate::cpu::curve::{evaluate_f64, sample_param_f64};
-    use crate::cpu::testing::Rng;
+    use crate::cpu::testing::{random_curve, Rng};
     use glam::DVec2;
 
     fn dist_to_segment(p: DVec2, a: DVec2, b: DVec2) -> f64 {
@@ -147,23 +147,7 @@ mod tests {
             let m = crate::projection::ortho_vk(&view);
             for kind in CurveKind::ALL {
                 for segs in [1usize, 3] {
-                    let n = match kind {
-                        CurveKind::Line => 2,
-                        CurveKind::Quadratic => 3,
-                        CurveKind::Cubic => 4,
-                        CurveKind::Quintic => 5,
-                        CurveKind::BezierSpline => 3 * segs + 1,
-                        CurveKind::Hermite => segs + 1,
-                    };
-                    let pts: Vec<Vec4> = rng.points(n).iter().map(|p| p.as_vec4()).collect();
-                    let vel = if kind == CurveKind::Hermite {
-                        (0..n)
-                            .map(|_| rng.point().as_vec4() * Vec4::new(1.0, 1.0, 0.0, 0.0))
-                            .collect()
-                    } else {
-                        vec![]
-                    };
-                    let curve = Curve::new(kind, pts, vel).unwrap();
+                    let curve = random_curve(&mut rng, kind, segs);
                     let tol = 0.1;
                     let samples = auto_samples(&curve, &m, viewport, tol);
                     let px = |t: f64| {

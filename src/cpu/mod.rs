@@ -126,6 +126,21 @@ pub mod testing {
         }
     }
 
+    /// A random curve of `kind` with `segments` segments (splines) and coordinates in
+    /// [-10, 10]; hermite velocities have w = 0.
+    pub fn random_curve(rng: &mut Rng, kind: crate::CurveKind, segments: usize) -> crate::Curve {
+        let n = kind.point_count(segments);
+        let points = rng.points(n).iter().map(|p| p.as_vec4()).collect();
+        let velocities = if kind == crate::CurveKind::Hermite {
+            (0..n)
+                .map(|_| rng.point().as_vec4() * glam::Vec4::new(1.0, 1.0, 1.0, 0.0))
+                .collect()
+        } else {
+            vec![]
+        };
+        crate::Curve::new(kind, points, velocities).expect("counts fit the kind")
+    }
+
     pub fn assert_close(a: DVec4, b: DVec4, tol: f64, what: &str) {
         let err = (a - b).abs().max_element();
         assert!(err <= tol, "{what}: {a} vs {b} (error {err:e} > {tol:e})");

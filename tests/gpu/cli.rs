@@ -344,3 +344,76 @@ fn compare_exit_codes_and_diff() {
     assert_eq!(code, Some(2));
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// `eval --format npy` loads with NumPy (python3-numpy, installed by scripts/setup.sh): the
+/// field names and types are the CSV's and every value equals the CSV's bit for bit. A file
+/// with one value changed is caught (negative control). `-o` into a missing directory fails
+/// before any work and leaves nothing.
+#[test]
+fn eval_npy_loads_in_numpy_and_equals_csv() {
+    let dir = tempfile::tempdir().unwrap();
+    let npy = dir.path().join("all.npy");
+    let csv = dir.path().join("all.csv");
+    let ex = "examples/all-kinds.toml";
+    for (path, format) in [(&npy, "npy"), (&csv, "csv")] {
+        let o = vkcurves(&[
+            "eval",
+            ex,
+            "--derivatives",
+            "--format",
+            format,
+            "-o",
+            path.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        assert!(o.stdout.is_empty());
+    }
+    let check = |npy: &Path| {
+        // Debian's python3, which python3-numpy installs into (not a pyenv or venv one).
+        Command::new("/usr/bin/python3")
+            .arg("-c")
+            .arg(
+                "import sys, numpy as np\n\
+                 a = np.load(sys.argv[1])\n\
+                 names = open(sys.argv[2]).readline().strip().split(',')\n\
+                 assert list(a.dtype.names) == names, a.dtype.names\n\
+                 assert a.dtype['curve'] == np.dtype('<u4') and a.dtype['x'] == np.dtype('<f4')\n\
+                 rows = [l.strip().split(',') for l in open(sys.argv[2]).readlines()[1:]]\n\
+                 assert len(rows) == len(a), (len(rows), len(a))\n\
+                 for r, row in zip(a, rows):\n\
+                 \x20   for n, v in zip(names, row):\n\
+                 \x20       want = np.uint32(v) if n in ('curve', 'sample') else np.float32(v)\n\
+                 \x20       assert r[n] == want, (n, r[n], v)\n\
+                 print(len(a))\n",
+            )
+            .arg(npy)
+            .arg(&csv)
+            .output()
+            .expect("/usr/bin/python3 (scripts/setup.sh installs python3-numpy)")
+    };
+    let o = check(&npy);
+    assert!(o.status.success(), "numpy: {}", stderr(&o));
+    assert!(stdout(&o).trim().parse::<usize>().unwrap() > 100);
+    // Negative control: flip one bit of the last value.
+    let mut bytes = std::fs::read(&npy).unwrap();
+    *bytes.last_mut().unwrap() ^= 0x01;
+    let bad = dir.path().join("bad.npy");
+    std::fs::write(&bad, bytes).unwrap();
+    assert!(
+        !check(&bad).status.success(),
+        "a changed value was not caught"
+    );
+
+    let missing = dir.path().join("no/such/dir/x.npy");
+    let o = vkcurves(&[
+        "eval",
+        ex,
+        "--format",
+        "npy",
+        "-o",
+        missing.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("no/such/dir"), "{}", stderr(&o));
+    assert!(!dir.path().join("no").exists());
+}

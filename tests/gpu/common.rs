@@ -1,8 +1,6 @@
 //! Shared GPU state for the tests: one Context with validation, created on first use.
 
-use glam::Vec4;
 use std::sync::{Mutex, MutexGuard, OnceLock};
-use vkcurves::cpu::testing::Rng;
 use vkcurves::eval::{GpuEvaluator, Samples};
 use vkcurves::render::Renderer;
 use vkcurves::shaders::Variant;
@@ -73,26 +71,7 @@ impl Drop for GpuGuard {
     }
 }
 
-/// A random curve of `kind` with `segments` segments (splines) and coordinates in [-10, 10].
-pub fn random_curve(rng: &mut Rng, kind: CurveKind, segments: usize) -> Curve {
-    let n = match kind {
-        CurveKind::Line => 2,
-        CurveKind::Quadratic => 3,
-        CurveKind::Cubic => 4,
-        CurveKind::Quintic => 5,
-        CurveKind::BezierSpline => 3 * segments + 1,
-        CurveKind::Hermite => segments + 1,
-    };
-    let points = rng.points(n).iter().map(|p| p.as_vec4()).collect();
-    let velocities = if kind == CurveKind::Hermite {
-        (0..n)
-            .map(|_| rng.point().as_vec4() * Vec4::new(1.0, 1.0, 1.0, 0.0))
-            .collect()
-    } else {
-        vec![]
-    };
-    Curve::new(kind, points, velocities).unwrap()
-}
+pub use vkcurves::cpu::testing::random_curve;
 
 /// Largest difference between two evaluations of the same batch, per derivative order,
 /// relative to the bound [`bound`] allows for that curve: > 1 means out of bounds.

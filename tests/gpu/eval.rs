@@ -127,6 +127,30 @@ fn batches_beyond_one_dispatch() {
     ));
 }
 
+/// The staging-copy readback (what discrete GPUs use) gives the same values as the direct
+/// one, also when the batch is split over submissions into one host buffer.
+#[test]
+fn copy_readback_equals_direct() {
+    use vkcurves::eval::{GpuEvaluator, Readback};
+    let g = gpu();
+    let owned = batch(9);
+    let b = as_refs(&owned);
+    let mut copy = GpuEvaluator::new(g.ctx, vkcurves::shaders::Variant::Fixed).unwrap();
+    copy.set_readback(Readback::Copy);
+    assert_eq!(copy.readback(), Readback::Copy);
+    for derivatives in [false, true] {
+        let direct = g.eval.evaluate(&b, derivatives).unwrap();
+        let copied = copy.evaluate(&b, derivatives).unwrap();
+        assert_eq!(copied, direct);
+        assert_matches_cpu(g.ctx, &b, &copied);
+    }
+    copy.set_max_chunk_bytes(48_000);
+    assert_eq!(
+        copy.evaluate(&b, true).unwrap(),
+        g.eval.evaluate(&b, true).unwrap()
+    );
+}
+
 /// One curve at the most samples allowed, and a batch of many small curves.
 #[test]
 fn large_and_many() {
