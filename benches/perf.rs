@@ -10,7 +10,8 @@
 //!   curves as SVG, with peak memory; one curve at 2^20 samples; the marginal time per small
 //!   scene when many render in one process.
 //!
-//! `VKCURVES_BENCH_ROUNDS` sets the rounds (default 9).
+//! `VKCURVES_BENCH_ROUNDS` sets the rounds (default 9); `VKCURVES_BENCH_ONLY=eval,csv,render,
+//! process` runs some sections only.
 
 use glam::Vec4;
 use std::path::{Path, PathBuf};
@@ -517,15 +518,25 @@ fn main() {
     let dir = root.join("target/bench");
     std::fs::create_dir_all(&dir).unwrap();
     let (cubics_toml, cubics_svg) = write_cubics(&dir);
-    eval_section(&ctx, rounds);
-    csv_section(rounds);
-    render_section(
-        &ctx,
-        rounds,
-        &[
-            ("one-spline", root.join("examples/bench/one-spline.toml")),
-            ("cubics-5000", cubics_toml.clone()),
-        ],
-    );
-    process_section(rounds, &dir, (&cubics_toml, &cubics_svg));
+    let only = std::env::var("VKCURVES_BENCH_ONLY").unwrap_or_default();
+    let run = |name: &str| only.is_empty() || only.split(',').any(|s| s == name);
+    if run("eval") {
+        eval_section(&ctx, rounds);
+    }
+    if run("csv") {
+        csv_section(rounds);
+    }
+    if run("render") {
+        render_section(
+            &ctx,
+            rounds,
+            &[
+                ("one-spline", root.join("examples/bench/one-spline.toml")),
+                ("cubics-5000", cubics_toml.clone()),
+            ],
+        );
+    }
+    if run("process") {
+        process_section(rounds, &dir, (&cubics_toml, &cubics_svg));
+    }
 }

@@ -28,6 +28,20 @@ pub fn write_f32(out: &mut Vec<u8>, v: f32) {
     }
     let mut buf = ryu::Buffer::new();
     let s = buf.format_finite(v).as_bytes();
+    // Fast path, most values: ryu wrote plain decimal ("12.5", "0.003", "120.0"). That is
+    // Rust's form too, less the ".0" of integers, unless v is a tie (see below), which needs
+    // the exponent of the last digit to equal v's lowest power of two plus one.
+    if !s.contains(&b'e') {
+        let text = s.strip_suffix(b".0").unwrap_or(s);
+        let q = match text.iter().position(|&c| c == b'.') {
+            Some(dot) => -((text.len() - dot - 1) as i32),
+            None => text.iter().rev().take_while(|&&c| c == b'0').count() as i32,
+        };
+        if lowest_power_of_two(v) != Some(q - 1) {
+            out.extend_from_slice(text);
+            return;
+        }
+    }
     let (neg, s) = match s.split_first() {
         Some((b'-', rest)) => (true, rest),
         _ => (false, s),
@@ -65,11 +79,8 @@ pub fn write_f32(out: &mut Vec<u8>, v: f32) {
     while end > start && digits[end - 1] == b'0' {
         end -= 1;
     }
-    if neg {
-        out.push(b'-');
-    }
     if start == end {
-        out.push(b'0');
+        out.extend_from_slice(if neg { b"-0" } else { b"0" });
         return;
     }
     // Where two shortest forms are equally close (v is exactly halfway), ryu rounds the last
@@ -99,18 +110,39 @@ pub fn write_f32(out: &mut Vec<u8>, v: f32) {
     }
     let d = &digits[start..end];
     let point = point + exp;
-    if point <= 0 {
-        out.extend_from_slice(b"0.");
-        out.extend(std::iter::repeat(b'0').take((-point) as usize));
-        out.extend_from_slice(d);
-    } else if point as usize >= d.len() {
-        out.extend_from_slice(d);
-        out.extend(std::iter::repeat(b'0').take(point as usize - d.len()));
-    } else {
-        out.extend_from_slice(&d[..point as usize]);
-        out.push(b'.');
-        out.extend_from_slice(&d[point as usize..]);
+    // Assembled on the stack and appended once: per-byte pushes cost more than the digits.
+    // The longest form is 1e-45: "-0." and 44 zeros and one digit.
+    let mut text = [b'0'; 64];
+    let mut len = usize::from(neg);
+    if neg {
+        text[0] = b'-';
     }
+    if point <= 0 {
+        text[len + 1] = b'.';
+        len += 2 + (-point) as usize;
+        text[len..len + d.len()].copy_from_slice(d);
+        len += d.len();
+    } else if point as usize >= d.len() {
+        text[len..len + d.len()].copy_from_slice(d);
+        len += point as usize;
+    } else {
+        let p = point as usize;
+        text[len..len + p].copy_from_slice(&d[..p]);
+        text[len + p] = b'.';
+        text[len + p + 1..len + d.len() + 1].copy_from_slice(&d[p..]);
+        len += d.len() + 1;
+    }
+    out.extend_from_slice(&text[..len]);
+}
+
+/// e with |v| = m 2^e, m odd; None for zero.
+fn lowest_power_of_two(v: f32) -> Option<i32> {
+    let bits = v.abs().to_bits();
+    let (m, e) = match bits >> 23 {
+        0 => (bits & 0x7f_ffff, -149i32),
+        x => (bits & 0x7f_ffff | 0x80_0000, x as i32 - 150),
+    };
+    (m != 0).then(|| e + m.trailing_zeros() as i32)
 }
 
 /// Whether |v| lies exactly halfway between the decimal `0.digits * 10^point` and the next one
@@ -214,10 +246,14 @@ pub fn write_csv(out: &mut impl Write, samples: &Samples<'_>) -> io::Result<()> 
         std::thread::scope(|scope| {
             for (buf, part) in bufs.iter_mut().zip(round.chunks(per)) {
                 scope.spawn(move || {
-                    buf.clear();
+                    // A local vector: the threads' Vec headers share a cache line in `bufs`,
+                    // and updating their lengths there made the threads slower than one.
+                    let mut local = std::mem::take(buf);
+                    local.clear();
                     for (c, rows) in part {
-                        csv_rows(buf, samples, *c, rows.clone());
+                        csv_rows(&mut local, samples, *c, rows.clone());
                     }
+                    *buf = local;
                 });
             }
         });
@@ -302,11 +338,17 @@ mod tests {
             f32::MIN,
             f32::EPSILON,
             123456.79,
-            f32::from_bits(0xca00_d289), // -2110626.25, a tie: ryu says .2, Rust .3
+            f32::from_bits(0xca00_d289), // -2110626.25, a tie: round-half-even says .2, Rust .3
             f32::NAN,
             f32::INFINITY,
             f32::NEG_INFINITY,
         ];
+        // Values in everyday ranges, where the fast path runs, and eighths (ties are common).
+        let mut rng = crate::cpu::testing::Rng::new(5);
+        for _ in 0..200_000 {
+            cases.push(rng.range(-2000.0, 2000.0) as f32);
+            cases.push((rng.range(-1e6, 1e6) as f32).round() / 8.0);
+        }
         // xorshift: 400,000 bit patterns over every exponent.
         let mut x = 0x9E37_79B9u32;
         for _ in 0..400_000 {
