@@ -12,7 +12,7 @@ use crate::vk::{Buffer, Context, VkError};
 use ash::vk;
 use glam::Vec4;
 use gpu_allocator::MemoryLocation;
-use std::sync::OnceLock;
+use std::sync::{Arc, Mutex, OnceLock};
 use thiserror::Error;
 
 /// Most samples one curve may be evaluated at.
@@ -158,7 +158,28 @@ pub fn pack<'a>(curves: impl IntoIterator<Item = (&'a Curve, u32)>) -> Packed {
 /// shader wrote (or the staging copy, on devices without unified memory).
 enum Values<'c> {
     Host(Vec<Vec4>),
-    Mapped(Buffer<'c>),
+    Mapped(Pooled<'c>),
+}
+
+/// The evaluator's spare output buffer: a result hands its buffer back when dropped, so the
+/// next evaluation writes memory that is already mapped and faulted in (on lavapipe, fresh
+/// memory costs a page fault and a zero-fill per 4 KiB, several ms per 16 MiB).
+type Spare<'c> = Arc<Mutex<Option<Buffer<'c>>>>;
+
+/// A mapped buffer that returns to its [`Spare`] slot on drop.
+struct Pooled<'c> {
+    buffer: Option<Buffer<'c>>,
+    spare: Spare<'c>,
+}
+
+impl Drop for Pooled<'_> {
+    fn drop(&mut self) {
+        let mut slot = self.spare.lock().unwrap_or_else(|e| e.into_inner());
+        // Keep the larger of the two.
+        if slot.as_ref().map_or(0, Buffer::size) < self.buffer.as_ref().map_or(0, Buffer::size) {
+            *slot = self.buffer.take();
+        }
+    }
 }
 
 /// Evaluation results: per curve, per sample, the position and (if asked) derivatives.
@@ -190,7 +211,7 @@ impl Samples<'_> {
     pub fn values(&self) -> &[Vec4] {
         match &self.values {
             Values::Host(v) => v,
-            Values::Mapped(b) => b.mapped_as::<Vec4>(),
+            Values::Mapped(b) => b.buffer.as_ref().expect("taken only on drop").mapped_as(),
         }
     }
 
@@ -248,11 +269,12 @@ fn check_batch(curves: &[(&Curve, u32)]) -> Result<(), EvalError> {
     Ok(())
 }
 
-/// Evaluates the batch on the CPU with the f32 reference.
-pub fn evaluate_cpu(
+/// Evaluates the batch on the CPU with the f32 reference. (The result borrows nothing; the
+/// lifetime is free so that it can stand where a GPU result does.)
+pub fn evaluate_cpu<'c>(
     curves: &[(&Curve, u32)],
     derivatives: bool,
-) -> Result<Samples<'static>, EvalError> {
+) -> Result<Samples<'c>, EvalError> {
     check_batch(curves)?;
     let stride = if derivatives { 3 } else { 1 };
     let total: usize = curves.iter().map(|&(_, n)| n as usize).sum();
@@ -472,6 +494,7 @@ impl<'c> EvalKernel<'c> {
 pub struct GpuEvaluator<'c> {
     ctx: &'c Context,
     kernel: EvalKernel<'c>,
+    spare: Spare<'c>,
     max_chunk_bytes: u64,
     readback: Readback,
 }
@@ -483,6 +506,7 @@ impl<'c> GpuEvaluator<'c> {
         Ok(GpuEvaluator {
             ctx,
             kernel: EvalKernel::new(ctx, variant),
+            spare: Spare::default(),
             max_chunk_bytes: u64::from(ctx.limits().max_storage_buffer_range),
             readback: if ctx.unified_memory() {
                 Readback::Direct
@@ -519,7 +543,8 @@ impl<'c> GpuEvaluator<'c> {
         }
     }
 
-    /// Evaluates every curve at its own sample count. One storage-buffer range
+    /// Evaluates every curve at its own sample count. The result reads the GPU's output in
+    /// place and, when dropped, leaves its buffer to the next evaluation. One storage-buffer range
     /// (`maxStorageBufferRange`, at least 128 MiB) bounds a submission's output, so larger
     /// batches are split into runs of whole curves, one submission each, all writing into
     /// one host-visible buffer that the result reads in place.
@@ -566,13 +591,22 @@ impl<'c> GpuEvaluator<'c> {
             start = end;
         }
         let total_bytes = chunks.last().map_or(0, |c| c.1 + c.2);
-        let host = Buffer::new(
-            self.ctx,
-            "eval samples (host)",
-            total_bytes,
-            vk::BufferUsageFlags::STORAGE_BUFFER | vk::BufferUsageFlags::TRANSFER_DST,
-            MemoryLocation::GpuToCpu,
-        )?;
+        // The spare buffer if it fits and is not wastefully large, else a new one.
+        let spare = self
+            .spare
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .take_if(|b| b.size() >= total_bytes && b.size() / 4 <= total_bytes);
+        let host = match spare {
+            Some(b) => b,
+            None => Buffer::new(
+                self.ctx,
+                "eval samples (host)",
+                total_bytes,
+                vk::BufferUsageFlags::STORAGE_BUFFER | vk::BufferUsageFlags::TRANSFER_DST,
+                MemoryLocation::GpuToCpu,
+            )?,
+        };
         let output = if derivatives {
             eval_spec::OUTPUT_DERIVATIVES
         } else {
@@ -585,7 +619,10 @@ impl<'c> GpuEvaluator<'c> {
             stride,
             first,
             counts: curves.iter().map(|&(_, n)| n).collect(),
-            values: Values::Mapped(host),
+            values: Values::Mapped(Pooled {
+                buffer: Some(host),
+                spare: Arc::clone(&self.spare),
+            }),
         })
     }
 
