@@ -1,6 +1,8 @@
 #version 460
 // Evaluates a batch of curves of one kind, each at its own sample count: one invocation per
-// sample; the curve owning a sample is found by binary search in the kind's schedule. The kind
+// sample, one workgroup per tile of local_size consecutive samples of one curve (the schedule
+// lists the tiles, so no invocation searches for its curve; the last tile of a curve has idle
+// invocations). The kind
 // and what is written are specialization constants, so each pipeline holds one kind's code
 // (lavapipe would otherwise run every kind's code for every sample). Inputs are texel buffers:
 // on lavapipe a texelFetch costs about a fifth of a storage-buffer load.
@@ -17,7 +19,7 @@ const uint OUTPUT_STROKE = 2u;
 
 layout(set = 0, binding = 0) uniform samplerBuffer points;
 layout(set = 0, binding = 1) uniform usamplerBuffer curves;
-// Per curve of this kind, in sample order: (first sample within the kind, curve index).
+// Per tile, kinds in dispatch order: (first sample of the tile within its curve, curve index).
 layout(set = 0, binding = 2) uniform usamplerBuffer schedule;
 layout(std430, set = 0, binding = 3) writeonly buffer Samples { vec4 samples[]; };
 
@@ -32,31 +34,17 @@ vec4 curve_point(int index)
 layout(push_constant) uniform EvalPush {
     mat4 clip_from_world; // OUTPUT_STROKE only
     vec2 viewport;        // OUTPUT_STROKE only
-    uint entry_base;      // first schedule entry of this kind
-    uint entry_count;     // curves of this kind
-    uint sample_base;     // first sample (within the kind) of this dispatch
-    uint sample_count;    // samples of this kind
+    uint tile_base;       // schedule entry of this dispatch's first workgroup
 } pc;
 
 void main()
 {
-    uint g = pc.sample_base + gl_GlobalInvocationID.x;
-    if (g >= pc.sample_count) {
+    uvec2 entry = texelFetch(schedule, int(pc.tile_base + gl_WorkGroupID.x)).xy;
+    CurveDesc c = load_curve(entry.y);
+    uint i = entry.x + gl_LocalInvocationID.x;
+    if (i >= c.sample_count) {
         return;
     }
-    uint lo = 0u;
-    uint hi = pc.entry_count - 1u;
-    while (lo < hi) {
-        uint mid = (lo + hi + 1u) / 2u;
-        if (texelFetch(schedule, int(pc.entry_base + mid)).x <= g) {
-            lo = mid;
-        } else {
-            hi = mid - 1u;
-        }
-    }
-    uvec2 entry = texelFetch(schedule, int(pc.entry_base + lo)).xy;
-    CurveDesc c = load_curve(entry.y);
-    uint i = g - entry.x;
     float t = sample_param(i, c.sample_count);
     vec4 p, d1, d2;
     evaluate_curve(KIND, c, i, t, p, d1, d2);

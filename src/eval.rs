@@ -98,51 +98,47 @@ impl Packed {
 }
 
 impl Packed {
-    /// The curves grouped by kind for `eval.comp`: one dispatch per kind, so each pipeline
-    /// runs one kind's code. Within a kind, curves keep their order.
-    pub fn schedule(&self) -> Schedule {
-        let mut entries = Vec::with_capacity(self.descs.len());
+    /// The work of `eval.comp` in tiles of `tile` consecutive samples of one curve (one
+    /// workgroup each, so no invocation searches for its curve), grouped by kind: one
+    /// dispatch per kind, so each pipeline runs one kind's code. Within a kind, curves keep
+    /// their order.
+    pub fn schedule(&self, tile: u32) -> Schedule {
+        let mut entries = Vec::new();
         let mut groups = Vec::new();
         for kind in 0..KINDS as u32 {
-            let entry_base = entries.len() as u32;
-            let mut samples = 0u32;
+            let first = entries.len() as u32;
             for (i, d) in self.descs.iter().enumerate() {
                 if d.kind == kind {
-                    entries.push(ScheduleEntry {
-                        first_sample: samples,
-                        curve: i as u32,
-                    });
-                    samples += d.sample_count;
+                    entries.extend((0..d.sample_count).step_by(tile as usize).map(|s| {
+                        ScheduleEntry {
+                            first_sample: s,
+                            curve: i as u32,
+                        }
+                    }));
                 }
             }
-            let entry_count = entries.len() as u32 - entry_base;
-            if entry_count > 0 {
-                groups.push(KindGroup {
-                    kind,
-                    entry_base,
-                    entry_count,
-                    samples,
-                });
+            let tiles = entries.len() as u32 - first;
+            if tiles > 0 {
+                groups.push(KindGroup { kind, first, tiles });
             }
         }
         Schedule { entries, groups }
     }
 }
 
-/// [`Packed::schedule`]: the `schedule` texel buffer's entries and one group per kind.
+/// [`Packed::schedule`]: the `schedule` texel buffer's tiles and one group per kind.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Schedule {
     pub entries: Vec<ScheduleEntry>,
     pub groups: Vec<KindGroup>,
 }
 
-/// The curves of one kind: `entries[entry_base..entry_base + entry_count]`.
+/// The tiles of one kind: `entries[first..first + tiles]`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct KindGroup {
     pub kind: u32,
-    pub entry_base: u32,
-    pub entry_count: u32,
-    pub samples: u32,
+    pub first: u32,
+    pub tiles: u32,
 }
 
 /// Packs `(curve, sample count)` pairs. Rendering fields of the descs are left zero.
@@ -329,13 +325,19 @@ pub(crate) struct KernelInputs<'c> {
     points: Buffer<'c>,
     curves: Buffer<'c>,
     schedule: Buffer<'c>,
+    tiles: usize,
     pub(crate) groups: Vec<KindGroup>,
 }
 
 impl<'c> KernelInputs<'c> {
-    pub(crate) fn new(ctx: &'c Context, packed: &Packed) -> Result<Self, VkError> {
+    /// The inputs for `packed`, tiled for `kernel`.
+    pub(crate) fn new(
+        ctx: &'c Context,
+        kernel: &EvalKernel<'_>,
+        packed: &Packed,
+    ) -> Result<Self, VkError> {
         let usage = vk::BufferUsageFlags::UNIFORM_TEXEL_BUFFER;
-        let schedule = packed.schedule();
+        let schedule = packed.schedule(kernel.local_size);
         // A texel view may not be empty; a scene without curves still binds one point.
         let points: &[Vec4] = if packed.points.is_empty() {
             &[Vec4::ZERO]
@@ -346,6 +348,7 @@ impl<'c> KernelInputs<'c> {
             points: Buffer::with_data(ctx, "eval points", usage, points)?,
             curves: Buffer::with_data(ctx, "eval curves", usage, &packed.descs)?,
             schedule: Buffer::with_data(ctx, "eval schedule", usage, &schedule.entries)?,
+            tiles: schedule.entries.len(),
             groups: schedule.groups,
         })
     }
@@ -358,7 +361,7 @@ pub(crate) fn texel_views<'a>(
 ) -> Result<[crate::vk::buffer::TexelView<'a>; 3], VkError> {
     let points = (packed.points.len().max(1) * 16) as u64;
     let curves = (packed.descs.len() * std::mem::size_of::<CurveDesc>()) as u64;
-    let schedule = (packed.descs.len() * std::mem::size_of::<ScheduleEntry>()) as u64;
+    let schedule = (inputs.tiles.max(1) * std::mem::size_of::<ScheduleEntry>()) as u64;
     Ok([
         inputs
             .points
@@ -464,10 +467,9 @@ impl<'c> EvalKernel<'c> {
                 .pipeline(g.kind, output)
                 .expect("EvalKernel::bind made it");
             rec.bind(pipeline, set);
-            let groups_total = g.samples.div_ceil(self.local_size);
-            let mut group = 0;
-            while group < groups_total {
-                let n = self.max_groups.min(groups_total - group);
+            let mut done = 0;
+            while done < g.tiles {
+                let n = self.max_groups.min(g.tiles - done);
                 if !first {
                     // Dispatches write disjoint ranges, but validation tracks whole bindings.
                     rec.barrier(SHADER_WRITE, SHADER_WRITE);
@@ -476,15 +478,12 @@ impl<'c> EvalKernel<'c> {
                 rec.push_constants(
                     pipeline,
                     &EvalPush {
-                        entry_base: g.entry_base,
-                        entry_count: g.entry_count,
-                        sample_base: group * self.local_size,
-                        sample_count: g.samples,
+                        tile_base: g.first + done,
                         ..push
                     },
                 );
                 rec.dispatch(n);
-                group += n;
+                done += n;
             }
         }
     }
@@ -637,7 +636,7 @@ impl<'c> GpuEvaluator<'c> {
     ) -> Result<(), EvalError> {
         let packed = pack(curves.iter().copied());
         let ctx = self.ctx;
-        let inputs = KernelInputs::new(ctx, &packed)?;
+        let inputs = KernelInputs::new(ctx, &self.kernel, &packed)?;
         let views = texel_views(&inputs, &packed)?;
         let device_side = match self.readback {
             Readback::Direct => None,
@@ -729,31 +728,33 @@ mod tests {
     }
 
     #[test]
-    fn schedule_groups_by_kind_in_order() {
+    fn schedule_tiles_by_kind_in_order() {
         let p = |n: usize| (0..n).map(|i| Vec4::splat(i as f32)).collect::<Vec<_>>();
         let cubic = Curve::new(CurveKind::Cubic, p(4), vec![]).unwrap();
         let line = Curve::new(CurveKind::Line, p(2), vec![]).unwrap();
         let packed = pack([(&cubic, 5), (&line, 7), (&cubic, 3), (&line, 1)]);
-        let s = packed.schedule();
+        let s = packed.schedule(4);
         let e = |first_sample, curve| ScheduleEntry {
             first_sample,
             curve,
         };
-        assert_eq!(s.entries, vec![e(0, 1), e(7, 3), e(0, 0), e(5, 2)]);
+        // Lines (kind 0) first: curve 1 in tiles of 4 samples, then curve 3; then cubics.
+        assert_eq!(
+            s.entries,
+            vec![e(0, 1), e(4, 1), e(0, 3), e(0, 0), e(4, 0), e(0, 2)]
+        );
         assert_eq!(
             s.groups,
             vec![
                 KindGroup {
                     kind: 0,
-                    entry_base: 0,
-                    entry_count: 2,
-                    samples: 8
+                    first: 0,
+                    tiles: 3
                 },
                 KindGroup {
                     kind: 2,
-                    entry_base: 2,
-                    entry_count: 2,
-                    samples: 8
+                    first: 3,
+                    tiles: 3
                 },
             ]
         );

@@ -381,10 +381,10 @@ impl<'c> Renderer<'c> {
         // Inputs of both stages, and (compute path) the samples eval.comp writes for the
         // vertex stage: (pixel x, pixel y, depth, curve index).
         let packed = &list.packed;
-        let inputs = KernelInputs::new(ctx, packed)?;
+        let kernel = &self.kernels[variant_index(options.variant)];
+        let inputs = KernelInputs::new(ctx, kernel, packed)?;
         let views = texel_views(&inputs, packed)?;
         let compute = options.eval_stage == EvalStage::Compute && !packed.descs.is_empty();
-        let kernel = &self.kernels[variant_index(options.variant)];
         // The vertex-stage path binds a one-texel buffer here: it reads no samples.
         let sample_bytes = if compute {
             packed.total_samples * 16

@@ -32,11 +32,12 @@ pub struct CurveDesc {
     pub pad1: [f32; 2],
 }
 
-/// One entry of `eval.comp`'s `schedule` texel buffer (RG32UI).
+/// One tile of `eval.comp`'s `schedule` texel buffer (RG32UI): the samples
+/// `first_sample..first_sample + local_size` of one curve, one workgroup.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct ScheduleEntry {
-    /// The curve's first sample counted within its kind's dispatch.
+    /// The tile's first sample, counted within the curve.
     pub first_sample: u32,
     /// Index of the curve in the `curves` buffer.
     pub curve: u32,
@@ -71,15 +72,9 @@ pub struct EvalPush {
     pub clip_from_world: [[f32; 4]; 4],
     /// Render target size in pixels (`OUTPUT_STROKE` only).
     pub viewport: [f32; 2],
-    /// First schedule entry of this kind.
-    pub entry_base: u32,
-    /// Curves of this kind.
-    pub entry_count: u32,
-    /// First sample (within the kind) of this dispatch.
-    pub sample_base: u32,
-    /// Samples of this kind.
-    pub sample_count: u32,
-    pub pad: [u32; 2],
+    /// Schedule entry (tile) of this dispatch's first workgroup.
+    pub tile_base: u32,
+    pub pad: [u32; 5],
 }
 
 /// Push constants of `glsl/stroke.vert` and `glsl/stroke.frag`.
@@ -119,8 +114,7 @@ mod tests {
     fn push_constants() {
         assert_eq!(size_of::<EvalPush>(), 96);
         assert_eq!(offset_of!(EvalPush, viewport), 64);
-        assert_eq!(offset_of!(EvalPush, entry_base), 72);
-        assert_eq!(offset_of!(EvalPush, sample_count), 84);
+        assert_eq!(offset_of!(EvalPush, tile_base), 72);
         assert_eq!(size_of::<StrokePush>(), 80);
         assert_eq!(offset_of!(StrokePush, viewport), 64);
         assert_eq!(offset_of!(StrokePush, curve), 72);
