@@ -6,7 +6,7 @@
 //
 // Two ways to get the samples (specialization constant EVAL_IN_VERTEX):
 // * false (the default path): eval.comp has evaluated every curve's samples in pixels, in draw
-//   order, each tagged with its curve; vertex 6g..6g+5 is the quad from sample g to sample g+1
+//   order, each tagged with its curve; vertices 4g..4g+3 are the quad from sample g to g+1
 //   (nothing where g is a curve's last sample). One draw covers every curve.
 // * true: one draw per curve (push constant `curve`) and this shader evaluates samples s and
 //   s + 1 itself with the curve library: the book's "curves in the vertex shader".
@@ -54,8 +54,10 @@ vec3 evaluate_pixel(CurveDesc c, uint i)
 
 void main()
 {
-    uint quad_index = uint(gl_VertexIndex) / 6u;
-    uint corner = uint(gl_VertexIndex) % 6u;
+    // Four vertices per quad; the index buffer makes its two triangles (0 1 2, 0 2 3), so
+    // the vertex stage shades four vertices per quad instead of six.
+    uint quad_index = uint(gl_VertexIndex) / 4u;
+    uint q = uint(gl_VertexIndex) % 4u;
     uint id;
     vec3 a, b;
     vec2 prev, next;
@@ -102,8 +104,6 @@ void main()
     // sample position that can be covered lies inside the quad.
     float R = half_width + (ANALYTIC ? 0.5 : 1.0);
     // Corners: 0 = start, right side; 1 = end, right; 2 = end, left; 3 = start, left.
-    const uint quad[6] = uint[6](0u, 1u, 2u, 0u, 2u, 3u);
-    uint q = quad[corner];
     bool at_end = q == 1u || q == 2u;
     float side = (q == 0u || q == 1u) ? -1.0 : 1.0;
     vec3 base = at_end ? b : a;

@@ -106,17 +106,21 @@ const HANDLE_RADIUS: f32 = 4.0;
 const HANDLE_HOLE: f32 = 2.5;
 const HOLE_COLOR: Color = [1.0, 1.0, 1.0, 1.0];
 
-/// What the vertex shader draws: points and descs in its buffers, and the vertex count of each
+/// Quads one indexed draw covers: the index buffer holds `6 * QUADS_PER_DRAW` indices
+/// (0 1 2 0 2 3, 4 5 6 4 6 7, ...), reused by every draw with a vertex offset.
+const QUADS_PER_DRAW: u32 = 1 << 16;
+
+/// What the vertex shader draws: points and descs in its buffers, and the quad count of each
 /// desc, in drawing order.
 #[derive(Debug, Default)]
 pub struct DrawList {
     pub packed: Packed,
-    pub vertices: Vec<u32>,
+    pub quads: Vec<u32>,
 }
 
 impl DrawList {
-    /// Six vertices (a quad) per segment between samples, or per sample for discs.
-    fn count_vertices(&mut self) {
+    /// One quad per segment between samples, or per sample for discs.
+    fn count_quads(&mut self) {
         let desc = self.packed.descs.last().unwrap();
         let n = desc.sample_count;
         let quads = if desc.flags & FLAG_DISCS != 0 {
@@ -124,14 +128,14 @@ impl DrawList {
         } else {
             n.saturating_sub(1).max(1)
         };
-        self.vertices.push(6 * quads);
+        self.quads.push(quads);
     }
 
     fn curve(&mut self, curve: &Curve, samples: u32, color: Color, half_width: f32) {
         let desc = self.packed.push_curve(curve, samples);
         desc.color = color;
         desc.half_width = half_width;
-        self.count_vertices();
+        self.count_quads();
     }
 
     fn polyline(&mut self, points: &[Vec4], color: Color, half_width: f32, discs: bool) {
@@ -150,7 +154,7 @@ impl DrawList {
                 ..CurveDesc::default()
             },
         );
-        self.count_vertices();
+        self.count_quads();
     }
 
     /// Every curve of the scene, each with its overlay if asked: the control polygon under
@@ -212,6 +216,7 @@ pub fn output_size(scene: &Scene, scale: f32, side_limit: u32) -> Result<(u32, u
 pub struct Renderer<'c> {
     ctx: &'c Context,
     depth_format: vk::Format,
+    quad_indices: Buffer<'c>,
     pipelines: Mutex<HashMap<(u32, Variant, EvalStage), Arc<Pipeline<'c>>>>,
     kernels: [EvalKernel<'c>; 2],
 }
@@ -237,9 +242,19 @@ impl<'c> Renderer<'c> {
         .into_iter()
         .find(|&f| ctx.optimal_tiling_supports(f, vk::FormatFeatureFlags::DEPTH_STENCIL_ATTACHMENT))
         .ok_or(VkError::MissingFeature("a depth attachment format"))?;
+        let indices: Vec<u32> = (0..QUADS_PER_DRAW)
+            .flat_map(|q| [0, 1, 2, 0, 2, 3].map(|c| 4 * q + c))
+            .collect();
+        let quad_indices = Buffer::with_data(
+            ctx,
+            "quad indices",
+            vk::BufferUsageFlags::INDEX_BUFFER,
+            &indices,
+        )?;
         Ok(Renderer {
             ctx,
             depth_format,
+            quad_indices,
             pipelines: Mutex::new(HashMap::new()),
             kernels: [
                 EvalKernel::new(ctx, Variant::Fixed),
@@ -525,12 +540,21 @@ impl<'c> Renderer<'c> {
             rec.transitions(&transitions);
             rec.begin_rendering(&target);
             rec.bind(pipeline, &set);
+            rec.bind_index_buffer(&self.quad_indices);
+            let draw_quads = |quads: u32| {
+                let mut done = 0;
+                while done < quads {
+                    let n = QUADS_PER_DRAW.min(quads - done);
+                    rec.draw_indexed(6 * n, (4 * done) as i32);
+                    done += n;
+                }
+            };
             if compute {
-                // Every curve in one draw: a quad per sample (none after a curve's last).
+                // Every curve at once: a quad per sample (none after a curve's last).
                 rec.push_constants(pipeline, &push_base);
-                rec.draw(0, 6 * packed.total_samples as u32);
+                draw_quads(packed.total_samples as u32);
             } else {
-                for (i, &vertices) in list.vertices.iter().enumerate() {
+                for (i, &quads) in list.quads.iter().enumerate() {
                     rec.push_constants(
                         pipeline,
                         &StrokePush {
@@ -538,7 +562,7 @@ impl<'c> Renderer<'c> {
                             ..push_base
                         },
                     );
-                    rec.draw(0, vertices);
+                    draw_quads(quads);
                 }
             }
             rec.end_rendering();
@@ -588,7 +612,7 @@ mod tests {
         let s = scene(CUBIC);
         let plain = DrawList::for_scene(&s, &RenderOptions::default());
         assert_eq!(plain.packed.descs.len(), 1);
-        assert_eq!(plain.vertices, vec![6 * 9]);
+        assert_eq!(plain.quads, vec![9]);
         assert_eq!(plain.packed.descs[0].half_width, 1.5);
         let o = RenderOptions {
             control_polygon: true,
@@ -599,7 +623,7 @@ mod tests {
         // polygon, curve, handle rings (outer, hole), end points
         assert_eq!(l.packed.descs.len(), 5);
         assert_eq!(l.packed.descs[1].half_width, 3.0);
-        assert_eq!(l.vertices, vec![6 * 3, 6 * 9, 6 * 2, 6 * 2, 6 * 2]);
+        assert_eq!(l.quads, vec![3, 9, 2, 2, 2]);
         assert_eq!(l.packed.descs[2].flags, FLAG_DISCS);
         assert_eq!(l.packed.descs[4].first_point, 4 + 4 + 2 + 2);
     }

@@ -286,8 +286,20 @@ impl Recorder<'_> {
         unsafe { self.device.cmd_end_rendering(self.cmd) };
     }
 
-    /// Draws vertices `first..first + count` of one instance, without vertex buffers.
-    pub fn draw(&self, first: u32, count: u32) {
-        unsafe { self.device.cmd_draw(self.cmd, count, 1, first, 0) };
+    /// Binds a buffer of u32 indices.
+    pub fn bind_index_buffer(&self, buffer: &Buffer<'_>) {
+        unsafe {
+            self.device
+                .cmd_bind_index_buffer(self.cmd, buffer.raw(), 0, vk::IndexType::UINT32)
+        };
+    }
+
+    /// Draws `count` indices from the start of the bound index buffer, each offset by
+    /// `vertex_offset`, one instance, without vertex buffers.
+    pub fn draw_indexed(&self, count: u32, vertex_offset: i32) {
+        unsafe {
+            self.device
+                .cmd_draw_indexed(self.cmd, count, 1, 0, vertex_offset, 0)
+        };
     }
 }
