@@ -230,34 +230,44 @@ fn csv_rows(buf: &mut Vec<u8>, samples: &Samples<'_>, curve: usize, rows: std::o
 /// Writes `curve,sample,t,x,y,z,w[,dx..ddw]` with one row per sample. Rows are formatted in
 /// blocks on every core and written in order.
 pub fn write_csv(out: &mut impl Write, samples: &Samples<'_>) -> io::Result<()> {
-    const BLOCK: u32 = 1 << 15;
+    const BLOCK: u32 = 1 << 16;
     let header = columns(samples.has_derivatives()).join(",") + "\n";
     out.write_all(header.as_bytes())?;
-    let blocks: Vec<(usize, std::ops::Range<u32>)> = (0..samples.curve_count())
-        .flat_map(|c| {
-            let n = samples.sample_count(c);
-            (0..n.div_ceil(BLOCK)).map(move |b| (c, b * BLOCK..((b + 1) * BLOCK).min(n)))
-        })
-        .collect();
+    // Blocks of about BLOCK rows: pieces of big curves, or runs of small ones.
+    let mut blocks: Vec<Vec<(usize, std::ops::Range<u32>)>> = vec![Vec::new()];
+    let mut rows_in_block = 0;
+    for c in 0..samples.curve_count() {
+        let n = samples.sample_count(c);
+        let mut start = 0;
+        while start < n {
+            let take = (BLOCK - rows_in_block).min(n - start);
+            blocks.last_mut().unwrap().push((c, start..start + take));
+            start += take;
+            rows_in_block += take;
+            if rows_in_block == BLOCK {
+                blocks.push(Vec::new());
+                rows_in_block = 0;
+            }
+        }
+    }
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get().min(8));
     let mut bufs = vec![Vec::new(); threads];
-    for round in blocks.chunks(threads * 4) {
-        let per = round.len().div_ceil(threads);
+    for round in blocks.chunks(threads) {
         std::thread::scope(|scope| {
-            for (buf, part) in bufs.iter_mut().zip(round.chunks(per)) {
+            for (buf, block) in bufs.iter_mut().zip(round) {
                 scope.spawn(move || {
                     // A local vector: the threads' Vec headers share a cache line in `bufs`,
                     // and updating their lengths there made the threads slower than one.
                     let mut local = std::mem::take(buf);
                     local.clear();
-                    for (c, rows) in part {
+                    for (c, rows) in block {
                         csv_rows(&mut local, samples, *c, rows.clone());
                     }
                     *buf = local;
                 });
             }
         });
-        for buf in &bufs[..round.len().div_ceil(per)] {
+        for buf in &bufs[..round.len()] {
             out.write_all(buf)?;
         }
     }
@@ -359,6 +369,41 @@ mod tests {
         }
         for v in cases {
             assert_eq!(shown(v), format!("{v}"), "bits {:#010x}", v.to_bits());
+        }
+    }
+
+    /// Rows come out in order and complete across the parallel blocks: many small curves,
+    /// then one spanning several blocks, against a plain `fmt` writer.
+    #[test]
+    fn csv_rows_in_order_across_blocks() {
+        use crate::cpu::testing::{random_curve, Rng};
+        use std::fmt::Write as _;
+        let mut rng = Rng::new(1);
+        let curves: Vec<_> = (0..300)
+            .map(|i| random_curve(&mut rng, crate::CurveKind::ALL[i % 6], 2))
+            .collect();
+        let mut batch: Vec<_> = curves.iter().map(|c| (c, 7)).collect();
+        batch.push((&curves[0], 150_000));
+        for d in [false, true] {
+            let s = crate::eval::evaluate_cpu(&batch, d).unwrap();
+            let mut want = columns(d).join(",") + "\n";
+            for c in 0..s.curve_count() {
+                let n = s.sample_count(c);
+                for i in 0..n {
+                    let e = s.get(c, i);
+                    write!(want, "{c},{i},{}", sample_param(i, n)).unwrap();
+                    let vs = if d { vec![e.p, e.d1, e.d2] } else { vec![e.p] };
+                    for v in vs {
+                        for x in v.to_array() {
+                            write!(want, ",{x}").unwrap();
+                        }
+                    }
+                    want.push('\n');
+                }
+            }
+            let mut got = Vec::new();
+            write_csv(&mut got, &s).unwrap();
+            assert!(got == want.as_bytes(), "derivatives {d}: CSV differs");
         }
     }
 
