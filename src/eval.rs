@@ -482,7 +482,7 @@ impl<'c> EvalKernel<'c> {
                         ..push
                     },
                 );
-                rec.dispatch(n);
+                rec.dispatch(n, 1);
                 done += n;
             }
         }

@@ -27,6 +27,7 @@ pub mod sampling;
 pub mod scene;
 pub mod shader_types;
 pub mod shaders;
+pub mod tiles;
 #[allow(unsafe_code)]
 pub mod vk;
 

@@ -1,15 +1,24 @@
 //! The stroke renderer: every curve of a [`Scene`] evaluated (in a compute pass by default,
-//! or in the vertex stage) and stroked as capsules (`glsl/stroke.vert`, `glsl/stroke.frag`),
-//! drawn headless with dynamic rendering, and read back as an [`RgbaImage`].
+//! or in the vertex stage) and stroked as the union of capsules between its samples, read
+//! back as an [`RgbaImage`]. Two rasterizers:
+//!
+//! * tiles (the default: analytic coverage, samples from the compute pass): the CPU bins
+//!   segments into 8x8-pixel tiles ([`crate::tiles`]) and `glsl/raster.comp` strokes every
+//!   pixel on the compute cores, compositing each curve once with the largest coverage of
+//!   its capsules;
+//! * quads (MSAA, the vertex-stage path, and tile lists too large): `glsl/stroke.vert` expands
+//!   a quad per segment and `glsl/stroke.frag` covers it, with dynamic rendering; a depth
+//!   value per curve makes each curve cover a pixel once.
 
 use crate::curve::Curve;
 use crate::eval::{texel_views, EvalKernel, KernelInputs, Packed, SHADER_WRITE};
 use crate::projection::ortho_vk;
 use crate::scene::{Color, Scene, MAX_CANVAS};
 use crate::shader_types::{
-    eval_spec, stroke_spec, CurveDesc, EvalPush, StrokePush, FLAG_DISCS, KIND_POLYLINE,
+    eval_spec, stroke_spec, CurveDesc, EvalPush, RasterPush, StrokePush, FLAG_DISCS, KIND_POLYLINE,
 };
 use crate::shaders::{self, Variant};
+use crate::tiles::{self, CurveSpan};
 use crate::vk::command::{submit_and_wait, Target, Transition, NONE};
 use crate::vk::pipeline::{BindingKind, GraphicsDesc, Interface, Pipeline, Resource};
 use crate::vk::{conv, Buffer, Context, Image, VkError};
@@ -70,9 +79,10 @@ pub enum EvalStage {
 #[derive(Clone, Debug, PartialEq)]
 pub struct RenderOptions {
     /// 1: analytic coverage at one sample per pixel (the default: fast, 256 levels of
-    /// anti-aliasing; scenes with translucent strokes are drawn with 4x MSAA instead, see
-    /// [`Renderer::render`]). 2 or more: MSAA with exact coverage at every sample (lavapipe
-    /// offers 4).
+    /// anti-aliasing), by the tile rasterizer with [`EvalStage::Compute`]; with
+    /// [`EvalStage::Vertex`] by quads, where scenes with translucent strokes are drawn with
+    /// 4x MSAA instead (see [`Renderer::render`]). 2 or more: MSAA with exact coverage at
+    /// every sample (lavapipe offers 4).
     pub msaa: u32,
     /// Multiplies the canvas size and every stroke width.
     pub scale: f32,
@@ -219,7 +229,12 @@ pub struct Renderer<'c> {
     quad_indices: Buffer<'c>,
     pipelines: Mutex<HashMap<(u32, Variant, EvalStage), Arc<Pipeline<'c>>>>,
     kernels: [EvalKernel<'c>; 2],
+    raster: std::sync::OnceLock<Pipeline<'c>>,
 }
+
+/// Most tile-list entries the tile rasterizer accepts (256 MiB of lists); beyond it (very wide
+/// strokes over many samples) the renderer draws quads instead.
+const MAX_TILE_ENTRIES: usize = 1 << 26;
 
 fn variant_index(v: Variant) -> usize {
     match v {
@@ -260,6 +275,7 @@ impl<'c> Renderer<'c> {
                 EvalKernel::new(ctx, Variant::Fixed),
                 EvalKernel::new(ctx, Variant::BookFractBug),
             ],
+            raster: std::sync::OnceLock::new(),
         })
     }
 
@@ -358,11 +374,19 @@ impl<'c> Renderer<'c> {
                 limit,
             });
         }
-        // Analytic coverage lets an opaque curve raise a pixel's coverage with a later capsule
-        // (glsl/stroke.frag); a translucent curve cannot blend twice, and would keep the first
-        // capsule's partial coverage, which leaves light spots where segments are much shorter
-        // than the stroke is wide. So scenes with translucent strokes use 4x MSAA, whose exact
-        // per-sample coverage needs no second blend.
+        // Analytic coverage with samples from the compute pass: the tile rasterizer, exact
+        // for translucent strokes too (unless its lists would be too large).
+        if options.msaa == 1 && options.eval_stage == EvalStage::Compute {
+            if let Some(image) = self.draw_tiles(scene, &list, width, height, options)? {
+                return Ok(image);
+            }
+        }
+        // Quads through the fixed-function rasterizer. With analytic coverage there, an
+        // opaque curve raises a pixel's coverage with a later capsule (glsl/stroke.frag); a
+        // translucent curve cannot blend twice, and would keep the first capsule's partial
+        // coverage, which leaves light spots where segments are much shorter than the stroke
+        // is wide. So such scenes use 4x MSAA, whose exact per-sample coverage needs no
+        // second blend.
         let translucent = scene.curves.iter().any(|c| c.color[3] < 1.0);
         let msaa = if options.msaa == 1 && translucent && supported.contains(&4) {
             4
@@ -375,6 +399,162 @@ impl<'c> Renderer<'c> {
         };
         let pipeline = self.pipeline(options.msaa, options.variant, options.eval_stage)?;
         self.draw(&pipeline, scene, &list, width, height, options)
+    }
+
+    fn raster_pipeline(&self) -> Result<&Pipeline<'c>, VkError> {
+        if let Some(p) = self.raster.get() {
+            return Ok(p);
+        }
+        let p = Pipeline::compute(
+            self.ctx,
+            shaders::spirv("raster.comp", Variant::Fixed),
+            &[],
+            &Interface {
+                bindings: &[
+                    BindingKind::UniformTexelBuffer,
+                    BindingKind::UniformTexelBuffer,
+                    BindingKind::UniformTexelBuffer,
+                    BindingKind::UniformTexelBuffer,
+                    BindingKind::StorageBuffer,
+                ],
+                stages: vk::ShaderStageFlags::COMPUTE,
+                push_constant_size: std::mem::size_of::<RasterPush>() as u32,
+            },
+        )?;
+        let _ = self.raster.set(p);
+        Ok(self.raster.get().expect("set above"))
+    }
+
+    /// The tile rasterizer (`glsl/raster.comp`): samples from eval.comp into host-visible
+    /// memory, binned into tiles on the CPU (`crate::tiles`), then one compute pass that
+    /// strokes every pixel. None when the tile lists would be too large.
+    fn draw_tiles(
+        &self,
+        scene: &Scene,
+        list: &DrawList,
+        width: u32,
+        height: u32,
+        options: &RenderOptions,
+    ) -> Result<Option<RgbaImage>, RenderError> {
+        let ctx = self.ctx;
+        let packed = &list.packed;
+        let kernel = &self.kernels[variant_index(options.variant)];
+        let inputs = KernelInputs::new(ctx, kernel, packed)?;
+        let views = texel_views(&inputs, packed)?;
+        let total = packed.total_samples as usize;
+        let samples = Buffer::new(
+            ctx,
+            "stroke samples",
+            total as u64 * 16,
+            vk::BufferUsageFlags::STORAGE_BUFFER | vk::BufferUsageFlags::UNIFORM_TEXEL_BUFFER,
+            MemoryLocation::GpuToCpu,
+        )?;
+        let eval_set = kernel.bind(
+            &views,
+            &inputs.groups,
+            eval_spec::OUTPUT_STROKE,
+            Resource::WholeStorage(&samples),
+        )?;
+        let viewport = [width as f32, height as f32];
+        submit_and_wait(ctx, |rec| {
+            kernel.record(
+                rec,
+                &eval_set,
+                &inputs.groups,
+                eval_spec::OUTPUT_STROKE,
+                EvalPush {
+                    clip_from_world: ortho_vk(&scene.canvas.view).to_cols_array_2d(),
+                    viewport,
+                    ..EvalPush::default()
+                },
+            );
+            rec.barrier(
+                SHADER_WRITE,
+                (vk::PipelineStageFlags2::HOST, vk::AccessFlags2::HOST_READ),
+            );
+        })?;
+        let spans: Vec<CurveSpan> = packed
+            .descs
+            .iter()
+            .map(|d| CurveSpan {
+                first_sample: d.first_sample,
+                sample_count: d.sample_count,
+                half_width: d.half_width,
+                flags: d.flags,
+            })
+            .collect();
+        let positions = &samples.mapped_as::<Vec4>()[..total];
+        let Some(bins) = tiles::bin(positions, &spans, width, height, MAX_TILE_ENTRIES) else {
+            return Ok(None);
+        };
+        // Scene colors are 8 bits a channel, so RGBA8 loses nothing.
+        let styles: Vec<[u32; 2]> = packed
+            .descs
+            .iter()
+            .map(|d| {
+                let c = d.color.map(|v| (v.clamp(0.0, 1.0) * 255.0).round() as u32);
+                [
+                    c[0] | c[1] << 8 | c[2] << 16 | c[3] << 24,
+                    d.half_width.to_bits(),
+                ]
+            })
+            .collect();
+        let texel = vk::BufferUsageFlags::UNIFORM_TEXEL_BUFFER;
+        let entries: &[u32] = if bins.entries.is_empty() {
+            &[0]
+        } else {
+            &bins.entries
+        };
+        let styles_buf = Buffer::with_data(ctx, "raster styles", texel, &styles)?;
+        let start_buf = Buffer::with_data(ctx, "raster tile starts", texel, &bins.start)?;
+        let entries_buf = Buffer::with_data(ctx, "raster entries", texel, entries)?;
+        let bytes = u64::from(width) * u64::from(height) * 4;
+        let image = Buffer::new(
+            ctx,
+            "raster image",
+            bytes,
+            vk::BufferUsageFlags::STORAGE_BUFFER,
+            MemoryLocation::GpuToCpu,
+        )?;
+        let f32x4 = vk::Format::R32G32B32A32_SFLOAT;
+        let views = [
+            samples.texel_view(f32x4, 0, total as u64 * 16)?,
+            styles_buf.texel_view(vk::Format::R32G32_UINT, 0, styles.len() as u64 * 8)?,
+            start_buf.texel_view(vk::Format::R32_UINT, 0, bins.start.len() as u64 * 4)?,
+            entries_buf.texel_view(vk::Format::R32_UINT, 0, entries.len() as u64 * 4)?,
+        ];
+        let pipeline = self.raster_pipeline()?;
+        let set = pipeline.bind(&[
+            Resource::Texel(&views[0]),
+            Resource::Texel(&views[1]),
+            Resource::Texel(&views[2]),
+            Resource::Texel(&views[3]),
+            Resource::WholeStorage(&image),
+        ])?;
+        let bg = scene.canvas.background;
+        submit_and_wait(ctx, |rec| {
+            rec.bind(pipeline, &set);
+            rec.push_constants(
+                pipeline,
+                &RasterPush {
+                    background: [bg[0] * bg[3], bg[1] * bg[3], bg[2] * bg[3], bg[3]],
+                    width,
+                    height,
+                    tiles_x: bins.tiles_x,
+                    pad: 0,
+                },
+            );
+            rec.dispatch(bins.tiles_x, bins.tiles_y);
+            rec.barrier(
+                SHADER_WRITE,
+                (vk::PipelineStageFlags2::HOST, vk::AccessFlags2::HOST_READ),
+            );
+        })?;
+        let mut rgba = image.mapped()[..bytes as usize].to_vec();
+        unpremultiply(&mut rgba);
+        Ok(Some(
+            RgbaImage::from_raw(width, height, rgba).expect("buffer holds the whole image"),
+        ))
     }
 
     fn draw(

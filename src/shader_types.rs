@@ -77,6 +77,19 @@ pub struct EvalPush {
     pub pad: [u32; 5],
 }
 
+/// Push constants of `glsl/raster.comp`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct RasterPush {
+    /// Premultiplied background color.
+    pub background: [f32; 4],
+    pub width: u32,
+    pub height: u32,
+    /// Tiles per row.
+    pub tiles_x: u32,
+    pub pad: u32,
+}
+
 /// Push constants of `glsl/stroke.vert` and `glsl/stroke.frag`.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
@@ -115,6 +128,8 @@ mod tests {
         assert_eq!(size_of::<EvalPush>(), 96);
         assert_eq!(offset_of!(EvalPush, viewport), 64);
         assert_eq!(offset_of!(EvalPush, tile_base), 72);
+        assert_eq!(size_of::<RasterPush>(), 32);
+        assert_eq!(offset_of!(RasterPush, tiles_x), 24);
         assert_eq!(size_of::<StrokePush>(), 80);
         assert_eq!(offset_of!(StrokePush, viewport), 64);
         assert_eq!(offset_of!(StrokePush, curve), 72);

@@ -179,8 +179,8 @@ impl Recorder<'_> {
         }
     }
 
-    pub fn dispatch(&self, groups_x: u32) {
-        unsafe { self.device.cmd_dispatch(self.cmd, groups_x, 1, 1) };
+    pub fn dispatch(&self, groups_x: u32, groups_y: u32) {
+        unsafe { self.device.cmd_dispatch(self.cmd, groups_x, groups_y, 1) };
     }
 
     /// Copies `size` bytes from the start of `src` to `dst` at `dst_offset`.

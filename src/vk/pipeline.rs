@@ -92,7 +92,7 @@ impl SpecData {
 }
 
 /// The graphics state [`Pipeline::graphics`] takes: stroke-style pipelines draw triangle
-/// lists without vertex buffers into one color attachment (plus an optional stencil one).
+/// lists without vertex buffers into one color attachment (plus an optional depth one).
 pub struct GraphicsDesc<'a> {
     pub vertex: &'a [u32],
     pub fragment: &'a [u32],

@@ -1,11 +1,11 @@
-//! The vertex-stage stroke renderer: coverage against tiny-skia, orientation, determinism,
-//! translucency, degenerate curves.
+//! The stroke renderer (tile and quad rasterizers, compute and vertex stages): coverage
+//! against tiny-skia, orientation, determinism, translucency, degenerate curves.
 
 use crate::common::gpu;
 use image::RgbaImage;
 use vkcurves::cpu::curve::evaluate_samples;
 use vkcurves::projection::ortho_vk;
-use vkcurves::render::RenderOptions;
+use vkcurves::render::{EvalStage, RenderOptions};
 use vkcurves::scene::Scene;
 
 fn scene(text: &str) -> Scene {
@@ -125,31 +125,37 @@ points = [[0.5, 5.5], [2, 2], [4, 6], [6, 2], [7.5, 5.5]]
 width = 3.0
 "##;
 
-/// Inked pixels agree with tiny-skia within 1 px both ways, at MSAA 4 and 1; a stroke 4 px
+/// Inked pixels agree with tiny-skia within 1 px both ways, at MSAA 4 and 1 (tiles, and quads
+/// from the vertex stage); a stroke 4 px
 /// too wide, and one shifted by 2 px, are caught (negative controls).
 #[test]
 fn strokes_match_tiny_skia() {
     let g = gpu();
     let s = scene(STROKES);
     let reference = tiny_skia_reference(&s, 0.0, (0.0, 0.0));
-    for msaa in [4, 1] {
+    for (msaa, eval_stage) in [
+        (4, EvalStage::Compute),
+        (1, EvalStage::Compute),
+        (1, EvalStage::Vertex),
+    ] {
         let o = RenderOptions {
             msaa,
+            eval_stage,
             ..RenderOptions::default()
         };
         let img = g.renderer.render(&s, &o).unwrap();
         let (ours, theirs, total) = mismatches(&img, &reference);
         println!(
-            "msaa {msaa}: {total} inked, {ours} ours-only, {theirs} tiny-skia-only beyond 1 px"
+            "msaa {msaa} {eval_stage:?}: {total} inked, {ours} ours-only, {theirs} tiny-skia-only beyond 1 px"
         );
         assert!(total > 3000, "too little ink: {total}");
         if (ours, theirs) != (0, 0) {
             let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"));
-            img.save(dir.join(format!("strokes-msaa{msaa}.png")))
+            img.save(dir.join(format!("strokes-msaa{msaa}-{eval_stage:?}.png")))
                 .unwrap();
             reference.save(dir.join("strokes-tiny-skia.png")).unwrap();
             panic!(
-                "msaa {msaa}: coverage differs from tiny-skia; images in {}",
+                "msaa {msaa} {eval_stage:?}: coverage differs from tiny-skia; images in {}",
                 dir.display()
             );
         }
@@ -312,10 +318,11 @@ fn degenerate_curves_draw_dots() {
     assert!(img.get_pixel(60, 30).0[0] > 128);
 }
 
-/// More than 255 draws: the stencil is cleared when its values wrap, so draw 255 (which
-/// reuses draw 0's stencil value) still shows where it overlaps draw 0.
+/// Many overlapping curves, in order: curve 255 (which an 8-bit per-curve counter would
+/// confuse with curve 0) still shows where it overlaps curve 0, in both rasterizers (tiles,
+/// and quads with a depth value per curve).
 #[test]
-fn many_curves_wrap_the_stencil() {
+fn many_curves_keep_their_order() {
     let g = gpu();
     let mut text = String::from("[canvas]\nwidth = 64\nheight = 64\nview = { left = 0.0, right = 64.0, bottom = 0.0, top = 64.0 }\n");
     for i in 0..300 {
@@ -327,21 +334,25 @@ fn many_curves_wrap_the_stencil() {
         };
         text += &format!("[[curve]]\nkind = \"line\"\npoints = [[8, {y}], [56, {y}]]\ncolor = \"{color}\"\nwidth = 4\n");
     }
-    let img = g
-        .renderer
-        .render(&scene(&text), &RenderOptions::default())
-        .unwrap();
-    assert_eq!(img.get_pixel(32, 31).0, [0, 255, 0, 255]);
+    for msaa in [1, 4] {
+        let o = RenderOptions {
+            msaa,
+            ..RenderOptions::default()
+        };
+        let img = g.renderer.render(&scene(&text), &o).unwrap();
+        assert_eq!(img.get_pixel(32, 31).0, [0, 255, 0, 255], "msaa {msaa}");
+    }
 }
 
 /// Both places to evaluate samples draw the same image: the compute pass and the vertex
 /// shader run the same curve library and the same pixel mapping (`glsl/stroke.glsl`), so on
 /// lavapipe the pixels are identical; elsewhere they must at least pass the golden metric.
-/// Negative control: the vertex stage with the book's fract(t) bug does not match.
+/// Compared at MSAA 4, where both go through the quad rasterizer (at 1 sample per pixel the
+/// compute path uses the tile rasterizer; `strokes_match_tiny_skia` checks both stages
+/// there). Negative control: the vertex stage with the book's fract(t) bug does not match.
 #[test]
 fn compute_and_vertex_stages_agree() {
     use vkcurves::compare::{compare, Budget, Threshold};
-    use vkcurves::render::EvalStage;
     let g = gpu();
     let s = scene(STROKES);
     let lavapipe = g.ctx.info().is_lavapipe();
@@ -349,50 +360,48 @@ fn compute_and_vertex_stages_agree() {
         tolerance: 2,
         budget: Budget::Percent(0.1),
     };
-    for msaa in [1, 4] {
-        let o = RenderOptions {
-            msaa,
-            ..RenderOptions::default()
-        };
-        let compute = g.renderer.render(&s, &o).unwrap();
-        let vertex = g
-            .renderer
-            .render(
-                &s,
-                &RenderOptions {
-                    eval_stage: EvalStage::Vertex,
-                    ..o.clone()
-                },
-            )
-            .unwrap();
-        let c = compare(&compute, &vertex, threshold).unwrap();
-        println!("msaa {msaa}: compute vs vertex stage: {c}");
-        assert!(c.matches(), "msaa {msaa}: {c}");
-        if lavapipe {
-            assert!(compute == vertex, "msaa {msaa}: not pixel-identical: {c}");
-        }
-        let bug = g
-            .renderer
-            .render(
-                &scene(&format!(
-                    "{STROKES}\n[[curve]]\nkind = \"bezier-spline\"\npoints = [[0,0],[1,5],[2,0],[3,5],[4,0],[5,5],[6,0]]\nwidth = 3\n"
-                )),
-                &RenderOptions {
-                    eval_stage: EvalStage::Vertex,
-                    variant: vkcurves::shaders::Variant::BookFractBug,
-                    ..o.clone()
-                },
-            )
-            .unwrap();
-        let fixed = g
-            .renderer
-            .render(
-                &scene(&format!(
-                    "{STROKES}\n[[curve]]\nkind = \"bezier-spline\"\npoints = [[0,0],[1,5],[2,0],[3,5],[4,0],[5,5],[6,0]]\nwidth = 3\n"
-                )),
-                &o,
-            )
-            .unwrap();
-        assert!(!compare(&fixed, &bug, threshold).unwrap().matches());
+    let o = RenderOptions {
+        msaa: 4,
+        ..RenderOptions::default()
+    };
+    let compute = g.renderer.render(&s, &o).unwrap();
+    let vertex = g
+        .renderer
+        .render(
+            &s,
+            &RenderOptions {
+                eval_stage: EvalStage::Vertex,
+                ..o.clone()
+            },
+        )
+        .unwrap();
+    let c = compare(&compute, &vertex, threshold).unwrap();
+    println!("msaa 4: compute vs vertex stage: {c}");
+    assert!(c.matches(), "{c}");
+    if lavapipe {
+        assert!(compute == vertex, "not pixel-identical: {c}");
     }
+    let bug = g
+        .renderer
+        .render(
+            &scene(&format!(
+                "{STROKES}\n[[curve]]\nkind = \"bezier-spline\"\npoints = [[0,0],[1,5],[2,0],[3,5],[4,0],[5,5],[6,0]]\nwidth = 3\n"
+            )),
+            &RenderOptions {
+                eval_stage: EvalStage::Vertex,
+                variant: vkcurves::shaders::Variant::BookFractBug,
+                ..o.clone()
+            },
+        )
+        .unwrap();
+    let fixed = g
+        .renderer
+        .render(
+            &scene(&format!(
+                "{STROKES}\n[[curve]]\nkind = \"bezier-spline\"\npoints = [[0,0],[1,5],[2,0],[3,5],[4,0],[5,5],[6,0]]\nwidth = 3\n"
+            )),
+            &o,
+        )
+        .unwrap();
+    assert!(!compare(&fixed, &bug, threshold).unwrap().matches());
 }

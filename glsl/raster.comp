@@ -1,0 +1,80 @@
+#version 460
+// Strokes every curve by tiles on the compute cores: one workgroup per 8x8-pixel tile, one
+// invocation per pixel. The CPU has binned the segments (pairs of consecutive samples from
+// eval.comp, OUTPUT_STROKE) into the tiles their capsules reach, in draw order (src/tiles.rs).
+// A pixel walks its tile's list: within a curve it keeps the largest coverage of any of the
+// curve's capsules (the stroke's coverage, whatever the segment lengths), and when the curve
+// changes it composites that curve once, premultiplied "over". So translucent strokes blend
+// once per curve and no fixed-function rasterizer is involved: on lavapipe triangle setup,
+// binning and per-fragment overhead run largely on one thread and dominate thin strokes.
+// Keep the push constants in sync with src/shader_types.rs (RasterPush).
+
+layout(local_size_x = 8, local_size_y = 8) in;
+
+// (pixel x, pixel y, depth, curve index as float bits) per sample.
+layout(set = 0, binding = 0) uniform samplerBuffer samples;
+// Per curve: straight RGBA8 color (packUnorm4x8) and the half width's float bits; one fetch,
+// since lavapipe runs the curve-change branch below for every entry.
+layout(set = 0, binding = 1) uniform usamplerBuffer styles;
+// tile_start[t] .. tile_start[t + 1] index `entries` for tile t (row-major).
+layout(set = 0, binding = 2) uniform usamplerBuffer tile_start;
+// Per entry: the first sample of a segment; top bit set: a disc at that sample alone.
+layout(set = 0, binding = 3) uniform usamplerBuffer entries;
+// Premultiplied RGBA8 per pixel, row-major.
+layout(std430, set = 0, binding = 4) writeonly buffer Image { uint pixels[]; };
+
+layout(push_constant) uniform RasterPush {
+    vec4 background;  // premultiplied
+    uint width;
+    uint height;
+    uint tiles_x;
+    uint pad;
+} pc;
+
+const uint DISC = 0x80000000u;
+
+float segment_distance(vec2 p, vec2 a, vec2 b)
+{
+    vec2 pa = p - a;
+    vec2 ba = b - a;
+    float h = clamp(dot(pa, ba) / max(dot(ba, ba), 1e-12), 0.0, 1.0);
+    return length(pa - ba * h);
+}
+
+void main()
+{
+    uvec2 pixel = gl_GlobalInvocationID.xy;
+    vec2 p = vec2(pixel) + 0.5;
+    uint tile = gl_WorkGroupID.y * pc.tiles_x + gl_WorkGroupID.x;
+    uint begin = texelFetch(tile_start, int(tile)).x;
+    uint end = texelFetch(tile_start, int(tile + 1u)).x;
+    vec4 dst = pc.background;
+    uint current = 0xffffffffu;
+    vec4 color = vec4(0.0);
+    float radius = 0.0;
+    float coverage = 0.0;
+    for (uint k = begin; k < end; k++) {
+        uint e = texelFetch(entries, int(k)).x;
+        uint g = e & ~DISC;
+        vec4 a = texelFetch(samples, int(g));
+        vec4 b = (e & DISC) != 0u ? a : texelFetch(samples, int(g + 1u));
+        uint id = floatBitsToUint(a.w);
+        if (id != current) {
+            dst = color * coverage + dst * (1.0 - color.a * coverage);
+            current = id;
+            uvec2 style = texelFetch(styles, int(id)).xy;
+            vec4 straight = unpackUnorm4x8(style.x);
+            color = vec4(straight.rgb * straight.a, straight.a);
+            radius = uintBitsToFloat(style.y);
+            coverage = 0.0;
+        }
+        // The share of a one-pixel box across the edge that the band of half-width r at
+        // distance d covers (as stroke.frag's analytic coverage).
+        float d = segment_distance(p, a.xy, b.xy);
+        coverage = max(coverage, clamp(min(d + radius, 0.5) - max(d - radius, -0.5), 0.0, 1.0));
+    }
+    dst = color * coverage + dst * (1.0 - color.a * coverage);
+    if (pixel.x < pc.width && pixel.y < pc.height) {
+        pixels[pixel.y * pc.width + pixel.x] = packUnorm4x8(dst);
+    }
+}

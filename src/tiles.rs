@@ -1,0 +1,192 @@
+//! Binning stroke segments into 8x8-pixel tiles for `glsl/raster.comp`: for every segment
+//! (two consecutive samples of a curve) or disc (a lone sample, or a sample of a dot overlay),
+//! the tiles its capsule's coverage can reach, listed per tile in draw order.
+
+use crate::shader_types::FLAG_DISCS;
+use glam::Vec4;
+
+/// Tile side in pixels (`raster.comp`'s workgroup size).
+pub const TILE: u32 = 8;
+/// Entry flag: a disc at this sample alone.
+pub const DISC: u32 = 0x8000_0000;
+
+/// One curve as the binner sees it: where its samples are and how wide it is drawn.
+#[derive(Clone, Copy, Debug)]
+pub struct CurveSpan {
+    pub first_sample: u32,
+    pub sample_count: u32,
+    pub half_width: f32,
+    pub flags: u32,
+}
+
+/// The tile lists: `entries[start[t]..start[t + 1]]` for tile t, row-major.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Bins {
+    pub tiles_x: u32,
+    pub tiles_y: u32,
+    pub start: Vec<u32>,
+    pub entries: Vec<u32>,
+}
+
+/// Tile ranges (x0..=x1, y0..=y1) a capsule from `a` to `b` of radius `r` can touch, or
+/// None when it lies wholly outside the image or outside the depth range [0, 1].
+fn reach(a: Vec4, b: Vec4, r: f32, tiles_x: u32, tiles_y: u32) -> Option<[u32; 4]> {
+    // Coverage reaches half a pixel past the edge; pixel centers are at +0.5.
+    let pad = r + 0.5;
+    if !(a.z >= 0.0 && a.z <= 1.0 && b.z >= 0.0 && b.z <= 1.0) {
+        return None;
+    }
+    let lo = a.truncate().truncate().min(b.truncate().truncate()) - pad;
+    let hi = a.truncate().truncate().max(b.truncate().truncate()) + pad;
+    let size = TILE as f32;
+    let (w, h) = ((tiles_x * TILE) as f32, (tiles_y * TILE) as f32);
+    if !(hi.x >= 0.0 && hi.y >= 0.0 && lo.x < w && lo.y < h) {
+        return None;
+    }
+    let t = |v: f32, n: u32| ((v / size).floor().max(0.0) as u32).min(n - 1);
+    Some([
+        t(lo.x, tiles_x),
+        t(hi.x, tiles_x),
+        t(lo.y, tiles_y),
+        t(hi.y, tiles_y),
+    ])
+}
+
+/// Whether the capsule `a`-`b` of coverage radius `pad` can reach tile (x, y): the distance
+/// from the tile's center to the segment is at most `pad` plus the tile's half-diagonal. Cuts
+/// the bounding rectangle of a diagonal segment down to the tiles along it.
+fn touches(a: glam::Vec2, b: glam::Vec2, pad: f32, x: u32, y: u32) -> bool {
+    let half = TILE as f32 / 2.0;
+    let c = glam::Vec2::new(x as f32, y as f32) * TILE as f32 + half;
+    let ab = b - a;
+    let h = ((c - a).dot(ab) / ab.length_squared().max(1e-12)).clamp(0.0, 1.0);
+    (c - a - ab * h).length() <= pad + half * std::f32::consts::SQRT_2
+}
+
+/// Bins every segment and disc of `curves` (in order) for a `width` x `height` image.
+/// `samples` holds (pixel x, pixel y, depth, -) per sample. Returns None if the lists would
+/// exceed `max_entries` (very wide strokes over many samples), so the caller can draw another
+/// way instead of allocating without bound.
+pub fn bin(
+    samples: &[Vec4],
+    curves: &[CurveSpan],
+    width: u32,
+    height: u32,
+    max_entries: usize,
+) -> Option<Bins> {
+    let tiles_x = width.div_ceil(TILE);
+    let tiles_y = height.div_ceil(TILE);
+    let tiles = (tiles_x * tiles_y) as usize;
+    // Each segment or disc: its entry and the tiles it reaches.
+    let each = |f: &mut dyn FnMut(u32, u32)| {
+        let mut visit = |e: u32, a: Vec4, b: Vec4, r: f32| {
+            if let Some([x0, x1, y0, y1]) = reach(a, b, r, tiles_x, tiles_y) {
+                let (a2, b2) = (a.truncate().truncate(), b.truncate().truncate());
+                let small = x1 - x0 <= 1 && y1 - y0 <= 1;
+                for y in y0..=y1 {
+                    for x in x0..=x1 {
+                        if small || touches(a2, b2, r + 0.5, x, y) {
+                            f(e, y * tiles_x + x);
+                        }
+                    }
+                }
+            }
+        };
+        for c in curves {
+            let first = c.first_sample;
+            let n = c.sample_count;
+            let discs = c.flags & FLAG_DISCS != 0 || n == 1;
+            if discs {
+                for g in first..first + n {
+                    let s = samples[g as usize];
+                    visit(g | DISC, s, s, c.half_width);
+                }
+            } else {
+                for g in first..first + n - 1 {
+                    visit(
+                        g,
+                        samples[g as usize],
+                        samples[g as usize + 1],
+                        c.half_width,
+                    );
+                }
+            }
+        }
+    };
+    let mut count = vec![0u32; tiles + 1];
+    let mut total = 0usize;
+    each(&mut |_, t| {
+        count[t as usize + 1] += 1;
+        total += 1;
+    });
+    if total > max_entries {
+        return None;
+    }
+    for t in 0..tiles {
+        count[t + 1] += count[t];
+    }
+    let start = count.clone();
+    let mut next = count;
+    let mut entries = vec![0u32; total];
+    each(&mut |e, t| {
+        let t = t as usize;
+        entries[next[t] as usize] = e;
+        next[t] += 1;
+    });
+    Some(Bins {
+        tiles_x,
+        tiles_y,
+        start,
+        entries,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bins_segments_in_order_and_skips_what_cannot_show() {
+        let s = |x: f32, y: f32| Vec4::new(x, y, 0.5, 0.0);
+        // Curve 0: a segment inside tile (0, 0); curve 1: one from tile (0,0) to (2,0);
+        // curve 2: a disc in tile (1, 1); curve 3: outside the image; curve 4: beyond far.
+        let samples = [
+            s(2.0, 2.0),
+            s(4.0, 4.0),
+            s(3.0, 3.0),
+            s(20.0, 3.0),
+            s(12.0, 12.0),
+            s(-50.0, 3.0),
+            s(-40.0, 3.0),
+            Vec4::new(3.0, 3.0, 1.5, 0.0),
+            Vec4::new(4.0, 3.0, 1.5, 0.0),
+        ];
+        let span = |first_sample, sample_count, flags| CurveSpan {
+            first_sample,
+            sample_count,
+            half_width: 1.0,
+            flags,
+        };
+        let curves = [
+            span(0, 2, 0),
+            span(2, 2, 0),
+            span(4, 1, 0),
+            span(5, 2, 0),
+            span(7, 2, 0),
+        ];
+        let b = bin(&samples, &curves, 24, 16, 1000).unwrap();
+        assert_eq!((b.tiles_x, b.tiles_y), (3, 2));
+        let tile = |x: u32, y: u32| {
+            let t = (y * b.tiles_x + x) as usize;
+            &b.entries[b.start[t] as usize..b.start[t + 1] as usize]
+        };
+        assert_eq!(tile(0, 0), &[0, 2]);
+        assert_eq!(tile(1, 0), &[2]);
+        assert_eq!(tile(2, 0), &[2]);
+        // The disc at (12, 12) with radius 1.5 reaches x 10.5..13.5: tile (1, 1) only.
+        assert_eq!(tile(1, 1), &[4 | DISC]);
+        assert_eq!(tile(0, 1), &[] as &[u32]);
+        assert_eq!(b.start.len(), 7);
+        assert!(bin(&samples, &curves, 24, 16, 4).is_none());
+    }
+}
