@@ -1,6 +1,8 @@
 #version 460
 // Strokes every curve by tiles on the compute cores: one workgroup per 8x8-pixel tile, one
-// invocation per pixel. The CPU has binned the segments (pairs of consecutive samples from
+// invocation per row of it, eight pixels each: all invocations of a tile read the same list
+// entry, so each load serves 64 pixels (lavapipe gathers a load for every invocation, and
+// loads, not arithmetic, bounded the one-pixel-per-invocation version). The CPU has binned the segments (pairs of consecutive samples from
 // eval.comp, OUTPUT_STROKE) into the tiles their capsules reach, in draw order (src/tiles.rs).
 // A pixel walks its tile's list: within a curve it keeps the largest coverage of any of the
 // curve's capsules (the stroke's coverage, whatever the segment lengths), and when the curve
@@ -9,7 +11,8 @@
 // binning and per-fragment overhead run largely on one thread and dominate thin strokes.
 // Keep the push constants in sync with src/shader_types.rs (RasterPush).
 
-layout(local_size_x = 8, local_size_y = 8) in;
+layout(local_size_x = 8) in;
+const uint TILE = 8u;
 
 // (pixel x, pixel y, depth, curve index as float bits) per sample.
 layout(set = 0, binding = 0) uniform samplerBuffer samples;
@@ -33,26 +36,23 @@ layout(push_constant) uniform RasterPush {
 
 const uint DISC = 0x80000000u;
 
-float segment_distance(vec2 p, vec2 a, vec2 b)
-{
-    vec2 pa = p - a;
-    vec2 ba = b - a;
-    float h = clamp(dot(pa, ba) / max(dot(ba, ba), 1e-12), 0.0, 1.0);
-    return length(pa - ba * h);
-}
-
 void main()
 {
-    uvec2 pixel = gl_GlobalInvocationID.xy;
-    vec2 p = vec2(pixel) + 0.5;
+    uint row = gl_WorkGroupID.y * TILE + gl_LocalInvocationID.x;
+    uint x0 = gl_WorkGroupID.x * TILE;
+    float py = float(row) + 0.5;
     uint tile = gl_WorkGroupID.y * pc.tiles_x + gl_WorkGroupID.x;
     uint begin = texelFetch(tile_start, int(tile)).x;
     uint end = texelFetch(tile_start, int(tile + 1u)).x;
-    vec4 dst = pc.background;
+    vec4 dst[TILE];
+    float coverage[TILE];
+    for (uint j = 0u; j < TILE; j++) {
+        dst[j] = pc.background;
+        coverage[j] = 0.0;
+    }
     uint current = 0xffffffffu;
     vec4 color = vec4(0.0);
     float radius = 0.0;
-    float coverage = 0.0;
     for (uint k = begin; k < end; k++) {
         uint e = texelFetch(entries, int(k)).x;
         uint g = e & ~DISC;
@@ -60,21 +60,32 @@ void main()
         vec4 b = (e & DISC) != 0u ? a : texelFetch(samples, int(g + 1u));
         uint id = floatBitsToUint(a.w);
         if (id != current) {
-            dst = color * coverage + dst * (1.0 - color.a * coverage);
+            for (uint j = 0u; j < TILE; j++) {
+                dst[j] = color * coverage[j] + dst[j] * (1.0 - color.a * coverage[j]);
+                coverage[j] = 0.0;
+            }
             current = id;
             uvec2 style = texelFetch(styles, int(id)).xy;
             vec4 straight = unpackUnorm4x8(style.x);
             color = vec4(straight.rgb * straight.a, straight.a);
             radius = uintBitsToFloat(style.y);
-            coverage = 0.0;
         }
-        // The share of a one-pixel box across the edge that the band of half-width r at
-        // distance d covers (as stroke.frag's analytic coverage).
-        float d = segment_distance(p, a.xy, b.xy);
-        coverage = max(coverage, clamp(min(d + radius, 0.5) - max(d - radius, -0.5), 0.0, 1.0));
+        vec2 ba = b.xy - a.xy;
+        float inv = 1.0 / max(dot(ba, ba), 1e-12);
+        for (uint j = 0u; j < TILE; j++) {
+            vec2 pa = vec2(float(x0 + j) + 0.5, py) - a.xy;
+            float h = clamp(dot(pa, ba) * inv, 0.0, 1.0);
+            float d = length(pa - ba * h);
+            // The share of a one-pixel box across the edge that the band of half-width r at
+            // distance d covers (as stroke.frag's analytic coverage).
+            coverage[j] = max(coverage[j], clamp(min(d + radius, 0.5) - max(d - radius, -0.5), 0.0, 1.0));
+        }
     }
-    dst = color * coverage + dst * (1.0 - color.a * coverage);
-    if (pixel.x < pc.width && pixel.y < pc.height) {
-        pixels[pixel.y * pc.width + pixel.x] = packUnorm4x8(dst);
+    for (uint j = 0u; j < TILE; j++) {
+        vec4 c = color * coverage[j] + dst[j] * (1.0 - color.a * coverage[j]);
+        uint x = x0 + j;
+        if (x < pc.width && row < pc.height) {
+            pixels[row * pc.width + x] = packUnorm4x8(c);
+        }
     }
 }
