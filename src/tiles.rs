@@ -66,8 +66,69 @@ fn touches(a: glam::Vec2, b: glam::Vec2, pad: f32, x: u32, y: u32) -> bool {
 /// Bins every segment and disc of `curves` (in order) for a `width` x `height` image.
 /// `samples` holds (pixel x, pixel y, depth, -) per sample. Returns None if the lists would
 /// exceed `max_entries` (very wide strokes over many samples), so the caller can draw another
-/// way instead of allocating without bound.
+/// way instead of allocating without bound. Runs on every core: each bins a run of curves,
+/// and the runs' lists are joined tile by tile, in order.
 pub fn bin(
+    samples: &[Vec4],
+    curves: &[CurveSpan],
+    width: u32,
+    height: u32,
+    max_entries: usize,
+) -> Option<Bins> {
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get().min(8));
+    let total: u64 = curves.iter().map(|c| u64::from(c.sample_count)).sum();
+    if threads == 1 || total < 65_536 {
+        return bin_serial(samples, curves, width, height, max_entries);
+    }
+    // Runs of curves with about equal sample counts.
+    let mut runs = Vec::new();
+    let mut start = 0;
+    let mut acc = 0u64;
+    for (i, c) in curves.iter().enumerate() {
+        acc += u64::from(c.sample_count);
+        if acc * threads as u64 >= total * (runs.len() as u64 + 1) {
+            runs.push(&curves[start..=i]);
+            start = i + 1;
+        }
+    }
+    if start < curves.len() {
+        runs.push(&curves[start..]);
+    }
+    let parts: Vec<Option<Bins>> = std::thread::scope(|scope| {
+        let handles: Vec<_> = runs
+            .iter()
+            .map(|run| scope.spawn(|| bin_serial(samples, run, width, height, max_entries)))
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| h.join().expect("binning thread"))
+            .collect()
+    });
+    let parts: Vec<Bins> = parts.into_iter().collect::<Option<_>>()?;
+    let entries_total: usize = parts.iter().map(|p| p.entries.len()).sum();
+    if entries_total > max_entries {
+        return None;
+    }
+    let first = &parts[0];
+    let tiles = (first.tiles_x * first.tiles_y) as usize;
+    let mut start = Vec::with_capacity(tiles + 1);
+    let mut entries = Vec::with_capacity(entries_total);
+    for t in 0..tiles {
+        start.push(entries.len() as u32);
+        for p in &parts {
+            entries.extend_from_slice(&p.entries[p.start[t] as usize..p.start[t + 1] as usize]);
+        }
+    }
+    start.push(entries.len() as u32);
+    Some(Bins {
+        tiles_x: first.tiles_x,
+        tiles_y: first.tiles_y,
+        start,
+        entries,
+    })
+}
+
+fn bin_serial(
     samples: &[Vec4],
     curves: &[CurveSpan],
     width: u32,
@@ -188,5 +249,33 @@ mod tests {
         assert_eq!(tile(0, 1), &[] as &[u32]);
         assert_eq!(b.start.len(), 7);
         assert!(bin(&samples, &curves, 24, 16, 4).is_none());
+    }
+
+    /// The parallel binner gives the serial one's lists exactly.
+    #[test]
+    fn parallel_equals_serial() {
+        let mut rng = crate::cpu::testing::Rng::new(9);
+        let mut samples = Vec::new();
+        let mut curves = Vec::new();
+        for i in 0..700 {
+            let n = 1 + (i % 5) * 60;
+            curves.push(CurveSpan {
+                first_sample: samples.len() as u32,
+                sample_count: n,
+                half_width: rng.range(0.2, 6.0) as f32,
+                flags: if i % 97 == 0 { FLAG_DISCS } else { 0 },
+            });
+            let mut p = glam::Vec2::new(rng.range(0.0, 300.0) as f32, rng.range(0.0, 200.0) as f32);
+            for _ in 0..n {
+                p += glam::Vec2::new(rng.range(-4.0, 4.0) as f32, rng.range(-4.0, 4.0) as f32);
+                samples.push(Vec4::new(p.x, p.y, 0.5, 0.0));
+            }
+        }
+        let serial = bin_serial(&samples, &curves, 300, 200, usize::MAX).unwrap();
+        assert!(serial.entries.len() > 100_000);
+        assert_eq!(
+            bin(&samples, &curves, 300, 200, usize::MAX).unwrap(),
+            serial
+        );
     }
 }
