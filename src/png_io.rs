@@ -33,7 +33,8 @@ fn io(path: &Path) -> impl FnOnce(std::io::Error) -> PngError + '_ {
 /// machine, `cargo bench --bench perf`): see the README's performance table.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum PngCompression {
-    /// fdeflate: tens of milliseconds for a large image, files somewhat larger.
+    /// fdeflate and the Sub filter: tens of milliseconds for a large image, files somewhat
+    /// larger.
     #[default]
     Fast,
     /// zlib-style default level.
@@ -94,6 +95,11 @@ pub fn encode_png(
     enc.set_color(png::ColorType::Rgba);
     enc.set_depth(png::BitDepth::Eight);
     enc.set_compression(compression.to_png());
+    if compression == PngCompression::Fast {
+        // The fixed Sub filter instead of the adaptive choice per row: measured on the
+        // 5,000-cubic benchmark image, 26 ms instead of 47 ms and 2% smaller.
+        enc.set_filter(png::Filter::Sub);
+    }
     for (k, v) in text {
         enc.add_text_chunk(k.to_string(), v.to_string())?;
     }
