@@ -26,6 +26,15 @@ pub fn write_f32(out: &mut Vec<u8>, v: f32) {
         out.extend_from_slice(v.to_string().as_bytes());
         return;
     }
+    // Whole numbers below 2^24 (w = 1, z = 0 and their derivatives, in most scenes) print
+    // as integers; every such f32 is exact and Rust shows it without a point.
+    if v.abs() < 16_777_216.0 && (v as i32) as f32 == v {
+        if v.is_sign_negative() {
+            out.push(b'-');
+        }
+        out.extend_from_slice(itoa::Buffer::new().format(v.abs() as u32).as_bytes());
+        return;
+    }
     let mut buf = ryu::Buffer::new();
     let s = buf.format_finite(v).as_bytes();
     // Fast path, most values: ryu wrote plain decimal ("12.5", "0.003", "120.0"). That is
