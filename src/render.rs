@@ -500,14 +500,21 @@ impl<'c> Renderer<'c> {
             })
             .collect();
         let texel = vk::BufferUsageFlags::UNIFORM_TEXEL_BUFFER;
-        let entries: &[u32] = if bins.entries.is_empty() {
-            &[0]
-        } else {
-            &bins.entries
-        };
+        let starts = bins.starts();
+        let (tiles_x, tiles_y) = (bins.tiles_x, bins.tiles_y);
         let styles_buf = Buffer::with_data(ctx, "raster styles", texel, &styles)?;
-        let start_buf = Buffer::with_data(ctx, "raster tile starts", texel, &bins.start)?;
-        let entries_buf = Buffer::with_data(ctx, "raster entries", texel, entries)?;
+        let start_buf = Buffer::with_data(ctx, "raster tile starts", texel, &starts)?;
+        // The lists go straight into the buffer the shader reads (one texel at least).
+        let entry_count = bins.len().max(1);
+        let mut entries_buf = Buffer::new(
+            ctx,
+            "raster entries",
+            entry_count as u64 * 4,
+            texel,
+            MemoryLocation::CpuToGpu,
+        )?;
+        bins.write_entries(&mut bytemuck::cast_slice_mut(entries_buf.mapped_mut())[..bins.len()]);
+        drop(bins);
         let bytes = u64::from(width) * u64::from(height) * 4;
         let image = Buffer::new(
             ctx,
@@ -520,8 +527,8 @@ impl<'c> Renderer<'c> {
         let views = [
             samples.texel_view(f32x4, 0, total as u64 * 16)?,
             styles_buf.texel_view(vk::Format::R32G32_UINT, 0, styles.len() as u64 * 8)?,
-            start_buf.texel_view(vk::Format::R32_UINT, 0, bins.start.len() as u64 * 4)?,
-            entries_buf.texel_view(vk::Format::R32_UINT, 0, entries.len() as u64 * 4)?,
+            start_buf.texel_view(vk::Format::R32_UINT, 0, starts.len() as u64 * 4)?,
+            entries_buf.texel_view(vk::Format::R32_UINT, 0, entry_count as u64 * 4)?,
         ];
         let pipeline = self.raster_pipeline()?;
         let set = pipeline.bind(&[
@@ -540,11 +547,11 @@ impl<'c> Renderer<'c> {
                     background: [bg[0] * bg[3], bg[1] * bg[3], bg[2] * bg[3], bg[3]],
                     width,
                     height,
-                    tiles_x: bins.tiles_x,
+                    tiles_x,
                     pad: 0,
                 },
             );
-            rec.dispatch(bins.tiles_x, bins.tiles_y);
+            rec.dispatch(tiles_x, tiles_y);
             rec.barrier(
                 SHADER_WRITE,
                 (vk::PipelineStageFlags2::HOST, vk::AccessFlags2::HOST_READ),

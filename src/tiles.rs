@@ -19,13 +19,71 @@ pub struct CurveSpan {
     pub flags: u32,
 }
 
-/// The tile lists: `entries[start[t]..start[t + 1]]` for tile t, row-major.
+/// The tile lists of one run of curves: `entries[start[t]..start[t + 1]]` for tile t.
+#[derive(Clone, Debug, Default, PartialEq)]
+struct Run {
+    start: Vec<u32>,
+    entries: Vec<u32>,
+}
+
+/// The tile lists (row-major tiles), kept as the lists of consecutive runs of curves so that
+/// joining them can write straight into the GPU's buffer ([`Bins::write_entries`]).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Bins {
     pub tiles_x: u32,
     pub tiles_y: u32,
-    pub start: Vec<u32>,
-    pub entries: Vec<u32>,
+    runs: Vec<Run>,
+}
+
+impl Bins {
+    /// Entries over all tiles.
+    pub fn len(&self) -> usize {
+        self.runs.iter().map(|r| r.entries.len()).sum()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// `starts()[t]..starts()[t + 1]` indexes tile t's entries in [`Bins::write_entries`]'s
+    /// output.
+    pub fn starts(&self) -> Vec<u32> {
+        let tiles = (self.tiles_x * self.tiles_y) as usize;
+        let mut start = Vec::with_capacity(tiles + 1);
+        let mut at = 0;
+        for t in 0..tiles {
+            start.push(at);
+            at += self
+                .runs
+                .iter()
+                .map(|r| r.start[t + 1] - r.start[t])
+                .sum::<u32>();
+        }
+        start.push(at);
+        start
+    }
+
+    /// Writes every tile's entries, tile after tile, runs in order within a tile, into
+    /// `out` (of [`Bins::len`] entries).
+    pub fn write_entries(&self, out: &mut [u32]) {
+        let tiles = (self.tiles_x * self.tiles_y) as usize;
+        let mut at = 0;
+        for t in 0..tiles {
+            for r in &self.runs {
+                let list = &r.entries[r.start[t] as usize..r.start[t + 1] as usize];
+                out[at..at + list.len()].copy_from_slice(list);
+                at += list.len();
+            }
+        }
+    }
+
+    /// Tile `t`'s entries (for tests).
+    pub fn tile(&self, t: usize) -> Vec<u32> {
+        self.runs
+            .iter()
+            .flat_map(|r| r.entries[r.start[t] as usize..r.start[t + 1] as usize].to_vec())
+            .collect()
+    }
 }
 
 /// Tile ranges (x0..=x1, y0..=y1) a capsule from `a` to `b` of radius `r` can touch, or
@@ -105,27 +163,12 @@ pub fn bin(
             .collect()
     });
     let parts: Vec<Bins> = parts.into_iter().collect::<Option<_>>()?;
-    let entries_total: usize = parts.iter().map(|p| p.entries.len()).sum();
-    if entries_total > max_entries {
-        return None;
-    }
-    let first = &parts[0];
-    let tiles = (first.tiles_x * first.tiles_y) as usize;
-    let mut start = Vec::with_capacity(tiles + 1);
-    let mut entries = Vec::with_capacity(entries_total);
-    for t in 0..tiles {
-        start.push(entries.len() as u32);
-        for p in &parts {
-            entries.extend_from_slice(&p.entries[p.start[t] as usize..p.start[t + 1] as usize]);
-        }
-    }
-    start.push(entries.len() as u32);
-    Some(Bins {
-        tiles_x: first.tiles_x,
-        tiles_y: first.tiles_y,
-        start,
-        entries,
-    })
+    let bins = Bins {
+        tiles_x: parts[0].tiles_x,
+        tiles_y: parts[0].tiles_y,
+        runs: parts.into_iter().flat_map(|p| p.runs).collect(),
+    };
+    (bins.len() <= max_entries).then_some(bins)
 }
 
 fn bin_serial(
@@ -197,8 +240,7 @@ fn bin_serial(
     Some(Bins {
         tiles_x,
         tiles_y,
-        start,
-        entries,
+        runs: vec![Run { start, entries }],
     })
 }
 
@@ -237,17 +279,14 @@ mod tests {
         ];
         let b = bin(&samples, &curves, 24, 16, 1000).unwrap();
         assert_eq!((b.tiles_x, b.tiles_y), (3, 2));
-        let tile = |x: u32, y: u32| {
-            let t = (y * b.tiles_x + x) as usize;
-            &b.entries[b.start[t] as usize..b.start[t + 1] as usize]
-        };
-        assert_eq!(tile(0, 0), &[0, 2]);
-        assert_eq!(tile(1, 0), &[2]);
-        assert_eq!(tile(2, 0), &[2]);
+        let tile = |x: u32, y: u32| b.tile((y * b.tiles_x + x) as usize);
+        assert_eq!(tile(0, 0), [0, 2]);
+        assert_eq!(tile(1, 0), [2]);
+        assert_eq!(tile(2, 0), [2]);
         // The disc at (12, 12) with radius 1.5 reaches x 10.5..13.5: tile (1, 1) only.
-        assert_eq!(tile(1, 1), &[4 | DISC]);
-        assert_eq!(tile(0, 1), &[] as &[u32]);
-        assert_eq!(b.start.len(), 7);
+        assert_eq!(tile(1, 1), [4 | DISC]);
+        assert_eq!(tile(0, 1), Vec::<u32>::new());
+        assert_eq!(b.starts(), [0, 2, 3, 4, 4, 5, 5]);
         assert!(bin(&samples, &curves, 24, 16, 4).is_none());
     }
 
@@ -272,10 +311,15 @@ mod tests {
             }
         }
         let serial = bin_serial(&samples, &curves, 300, 200, usize::MAX).unwrap();
-        assert!(serial.entries.len() > 100_000);
-        assert_eq!(
-            bin(&samples, &curves, 300, 200, usize::MAX).unwrap(),
-            serial
-        );
+        let parallel = bin(&samples, &curves, 300, 200, usize::MAX).unwrap();
+        assert!(serial.len() > 100_000);
+        assert!(parallel.runs.len() > 1);
+        assert_eq!(parallel.starts(), serial.starts());
+        let written = |b: &Bins| {
+            let mut out = vec![0; b.len()];
+            b.write_entries(&mut out);
+            out
+        };
+        assert_eq!(written(&parallel), written(&serial));
     }
 }
