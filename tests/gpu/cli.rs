@@ -417,3 +417,56 @@ fn eval_npy_loads_in_numpy_and_equals_csv() {
     assert!(stderr(&o).contains("no/such/dir"), "{}", stderr(&o));
     assert!(!dir.path().join("no").exists());
 }
+
+/// Several scenes in one process: each good one is written to --out-dir/NAME.png, a bad one
+/// reports its error naming the file and the others still render; exit code 1. `-o` with
+/// several scenes is a usage error.
+#[test]
+fn render_many_scenes_to_a_directory() {
+    let dir = tempfile::tempdir().unwrap();
+    let bad = dir.path().join("bad.toml");
+    std::fs::write(&bad, "[[curve]]\nkind = \"cubic\"\npoints = [[0, 0]]\n").unwrap();
+    let out = dir.path().join("out");
+    std::fs::create_dir(&out).unwrap();
+    let o = vkcurves(&[
+        "render",
+        "examples/fig-4-13-line.toml",
+        bad.to_str().unwrap(),
+        "examples/hermite.toml",
+        "--out-dir",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(
+        err.contains("bad.toml") && err.contains("1 of 3 scenes failed"),
+        "{err}"
+    );
+    let mut written: Vec<_> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    written.sort();
+    assert_eq!(written, ["fig-4-13-line.png", "hermite.png"]);
+    // The same pixels as a render of its own.
+    let single = dir.path().join("single.png");
+    let o = vkcurves(&[
+        "render",
+        "examples/hermite.toml",
+        "-o",
+        single.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let a = image::open(&single).unwrap().to_rgba8();
+    let b = image::open(out.join("hermite.png")).unwrap().to_rgba8();
+    assert!(a == b, "batch render differs from a single one");
+    let o = vkcurves(&[
+        "render",
+        "examples/hermite.toml",
+        "examples/fig-4-13-line.toml",
+        "-o",
+        single.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("--out-dir"), "{}", stderr(&o));
+}
