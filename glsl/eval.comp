@@ -1,6 +1,7 @@
 #version 460
-// Evaluates a batch of curves of one kind, each at its own sample count: one invocation per
-// sample, one workgroup per tile of local_size consecutive samples of one curve (the schedule
+// Evaluates a batch of curves of one kind, each at its own sample count: PER_INVOCATION
+// consecutive samples per invocation, one workgroup per tile of consecutive samples of one
+// curve (the schedule
 // lists the tiles, so no invocation searches for its curve; the last tile of a curve has idle
 // invocations). The kind
 // and what is written are specialization constants, so each pipeline holds one kind's code
@@ -13,6 +14,10 @@ layout(constant_id = 1) const uint KIND = 0u;
 // What a sample writes: 0 its position; 1 position, first and second derivative; 2 for the
 // stroke renderer, (pixel x, pixel y, depth, curve index as float bits).
 layout(constant_id = 2) const uint OUTPUT = 0u;
+// Samples per invocation: the curve's description and points are loaded once for all of
+// them (lavapipe gathers every load per invocation, and loads bound this shader), so long
+// curves use 4; batches of short curves 1, to keep their tiles full.
+layout(constant_id = 3) const uint PER_INVOCATION = 1u;
 const uint OUTPUT_POSITIONS = 0u;
 const uint OUTPUT_DERIVATIVES = 1u;
 const uint OUTPUT_STROKE = 2u;
@@ -41,22 +46,24 @@ void main()
 {
     uvec2 entry = texelFetch(schedule, int(pc.tile_base + gl_WorkGroupID.x)).xy;
     CurveDesc c = load_curve(entry.y);
-    uint i = entry.x + gl_LocalInvocationID.x;
-    if (i >= c.sample_count) {
-        return;
-    }
-    float t = sample_param(i, c.sample_count);
-    vec4 p, d1, d2;
-    evaluate_curve(KIND, c, i, t, p, d1, d2);
-    uint at = c.first_sample + i;
-    if (OUTPUT == OUTPUT_STROKE) {
-        vec3 px = pixel_from_world(pc.clip_from_world, pc.viewport, p);
-        samples[at] = vec4(px, uintBitsToFloat(entry.y));
-    } else if (OUTPUT == OUTPUT_DERIVATIVES) {
-        samples[3u * at] = p;
-        samples[3u * at + 1u] = d1;
-        samples[3u * at + 2u] = d2;
-    } else {
-        samples[at] = p;
+    for (uint k = 0u; k < PER_INVOCATION; k++) {
+        uint i = entry.x + gl_LocalInvocationID.x * PER_INVOCATION + k;
+        if (i >= c.sample_count) {
+            return;
+        }
+        float t = sample_param(i, c.sample_count);
+        vec4 p, d1, d2;
+        evaluate_curve(KIND, c, i, t, p, d1, d2);
+        uint at = c.first_sample + i;
+        if (OUTPUT == OUTPUT_STROKE) {
+            vec3 px = pixel_from_world(pc.clip_from_world, pc.viewport, p);
+            samples[at] = vec4(px, uintBitsToFloat(entry.y));
+        } else if (OUTPUT == OUTPUT_DERIVATIVES) {
+            samples[3u * at] = p;
+            samples[3u * at + 1u] = d1;
+            samples[3u * at + 2u] = d2;
+        } else {
+            samples[at] = p;
+        }
     }
 }

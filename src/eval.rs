@@ -311,8 +311,14 @@ pub(crate) struct EvalKernel<'c> {
     variant: Variant,
     local_size: u32,
     max_groups: u32,
-    pipelines: [[OnceLock<Pipeline<'c>>; 3]; KINDS],
+    /// Per kind, output and samples per invocation (1 or 4).
+    pipelines: [[[OnceLock<Pipeline<'c>>; 2]; 3]; KINDS],
 }
+
+/// Samples per invocation of `eval.comp` for batches whose curves average at least
+/// `LONG_CURVE` samples; 1 otherwise (a tile of a short curve would be mostly idle).
+const PER_INVOCATION_LONG: u32 = 4;
+const LONG_CURVE: u64 = 1024;
 
 /// Compute-shader writes to the sample buffer, one side of a barrier.
 pub(crate) const SHADER_WRITE: Scope = (
@@ -326,7 +332,8 @@ pub(crate) struct KernelInputs<'c> {
     curves: Buffer<'c>,
     schedule: Buffer<'c>,
     tiles: usize,
-    pub(crate) groups: Vec<KindGroup>,
+    groups: Vec<KindGroup>,
+    per_invocation: u32,
 }
 
 impl<'c> KernelInputs<'c> {
@@ -337,7 +344,9 @@ impl<'c> KernelInputs<'c> {
         packed: &Packed,
     ) -> Result<Self, VkError> {
         let usage = vk::BufferUsageFlags::UNIFORM_TEXEL_BUFFER;
-        let schedule = packed.schedule(kernel.local_size);
+        let long = packed.total_samples >= LONG_CURVE * packed.descs.len() as u64;
+        let per_invocation = if long { PER_INVOCATION_LONG } else { 1 };
+        let schedule = packed.schedule(kernel.local_size * per_invocation);
         // A texel view may not be empty; a scene without curves still binds one point.
         let points: &[Vec4] = if packed.points.is_empty() {
             &[Vec4::ZERO]
@@ -350,6 +359,7 @@ impl<'c> KernelInputs<'c> {
             schedule: Buffer::with_data(ctx, "eval schedule", usage, &schedule.entries)?,
             tiles: schedule.entries.len(),
             groups: schedule.groups,
+            per_invocation,
         })
     }
 }
@@ -402,9 +412,10 @@ impl<'c> EvalKernel<'c> {
         }
     }
 
-    /// The pipeline for `kind` writing `output` (an `eval_spec::OUTPUT_*`), made at first use.
-    fn pipeline(&self, kind: u32, output: u32) -> Result<&Pipeline<'c>, VkError> {
-        let cell = &self.pipelines[kind as usize][output as usize];
+    /// The pipeline for `kind` writing `output` (an `eval_spec::OUTPUT_*`) with `per`
+    /// samples per invocation, made at first use.
+    fn pipeline(&self, kind: u32, output: u32, per: u32) -> Result<&Pipeline<'c>, VkError> {
+        let cell = &self.pipelines[kind as usize][output as usize][usize::from(per > 1)];
         if let Some(p) = cell.get() {
             return Ok(p);
         }
@@ -415,6 +426,7 @@ impl<'c> EvalKernel<'c> {
                 (eval_spec::LOCAL_SIZE, self.local_size),
                 (eval_spec::KIND, kind),
                 (eval_spec::OUTPUT, output),
+                (eval_spec::PER_INVOCATION, per),
             ],
             &Self::interface(),
         )?;
@@ -423,48 +435,49 @@ impl<'c> EvalKernel<'c> {
         Ok(cell.get().expect("set above"))
     }
 
-    /// Makes the pipelines `groups` need, so that recording cannot fail.
-    fn prepare(&self, groups: &[KindGroup], output: u32) -> Result<(), VkError> {
-        for g in groups {
-            self.pipeline(g.kind, output)?;
+    /// Makes the pipelines `inputs` need, so that recording cannot fail.
+    fn prepare(&self, inputs: &KernelInputs<'_>, output: u32) -> Result<(), VkError> {
+        for g in &inputs.groups {
+            self.pipeline(g.kind, output, inputs.per_invocation)?;
         }
         Ok(())
     }
 
-    /// A descriptor set for the kernel: the inputs and `output` as the samples buffer, for
-    /// the pipelines of `groups` with `output_mode` (made here if needed; all share one set
-    /// layout, so the first group's will do).
+    /// A descriptor set for the kernel: `inputs` (through `views`) and `output` as the
+    /// samples buffer, for the pipelines `inputs` need with `output_mode` (made here if
+    /// needed; all share one set layout, so the first group's will do).
     pub(crate) fn bind(
         &self,
         views: &[crate::vk::buffer::TexelView<'_>; 3],
-        groups: &[KindGroup],
+        inputs: &KernelInputs<'_>,
         output_mode: u32,
         output: Resource<'_>,
     ) -> Result<DescriptorSet<'c>, VkError> {
-        self.prepare(groups, output_mode)?;
-        let kind = groups.first().map_or(KIND_POLYLINE, |g| g.kind);
-        self.pipeline(kind, output_mode)?.bind(&[
-            Resource::Texel(&views[0]),
-            Resource::Texel(&views[1]),
-            Resource::Texel(&views[2]),
-            output,
-        ])
+        self.prepare(inputs, output_mode)?;
+        let kind = inputs.groups.first().map_or(KIND_POLYLINE, |g| g.kind);
+        self.pipeline(kind, output_mode, inputs.per_invocation)?
+            .bind(&[
+                Resource::Texel(&views[0]),
+                Resource::Texel(&views[1]),
+                Resource::Texel(&views[2]),
+                output,
+            ])
     }
 
     /// Records one dispatch per kind group (split at the device's workgroup-count limit),
-    /// with barriers between them. `set` must come from [`EvalKernel::bind`] for `groups`.
+    /// with barriers between them. `set` must come from [`EvalKernel::bind`] for `inputs`.
     pub(crate) fn record(
         &self,
         rec: &Recorder<'_>,
         set: &DescriptorSet<'_>,
-        groups: &[KindGroup],
+        inputs: &KernelInputs<'_>,
         output: u32,
         push: EvalPush,
     ) {
         let mut first = true;
-        for g in groups {
+        for g in &inputs.groups {
             let pipeline = self
-                .pipeline(g.kind, output)
+                .pipeline(g.kind, output, inputs.per_invocation)
                 .expect("EvalKernel::bind made it");
             rec.bind(pipeline, set);
             let mut done = 0;
@@ -660,10 +673,10 @@ impl<'c> GpuEvaluator<'c> {
                 range: bytes,
             },
         };
-        let set = self.kernel.bind(&views, &inputs.groups, output, target)?;
+        let set = self.kernel.bind(&views, &inputs, output, target)?;
         submit_and_wait(ctx, |rec| {
             self.kernel
-                .record(rec, &set, &inputs.groups, output, EvalPush::default());
+                .record(rec, &set, &inputs, output, EvalPush::default());
             match &device_side {
                 Some(b) => {
                     rec.barrier(

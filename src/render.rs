@@ -451,7 +451,7 @@ impl<'c> Renderer<'c> {
         )?;
         let eval_set = kernel.bind(
             &views,
-            &inputs.groups,
+            &inputs,
             eval_spec::OUTPUT_STROKE,
             Resource::WholeStorage(&samples),
         )?;
@@ -460,7 +460,7 @@ impl<'c> Renderer<'c> {
             kernel.record(
                 rec,
                 &eval_set,
-                &inputs.groups,
+                &inputs,
                 eval_spec::OUTPUT_STROKE,
                 EvalPush {
                     clip_from_world: ortho_vk(&scene.canvas.view).to_cols_array_2d(),
@@ -605,7 +605,7 @@ impl<'c> Renderer<'c> {
         let eval_set = if compute {
             Some(kernel.bind(
                 &views,
-                &inputs.groups,
+                &inputs,
                 eval_spec::OUTPUT_STROKE,
                 Resource::WholeStorage(&sample_buffer),
             )?)
@@ -708,7 +708,7 @@ impl<'c> Renderer<'c> {
                 kernel.record(
                     rec,
                     eval_set,
-                    &inputs.groups,
+                    &inputs,
                     eval_spec::OUTPUT_STROKE,
                     EvalPush {
                         clip_from_world,

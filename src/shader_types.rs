@@ -54,6 +54,8 @@ pub mod eval_spec {
     pub const OUTPUT_POSITIONS: u32 = 0;
     pub const OUTPUT_DERIVATIVES: u32 = 1;
     pub const OUTPUT_STROKE: u32 = 2;
+    /// Consecutive samples each invocation evaluates.
+    pub const PER_INVOCATION: u32 = 3;
 }
 
 /// Specialization constant ids of `glsl/stroke.vert` and `glsl/stroke.frag`.

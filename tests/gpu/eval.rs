@@ -127,6 +127,29 @@ fn batches_beyond_one_dispatch() {
     ));
 }
 
+/// Long curves (batches averaging 1024 samples or more take four samples per invocation),
+/// with sample counts that are not multiples of four and dispatches split at 3 workgroups,
+/// equal the CPU reference.
+#[test]
+fn long_curves_four_samples_per_invocation() {
+    let mut g = gpu();
+    let mut rng = Rng::new(21);
+    let owned: Vec<(Curve, u32)> = CurveKind::ALL
+        .iter()
+        .enumerate()
+        .map(|(i, &kind)| (random_curve(&mut rng, kind, 1 + i), 1021 + 1000 * i as u32))
+        .collect();
+    let b = as_refs(&owned);
+    for derivatives in [false, true] {
+        let whole = g.eval.evaluate(&b, derivatives).unwrap();
+        assert_matches_cpu(g.ctx, &b, &whole);
+        g.eval.set_max_groups_per_dispatch(3);
+        let split = g.eval.evaluate(&b, derivatives);
+        g.eval.set_max_groups_per_dispatch(u32::MAX);
+        assert_eq!(split.unwrap(), whole);
+    }
+}
+
 /// The staging-copy readback (what discrete GPUs use) gives the same values as the direct
 /// one, also when the batch is split over submissions into one host buffer.
 #[test]
