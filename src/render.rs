@@ -226,7 +226,8 @@ pub fn output_size(scene: &Scene, scale: f32, side_limit: u32) -> Result<(u32, u
 pub struct Renderer<'c> {
     ctx: &'c Context,
     depth_format: vk::Format,
-    quad_indices: Buffer<'c>,
+    /// Made at first use of the quad path (1.5 MiB).
+    quad_indices: std::sync::OnceLock<Buffer<'c>>,
     pipelines: Mutex<HashMap<(u32, Variant, EvalStage), Arc<Pipeline<'c>>>>,
     kernels: [EvalKernel<'c>; 2],
     raster: std::sync::OnceLock<Pipeline<'c>>,
@@ -257,19 +258,10 @@ impl<'c> Renderer<'c> {
         .into_iter()
         .find(|&f| ctx.optimal_tiling_supports(f, vk::FormatFeatureFlags::DEPTH_STENCIL_ATTACHMENT))
         .ok_or(VkError::MissingFeature("a depth attachment format"))?;
-        let indices: Vec<u32> = (0..QUADS_PER_DRAW)
-            .flat_map(|q| [0, 1, 2, 0, 2, 3].map(|c| 4 * q + c))
-            .collect();
-        let quad_indices = Buffer::with_data(
-            ctx,
-            "quad indices",
-            vk::BufferUsageFlags::INDEX_BUFFER,
-            &indices,
-        )?;
         Ok(Renderer {
             ctx,
             depth_format,
-            quad_indices,
+            quad_indices: std::sync::OnceLock::new(),
             pipelines: Mutex::new(HashMap::new()),
             kernels: [
                 EvalKernel::new(ctx, Variant::Fixed),
@@ -399,6 +391,23 @@ impl<'c> Renderer<'c> {
         };
         let pipeline = self.pipeline(options.msaa, options.variant, options.eval_stage)?;
         self.draw(&pipeline, scene, &list, width, height, options)
+    }
+
+    fn quad_indices(&self) -> Result<&Buffer<'c>, VkError> {
+        if let Some(b) = self.quad_indices.get() {
+            return Ok(b);
+        }
+        let indices: Vec<u32> = (0..QUADS_PER_DRAW)
+            .flat_map(|q| [0, 1, 2, 0, 2, 3].map(|c| 4 * q + c))
+            .collect();
+        let b = Buffer::with_data(
+            self.ctx,
+            "quad indices",
+            vk::BufferUsageFlags::INDEX_BUFFER,
+            &indices,
+        )?;
+        let _ = self.quad_indices.set(b);
+        Ok(self.quad_indices.get().expect("set above"))
     }
 
     fn raster_pipeline(&self) -> Result<&Pipeline<'c>, VkError> {
@@ -651,6 +660,7 @@ impl<'c> Renderer<'c> {
                 | vk::ImageUsageFlags::TRANSIENT_ATTACHMENT,
             vk::ImageAspectFlags::DEPTH,
         )?;
+        let quad_indices = self.quad_indices()?;
         let bytes = u64::from(width) * u64::from(height) * 4;
         let readback = Buffer::new(
             ctx,
@@ -727,7 +737,7 @@ impl<'c> Renderer<'c> {
             rec.transitions(&transitions);
             rec.begin_rendering(&target);
             rec.bind(pipeline, &set);
-            rec.bind_index_buffer(&self.quad_indices);
+            rec.bind_index_buffer(quad_indices);
             let draw_quads = |quads: u32| {
                 let mut done = 0;
                 while done < quads {
