@@ -20,10 +20,50 @@ fn columns(derivatives: bool) -> Vec<&'static str> {
     c
 }
 
+/// Where [`write_f32`] appends: a vector, or [`Row`], a fixed buffer whose length stays in
+/// a register while a row is formatted (appending through a `&mut Vec` reloads and stores its
+/// length for every byte, which cost more than the digits).
+pub trait Text {
+    fn push(&mut self, b: u8);
+    fn extend_from_slice(&mut self, s: &[u8]);
+}
+
+impl Text for Vec<u8> {
+    fn push(&mut self, b: u8) {
+        Vec::push(self, b);
+    }
+    fn extend_from_slice(&mut self, s: &[u8]) {
+        Vec::extend_from_slice(self, s);
+    }
+}
+
+/// One CSV row: 15 columns of at most 48 bytes each fit.
+struct Row {
+    buf: [u8; 1024],
+    len: usize,
+}
+
+impl Text for Row {
+    fn push(&mut self, b: u8) {
+        self.buf[self.len] = b;
+        self.len += 1;
+    }
+    fn extend_from_slice(&mut self, s: &[u8]) {
+        self.buf[self.len..self.len + s.len()].copy_from_slice(s);
+        self.len += s.len();
+    }
+}
+
 /// Appends `v` as Rust's `Display` for f32 would: shortest round-trip digits, plain decimal.
-pub fn write_f32(out: &mut Vec<u8>, v: f32) {
+pub fn write_f32(out: &mut impl Text, v: f32) {
     if !v.is_finite() {
-        out.extend_from_slice(v.to_string().as_bytes());
+        out.extend_from_slice(if v.is_nan() {
+            b"NaN"
+        } else if v > 0.0 {
+            b"inf"
+        } else {
+            b"-inf"
+        });
         return;
     }
     // Whole numbers below 2^24 (w = 1, z = 0 and their derivatives, in most scenes) print
@@ -221,18 +261,24 @@ fn csv_rows(buf: &mut Vec<u8>, samples: &Samples<'_>, curve: usize, rows: std::o
     let values: &[f32] = bytemuck::cast_slice(samples.curve(curve));
     let mut int = itoa::Buffer::new();
     let c = int.format(curve).as_bytes().to_vec();
+    let mut row = Row {
+        buf: [0; 1024],
+        len: 0,
+    };
     for i in rows {
-        buf.extend_from_slice(&c);
-        buf.push(b',');
-        buf.extend_from_slice(int.format(i).as_bytes());
-        buf.push(b',');
-        write_f32(buf, sample_param(i, n));
+        row.len = 0;
+        row.extend_from_slice(&c);
+        row.push(b',');
+        row.extend_from_slice(int.format(i).as_bytes());
+        row.push(b',');
+        write_f32(&mut row, sample_param(i, n));
         let at = i as usize * stride;
         for &x in &values[at..at + stride] {
-            buf.push(b',');
-            write_f32(buf, x);
+            row.push(b',');
+            write_f32(&mut row, x);
         }
-        buf.push(b'\n');
+        row.push(b'\n');
+        buf.extend_from_slice(&row.buf[..row.len]);
     }
 }
 
