@@ -26,7 +26,7 @@ cubic Bezier spline and the cubic Hermite spline) as GLSL on Vulkan: in a comput
 Scenes are TOML files (examples/*.toml; README):\n\n  \
 [canvas]\n  width = 800\n  height = 600\n  background = \"#ffffff\"\n  \
 view = { left = 0.0, right = 8.0, bottom = 0.0, top = 6.0 }   # the book's ortho(); +y up\n  \
-samples = 128\n\n  [[curve]]\n  \
+samples = \"auto\"        # or a count; auto keeps the polyline within tolerance\n  tolerance = 0.1       # output pixels\n\n  [[curve]]\n  \
 kind = \"cubic\"     # line | quadratic | cubic | quintic (quartic) | bezier-spline | hermite\n  \
 points = [[1, 1], [2, 5], [6, 5], [7, 1]]   # 2, 3, 4, 5, 3k+1, or k+1 welds\n  \
 velocities = []    # hermite: one dP/ds per weld\n  \
@@ -68,7 +68,8 @@ enum Format {
 
 #[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
 enum Stage {
-    /// A compute pass evaluates every sample on all cores; the vertex shader only strokes
+    /// A compute pass evaluates every sample on all cores; at --msaa 1 a compute tile
+    /// rasterizer strokes them, at --msaa 4 the vertex shader expands quads
     Compute,
     /// The vertex shader evaluates the curve itself, as in the book (slower on lavapipe)
     Vertex,
@@ -110,6 +111,9 @@ enum Command {
         format: Format,
     },
     /// Draw scenes to PNGs: curves are evaluated on the GPU and stroked as capsules.
+    ///
+    /// Each curve gets `samples` samples, by default "auto": the fewest for which the
+    /// polyline stays within `tolerance` (0.1) output pixels of the curve at this --scale.
     ///
     /// Strokes are `width` pixels wide with round caps and joins, anti-aliased. Each PNG is
     /// written atomically: on any failure its path is left as it was. With several scenes
