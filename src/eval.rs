@@ -18,6 +18,10 @@ use thiserror::Error;
 /// Most samples one curve may be evaluated at.
 pub const MAX_SAMPLES: u32 = 1 << 20;
 
+/// Most bytes of results one batch may have (positions: 16 bytes a sample; with
+/// derivatives 48), whichever backend: past it a batch is refused before any allocation.
+pub const MAX_BATCH_BYTES: u64 = 1 << 32;
+
 /// Invocations per workgroup of `eval.comp` (its `local_size_x`), where the device allows.
 const LOCAL_SIZE: u32 = 256;
 
@@ -32,6 +36,13 @@ pub enum EvalError {
     SampleCount { curve: usize, got: u32 },
     #[error("nothing to evaluate: the batch has no curves")]
     Empty,
+    #[error(
+        "the batch has {samples} samples, {bytes} bytes of results; the limit is \
+         {MAX_BATCH_BYTES} bytes: evaluate fewer curves or fewer samples at a time"
+    )]
+    BatchTooLarge { samples: u64, bytes: u64 },
+    #[error("could not allocate {bytes} bytes of host memory for the results")]
+    HostMemory { bytes: u64 },
     #[error(
         "curve {curve} needs {bytes} bytes of output, more than this device allows in one \
          buffer ({limit} bytes): evaluate it at fewer samples"
@@ -253,7 +264,7 @@ impl std::fmt::Debug for Samples<'_> {
     }
 }
 
-fn check_batch(curves: &[(&Curve, u32)]) -> Result<(), EvalError> {
+fn check_batch(curves: &[(&Curve, u32)], derivatives: bool) -> Result<(), EvalError> {
     if curves.is_empty() {
         return Err(EvalError::Empty);
     }
@@ -261,6 +272,11 @@ fn check_batch(curves: &[(&Curve, u32)]) -> Result<(), EvalError> {
         if n == 0 || n > MAX_SAMPLES {
             return Err(EvalError::SampleCount { curve: i, got: n });
         }
+    }
+    let samples: u64 = curves.iter().map(|&(_, n)| u64::from(n)).sum();
+    let bytes = samples * if derivatives { 48 } else { 16 };
+    if bytes > MAX_BATCH_BYTES {
+        return Err(EvalError::BatchTooLarge { samples, bytes });
     }
     Ok(())
 }
@@ -271,10 +287,14 @@ pub fn evaluate_cpu<'c>(
     curves: &[(&Curve, u32)],
     derivatives: bool,
 ) -> Result<Samples<'c>, EvalError> {
-    check_batch(curves)?;
+    check_batch(curves, derivatives)?;
     let stride = if derivatives { 3 } else { 1 };
     let total: usize = curves.iter().map(|&(_, n)| n as usize).sum();
-    let mut data = Vec::with_capacity(total * stride);
+    let mut data = Vec::new();
+    data.try_reserve_exact(total * stride)
+        .map_err(|_| EvalError::HostMemory {
+            bytes: (total * stride * 16) as u64,
+        })?;
     let mut first = Vec::with_capacity(curves.len());
     for &(curve, n) in curves {
         first.push(data.len());
@@ -565,7 +585,7 @@ impl<'c> GpuEvaluator<'c> {
         curves: &[(&Curve, u32)],
         derivatives: bool,
     ) -> Result<Samples<'c>, EvalError> {
-        check_batch(curves)?;
+        check_batch(curves, derivatives)?;
         let stride = if derivatives { 3 } else { 1 };
         let per_sample = stride as u64 * 16;
         let limit = self.max_chunk_bytes.min(u64::from(u32::MAX));
@@ -735,6 +755,12 @@ mod tests {
             Err(EvalError::SampleCount { curve: 0, got: 0 })
         ));
         assert!(evaluate_cpu(&[(&c, MAX_SAMPLES + 1)], false).is_err());
+        // 4,097 curves at 2^20 positions: 64 GiB + 16 MiB, refused before allocating.
+        let many = vec![(&c, MAX_SAMPLES); 4097];
+        assert!(matches!(
+            evaluate_cpu(&many, false),
+            Err(EvalError::BatchTooLarge { .. })
+        ));
         let s = evaluate_cpu(&[(&c, 3)], true).unwrap();
         assert_eq!(s.get(0, 1).p, Vec4::splat(0.5));
         assert_eq!(s.get(0, 1).d1, Vec4::ONE);

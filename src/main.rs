@@ -197,11 +197,50 @@ fn main() {
     };
     match run(cli) {
         Ok(code) => std::process::exit(code),
+        // The reader went away (`vkcurves eval ... | head`): nothing more to say, as for
+        // other Unix tools.
+        Err(e) if is_broken_pipe(&e) => std::process::exit(0),
         Err(e) => {
             eprintln!("vkcurves: error: {e:#}");
             std::process::exit(error_code);
         }
     }
+}
+
+/// Whether `output` names the same existing file as `input` (an output would replace it).
+fn same_file(output: &Path, input: &Path) -> bool {
+    match (std::fs::canonicalize(output), std::fs::canonicalize(input)) {
+        (Ok(a), Ok(b)) => a == b,
+        _ => false,
+    }
+}
+
+/// Opens an output (see [`OutputFile`]) unless it would replace one of `inputs`.
+fn create_output(path: &Path, inputs: &[PathBuf]) -> Result<OutputFile> {
+    if let Some(input) = inputs.iter().find(|i| same_file(path, i)) {
+        bail!(
+            "{} is the input {}: writing it would replace it; give another output path",
+            path.display(),
+            input.display()
+        );
+    }
+    Ok(OutputFile::create(path)?)
+}
+
+fn is_broken_pipe(e: &anyhow::Error) -> bool {
+    e.chain().any(|c| {
+        c.downcast_ref::<std::io::Error>()
+            .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
+    })
+}
+
+/// Writes `text` and a newline to stdout, returning failures (a full disk, a closed pipe)
+/// instead of panicking as `println!` does.
+fn say(text: std::fmt::Arguments<'_>) -> Result<()> {
+    let mut out = std::io::stdout().lock();
+    writeln!(out, "{text}")
+        .and_then(|()| out.flush())
+        .context("writing to stdout")
 }
 
 fn run(cli: Cli) -> Result<i32> {
@@ -279,6 +318,17 @@ fn compare(
     threshold: Threshold,
     diff: Option<&std::path::Path>,
 ) -> Result<i32> {
+    if let Some(d) = diff {
+        for input in [expected, actual] {
+            if same_file(d, input) {
+                bail!(
+                    "--diff {} is {}, an input: give another path",
+                    d.display(),
+                    input.display()
+                );
+            }
+        }
+    }
     let (e, _) = read_png(expected)?;
     let (a, _) = read_png(actual)?;
     let c = vkcurves::compare::compare(&e, &a, threshold)
@@ -291,8 +341,13 @@ fn compare(
             PngCompression::Fast,
         )?;
     }
-    println!("{c}");
-    Ok(if c.matches() { 0 } else { 1 })
+    let code = if c.matches() { 0 } else { 1 };
+    match say(format_args!("{c}")) {
+        // The verdict is the exit code; a reader that left does not change it.
+        Err(e) if is_broken_pipe(&e) => Ok(code),
+        Err(e) => Err(e),
+        Ok(()) => Ok(code),
+    }
 }
 
 fn eval(
@@ -305,7 +360,9 @@ fn eval(
     format: Format,
 ) -> Result<()> {
     // A bad -o fails before any work.
-    let mut file = output.map(OutputFile::create).transpose()?;
+    let mut file = output
+        .map(|o| create_output(o, &[path.to_path_buf()]))
+        .transpose()?;
     let scene = Scene::load(path)?;
     if let Some(n) = samples {
         if n == 0 || n > vkcurves::eval::MAX_SAMPLES {
@@ -391,7 +448,7 @@ fn render(
     };
     // With one scene, a bad -o fails before the context is made.
     let mut first_out = if scenes.len() == 1 {
-        Some(OutputFile::create(&target(&scenes[0]))?)
+        Some(create_output(&target(&scenes[0]), scenes)?)
     } else {
         None
     };
@@ -403,7 +460,7 @@ fn render(
         let mut one = || -> Result<()> {
             let out = match first_out.take() {
                 Some(o) => o,
-                None => OutputFile::create(&target(scene_path))?,
+                None => create_output(&target(scene_path), scenes)?,
             };
             let mut out = out;
             let scene = Scene::load(scene_path)?;
@@ -444,12 +501,14 @@ fn render(
 
 fn info(options: &ContextOptions) -> Result<()> {
     let probe = context::probe(options)?;
-    println!(
+    say(format_args!(
         "Vulkan instance version {}",
         vkcurves::vk::conv::api_version_string(probe.instance_version)
-    );
+    ))?;
     if probe.devices.is_empty() {
-        println!("no devices (install a driver: apt-get install -y mesa-vulkan-drivers)");
+        say(format_args!(
+            "no devices (install a driver: apt-get install -y mesa-vulkan-drivers)"
+        ))?;
     }
     for d in &probe.devices {
         let chosen = if probe.chosen.as_ref().ok() == Some(&d.index) {
@@ -457,7 +516,7 @@ fn info(options: &ContextOptions) -> Result<()> {
         } else {
             ""
         };
-        println!(
+        say(format_args!(
             "{}: {} [{}], Vulkan {}, driver {} ({}){}{}",
             d.index,
             d.name,
@@ -471,11 +530,13 @@ fn info(options: &ContextOptions) -> Result<()> {
                 ", unusable: needs Vulkan 1.3"
             },
             chosen
-        );
+        ))?;
     }
     if let Err(e) = &probe.chosen {
-        println!("no device chosen: {e}");
+        say(format_args!("no device chosen: {e}"))?;
     }
-    println!("choose with --device INDEX|NAME or VKCURVES_DEVICE");
+    say(format_args!(
+        "choose with --device INDEX|NAME or VKCURVES_DEVICE"
+    ))?;
     Ok(())
 }

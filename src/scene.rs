@@ -29,6 +29,8 @@ use toml::Spanned;
 
 /// Largest canvas side a scene may ask for (the renderer also checks the device's limit).
 pub const MAX_CANVAS: u32 = 16_384;
+/// Largest scene file [`Scene::load`] reads (a million curves take about 130 MiB).
+pub const MAX_SCENE_BYTES: u64 = 128 << 20;
 /// Widest stroke, in pixels.
 pub const MAX_STROKE_WIDTH: f32 = 1_000.0;
 
@@ -148,7 +150,8 @@ struct RawCurve {
 /// Parses `#rrggbb` or `#rrggbbaa`.
 pub fn parse_color(s: &str) -> Option<Color> {
     let hex = s.strip_prefix('#')?;
-    if !(hex.len() == 6 || hex.len() == 8) || !hex.is_ascii() {
+    // Every character a hex digit: from_str_radix alone would take "+f" as 15.
+    if !(hex.len() == 6 || hex.len() == 8) || !hex.bytes().all(|b| b.is_ascii_hexdigit()) {
         return None;
     }
     let mut c = [1.0; 4];
@@ -202,15 +205,30 @@ fn to_vec4(c: &[f64], w: f32) -> Option<Vec4> {
 
 impl Scene {
     /// Reads and validates a scene file.
+    /// Reads at most [`MAX_SCENE_BYTES`], so a huge file or an endless one (`/dev/zero`)
+    /// is an error instead of exhausting memory.
     pub fn load(path: &Path) -> Result<Scene, SceneError> {
+        use std::io::Read as _;
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| SceneError {
+        let fail = |message: String| SceneError {
             file: file.clone(),
             line: None,
             column: None,
             curve: None,
-            message: format!("cannot read the scene file: {e}"),
-        })?;
+            message,
+        };
+        let mut bytes = Vec::new();
+        std::fs::File::open(path)
+            .and_then(|f| f.take(MAX_SCENE_BYTES + 1).read_to_end(&mut bytes))
+            .map_err(|e| fail(format!("cannot read the scene file: {e}")))?;
+        if bytes.len() as u64 > MAX_SCENE_BYTES {
+            return Err(fail(format!(
+                "the scene file is larger than {} MiB",
+                MAX_SCENE_BYTES >> 20
+            )));
+        }
+        let text = String::from_utf8(bytes)
+            .map_err(|e| fail(format!("the scene file is not UTF-8 text: {e}")))?;
         Scene::parse(&text, &file)
     }
 
@@ -545,6 +563,14 @@ samples = 9
             .unwrap_err()
             .to_string();
         assert!(e.contains("curve 0: tolerance must be"), "{e}");
+    }
+
+    #[test]
+    fn colors_need_hex_digits() {
+        assert_eq!(parse_color("#ff8000"), Some([1.0, 128.0 / 255.0, 0.0, 1.0]));
+        assert_eq!(parse_color("#+f+f+f"), None);
+        assert_eq!(parse_color("#-1ffff"), None);
+        assert_eq!(parse_color("#ff8000 "), None);
     }
 
     #[test]

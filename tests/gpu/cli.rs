@@ -470,3 +470,85 @@ fn render_many_scenes_to_a_directory() {
     assert_eq!(o.status.code(), Some(1));
     assert!(stderr(&o).contains("--out-dir"), "{}", stderr(&o));
 }
+
+/// Outputs never replace an input; stdout failures are errors, not panics, and a reader that
+/// leaves early ends the command quietly; oversized batches and scene files are refused with
+/// a one-line message before any allocation.
+#[test]
+fn hardening_outputs_stdout_and_limits() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("s.toml");
+    std::fs::copy("examples/hermite.toml", &scene).unwrap();
+    let before = std::fs::read(&scene).unwrap();
+    let o = vkcurves(&[
+        "render",
+        scene.to_str().unwrap(),
+        "-o",
+        scene.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("is the input"), "{}", stderr(&o));
+    assert_eq!(std::fs::read(&scene).unwrap(), before);
+    let png = "tests/golden/hermite.png";
+    let o = vkcurves(&["compare", png, png, "--diff", png]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("an input"), "{}", stderr(&o));
+
+    // stdout on a full disk: an error with compare's error code, no panic.
+    let full = std::fs::File::create("/dev/full").unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_vkcurves"))
+        .args(["compare", png, png])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .stdout(full)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(!stderr(&o).contains("panicked"), "{}", stderr(&o));
+    assert!(stderr(&o).contains("No space left"), "{}", stderr(&o));
+    // A reader that closes the pipe at once: exit 0, nothing on stderr.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_vkcurves"))
+        .args(["eval", "examples/all-kinds.toml", "--samples", "100000"])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(o.stderr.is_empty(), "{}", stderr(&o));
+
+    // 2,000 curves at 2^20 samples: 32 GB of results, refused on both backends.
+    let big = dir.path().join("big.toml");
+    let mut text = String::from("[canvas]\nwidth = 100\nheight = 100\n");
+    for _ in 0..2000 {
+        text += "[[curve]]\nkind = \"line\"\npoints = [[0, 0], [1, 1]]\n";
+    }
+    std::fs::write(&big, text).unwrap();
+    for backend in ["cpu", "gpu"] {
+        let o = vkcurves(&[
+            "eval",
+            big.to_str().unwrap(),
+            "--samples",
+            "1048576",
+            "--backend",
+            backend,
+        ]);
+        assert_eq!(o.status.code(), Some(1), "{backend}");
+        assert!(stderr(&o).contains("the limit is"), "{}", stderr(&o));
+    }
+    // An endless scene file.
+    let o = vkcurves(&["eval", "/dev/zero"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("larger than"), "{}", stderr(&o));
+    // A color with signs in it.
+    let bad = dir.path().join("color.toml");
+    std::fs::write(
+        &bad,
+        "[[curve]]\nkind = \"line\"\npoints = [[0, 0], [1, 1]]\ncolor = \"#+f+f+f\"\n",
+    )
+    .unwrap();
+    let o = vkcurves(&["eval", bad.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("#+f+f+f"), "{}", stderr(&o));
+}
