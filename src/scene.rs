@@ -166,26 +166,67 @@ struct Ctx<'a> {
     text: &'a str,
 }
 
+/// Longest error message, in characters.
+const MAX_MESSAGE_CHARS: usize = 240;
+
+/// The index of the `[[curve]]` table that the text `before` ends in, if it ends in one: the
+/// last table header before it is `[[curve]]`.
+fn curve_at(before: &str) -> Option<usize> {
+    let mut curves = 0;
+    let mut in_curve = false;
+    for line in before.lines() {
+        let l = line.trim_start();
+        if l.starts_with("[[curve]]") {
+            curves += 1;
+            in_curve = true;
+        } else if l.starts_with('[') {
+            in_curve = false;
+        }
+    }
+    in_curve.then(|| curves - 1)
+}
+
 impl Ctx<'_> {
     fn err(&self, span: Option<Range<usize>>, curve: Option<usize>, message: String) -> SceneError {
-        let (line, column) = match span {
+        let mut curve = curve;
+        let (line, column) = match &span {
             Some(r) => {
-                let before = &self.text[..r.start.min(self.text.len())];
+                let mut at = r.start.min(self.text.len());
+                while !self.text.is_char_boundary(at) {
+                    at -= 1;
+                }
+                let before = &self.text[..at];
                 let line = before.matches('\n').count() + 1;
-                let column = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
+                // Columns count characters, not bytes.
+                let column = before[before.rfind('\n').map_or(0, |i| i + 1)..]
+                    .chars()
+                    .count()
+                    + 1;
+                // Errors the TOML reader finds (types, unknown keys) know only their place:
+                // name the curve whose table holds it.
+                curve = curve.or_else(|| curve_at(before));
                 (Some(line), Some(column))
             }
             None => (None, None),
         };
-        // One line per error: toml's messages can span several.
-        let message = message
+        // One line per error (toml's messages can span several), and a bounded one: a value
+        // quoted in it may be megabytes long.
+        let mut message = message
             .lines()
             .map(str::trim)
             .filter(|l| !l.is_empty())
             .collect::<Vec<_>>()
             .join("; ");
+        if message.chars().count() > MAX_MESSAGE_CHARS {
+            message = message.chars().take(MAX_MESSAGE_CHARS).collect::<String>() + "...";
+        }
         SceneError {
-            file: self.file.to_string(),
+            // Control characters (a newline in a file name) would split the line.
+            file: if self.file.chars().any(char::is_control) {
+                self.file.escape_debug().to_string()
+            } else {
+                self.file.to_string()
+            },
             line,
             column,
             curve,
@@ -563,6 +604,35 @@ samples = 9
             .unwrap_err()
             .to_string();
         assert!(e.contains("curve 0: tolerance must be"), "{e}");
+    }
+
+    #[test]
+    fn reader_errors_name_the_curve_and_stay_short() {
+        let two = "[[curve]]\nkind = \"line\"\npoints = [[0,0],[1,1]]\n\n[[curve]]\nkind = \"line\"\npoints = [[0,0],[1,1]]\n";
+        let e = Scene::parse(&format!("{two}width = \"4\"\n"), "f.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(e.starts_with("f.toml:8:9: curve 1: "), "{e}");
+        let e = Scene::parse(&format!("{two}widht = 4\n"), "f.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("curve 1: ") && e.contains("widht"), "{e}");
+        // Not in a curve: no curve named.
+        let e = Scene::parse(&format!("[canvas]\nwidht = 3\n{two}"), "f.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(!e.contains("curve "), "{e}");
+        let long = "a".repeat(100_000);
+        let e = Scene::parse(&format!("{two}color = \"{long}\"\n"), "f\nname.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(e.len() < 400, "{} bytes", e.len());
+        assert!(!e.contains('\n'), "{e}");
+        // Columns count characters: "é" is two bytes.
+        let e = Scene::parse("[canvas]\nwidth = 80 # é\nbackground = \"é\" x\n", "f.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(e.starts_with("f.toml:3:18:"), "{e}");
     }
 
     #[test]
