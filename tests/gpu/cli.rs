@@ -135,7 +135,7 @@ fn bad_input_is_one_clear_line() {
         ),
         (
             "kind = \"line\"\npoints = [[0,0],[1,1]\n",
-            "bad.toml:3:22: unclosed array, expected `]`",
+            "bad.toml:3:22: curve 0: unclosed array, expected `]`",
         ),
     ];
     for (body, want) in cases {
