@@ -547,13 +547,12 @@ impl<'c> Renderer<'c> {
             Resource::Texel(&views[3]),
             Resource::WholeStorage(&image),
         ])?;
-        let bg = scene.canvas.background;
         submit_and_wait(ctx, |rec| {
             rec.bind(pipeline, &set);
             rec.push_constants(
                 pipeline,
                 &RasterPush {
-                    background: [bg[0] * bg[3], bg[1] * bg[3], bg[2] * bg[3], bg[3]],
+                    background: premultiplied(scene.canvas.background),
                     width,
                     height,
                     tiles_x,
@@ -566,11 +565,7 @@ impl<'c> Renderer<'c> {
                 (vk::PipelineStageFlags2::HOST, vk::AccessFlags2::HOST_READ),
             );
         })?;
-        let mut rgba = image.mapped()[..bytes as usize].to_vec();
-        unpremultiply(&mut rgba);
-        Ok(Some(
-            RgbaImage::from_raw(width, height, rgba).expect("buffer holds the whole image"),
-        ))
+        Ok(Some(straight_image(&image, width, height)))
     }
 
     fn draw(
@@ -670,7 +665,7 @@ impl<'c> Renderer<'c> {
             MemoryLocation::GpuToCpu,
         )?;
         let bg = scene.canvas.background;
-        let clear = [bg[0] * bg[3], bg[1] * bg[3], bg[2] * bg[3], bg[3]];
+        let clear = premultiplied(bg);
         let push_base = StrokePush {
             clip_from_world,
             viewport,
@@ -776,10 +771,20 @@ impl<'c> Renderer<'c> {
             rec.copy_image_to_buffer(&resolved, &readback, extent);
             rec.transfer_to_host();
         })?;
-        let mut rgba = readback.mapped()[..bytes as usize].to_vec();
-        unpremultiply(&mut rgba);
-        Ok(RgbaImage::from_raw(width, height, rgba).expect("buffer holds the whole image"))
+        Ok(straight_image(&readback, width, height))
     }
+}
+
+fn premultiplied(c: Color) -> [f32; 4] {
+    [c[0] * c[3], c[1] * c[3], c[2] * c[3], c[3]]
+}
+
+/// The image in a host-visible buffer of premultiplied RGBA8, with straight alpha for PNG.
+fn straight_image(buffer: &Buffer<'_>, width: u32, height: u32) -> RgbaImage {
+    let bytes = width as usize * height as usize * 4;
+    let mut rgba = buffer.mapped()[..bytes].to_vec();
+    unpremultiply(&mut rgba);
+    RgbaImage::from_raw(width, height, rgba).expect("buffer holds the whole image")
 }
 
 /// Straight alpha for PNG from the premultiplied pixels the renderer blends in.
