@@ -52,7 +52,8 @@ float sample_param(uint i, uint n)
 // where it can: lavapipe executes both sides of every branch, so only then does a sample pay
 // for one kind alone. Bezier splines of any k, the book's ten-point one included, go through
 // bezier_spline: cubic_bspline_10's dynamically indexed array is slow on lavapipe and gives
-// the same bits (the CPU mirror checks both).
+// the same bits (a CPU-mirror test compares the two; the GPU tests compare the shader with the
+// mirror).
 void evaluate_curve(uint kind, CurveDesc c, uint i, float t, out vec4 p, out vec4 d1, out vec4 d2)
 {
     int f = int(c.first_point);

@@ -12,7 +12,7 @@
 layout(local_size_x_id = 0) in;
 layout(constant_id = 1) const uint KIND = 0u;
 // What a sample writes: 0 its position; 1 position, first and second derivative; 2 for the
-// stroke renderer, (pixel x, pixel y, depth, curve index as float bits).
+// stroke renderer, (pixel x, pixel y, depth) as float bits and the curve index.
 layout(constant_id = 2) const uint OUTPUT = 0u;
 // Samples per invocation: the curve's description and points are loaded once for all of
 // them (lavapipe gathers every load per invocation, and loads bound this shader), so long
@@ -26,7 +26,9 @@ layout(set = 0, binding = 0) uniform samplerBuffer points;
 layout(set = 0, binding = 1) uniform usamplerBuffer curves;
 // Per tile, kinds in dispatch order: (first sample of the tile within its curve, curve index).
 layout(set = 0, binding = 2) uniform usamplerBuffer schedule;
-layout(std430, set = 0, binding = 3) writeonly buffer Samples { vec4 samples[]; };
+// Written as bits (floatBitsToUint): the stroke output's curve index would be a subnormal
+// float, which a driver may flush to zero; and positions keep their exact bits either way.
+layout(std430, set = 0, binding = 3) writeonly buffer Samples { uvec4 samples[]; };
 
 vec4 curve_point(int index)
 {
@@ -57,13 +59,13 @@ void main()
         uint at = c.first_sample + i;
         if (OUTPUT == OUTPUT_STROKE) {
             vec3 px = pixel_from_world(pc.clip_from_world, pc.viewport, p);
-            samples[at] = vec4(px, uintBitsToFloat(entry.y));
+            samples[at] = uvec4(floatBitsToUint(px), entry.y);
         } else if (OUTPUT == OUTPUT_DERIVATIVES) {
-            samples[3u * at] = p;
-            samples[3u * at + 1u] = d1;
-            samples[3u * at + 2u] = d2;
+            samples[3u * at] = floatBitsToUint(p);
+            samples[3u * at + 1u] = floatBitsToUint(d1);
+            samples[3u * at + 2u] = floatBitsToUint(d2);
         } else {
-            samples[at] = p;
+            samples[at] = floatBitsToUint(p);
         }
     }
 }

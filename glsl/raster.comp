@@ -14,8 +14,8 @@
 layout(local_size_x = 8) in;
 const uint TILE = 8u;
 
-// (pixel x, pixel y, depth, curve index as float bits) per sample.
-layout(set = 0, binding = 0) uniform samplerBuffer samples;
+// (pixel x, pixel y, depth as float bits, curve index) per sample.
+layout(set = 0, binding = 0) uniform usamplerBuffer samples;
 // Per curve: straight RGBA8 color (packUnorm4x8) and the half width's float bits; one fetch,
 // since lavapipe runs the curve-change branch below for every entry.
 layout(set = 0, binding = 1) uniform usamplerBuffer styles;
@@ -56,9 +56,10 @@ void main()
     for (uint k = begin; k < end; k++) {
         uint e = texelFetch(entries, int(k)).x;
         uint g = e & ~DISC;
-        vec4 a = texelFetch(samples, int(g));
-        vec4 b = (e & DISC) != 0u ? a : texelFetch(samples, int(g + 1u));
-        uint id = floatBitsToUint(a.w);
+        uvec4 sa = texelFetch(samples, int(g));
+        uint id = sa.w;
+        vec2 a = uintBitsToFloat(sa.xy);
+        vec2 b = (e & DISC) != 0u ? a : uintBitsToFloat(texelFetch(samples, int(g + 1u)).xy);
         if (id != current) {
             for (uint j = 0u; j < TILE; j++) {
                 dst[j] = color * coverage[j] + dst[j] * (1.0 - color.a * coverage[j]);
@@ -70,10 +71,10 @@ void main()
             color = vec4(straight.rgb * straight.a, straight.a);
             radius = uintBitsToFloat(style.y);
         }
-        vec2 ba = b.xy - a.xy;
+        vec2 ba = b - a;
         float inv = 1.0 / max(dot(ba, ba), 1e-12);
         for (uint j = 0u; j < TILE; j++) {
-            vec2 pa = vec2(float(x0 + j) + 0.5, py) - a.xy;
+            vec2 pa = vec2(float(x0 + j) + 0.5, py) - a;
             float h = clamp(dot(pa, ba) * inv, 0.0, 1.0);
             float d = length(pa - ba * h);
             // The share of a one-pixel box across the edge that the band of half-width r at

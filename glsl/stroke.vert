@@ -18,8 +18,8 @@ layout(constant_id = 1) const bool ANALYTIC = true;
 
 layout(set = 0, binding = 0) uniform samplerBuffer points;
 layout(set = 0, binding = 1) uniform usamplerBuffer curves;
-// EVAL_IN_VERTEX false: eval.comp's output, (pixel x, pixel y, depth, curve index bits).
-layout(set = 0, binding = 2) uniform samplerBuffer samples;
+// EVAL_IN_VERTEX false: eval.comp's output, (pixel x, pixel y, depth as float bits, curve).
+layout(set = 0, binding = 2) uniform usamplerBuffer samples;
 
 vec4 curve_point(int index)
 {
@@ -75,22 +75,22 @@ void main()
         next = discs || i1 == last ? b.xy : evaluate_pixel(c, i1 + 1u).xy;
     } else {
         uint n = pc.sample_total;
-        vec4 sa = texelFetch(samples, int(quad_index));
-        id = floatBitsToUint(sa.w);
+        uvec4 sa = texelFetch(samples, int(quad_index));
+        id = sa.w;
         CurveDesc c = load_curve(id);
-        a = sa.xyz;
+        a = uintBitsToFloat(sa.xyz);
         b = a;
         prev = a.xy;
         next = a.xy;
         if ((c.flags & FLAG_DISCS) == 0u && c.sample_count > 1u) {
-            vec4 sb = texelFetch(samples, int(min(quad_index + 1u, n - 1u)));
+            uvec4 sb = texelFetch(samples, int(min(quad_index + 1u, n - 1u)));
             // A curve's last sample starts no segment.
-            draw = quad_index + 1u < n && floatBitsToUint(sb.w) == id;
-            b = sb.xyz;
-            vec4 sp = texelFetch(samples, int(max(quad_index, 1u) - 1u));
-            vec4 sn = texelFetch(samples, int(min(quad_index + 2u, n - 1u)));
-            prev = quad_index > 0u && floatBitsToUint(sp.w) == id ? sp.xy : a.xy;
-            next = quad_index + 2u < n && floatBitsToUint(sn.w) == id ? sn.xy : b.xy;
+            draw = quad_index + 1u < n && sb.w == id;
+            b = uintBitsToFloat(sb.xyz);
+            uvec4 sp = texelFetch(samples, int(max(quad_index, 1u) - 1u));
+            uvec4 sn = texelFetch(samples, int(min(quad_index + 2u, n - 1u)));
+            prev = quad_index > 0u && sp.w == id ? uintBitsToFloat(sp.xy) : a.xy;
+            next = quad_index + 2u < n && sn.w == id ? uintBitsToFloat(sn.xy) : b.xy;
         }
     }
     uvec4 style = texelFetch(curves, int(4u * id + 3u));

@@ -218,7 +218,13 @@ impl Samples<'_> {
     pub fn values(&self) -> &[Vec4] {
         match &self.values {
             Values::Host(v) => v,
-            Values::Mapped(b) => b.buffer.as_ref().expect("taken only on drop").mapped_as(),
+            // A reused buffer may be larger than this batch needs: end at its last value.
+            Values::Mapped(b) => {
+                let used = self.first.last().map_or(0, |&f| {
+                    f + *self.counts.last().unwrap() as usize * self.stride
+                });
+                &b.buffer.as_ref().expect("taken only on drop").mapped_as()[..used]
+            }
         }
     }
 
@@ -367,7 +373,13 @@ impl<'c> KernelInputs<'c> {
         let long = packed.total_samples >= LONG_CURVE * packed.descs.len() as u64;
         let per_invocation = if long { PER_INVOCATION_LONG } else { 1 };
         let schedule = packed.schedule(kernel.local_size * per_invocation);
-        // A texel view may not be empty; a scene without curves still binds one point.
+        let no_curve = [CurveDesc::default()];
+        let descs: &[CurveDesc] = if packed.descs.is_empty() {
+            &no_curve
+        } else {
+            &packed.descs
+        };
+        // A texel view may not be empty: a batch without points still binds one.
         let points: &[Vec4] = if packed.points.is_empty() {
             &[Vec4::ZERO]
         } else {
@@ -375,7 +387,7 @@ impl<'c> KernelInputs<'c> {
         };
         Ok(KernelInputs {
             points: Buffer::with_data(ctx, "eval points", usage, points)?,
-            curves: Buffer::with_data(ctx, "eval curves", usage, &packed.descs)?,
+            curves: Buffer::with_data(ctx, "eval curves", usage, descs)?,
             schedule: Buffer::with_data(ctx, "eval schedule", usage, &schedule.entries)?,
             tiles: schedule.entries.len(),
             groups: schedule.groups,
@@ -390,7 +402,8 @@ pub(crate) fn texel_views<'a>(
     packed: &Packed,
 ) -> Result<[crate::vk::buffer::TexelView<'a>; 3], VkError> {
     let points = (packed.points.len().max(1) * 16) as u64;
-    let curves = (packed.descs.len() * std::mem::size_of::<CurveDesc>()) as u64;
+    // Empty views are invalid: a batch without curves (a scene built in code) binds one.
+    let curves = (packed.descs.len().max(1) * std::mem::size_of::<CurveDesc>()) as u64;
     let schedule = (inputs.tiles.max(1) * std::mem::size_of::<ScheduleEntry>()) as u64;
     Ok([
         inputs

@@ -22,7 +22,8 @@ use vkcurves::vk::{context, Context, ContextOptions};
     long_about = "vkcurves runs the curve functions of the OpenGL SuperBible, chapter 4 \
 (linear interpolation with mix, quadratic, cubic and \"quintic\" Bezier curves, the ten-point \
 cubic Bezier spline and the cubic Hermite spline) as GLSL on Vulkan: in a compute shader \
-(`eval`) or in the vertex shader of a stroke renderer (`render`).\n\n\
+(`eval`, and `render` by default, whose strokes a compute tile rasterizer draws) or in the \
+vertex shader of the stroke renderer (`render --eval-stage vertex`).\n\n\
 Scenes are TOML files (examples/*.toml; README):\n\n  \
 [canvas]\n  width = 800\n  height = 600\n  background = \"#ffffff\"\n  \
 view = { left = 0.0, right = 8.0, bottom = 0.0, top = 6.0 }   # the book's ortho(); +y up\n  \
@@ -446,6 +447,17 @@ fn render(
             (None, None) => unreachable!("clap requires -o or --out-dir"),
         }
     };
+    // Two scenes with one file name would write one PNG twice.
+    let mut names = std::collections::HashSet::new();
+    for scene in scenes {
+        if !names.insert(target(scene)) {
+            bail!(
+                "{}: another scene also renders to {}; rename one or render them apart",
+                scene.display(),
+                target(scene).display()
+            );
+        }
+    }
     // With one scene, a bad -o fails before the context is made.
     let mut first_out = if scenes.len() == 1 {
         Some(create_output(&target(&scenes[0]), scenes)?)

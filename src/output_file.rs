@@ -53,23 +53,19 @@ impl OutputFile {
             path: shown(),
             source: std::io::Error::new(std::io::ErrorKind::InvalidInput, "not a file path"),
         })?;
-        let tmp = tempfile::Builder::new()
-            .prefix(&format!(".{}.", name.to_string_lossy()))
-            .suffix(".tmp")
-            .tempfile_in(dir)
-            .map_err(io(path))?;
-        // A replaced file keeps its permissions (tempfile creates 0600).
+        let prefix = format!(".{}.", name.to_string_lossy());
+        let mut builder = tempfile::Builder::new();
+        builder.prefix(&prefix).suffix(".tmp");
+        // A new file gets 0666 less the umask, as a plain create would (tempfile's default is
+        // 0600); a replaced file keeps its permissions.
+        #[cfg(unix)]
+        if existing_mode.is_none() {
+            use std::os::unix::fs::PermissionsExt;
+            builder.permissions(std::fs::Permissions::from_mode(0o666));
+        }
+        let tmp = builder.tempfile_in(dir).map_err(io(path))?;
         if let Some(p) = existing_mode {
             tmp.as_file().set_permissions(p).map_err(io(path))?;
-        } else {
-            #[cfg(unix)]
-            {
-                use std::os::unix::fs::PermissionsExt;
-                // What a plain create would give under the usual umask.
-                let _ = tmp
-                    .as_file()
-                    .set_permissions(std::fs::Permissions::from_mode(0o644));
-            }
         }
         Ok(OutputFile {
             tmp,
@@ -121,6 +117,19 @@ mod tests {
             Err(OutputError::IsDirectory(_))
         ));
         assert!(OutputFile::create(&dir.path().join("missing/x.txt")).is_err());
+        // A new file gets the permissions a plain create gives here (0666 less the umask).
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::PermissionsExt;
+            let plain = dir.path().join("plain");
+            std::fs::File::create(&plain).unwrap();
+            let new = dir.path().join("new.txt");
+            OutputFile::create(&new).unwrap().commit().unwrap();
+            let mode = |p: &Path| std::fs::metadata(p).unwrap().permissions().mode() & 0o777;
+            assert_eq!(mode(&new), mode(&plain));
+            std::fs::remove_file(&plain).unwrap();
+            std::fs::remove_file(&new).unwrap();
+        }
         #[cfg(unix)]
         {
             let link = dir.path().join("link");

@@ -11,7 +11,7 @@
 //!   value per curve makes each curve cover a pixel once.
 
 use crate::curve::Curve;
-use crate::eval::{texel_views, EvalKernel, KernelInputs, Packed, SHADER_WRITE};
+use crate::eval::{texel_views, EvalKernel, KernelInputs, Packed, MAX_SAMPLES, SHADER_WRITE};
 use crate::projection::ortho_vk;
 use crate::scene::{Color, Scene, MAX_CANVAS};
 use crate::shader_types::{
@@ -55,13 +55,16 @@ pub enum RenderError {
     TooManySamples { samples: u64, limit: u64 },
     #[error("the scene draws {0} curves (with overlays); the limit is {MAX_DRAWN_CURVES}")]
     TooManyCurves(usize),
+    #[error("drawn curve {curve}: sample count must be 1 to {MAX_SAMPLES}, got {got}")]
+    SampleCount { curve: usize, got: u32 },
     #[error(transparent)]
     Vulkan(#[from] VkError),
 }
 
 /// Most curves (overlays included) one image may draw: curve i gets the depth
 /// `1 - (i + 1) 2^-16`, with 256 steps of 2^-24 below it for its coverage levels
-/// (`glsl/stroke.frag`), exact in D32 and D24.
+/// (`glsl/stroke.frag`): exact in D32; in D24 (devices without D32 depth attachments) a
+/// curve's top levels may round onto its successor's depth near 0.5.
 pub const MAX_DRAWN_CURVES: usize = (1 << 16) - 2;
 
 /// Where curve samples are evaluated.
@@ -249,15 +252,15 @@ impl<'c> Renderer<'c> {
         if !ctx.sample_rate_shading() {
             return Err(VkError::MissingFeature("sampleRateShading"));
         }
-        // Every Vulkan device supports one of the first two as a depth attachment.
-        let depth_format = [
-            vk::Format::D32_SFLOAT,
-            vk::Format::X8_D24_UNORM_PACK32,
-            vk::Format::D24_UNORM_S8_UINT,
-        ]
-        .into_iter()
-        .find(|&f| ctx.optimal_tiling_supports(f, vk::FormatFeatureFlags::DEPTH_STENCIL_ATTACHMENT))
-        .ok_or(VkError::MissingFeature("a depth attachment format"))?;
+        // Every Vulkan device supports one of these as a depth attachment. Depth-only
+        // formats, so DEPTH_STENCIL_ATTACHMENT_OPTIMAL serves without
+        // separateDepthStencilLayouts.
+        let depth_format = [vk::Format::D32_SFLOAT, vk::Format::X8_D24_UNORM_PACK32]
+            .into_iter()
+            .find(|&f| {
+                ctx.optimal_tiling_supports(f, vk::FormatFeatureFlags::DEPTH_STENCIL_ATTACHMENT)
+            })
+            .ok_or(VkError::MissingFeature("a depth attachment format"))?;
         Ok(Renderer {
             ctx,
             depth_format,
@@ -358,6 +361,19 @@ impl<'c> Renderer<'c> {
         if list.packed.descs.len() > MAX_DRAWN_CURVES {
             return Err(RenderError::TooManyCurves(list.packed.descs.len()));
         }
+        // Scenes from files are checked when parsed; ones built in code may not be.
+        if let Some((curve, d)) = list
+            .packed
+            .descs
+            .iter()
+            .enumerate()
+            .find(|(_, d)| d.sample_count == 0 || d.sample_count > MAX_SAMPLES)
+        {
+            return Err(RenderError::SampleCount {
+                curve,
+                got: d.sample_count,
+            });
+        }
         let limit = u64::from(self.ctx.limits().max_storage_buffer_range / 16)
             .min(u64::from(self.ctx.limits().max_texel_buffer_elements));
         if list.packed.total_samples > limit {
@@ -436,7 +452,8 @@ impl<'c> Renderer<'c> {
 
     /// The tile rasterizer (`glsl/raster.comp`): samples from eval.comp into host-visible
     /// memory, binned into tiles on the CPU (`crate::tiles`), then one compute pass that
-    /// strokes every pixel. None when the tile lists would be too large.
+    /// strokes every pixel. None when the image or the tile lists are larger than one buffer
+    /// binding or texel buffer allows here (the quad path draws those).
     fn draw_tiles(
         &self,
         scene: &Scene,
@@ -446,6 +463,12 @@ impl<'c> Renderer<'c> {
         options: &RenderOptions,
     ) -> Result<Option<RgbaImage>, RenderError> {
         let ctx = self.ctx;
+        let limits = ctx.limits();
+        let bytes = u64::from(width) * u64::from(height) * 4;
+        // A scene without curves leaves the quad path to draw its background.
+        if list.packed.descs.is_empty() || bytes > u64::from(limits.max_storage_buffer_range) {
+            return Ok(None);
+        }
         let packed = &list.packed;
         let kernel = &self.kernels[variant_index(options.variant)];
         let inputs = KernelInputs::new(ctx, kernel, packed)?;
@@ -477,9 +500,13 @@ impl<'c> Renderer<'c> {
                     ..EvalPush::default()
                 },
             );
+            // The CPU bins the samples, and the next submission's raster.comp reads them.
             rec.barrier(
                 SHADER_WRITE,
-                (vk::PipelineStageFlags2::HOST, vk::AccessFlags2::HOST_READ),
+                (
+                    vk::PipelineStageFlags2::HOST | vk::PipelineStageFlags2::COMPUTE_SHADER,
+                    vk::AccessFlags2::HOST_READ | vk::AccessFlags2::SHADER_SAMPLED_READ,
+                ),
             );
         })?;
         let spans: Vec<CurveSpan> = packed
@@ -493,7 +520,8 @@ impl<'c> Renderer<'c> {
             })
             .collect();
         let positions = &samples.mapped_as::<Vec4>()[..total];
-        let Some(bins) = tiles::bin(positions, &spans, width, height, MAX_TILE_ENTRIES) else {
+        let max_entries = MAX_TILE_ENTRIES.min(limits.max_texel_buffer_elements as usize);
+        let Some(bins) = tiles::bin(positions, &spans, width, height, max_entries) else {
             return Ok(None);
         };
         // Scene colors are 8 bits a channel, so RGBA8 loses nothing.
@@ -524,7 +552,6 @@ impl<'c> Renderer<'c> {
         )?;
         bins.write_entries(&mut bytemuck::cast_slice_mut(entries_buf.mapped_mut())[..bins.len()]);
         drop(bins);
-        let bytes = u64::from(width) * u64::from(height) * 4;
         let image = Buffer::new(
             ctx,
             "raster image",
@@ -532,9 +559,8 @@ impl<'c> Renderer<'c> {
             vk::BufferUsageFlags::STORAGE_BUFFER,
             MemoryLocation::GpuToCpu,
         )?;
-        let f32x4 = vk::Format::R32G32B32A32_SFLOAT;
         let views = [
-            samples.texel_view(f32x4, 0, total as u64 * 16)?,
+            samples.texel_view(vk::Format::R32G32B32A32_UINT, 0, total as u64 * 16)?,
             styles_buf.texel_view(vk::Format::R32G32_UINT, 0, styles.len() as u64 * 8)?,
             start_buf.texel_view(vk::Format::R32_UINT, 0, starts.len() as u64 * 4)?,
             entries_buf.texel_view(vk::Format::R32_UINT, 0, entry_count as u64 * 4)?,
@@ -605,7 +631,7 @@ impl<'c> Renderer<'c> {
             MemoryLocation::GpuOnly,
         )?;
         let sample_view =
-            sample_buffer.texel_view(vk::Format::R32G32B32A32_SFLOAT, 0, sample_bytes)?;
+            sample_buffer.texel_view(vk::Format::R32G32B32A32_UINT, 0, sample_bytes)?;
         let eval_set = if compute {
             Some(kernel.bind(
                 &views,
@@ -692,7 +718,7 @@ impl<'c> Renderer<'c> {
         transitions.push(Transition {
             image: &depth,
             old: vk::ImageLayout::UNDEFINED,
-            new: vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL,
+            new: vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL,
             src: NONE,
             dst: (
                 vk::PipelineStageFlags2::EARLY_FRAGMENT_TESTS

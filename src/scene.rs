@@ -170,17 +170,29 @@ struct Ctx<'a> {
 const MAX_MESSAGE_CHARS: usize = 240;
 
 /// The index of the `[[curve]]` table that the text `before` ends in, if it ends in one: the
-/// last table header before it is `[[curve]]`.
+/// last table header before it is `[[curve]]`. A header is a line of `[name]` or `[[name]]`
+/// alone (and a comment); lines of a multi-line array start with `[` too but are not headers.
 fn curve_at(before: &str) -> Option<usize> {
+    let header = |line: &str| -> Option<String> {
+        let l = line.split('#').next().unwrap_or("").trim();
+        let inner = l.strip_prefix('[')?.strip_suffix(']')?;
+        let inner = inner
+            .strip_prefix('[')
+            .and_then(|i| i.strip_suffix(']'))
+            .unwrap_or(inner)
+            .trim();
+        let name_like = !inner.is_empty()
+            && inner
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || "_-.\" ".contains(c));
+        name_like.then(|| l.to_string())
+    };
     let mut curves = 0;
     let mut in_curve = false;
     for line in before.lines() {
-        let l = line.trim_start();
-        if l.starts_with("[[curve]]") {
-            curves += 1;
-            in_curve = true;
-        } else if l.starts_with('[') {
-            in_curve = false;
+        if let Some(h) = header(line) {
+            in_curve = h.replace(' ', "") == "[[curve]]";
+            curves += usize::from(in_curve);
         }
     }
     in_curve.then(|| curves - 1)
@@ -617,6 +629,10 @@ samples = 9
             .unwrap_err()
             .to_string();
         assert!(e.contains("curve 1: ") && e.contains("widht"), "{e}");
+        // After a multi-line points array, still in that curve.
+        let multi = "[[curve]]\nkind = \"line\"\npoints = [\n  [0, 0],\n  [1, 1],\n]\nwidht = 4\n";
+        let e = Scene::parse(multi, "f.toml").unwrap_err().to_string();
+        assert!(e.contains("curve 0: "), "{e}");
         // Not in a curve: no curve named.
         let e = Scene::parse(&format!("[canvas]\nwidht = 3\n{two}"), "f.toml")
             .unwrap_err()

@@ -87,7 +87,9 @@ impl Bins {
 }
 
 /// Tile ranges (x0..=x1, y0..=y1) a capsule from `a` to `b` of radius `r` can touch, or
-/// None when it lies wholly outside the image or outside the depth range [0, 1].
+/// None when it lies wholly outside the image or has an end outside the depth range [0, 1]
+/// (the whole segment is dropped; the quad path clips it part-way instead, so 3D curves
+/// crossing the near or far plane differ there by up to one segment).
 fn reach(a: Vec4, b: Vec4, r: f32, tiles_x: u32, tiles_y: u32) -> Option<[u32; 4]> {
     // Coverage reaches half a pixel past the edge; pixel centers are at +0.5.
     let pad = r + 0.5;
@@ -123,9 +125,9 @@ fn touches(a: glam::Vec2, b: glam::Vec2, pad: f32, x: u32, y: u32) -> bool {
 
 /// Bins every segment and disc of `curves` (in order) for a `width` x `height` image.
 /// `samples` holds (pixel x, pixel y, depth, -) per sample. Returns None if the lists would
-/// exceed `max_entries` (very wide strokes over many samples), so the caller can draw another
-/// way instead of allocating without bound. Runs on every core: each bins a run of curves,
-/// and the runs' lists are joined tile by tile, in order.
+/// exceed `max_entries` in all (very wide strokes over many samples), found by counting
+/// before anything is allocated, so the caller can draw another way. Runs on every core:
+/// each bins a run of curves, and the runs' lists are joined tile by tile, in order.
 pub fn bin(
     samples: &[Vec4],
     curves: &[CurveSpan],
@@ -135,10 +137,24 @@ pub fn bin(
 ) -> Option<Bins> {
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get().min(8));
     let total: u64 = curves.iter().map(|c| u64::from(c.sample_count)).sum();
-    if threads == 1 || total < 65_536 {
-        return bin_serial(samples, curves, width, height, max_entries);
-    }
-    // Runs of curves with about equal sample counts.
+    let threads = if total < 65_536 { 1 } else { threads };
+    bin_with_threads(samples, curves, width, height, max_entries, threads)
+}
+
+/// [`bin`] on `threads` runs of curves with about equal sample counts.
+fn bin_with_threads(
+    samples: &[Vec4],
+    curves: &[CurveSpan],
+    width: u32,
+    height: u32,
+    max_entries: usize,
+    threads: usize,
+) -> Option<Bins> {
+    let grid = Grid {
+        tiles_x: width.div_ceil(TILE),
+        tiles_y: height.div_ceil(TILE),
+    };
+    let total: u64 = curves.iter().map(|c| u64::from(c.sample_count)).sum();
     let mut runs = Vec::new();
     let mut start = 0;
     let mut acc = 0u64;
@@ -149,40 +165,58 @@ pub fn bin(
             start = i + 1;
         }
     }
-    if start < curves.len() {
+    if start < curves.len() || runs.is_empty() {
         runs.push(&curves[start..]);
     }
-    let parts: Vec<Option<Bins>> = std::thread::scope(|scope| {
+    let in_parallel = |f: &(dyn Fn(&[CurveSpan]) -> Run + Sync)| -> Vec<Run> {
+        if runs.len() == 1 {
+            return vec![f(runs[0])];
+        }
+        std::thread::scope(|scope| {
+            let handles: Vec<_> = runs.iter().map(|run| scope.spawn(|| f(run))).collect();
+            handles
+                .into_iter()
+                .map(|h| h.join().expect("binning thread"))
+                .collect()
+        })
+    };
+    // Count first, so that an oversized result is refused before it is allocated.
+    let counted = in_parallel(&|run| grid.count(samples, run));
+    let entries: usize = counted.iter().map(|r| r.entries.capacity()).sum();
+    if entries > max_entries {
+        return None;
+    }
+    let mut filled = Vec::with_capacity(runs.len());
+    std::thread::scope(|scope| {
         let handles: Vec<_> = runs
             .iter()
-            .map(|run| scope.spawn(|| bin_serial(samples, run, width, height, max_entries)))
+            .zip(counted)
+            .map(|(run, counted)| scope.spawn(|| grid.fill(samples, run, counted)))
             .collect();
-        handles
-            .into_iter()
-            .map(|h| h.join().expect("binning thread"))
-            .collect()
+        filled.extend(
+            handles
+                .into_iter()
+                .map(|h| h.join().expect("binning thread")),
+        );
     });
-    let parts: Vec<Bins> = parts.into_iter().collect::<Option<_>>()?;
-    let bins = Bins {
-        tiles_x: parts[0].tiles_x,
-        tiles_y: parts[0].tiles_y,
-        runs: parts.into_iter().flat_map(|p| p.runs).collect(),
-    };
-    (bins.len() <= max_entries).then_some(bins)
+    Some(Bins {
+        tiles_x: grid.tiles_x,
+        tiles_y: grid.tiles_y,
+        runs: filled,
+    })
 }
 
-fn bin_serial(
-    samples: &[Vec4],
-    curves: &[CurveSpan],
-    width: u32,
-    height: u32,
-    max_entries: usize,
-) -> Option<Bins> {
-    let tiles_x = width.div_ceil(TILE);
-    let tiles_y = height.div_ceil(TILE);
-    let tiles = (tiles_x * tiles_y) as usize;
-    // Each segment or disc: its entry and the tiles it reaches.
-    let each = |f: &mut dyn FnMut(u32, u32)| {
+/// The tile grid of an image.
+#[derive(Clone, Copy)]
+struct Grid {
+    tiles_x: u32,
+    tiles_y: u32,
+}
+
+impl Grid {
+    /// Calls `f(entry, tile)` for every tile each segment or disc of `curves` reaches.
+    fn each(&self, samples: &[Vec4], curves: &[CurveSpan], f: &mut dyn FnMut(u32, u32)) {
+        let (tiles_x, tiles_y) = (self.tiles_x, self.tiles_y);
         let mut visit = |e: u32, a: Vec4, b: Vec4, r: f32| {
             if let Some([x0, x1, y0, y1]) = reach(a, b, r, tiles_x, tiles_y) {
                 let (a2, b2) = (a.truncate().truncate(), b.truncate().truncate());
@@ -199,8 +233,7 @@ fn bin_serial(
         for c in curves {
             let first = c.first_sample;
             let n = c.sample_count;
-            let discs = c.flags & FLAG_DISCS != 0 || n == 1;
-            if discs {
+            if c.flags & FLAG_DISCS != 0 || n <= 1 {
                 for g in first..first + n {
                     let s = samples[g as usize];
                     visit(g | DISC, s, s, c.half_width);
@@ -216,32 +249,38 @@ fn bin_serial(
                 }
             }
         }
-    };
-    let mut count = vec![0u32; tiles + 1];
-    let mut total = 0usize;
-    each(&mut |_, t| {
-        count[t as usize + 1] += 1;
-        total += 1;
-    });
-    if total > max_entries {
-        return None;
     }
-    for t in 0..tiles {
-        count[t + 1] += count[t];
+
+    /// A run with its per-tile starts and room (capacity) for its entries, none written yet.
+    fn count(&self, samples: &[Vec4], curves: &[CurveSpan]) -> Run {
+        let tiles = (self.tiles_x * self.tiles_y) as usize;
+        let mut start = vec![0u32; tiles + 1];
+        let mut total = 0usize;
+        self.each(samples, curves, &mut |_, t| {
+            start[t as usize + 1] += 1;
+            total += 1;
+        });
+        for t in 0..tiles {
+            start[t + 1] += start[t];
+        }
+        Run {
+            start,
+            entries: Vec::with_capacity(total),
+        }
     }
-    let start = count.clone();
-    let mut next = count;
-    let mut entries = vec![0u32; total];
-    each(&mut |e, t| {
-        let t = t as usize;
-        entries[next[t] as usize] = e;
-        next[t] += 1;
-    });
-    Some(Bins {
-        tiles_x,
-        tiles_y,
-        runs: vec![Run { start, entries }],
-    })
+
+    /// Writes the entries of a run that [`Grid::count`] sized.
+    fn fill(&self, samples: &[Vec4], curves: &[CurveSpan], counted: Run) -> Run {
+        let Run { start, mut entries } = counted;
+        entries.resize(*start.last().unwrap() as usize, 0);
+        let mut next = start.clone();
+        self.each(samples, curves, &mut |e, t| {
+            let t = t as usize;
+            entries[next[t] as usize] = e;
+            next[t] += 1;
+        });
+        Run { start, entries }
+    }
 }
 
 #[cfg(test)]
@@ -310,10 +349,12 @@ mod tests {
                 samples.push(Vec4::new(p.x, p.y, 0.5, 0.0));
             }
         }
-        let serial = bin_serial(&samples, &curves, 300, 200, usize::MAX).unwrap();
-        let parallel = bin(&samples, &curves, 300, 200, usize::MAX).unwrap();
+        let serial = bin_with_threads(&samples, &curves, 300, 200, usize::MAX, 1).unwrap();
+        let parallel = bin_with_threads(&samples, &curves, 300, 200, usize::MAX, 4).unwrap();
         assert!(serial.len() > 100_000);
-        assert!(parallel.runs.len() > 1);
+        assert_eq!(parallel.runs.len(), 4);
+        // The limit counts all runs together.
+        assert!(bin_with_threads(&samples, &curves, 300, 200, serial.len() - 1, 4).is_none());
         assert_eq!(parallel.starts(), serial.starts());
         let written = |b: &Bins| {
             let mut out = vec![0; b.len()];

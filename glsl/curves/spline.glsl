@@ -8,7 +8,7 @@
 #include "curves/bezier.glsl"
 
 // Control point `index` of the curve being evaluated. The shader that includes this file
-// defines it (ours read a storage buffer), so the general spline works on any point source.
+// defines it (ours read a texel buffer), so the general spline works on any point source.
 vec4 curve_point(int index);
 
 // Maps a global t in [0, 1] over k segments to a segment i and its own parameter s:

@@ -117,6 +117,14 @@ impl<'c> Buffer<'c> {
         offset: u64,
         range: u64,
     ) -> Result<TexelView<'_>, VkError> {
+        let limit = u64::from(self.ctx.limits().max_texel_buffer_elements);
+        let texel = super::conv::texel_bytes(format).expect("a texel buffer format");
+        if range.div_ceil(texel) > limit {
+            return Err(VkError::TexelBufferTooLarge {
+                elements: range.div_ceil(texel),
+                limit,
+            });
+        }
         let info = vk::BufferViewCreateInfo::default()
             .buffer(self.raw)
             .format(format)

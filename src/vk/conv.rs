@@ -45,6 +45,16 @@ pub fn sample_count_flags(samples: u32) -> Option<vk::SampleCountFlags> {
     })
 }
 
+/// Bytes per texel of the formats vkcurves reads as texel buffers.
+pub fn texel_bytes(format: vk::Format) -> Option<u64> {
+    Some(match format {
+        vk::Format::R32_UINT | vk::Format::R32_SFLOAT => 4,
+        vk::Format::R32G32_UINT | vk::Format::R32G32_SFLOAT => 8,
+        vk::Format::R32G32B32A32_UINT | vk::Format::R32G32B32A32_SFLOAT => 16,
+        _ => return None,
+    })
+}
+
 /// Sample counts in a flags value, ascending.
 pub fn sample_counts(flags: vk::SampleCountFlags) -> Vec<u32> {
     [1, 2, 4, 8, 16, 32, 64]
@@ -67,6 +77,8 @@ mod tests {
         assert_eq!(sample_count_flags(3), None);
         let f = vk::SampleCountFlags::TYPE_1 | vk::SampleCountFlags::TYPE_4;
         assert_eq!(sample_counts(f), vec![1, 4]);
+        assert_eq!(texel_bytes(vk::Format::R32G32_UINT), Some(8));
+        assert_eq!(texel_bytes(vk::Format::R8G8B8A8_UNORM), None);
         assert!(
             device_type_rank(vk::PhysicalDeviceType::DISCRETE_GPU)
                 < device_type_rank(vk::PhysicalDeviceType::CPU)

@@ -57,6 +57,11 @@ pub enum VkError {
     NoValidationLayer,
     #[error("the device lacks {0}, which vkcurves needs")]
     MissingFeature(&'static str),
+    #[error(
+        "{elements} texels in one texel buffer, more than this device's \
+         maxTexelBufferElements ({limit}): use fewer curves, points or samples at a time"
+    )]
+    TexelBufferTooLarge { elements: u64, limit: u64 },
     #[error("device memory: {0}")]
     Allocation(#[from] gpu_allocator::AllocationError),
 }

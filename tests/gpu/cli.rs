@@ -469,6 +469,22 @@ fn render_many_scenes_to_a_directory() {
     ]);
     assert_eq!(o.status.code(), Some(1));
     assert!(stderr(&o).contains("--out-dir"), "{}", stderr(&o));
+    // Two scenes named alike would write one PNG twice: refused before any work.
+    let other = dir.path().join("sub");
+    std::fs::create_dir(&other).unwrap();
+    std::fs::copy("examples/hermite.toml", other.join("hermite.toml")).unwrap();
+    let again = dir.path().join("again");
+    std::fs::create_dir(&again).unwrap();
+    let o = vkcurves(&[
+        "render",
+        "examples/hermite.toml",
+        other.join("hermite.toml").to_str().unwrap(),
+        "--out-dir",
+        again.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("also renders to"), "{}", stderr(&o));
+    assert_eq!(std::fs::read_dir(&again).unwrap().count(), 0);
 }
 
 /// Outputs never replace an input; stdout failures are errors, not panics, and a reader that

@@ -405,3 +405,23 @@ fn compute_and_vertex_stages_agree() {
         .unwrap();
     assert!(!compare(&fixed, &bug, threshold).unwrap().matches());
 }
+
+/// A scene built in code without curves (files must have one) draws its background, on both
+/// rasterizers, validation-clean.
+#[test]
+fn empty_scene_draws_the_background() {
+    let g = gpu();
+    let mut s = scene("[canvas]\nwidth = 20\nheight = 10\nbackground = \"#336699\"\n[[curve]]\nkind = \"line\"\npoints = [[0, 0], [1, 1]]\n");
+    s.curves.clear();
+    for msaa in [1, 4] {
+        let o = RenderOptions {
+            msaa,
+            ..RenderOptions::default()
+        };
+        let img = g.renderer.render(&s, &o).unwrap();
+        assert!(
+            img.pixels().all(|p| p.0 == [0x33, 0x66, 0x99, 255]),
+            "msaa {msaa}"
+        );
+    }
+}
