@@ -651,6 +651,52 @@ samples = 9
         assert!(e.starts_with("f.toml:3:18:"), "{e}");
     }
 
+    /// Mutated scenes (bytes flipped, deleted, duplicated, truncated; from every example)
+    /// never panic, and every error is one bounded line naming the file.
+    #[test]
+    fn mutated_scenes_give_one_line_errors() {
+        let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/examples");
+        let mut texts: Vec<String> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+            .map(|p| std::fs::read_to_string(p).unwrap())
+            .collect();
+        texts.sort();
+        let mut rng = crate::cpu::testing::Rng::new(77);
+        let alphabet = b"[]{}=,.\"#-+0123456789eEaz \n_";
+        let (mut ok, mut errors) = (0, 0);
+        for round in 0..3000 {
+            let mut bytes = texts[round % texts.len()].clone().into_bytes();
+            for _ in 0..1 + rng.next_u64() % 4 {
+                let at = (rng.next_u64() as usize) % bytes.len().max(1);
+                match rng.next_u64() % 4 {
+                    0 => bytes[at] = alphabet[(rng.next_u64() as usize) % alphabet.len()],
+                    1 => {
+                        bytes.remove(at);
+                    }
+                    2 => bytes.insert(at, alphabet[(rng.next_u64() as usize) % alphabet.len()]),
+                    _ => bytes.truncate(at),
+                }
+                if bytes.is_empty() {
+                    bytes.push(b'\n');
+                }
+            }
+            let text = String::from_utf8_lossy(&bytes);
+            match Scene::parse(&text, "m.toml") {
+                Ok(_) => ok += 1,
+                Err(e) => {
+                    let e = e.to_string();
+                    assert!(!e.contains('\n') && e.starts_with("m.toml"), "{e:?}");
+                    assert!(e.chars().count() < 320, "{e}");
+                    errors += 1;
+                }
+            }
+        }
+        // Both outcomes occur: the mutations are neither all harmless nor all fatal.
+        assert!(ok > 100 && errors > 1000, "{ok} parsed, {errors} errors");
+    }
+
     #[test]
     fn colors_need_hex_digits() {
         assert_eq!(parse_color("#ff8000"), Some([1.0, 128.0 / 255.0, 0.0, 1.0]));
