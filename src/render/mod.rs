@@ -1,0 +1,308 @@
+//! The stroke renderer: every curve of a [`Scene`] evaluated (in a compute pass by default,
+//! or in the vertex stage) and stroked as the union of capsules between its samples, read
+//! back as an [`RgbaImage`]. Two rasterizers:
+//!
+//! * tiles (the default: analytic coverage, samples from the compute pass): the CPU bins
+//!   segments into 8x8-pixel tiles ([`crate::tiles`]) and `glsl/raster.comp` strokes every
+//!   pixel on the compute cores, compositing each curve once with the largest coverage of
+//!   its capsules;
+//! * quads (MSAA, the vertex-stage path, and tile lists too large): `glsl/stroke.vert` expands
+//!   a quad per segment and `glsl/stroke.frag` covers it, with dynamic rendering; a depth
+//!   value per curve makes each curve cover a pixel once.
+
+mod draw_list;
+mod quads;
+mod tile_raster;
+
+pub use draw_list::DrawList;
+
+use crate::eval::{EvalKernel, MAX_SAMPLES};
+use crate::scene::{Color, Scene, MAX_CANVAS};
+use crate::shaders::Variant;
+use crate::vk::pipeline::Pipeline;
+use crate::vk::{conv, Buffer, Context, VkError};
+use ash::vk;
+use image::RgbaImage;
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex};
+use thiserror::Error;
+
+/// Most pixels one image may have (64 Mpx: 1 GiB of 4x MSAA color).
+pub const MAX_PIXELS: u64 = 1 << 26;
+/// Largest `--scale`.
+pub const MAX_SCALE: f32 = 16.0;
+
+const COLOR_FORMAT: vk::Format = vk::Format::R8G8B8A8_UNORM;
+
+#[derive(Debug, Error)]
+pub enum RenderError {
+    #[error(
+        "the image would be {width}x{height} pixels; the limit is {limit} pixels a side \
+         (the device's maxImageDimension2D, at most {MAX_CANVAS}) and {MAX_PIXELS} pixels in all"
+    )]
+    TooLarge { width: u64, height: u64, limit: u32 },
+    #[error("--scale must be above 0 and at most {MAX_SCALE}, got {0}")]
+    Scale(f32),
+    #[error("MSAA {requested}x is not supported here; this device offers {supported:?}")]
+    Msaa { requested: u32, supported: Vec<u32> },
+    #[error(
+        "the scene needs {samples} samples (with overlays), more than this device's {limit} \
+         for one image: use fewer samples or a larger tolerance"
+    )]
+    TooManySamples { samples: u64, limit: u64 },
+    #[error("the scene draws {0} curves (with overlays); the limit is {MAX_DRAWN_CURVES}")]
+    TooManyCurves(usize),
+    #[error("drawn curve {curve}: sample count must be 1 to {MAX_SAMPLES}, got {got}")]
+    SampleCount { curve: usize, got: u32 },
+    #[error(transparent)]
+    Vulkan(#[from] VkError),
+}
+
+/// Most curves (overlays included) one image may draw: curve i gets the depth
+/// `1 - (i + 1) 2^-16`, with 256 steps of 2^-24 below it for its coverage levels
+/// (`glsl/stroke.frag`): exact in D32; in D24 (devices without D32 depth attachments) a
+/// curve's top levels may round onto its successor's depth near 0.5.
+pub const MAX_DRAWN_CURVES: usize = (1 << 16) - 2;
+
+/// Where curve samples are evaluated.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum EvalStage {
+    /// In a compute pass (`eval.comp`) on every core; the vertex shader only expands them.
+    #[default]
+    Compute,
+    /// In the vertex shader, as the book does: one draw per curve. Slower on lavapipe, whose
+    /// vertex stage runs on one thread; kept to show the curve library in a vertex shader.
+    Vertex,
+}
+
+/// How to render.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RenderOptions {
+    /// 1: analytic coverage at one sample per pixel (the default: fast, 256 levels of
+    /// anti-aliasing), by the tile rasterizer with [`EvalStage::Compute`]; with
+    /// [`EvalStage::Vertex`] by quads, where scenes with translucent strokes are drawn with
+    /// 4x MSAA instead (see [`Renderer::render`]). 2 or more: MSAA with exact coverage at
+    /// every sample (lavapipe offers 4).
+    pub msaa: u32,
+    /// Multiplies the canvas size and every stroke width.
+    pub scale: f32,
+    /// Draw every curve's control polygon (as a curve's `show_control = true` does).
+    pub control_polygon: bool,
+    /// Shader variant ([`Variant::BookFractBug`] draws splines with the book's bug).
+    pub variant: Variant,
+    /// Where samples are evaluated.
+    pub eval_stage: EvalStage,
+}
+
+impl Default for RenderOptions {
+    fn default() -> Self {
+        RenderOptions {
+            msaa: 1,
+            scale: 1.0,
+            control_polygon: false,
+            variant: Variant::Fixed,
+            eval_stage: EvalStage::Compute,
+        }
+    }
+}
+
+/// Image size for a canvas at `scale`, checked against the limits.
+pub fn output_size(scene: &Scene, scale: f32, side_limit: u32) -> Result<(u32, u32), RenderError> {
+    if !(scale > 0.0 && scale <= MAX_SCALE) {
+        return Err(RenderError::Scale(scale));
+    }
+    let w = (f64::from(scene.canvas.width) * f64::from(scale))
+        .round()
+        .max(1.0) as u64;
+    let h = (f64::from(scene.canvas.height) * f64::from(scale))
+        .round()
+        .max(1.0) as u64;
+    let limit = side_limit.min(MAX_CANVAS);
+    if w > u64::from(limit) || h > u64::from(limit) || w * h > MAX_PIXELS {
+        return Err(RenderError::TooLarge {
+            width: w,
+            height: h,
+            limit,
+        });
+    }
+    Ok((w as u32, h as u32))
+}
+
+/// Renders scenes; keeps its pipelines for reuse.
+pub struct Renderer<'c> {
+    ctx: &'c Context,
+    depth_format: vk::Format,
+    /// Made at first use of the quad path (1.5 MiB).
+    quad_indices: std::sync::OnceLock<Buffer<'c>>,
+    pipelines: Mutex<HashMap<(u32, Variant, EvalStage), Arc<Pipeline<'c>>>>,
+    kernels: [EvalKernel<'c>; 2],
+    raster: std::sync::OnceLock<Pipeline<'c>>,
+}
+
+fn variant_index(v: Variant) -> usize {
+    match v {
+        Variant::Fixed => 0,
+        Variant::BookFractBug => 1,
+    }
+}
+
+impl<'c> Renderer<'c> {
+    pub fn new(ctx: &'c Context) -> Result<Self, VkError> {
+        if !ctx.sample_rate_shading() {
+            return Err(VkError::MissingFeature("sampleRateShading"));
+        }
+        // Every Vulkan device supports one of these as a depth attachment. Depth-only
+        // formats, so DEPTH_STENCIL_ATTACHMENT_OPTIMAL serves without
+        // separateDepthStencilLayouts.
+        let depth_format = [vk::Format::D32_SFLOAT, vk::Format::X8_D24_UNORM_PACK32]
+            .into_iter()
+            .find(|&f| {
+                ctx.optimal_tiling_supports(f, vk::FormatFeatureFlags::DEPTH_STENCIL_ATTACHMENT)
+            })
+            .ok_or(VkError::MissingFeature("a depth attachment format"))?;
+        Ok(Renderer {
+            ctx,
+            depth_format,
+            quad_indices: std::sync::OnceLock::new(),
+            pipelines: Mutex::new(HashMap::new()),
+            kernels: [
+                EvalKernel::new(ctx, Variant::Fixed),
+                EvalKernel::new(ctx, Variant::BookFractBug),
+            ],
+            raster: std::sync::OnceLock::new(),
+        })
+    }
+
+    /// Sample counts usable for both color and depth; 1 is analytic coverage.
+    pub fn supported_msaa(&self) -> Vec<u32> {
+        let l = self.ctx.limits();
+        conv::sample_counts(l.framebuffer_color_sample_counts & l.framebuffer_depth_sample_counts)
+    }
+
+    /// Renders `scene` to an image of the canvas size times `options.scale`.
+    pub fn render(&self, scene: &Scene, options: &RenderOptions) -> Result<RgbaImage, RenderError> {
+        let supported = self.supported_msaa();
+        if !supported.contains(&options.msaa) {
+            return Err(RenderError::Msaa {
+                requested: options.msaa,
+                supported,
+            });
+        }
+        let (width, height) = output_size(
+            scene,
+            options.scale,
+            self.ctx.limits().max_image_dimension2_d,
+        )?;
+        let list = DrawList::for_scene(scene, options);
+        if list.packed.descs.len() > MAX_DRAWN_CURVES {
+            return Err(RenderError::TooManyCurves(list.packed.descs.len()));
+        }
+        // Scenes from files are checked when parsed; ones built in code may not be.
+        if let Some((curve, d)) = list
+            .packed
+            .descs
+            .iter()
+            .enumerate()
+            .find(|(_, d)| d.sample_count == 0 || d.sample_count > MAX_SAMPLES)
+        {
+            return Err(RenderError::SampleCount {
+                curve,
+                got: d.sample_count,
+            });
+        }
+        let limit = u64::from(self.ctx.limits().max_storage_buffer_range / 16)
+            .min(u64::from(self.ctx.limits().max_texel_buffer_elements));
+        if list.packed.total_samples > limit {
+            return Err(RenderError::TooManySamples {
+                samples: list.packed.total_samples,
+                limit,
+            });
+        }
+        // Analytic coverage with samples from the compute pass: the tile rasterizer, exact
+        // for translucent strokes too (unless its lists would be too large).
+        if options.msaa == 1 && options.eval_stage == EvalStage::Compute {
+            if let Some(image) = self.draw_tiles(scene, &list, width, height, options)? {
+                return Ok(image);
+            }
+        }
+        // Quads through the fixed-function rasterizer. With analytic coverage there, an
+        // opaque curve raises a pixel's coverage with a later capsule (glsl/stroke.frag); a
+        // translucent curve cannot blend twice, and would keep the first capsule's partial
+        // coverage, which leaves light spots where segments are much shorter than the stroke
+        // is wide. So such scenes use 4x MSAA, whose exact per-sample coverage needs no
+        // second blend.
+        let translucent = scene.curves.iter().any(|c| c.color[3] < 1.0);
+        let msaa = if options.msaa == 1 && translucent && supported.contains(&4) {
+            4
+        } else {
+            options.msaa
+        };
+        let options = &RenderOptions {
+            msaa,
+            ..options.clone()
+        };
+        let pipeline = self.pipeline(options.msaa, options.variant, options.eval_stage)?;
+        self.draw(&pipeline, scene, &list, width, height, options)
+    }
+}
+
+fn premultiplied(c: Color) -> [f32; 4] {
+    [c[0] * c[3], c[1] * c[3], c[2] * c[3], c[3]]
+}
+
+/// The image in a host-visible buffer of premultiplied RGBA8, with straight alpha for PNG.
+fn straight_image(buffer: &Buffer<'_>, width: u32, height: u32) -> RgbaImage {
+    let bytes = width as usize * height as usize * 4;
+    let mut rgba = buffer.mapped()[..bytes].to_vec();
+    unpremultiply(&mut rgba);
+    RgbaImage::from_raw(width, height, rgba).expect("buffer holds the whole image")
+}
+
+/// Straight alpha for PNG from the premultiplied pixels the renderer blends in.
+fn unpremultiply(rgba: &mut [u8]) {
+    for px in rgba.chunks_exact_mut(4) {
+        let a = u32::from(px[3]);
+        if a != 0 && a != 255 {
+            for c in &mut px[..3] {
+                *c = ((u32::from(*c) * 255 + a / 2) / a).min(255) as u8;
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn scene(text: &str) -> Scene {
+        Scene::parse(text, "t.toml").unwrap()
+    }
+
+    const CUBIC: &str = "[canvas]\nwidth = 100\nheight = 50\n[[curve]]\nkind = \"cubic\"\npoints = [[0,0],[1,1],[2,1],[3,0]]\nwidth = 3\nsamples = 10\n";
+
+    #[test]
+    fn sizes_and_limits() {
+        let s = scene(CUBIC);
+        assert_eq!(output_size(&s, 1.0, 16384).unwrap(), (100, 50));
+        assert_eq!(output_size(&s, 2.5, 16384).unwrap(), (250, 125));
+        assert!(matches!(
+            output_size(&s, 0.0, 16384),
+            Err(RenderError::Scale(_))
+        ));
+        assert!(matches!(
+            output_size(&s, f32::NAN, 16384),
+            Err(RenderError::Scale(_))
+        ));
+        assert!(matches!(
+            output_size(&s, 1.0, 64),
+            Err(RenderError::TooLarge { .. })
+        ));
+    }
+
+    #[test]
+    fn unpremultiply_pixels() {
+        let mut px = [64, 32, 0, 128, 10, 20, 30, 255, 0, 0, 0, 0];
+        unpremultiply(&mut px);
+        assert_eq!(px, [128, 64, 0, 128, 10, 20, 30, 255, 0, 0, 0, 0]);
+    }
+}

@@ -1,0 +1,313 @@
+//! The quad rasterizer: `glsl/stroke.vert` expands a quad per segment (samples from the
+//! compute pass, or evaluated in the vertex shader) and `glsl/stroke.frag` covers its capsule,
+//! analytically or per MSAA sample, through dynamic rendering. Each curve writes its own depth,
+//! so the depth test lets it cover a pixel (or sample) once; all curves go in one indexed draw.
+
+use super::{
+    premultiplied, straight_image, variant_index, DrawList, EvalStage, RenderError, RenderOptions,
+    Renderer, COLOR_FORMAT,
+};
+use crate::eval::{texel_views, KernelInputs, SHADER_WRITE};
+use crate::projection::ortho_vk;
+use crate::scene::Scene;
+use crate::shader_types::{eval_spec, stroke_spec, EvalPush, StrokePush};
+use crate::shaders::{self, Variant};
+use crate::vk::command::{submit_and_wait, Target, Transition, NONE};
+use crate::vk::pipeline::{BindingKind, GraphicsDesc, Interface, Pipeline, Resource};
+use crate::vk::{conv, Buffer, Image, VkError};
+use ash::vk;
+use gpu_allocator::MemoryLocation;
+use image::RgbaImage;
+use std::sync::Arc;
+
+/// Quads one indexed draw covers: the index buffer holds `6 * QUADS_PER_DRAW` indices
+/// (0 1 2 0 2 3, 4 5 6 4 6 7, ...), reused by every draw with a vertex offset.
+const QUADS_PER_DRAW: u32 = 1 << 16;
+
+impl<'c> Renderer<'c> {
+    pub(super) fn pipeline(
+        &self,
+        msaa: u32,
+        variant: Variant,
+        stage: EvalStage,
+    ) -> Result<Arc<Pipeline<'c>>, VkError> {
+        let key = (msaa, variant, stage);
+        if let Some(p) = self
+            .pipelines
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .get(&key)
+        {
+            return Ok(Arc::clone(p));
+        }
+        let p = Arc::new(self.create_pipeline(msaa, variant, stage)?);
+        let mut map = self.pipelines.lock().unwrap_or_else(|e| e.into_inner());
+        Ok(Arc::clone(map.entry(key).or_insert(p)))
+    }
+
+    fn create_pipeline(
+        &self,
+        msaa: u32,
+        variant: Variant,
+        stage: EvalStage,
+    ) -> Result<Pipeline<'c>, VkError> {
+        let blend = vk::PipelineColorBlendAttachmentState {
+            blend_enable: vk::TRUE,
+            src_color_blend_factor: vk::BlendFactor::ONE,
+            dst_color_blend_factor: vk::BlendFactor::ONE_MINUS_SRC_ALPHA,
+            color_blend_op: vk::BlendOp::ADD,
+            src_alpha_blend_factor: vk::BlendFactor::ONE,
+            dst_alpha_blend_factor: vk::BlendFactor::ONE_MINUS_SRC_ALPHA,
+            alpha_blend_op: vk::BlendOp::ADD,
+            color_write_mask: vk::ColorComponentFlags::RGBA,
+        };
+        Pipeline::graphics(
+            self.ctx,
+            &GraphicsDesc {
+                vertex: shaders::spirv("stroke.vert", variant),
+                fragment: shaders::spirv("stroke.frag", variant),
+                specialization: &[
+                    (
+                        stroke_spec::EVAL_IN_VERTEX,
+                        u32::from(stage == EvalStage::Vertex),
+                    ),
+                    (stroke_spec::ANALYTIC, u32::from(msaa == 1)),
+                ],
+                color_format: COLOR_FORMAT,
+                depth_format: Some(self.depth_format),
+                samples: conv::sample_count_flags(msaa).unwrap(),
+                sample_shading: msaa > 1,
+                depth_test: Some(vk::CompareOp::LESS),
+                blend,
+            },
+            &Interface {
+                bindings: &[BindingKind::UniformTexelBuffer; 3],
+                stages: vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT,
+                push_constant_size: std::mem::size_of::<StrokePush>() as u32,
+            },
+        )
+    }
+
+    fn quad_indices(&self) -> Result<&Buffer<'c>, VkError> {
+        if let Some(b) = self.quad_indices.get() {
+            return Ok(b);
+        }
+        let indices: Vec<u32> = (0..QUADS_PER_DRAW)
+            .flat_map(|q| [0, 1, 2, 0, 2, 3].map(|c| 4 * q + c))
+            .collect();
+        let b = Buffer::with_data(
+            self.ctx,
+            "quad indices",
+            vk::BufferUsageFlags::INDEX_BUFFER,
+            &indices,
+        )?;
+        let _ = self.quad_indices.set(b);
+        Ok(self.quad_indices.get().expect("set above"))
+    }
+
+    pub(super) fn draw(
+        &self,
+        pipeline: &Pipeline<'_>,
+        scene: &Scene,
+        list: &DrawList,
+        width: u32,
+        height: u32,
+        options: &RenderOptions,
+    ) -> Result<RgbaImage, RenderError> {
+        let ctx = self.ctx;
+        let msaa = options.msaa;
+        let extent = vk::Extent2D { width, height };
+        let samples = conv::sample_count_flags(msaa).unwrap();
+        let clip_from_world = ortho_vk(&scene.canvas.view).to_cols_array_2d();
+        let viewport = [width as f32, height as f32];
+
+        // Inputs of both stages, and (compute path) the samples eval.comp writes for the
+        // vertex stage: (pixel x, pixel y, depth, curve index).
+        let packed = &list.packed;
+        let kernel = &self.kernels[variant_index(options.variant)];
+        let inputs = KernelInputs::new(ctx, kernel, packed)?;
+        let views = texel_views(&inputs, packed)?;
+        let compute = options.eval_stage == EvalStage::Compute && !packed.descs.is_empty();
+        // The vertex-stage path binds a one-texel buffer here: it reads no samples.
+        let sample_bytes = if compute {
+            packed.total_samples * 16
+        } else {
+            16
+        };
+        let sample_buffer = Buffer::new(
+            ctx,
+            "stroke samples",
+            sample_bytes,
+            vk::BufferUsageFlags::STORAGE_BUFFER | vk::BufferUsageFlags::UNIFORM_TEXEL_BUFFER,
+            MemoryLocation::GpuOnly,
+        )?;
+        let sample_view =
+            sample_buffer.texel_view(vk::Format::R32G32B32A32_UINT, 0, sample_bytes)?;
+        let eval_set = if compute {
+            Some(kernel.bind(
+                &views,
+                &inputs,
+                eval_spec::OUTPUT_STROKE,
+                Resource::WholeStorage(&sample_buffer),
+            )?)
+        } else {
+            None
+        };
+        let set = pipeline.bind(&[
+            Resource::Texel(&views[0]),
+            Resource::Texel(&views[1]),
+            Resource::Texel(&sample_view),
+        ])?;
+
+        let color_aspect = vk::ImageAspectFlags::COLOR;
+        let resolved = Image::new(
+            ctx,
+            "resolved color",
+            extent,
+            COLOR_FORMAT,
+            vk::SampleCountFlags::TYPE_1,
+            vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC,
+            color_aspect,
+        )?;
+        let multisampled = if msaa > 1 {
+            Some(Image::new(
+                ctx,
+                "msaa color",
+                extent,
+                COLOR_FORMAT,
+                samples,
+                vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSIENT_ATTACHMENT,
+                color_aspect,
+            )?)
+        } else {
+            None
+        };
+        let depth = Image::new(
+            ctx,
+            "depth",
+            extent,
+            self.depth_format,
+            samples,
+            vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT
+                | vk::ImageUsageFlags::TRANSIENT_ATTACHMENT,
+            vk::ImageAspectFlags::DEPTH,
+        )?;
+        let quad_indices = self.quad_indices()?;
+        let bytes = u64::from(width) * u64::from(height) * 4;
+        let readback = Buffer::new(
+            ctx,
+            "image readback",
+            bytes,
+            vk::BufferUsageFlags::TRANSFER_DST,
+            MemoryLocation::GpuToCpu,
+        )?;
+        let bg = scene.canvas.background;
+        let clear = premultiplied(bg);
+        let push_base = StrokePush {
+            clip_from_world,
+            viewport,
+            curve: 0,
+            sample_total: packed.total_samples as u32,
+        };
+
+        let attach = (
+            vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT,
+            vk::AccessFlags2::COLOR_ATTACHMENT_WRITE,
+        );
+        let to_attachment = |image| Transition {
+            image,
+            old: vk::ImageLayout::UNDEFINED,
+            new: vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
+            src: NONE,
+            dst: attach,
+        };
+        let mut transitions: Vec<_> = [Some(&resolved), multisampled.as_ref()]
+            .into_iter()
+            .flatten()
+            .map(to_attachment)
+            .collect();
+        transitions.push(Transition {
+            image: &depth,
+            old: vk::ImageLayout::UNDEFINED,
+            new: vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL,
+            src: NONE,
+            dst: (
+                vk::PipelineStageFlags2::EARLY_FRAGMENT_TESTS
+                    | vk::PipelineStageFlags2::LATE_FRAGMENT_TESTS,
+                vk::AccessFlags2::DEPTH_STENCIL_ATTACHMENT_READ
+                    | vk::AccessFlags2::DEPTH_STENCIL_ATTACHMENT_WRITE,
+            ),
+        });
+        let target = Target {
+            color: multisampled.as_ref().unwrap_or(&resolved),
+            resolve: multisampled.as_ref().map(|_| &resolved),
+            depth: &depth,
+            clear,
+            extent,
+        };
+        submit_and_wait(ctx, |rec| {
+            if let Some(eval_set) = &eval_set {
+                kernel.record(
+                    rec,
+                    eval_set,
+                    &inputs,
+                    eval_spec::OUTPUT_STROKE,
+                    EvalPush {
+                        clip_from_world,
+                        viewport,
+                        ..EvalPush::default()
+                    },
+                );
+                rec.barrier(
+                    SHADER_WRITE,
+                    (
+                        vk::PipelineStageFlags2::VERTEX_SHADER,
+                        vk::AccessFlags2::SHADER_SAMPLED_READ,
+                    ),
+                );
+            }
+            rec.transitions(&transitions);
+            rec.begin_rendering(&target);
+            rec.bind(pipeline, &set);
+            rec.bind_index_buffer(quad_indices);
+            let draw_quads = |quads: u32| {
+                let mut done = 0;
+                while done < quads {
+                    let n = QUADS_PER_DRAW.min(quads - done);
+                    rec.draw_indexed(6 * n, (4 * done) as i32);
+                    done += n;
+                }
+            };
+            if compute {
+                // Every curve at once: a quad per sample (none after a curve's last).
+                rec.push_constants(pipeline, &push_base);
+                draw_quads(packed.total_samples as u32);
+            } else {
+                for (i, &quads) in list.quads.iter().enumerate() {
+                    rec.push_constants(
+                        pipeline,
+                        &StrokePush {
+                            curve: i as u32,
+                            ..push_base
+                        },
+                    );
+                    draw_quads(quads);
+                }
+            }
+            rec.end_rendering();
+            rec.transitions(&[Transition {
+                image: &resolved,
+                old: vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
+                new: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+                src: attach,
+                dst: (
+                    vk::PipelineStageFlags2::COPY,
+                    vk::AccessFlags2::TRANSFER_READ,
+                ),
+            }]);
+            rec.copy_image_to_buffer(&resolved, &readback, extent);
+            rec.transfer_to_host();
+        })?;
+        Ok(straight_image(&readback, width, height))
+    }
+}
