@@ -122,7 +122,7 @@ impl<'c> Renderer<'c> {
         let viewport = [width as f32, height as f32];
 
         // Inputs of both stages, and (compute path) the samples eval.comp writes for the
-        // vertex stage: (pixel x, pixel y, depth, curve index).
+        // vertex stage: (pixel x, pixel y, depth as float bits, curve index).
         let packed = &list.packed;
         let kernel = &self.kernels[variant_index(options.variant)];
         let inputs = KernelInputs::new(ctx, kernel, packed)?;
