@@ -383,12 +383,12 @@ fn eval(
             )
         })
         .collect();
-    let ctx;
+    let mut ctx: Option<Context> = None;
     let result = match backend {
         Backend::Cpu => evaluate_cpu(&batch, derivatives)?,
         Backend::Gpu => {
-            ctx = Context::new(options)?;
-            let r = GpuEvaluator::new(&ctx, Variant::Fixed)?.evaluate(&batch, derivatives)?;
+            let ctx = ctx.insert(Context::new(options)?);
+            let r = GpuEvaluator::new(ctx, Variant::Fixed)?.evaluate(&batch, derivatives)?;
             let messages = ctx.take_validation_messages();
             if !messages.is_empty() {
                 bail!("{} Vulkan validation message(s), see above", messages.len());
@@ -413,6 +413,19 @@ fn eval(
     }
     if let Some(f) = file {
         f.commit()?;
+    }
+    drop(result);
+    ctx.map_or(Ok(()), close)
+}
+
+/// Destroys the context; with validation on, objects still alive are an error.
+fn close(ctx: Context) -> Result<()> {
+    let leaks = ctx.close();
+    if !leaks.is_empty() {
+        bail!(
+            "{} Vulkan object(s) outlived the device (validation, see above)",
+            leaks.len()
+        );
     }
     Ok(())
 }
@@ -459,13 +472,41 @@ fn render(
         }
     }
     // With one scene, a bad -o fails before the context is made.
-    let mut first_out = if scenes.len() == 1 {
+    let first_out = if scenes.len() == 1 {
         Some(create_output(&target(&scenes[0]), scenes)?)
     } else {
         None
     };
     let ctx = Context::new(options)?;
-    let renderer = Renderer::new(&ctx)?;
+    let failed = render_all(
+        &ctx,
+        scenes,
+        &target,
+        first_out,
+        render_options,
+        compression,
+    )?;
+    close(ctx)?;
+    if failed > 0 {
+        eprintln!(
+            "vkcurves: {failed} of {} scenes failed; the others were written",
+            scenes.len()
+        );
+        return Ok(1);
+    }
+    Ok(0)
+}
+
+/// Renders each scene with one renderer; returns how many failed (each reported on stderr).
+fn render_all(
+    ctx: &Context,
+    scenes: &[PathBuf],
+    target: &dyn Fn(&Path) -> PathBuf,
+    mut first_out: Option<OutputFile>,
+    render_options: &RenderOptions,
+    compression: PngCompression,
+) -> Result<usize> {
+    let renderer = Renderer::new(ctx)?;
     let driver = ctx.info().driver_description();
     let mut failed = 0;
     for scene_path in scenes {
@@ -501,14 +542,7 @@ fn render(
             failed += 1;
         }
     }
-    if failed > 0 {
-        eprintln!(
-            "vkcurves: {failed} of {} scenes failed; the others were written",
-            scenes.len()
-        );
-        return Ok(1);
-    }
-    Ok(0)
+    Ok(failed)
 }
 
 fn info(options: &ContextOptions) -> Result<()> {

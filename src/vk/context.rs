@@ -86,6 +86,8 @@ pub struct Context {
     instance: ash::Instance,
     // Boxed so the messenger's user-data pointer stays valid; outlives the messenger.
     messages: Box<Messages>,
+    /// Set by [`Context::close`], so that Drop does not destroy twice.
+    closed: bool,
     _entry: ash::Entry,
 }
 
@@ -371,6 +373,7 @@ impl Context {
             debug,
             instance,
             messages,
+            closed: false,
             _entry: entry,
         })
     }
@@ -456,8 +459,20 @@ impl Context {
     }
 }
 
-impl Drop for Context {
-    fn drop(&mut self) {
+impl Context {
+    /// Destroys the context and returns the validation messages raised while doing so: the
+    /// layer reports every object still alive when the device is destroyed, so an empty list
+    /// means nothing leaked (with validation on; without it, always empty).
+    pub fn close(mut self) -> Vec<String> {
+        self.teardown();
+        self.messages.take()
+    }
+
+    fn teardown(&mut self) {
+        if self.closed {
+            return;
+        }
+        self.closed = true;
         // SAFETY: every resource borrowing the Context is gone (the borrow checker ensures it),
         // so after the device is idle nothing uses these objects. Order: allocator (frees its
         // memory blocks with the device), device, messenger, instance.
@@ -470,6 +485,12 @@ impl Drop for Context {
             }
             self.instance.destroy_instance(None);
         }
+    }
+}
+
+impl Drop for Context {
+    fn drop(&mut self) {
+        self.teardown();
     }
 }
 

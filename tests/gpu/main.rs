@@ -7,3 +7,4 @@ mod common;
 mod eval;
 mod golden;
 mod render;
+mod teardown;
