@@ -508,7 +508,8 @@ fn main() {
         .ok()
         .and_then(|s| s.parse().ok())
         .unwrap_or(9);
-    let ctx = Context::new(&ContextOptions::from_env()).expect("Vulkan context");
+    let ctx = Context::new(&ContextOptions::from_env().expect("VKCURVES_VALIDATION"))
+        .expect("Vulkan context");
     let cpus = std::thread::available_parallelism().map_or(0, |n| n.get());
     println!(
         "device: {}; {cpus} CPUs; medians of {rounds} alternating rounds",

@@ -33,7 +33,8 @@ points = [[1, 1], [2, 5], [6, 5], [7, 1]]   # 2, 3, 4, 5, 3k+1, or k+1 welds\n  
 velocities = []    # hermite: one dP/ds per weld\n  \
 color = \"#1f77b4\"\n  width = 4.0        # pixels\n  show_control = true\n\n\
 Environment:\n  VKCURVES_DEVICE      device index or name part (as `vkcurves info` lists)\n  \
-VKCURVES_VALIDATION  1 = enable the Khronos validation layer and report its messages\n  \
+VKCURVES_VALIDATION  1/true/yes = enable the Khronos validation layer, report its \
+messages (objects left at exit too) and fail on any\n  \
 VK_DRIVER_FILES      pick a Vulkan driver, e.g. /usr/share/vulkan/icd.d/lvp_icd.x86_64.json",
     after_help = "Examples:\n  vkcurves render examples/all-kinds.toml -o all-kinds.png\n  \
 vkcurves render examples/fig-4-16-spline.toml -o spline.png --control-polygon --scale 2\n  \
@@ -180,12 +181,12 @@ fn parse_budget(s: &str) -> Result<Budget, String> {
     Budget::parse(s).ok_or_else(|| format!("{s:?} is not a pixel count or a percentage like 0.1%"))
 }
 
-fn context_options(cli_device: Option<String>) -> ContextOptions {
-    let mut o = ContextOptions::from_env();
+fn context_options(cli_device: Option<String>) -> Result<ContextOptions> {
+    let mut o = ContextOptions::from_env()?;
     if cli_device.is_some() {
         o.device = cli_device;
     }
-    o
+    Ok(o)
 }
 
 fn main() {
@@ -245,7 +246,7 @@ fn say(text: std::fmt::Arguments<'_>) -> Result<()> {
 }
 
 fn run(cli: Cli) -> Result<i32> {
-    let options = context_options(cli.device);
+    let options = context_options(cli.device)?;
     let done = |r: Result<()>| r.map(|()| 0);
     match cli.command {
         Command::Eval {

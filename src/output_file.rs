@@ -53,7 +53,17 @@ impl OutputFile {
             path: shown(),
             source: std::io::Error::new(std::io::ErrorKind::InvalidInput, "not a file path"),
         })?;
-        let prefix = format!(".{}.", name.to_string_lossy());
+        // The temporary name must fit NAME_MAX (255 bytes) too: keep at most 200 bytes of the
+        // target's name in it.
+        let mut stem = name.to_string_lossy().into_owned();
+        if stem.len() > 200 {
+            let mut cut = 200;
+            while !stem.is_char_boundary(cut) {
+                cut -= 1;
+            }
+            stem.truncate(cut);
+        }
+        let prefix = format!(".{stem}.");
         let mut builder = tempfile::Builder::new();
         builder.prefix(&prefix).suffix(".tmp");
         // A new file gets 0666 less the umask, as a plain create would (tempfile's default is
@@ -117,6 +127,12 @@ mod tests {
             Err(OutputError::IsDirectory(_))
         ));
         assert!(OutputFile::create(&dir.path().join("missing/x.txt")).is_err());
+        // A name of 255 bytes (NAME_MAX) works: the temporary name is shortened.
+        let long = dir.path().join("n".repeat(251) + ".png");
+        let mut f = OutputFile::create(&long).unwrap();
+        f.file().write_all(b"x").unwrap();
+        f.commit().unwrap();
+        std::fs::remove_file(&long).unwrap();
         // A new file gets the permissions a plain create gives here (0666 less the umask).
         #[cfg(unix)]
         {

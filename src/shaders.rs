@@ -40,15 +40,32 @@ mod tests {
 
     #[test]
     fn every_stage_in_every_variant() {
-        for name in ["eval.comp"] {
+        // Every stage file under glsl/, found on disk, is in the table in both variants.
+        let root = concat!(env!("CARGO_MANIFEST_DIR"), "/glsl");
+        let mut stages: Vec<String> = std::fs::read_dir(root)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().into_string().unwrap())
+            .filter(|n| n.ends_with(".comp") || n.ends_with(".vert") || n.ends_with(".frag"))
+            .collect();
+        stages.sort();
+        assert_eq!(
+            stages,
+            ["eval.comp", "raster.comp", "stroke.frag", "stroke.vert"]
+        );
+        for name in &stages {
             for v in [Variant::Fixed, Variant::BookFractBug] {
                 let words = spirv(name, v);
-                assert_eq!(words[0], 0x0723_0203, "SPIR-V magic");
+                assert_eq!(words[0], 0x0723_0203, "{name}: SPIR-V magic");
             }
         }
-        assert_ne!(
-            spirv("eval.comp", Variant::Fixed),
-            spirv("eval.comp", Variant::BookFractBug)
-        );
+        assert_eq!(SHADERS.len(), 2 * stages.len());
+        // The bug variant differs where the spline code is compiled in.
+        for name in ["eval.comp", "stroke.vert"] {
+            assert_ne!(
+                spirv(name, Variant::Fixed),
+                spirv(name, Variant::BookFractBug),
+                "{name}"
+            );
+        }
     }
 }

@@ -32,6 +32,7 @@ impl<'c> Buffer<'c> {
         let device = ctx.device();
         // SAFETY: valid create info; the buffer is destroyed in Drop or on the error path below.
         let raw = unsafe { device.create_buffer(&info, None) }.check("vkCreateBuffer")?;
+        ctx.set_name(raw, name);
         let requirements = unsafe { device.get_buffer_memory_requirements(raw) };
         let allocation = ctx.allocator().allocate(&AllocationCreateDesc {
             name,

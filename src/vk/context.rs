@@ -26,14 +26,21 @@ pub struct ContextOptions {
 }
 
 impl ContextOptions {
-    /// `VKCURVES_VALIDATION=1` and `VKCURVES_DEVICE`.
-    pub fn from_env() -> ContextOptions {
-        ContextOptions {
-            validation: std::env::var("VKCURVES_VALIDATION").is_ok_and(|v| v == "1"),
+    /// `VKCURVES_VALIDATION` (`1`, `true` or `yes` turn it on; unset, empty, `0`, `false` or
+    /// `no` leave it off; anything else is an error rather than silently off) and
+    /// `VKCURVES_DEVICE`.
+    pub fn from_env() -> Result<ContextOptions, VkError> {
+        let value = std::env::var("VKCURVES_VALIDATION").unwrap_or_default();
+        let validation = conv::parse_switch(&value).ok_or(VkError::BadSwitch {
+            var: "VKCURVES_VALIDATION",
+            value,
+        })?;
+        Ok(ContextOptions {
+            validation,
             device: std::env::var("VKCURVES_DEVICE")
                 .ok()
                 .filter(|s| !s.is_empty()),
-        }
+        })
     }
 }
 
@@ -83,6 +90,8 @@ pub struct Context {
     info: DeviceInfo,
     sample_rate_shading: bool,
     debug: Option<(ash::ext::debug_utils::Instance, vk::DebugUtilsMessengerEXT)>,
+    /// Names objects for validation messages (with validation on).
+    names: Option<ash::ext::debug_utils::Device>,
     instance: ash::Instance,
     // Boxed so the messenger's user-data pointer stays valid; outlives the messenger.
     messages: Box<Messages>,
@@ -360,6 +369,9 @@ impl Context {
             }
         };
         let debug = partial.debug.take();
+        let names = debug
+            .as_ref()
+            .map(|_| ash::ext::debug_utils::Device::new(&instance, &device));
         partial.instance = None;
         drop(partial);
         Ok(Context {
@@ -370,6 +382,7 @@ impl Context {
             physical,
             info,
             sample_rate_shading,
+            names,
             debug,
             instance,
             messages,
@@ -446,6 +459,20 @@ impl Context {
         props.memory_types[..props.memory_type_count as usize]
             .iter()
             .any(|t| t.property_flags.contains(wanted))
+    }
+
+    /// Gives `handle` a debug name, so validation messages say which buffer or image they
+    /// are about. Does nothing without validation (debug utils are enabled only then).
+    pub(crate) fn set_name<H: vk::Handle>(&self, handle: H, name: &str) {
+        let Some(names) = &self.names else { return };
+        let Ok(name) = std::ffi::CString::new(name) else {
+            return;
+        };
+        let info = vk::DebugUtilsObjectNameInfoEXT::default()
+            .object_handle(handle)
+            .object_name(&name);
+        // SAFETY: a live object of this device; naming is advisory, so a failure is ignored.
+        let _ = unsafe { names.set_debug_utils_object_name(&info) };
     }
 
     /// Whether the validation layer is on.

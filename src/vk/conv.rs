@@ -45,6 +45,15 @@ pub fn sample_count_flags(samples: u32) -> Option<vk::SampleCountFlags> {
     })
 }
 
+/// An on/off environment value: `1`/`true`/`yes` on; empty, `0`/`false`/`no` off (any case).
+pub fn parse_switch(value: &str) -> Option<bool> {
+    match value.trim().to_ascii_lowercase().as_str() {
+        "1" | "true" | "yes" | "on" => Some(true),
+        "" | "0" | "false" | "no" | "off" => Some(false),
+        _ => None,
+    }
+}
+
 /// Bytes per texel of the formats vkcurves reads as texel buffers.
 pub fn texel_bytes(format: vk::Format) -> Option<u64> {
     Some(match format {
@@ -78,6 +87,10 @@ mod tests {
         let f = vk::SampleCountFlags::TYPE_1 | vk::SampleCountFlags::TYPE_4;
         assert_eq!(sample_counts(f), vec![1, 4]);
         assert_eq!(texel_bytes(vk::Format::R32G32_UINT), Some(8));
+        assert_eq!(parse_switch("Yes"), Some(true));
+        assert_eq!(parse_switch(""), Some(false));
+        assert_eq!(parse_switch("0"), Some(false));
+        assert_eq!(parse_switch("maybe"), None);
         assert_eq!(texel_bytes(vk::Format::R8G8B8A8_UNORM), None);
         assert!(
             device_type_rank(vk::PhysicalDeviceType::DISCRETE_GPU)

@@ -42,6 +42,7 @@ impl<'c> Image<'c> {
             .initial_layout(vk::ImageLayout::UNDEFINED);
         // SAFETY: valid create info; destroyed in Drop (null handles ignored).
         let raw = unsafe { device.create_image(&info, None) }.check("vkCreateImage")?;
+        ctx.set_name(raw, name);
         let mut image = Image {
             ctx,
             raw,

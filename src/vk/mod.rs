@@ -55,6 +55,8 @@ pub enum VkError {
          installed: apt-get install -y vulkan-validationlayers"
     )]
     NoValidationLayer,
+    #[error("{var}={value:?}: use 1, true or yes to turn it on, 0, false or no for off")]
+    BadSwitch { var: &'static str, value: String },
     #[error("the device lacks {0}, which vkcurves needs")]
     MissingFeature(&'static str),
     #[error(

@@ -59,7 +59,10 @@ fn close_reports_no_leaks_and_catches_one() {
     std::mem::forget(leaked);
     let reports = ctx.close();
     assert!(
-        reports.iter().any(|m| m.contains("VkBuffer")),
+        // Named: the message says which buffer.
+        reports
+            .iter()
+            .any(|m| m.contains("VkBuffer") && m.contains("deliberately leaked")),
         "the leak was not reported: {reports:#?}"
     );
 }
