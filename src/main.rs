@@ -40,7 +40,9 @@ VK_DRIVER_FILES      pick a Vulkan driver, e.g. /usr/share/vulkan/icd.d/lvp_icd.
 vkcurves render examples/fig-4-16-spline.toml -o spline.png --control-polygon --scale 2\n  \
 vkcurves eval examples/fig-4-15-cubic.toml --samples 5\n  \
 vkcurves eval examples/all-kinds.toml --backend cpu --derivatives\n  \
-vkcurves compare tests/golden/fig-4-15-cubic.png out.png --diff diff.png\n  vkcurves info"
+vkcurves compare tests/golden/fig-4-15-cubic.png out.png --diff diff.png\n  vkcurves info\n\n\
+Exit codes: 0 success; 1 error (or any of several scenes failed); compare: 0 match, \
+1 mismatch, 2 error; 2 for usage errors. A closed stdout pipe ends quietly."
 )]
 struct Cli {
     /// Vulkan device: index or part of its name (overrides VKCURVES_DEVICE).
@@ -190,6 +192,11 @@ fn context_options(cli_device: Option<String>) -> Result<ContextOptions> {
 }
 
 fn main() {
+    // Ctrl-C or SIGTERM mid-write: remove the unfinished temporary files, exit 130.
+    let _ = ctrlc::set_handler(|| {
+        vkcurves::output_file::remove_unfinished();
+        std::process::exit(130);
+    });
     let cli = Cli::parse();
     // `compare` has its own exit codes: 1 is a mismatch, so its errors exit with 2.
     let error_code = if matches!(cli.command, Command::Compare { .. }) {

@@ -29,8 +29,34 @@ fn io(path: &Path) -> impl FnOnce(std::io::Error) -> OutputError + '_ {
 
 /// A file being written; [`OutputFile::commit`] puts it in place.
 pub struct OutputFile {
-    tmp: tempfile::NamedTempFile,
+    /// Taken by [`OutputFile::commit`].
+    tmp: Option<tempfile::NamedTempFile>,
     path: PathBuf,
+}
+
+/// Temporary files of live [`OutputFile`]s, for [`remove_unfinished`].
+static UNFINISHED: std::sync::Mutex<Vec<PathBuf>> = std::sync::Mutex::new(Vec::new());
+
+fn unfinished() -> std::sync::MutexGuard<'static, Vec<PathBuf>> {
+    UNFINISHED.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+/// Deletes the temporary files of every output still being written: for a program's
+/// Ctrl-C/SIGTERM handler, which ends the process before the files' destructors could run.
+pub fn remove_unfinished() {
+    for path in unfinished().drain(..) {
+        let _ = std::fs::remove_file(path);
+    }
+}
+
+impl Drop for OutputFile {
+    fn drop(&mut self) {
+        // Not committed: tempfile removes the file; forget it here.
+        if let Some(tmp) = &self.tmp {
+            let tmp = tmp.path();
+            unfinished().retain(|p| p != tmp);
+        }
+    }
 }
 
 impl OutputFile {
@@ -77,8 +103,9 @@ impl OutputFile {
         if let Some(p) = existing_mode {
             tmp.as_file().set_permissions(p).map_err(io(path))?;
         }
+        unfinished().push(tmp.path().to_path_buf());
         Ok(OutputFile {
-            tmp,
+            tmp: Some(tmp),
             path: path.to_path_buf(),
         })
     }
@@ -89,16 +116,23 @@ impl OutputFile {
 
     /// The temporary file, for writing.
     pub fn file(&mut self) -> &mut std::fs::File {
-        self.tmp.as_file_mut()
+        self.tmp.as_mut().expect("not committed").as_file_mut()
     }
 
     /// Flushes to disk and renames over the target.
     pub fn commit(mut self) -> Result<(), OutputError> {
         let path = self.path.clone();
-        self.tmp.as_file_mut().flush().map_err(io(&path))?;
-        self.tmp.as_file().sync_all().map_err(io(&path))?;
-        self.tmp.persist(&path).map_err(|e| io(&path)(e.error))?;
-        Ok(())
+        let mut tmp = self.tmp.take().expect("not committed");
+        let tmp_path = tmp.path().to_path_buf();
+        let result = tmp
+            .as_file_mut()
+            .flush()
+            .and_then(|()| tmp.as_file().sync_all())
+            .map_err(io(&path))
+            .and_then(|()| tmp.persist(&path).map(drop).map_err(|e| io(&path)(e.error)));
+        // Listed until here, so a signal before the rename removes the file.
+        unfinished().retain(|p| p != &tmp_path);
+        result
     }
 }
 

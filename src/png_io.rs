@@ -111,14 +111,22 @@ pub fn encode_png(
 /// Reads a PNG as RGBA8 and its tEXt chunks.
 pub fn read_png(path: &Path) -> Result<(RgbaImage, Vec<(String, String)>), PngError> {
     let bytes = std::fs::read(path).map_err(io(path))?;
+    decode_png(&bytes, path)
+}
+
+/// Decodes PNG bytes (read from `path`, which errors name) as RGBA8 and its tEXt chunks.
+pub fn decode_png(
+    bytes: &[u8],
+    path: &Path,
+) -> Result<(RgbaImage, Vec<(String, String)>), PngError> {
     let decode = |m: String| PngError::Decode {
         path: path.display().to_string(),
         message: m,
     };
-    let image = image::load_from_memory_with_format(&bytes, image::ImageFormat::Png)
+    let image = image::load_from_memory_with_format(bytes, image::ImageFormat::Png)
         .map_err(|e| decode(e.to_string()))?
         .to_rgba8();
-    let decoder = png::Decoder::new(std::io::Cursor::new(&bytes));
+    let decoder = png::Decoder::new(std::io::Cursor::new(bytes));
     let reader = decoder.read_info().map_err(|e| decode(e.to_string()))?;
     let text = reader
         .info()
@@ -132,6 +140,35 @@ pub fn read_png(path: &Path) -> Result<(RgbaImage, Vec<(String, String)>), PngEr
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Mutated reference PNGs (bytes flipped, cut, inserted) decode or fail with an error;
+    /// they never panic.
+    #[test]
+    fn mutated_pngs_never_panic() {
+        let path = Path::new(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/tests/golden/kind-line.png"
+        ));
+        let original = std::fs::read(path).unwrap();
+        let mut rng = crate::cpu::testing::Rng::new(5);
+        let (mut ok, mut errors) = (0, 0);
+        for _ in 0..1500 {
+            let mut bytes = original.clone();
+            for _ in 0..1 + rng.next_u64() % 3 {
+                let at = (rng.next_u64() as usize) % bytes.len();
+                match rng.next_u64() % 3 {
+                    0 => bytes[at] ^= 1 << (rng.next_u64() % 8),
+                    1 => bytes.truncate(at.max(1)),
+                    _ => bytes.insert(at, rng.next_u64() as u8),
+                }
+            }
+            match decode_png(&bytes, path) {
+                Ok(_) => ok += 1,
+                Err(_) => errors += 1,
+            }
+        }
+        assert!(errors > 500, "{ok} decoded, {errors} errors");
+    }
 
     #[test]
     fn atomic_write_round_trip_and_failure_leaves_nothing() {

@@ -385,6 +385,25 @@ impl Scene {
                         "view is empty: left/right, bottom/top and near/far must differ".into(),
                     ));
                 }
+                // A view so thin that 1/extent overflows f32 maps everything to infinity.
+                let extents = [
+                    view.right - view.left,
+                    view.top - view.bottom,
+                    view.far - view.near,
+                ];
+                if extents
+                    .iter()
+                    .any(|e| !(1.0 / e).is_finite() || !e.is_finite())
+                {
+                    return Err(cx.err(
+                        Some(span),
+                        None,
+                        format!(
+                            "view extents {extents:?} are too small (or large) for f32: \
+                             nothing could be drawn"
+                        ),
+                    ));
+                }
                 view
             }
         };
@@ -437,9 +456,14 @@ impl Scene {
                             "{what} {j} has a coordinate beyond f32 range ({bad})"
                         ));
                     }
-                    to_vec4(c, w).ok_or_else(|| {
+                    let v = to_vec4(c, w).ok_or_else(|| {
                         format!("{what} {j} has {} components; give 2, 3 or 4", c.len())
-                    })
+                    })?;
+                    // A point at w = 0 is at infinity: it would draw nothing, silently.
+                    if what == "point" && v.w == 0.0 {
+                        return Err(format!("point {j} has w = 0 (a point at infinity)"));
+                    }
+                    Ok(v)
                 })
                 .collect::<Result<Vec<_>, _>>()
                 .map_err(|m| cx.err(Some(list.span()), here, m))
@@ -472,7 +496,8 @@ impl Scene {
             None => 2.0,
             Some(w) => {
                 let v = *w.get_ref();
-                if !(v > 0.0 && v <= f64::from(MAX_STROKE_WIDTH)) {
+                // Checked as f32 too: 1e-300 is above 0 but rounds to a stroke of nothing.
+                if !(v > 0.0 && v <= f64::from(MAX_STROKE_WIDTH) && (v as f32) > 0.0) {
                     return Err(cx.err(
                         Some(w.span()),
                         here,
@@ -746,6 +771,15 @@ samples = 9
         );
         let e = error(&GOOD.replace("width = 4.0", "width = 0.0"));
         assert!(e.contains("curve 0: width must be above 0"), "{e}");
+        let e = error(&GOOD.replace("width = 4.0", "width = 1e-300"));
+        assert!(e.contains("curve 0: width must be above 0"), "{e}");
+        let e = error(&GOOD.replace("right = 8.0", "right = 1e-45"));
+        assert!(e.contains("too small"), "{e}");
+        let e = error(&GOOD.replace(
+            "[[1, 1], [2, 5], [6, 5], [7, 1]]",
+            "[[1, 1, 0, 0], [2, 5], [6, 5], [7, 1]]",
+        ));
+        assert!(e.contains("curve 0: point 0 has w = 0"), "{e}");
         let e = error(&GOOD.replace("samples = 9", "samples = 0"));
         assert!(e.contains("curve 1: samples must be 1 to"), "{e}");
         let e = error(&GOOD.replace("[4, 2]]", "[4, nan]]"));

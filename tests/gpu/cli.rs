@@ -32,6 +32,7 @@ fn rows(csv: &str) -> Vec<Vec<f32>> {
 /// round-trips the f32 values of the library evaluation.
 #[test]
 fn eval_examples_on_both_backends() {
+    let lavapipe = crate::common::gpu().ctx.info().is_lavapipe();
     let mut examples: Vec<_> =
         std::fs::read_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("examples"))
             .unwrap()
@@ -51,7 +52,18 @@ fn eval_examples_on_both_backends() {
         );
         let cpu = vkcurves(&["eval", ex, "--derivatives", "--backend", "cpu"]);
         assert!(cpu.status.success(), "{ex}: {}", stderr(&cpu));
-        assert_eq!(stdout(&gpu), stdout(&cpu), "{ex}: GPU and CPU CSV differ");
+        if lavapipe {
+            // Bit-exact only where the driver evaluates mix without FMA (lavapipe).
+            assert_eq!(stdout(&gpu), stdout(&cpu), "{ex}: GPU and CPU CSV differ");
+        } else {
+            let (g, c) = (rows(&stdout(&gpu)), rows(&stdout(&cpu)));
+            assert_eq!(g.len(), c.len());
+            for (a, b) in g.iter().zip(&c) {
+                for (x, y) in a.iter().zip(b) {
+                    assert!((x - y).abs() <= 1e-4 * y.abs().max(1.0), "{ex}: {x} vs {y}");
+                }
+            }
+        }
         let scene = vkcurves::scene::Scene::load(Path::new(ex)).unwrap();
         let r = rows(&stdout(&gpu));
         assert_eq!(
@@ -567,4 +579,45 @@ fn hardening_outputs_stdout_and_limits() {
     let o = vkcurves(&["eval", bad.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(1));
     assert!(stderr(&o).contains("#+f+f+f"), "{}", stderr(&o));
+}
+
+/// SIGTERM while an output is being written: the process exits 130 and leaves neither the
+/// output nor its temporary file.
+#[test]
+fn sigterm_leaves_no_temporary_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let big = dir.path().join("big.toml");
+    let mut text = String::from("[canvas]\nwidth = 100\nheight = 100\n");
+    for _ in 0..64 {
+        text += "[[curve]]\nkind = \"cubic\"\npoints = [[0, 0], [1, 3], [2, -3], [3, 0]]\nsamples = 1048576\n";
+    }
+    std::fs::write(&big, text).unwrap();
+    let out = dir.path().join("out.csv");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_vkcurves"))
+        .args(["eval", big.to_str().unwrap(), "--backend", "cpu", "-o"])
+        .arg(&out)
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Wait for the temporary file (the output is opened before any work).
+    let temp = || {
+        std::fs::read_dir(dir.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name().into_string().unwrap())
+            .find(|n| n.starts_with(".out.csv."))
+    };
+    let start = std::time::Instant::now();
+    while temp().is_none() {
+        assert!(start.elapsed().as_secs() < 20, "no temporary file appeared");
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    let killed = Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(killed.success());
+    let status = child.wait().unwrap();
+    assert_eq!(status.code(), Some(130), "{status:?}");
+    assert_eq!(temp(), None, "the temporary file was left behind");
+    assert!(!out.exists());
 }
