@@ -56,6 +56,8 @@ pub struct DeviceInfo {
     pub driver_id: vk::DriverId,
     /// Vulkan 1.3 and a queue family with graphics and compute.
     pub usable: bool,
+    /// Why the device is not usable (empty when it is).
+    pub unusable_because: String,
     pub limits: vk::PhysicalDeviceLimits,
 }
 
@@ -166,8 +168,17 @@ fn describe(instance: &ash::Instance, index: usize, pd: vk::PhysicalDevice) -> D
         instance.get_physical_device_queue_family_properties(pd)
     };
     let props = props2.properties;
-    let usable =
-        props.api_version >= vk::API_VERSION_1_3 && graphics_compute_queue(&queues).is_some();
+    let mut why = Vec::new();
+    if props.api_version < vk::API_VERSION_1_3 {
+        why.push(format!(
+            "Vulkan {} (needs 1.3)",
+            conv::api_version_string(props.api_version)
+        ));
+    }
+    if graphics_compute_queue(&queues).is_none() {
+        why.push("no queue family with graphics and compute".to_string());
+    }
+    let usable = why.is_empty();
     DeviceInfo {
         index,
         name: c_str(props.device_name_as_c_str()),
@@ -177,6 +188,7 @@ fn describe(instance: &ash::Instance, index: usize, pd: vk::PhysicalDevice) -> D
         driver_info: c_str(driver.driver_info_as_c_str()),
         driver_id: driver.driver_id,
         usable,
+        unusable_because: why.join(", "),
         limits: props.limits,
     }
 }
@@ -206,14 +218,17 @@ pub fn choose_device(devices: &[DeviceInfo], selector: Option<&str>) -> Result<u
             };
             match found {
                 Some(d) if d.usable => Ok(d.index),
-                Some(d) => Err(format!("device {} ({}) lacks Vulkan 1.3", d.index, d.name)),
+                Some(d) => Err(format!(
+                    "device {} ({}) is not usable: {}",
+                    d.index, d.name, d.unusable_because
+                )),
                 None => Err(format!("no device matches {sel:?}")),
             }
         }
         None => usable()
             .min_by_key(|d| (conv::device_type_rank(d.device_type), d.index))
             .map(|d| d.index)
-            .ok_or_else(|| "no usable device".to_string()),
+            .ok_or_else(|| format!("no usable device among {}", device_list(devices))),
     }
 }
 
@@ -223,7 +238,13 @@ fn device_list(devices: &[DeviceInfo]) -> String {
     }
     devices
         .iter()
-        .map(|d| format!("{}: {}", d.index, d.name))
+        .map(|d| {
+            if d.usable {
+                format!("{}: {}", d.index, d.name)
+            } else {
+                format!("{}: {} (unusable: {})", d.index, d.name, d.unusable_because)
+            }
+        })
         .collect::<Vec<_>>()
         .join(", ")
 }
@@ -289,10 +310,13 @@ impl Context {
             .collect();
         let index = match choose_device(&devices, options.device.as_deref()) {
             Ok(i) => i,
-            Err(_) if options.device.is_none() => return Err(VkError::NoDevice),
-            Err(_) => {
+            Err(_) if options.device.is_none() && devices.is_empty() => {
+                return Err(VkError::NoDevice)
+            }
+            Err(reason) => {
                 return Err(VkError::DeviceNotFound {
                     selector: options.device.clone().unwrap_or_default(),
+                    reason,
                     available: device_list(&devices),
                 })
             }
@@ -555,6 +579,11 @@ mod tests {
             driver_info: String::new(),
             driver_id: vk::DriverId::MESA_LLVMPIPE,
             usable,
+            unusable_because: if usable {
+                String::new()
+            } else {
+                "Vulkan 1.2 (needs 1.3)".into()
+            },
             limits: vk::PhysicalDeviceLimits::default(),
         }
     }
@@ -569,8 +598,10 @@ mod tests {
         assert_eq!(choose_device(&d, None), Ok(1));
         assert_eq!(choose_device(&d, Some("0")), Ok(0));
         assert_eq!(choose_device(&d, Some("LLVMpipe")), Ok(0));
-        assert!(choose_device(&d, Some("old")).is_err());
+        let e = choose_device(&d, Some("old")).unwrap_err();
+        assert!(e.contains("not usable: Vulkan 1.2 (needs 1.3)"), "{e}");
         assert!(choose_device(&d, Some("7")).is_err());
-        assert!(choose_device(&d[2..], None).is_err());
+        let e = choose_device(&d[2..], None).unwrap_err();
+        assert!(e.contains("2: Old GPU (unusable: Vulkan 1.2"), "{e}");
     }
 }

@@ -46,10 +46,17 @@ pub enum VkError {
     )]
     NoDevice,
     #[error(
-        "no Vulkan device matches {selector:?} (from --device or VKCURVES_DEVICE); \
-         available: {available}. Give an index or a part of the device name"
+        "no Vulkan device could be chosen{}: {reason}; devices: {available}. \
+         `vkcurves info` lists them; --device or VKCURVES_DEVICE takes an index or a part \
+         of the name",
+        if selector.is_empty() { String::new() } else { format!(" for {selector:?}") }
     )]
-    DeviceNotFound { selector: String, available: String },
+    DeviceNotFound {
+        /// The --device / VKCURVES_DEVICE value, empty when none was given.
+        selector: String,
+        reason: String,
+        available: String,
+    },
     #[error(
         "validation was requested but the layer VK_LAYER_KHRONOS_validation is not \
          installed: apt-get install -y vulkan-validationlayers"

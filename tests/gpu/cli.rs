@@ -174,7 +174,7 @@ fn bad_input_is_one_clear_line() {
     let o = vkcurves(&["eval", "examples/all-kinds.toml", "--device", "no-such-gpu"]);
     assert_eq!(o.status.code(), Some(1));
     assert!(
-        stderr(&o).contains("no Vulkan device matches \"no-such-gpu\""),
+        stderr(&o).contains("could be chosen for \"no-such-gpu\": no device matches"),
         "{}",
         stderr(&o)
     );

@@ -66,3 +66,62 @@ fn close_reports_no_leaks_and_catches_one() {
         "the leak was not reported: {reports:#?}"
     );
 }
+
+fn resident_kib() -> u64 {
+    let status = std::fs::read_to_string("/proc/self/status").unwrap();
+    status
+        .lines()
+        .find(|l| l.starts_with("VmRSS:"))
+        .and_then(|l| l.split_whitespace().nth(1))
+        .and_then(|v| v.parse().ok())
+        .unwrap()
+}
+
+/// Contexts made and closed repeatedly, and hundreds of renders and evaluations in one
+/// process, with validation on: no message at any teardown, and resident memory stops
+/// growing once pipelines and caches are warm.
+#[test]
+fn repeated_contexts_and_many_scenes_stay_clean_and_bounded() {
+    for _ in 0..3 {
+        let ctx = context();
+        drop(Renderer::new(&ctx).unwrap());
+        assert_eq!(ctx.close(), Vec::<String>::new());
+    }
+    let ctx = context();
+    let scenes: Vec<Scene> = ["all-kinds", "fig-4-16-spline", "hermite"]
+        .iter()
+        .map(|n| {
+            Scene::load(
+                &std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+                    .join(format!("examples/{n}.toml")),
+            )
+            .unwrap()
+        })
+        .collect();
+    {
+        let renderer = Renderer::new(&ctx).unwrap();
+        let eval = GpuEvaluator::new(&ctx, Variant::Fixed).unwrap();
+        let round = |i: usize| {
+            let s = &scenes[i % scenes.len()];
+            let o = RenderOptions {
+                msaa: if i % 2 == 0 { 1 } else { 4 },
+                ..RenderOptions::default()
+            };
+            renderer.render(s, &o).unwrap();
+            let batch: Vec<_> = s.curves.iter().map(|c| (&c.curve, 256)).collect();
+            eval.evaluate(&batch, i % 3 == 0).unwrap();
+        };
+        for i in 0..30 {
+            round(i);
+        }
+        let warm = resident_kib();
+        for i in 0..300 {
+            round(i);
+        }
+        let growth = resident_kib().saturating_sub(warm);
+        println!("300 more renders and evaluations: resident memory grew {growth} KiB");
+        assert!(growth < 16 * 1024, "grew {growth} KiB");
+        assert_eq!(ctx.take_validation_messages(), Vec::<String>::new());
+    }
+    assert_eq!(ctx.close(), Vec::<String>::new());
+}
