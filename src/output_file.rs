@@ -18,6 +18,8 @@ pub enum OutputError {
     IsDirectory(String),
     #[error("{0}: exists and is not a regular file; refusing to replace it")]
     NotRegular(String),
+    #[error("{path}: the directory {dir} does not exist")]
+    NoDirectory { path: String, dir: String },
 }
 
 fn io(path: &Path) -> impl FnOnce(std::io::Error) -> OutputError + '_ {
@@ -99,7 +101,16 @@ impl OutputFile {
             use std::os::unix::fs::PermissionsExt;
             builder.permissions(std::fs::Permissions::from_mode(0o666));
         }
-        let tmp = builder.tempfile_in(dir).map_err(io(path))?;
+        // Checked here so the error names the directory, not tempfile's temporary path.
+        if !dir.is_dir() {
+            return Err(OutputError::NoDirectory {
+                path: shown(),
+                dir: dir.display().to_string(),
+            });
+        }
+        let tmp = builder
+            .tempfile_in(dir)
+            .map_err(|e| io(path)(std::io::Error::new(e.kind(), e.kind().to_string())))?;
         if let Some(p) = existing_mode {
             tmp.as_file().set_permissions(p).map_err(io(path))?;
         }

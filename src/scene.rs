@@ -502,7 +502,7 @@ impl Scene {
                         Some(w.span()),
                         here,
                         format!(
-                            "width must be above 0 and at most {MAX_STROKE_WIDTH} pixels, got {v}"
+                            "width must be above 0 and at most {MAX_STROKE_WIDTH} pixels, got {v:?}"
                         ),
                     ));
                 }

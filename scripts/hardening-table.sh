@@ -1,0 +1,61 @@
+#!/bin/bash
+B=/work/main/target/release/vkcurves
+export VK_DRIVER_FILES=/usr/share/vulkan/icd.d/lvp_icd.x86_64.json
+ok=/work/main/examples/hermite.toml
+row() { # description, command...
+  local d="$1"; shift
+  local out; out=$( { eval "$@" ; } 2>&1 >/dev/null | head -1 | cut -c1-150 ); local rc=${PIPESTATUS[0]}
+  echo "| $d | $RC | ${out//|/\\|} |"
+}
+run() { local d="$1"; shift; local f=$(mktemp); ( eval "$@" ) > /dev/null 2> $f; local rc=$?; echo "| $d | $rc | $(head -1 $f | cut -c1-160 | sed 's/|/\\|/g') |"; rm -f $f; }
+echo "| input or situation | exit | first line of stderr |"
+echo "|---|---|---|"
+echo victim > victim.txt; mkdir -p d; ln -sf ../victim.txt d/.out.png.tmp-999
+run "1. planted symlink at the old temp name, then render -o d/out.png" "$B render $ok -o d/out.png; cat victim.txt | grep -q victim || echo VICTIM-CHANGED >&2"
+run "2. -o /dev/full" "$B render $ok -o /dev/full"
+mkfifo fifo; run "2. -o a FIFO" "$B render $ok -o fifo"
+ln -sf /proc/self/fd/1 tostdout; run "2. -o a symlink to /proc/self/fd/1" "$B render $ok -o tostdout"
+touch private.png; chmod 600 private.png; run "2. -o an existing 0600 file" "$B render $ok -o private.png"; echo "  (mode after: $(stat -c %a private.png))"
+cp $ok scene.toml; run "2. -o the input scene" "$B render scene.toml -o scene.toml"
+cp /work/main/tests/golden/hermite.png ref.png; run "2. compare --diff the expected image" "$B compare ref.png ref.png --diff ref.png"
+python3 -c "
+print('[canvas]\nwidth=100\nheight=100')
+for i in range(2000): print('[[curve]]\nkind=\"line\"\npoints=[[0,0],[1,1]]')" > lines.toml
+run "3. 2,000 lines at --samples 1048576 (eval)" "$B eval lines.toml --samples 1048576"
+printf '[canvas]\nwidth = 8192\nheight = 8192\n[[curve]]\nkind = "line"\npoints = [[0,0],[8000,8000]]\n' > huge.toml
+run "3. 8192x8192 render under ulimit -v 2.8 GB" "ulimit -v 2800000; $B render huge.toml -o huge.png"
+run "4. eval /dev/zero" "$B eval /dev/zero"
+python3 -c "
+import random
+r=random.Random(3)
+print('[canvas]\nwidth=800\nheight=600\nview = { left = 0.0, right = 8.0, bottom = 0.0, top = 6.0 }')
+for i in range(10):
+  pts=[[round(r.uniform(0,8),2),round(r.uniform(0,6),2)] for _ in range(4)]
+  print('[[curve]]\nkind=\"cubic\"\npoints=%s\nsamples=1048576\nwidth=3'%pts)" > ten.toml
+run "5. 10 cubics at samples = 1048576 (render)" "$B render ten.toml -o ten.png"
+run "6. compare a a > /dev/full" "$B compare ref.png ref.png > /dev/full"
+run "6. info \| head -0" "$B info | head -0; exit \${PIPESTATUS[0]}"
+run "6. eval \| head -1" "$B eval $ok | head -1 >/dev/null; exit \${PIPESTATUS[0]}"
+python3 -c "print('[[curve]]\nkind=\"line\"\npoints=[[0,0],[1,1]]\ncolor=\"' + 'a'*200_000_000 + '\"')" > bigcolor.toml
+run "7. a 200 MB color string" "$B eval bigcolor.toml"
+cp $ok "new
+line.toml"; printf '[[curve]]\nkind = "line"\npoints = [[0, 0]]\n' > "bad
+name.toml"; run "7. a newline in a bad scene's file name" "$B eval 'bad
+name.toml'"
+printf '[[curve]]\nkind = "line"\npoints = [[0,0],[1,1]]\n\n[[curve]]\nkind = "line"\npoints = [[0,0],[1,1]]\nwidth = "4"\n' > type.toml
+run "8. width = \"4\" in curve 1" "$B eval type.toml"
+printf '[[curve]]\nkind = "line"\npoints = [[0,0],[1,1]]\n\n[[curve]]\nkind = "line"\npoints = [[0,0],[1,1]]\nwidht = 4\n' > key.toml
+run "8. widht = 4 in curve 1" "$B eval key.toml"
+printf '[[curve]]\nkind = "line"\npoints = [[0,0],[1,1]]\ncolor = "#+f+f+f"\n' > color.toml
+run "9. color = \"#+f+f+f\"" "$B eval color.toml"
+run "10. a 255-byte output name" "$B render $ok -o $(printf 'n%.0s' {1..251}).png"
+run "10. output into a missing directory (before any work)" "$B render $ok -o missing/out.png"
+printf '[[curve]]\nkind = "line"\npoints = [[0,0],[1,1]]\nwidth = 1e-300\n' > thin.toml
+run "10. width = 1e-300" "$B eval thin.toml"
+printf '[canvas]\nview = { left = 0.0, right = 1e-45, bottom = 0.0, top = 1.0 }\n[[curve]]\nkind = "line"\npoints = [[0,0],[1,1]]\n' > view.toml
+run "10. a view 1e-45 wide" "$B eval view.toml"
+printf '[[curve]]\nkind = "line"\npoints = [[0,0,0,0],[1,1]]\n' > w0.toml
+run "10. a point with w = 0" "$B eval w0.toml"
+run "10. VKCURVES_VALIDATION=yes (on)" "VKCURVES_VALIDATION=yes $B render $ok -o v.png"
+run "10. VKCURVES_VALIDATION=maybe" "VKCURVES_VALIDATION=maybe $B info"
+run "10. a usage error (unknown flag)" "$B render --nope"
