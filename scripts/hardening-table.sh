@@ -1,12 +1,15 @@
 #!/bin/bash
-B=/work/main/target/release/vkcurves
-export VK_DRIVER_FILES=/usr/share/vulkan/icd.d/lvp_icd.x86_64.json
-ok=/work/main/examples/hermite.toml
-row() { # description, command...
-  local d="$1"; shift
-  local out; out=$( { eval "$@" ; } 2>&1 >/dev/null | head -1 | cut -c1-150 ); local rc=${PIPESTATUS[0]}
-  echo "| $d | $RC | ${out//|/\\|} |"
-}
+# Runs the bad and extreme inputs of the hardening issue against the release binary and
+# prints a table: input, exit code, first line of stderr. Usage (after cargo build --release):
+#   bash scripts/hardening-table.sh
+# Works in a fresh temporary directory; needs python3 and mkfifo.
+ROOT=$(cd "$(dirname "$0")/.." && pwd)
+B=$ROOT/target/release/vkcurves
+export VK_DRIVER_FILES=${VK_DRIVER_FILES:-/usr/share/vulkan/icd.d/lvp_icd.x86_64.json}
+ok=$ROOT/examples/hermite.toml
+cd "$(mktemp -d)" || exit 1
+scratch=$PWD
+trap 'rm -rf "$scratch"' EXIT
 run() { local d="$1"; shift; local f=$(mktemp); ( eval "$@" ) > /dev/null 2> $f; local rc=$?; echo "| $d | $rc | $(head -1 $f | cut -c1-160 | sed 's/|/\\|/g') |"; rm -f $f; }
 echo "| input or situation | exit | first line of stderr |"
 echo "|---|---|---|"
@@ -17,7 +20,7 @@ mkfifo fifo; run "2. -o a FIFO" "$B render $ok -o fifo"
 ln -sf /proc/self/fd/1 tostdout; run "2. -o a symlink to /proc/self/fd/1" "$B render $ok -o tostdout"
 touch private.png; chmod 600 private.png; run "2. -o an existing 0600 file" "$B render $ok -o private.png"; echo "  (mode after: $(stat -c %a private.png))"
 cp $ok scene.toml; run "2. -o the input scene" "$B render scene.toml -o scene.toml"
-cp /work/main/tests/golden/hermite.png ref.png; run "2. compare --diff the expected image" "$B compare ref.png ref.png --diff ref.png"
+cp $ROOT/tests/golden/hermite.png ref.png; run "2. compare --diff the expected image" "$B compare ref.png ref.png --diff ref.png"
 python3 -c "
 print('[canvas]\nwidth=100\nheight=100')
 for i in range(2000): print('[[curve]]\nkind=\"line\"\npoints=[[0,0],[1,1]]')" > lines.toml
