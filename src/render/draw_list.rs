@@ -100,13 +100,8 @@ impl DrawList {
 
 #[cfg(test)]
 mod tests {
+    use super::super::tests::{scene, CUBIC};
     use super::*;
-
-    fn scene(text: &str) -> Scene {
-        Scene::parse(text, "t.toml").unwrap()
-    }
-
-    const CUBIC: &str = "[canvas]\nwidth = 100\nheight = 50\n[[curve]]\nkind = \"cubic\"\npoints = [[0,0],[1,1],[2,1],[3,0]]\nwidth = 3\nsamples = 10\n";
 
     #[test]
     fn draw_list_without_and_with_overlay() {

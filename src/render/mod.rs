@@ -271,14 +271,15 @@ fn unpremultiply(rgba: &mut [u8]) {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
-    fn scene(text: &str) -> Scene {
+    /// Shared by the renderer's unit tests.
+    pub(crate) fn scene(text: &str) -> Scene {
         Scene::parse(text, "t.toml").unwrap()
     }
 
-    const CUBIC: &str = "[canvas]\nwidth = 100\nheight = 50\n[[curve]]\nkind = \"cubic\"\npoints = [[0,0],[1,1],[2,1],[3,0]]\nwidth = 3\nsamples = 10\n";
+    pub(crate) const CUBIC: &str = "[canvas]\nwidth = 100\nheight = 50\n[[curve]]\nkind = \"cubic\"\npoints = [[0,0],[1,1],[2,1],[3,0]]\nwidth = 3\nsamples = 10\n";
 
     #[test]
     fn sizes_and_limits() {
