@@ -164,6 +164,8 @@ pub fn parse_color(s: &str) -> Option<Color> {
 struct Ctx<'a> {
     file: &'a str,
     text: &'a str,
+    /// Where the text the spans index starts in `text` (a table parsed on its own).
+    base: usize,
 }
 
 /// Longest error message, in characters.
@@ -173,29 +175,32 @@ const MAX_MESSAGE_CHARS: usize = 240;
 /// last table header before it is `[[curve]]`. A header is a line of `[name]` or `[[name]]`
 /// alone (and a comment); lines of a multi-line array start with `[` too but are not headers.
 fn curve_at(before: &str) -> Option<usize> {
-    let header = |line: &str| -> Option<String> {
-        let l = line.split('#').next().unwrap_or("").trim();
-        let inner = l.strip_prefix('[')?.strip_suffix(']')?;
-        let inner = inner
-            .strip_prefix('[')
-            .and_then(|i| i.strip_suffix(']'))
-            .unwrap_or(inner)
-            .trim();
-        let name_like = !inner.is_empty()
-            && inner
-                .chars()
-                .all(|c| c.is_ascii_alphanumeric() || "_-.\" ".contains(c));
-        name_like.then(|| l.to_string())
-    };
     let mut curves = 0;
     let mut in_curve = false;
     for line in before.lines() {
-        if let Some(h) = header(line) {
-            in_curve = h.replace(' ', "") == "[[curve]]";
+        if let Some(h) = table_header(line) {
+            in_curve = h == "[[curve]]";
             curves += usize::from(in_curve);
         }
     }
     in_curve.then(|| curves - 1)
+}
+
+/// The table header on `line` (`[name]` or `[[name]]` alone, maybe with a comment), without
+/// spaces, or None: lines of a multi-line array start with `[` too but are not headers.
+fn table_header(line: &str) -> Option<String> {
+    let l = line.split('#').next().unwrap_or("").trim();
+    let inner = l.strip_prefix('[')?.strip_suffix(']')?;
+    let inner = inner
+        .strip_prefix('[')
+        .and_then(|i| i.strip_suffix(']'))
+        .unwrap_or(inner)
+        .trim();
+    let name_like = !inner.is_empty()
+        && inner
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || "_-.\" ".contains(c));
+    name_like.then(|| l.replace(' ', ""))
 }
 
 impl Ctx<'_> {
@@ -203,7 +208,7 @@ impl Ctx<'_> {
         let mut curve = curve;
         let (line, column) = match &span {
             Some(r) => {
-                let mut at = r.start.min(self.text.len());
+                let mut at = (r.start + self.base).min(self.text.len());
                 while !self.text.is_char_boundary(at) {
                     at -= 1;
                 }
@@ -287,7 +292,102 @@ impl Scene {
 
     /// Parses and validates scene text; `file` names it in errors.
     pub fn parse(text: &str, file: &str) -> Result<Scene, SceneError> {
-        let cx = Ctx { file, text };
+        // Table by table when the file allows; any doubt or error goes to the whole-file
+        // parse, whose result is the reference (and whose errors are the ones reported).
+        match Self::parse_by_tables(text, file) {
+            Some(Ok(scene)) => Ok(scene),
+            _ => Self::parse_whole(text, file),
+        }
+    }
+
+    /// Parses each `[canvas]` / `[[curve]]` table of `text` on its own. The `toml` crate's
+    /// document tree takes about 40 times the text's size; one table at a time, peak memory
+    /// is the scene itself. None when the file has anything but those two headers (lines
+    /// of `[name]` alone), more than one canvas, or content before the first header.
+    fn parse_by_tables(text: &str, file: &str) -> Option<Result<Scene, SceneError>> {
+        let mut canvas: Option<(usize, usize)> = None;
+        let mut curves: Vec<(usize, usize)> = Vec::new();
+        let mut open: Option<(bool, usize)> = None;
+        let mut at = 0;
+        let mut close = |open: Option<(bool, usize)>, end: usize| -> Option<()> {
+            match open {
+                Some((true, start)) => curves.push((start, end)),
+                // The guard records the canvas; a second one is for the whole-file parse.
+                Some((false, start)) if canvas.replace((start, end)).is_some() => return None,
+                _ => {}
+            }
+            Some(())
+        };
+        for line in text.split_inclusive('\n') {
+            let start = at;
+            at += line.len();
+            if let Some(header) = table_header(line) {
+                let is_curve = match header.as_str() {
+                    "[[curve]]" => true,
+                    "[canvas]" => false,
+                    // Another header: not for this path.
+                    _ => return None,
+                };
+                close(open, start)?;
+                open = Some((is_curve, at));
+            } else if open.is_none() && !line.split('#').next().unwrap_or("").trim().is_empty() {
+                return None;
+            }
+        }
+        close(open, text.len())?;
+        let table = |(start, end): (usize, usize)| {
+            let cx = Ctx {
+                file,
+                text,
+                base: start,
+            };
+            (cx, &text[start..end])
+        };
+        Some((|| {
+            let canvas = match canvas {
+                None => Self::canvas(
+                    &Ctx {
+                        file,
+                        text,
+                        base: 0,
+                    },
+                    None,
+                )?,
+                Some(range) => {
+                    let (cx, body) = table(range);
+                    let raw: RawCanvas = toml::from_str(body)
+                        .map_err(|e| cx.err(e.span(), None, e.message().to_string()))?;
+                    Self::canvas(&cx, Some(Spanned::new(0..body.len(), raw)))?
+                }
+            };
+            if curves.is_empty() {
+                return Err(Ctx {
+                    file,
+                    text,
+                    base: 0,
+                }
+                .err(None, None, "the scene has no [[curve]] tables".into()));
+            }
+            curves
+                .into_iter()
+                .enumerate()
+                .map(|(i, range)| {
+                    let (cx, body) = table(range);
+                    let raw: RawCurve = toml::from_str(body)
+                        .map_err(|e| cx.err(e.span(), Some(i), e.message().to_string()))?;
+                    Self::curve(&cx, i, Spanned::new(0..body.len(), raw), canvas.samples)
+                })
+                .collect::<Result<_, _>>()
+                .map(|curves| Scene { canvas, curves })
+        })())
+    }
+
+    fn parse_whole(text: &str, file: &str) -> Result<Scene, SceneError> {
+        let cx = Ctx {
+            file,
+            text,
+            base: 0,
+        };
         let raw: RawScene =
             toml::from_str(text).map_err(|e| cx.err(e.span(), None, e.message().to_string()))?;
         let canvas = Self::canvas(&cx, raw.canvas)?;
@@ -720,6 +820,44 @@ samples = 9
         }
         // Both outcomes occur: the mutations are neither all harmless nor all fatal.
         assert!(ok > 100 && errors > 1000, "{ok} parsed, {errors} errors");
+    }
+
+    /// Table by table gives the whole-file parse's scene for every example and golden scene,
+    /// and steps aside for files it cannot split safely.
+    #[test]
+    fn table_by_table_equals_whole_file() {
+        let root = env!("CARGO_MANIFEST_DIR");
+        let mut checked = 0;
+        for dir in ["examples", "examples/bench", "tests/golden/scenes"] {
+            for e in std::fs::read_dir(format!("{root}/{dir}")).unwrap() {
+                let path = e.unwrap().path();
+                if path.extension().is_none_or(|x| x != "toml") {
+                    continue;
+                }
+                let text = std::fs::read_to_string(&path).unwrap();
+                let fast = Scene::parse_by_tables(&text, "f").expect("splits").unwrap();
+                assert_eq!(fast, Scene::parse_whole(&text, "f").unwrap(), "{path:?}");
+                checked += 1;
+            }
+        }
+        assert!(checked >= 15, "{checked}");
+        // Other headers, a second canvas, keys before any header: the whole-file parse.
+        for text in [
+            "[canvas.view]\nleft = 0\n",
+            "[canvas]\n[canvas]\n",
+            "canvas = { width = 4 }\n[[curve]]\n",
+            "[[curve]]\npoints = [\n[0]\n]\n",
+        ] {
+            assert!(Scene::parse_by_tables(text, "f").is_none(), "{text:?}");
+        }
+        // Errors come from the whole-file parse, naming the place in the whole file.
+        let e = Scene::parse(
+            GOOD.replace("width = 4.0", "width = \"4\"").as_str(),
+            "s.toml",
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.starts_with("s.toml:13:9: curve 0: invalid type"), "{e}");
     }
 
     #[test]
