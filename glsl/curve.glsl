@@ -6,6 +6,9 @@
 #define VKCURVES_CURVE_GLSL
 
 #include "curves/hermite.glsl"
+#include "curves/catmull_rom.glsl"
+#include "curves/bspline.glsl"
+#include "curves/path.glsl"
 
 const uint KIND_LINE = 0u;
 const uint KIND_QUADRATIC = 1u;
@@ -13,8 +16,11 @@ const uint KIND_CUBIC = 2u;
 const uint KIND_QUINTIC = 3u;
 const uint KIND_BEZIER_SPLINE = 4u;
 const uint KIND_HERMITE = 5u;
+const uint KIND_CATMULL_ROM = 6u;
+const uint KIND_BSPLINE = 7u;
+const uint KIND_PATH = 8u;
 // Renderer-only: sample i is control point i itself (control polygons and their dots).
-const uint KIND_POLYLINE = 6u;
+const uint KIND_POLYLINE = 9u;
 
 // CurveDesc::flags. Renderer-only: one disc per sample instead of segments between them.
 const uint FLAG_DISCS = 1u;
@@ -27,7 +33,7 @@ const uint FLAG_DISCS = 1u;
 struct CurveDesc {
     uint first_point;    // index of the first control point (or weld) in the points buffer
     uint segments;       // k for splines, 1 otherwise
-    uint first_velocity; // hermite: index of the first velocity in the points buffer
+    uint first_velocity; // hermite: first velocity; catmull-rom: first knot vec4 (points buffer)
     uint sample_count;   // n >= 1
     uint first_sample;   // index of the curve's first sample in the output
     uint kind;
@@ -88,6 +94,19 @@ void evaluate_curve(uint kind, CurveDesc c, uint i, float t, out vec4 p, out vec
         p = hermite_spline(f, v, k, t);
         d1 = hermite_spline_d1(f, v, k, t);
         d2 = hermite_spline_d2(f, v, k, t);
+    } else if (kind == KIND_CATMULL_ROM) {
+        int knots = int(c.first_velocity);
+        p = catmull_rom_spline(f, knots, k, t);
+        d1 = catmull_rom_spline_d1(f, knots, k, t);
+        d2 = catmull_rom_spline_d2(f, knots, k, t);
+    } else if (kind == KIND_BSPLINE) {
+        p = bspline(f, k, t);
+        d1 = bspline_d1(f, k, t);
+        d2 = bspline_d2(f, k, t);
+    } else if (kind == KIND_PATH) {
+        p = path_spline(f, k, t);
+        d1 = path_spline_d1(f, k, t);
+        d2 = path_spline_d2(f, k, t);
     } else {
         p = curve_point(f + int(i));
         d1 = vec4(0.0);

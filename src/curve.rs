@@ -21,16 +21,26 @@ pub enum CurveKind {
     BezierSpline = 4,
     /// Cubic Hermite spline: `k + 1` welds and as many velocities.
     Hermite = 5,
+    /// Catmull-Rom spline through `k + 1` welds, knot exponent `alpha` (beyond the book).
+    CatmullRom = 6,
+    /// Uniform cubic B-spline on `k + 3` control points (beyond the book).
+    BSpline = 7,
+    /// SVG path data as `k` cubic segments of 4 points each, in subpaths (beyond the book).
+    Path = 8,
 }
 
 impl CurveKind {
-    pub const ALL: [CurveKind; 6] = [
+    /// Every kind, in id order.
+    pub const ALL: [CurveKind; 9] = [
         CurveKind::Line,
         CurveKind::Quadratic,
         CurveKind::Cubic,
         CurveKind::Quintic,
         CurveKind::BezierSpline,
         CurveKind::Hermite,
+        CurveKind::CatmullRom,
+        CurveKind::BSpline,
+        CurveKind::Path,
     ];
 
     /// The scene-file name.
@@ -42,6 +52,9 @@ impl CurveKind {
             CurveKind::Quintic => "quintic",
             CurveKind::BezierSpline => "bezier-spline",
             CurveKind::Hermite => "hermite",
+            CurveKind::CatmullRom => "catmull-rom",
+            CurveKind::BSpline => "bspline",
+            CurveKind::Path => "path",
         }
     }
 
@@ -67,8 +80,29 @@ impl CurveKind {
             CurveKind::Cubic => 4,
             CurveKind::Quintic => 5,
             CurveKind::BezierSpline => 3 * segments + 1,
-            CurveKind::Hermite => segments + 1,
+            CurveKind::Hermite | CurveKind::CatmullRom => segments + 1,
+            CurveKind::BSpline => segments + 3,
+            CurveKind::Path => 4 * segments,
         }
+    }
+
+    /// The segments a curve of this kind with `points` points has, or None if no segment
+    /// count gives that many points (the inverse of [`CurveKind::point_count`]).
+    pub fn segments_for(self, points: usize) -> Option<usize> {
+        let k = match self {
+            CurveKind::Line | CurveKind::Quadratic | CurveKind::Cubic | CurveKind::Quintic => 1,
+            CurveKind::BezierSpline => points.checked_sub(1)? / 3,
+            CurveKind::Hermite | CurveKind::CatmullRom => points.checked_sub(1)?,
+            CurveKind::BSpline => points.checked_sub(3)?,
+            CurveKind::Path => points / 4,
+        };
+        (k >= 1 && self.point_count(k) == points).then_some(k)
+    }
+
+    /// Whether the kind is made of segments over a global t (every kind but the four
+    /// single Bezier curves).
+    pub fn is_spline(self) -> bool {
+        self.segments_for(self.point_count(2)) == Some(2)
     }
 
     /// What a point count must be, in words, for error messages.
@@ -79,7 +113,9 @@ impl CurveKind {
             CurveKind::Cubic => "4",
             CurveKind::Quintic => "5",
             CurveKind::BezierSpline => "3k+1 with k >= 1 (4, 7, 10, ...)",
-            CurveKind::Hermite => "k+1 welds with k >= 1 (2 or more)",
+            CurveKind::Hermite | CurveKind::CatmullRom => "k+1 welds with k >= 1 (2 or more)",
+            CurveKind::BSpline => "k+3 with k >= 1 (4 or more)",
+            CurveKind::Path => "4k (cubic segments from `d`)",
         }
     }
 }
@@ -109,39 +145,42 @@ pub enum CurveError {
         index: usize,
         value: Vec4,
     },
+    #[error("alpha must be 0 to 1 (0 uniform, 0.5 centripetal, 1 chordal), got {0}")]
+    Alpha(f32),
+    #[error("subpath starts {0:?} must rise from 0 within the path's segments")]
+    Subpaths(Vec<u32>),
 }
 
 /// A curve whose point and velocity counts fit its kind and whose values are finite.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Curve {
     kind: CurveKind,
+    /// Control points, welds, or (path) 4 points per cubic segment.
     points: Vec<Vec4>,
+    /// Hermite: the velocity at each weld.
     velocities: Vec<Vec4>,
+    /// Catmull-Rom: the knot exponent.
+    alpha: f32,
+    /// Path: the first segment of each subpath (`[0]` for other kinds).
+    subpaths: Vec<u32>,
+    /// Catmull-Rom: the welds with reflected end neighbours, and per segment its three knot
+    /// intervals, as the shader reads them (`glsl/curves/catmull_rom.glsl`).
+    extended: Vec<Vec4>,
+    knots: Vec<Vec4>,
 }
 
 impl Curve {
     /// Checks counts and finiteness. `velocities` must be empty except for hermite splines.
+    /// A Catmull-Rom spline made here is uniform (see [`Curve::with_alpha`]); a path is one
+    /// subpath (see [`Curve::path`]).
     pub fn new(
         kind: CurveKind,
         points: Vec<Vec4>,
         velocities: Vec<Vec4>,
     ) -> Result<Curve, CurveError> {
         let n = points.len();
-        let ok = match kind {
-            CurveKind::Line => n == 2,
-            CurveKind::Quadratic => n == 3,
-            CurveKind::Cubic => n == 4,
-            CurveKind::Quintic => n == 5,
-            CurveKind::BezierSpline => n >= 4 && (n - 1) % 3 == 0,
-            CurveKind::Hermite => n >= 2,
-        };
-        if !ok {
+        let Some(segments) = kind.segments_for(n) else {
             return Err(CurveError::PointCount { kind, got: n });
-        }
-        let segments = match kind {
-            CurveKind::BezierSpline => (n - 1) / 3,
-            CurveKind::Hermite => n - 1,
-            _ => 1,
         };
         if segments > MAX_SEGMENTS {
             return Err(CurveError::TooManySegments {
@@ -165,18 +204,57 @@ impl Curve {
                 return Err(CurveError::NotFinite { what, index, value });
             }
         }
-        Ok(Curve {
+        let mut curve = Curve {
             kind,
             points,
             velocities,
-        })
+            alpha: 0.0,
+            subpaths: vec![0],
+            extended: Vec::new(),
+            knots: Vec::new(),
+        };
+        curve.prepare();
+        Ok(curve)
+    }
+
+    /// A Catmull-Rom spline with knot exponent `alpha` in [0, 1].
+    pub fn with_alpha(mut self, alpha: f32) -> Result<Curve, CurveError> {
+        if !(0.0..=1.0).contains(&alpha) {
+            return Err(CurveError::Alpha(alpha));
+        }
+        self.alpha = alpha;
+        self.prepare();
+        Ok(self)
+    }
+
+    /// A path of `points.len() / 4` cubic segments whose subpaths start at the segments
+    /// `subpaths` (ascending, the first 0).
+    pub fn path(points: Vec<Vec4>, subpaths: Vec<u32>) -> Result<Curve, CurveError> {
+        let mut c = Curve::new(CurveKind::Path, points, Vec::new())?;
+        let k = c.segments();
+        let rising = subpaths.windows(2).all(|w| w[0] < w[1]);
+        if subpaths.first() != Some(&0) || !rising || subpaths.last().is_some_and(|&l| l >= k) {
+            return Err(CurveError::Subpaths(subpaths));
+        }
+        c.subpaths = subpaths;
+        Ok(c)
+    }
+
+    /// Derived inputs of the shader (Catmull-Rom only).
+    fn prepare(&mut self) {
+        if self.kind == CurveKind::CatmullRom {
+            let (extended, knots) =
+                crate::cpu::catmull_rom::catmull_rom_inputs(&self.points, self.alpha);
+            self.extended = extended;
+            self.knots = knots;
+        }
     }
 
     pub fn kind(&self) -> CurveKind {
         self.kind
     }
 
-    /// Control points, or welds for a hermite spline.
+    /// Control points, welds (hermite, catmull-rom), or four points per cubic segment (path).
     pub fn points(&self) -> &[Vec4] {
         &self.points
     }
@@ -186,33 +264,106 @@ impl Curve {
         &self.velocities
     }
 
-    /// Segments spanned by the global t: k for splines, 1 for single curves.
-    pub fn segments(&self) -> u32 {
+    /// The knot exponent of a Catmull-Rom spline (0 for other kinds).
+    pub fn alpha(&self) -> f32 {
+        self.alpha
+    }
+
+    /// The first segment of each subpath: `[0]` but for paths with move-tos.
+    pub fn subpaths(&self) -> &[u32] {
+        &self.subpaths
+    }
+
+    /// What the shader and its CPU mirror evaluate: the points (for Catmull-Rom, the
+    /// extended welds) and the per-kind extra vectors (hermite: velocities; Catmull-Rom: one
+    /// `(a, b, c, 0)` knot vec4 per segment; empty otherwise).
+    pub fn shader_inputs(&self) -> (&[Vec4], &[Vec4]) {
         match self.kind {
-            CurveKind::BezierSpline => ((self.points.len() - 1) / 3) as u32,
-            CurveKind::Hermite => (self.points.len() - 1) as u32,
-            _ => 1,
+            CurveKind::CatmullRom => (&self.extended, &self.knots),
+            _ => (&self.points, &self.velocities),
         }
+    }
+
+    /// Segments spanned by the global t: k for splines and paths, 1 for single curves.
+    pub fn segments(&self) -> u32 {
+        self.kind
+            .segments_for(self.points.len())
+            .expect("checked by Curve::new") as u32
+    }
+
+    /// The Bezier form of every segment, in segment order: (degree, control points). The one
+    /// place that knows each kind's segments, for sampling, bounds and the overlays.
+    pub fn bezier_segments(&self) -> Vec<(u32, Vec<Vec4>)> {
+        let p = &self.points;
+        let hermite = |p0: Vec4, v0: Vec4, p1: Vec4, v1: Vec4| {
+            (3, vec![p0, p0 + v0 / 3.0, p1 - v1 / 3.0, p1])
+        };
+        match self.kind {
+            CurveKind::Line => vec![(1, p.clone())],
+            CurveKind::Quadratic => vec![(2, p.clone())],
+            CurveKind::Cubic => vec![(3, p.clone())],
+            CurveKind::Quintic => vec![(4, p.clone())],
+            CurveKind::BezierSpline => p.windows(4).step_by(3).map(|w| (3, w.to_vec())).collect(),
+            CurveKind::Path => p.chunks(4).map(|w| (3, w.to_vec())).collect(),
+            CurveKind::BSpline => p
+                .windows(4)
+                .map(|w| (3, crate::cpu::bspline::bspline_bezier(w).to_vec()))
+                .collect(),
+            CurveKind::Hermite => {
+                let v = &self.velocities;
+                (0..p.len() - 1)
+                    .map(|i| hermite(p[i], v[i], p[i + 1], v[i + 1]))
+                    .collect()
+            }
+            CurveKind::CatmullRom => (0..p.len() - 1)
+                .map(|i| {
+                    let [p0, v0, p1, v1] = crate::cpu::catmull_rom::catmull_rom_segment(
+                        &self.extended,
+                        &self.knots,
+                        i,
+                    );
+                    hermite(p0, v0, p1, v1)
+                })
+                .collect(),
+        }
+    }
+
+    /// The curve's subpaths as curves of their own (a path with move-tos; otherwise the
+    /// curve itself): the renderer strokes each apart, so no stroke crosses a gap.
+    pub fn subpath_curves(&self) -> Vec<std::borrow::Cow<'_, Curve>> {
+        if self.subpaths.len() <= 1 {
+            return vec![std::borrow::Cow::Borrowed(self)];
+        }
+        let k = self.segments();
+        self.subpaths
+            .iter()
+            .zip(self.subpaths.iter().skip(1).chain(std::iter::once(&k)))
+            .map(|(&a, &b)| {
+                let points = self.points[4 * a as usize..4 * b as usize].to_vec();
+                std::borrow::Cow::Owned(Curve::path(points, vec![0]).expect("a part of a path"))
+            })
+            .collect()
     }
 
     /// The control polygon of the curve's Bezier form, and whether each point lies on the
     /// curve (an end point or weld) rather than being an interior control point. For a hermite
-    /// spline the interior points are the handles `P +- V/3`.
+    /// spline the interior points are the handles `P +- V/3`; a B-spline's polygon is its
+    /// control points, none on the curve; a Catmull-Rom spline's are its welds.
     pub fn control_polygon(&self) -> Vec<(Vec4, bool)> {
         match self.kind {
-            CurveKind::Hermite => {
-                let mut out = Vec::with_capacity(3 * self.points.len());
-                for (i, (&p, &v)) in self.points.iter().zip(&self.velocities).enumerate() {
-                    if i > 0 {
-                        out.push((p - v / 3.0, false));
+            CurveKind::Hermite | CurveKind::Path => {
+                let mut out = Vec::new();
+                for (i, (_, seg)) in self.bezier_segments().into_iter().enumerate() {
+                    // Path segments of a new subpath start a new weld; others share it.
+                    if i == 0 || self.kind == CurveKind::Path {
+                        out.push((seg[0], true));
                     }
-                    out.push((p, true));
-                    if i + 1 < self.points.len() {
-                        out.push((p + v / 3.0, false));
-                    }
+                    out.extend([(seg[1], false), (seg[2], false), (seg[3], true)]);
                 }
                 out
             }
+            CurveKind::BSpline => self.points.iter().map(|&p| (p, false)).collect(),
+            CurveKind::CatmullRom => self.points.iter().map(|&p| (p, true)).collect(),
             CurveKind::BezierSpline => self
                 .points
                 .iter()
@@ -279,7 +430,7 @@ mod tests {
             assert_eq!(CurveKind::from_name(k.name()), Some(k));
         }
         assert_eq!(CurveKind::from_name("quartic"), Some(CurveKind::Quintic));
-        assert_eq!(CurveKind::from_name("bspline"), None);
+        assert_eq!(CurveKind::from_name("nurbs"), None);
     }
 
     #[test]

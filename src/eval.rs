@@ -3,7 +3,7 @@
 //! in place from the memory the shader wrote, without a copy where the device allows it.
 
 use crate::cpu::curve::{evaluate_samples, Eval};
-use crate::curve::{Curve, CurveKind};
+use crate::curve::Curve;
 use crate::shader_types::{eval_spec, CurveDesc, EvalPush, ScheduleEntry, KIND_POLYLINE};
 use crate::shaders::{self, Variant};
 use crate::vk::command::{submit_and_wait, Recorder, Scope};
@@ -69,19 +69,16 @@ impl Packed {
     /// Appends `curve`'s points (then its velocities) and its desc, and returns the desc so a
     /// caller can fill in the rendering fields.
     pub fn push_curve(&mut self, curve: &Curve, samples: u32) -> &mut CurveDesc {
+        let (points, extra) = curve.shader_inputs();
         let first_point = self.points.len() as u32;
-        self.points.extend_from_slice(curve.points());
+        self.points.extend_from_slice(points);
         let first_velocity = self.points.len() as u32;
-        self.points.extend_from_slice(curve.velocities());
+        self.points.extend_from_slice(extra);
         self.push_desc(CurveDesc {
             kind: curve.kind().gpu_id(),
             first_point,
             segments: curve.segments(),
-            first_velocity: if curve.kind() == CurveKind::Hermite {
-                first_velocity
-            } else {
-                0
-            },
+            first_velocity: if extra.is_empty() { 0 } else { first_velocity },
             sample_count: samples,
             ..CurveDesc::default()
         })
@@ -735,6 +732,7 @@ impl<'c> GpuEvaluator<'c> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::CurveKind;
 
     #[test]
     fn packing_offsets() {

@@ -18,6 +18,8 @@ pub mod compare;
 pub mod cpu;
 pub mod curve;
 pub mod eval;
+#[doc(hidden)]
+pub mod fuzzing;
 pub mod output_file;
 pub mod png_io;
 pub mod projection;
@@ -27,6 +29,7 @@ pub mod sampling;
 pub mod scene;
 pub mod shader_types;
 pub mod shaders;
+pub mod svg_path;
 pub mod tiles;
 #[allow(unsafe_code)]
 pub mod vk;

@@ -113,6 +113,10 @@ enum Command {
         /// Output format
         #[arg(long, value_enum, default_value = "csv")]
         format: Format,
+        /// Most samples in all curves together, checked before anything is allocated
+        /// (2^26 by default: 1 GiB of positions, 3 GiB with derivatives)
+        #[arg(long, value_name = "N", default_value_t = DEFAULT_MAX_SAMPLES)]
+        max_samples: u64,
     },
     /// Draw scenes to PNGs: curves are evaluated on the GPU and stroked as capsules.
     ///
@@ -178,6 +182,9 @@ enum Command {
     /// List Vulkan devices, drivers and API versions, and which device would be chosen.
     Info,
 }
+
+/// Default of `eval --max-samples`.
+const DEFAULT_MAX_SAMPLES: u64 = 1 << 26;
 
 fn parse_budget(s: &str) -> Result<Budget, String> {
     Budget::parse(s).ok_or_else(|| format!("{s:?} is not a pixel count or a percentage like 0.1%"))
@@ -263,14 +270,18 @@ fn run(cli: Cli) -> Result<i32> {
             derivatives,
             output,
             format,
+            max_samples,
         } => done(eval(
             &options,
             &scene,
-            samples,
-            backend,
-            derivatives,
+            EvalRequest {
+                samples,
+                backend,
+                derivatives,
+                format,
+                max_samples,
+            },
             output.as_deref(),
-            format,
         )),
         Command::Render {
             scenes,
@@ -359,15 +370,28 @@ fn compare(
     }
 }
 
-fn eval(
-    options: &ContextOptions,
-    path: &Path,
+/// What `vkcurves eval` was asked for.
+struct EvalRequest {
     samples: Option<u32>,
     backend: Backend,
     derivatives: bool,
-    output: Option<&Path>,
     format: Format,
+    max_samples: u64,
+}
+
+fn eval(
+    options: &ContextOptions,
+    path: &Path,
+    request: EvalRequest,
+    output: Option<&Path>,
 ) -> Result<()> {
+    let EvalRequest {
+        samples,
+        backend,
+        derivatives,
+        format,
+        max_samples,
+    } = request;
     // A bad -o fails before any work.
     let mut file = output
         .map(|o| create_output(o, &[path.to_path_buf()]))
@@ -391,6 +415,14 @@ fn eval(
             )
         })
         .collect();
+    // The budget comes before any allocation that scales with it.
+    let total: u64 = batch.iter().map(|&(_, n)| u64::from(n)).sum();
+    if total > max_samples {
+        bail!(
+            "the scene asks for {total} samples in all; the limit is {max_samples}: raise it \
+             with --max-samples, or ask for fewer curves or samples"
+        );
+    }
     let mut ctx: Option<Context> = None;
     let result = match backend {
         Backend::Cpu => evaluate_cpu(&batch, derivatives)?,

@@ -16,7 +16,7 @@
 //! Curves whose points have different `w` (rational curves) are not polynomial in pixels;
 //! for them the bound is applied to the projected points and then doubled, a heuristic.
 
-use crate::curve::{Curve, CurveKind};
+use crate::curve::Curve;
 use crate::eval::MAX_SAMPLES;
 use glam::{Mat4, Vec2, Vec4};
 
@@ -41,27 +41,6 @@ pub fn pixel(clip_from_world: &Mat4, viewport: Vec2, p: Vec4) -> Vec2 {
     (clip.truncate().truncate() / clip.w * 0.5 + 0.5) * viewport
 }
 
-/// The Bezier control points of each segment, as (degree, points).
-fn segments(curve: &Curve) -> Vec<(u32, Vec<Vec4>)> {
-    let p = curve.points();
-    match curve.kind() {
-        CurveKind::Line => vec![(1, p.to_vec())],
-        CurveKind::Quadratic => vec![(2, p.to_vec())],
-        CurveKind::Cubic => vec![(3, p.to_vec())],
-        CurveKind::Quintic => vec![(4, p.to_vec())],
-        CurveKind::BezierSpline => p.windows(4).step_by(3).map(|w| (3, w.to_vec())).collect(),
-        CurveKind::Hermite => {
-            let v = curve.velocities();
-            (0..p.len() - 1)
-                .map(|i| {
-                    let (p0, p1) = (p[i], p[i + 1]);
-                    (3, vec![p0, p0 + v[i] / 3.0, p1 - v[i + 1] / 3.0, p1])
-                })
-                .collect()
-        }
-    }
-}
-
 /// Steps Wang's formula asks of one degree-`n` segment with pixel control points `q`.
 pub fn wang_steps(n: u32, q: &[Vec2], tolerance: f32) -> f64 {
     if n < 2 {
@@ -82,7 +61,7 @@ pub fn wang_steps(n: u32, q: &[Vec2], tolerance: f32) -> f64 {
 pub fn auto_samples(curve: &Curve, clip_from_world: &Mat4, viewport: Vec2, tolerance: f32) -> u32 {
     let rational = curve.points().iter().any(|p| p.w != curve.points()[0].w);
     let mut steps: f64 = 1.0;
-    for (n, points) in segments(curve) {
+    for (n, points) in curve.bezier_segments() {
         let q: Vec<Vec2> = points
             .iter()
             .map(|&p| pixel(clip_from_world, viewport, p))
@@ -117,6 +96,7 @@ mod tests {
     use super::*;
     use crate::cpu::curve::{evaluate_f64, sample_param_f64};
     use crate::cpu::testing::{random_curve, Rng};
+    use crate::CurveKind;
     use glam::DVec2;
 
     fn dist_to_segment(p: DVec2, a: DVec2, b: DVec2) -> f64 {

@@ -31,6 +31,8 @@ use toml::Spanned;
 pub const MAX_CANVAS: u32 = 16_384;
 /// Largest scene file [`Scene::load`] reads (a million curves take about 130 MiB).
 pub const MAX_SCENE_BYTES: u64 = 128 << 20;
+/// Most control points (velocities included) in one scene: 256 MiB of GPU input.
+pub const MAX_POINTS: usize = 1 << 24;
 /// Widest stroke, in pixels.
 pub const MAX_STROKE_WIDTH: f32 = 1_000.0;
 
@@ -138,7 +140,11 @@ struct RawView {
 #[serde(deny_unknown_fields)]
 struct RawCurve {
     kind: Spanned<String>,
-    points: Spanned<Vec<Vec<f64>>>,
+    points: Option<Spanned<Vec<Vec<f64>>>>,
+    /// catmull-rom: the knot exponent.
+    alpha: Option<Spanned<f64>>,
+    /// path: SVG path data.
+    d: Option<Spanned<String>>,
     velocities: Option<Spanned<Vec<Vec<f64>>>>,
     color: Option<Spanned<String>>,
     width: Option<Spanned<f64>>,
@@ -294,9 +300,23 @@ impl Scene {
     pub fn parse(text: &str, file: &str) -> Result<Scene, SceneError> {
         // Table by table when the file allows; any doubt or error goes to the whole-file
         // parse, whose result is the reference (and whose errors are the ones reported).
-        match Self::parse_by_tables(text, file) {
-            Some(Ok(scene)) => Ok(scene),
-            _ => Self::parse_whole(text, file),
+        let scene = match Self::parse_by_tables(text, file) {
+            Some(Ok(scene)) => scene,
+            _ => Self::parse_whole(text, file)?,
+        };
+        let points: usize = scene
+            .curves
+            .iter()
+            .map(|c| c.curve.points().len() + c.curve.velocities().len())
+            .sum();
+        match point_total_error(points) {
+            Some(message) => Err(Ctx {
+                file,
+                text,
+                base: 0,
+            }
+            .err(None, None, message)),
+            None => Ok(scene),
         }
     }
 
@@ -533,13 +553,14 @@ impl Scene {
         let raw = raw.into_inner();
         let here = Some(index);
         let kind = CurveKind::from_name(raw.kind.get_ref()).ok_or_else(|| {
+            let names: Vec<&str> = CurveKind::ALL.iter().map(|k| k.name()).collect();
             cx.err(
                 Some(raw.kind.span()),
                 here,
                 format!(
-                    "unknown kind {:?}; expected one of line, quadratic, cubic, quintic \
-                     (alias quartic), bezier-spline, hermite",
-                    raw.kind.get_ref()
+                    "unknown kind {:?}; expected one of {} (quartic is quintic)",
+                    raw.kind.get_ref(),
+                    names.join(", ")
                 ),
             )
         })?;
@@ -568,20 +589,75 @@ impl Scene {
                 .collect::<Result<Vec<_>, _>>()
                 .map_err(|m| cx.err(Some(list.span()), here, m))
         };
-        // Points default w = 1; velocities are vectors, w = 0.
-        let points = vectors(&raw.points, "point", 1.0)?;
-        let velocities = match &raw.velocities {
-            Some(v) => vectors(v, "velocity", 0.0)?,
-            None => Vec::new(),
-        };
-        let span = match (&raw.velocities, kind) {
-            (Some(v), _) if kind != CurveKind::Hermite || v.get_ref().len() != points.len() => {
-                v.span()
+        let kind_span = Some(raw.kind.span());
+        let curve = match (kind, &raw.points, &raw.d) {
+            (CurveKind::Path, Some(p), _) => {
+                return Err(cx.err(
+                    Some(p.span()),
+                    here,
+                    "a path takes its segments from `d` (SVG path data), not `points`".into(),
+                ))
             }
-            _ => raw.points.span(),
+            (CurveKind::Path, None, None) => {
+                return Err(cx.err(
+                    kind_span,
+                    here,
+                    "a path needs `d`, SVG path data such as \"M 0 0 C 1 2, 3 2, 4 0\"".into(),
+                ))
+            }
+            (CurveKind::Path, None, Some(d)) => path_curve(cx, here, d)?,
+            (_, _, Some(d)) => {
+                return Err(cx.err(
+                    Some(d.span()),
+                    here,
+                    format!("`d` is for paths only, not for a {kind} curve"),
+                ))
+            }
+            (_, None, None) => {
+                return Err(cx.err(kind_span, here, format!("a {kind} curve needs `points`")))
+            }
+            (_, Some(raw_points), None) => {
+                // Points default w = 1; velocities are vectors, w = 0.
+                let points = vectors(raw_points, "point", 1.0)?;
+                let velocities = match &raw.velocities {
+                    Some(v) => vectors(v, "velocity", 0.0)?,
+                    None => Vec::new(),
+                };
+                let span = match (&raw.velocities, kind) {
+                    (Some(v), _)
+                        if kind != CurveKind::Hermite || v.get_ref().len() != points.len() =>
+                    {
+                        v.span()
+                    }
+                    _ => raw_points.span(),
+                };
+                Curve::new(kind, points, velocities)
+                    .map_err(|e| cx.err(Some(span), here, e.to_string()))?
+            }
         };
-        let curve = Curve::new(kind, points, velocities)
-            .map_err(|e| cx.err(Some(span), here, e.to_string()))?;
+        let curve = match (&raw.alpha, kind) {
+            (None, _) => curve,
+            (Some(a), CurveKind::CatmullRom) => {
+                let v = *a.get_ref();
+                curve.with_alpha(v as f32).map_err(|_| {
+                    cx.err(
+                        Some(a.span()),
+                        here,
+                        format!(
+                            "alpha must be 0 to 1 (0 uniform, 0.5 centripetal, 1 chordal), \
+                             got {v}"
+                        ),
+                    )
+                })?
+            }
+            (Some(a), _) => {
+                return Err(cx.err(
+                    Some(a.span()),
+                    here,
+                    format!("alpha is for catmull-rom splines only, not for a {kind} curve"),
+                ))
+            }
+        };
         let color = match &raw.color {
             None => [0.0, 0.0, 0.0, 1.0],
             Some(s) => parse_color(s.get_ref()).ok_or_else(|| {
@@ -635,6 +711,49 @@ impl Scene {
             show_control: raw.show_control.unwrap_or(false),
         })
     }
+}
+
+/// A `kind = "path"` curve from its `d`; syntax errors point at their character in the file.
+fn path_curve(
+    cx: &Ctx<'_>,
+    curve: Option<usize>,
+    d: &Spanned<String>,
+) -> Result<Curve, SceneError> {
+    let data = crate::svg_path::parse(d.get_ref(), crate::curve::MAX_SEGMENTS).map_err(|e| {
+        // The value's text in the file: the error's character is at the same place inside
+        // the quotes when the string has no escapes (else point at the string).
+        let span = d.span();
+        let raw = cx
+            .text
+            .get(span.start + cx.base..span.end + cx.base)
+            .unwrap_or("");
+        let open = if raw.starts_with("\"\"\"") || raw.starts_with("'''") {
+            3 + usize::from(raw[3..].starts_with('\n'))
+        } else {
+            1
+        };
+        let plain = !raw.starts_with('"') || !raw.contains('\\');
+        let at = match d.get_ref().char_indices().nth(e.at) {
+            Some((byte, _)) if plain => span.start + open + byte,
+            None if plain => span.start + open + d.get_ref().len(),
+            _ => span.start,
+        };
+        cx.err(Some(at..at + 1), curve, format!("path data: {}", e.message))
+    })?;
+    let v = |q: glam::DVec2| Vec4::new(q.x as f32, q.y as f32, 0.0, 1.0);
+    let points = data.segments.iter().flatten().map(|&q| v(q)).collect();
+    Curve::path(points, data.subpaths).map_err(|e| cx.err(Some(d.span()), curve, e.to_string()))
+}
+
+/// The error for a scene of `points` points and velocities in all, if that is over
+/// [`MAX_POINTS`]. (A 128 MiB file can hold about 22 million two-number points.)
+fn point_total_error(points: usize) -> Option<String> {
+    (points > MAX_POINTS).then(|| {
+        format!(
+            "the scene has {points} points and velocities in all; the limit is {MAX_POINTS}: \
+             split it into several scenes"
+        )
+    })
 }
 
 fn sample_count(
@@ -808,14 +927,12 @@ samples = 9
                 }
             }
             let text = String::from_utf8_lossy(&bytes);
+            // The fuzz target's properties: one bounded line naming the file, or a scene
+            // whose curves sample and evaluate.
+            crate::fuzzing::scene(text.as_bytes());
             match Scene::parse(&text, "m.toml") {
                 Ok(_) => ok += 1,
-                Err(e) => {
-                    let e = e.to_string();
-                    assert!(!e.contains('\n') && e.starts_with("m.toml"), "{e:?}");
-                    assert!(e.chars().count() < 320, "{e}");
-                    errors += 1;
-                }
+                Err(_) => errors += 1,
             }
         }
         // Both outcomes occur: the mutations are neither all harmless nor all fatal.
@@ -861,6 +978,13 @@ samples = 9
     }
 
     #[test]
+    fn point_total_is_limited() {
+        assert_eq!(point_total_error(MAX_POINTS), None);
+        let e = point_total_error(MAX_POINTS + 1).unwrap();
+        assert!(e.contains("the limit is 16777216"), "{e}");
+    }
+
+    #[test]
     fn colors_need_hex_digits() {
         assert_eq!(parse_color("#ff8000"), Some([1.0, 128.0 / 255.0, 0.0, 1.0]));
         assert_eq!(parse_color("#+f+f+f"), None);
@@ -897,9 +1021,9 @@ samples = 9
             e.starts_with("s.toml:11:10: curve 0: a cubic curve needs 4 points, got 3"),
             "{e}"
         );
-        let e = error(&GOOD.replace("\"cubic\"", "\"bspline\""));
+        let e = error(&GOOD.replace("\"cubic\"", "\"nurbs\""));
         assert!(
-            e.contains("s.toml:10:8: curve 0: unknown kind \"bspline\""),
+            e.contains("s.toml:10:8: curve 0: unknown kind \"nurbs\""),
             "{e}"
         );
         let e = error(&GOOD.replace("width = 4.0", "widht = 4.0"));

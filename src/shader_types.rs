@@ -6,7 +6,7 @@
 use bytemuck::{Pod, Zeroable};
 
 /// Renderer-only kind (`glsl/curve.glsl`): sample i is control point i itself.
-pub const KIND_POLYLINE: u32 = 6;
+pub const KIND_POLYLINE: u32 = 9;
 /// `CurveDesc::flags` (`glsl/curve.glsl`): one disc per sample instead of segments.
 pub const FLAG_DISCS: u32 = 1;
 
@@ -16,6 +16,7 @@ pub const FLAG_DISCS: u32 = 1;
 pub struct CurveDesc {
     pub first_point: u32,
     pub segments: u32,
+    /// Hermite: the first velocity; Catmull-Rom: the first knot-interval vec4.
     pub first_velocity: u32,
     pub sample_count: u32,
     /// Index of the curve's first sample in the output (per sample, not per vec4).

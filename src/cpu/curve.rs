@@ -2,8 +2,11 @@
 //! parameters `t_i = i / (n - 1)`.
 
 use super::bezier::*;
+use super::bspline::{bspline, bspline_d1, bspline_d2};
+use super::catmull_rom::*;
 use super::hermite::{hermite_spline, hermite_spline_d1, hermite_spline_d2};
 use super::line::*;
+use super::path::{path_spline, path_spline_d1, path_spline_d2};
 use super::spline::*;
 use super::Vector;
 use crate::curve::{Curve, CurveKind};
@@ -35,6 +38,7 @@ pub fn sample_param_f64(i: u32, n: u32) -> f64 {
     }
 }
 
+/// `p` and `v` are the kind's shader inputs ([`Curve::shader_inputs`]).
 fn evaluate_generic<V: Vector>(kind: CurveKind, p: &[V], v: &[V], t: V::S) -> Eval<V> {
     match kind {
         CurveKind::Line => Eval {
@@ -69,19 +73,63 @@ fn evaluate_generic<V: Vector>(kind: CurveKind, p: &[V], v: &[V], t: V::S) -> Ev
             d1: hermite_spline_d1(p, v, t),
             d2: hermite_spline_d2(p, v, t),
         },
+        CurveKind::CatmullRom => Eval {
+            p: catmull_rom_spline(p, v, t),
+            d1: catmull_rom_spline_d1(p, v, t),
+            d2: catmull_rom_spline_d2(p, v, t),
+        },
+        CurveKind::BSpline => Eval {
+            p: bspline(p, t),
+            d1: bspline_d1(p, t),
+            d2: bspline_d2(p, t),
+        },
+        CurveKind::Path => Eval {
+            p: path_spline(p, t),
+            d1: path_spline_d1(p, t),
+            d2: path_spline_d2(p, t),
+        },
     }
 }
 
 /// f32 evaluation, operation for operation as on the GPU.
 pub fn evaluate(curve: &Curve, t: f32) -> Eval<Vec4> {
-    evaluate_generic(curve.kind(), curve.points(), curve.velocities(), t)
+    let (p, v) = curve.shader_inputs();
+    evaluate_generic(curve.kind(), p, v, t)
+}
+
+/// A curve's control points and extra vectors in f64 (Catmull-Rom's neighbours and knot
+/// intervals recomputed in f64 from its welds), for many f64 evaluations.
+#[derive(Clone, Debug)]
+pub struct CurveF64 {
+    kind: CurveKind,
+    p: Vec<DVec4>,
+    v: Vec<DVec4>,
+}
+
+impl CurveF64 {
+    pub fn new(curve: &Curve) -> CurveF64 {
+        let d = |s: &[Vec4]| s.iter().map(|p| p.as_dvec4()).collect::<Vec<_>>();
+        let (p, v) = match curve.kind() {
+            CurveKind::CatmullRom => {
+                catmull_rom_inputs_f64(&d(curve.points()), f64::from(curve.alpha()))
+            }
+            _ => (d(curve.points()), d(curve.velocities())),
+        };
+        CurveF64 {
+            kind: curve.kind(),
+            p,
+            v,
+        }
+    }
+
+    pub fn evaluate(&self, t: f64) -> Eval<DVec4> {
+        evaluate_generic(self.kind, &self.p, &self.v, t)
+    }
 }
 
 /// f64 evaluation of the same control points: the accurate value for error bounds.
 pub fn evaluate_f64(curve: &Curve, t: f64) -> Eval<DVec4> {
-    let p: Vec<DVec4> = curve.points().iter().map(|p| p.as_dvec4()).collect();
-    let v: Vec<DVec4> = curve.velocities().iter().map(|p| p.as_dvec4()).collect();
-    evaluate_generic(curve.kind(), &p, &v, t)
+    CurveF64::new(curve).evaluate(t)
 }
 
 /// Evaluates `samples` parameters of one curve on the CPU, in sample order.

@@ -6,9 +6,12 @@
 //! shader) and in `f64` (the accurate value that error bounds are measured against).
 
 pub mod bezier;
+pub mod bspline;
+pub mod catmull_rom;
 pub mod curve;
 pub mod hermite;
 pub mod line;
+pub mod path;
 pub mod spline;
 
 use glam::{DVec4, Vec4};
@@ -58,6 +61,8 @@ pub trait Vector:
     /// Component-wise division by a scalar, GLSL `v / s`.
     fn div(self, s: Self::S) -> Self;
     fn zero() -> Self;
+    /// The first three components (Catmull-Rom knot intervals travel as a vec4).
+    fn xyz(self) -> [Self::S; 3];
 }
 
 impl Vector for Vec4 {
@@ -71,6 +76,9 @@ impl Vector for Vec4 {
     fn zero() -> Self {
         Vec4::ZERO
     }
+    fn xyz(self) -> [f32; 3] {
+        [self.x, self.y, self.z]
+    }
 }
 
 impl Vector for DVec4 {
@@ -83,6 +91,9 @@ impl Vector for DVec4 {
     }
     fn zero() -> Self {
         DVec4::ZERO
+    }
+    fn xyz(self) -> [f64; 3] {
+        [self.x, self.y, self.z]
     }
 }
 
@@ -130,7 +141,13 @@ pub mod testing {
     /// [-10, 10]; hermite velocities have w = 0.
     pub fn random_curve(rng: &mut Rng, kind: crate::CurveKind, segments: usize) -> crate::Curve {
         let n = kind.point_count(segments);
-        let points = rng.points(n).iter().map(|p| p.as_vec4()).collect();
+        let mut points: Vec<glam::Vec4> = rng.points(n).iter().map(|p| p.as_vec4()).collect();
+        if kind == crate::CurveKind::Path {
+            // One subpath: each segment starts where the previous one ends.
+            for i in (4..n).step_by(4) {
+                points[i] = points[i - 1];
+            }
+        }
         let velocities = if kind == crate::CurveKind::Hermite {
             (0..n)
                 .map(|_| rng.point().as_vec4() * glam::Vec4::new(1.0, 1.0, 1.0, 0.0))

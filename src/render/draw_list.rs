@@ -78,8 +78,15 @@ impl DrawList {
                 let all: Vec<Vec4> = poly.iter().map(|p| p.0).collect();
                 list.polyline(&all, POLYGON_COLOR, POLYGON_WIDTH * s / 2.0, false);
             }
-            let samples = c.sample_count(&scene.canvas, s);
-            list.curve(&c.curve, samples, c.color, c.width * s / 2.0);
+            // A path's subpaths are stroked apart: no stroke crosses a move-to's gap.
+            for part in c.curve.subpath_curves() {
+                let samples = c.samples.resolve(
+                    &part,
+                    &crate::projection::ortho_vk(&scene.canvas.view),
+                    scene.canvas.viewport(s),
+                );
+                list.curve(&part, samples, c.color, c.width * s / 2.0);
+            }
             if overlay {
                 let pick = |on: bool| -> Vec<Vec4> {
                     poly.iter().filter(|p| p.1 == on).map(|p| p.0).collect()

@@ -554,6 +554,7 @@ fn hardening_outputs_stdout_and_limits() {
     }
     std::fs::write(&big, text).unwrap();
     for backend in ["cpu", "gpu"] {
+        let start = std::time::Instant::now();
         let o = vkcurves(&[
             "eval",
             big.to_str().unwrap(),
@@ -563,8 +564,49 @@ fn hardening_outputs_stdout_and_limits() {
             backend,
         ]);
         assert_eq!(o.status.code(), Some(1), "{backend}");
-        assert!(stderr(&o).contains("the limit is"), "{}", stderr(&o));
+        let e = stderr(&o);
+        assert!(
+            e.contains("2097152000 samples in all; the limit is 67108864")
+                && e.contains("--max-samples")
+                && e.lines().count() == 1,
+            "{e}"
+        );
+        // Refused before any work (a generous bound: this runs beside other tests).
+        assert!(start.elapsed().as_secs_f64() < 5.0, "{:?}", start.elapsed());
+        // Raised past the 4 GiB ceiling of results, the batch is still refused, by that one.
+        let o = vkcurves(&[
+            "eval",
+            big.to_str().unwrap(),
+            "--samples",
+            "1048576",
+            "--backend",
+            backend,
+            "--max-samples",
+            "100000000000",
+        ]);
+        assert_eq!(o.status.code(), Some(1), "{backend}");
+        assert!(stderr(&o).contains("4294967296 bytes"), "{}", stderr(&o));
     }
+    // Within a raised budget the work is done.
+    let o = vkcurves(&[
+        "eval",
+        "examples/fig-4-15-cubic.toml",
+        "--samples",
+        "101",
+        "--max-samples",
+        "100",
+    ]);
+    assert_eq!(o.status.code(), Some(1), "101 samples are over 100");
+    let o = vkcurves(&[
+        "eval",
+        "examples/fig-4-15-cubic.toml",
+        "--samples",
+        "100",
+        "--max-samples",
+        "100",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_eq!(String::from_utf8_lossy(&o.stdout).lines().count(), 101);
     // An endless scene file.
     let o = vkcurves(&["eval", "/dev/zero"]);
     assert_eq!(o.status.code(), Some(1));
@@ -620,4 +662,45 @@ fn sigterm_leaves_no_temporary_file() {
     assert_eq!(status.code(), Some(130), "{status:?}");
     assert_eq!(temp(), None, "the temporary file was left behind");
     assert!(!out.exists());
+}
+
+/// An 8192x8192 render under an address-space cap: 2 GiB succeeds, 1 GiB fails with one
+/// line; neither aborts (exit 134) or panics.
+#[test]
+fn big_render_under_a_memory_cap() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("big.toml");
+    std::fs::write(
+        &scene,
+        "[canvas]\nwidth = 8192\nheight = 8192\nview = { left = 0, right = 8, bottom = 0, top = 8 }\n\
+         [[curve]]\nkind = \"cubic\"\npoints = [[1, 1], [2, 7], [6, 7], [7, 1]]\nwidth = 40\n",
+    )
+    .unwrap();
+    let out = dir.path().join("big.png");
+    let run = |kib: u32| {
+        // Without validation: the layer's own memory would make the figure about it.
+        Command::new("bash")
+            .arg("-c")
+            .arg(format!(
+                "ulimit -v {kib} && exec \"$0\" render \"$1\" -o \"$2\""
+            ))
+            .arg(env!("CARGO_BIN_EXE_vkcurves"))
+            .arg(&scene)
+            .arg(&out)
+            .env("VKCURVES_VALIDATION", "0")
+            .output()
+            .unwrap()
+    };
+    let o = run(2 << 20);
+    assert_eq!(o.status.code(), Some(0), "2 GiB: {}", stderr(&o));
+    assert!(out.exists());
+    std::fs::remove_file(&out).unwrap();
+    let o = run(1 << 20);
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "1 GiB: {e}");
+    assert!(
+        e.starts_with("vkcurves: error: ") && e.lines().count() == 1,
+        "{e}"
+    );
+    assert!(!e.contains("panicked") && !out.exists(), "{e}");
 }

@@ -5,7 +5,7 @@ use vkcurves::eval::{GpuEvaluator, Samples};
 use vkcurves::render::Renderer;
 use vkcurves::shaders::Variant;
 use vkcurves::vk::{Context, ContextOptions};
-use vkcurves::{Curve, CurveKind};
+use vkcurves::Curve;
 
 pub struct Gpu {
     pub ctx: &'static Context,
@@ -97,18 +97,17 @@ pub struct Diff {
 ///
 /// On lavapipe we additionally require bit equality, which is what we measure there.
 pub fn bound(curve: &Curve, order: usize) -> f32 {
+    // M covers the Bezier form too: Hermite handles and Catmull-Rom tangents are computed
+    // from the points, and the curve is evaluated on them.
+    let bezier = curve.bezier_segments();
     let m = curve
         .points()
         .iter()
         .chain(curve.velocities())
+        .chain(bezier.iter().flat_map(|(_, p)| p))
         .map(|p| p.abs().max_element())
         .fold(1.0f32, f32::max);
-    let n: u32 = match curve.kind() {
-        CurveKind::Line => 1,
-        CurveKind::Quadratic => 2,
-        CurveKind::Quintic => 4,
-        _ => 3,
-    };
+    let n = bezier[0].0;
     let k = curve.segments() as f32;
     let f = |j: u32| -> f32 {
         if j > n {

@@ -16,6 +16,13 @@ fn batch(seed: u64) -> Vec<(Curve, u32)> {
             out.push((random_curve(&mut rng, kind, segments), n));
         }
     }
+    // Centripetal, chordal and in-between Catmull-Rom splines: knot intervals other than 1.
+    for alpha in [0.25, 0.5, 1.0] {
+        for segments in [1usize, 4] {
+            let c = random_curve(&mut rng, CurveKind::CatmullRom, segments);
+            out.push((c.with_alpha(alpha).unwrap(), 101));
+        }
+    }
     out
 }
 
@@ -70,7 +77,7 @@ fn bound_holds_for_f32_against_f64() {
 fn book_fract_bug_is_caught() {
     let g = gpu();
     let owned = batch(1);
-    for kind in [CurveKind::BezierSpline, CurveKind::Hermite] {
+    for kind in CurveKind::ALL.into_iter().filter(|k| k.is_spline()) {
         let b: Vec<_> = as_refs(&owned)
             .into_iter()
             .filter(|(c, n)| c.kind() == kind && c.segments() > 1 && *n > 2)
@@ -87,10 +94,11 @@ fn book_fract_bug_is_caught() {
             "{kind}: the comparison missed the book's bug"
         );
     }
-    // Single-segment curves do not depend on the spline lookup: the variant agrees there.
+    // Single Bezier curves do not use the spline lookup: the variant agrees there. (A
+    // one-segment spline does use it: the book's fract(1) = 0 sends t = 1 to the start.)
     let single: Vec<_> = as_refs(&owned)
         .into_iter()
-        .filter(|(c, _)| c.segments() == 1)
+        .filter(|(c, _)| !c.kind().is_spline())
         .collect();
     let d = compare(
         &single,
