@@ -73,28 +73,29 @@ impl DrawList {
         let mut list = DrawList::default();
         for c in &scene.curves {
             let overlay = options.control_polygon || c.show_control;
-            let poly = c.curve.control_polygon();
-            if overlay {
-                let all: Vec<Vec4> = poly.iter().map(|p| p.0).collect();
-                list.polyline(&all, POLYGON_COLOR, POLYGON_WIDTH * s / 2.0, false);
-            }
-            // A path's subpaths are stroked apart: no stroke crosses a move-to's gap.
+            // A path's subpaths are stroked apart (no stroke crosses a move-to's gap), each
+            // with its own polygon.
             for part in c.curve.subpath_curves() {
+                let poly = part.control_polygon();
+                if overlay {
+                    let all: Vec<Vec4> = poly.iter().map(|p| p.0).collect();
+                    list.polyline(&all, POLYGON_COLOR, POLYGON_WIDTH * s / 2.0, false);
+                }
                 let samples = c.samples.resolve(
                     &part,
                     &crate::projection::ortho_vk(&scene.canvas.view),
                     scene.canvas.viewport(s),
                 );
                 list.curve(&part, samples, c.color, c.width * s / 2.0);
-            }
-            if overlay {
-                let pick = |on: bool| -> Vec<Vec4> {
-                    poly.iter().filter(|p| p.1 == on).map(|p| p.0).collect()
-                };
-                let interior = pick(false);
-                list.polyline(&interior, HANDLE_COLOR, HANDLE_RADIUS * s, true);
-                list.polyline(&interior, HOLE_COLOR, HANDLE_HOLE * s, true);
-                list.polyline(&pick(true), WELD_COLOR, WELD_RADIUS * s, true);
+                if overlay {
+                    let pick = |on: bool| -> Vec<Vec4> {
+                        poly.iter().filter(|p| p.1 == on).map(|p| p.0).collect()
+                    };
+                    let interior = pick(false);
+                    list.polyline(&interior, HANDLE_COLOR, HANDLE_RADIUS * s, true);
+                    list.polyline(&interior, HOLE_COLOR, HANDLE_HOLE * s, true);
+                    list.polyline(&pick(true), WELD_COLOR, WELD_RADIUS * s, true);
+                }
             }
         }
         // Later curves nearer: with the depth test LESS, each curve covers a pixel once.
