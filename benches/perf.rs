@@ -9,9 +9,11 @@
 //! * whole process: `vkcurves render` vs `resvg` (if on PATH or in ~/.cargo/bin) on the same
 //!   curves as SVG, with peak memory; one curve at 2^20 samples; the marginal time per small
 //!   scene when many render in one process.
+//! * suite: `vkcurves test tests/golden` (one process) vs a `vkcurves render` and a
+//!   `vkcurves compare` process per case, with the same settings.
 //!
 //! `VKCURVES_BENCH_ROUNDS` sets the rounds (default 9); `VKCURVES_BENCH_ONLY=eval,csv,render,
-//! process` runs some sections only.
+//! process,suite` runs some sections only.
 
 use glam::Vec4;
 use std::path::{Path, PathBuf};
@@ -503,6 +505,86 @@ fn process_section(rounds: usize, dir: &Path, cubics: (&Path, &Path)) {
     );
 }
 
+/// `vkcurves test tests/golden` vs one `render` + one `compare` process per case, alternating.
+fn suite_section(rounds: usize, dir: &Path) {
+    let bin = Path::new(env!("CARGO_BIN_EXE_vkcurves"));
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let golden = root.join("tests/golden");
+    let suite = vkcurves::suite::discover(&golden, None).unwrap();
+    let out_dir = dir.join("suite");
+    std::fs::create_dir_all(&out_dir).unwrap();
+    let one_process = || {
+        let args = [
+            "test".as_ref(),
+            golden.as_os_str(),
+            "--out".as_ref(),
+            out_dir.as_os_str(),
+        ];
+        run_measured(bin, &args).0
+    };
+    let separate = || {
+        let start = Instant::now();
+        for case in &suite.cases {
+            let s = &case.settings;
+            let png = out_dir.join(case.name.replace('/', "_") + ".png");
+            let (msaa, scale) = (s.msaa.to_string(), s.scale.to_string());
+            let mut args: Vec<&std::ffi::OsStr> = vec![
+                "render".as_ref(),
+                case.scene_file.as_os_str(),
+                "-o".as_ref(),
+                png.as_os_str(),
+                "--msaa".as_ref(),
+                msaa.as_ref(),
+                "--scale".as_ref(),
+                scale.as_ref(),
+            ];
+            if s.control_polygon {
+                args.push("--control-polygon".as_ref());
+            }
+            run_measured(bin, &args);
+            let (tolerance, budget) = (
+                s.threshold.tolerance.to_string(),
+                match s.threshold.budget {
+                    vkcurves::compare::Budget::Pixels(n) => n.to_string(),
+                    vkcurves::compare::Budget::Percent(p) => format!("{p}%"),
+                },
+            );
+            run_measured(
+                bin,
+                &[
+                    "compare".as_ref(),
+                    case.reference.as_os_str(),
+                    png.as_os_str(),
+                    "--threshold".as_ref(),
+                    tolerance.as_ref(),
+                    "--budget".as_ref(),
+                    budget.as_ref(),
+                ],
+            );
+        }
+        start.elapsed()
+    };
+    let n = suite.cases.len();
+    println!(
+        "\n## suite: `vkcurves test tests/golden` ({n} cases) vs {n} x (`render` + `compare`) processes"
+    );
+    let (mut ours, mut theirs) = (Vec::new(), Vec::new());
+    one_process(); // warm-up: the shader and page caches
+    separate();
+    for _ in 0..rounds.min(5) {
+        ours.push(one_process());
+        theirs.push(separate());
+    }
+    let (o, t) = (median(ours), median(theirs));
+    println!("| work | ms |\n|---|---|");
+    println!("| vkcurves test, one process | {:.0} |", ms(o));
+    println!("| {n} render + {n} compare processes | {:.0} |", ms(t));
+    println!(
+        "one process is {:.1}x faster",
+        t.as_secs_f64() / o.as_secs_f64()
+    );
+}
+
 fn main() {
     let rounds: usize = std::env::var("VKCURVES_BENCH_ROUNDS")
         .ok()
@@ -539,5 +621,8 @@ fn main() {
     }
     if run("process") {
         process_section(rounds, &dir, (&cubics_toml, &cubics_svg));
+    }
+    if run("suite") {
+        suite_section(rounds, &dir);
     }
 }

@@ -9,6 +9,7 @@
 //! * [`render`]: stroking curves to an image (samples from a compute pass or the vertex stage).
 //! * [`samples_io`]: evaluation results as CSV or NumPy `.npy`; [`output_file`]: atomic writes.
 //! * [`scene`]: the TOML scene file.
+//! * [`suite`]: golden-image suites (`vkcurves test`) and their JUnit / HTML reports.
 
 // `unsafe` is allowed in `vk` alone: the rest of the crate records and submits GPU work
 // through its safe API.
@@ -27,6 +28,7 @@ pub mod sampling;
 pub mod scene;
 pub mod shader_types;
 pub mod shaders;
+pub mod suite;
 pub mod tiles;
 #[allow(unsafe_code)]
 pub mod vk;

@@ -12,6 +12,7 @@ use vkcurves::png_io::{read_png, write_png, write_png_atomic, PngCompression};
 use vkcurves::render::{EvalStage, RenderOptions, Renderer};
 use vkcurves::scene::Scene;
 use vkcurves::shaders::Variant;
+use vkcurves::suite;
 use vkcurves::vk::{context, Context, ContextOptions};
 
 #[derive(Parser)]
@@ -40,9 +41,10 @@ VK_DRIVER_FILES      pick a Vulkan driver, e.g. /usr/share/vulkan/icd.d/lvp_icd.
 vkcurves render examples/fig-4-16-spline.toml -o spline.png --control-polygon --scale 2\n  \
 vkcurves eval examples/fig-4-15-cubic.toml --samples 5\n  \
 vkcurves eval examples/all-kinds.toml --backend cpu --derivatives\n  \
-vkcurves compare tests/golden/fig-4-15-cubic.png out.png --diff diff.png\n  vkcurves info\n\n\
-Exit codes: 0 success; 1 error (or any of several scenes failed); compare: 0 match, \
-1 mismatch, 2 error; 2 for usage errors. A closed stdout pipe ends quietly."
+vkcurves compare tests/golden/fig-4-15-cubic.png out.png --diff diff.png\n  \
+vkcurves test tests/golden --html report.html\n  vkcurves info\n\n\
+Exit codes: 0 success; 1 error (or any of several scenes failed); compare and test: \
+0 match, 1 mismatch, 2 error; 2 for usage errors. A closed stdout pipe ends quietly."
 )]
 struct Cli {
     /// Vulkan device: index or part of its name (overrides VKCURVES_DEVICE).
@@ -175,8 +177,68 @@ enum Command {
         #[arg(long, value_name = "OUT.png")]
         diff: Option<PathBuf>,
     },
+    /// Run a golden-image suite: render every DIR/**/NAME.toml in one process and compare it
+    /// with NAME.png beside it. Exit 0 all match, 1 any fails, 2 usage or setup error.
+    ///
+    /// A case's optional [test] table (ignored by `render`) and DIR/vkcurves-test.toml (the
+    /// suite's defaults, same keys at top level) set:
+    ///
+    ///   threshold = 2           per-channel tolerance, 0-255 (tolerance metric)
+    ///   budget = "0.1%"         differing pixels allowed: a count or a percentage
+    ///   flip_threshold = 0.005  largest mean FLIP error (--metric flip)
+    ///   msaa = 4                render options, as `render --msaa/--scale/--control-polygon`
+    ///   scale = 0.5
+    ///   control_polygon = true
+    ///   reason = "why this threshold"   shown with failures
+    ///   scene = "../../examples/x.toml" draw that scene (relative to this file) instead
+    ///
+    /// A missing reference fails with the command that blesses it. --bless writes the
+    /// references of missing and failing cases (and nothing else ever writes one). Failure
+    /// images (NAME-expected/-actual/-diff.png) go to --out.
+    #[command(after_help = "Examples:\n  \
+vkcurves test tests/golden\n  \
+vkcurves test tests/golden --filter kind- --junit report.xml --html report.html\n  \
+vkcurves test my-plots --bless --filter axes/log-scale     # write a missing/failing reference\n  \
+vkcurves test my-plots --metric flip                       # references from another renderer\n\n\
+A case that reuses another scene, my-plots/spline-msaa4.toml:\n  \
+[test]\n  scene = \"spline.toml\"\n  msaa = 4\n  threshold = 4\n  reason = \"MSAA edges differ by a level across drivers\"")]
+    Test {
+        /// The suite's directory
+        dir: PathBuf,
+        /// Write the reference of every missing or failing case (review them before committing)
+        #[arg(long)]
+        bless: bool,
+        /// Only cases whose name (path under DIR without .toml) contains PATTERN; with * or ?,
+        /// a glob on the whole name
+        #[arg(long, value_name = "PATTERN")]
+        filter: Option<String>,
+        /// Write JUnit XML here (for CI)
+        #[arg(long, value_name = "FILE.xml")]
+        junit: Option<PathBuf>,
+        /// Write one self-contained HTML page here: failing cases with expected, actual and
+        /// diff side by side, passing ones collapsed
+        #[arg(long, value_name = "FILE.html")]
+        html: Option<PathBuf>,
+        /// Threads that compare and encode PNGs while rendering goes on (default: CPUs, at most 8)
+        #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..=64))]
+        jobs: Option<u16>,
+        /// How images are compared
+        #[arg(long, value_enum, default_value = "tolerance")]
+        metric: MetricArg,
+        /// Where failure images go (not inside DIR)
+        #[arg(long, value_name = "DIR", default_value = "target/vkcurves-test")]
+        out: PathBuf,
+    },
     /// List Vulkan devices, drivers and API versions, and which device would be chosen.
     Info,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum MetricArg {
+    /// Pixels over the per-channel threshold, at most budget of them (as `compare`)
+    Tolerance,
+    /// NVIDIA FLIP's mean perceptual error, at most flip_threshold
+    Flip,
 }
 
 fn parse_budget(s: &str) -> Result<Budget, String> {
@@ -198,8 +260,9 @@ fn main() {
         std::process::exit(130);
     });
     let cli = Cli::parse();
-    // `compare` has its own exit codes: 1 is a mismatch, so its errors exit with 2.
-    let error_code = if matches!(cli.command, Command::Compare { .. }) {
+    // `compare` and `test` have their own exit codes: 1 is a mismatch, so their errors exit
+    // with 2.
+    let error_code = if matches!(cli.command, Command::Compare { .. } | Command::Test { .. }) {
         2
     } else {
         1
@@ -318,7 +381,138 @@ fn run(cli: Cli) -> Result<i32> {
             diff.as_deref(),
         ),
         Command::Info => done(info(&options)),
+        Command::Test {
+            dir,
+            bless,
+            filter,
+            junit,
+            html,
+            jobs,
+            metric,
+            out,
+        } => test(
+            &options,
+            &dir,
+            filter.as_deref(),
+            &suite::RunOptions {
+                metric: match metric {
+                    MetricArg::Tolerance => suite::Metric::Tolerance,
+                    MetricArg::Flip => suite::Metric::Flip,
+                },
+                bless,
+                jobs: jobs.map_or_else(
+                    || std::thread::available_parallelism().map_or(1, |n| n.get().min(8)),
+                    usize::from,
+                ),
+                out_dir: out,
+            },
+            junit.as_deref(),
+            html.as_deref(),
+        ),
     }
+}
+
+/// `path` made absolute with its existing part's symlinks resolved, so two spellings of one
+/// file compare equal even before it exists.
+fn resolved(path: &Path) -> PathBuf {
+    let mut rest = Vec::new();
+    let mut at = path;
+    loop {
+        if let Ok(real) = std::fs::canonicalize(at) {
+            return rest.iter().rev().fold(real, |p, r| p.join(r));
+        }
+        match (at.parent(), at.file_name()) {
+            (Some(parent), Some(name)) => {
+                rest.push(name.to_os_string());
+                at = if parent.as_os_str().is_empty() {
+                    Path::new(".")
+                } else {
+                    parent
+                };
+            }
+            _ => return path.to_path_buf(),
+        }
+    }
+}
+
+fn test(
+    options: &ContextOptions,
+    dir: &Path,
+    filter: Option<&str>,
+    run_options: &suite::RunOptions,
+    junit: Option<&Path>,
+    html: Option<&Path>,
+) -> Result<i32> {
+    if !suite::metric_available(run_options.metric) {
+        bail!("--metric flip: this vkcurves was built without the `flip` feature (NVIDIA FLIP)");
+    }
+    let suite = suite::discover(dir, filter)?;
+    // Reports never replace a case, a scene or a reference; failure images stay out of DIR.
+    let root = resolved(dir);
+    if resolved(&run_options.out_dir).starts_with(&root) {
+        bail!(
+            "--out {} is inside the suite {}: failure images would mix with references",
+            run_options.out_dir.display(),
+            dir.display()
+        );
+    }
+    let inputs: Vec<PathBuf> = suite
+        .cases
+        .iter()
+        .flat_map(|c| [&c.case_file, &c.scene_file, &c.reference])
+        .map(|p| resolved(p))
+        .chain([resolved(&dir.join(suite::DEFAULTS_FILE))])
+        .collect();
+    let mut reports = Vec::new();
+    for (flag, path) in [("--junit", junit), ("--html", html)] {
+        let Some(path) = path else { continue };
+        let real = resolved(path);
+        if inputs.contains(&real) {
+            bail!(
+                "{flag} {}: that is a case, scene or reference of the suite; give another path",
+                path.display()
+            );
+        }
+        if reports.iter().any(|(_, p, _): &(_, PathBuf, _)| *p == real) {
+            bail!("--junit and --html name the same file {}", path.display());
+        }
+        // Opened now, so a bad path fails before any rendering.
+        reports.push((flag, real, OutputFile::create(path)?));
+    }
+    let ctx = Context::new(options)?;
+    let results = {
+        let renderer = Renderer::new(&ctx)?;
+        let print = |r: &suite::CaseResult| {
+            // The exit code carries the verdict; a closed stdout does not change it.
+            let _ = say(format_args!("{}", r.line()));
+        };
+        suite::run(&ctx, &renderer, &suite, run_options, &print)
+    };
+    let summary = suite::Summary::of(&results);
+    let name = dir.display().to_string();
+    for (flag, _, mut out) in reports {
+        let text = if flag == "--junit" {
+            suite::report::junit(&name, &results)
+        } else {
+            suite::report::html(&name, &results)
+        };
+        let shown = out.path().display().to_string();
+        out.file()
+            .write_all(text.as_bytes())
+            .with_context(|| format!("writing {shown}"))?;
+        out.commit()?;
+        let _ = say(format_args!("wrote {shown}"));
+    }
+    let _ = say(format_args!("{}: {summary}", dir.display()));
+    if !summary.success() && summary.failed > 0 {
+        let _ = say(format_args!(
+            "failure images are in {}; bless intended changes with `vkcurves test {} --bless`",
+            run_options.out_dir.display(),
+            dir.display()
+        ));
+    }
+    close(ctx)?;
+    Ok(if summary.success() { 0 } else { 1 })
 }
 
 fn compare(

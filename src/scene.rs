@@ -102,6 +102,9 @@ struct RawScene {
     canvas: Option<Spanned<RawCanvas>>,
     #[serde(default)]
     curve: Vec<Spanned<RawCurve>>,
+    /// Settings for `vkcurves test` (see `crate::suite`): not part of the drawing.
+    #[allow(dead_code)]
+    test: Option<serde::de::IgnoredAny>,
 }
 
 #[derive(Deserialize)]
@@ -252,6 +255,107 @@ impl Ctx<'_> {
     }
 }
 
+/// The tables of `text` as (header, body range), split at header lines; None when there is
+/// content before the first header (top-level keys), so the caller parses the whole file.
+fn split_tables(text: &str) -> Option<Vec<(String, Range<usize>)>> {
+    let mut tables: Vec<(String, Range<usize>)> = Vec::new();
+    let mut at = 0;
+    for line in text.split_inclusive('\n') {
+        let start = at;
+        at += line.len();
+        if let Some(header) = table_header(line) {
+            if let Some(last) = tables.last_mut() {
+                last.1.end = start;
+            }
+            tables.push((header, at..text.len()));
+        } else if tables.is_empty() && !line.split('#').next().unwrap_or("").trim().is_empty() {
+            return None;
+        }
+    }
+    Some(tables)
+}
+
+/// Reads a scene file as UTF-8 text, at most [`MAX_SCENE_BYTES`], so a huge file or an
+/// endless one (`/dev/zero`) is an error instead of exhausting memory.
+pub fn read_text(path: &Path) -> Result<String, SceneError> {
+    use std::io::Read as _;
+    let file = path.display().to_string();
+    let fail = |message: String| SceneError {
+        file: file.clone(),
+        line: None,
+        column: None,
+        curve: None,
+        message,
+    };
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)
+        .and_then(|f| f.take(MAX_SCENE_BYTES + 1).read_to_end(&mut bytes))
+        .map_err(|e| fail(format!("cannot read the scene file: {e}")))?;
+    if bytes.len() as u64 > MAX_SCENE_BYTES {
+        return Err(fail(format!(
+            "the scene file is larger than {} MiB",
+            MAX_SCENE_BYTES >> 20
+        )));
+    }
+    let text = String::from_utf8(bytes)
+        .map_err(|e| fail(format!("the scene file is not UTF-8 text: {e}")))?;
+    Ok(text)
+}
+
+/// The table headers of `text` (lines of `[name]` or `[[name]]` alone), without spaces.
+pub fn table_headers(text: &str) -> Vec<String> {
+    text.lines().filter_map(table_header).collect()
+}
+
+/// Places spans of a TOML text (or of one table parsed on its own) in their file, for
+/// errors as `file:line:col: message` like the scene's own.
+pub struct Locator<'a>(Ctx<'a>);
+
+impl<'a> Locator<'a> {
+    /// Spans are byte offsets into `text[base..]`.
+    pub fn new(file: &'a str, text: &'a str, base: usize) -> Self {
+        Locator(Ctx { file, text, base })
+    }
+
+    pub fn error(&self, span: Option<Range<usize>>, message: String) -> SceneError {
+        self.0.err(span, None, message)
+    }
+}
+
+/// A scene file's `[test]` table (the settings of `vkcurves test`, which rendering ignores)
+/// as `T`, with the locator of its spans; None when the file has no such table. Parses that
+/// table alone where the file splits into tables, so a large scene costs little.
+pub fn test_table<'a, T: serde::de::DeserializeOwned>(
+    text: &'a str,
+    file: &'a str,
+) -> Result<Option<(T, Locator<'a>)>, SceneError> {
+    if let Some(tables) = split_tables(text) {
+        let mut found = tables.iter().filter(|(h, _)| h == "[test]");
+        let known = |h: &str| matches!(h, "[canvas]" | "[[curve]]" | "[test]");
+        if tables.iter().all(|(h, _)| known(h)) {
+            let Some((_, range)) = found.next() else {
+                return Ok(None);
+            };
+            if found.next().is_none() {
+                let at = Locator::new(file, text, range.start);
+                return match toml::from_str(&text[range.clone()]) {
+                    Ok(v) => Ok(Some((v, at))),
+                    Err(e) => Err(at.error(e.span(), e.message().to_string())),
+                };
+            }
+        }
+    }
+    #[derive(Deserialize)]
+    struct Only<T> {
+        test: Option<T>,
+    }
+    let at = Locator::new(file, text, 0);
+    match toml::from_str::<Only<T>>(text) {
+        Ok(o) => Ok(o.test.map(|t| (t, at))),
+        Err(e) => Err(at.error(e.span(), e.message().to_string())),
+    }
+}
+
 fn to_vec4(c: &[f64], w: f32) -> Option<Vec4> {
     match c {
         [x, y] => Some(Vec4::new(*x as f32, *y as f32, 0.0, w)),
@@ -266,28 +370,8 @@ impl Scene {
     /// Reads at most [`MAX_SCENE_BYTES`], so a huge file or an endless one (`/dev/zero`)
     /// is an error instead of exhausting memory.
     pub fn load(path: &Path) -> Result<Scene, SceneError> {
-        use std::io::Read as _;
-        let file = path.display().to_string();
-        let fail = |message: String| SceneError {
-            file: file.clone(),
-            line: None,
-            column: None,
-            curve: None,
-            message,
-        };
-        let mut bytes = Vec::new();
-        std::fs::File::open(path)
-            .and_then(|f| f.take(MAX_SCENE_BYTES + 1).read_to_end(&mut bytes))
-            .map_err(|e| fail(format!("cannot read the scene file: {e}")))?;
-        if bytes.len() as u64 > MAX_SCENE_BYTES {
-            return Err(fail(format!(
-                "the scene file is larger than {} MiB",
-                MAX_SCENE_BYTES >> 20
-            )));
-        }
-        let text = String::from_utf8(bytes)
-            .map_err(|e| fail(format!("the scene file is not UTF-8 text: {e}")))?;
-        Scene::parse(&text, &file)
+        let text = read_text(path)?;
+        Scene::parse(&text, &path.display().to_string())
     }
 
     /// Parses and validates scene text; `file` names it in errors.
@@ -300,41 +384,26 @@ impl Scene {
         }
     }
 
-    /// Parses each `[canvas]` / `[[curve]]` table of `text` on its own. The `toml` crate's
-    /// document tree takes about 40 times the text's size; one table at a time, peak memory
-    /// is the scene itself. None when the file has anything but those two headers (lines
-    /// of `[name]` alone), more than one canvas, or content before the first header.
+    /// Parses each `[canvas]` / `[[curve]]` table of `text` on its own (a `[test]` table is
+    /// skipped). The `toml` crate's document tree takes about 40 times the text's size; one
+    /// table at a time, peak memory is the scene itself. None when the file has other headers
+    /// (lines of `[name]` alone), more than one canvas or test table, or content before the
+    /// first header.
     fn parse_by_tables(text: &str, file: &str) -> Option<Result<Scene, SceneError>> {
         let mut canvas: Option<(usize, usize)> = None;
         let mut curves: Vec<(usize, usize)> = Vec::new();
-        let mut open: Option<(bool, usize)> = None;
-        let mut at = 0;
-        let mut close = |open: Option<(bool, usize)>, end: usize| -> Option<()> {
-            match open {
-                Some((true, start)) => curves.push((start, end)),
-                // The guard records the canvas; a second one is for the whole-file parse.
-                Some((false, start)) if canvas.replace((start, end)).is_some() => return None,
-                _ => {}
-            }
-            Some(())
-        };
-        for line in text.split_inclusive('\n') {
-            let start = at;
-            at += line.len();
-            if let Some(header) = table_header(line) {
-                let is_curve = match header.as_str() {
-                    "[[curve]]" => true,
-                    "[canvas]" => false,
-                    // Another header: not for this path.
-                    _ => return None,
-                };
-                close(open, start)?;
-                open = Some((is_curve, at));
-            } else if open.is_none() && !line.split('#').next().unwrap_or("").trim().is_empty() {
-                return None;
+        let mut test = false;
+        for (header, range) in split_tables(text)? {
+            match header.as_str() {
+                "[[curve]]" => curves.push((range.start, range.end)),
+                // A second canvas or test table is for the whole-file parse to report.
+                "[canvas]" if canvas.replace((range.start, range.end)).is_some() => return None,
+                "[canvas]" => {}
+                "[test]" if std::mem::replace(&mut test, true) => return None,
+                "[test]" => {}
+                _ => return None,
             }
         }
-        close(open, text.len())?;
         let table = |(start, end): (usize, usize)| {
             let cx = Ctx {
                 file,
@@ -828,13 +897,17 @@ samples = 9
     fn table_by_table_equals_whole_file() {
         let root = env!("CARGO_MANIFEST_DIR");
         let mut checked = 0;
-        for dir in ["examples", "examples/bench", "tests/golden/scenes"] {
+        for dir in ["examples", "examples/bench", "tests/golden"] {
             for e in std::fs::read_dir(format!("{root}/{dir}")).unwrap() {
                 let path = e.unwrap().path();
                 if path.extension().is_none_or(|x| x != "toml") {
                     continue;
                 }
                 let text = std::fs::read_to_string(&path).unwrap();
+                // Suite cases that name another scene (`[test] scene = ...`) draw nothing.
+                if !table_headers(&text).iter().any(|h| h == "[[curve]]") {
+                    continue;
+                }
                 let fast = Scene::parse_by_tables(&text, "f").expect("splits").unwrap();
                 assert_eq!(fast, Scene::parse_whole(&text, "f").unwrap(), "{path:?}");
                 checked += 1;
@@ -850,6 +923,28 @@ samples = 9
         ] {
             assert!(Scene::parse_by_tables(text, "f").is_none(), "{text:?}");
         }
+        // A [test] table is skipped by both parses and found by `test_table` either way.
+        #[derive(Deserialize, Debug, PartialEq)]
+        struct T {
+            k: Spanned<i64>,
+        }
+        let with_test = format!("{GOOD}\n[test]\nk = 5\n");
+        assert_eq!(
+            Scene::parse_by_tables(&with_test, "f")
+                .expect("splits")
+                .unwrap(),
+            Scene::parse_whole(&with_test, "f").unwrap()
+        );
+        // Another header: the whole-file parse finds it.
+        let split = format!("{GOOD}\n[notes]\nx = 1\n\n[test]\nk = 5\n");
+        for text in [&with_test, &split] {
+            let (t, at) = test_table::<T>(text, "f").unwrap().unwrap();
+            assert_eq!(*t.k.get_ref(), 5);
+            let line = text.lines().position(|l| l == "k = 5").unwrap() + 1;
+            let e = at.error(Some(t.k.span()), "bad".into()).to_string();
+            assert_eq!(e, format!("f:{line}:5: bad"));
+        }
+        assert!(test_table::<T>(GOOD, "f").unwrap().is_none());
         // Errors come from the whole-file parse, naming the place in the whole file.
         let e = Scene::parse(
             GOOD.replace("width = 4.0", "width = \"4\"").as_str(),

@@ -7,4 +7,5 @@ mod common;
 mod eval;
 mod golden;
 mod render;
+mod suite;
 mod teardown;

@@ -1,0 +1,229 @@
+//! `vkcurves test DIR`, run as a user would: the built binary on small suites in temporary
+//! directories (tiny canvases, so each run is quick).
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn vkcurves(args: &[&str], cwd: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_vkcurves"))
+        .args(args)
+        .env("VKCURVES_VALIDATION", "1")
+        .current_dir(cwd)
+        .output()
+        .expect("run vkcurves")
+}
+
+fn text(bytes: &[u8]) -> String {
+    String::from_utf8_lossy(bytes).into_owned()
+}
+
+fn code(o: &Output) -> i32 {
+    o.status.code().expect("exited")
+}
+
+/// A 16x16 scene: one diagonal line of `color`.
+fn scene(color: &str) -> String {
+    format!(
+        "[canvas]\nwidth = 16\nheight = 16\n\n[[curve]]\nkind = \"line\"\npoints = [[2, 2], [14, 12]]\ncolor = \"{color}\"\nwidth = 3\n"
+    )
+}
+
+fn write(dir: &Path, name: &str, text: &str) {
+    let path = dir.join(name);
+    std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+    std::fs::write(path, text).unwrap();
+}
+
+/// The JUnit file parses as XML; returns (testcase name, "failure"/"error"/"") per case.
+fn junit_cases(path: &Path) -> Vec<(String, String)> {
+    let xml = std::fs::read_to_string(path).unwrap();
+    let doc = roxmltree::Document::parse(&xml).unwrap_or_else(|e| panic!("{e}: {xml}"));
+    doc.descendants()
+        .filter(|n| n.has_tag_name("testcase"))
+        .map(|n| {
+            let verdict = n
+                .children()
+                .find(|c| c.has_tag_name("failure") || c.has_tag_name("error"))
+                .map_or("", |c| c.tag_name().name());
+            (n.attribute("name").unwrap().to_string(), verdict.into())
+        })
+        .collect()
+}
+
+/// Missing references, bless, pass, a failing case (the negative control), a corrupt
+/// reference, and bless again writing exactly the failing ones; JUnit and HTML each time.
+#[test]
+fn suite_lifecycle() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("suite");
+    write(&dir, "a.toml", &scene("#1f77b4"));
+    // A [test] table: `render` ignores it (checked below).
+    write(
+        &dir,
+        "b.toml",
+        &format!(
+            "{}\n[test]\nthreshold = 0\nreason = \"exact\"\n",
+            scene("#000000")
+        ),
+    );
+    write(
+        &dir,
+        "sub/c.toml",
+        "[test]\nscene = \"../a.toml\"\nmsaa = 4\n",
+    );
+    let cwd = tmp.path();
+    let refs = ["suite/a.png", "suite/b.png", "suite/sub/c.png"].map(|r| cwd.join(r));
+
+    // No references yet: every case fails with the command that blesses it; nothing written.
+    let o = vkcurves(&["test", "suite"], cwd);
+    let out = text(&o.stdout);
+    assert_eq!(code(&o), 1, "{out}{}", text(&o.stderr));
+    assert!(
+        out.contains("missing reference")
+            && out.contains("`vkcurves test suite --bless --filter sub/c`"),
+        "{out}"
+    );
+    assert!(out.contains("0 passed, 3 failed, 0 errors"), "{out}");
+    assert!(refs.iter().all(|r| !r.exists()));
+    assert!(cwd.join("target/vkcurves-test/sub/c-actual.png").is_file());
+
+    let o = vkcurves(&["test", "suite", "--bless"], cwd);
+    let out = text(&o.stdout);
+    assert_eq!(code(&o), 0, "{out}{}", text(&o.stderr));
+    assert_eq!(out.matches("BLESSED").count(), 3, "{out}");
+    assert!(out.contains("was missing: wrote suite/sub/c.png"), "{out}");
+    assert!(refs.iter().all(|r| r.is_file()));
+
+    let o = vkcurves(
+        &[
+            "test", "suite", "--junit", "r.xml", "--html", "r.html", "--jobs", "3",
+        ],
+        cwd,
+    );
+    let out = text(&o.stdout);
+    assert_eq!(code(&o), 0, "{out}{}", text(&o.stderr));
+    assert!(
+        out.contains("PASS    b: 0 of 256 px differ by more than 0"),
+        "{out}"
+    );
+    assert!(out.contains("3 passed, 0 failed, 0 errors"), "{out}");
+    let all_pass: Vec<(String, String)> = ["a", "b", "sub/c"]
+        .iter()
+        .map(|n| (n.to_string(), String::new()))
+        .collect();
+    assert_eq!(junit_cases(&cwd.join("r.xml")), all_pass);
+    let page = std::fs::read_to_string(cwd.join("r.html")).unwrap();
+    assert_eq!(page.matches("<details>").count(), 3);
+    let o = vkcurves(&["test", "suite", "--metric", "flip"], cwd);
+    assert_eq!(code(&o), 0, "{}{}", text(&o.stdout), text(&o.stderr));
+    assert!(text(&o.stdout).contains("FLIP mean error 0.00000"));
+
+    // `render` draws a case file with a [test] table: the same pixels as its reference.
+    let o = vkcurves(&["render", "suite/b.toml", "-o", "b.png"], cwd);
+    assert_eq!(code(&o), 0, "{}", text(&o.stderr));
+    let (rendered, _) = vkcurves::png_io::read_png(&cwd.join("b.png")).unwrap();
+    let (reference, _) = vkcurves::png_io::read_png(&refs[1]).unwrap();
+    assert_eq!(rendered, reference);
+
+    // The negative control: a changed scene fails, with images and both reports.
+    write(
+        &dir,
+        "b.toml",
+        &format!("{}\n[test]\nthreshold = 0\n", scene("#d62728")),
+    );
+    let o = vkcurves(
+        &["test", "suite", "--junit", "r.xml", "--html", "r.html"],
+        cwd,
+    );
+    let out = text(&o.stdout);
+    assert_eq!(code(&o), 1, "{out}{}", text(&o.stderr));
+    assert!(out.contains("FAIL    b: "), "{out}");
+    assert!(out.contains("target/vkcurves-test/b-diff.png"), "{out}");
+    let mut want = all_pass.clone();
+    want[1].1 = "failure".into();
+    assert_eq!(junit_cases(&cwd.join("r.xml")), want);
+    let page = std::fs::read_to_string(cwd.join("r.html")).unwrap();
+    assert!(page.contains("<section id=\"b\">"), "{page}");
+    assert_eq!(page.matches("data:image/png;base64,").count(), 5);
+    for k in ["expected", "actual", "diff"] {
+        assert!(cwd
+            .join(format!("target/vkcurves-test/b-{k}.png"))
+            .is_file());
+    }
+    let o = vkcurves(&["test", "suite", "--metric", "flip", "--filter", "b"], cwd);
+    assert_eq!(code(&o), 1, "{}", text(&o.stdout));
+
+    // A corrupt reference is an error (exit 1), not a panic.
+    std::fs::write(&refs[0], b"\x89PNG\r\n\x1a\nnot really").unwrap();
+    let o = vkcurves(&["test", "suite", "--junit", "r.xml"], cwd);
+    let out = text(&o.stdout);
+    assert_eq!(code(&o), 1, "{out}{}", text(&o.stderr));
+    assert!(
+        out.contains("ERROR   a: suite/a.png: not a readable PNG"),
+        "{out}"
+    );
+    assert!(!text(&o.stderr).contains("panicked"));
+    want[0].1 = "error".into();
+    assert_eq!(junit_cases(&cwd.join("r.xml")), want);
+
+    // --bless writes exactly the failing and unreadable ones.
+    let c_before = std::fs::read(&refs[2]).unwrap();
+    let o = vkcurves(&["test", "suite", "--bless"], cwd);
+    let out = text(&o.stdout);
+    assert_eq!(code(&o), 0, "{out}{}", text(&o.stderr));
+    let blessed: Vec<&str> = out.lines().filter(|l| l.starts_with("BLESSED")).collect();
+    assert_eq!(blessed.len(), 2, "{out}");
+    assert!(blessed[0].contains("a: was unreadable") && blessed[1].contains("b: was failing"));
+    assert_eq!(std::fs::read(&refs[2]).unwrap(), c_before);
+    let o = vkcurves(&["test", "suite"], cwd);
+    assert_eq!(code(&o), 0, "{}", text(&o.stdout));
+}
+
+/// Usage and setup errors exit 2 with one line on stderr, and write nothing.
+#[test]
+fn suite_setup_errors() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cwd = tmp.path();
+    let dir = cwd.join("s");
+    write(&dir, "a.toml", &scene("#000000"));
+    let one_line = |args: &[&str], want: &str| {
+        let o = vkcurves(args, cwd);
+        let err = text(&o.stderr);
+        assert_eq!(code(&o), 2, "{args:?}: {err}{}", text(&o.stdout));
+        assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+        assert!(err.contains(want), "{args:?}: {err}");
+    };
+    one_line(
+        &["test", "nowhere"],
+        "vkcurves: error: nowhere: not a directory",
+    );
+    write(&dir, "a.png", "placeholder");
+    one_line(
+        &["test", "s", "--junit", "s/a.png"],
+        "--junit s/a.png: that is a case, scene or reference",
+    );
+    one_line(
+        &["test", "s", "--html", "./s/../s/a.toml"],
+        "that is a case, scene or reference",
+    );
+    assert_eq!(
+        std::fs::read_to_string(dir.join("a.png")).unwrap(),
+        "placeholder"
+    );
+    one_line(&["test", "s", "--out", "s/images"], "is inside the suite");
+    // clap's usage error: its line and the --help hint.
+    let o = vkcurves(&["test", "s", "--jobs", "0"], cwd);
+    assert_eq!(code(&o), 2);
+    assert!(text(&o.stderr).starts_with("error: invalid value '0' for '--jobs <N>'"));
+    one_line(
+        &["test", "s", "--filter", "zzz"],
+        "no case matches --filter \"zzz\"",
+    );
+    write(
+        &dir,
+        "a.toml",
+        &format!("{}\n[test]\nbudget = -3\n", scene("#000000")),
+    );
+    one_line(&["test", "s"], "s/a.toml:12:10: budget must be");
+    assert!(!cwd.join("target").exists());
+}
