@@ -181,27 +181,30 @@ enum Command {
     /// with NAME.png beside it. Exit 0 all match, 1 any fails, 2 usage or setup error.
     ///
     /// A case's optional [test] table (ignored by `render`) and DIR/vkcurves-test.toml (the
-    /// suite's defaults, same keys at top level) set:
-    ///
-    ///   threshold = 2           per-channel tolerance, 0-255 (tolerance metric)
-    ///   budget = "0.1%"         differing pixels allowed: a count or a percentage
-    ///   flip_threshold = 0.005  largest mean FLIP error (--metric flip)
-    ///   msaa = 4                render options, as `render --msaa/--scale/--control-polygon`
-    ///   scale = 0.5
-    ///   control_polygon = true
-    ///   reason = "why this threshold"   shown with failures
-    ///   scene = "../../examples/x.toml" draw that scene (relative to this file) instead
+    /// suite's defaults, same keys at top level) set its threshold and render options (keys
+    /// below).
     ///
     /// A missing reference fails with the command that blesses it. --bless writes the
     /// references of missing and failing cases (and nothing else ever writes one). Failure
     /// images (NAME-expected/-actual/-diff.png) go to --out.
-    #[command(after_help = "Examples:\n  \
+    #[command(
+        after_help = "Keys of [test] (and of DIR/vkcurves-test.toml, but scene):\n  \
+threshold = 2            per-channel tolerance 0-255 (default 2)\n  \
+budget = \"0.1%\"          differing pixels allowed: a count or a percentage (default 0.05%)\n  \
+flip_threshold = 0.005   largest mean FLIP error, with --metric flip\n  \
+msaa = 4                 render options, as render --msaa / --scale / --control-polygon\n  \
+scale = 0.5\n  \
+control_polygon = true\n  \
+reason = \"why\"           printed with failures\n  \
+scene = \"../x.toml\"      draw that scene (relative to this file) instead\n\n\
+Examples:\n  \
 vkcurves test tests/golden\n  \
 vkcurves test tests/golden --filter kind- --junit report.xml --html report.html\n  \
 vkcurves test my-plots --bless --filter axes/log-scale     # write a missing/failing reference\n  \
 vkcurves test my-plots --metric flip                       # references from another renderer\n\n\
 A case that reuses another scene, my-plots/spline-msaa4.toml:\n  \
-[test]\n  scene = \"spline.toml\"\n  msaa = 4\n  threshold = 4\n  reason = \"MSAA edges differ by a level across drivers\"")]
+[test]\n  scene = \"spline.toml\"\n  msaa = 4\n  threshold = 4\n  reason = \"MSAA edges differ by a level across drivers\""
+    )]
     Test {
         /// The suite's directory
         dir: PathBuf,
