@@ -27,9 +27,9 @@ const uint FLAG_DISCS = 1u;
 
 // Four RGBA32UI texels per curve (64 bytes). Keep in sync with src/shader_types.rs.
 //   0: first_point, segments, first_velocity, sample_count
-//   1: first_sample, kind, flags, -
+//   1: first_sample, kind, flags, first_param
 //   2: color (float bits)
-//   3: half_width, depth (float bits), -, -
+//   3: half_width, depth, t0, t1 (float bits)
 struct CurveDesc {
     uint first_point;    // index of the first control point (or weld) in the points buffer
     uint segments;       // k for splines, 1 otherwise
@@ -38,19 +38,31 @@ struct CurveDesc {
     uint first_sample;   // index of the curve's first sample in the output
     uint kind;
     uint flags;
+    uint first_param;    // explicit parameters: the vec4 in the points buffer holding t_0..t_3
+    float t0, t1;        // uniform samples span [t0, t1] ([0, 1] but for partial curves)
 };
 
 CurveDesc load_curve(uint index)
 {
     uvec4 a = texelFetch(curves, int(4u * index));
     uvec4 b = texelFetch(curves, int(4u * index + 1u));
-    return CurveDesc(a.x, a.y, a.z, a.w, b.x, b.y, b.z);
+    uvec2 r = texelFetch(curves, int(4u * index + 3u)).zw;
+    return CurveDesc(a.x, a.y, a.z, a.w, b.x, b.y, b.z, b.w, uintBitsToFloat(r.x), uintBitsToFloat(r.y));
 }
 
 // t_i = i / (n - 1), and t = 0 for a single sample.
 float sample_param(uint i, uint n)
 {
     return n <= 1u ? 0.0 : float(i) / float(n - 1u);
+}
+
+// Sample i of the curve's uniform samples over [t0, t1]: t0 (1 - u) + t1 u at u = t_i, which
+// is u itself, bit for bit, on [0, 1]. `precise`: no fused multiply-add, as in the CPU mirror.
+float curve_param(CurveDesc c, uint i)
+{
+    float u = sample_param(i, c.sample_count);
+    precise float t = c.t0 * (1.0 - u) + c.t1 * u;
+    return t;
 }
 
 // Position and first and second derivatives with respect to the curve's global t, for sample

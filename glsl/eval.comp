@@ -18,6 +18,9 @@ layout(constant_id = 2) const uint OUTPUT = 0u;
 // them (lavapipe gathers every load per invocation, and loads bound this shader), so long
 // curves use 4; batches of short curves 1, to keep their tiles full.
 layout(constant_id = 3) const uint PER_INVOCATION = 1u;
+// Sample parameters given in the points buffer (four to a vec4 from CurveDesc.first_param:
+// arc-length or other explicit placements) instead of spaced uniformly.
+layout(constant_id = 4) const bool EXPLICIT_T = false;
 const uint OUTPUT_POSITIONS = 0u;
 const uint OUTPUT_DERIVATIVES = 1u;
 const uint OUTPUT_STROKE = 2u;
@@ -53,7 +56,12 @@ void main()
         if (i >= c.sample_count) {
             return;
         }
-        float t = sample_param(i, c.sample_count);
+        float t;
+        if (EXPLICIT_T) {
+            t = texelFetch(points, int(c.first_param + i / 4u))[i % 4u];
+        } else {
+            t = curve_param(c, i);
+        }
         vec4 p, d1, d2;
         evaluate_curve(KIND, c, i, t, p, d1, d2);
         uint at = c.first_sample + i;

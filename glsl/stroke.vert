@@ -48,7 +48,7 @@ layout(location = 4) flat out vec2 v_radius_depth;
 vec3 evaluate_pixel(CurveDesc c, uint i)
 {
     vec4 p, d1, d2;
-    evaluate_curve(c.kind, c, i, sample_param(i, c.sample_count), p, d1, d2);
+    evaluate_curve(c.kind, c, i, curve_param(c, i), p, d1, d2);
     return pixel_from_world(pc.clip_from_world, pc.viewport, p);
 }
 

@@ -291,41 +291,11 @@ impl Curve {
             .expect("checked by Curve::new") as u32
     }
 
-    /// The Bezier form of every segment, in segment order: (degree, control points). The one
-    /// place that knows each kind's segments, for sampling, bounds and the overlays.
+    /// The Bezier form of every segment, in segment order: (degree, control points), as
+    /// [`crate::cpu::curve::bezier_form`] computes it in f32 from the shader inputs.
     pub fn bezier_segments(&self) -> Vec<(u32, Vec<Vec4>)> {
-        let p = &self.points;
-        let hermite = |p0: Vec4, v0: Vec4, p1: Vec4, v1: Vec4| {
-            (3, vec![p0, p0 + v0 / 3.0, p1 - v1 / 3.0, p1])
-        };
-        match self.kind {
-            CurveKind::Line => vec![(1, p.clone())],
-            CurveKind::Quadratic => vec![(2, p.clone())],
-            CurveKind::Cubic => vec![(3, p.clone())],
-            CurveKind::Quintic => vec![(4, p.clone())],
-            CurveKind::BezierSpline => p.windows(4).step_by(3).map(|w| (3, w.to_vec())).collect(),
-            CurveKind::Path => p.chunks(4).map(|w| (3, w.to_vec())).collect(),
-            CurveKind::BSpline => p
-                .windows(4)
-                .map(|w| (3, crate::cpu::bspline::bspline_bezier(w).to_vec()))
-                .collect(),
-            CurveKind::Hermite => {
-                let v = &self.velocities;
-                (0..p.len() - 1)
-                    .map(|i| hermite(p[i], v[i], p[i + 1], v[i + 1]))
-                    .collect()
-            }
-            CurveKind::CatmullRom => (0..p.len() - 1)
-                .map(|i| {
-                    let [p0, v0, p1, v1] = crate::cpu::catmull_rom::catmull_rom_segment(
-                        &self.extended,
-                        &self.knots,
-                        i,
-                    );
-                    hermite(p0, v0, p1, v1)
-                })
-                .collect(),
-        }
+        let (p, v) = self.shader_inputs();
+        crate::cpu::curve::bezier_form(self.kind, p, v)
     }
 
     /// The curve's subpaths as curves of their own (a path with move-tos; otherwise the

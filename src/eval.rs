@@ -63,6 +63,9 @@ pub struct Packed {
     pub points: Vec<Vec4>,
     pub descs: Vec<CurveDesc>,
     pub total_samples: u64,
+    /// Every curve's sample parameters are explicit ([`Packed::push_params`]), for
+    /// `eval.comp`'s `EXPLICIT_T` pipelines.
+    pub explicit_params: bool,
 }
 
 impl Packed {
@@ -80,8 +83,25 @@ impl Packed {
             segments: curve.segments(),
             first_velocity: if extra.is_empty() { 0 } else { first_velocity },
             sample_count: samples,
+            t_range: [0.0, 1.0],
             ..CurveDesc::default()
         })
+    }
+
+    /// Appends the last curve's sample parameters (one per sample), four to a vec4, for a
+    /// batch evaluated with explicit parameters.
+    pub fn push_params(&mut self, params: &[f32]) {
+        let desc = self
+            .descs
+            .last_mut()
+            .expect("a curve to give parameters to");
+        debug_assert_eq!(params.len(), desc.sample_count as usize);
+        desc.first_param = self.points.len() as u32;
+        self.points.extend(params.chunks(4).map(|c| {
+            let mut v = [0.0; 4];
+            v[..c.len()].copy_from_slice(c);
+            Vec4::from_array(v)
+        }));
     }
 
     /// Appends `points` and a desc drawing them (its `first_point` is set here).
@@ -192,6 +212,8 @@ pub struct Samples<'c> {
     /// Per curve, the index of its first value in [`Samples::values`].
     first: Vec<usize>,
     counts: Vec<u32>,
+    /// Per curve, its explicit sample parameters (a batch evaluated at given parameters).
+    params: Option<Vec<Vec<f32>>>,
     values: Values<'c>,
 }
 
@@ -206,6 +228,14 @@ impl Samples<'_> {
 
     pub fn has_derivatives(&self) -> bool {
         self.stride == 3
+    }
+
+    /// The parameter `t` of sample `i` of `curve`: the given one, or `i / (n - 1)`.
+    pub fn param(&self, curve: usize, i: u32) -> f32 {
+        match &self.params {
+            Some(p) => p[curve][i as usize],
+            None => crate::cpu::curve::sample_param(i, self.counts[curve]),
+        }
     }
 
     /// Every value, without a copy: per sample its position, then (with derivatives) the first
@@ -267,16 +297,50 @@ impl std::fmt::Debug for Samples<'_> {
     }
 }
 
-fn check_batch(curves: &[(&Curve, u32)], derivatives: bool) -> Result<(), EvalError> {
-    if curves.is_empty() {
+/// One curve of a batch: its sample count, and its parameters if they are explicit.
+#[derive(Clone, Copy)]
+struct Item<'a> {
+    curve: &'a Curve,
+    n: u32,
+    params: Option<&'a [f32]>,
+}
+
+fn uniform_items<'a>(curves: &[(&'a Curve, u32)]) -> Vec<Item<'a>> {
+    curves
+        .iter()
+        .map(|&(curve, n)| Item {
+            curve,
+            n,
+            params: None,
+        })
+        .collect()
+}
+
+fn explicit_items<'a>(curves: &[(&'a Curve, &'a [f32])]) -> Vec<Item<'a>> {
+    curves
+        .iter()
+        .map(|&(curve, params)| Item {
+            curve,
+            // Out-of-range lengths are refused by check_batch.
+            n: u32::try_from(params.len()).unwrap_or(u32::MAX),
+            params: Some(params),
+        })
+        .collect()
+}
+
+fn check_batch(items: &[Item<'_>], derivatives: bool) -> Result<(), EvalError> {
+    if items.is_empty() {
         return Err(EvalError::Empty);
     }
-    for (i, &(_, n)) in curves.iter().enumerate() {
-        if n == 0 || n > MAX_SAMPLES {
-            return Err(EvalError::SampleCount { curve: i, got: n });
+    for (i, item) in items.iter().enumerate() {
+        if item.n == 0 || item.n > MAX_SAMPLES {
+            return Err(EvalError::SampleCount {
+                curve: i,
+                got: item.n,
+            });
         }
     }
-    let samples: u64 = curves.iter().map(|&(_, n)| u64::from(n)).sum();
+    let samples: u64 = items.iter().map(|item| u64::from(item.n)).sum();
     let bytes = samples * if derivatives { 48 } else { 16 };
     if bytes > MAX_BATCH_BYTES {
         return Err(EvalError::BatchTooLarge { samples, bytes });
@@ -290,31 +354,58 @@ pub fn evaluate_cpu<'c>(
     curves: &[(&Curve, u32)],
     derivatives: bool,
 ) -> Result<Samples<'c>, EvalError> {
-    check_batch(curves, derivatives)?;
+    evaluate_cpu_items(&uniform_items(curves), derivatives)
+}
+
+/// [`evaluate_cpu`] at the given parameters of each curve (as [`GpuEvaluator::evaluate_at`]).
+pub fn evaluate_cpu_at<'c>(
+    curves: &[(&Curve, &[f32])],
+    derivatives: bool,
+) -> Result<Samples<'c>, EvalError> {
+    evaluate_cpu_items(&explicit_items(curves), derivatives)
+}
+
+fn evaluate_cpu_items<'c>(items: &[Item<'_>], derivatives: bool) -> Result<Samples<'c>, EvalError> {
+    check_batch(items, derivatives)?;
     let stride = if derivatives { 3 } else { 1 };
-    let total: usize = curves.iter().map(|&(_, n)| n as usize).sum();
+    let total: usize = items.iter().map(|item| item.n as usize).sum();
     let mut data = Vec::new();
     data.try_reserve_exact(total * stride)
         .map_err(|_| EvalError::HostMemory {
             bytes: (total * stride * 16) as u64,
         })?;
-    let mut first = Vec::with_capacity(curves.len());
-    for &(curve, n) in curves {
+    let mut first = Vec::with_capacity(items.len());
+    for item in items {
         first.push(data.len());
-        for (_, e) in evaluate_samples(curve, n) {
+        let mut push = |e: Eval<Vec4>| {
             data.push(e.p);
             if derivatives {
                 data.push(e.d1);
                 data.push(e.d2);
             }
+        };
+        match item.params {
+            None => evaluate_samples(item.curve, item.n).for_each(|(_, e)| push(e)),
+            Some(ts) => ts
+                .iter()
+                .for_each(|&t| push(crate::cpu::curve::evaluate(item.curve, t))),
         }
     }
     Ok(Samples {
         stride,
         first,
-        counts: curves.iter().map(|&(_, n)| n).collect(),
+        counts: items.iter().map(|item| item.n).collect(),
+        params: params_of(items),
         values: Values::Host(data),
     })
+}
+
+/// The explicit parameters of a batch, if it has them.
+fn params_of(items: &[Item<'_>]) -> Option<Vec<Vec<f32>>> {
+    items
+        .iter()
+        .map(|item| item.params.map(<[f32]>::to_vec))
+        .collect()
 }
 
 /// How results reach host memory.
@@ -334,8 +425,8 @@ pub(crate) struct EvalKernel<'c> {
     variant: Variant,
     local_size: u32,
     max_groups: u32,
-    /// Per kind, output and samples per invocation (1 or 4).
-    pipelines: [[[OnceLock<Pipeline<'c>>; 2]; 3]; KINDS],
+    /// Per kind, output, samples per invocation (1 or 4) and explicit parameters.
+    pipelines: [[[[OnceLock<Pipeline<'c>>; 2]; 2]; 3]; KINDS],
 }
 
 /// Samples per invocation of `eval.comp` for batches whose curves average at least
@@ -357,6 +448,7 @@ pub(crate) struct KernelInputs<'c> {
     tiles: usize,
     groups: Vec<KindGroup>,
     per_invocation: u32,
+    explicit_params: bool,
 }
 
 impl<'c> KernelInputs<'c> {
@@ -389,6 +481,7 @@ impl<'c> KernelInputs<'c> {
             tiles: schedule.entries.len(),
             groups: schedule.groups,
             per_invocation,
+            explicit_params: packed.explicit_params,
         })
     }
 }
@@ -442,10 +535,18 @@ impl<'c> EvalKernel<'c> {
         }
     }
 
-    /// The pipeline for `kind` writing `output` (an `eval_spec::OUTPUT_*`) with `per`
-    /// samples per invocation, made at first use.
-    fn pipeline(&self, kind: u32, output: u32, per: u32) -> Result<&Pipeline<'c>, VkError> {
-        let cell = &self.pipelines[kind as usize][output as usize][usize::from(per > 1)];
+    /// The pipeline for `kind` writing `output` (an `eval_spec::OUTPUT_*`) with the
+    /// invocation layout and parameter source of `inputs`, made at first use.
+    fn pipeline(
+        &self,
+        kind: u32,
+        output: u32,
+        inputs: &KernelInputs<'_>,
+    ) -> Result<&Pipeline<'c>, VkError> {
+        let per = inputs.per_invocation;
+        let explicit = inputs.explicit_params;
+        let cell = &self.pipelines[kind as usize][output as usize][usize::from(per > 1)]
+            [usize::from(explicit)];
         if let Some(p) = cell.get() {
             return Ok(p);
         }
@@ -457,6 +558,7 @@ impl<'c> EvalKernel<'c> {
                 (eval_spec::KIND, kind),
                 (eval_spec::OUTPUT, output),
                 (eval_spec::PER_INVOCATION, per),
+                (eval_spec::EXPLICIT_T, u32::from(explicit)),
             ],
             &Self::interface(),
         )?;
@@ -468,7 +570,7 @@ impl<'c> EvalKernel<'c> {
     /// Makes the pipelines `inputs` need, so that recording cannot fail.
     fn prepare(&self, inputs: &KernelInputs<'_>, output: u32) -> Result<(), VkError> {
         for g in &inputs.groups {
-            self.pipeline(g.kind, output, inputs.per_invocation)?;
+            self.pipeline(g.kind, output, inputs)?;
         }
         Ok(())
     }
@@ -485,13 +587,12 @@ impl<'c> EvalKernel<'c> {
     ) -> Result<DescriptorSet<'c>, VkError> {
         self.prepare(inputs, output_mode)?;
         let kind = inputs.groups.first().map_or(KIND_POLYLINE, |g| g.kind);
-        self.pipeline(kind, output_mode, inputs.per_invocation)?
-            .bind(&[
-                Resource::Texel(&views[0]),
-                Resource::Texel(&views[1]),
-                Resource::Texel(&views[2]),
-                output,
-            ])
+        self.pipeline(kind, output_mode, inputs)?.bind(&[
+            Resource::Texel(&views[0]),
+            Resource::Texel(&views[1]),
+            Resource::Texel(&views[2]),
+            output,
+        ])
     }
 
     /// Records one dispatch per kind group (split at the device's workgroup-count limit),
@@ -507,7 +608,7 @@ impl<'c> EvalKernel<'c> {
         let mut first = true;
         for g in &inputs.groups {
             let pipeline = self
-                .pipeline(g.kind, output, inputs.per_invocation)
+                .pipeline(g.kind, output, inputs)
                 .expect("EvalKernel::bind made it");
             rec.bind(pipeline, set);
             let mut done = 0;
@@ -595,6 +696,24 @@ impl<'c> GpuEvaluator<'c> {
         curves: &[(&Curve, u32)],
         derivatives: bool,
     ) -> Result<Samples<'c>, EvalError> {
+        self.evaluate_items(&uniform_items(curves), derivatives)
+    }
+
+    /// Evaluates every curve at the parameters given for it (e.g. at equal arc-length
+    /// steps, [`crate::cpu::arclength`]), otherwise as [`GpuEvaluator::evaluate`].
+    pub fn evaluate_at(
+        &self,
+        curves: &[(&Curve, &[f32])],
+        derivatives: bool,
+    ) -> Result<Samples<'c>, EvalError> {
+        self.evaluate_items(&explicit_items(curves), derivatives)
+    }
+
+    fn evaluate_items(
+        &self,
+        curves: &[Item<'_>],
+        derivatives: bool,
+    ) -> Result<Samples<'c>, EvalError> {
         check_batch(curves, derivatives)?;
         let stride = if derivatives { 3 } else { 1 };
         let per_sample = stride as u64 * 16;
@@ -613,7 +732,7 @@ impl<'c> GpuEvaluator<'c> {
             let mut end = start;
             let mut bytes = 0;
             while end < curves.len() {
-                let b = u64::from(curves[end].1) * per_sample;
+                let b = u64::from(curves[end].n) * per_sample;
                 if b > limit {
                     return Err(EvalError::TooLarge {
                         curve: end,
@@ -660,7 +779,8 @@ impl<'c> GpuEvaluator<'c> {
         Ok(Samples {
             stride,
             first,
-            counts: curves.iter().map(|&(_, n)| n).collect(),
+            counts: curves.iter().map(|item| item.n).collect(),
+            params: params_of(curves),
             values: Values::Mapped(Pooled {
                 buffer: Some(host),
                 spare: Arc::clone(&self.spare),
@@ -671,13 +791,20 @@ impl<'c> GpuEvaluator<'c> {
     /// Evaluates `curves` into `bytes` bytes of `host` from `offset`.
     fn evaluate_chunk(
         &self,
-        curves: &[(&Curve, u32)],
+        curves: &[Item<'_>],
         output: u32,
         host: &Buffer<'_>,
         offset: u64,
         bytes: u64,
     ) -> Result<(), EvalError> {
-        let packed = pack(curves.iter().copied());
+        let mut packed = Packed::default();
+        for item in curves {
+            packed.push_curve(item.curve, item.n);
+            if let Some(ts) = item.params {
+                packed.push_params(ts);
+                packed.explicit_params = true;
+            }
+        }
         let ctx = self.ctx;
         let inputs = KernelInputs::new(ctx, &self.kernel, &packed)?;
         let views = texel_views(&inputs, &packed)?;

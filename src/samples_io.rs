@@ -4,7 +4,6 @@
 //! `{}` prints them (plain decimal, never an exponent): [`write_f32`] produces those bytes from
 //! `ryu`'s shortest digits, several times faster than `fmt`.
 
-use crate::cpu::curve::sample_param;
 use crate::eval::Samples;
 use std::io::{self, Write};
 
@@ -244,7 +243,7 @@ fn write_rows(
         let n = samples.sample_count(c);
         let values: &[f32] = bytemuck::cast_slice(samples.curve(c));
         for (i, v) in (0..n).zip(values.chunks_exact(stride)) {
-            row(&mut buf, c as u32, i, sample_param(i, n), v);
+            row(&mut buf, c as u32, i, samples.param(c, i), v);
             if buf.len() >= CHUNK {
                 out.write_all(&buf)?;
                 buf.clear();
@@ -257,7 +256,6 @@ fn write_rows(
 /// Appends the CSV rows of samples `rows` of `curve`.
 fn csv_rows(buf: &mut Vec<u8>, samples: &Samples<'_>, curve: usize, rows: std::ops::Range<u32>) {
     let stride = if samples.has_derivatives() { 12 } else { 4 };
-    let n = samples.sample_count(curve);
     let values: &[f32] = bytemuck::cast_slice(samples.curve(curve));
     let mut int = itoa::Buffer::new();
     let c = int.format(curve).as_bytes().to_vec();
@@ -271,7 +269,7 @@ fn csv_rows(buf: &mut Vec<u8>, samples: &Samples<'_>, curve: usize, rows: std::o
         row.push(b',');
         row.extend_from_slice(int.format(i).as_bytes());
         row.push(b',');
-        write_f32(&mut row, sample_param(i, n));
+        write_f32(&mut row, samples.param(curve, i));
         let at = i as usize * stride;
         for &x in &values[at..at + stride] {
             row.push(b',');
@@ -446,7 +444,7 @@ mod tests {
                 let n = s.sample_count(c);
                 for i in 0..n {
                     let e = s.get(c, i);
-                    write!(want, "{c},{i},{}", sample_param(i, n)).unwrap();
+                    write!(want, "{c},{i},{}", crate::cpu::curve::sample_param(i, n)).unwrap();
                     let vs = if d { vec![e.p, e.d1, e.d2] } else { vec![e.p] };
                     for v in vs {
                         for x in v.to_array() {

@@ -23,14 +23,18 @@ pub struct CurveDesc {
     pub first_sample: u32,
     pub kind: u32,
     pub flags: u32,
-    pub pad0: u32,
+    /// `eval.comp` with `EXPLICIT_T`: index of the vec4 in the points buffer holding the
+    /// parameters of samples 0..4 (then 4..8, ...).
+    pub first_param: u32,
     /// Renderer: straight (not premultiplied) RGBA.
     pub color: [f32; 4],
     /// Renderer: half the stroke width, pixels.
     pub half_width: f32,
     /// Renderer: the depth every fragment of this curve writes (later curves nearer).
     pub depth: f32,
-    pub pad1: [f32; 2],
+    /// Uniform samples span `t_range[0]..=t_range[1]` of the curve's parameter ([0, 1]
+    /// but for the renderer's partial curves).
+    pub t_range: [f32; 2],
 }
 
 /// One tile of `eval.comp`'s `schedule` texel buffer (RG32UI): the samples
@@ -57,6 +61,9 @@ pub mod eval_spec {
     pub const OUTPUT_STROKE: u32 = 2;
     /// Consecutive samples each invocation evaluates.
     pub const PER_INVOCATION: u32 = 3;
+    /// Sample parameters are read from the points buffer (`CurveDesc::first_param`)
+    /// instead of spaced uniformly over `t_range`.
+    pub const EXPLICIT_T: u32 = 4;
 }
 
 /// Specialization constant ids of `glsl/stroke.vert` and `glsl/stroke.frag`.
@@ -123,6 +130,8 @@ mod tests {
         assert_eq!(offset_of!(CurveDesc, color), 32);
         assert_eq!(offset_of!(CurveDesc, half_width), 48);
         assert_eq!(offset_of!(CurveDesc, depth), 52);
+        assert_eq!(offset_of!(CurveDesc, first_param), 28);
+        assert_eq!(offset_of!(CurveDesc, t_range), 56);
         assert_eq!(size_of::<ScheduleEntry>(), 8);
     }
 

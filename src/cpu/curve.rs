@@ -29,6 +29,13 @@ pub fn sample_param(i: u32, n: u32) -> f32 {
     }
 }
 
+/// Sample `i` of `n` uniform samples over `[t0, t1]`: `t0 (1 - u) + t1 u` at
+/// `u = sample_param(i, n)`, as `curve_param` in `glsl/curve.glsl` (on [0, 1] it is `u`).
+pub fn range_param([t0, t1]: [f32; 2], i: u32, n: u32) -> f32 {
+    let u = sample_param(i, n);
+    t0 * (1.0 - u) + t1 * u
+}
+
 /// The same parameter in f64, for accurate reference values.
 pub fn sample_param_f64(i: u32, n: u32) -> f64 {
     if n <= 1 {
@@ -91,6 +98,37 @@ fn evaluate_generic<V: Vector>(kind: CurveKind, p: &[V], v: &[V], t: V::S) -> Ev
     }
 }
 
+/// The Bezier form of every segment of a curve of `kind` with shader inputs `p`, `v`
+/// ([`Curve::shader_inputs`]), in segment order: (degree, control points). The one place
+/// that knows each kind's segments, in f32 ([`Curve::bezier_segments`]) and f64
+/// ([`CurveF64::bezier_segments`]).
+pub fn bezier_form<V: Vector>(kind: CurveKind, p: &[V], v: &[V]) -> Vec<(u32, Vec<V>)> {
+    let three = <V::S as super::Scalar>::from_u32(3);
+    let hermite =
+        |p0: V, v0: V, p1: V, v1: V| (3, vec![p0, p0 + v0.div(three), p1 - v1.div(three), p1]);
+    match kind {
+        CurveKind::Line => vec![(1, p.to_vec())],
+        CurveKind::Quadratic => vec![(2, p.to_vec())],
+        CurveKind::Cubic => vec![(3, p.to_vec())],
+        CurveKind::Quintic => vec![(4, p.to_vec())],
+        CurveKind::BezierSpline => p.windows(4).step_by(3).map(|w| (3, w.to_vec())).collect(),
+        CurveKind::Path => p.chunks(4).map(|w| (3, w.to_vec())).collect(),
+        CurveKind::BSpline => p
+            .windows(4)
+            .map(|w| (3, super::bspline::bspline_bezier(w).to_vec()))
+            .collect(),
+        CurveKind::Hermite => (0..p.len() - 1)
+            .map(|i| hermite(p[i], v[i], p[i + 1], v[i + 1]))
+            .collect(),
+        CurveKind::CatmullRom => (0..p.len() - 3)
+            .map(|i| {
+                let [p0, v0, p1, v1] = catmull_rom_segment(p, v, i);
+                hermite(p0, v0, p1, v1)
+            })
+            .collect(),
+    }
+}
+
 /// f32 evaluation, operation for operation as on the GPU.
 pub fn evaluate(curve: &Curve, t: f32) -> Eval<Vec4> {
     let (p, v) = curve.shader_inputs();
@@ -125,6 +163,15 @@ impl CurveF64 {
     pub fn evaluate(&self, t: f64) -> Eval<DVec4> {
         evaluate_generic(self.kind, &self.p, &self.v, t)
     }
+
+    pub fn kind(&self) -> CurveKind {
+        self.kind
+    }
+
+    /// The Bezier form of every segment, in f64 ([`bezier_form`]).
+    pub fn bezier_segments(&self) -> Vec<(u32, Vec<DVec4>)> {
+        bezier_form(self.kind, &self.p, &self.v)
+    }
 }
 
 /// f64 evaluation of the same control points: the accurate value for error bounds.
@@ -149,6 +196,12 @@ mod tests {
 
     #[test]
     fn sample_params() {
+        for n in [1, 2, 7, 1000, 1 << 20] {
+            for i in [0, n / 3, n - 1] {
+                assert_eq!(range_param([0.0, 1.0], i, n), sample_param(i, n));
+            }
+        }
+        assert_eq!(range_param([0.25, 0.75], 1, 3), 0.5);
         assert_eq!(sample_param(0, 1), 0.0);
         assert_eq!(sample_param(0, 5), 0.0);
         assert_eq!(sample_param(2, 5), 0.5);

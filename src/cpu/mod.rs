@@ -5,6 +5,7 @@
 //! Every function is generic over [`Vector`], so the same code runs in `f32` (the mirror of the
 //! shader) and in `f64` (the accurate value that error bounds are measured against).
 
+pub mod arclength;
 pub mod bezier;
 pub mod bspline;
 pub mod catmull_rom;

@@ -222,3 +222,60 @@ fn validation_messages_are_caught() {
         "validation did not report a zero-size buffer: {messages:?}"
     );
 }
+
+/// Explicit parameters (`EXPLICIT_T`): the GPU equals the CPU mirror at the same parameters
+/// for every kind, and uniform parameters given explicitly equal the uniform evaluation bit
+/// for bit. Negative control: the parameters reversed differ.
+#[test]
+fn explicit_parameters_match_the_cpu() {
+    let g = gpu();
+    let owned = batch(6);
+    let mut rng = Rng::new(7);
+    let params: Vec<Vec<f32>> = owned
+        .iter()
+        .map(|(_, n)| (0..*n).map(|_| rng.range(0.0, 1.0) as f32).collect())
+        .collect();
+    let at: Vec<(&Curve, &[f32])> = owned
+        .iter()
+        .zip(&params)
+        .map(|((c, _), p)| (c, &p[..]))
+        .collect();
+    let gpu_at = g.eval.evaluate_at(&at, true).unwrap();
+    let cpu_at = vkcurves::eval::evaluate_cpu_at(&at, true).unwrap();
+    let b = as_refs(&owned);
+    let d = compare(&b, &gpu_at, &cpu_at);
+    assert!(d.worst_ratio <= 1.0, "{}", d.worst);
+    if g.ctx.info().is_lavapipe() {
+        assert_eq!(d.differing, 0, "{}", d.worst);
+    }
+    assert_eq!(gpu_at.param(3, 2), params[3][2]);
+    // Uniform parameters, given explicitly: the same bits as the uniform path.
+    let uniform: Vec<Vec<f32>> = owned
+        .iter()
+        .map(|(_, n)| {
+            (0..*n)
+                .map(|i| vkcurves::cpu::curve::sample_param(i, *n))
+                .collect()
+        })
+        .collect();
+    let at_uniform: Vec<(&Curve, &[f32])> = owned
+        .iter()
+        .zip(&uniform)
+        .map(|((c, _), p)| (c, &p[..]))
+        .collect();
+    let explicit = g.eval.evaluate_at(&at_uniform, false).unwrap();
+    let plain = g.eval.evaluate(&b, false).unwrap();
+    assert_eq!(explicit, plain);
+    // Reversed parameters are caught by the same comparison.
+    let reversed: Vec<Vec<f32>> = params
+        .iter()
+        .map(|p| p.iter().rev().copied().collect())
+        .collect();
+    let at_rev: Vec<(&Curve, &[f32])> = owned
+        .iter()
+        .zip(&reversed)
+        .map(|((c, _), p)| (c, &p[..]))
+        .collect();
+    let wrong = g.eval.evaluate_at(&at_rev, true).unwrap();
+    assert!(compare(&b, &wrong, &cpu_at).worst_ratio > 1.0);
+}
