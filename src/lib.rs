@@ -15,9 +15,11 @@
 // through its safe API.
 #![deny(unsafe_code)]
 
+pub mod check;
 pub mod compare;
 pub mod cpu;
 pub mod curve;
+pub mod dash;
 pub mod eval;
 #[doc(hidden)]
 pub mod fuzzing;

@@ -6,11 +6,13 @@ use clap::{Parser, Subcommand, ValueEnum};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use vkcurves::compare::{diff_image, Budget, Threshold};
-use vkcurves::eval::{evaluate_cpu, GpuEvaluator};
+use vkcurves::cpu::arclength::ArcLength;
+use vkcurves::cpu::curve::sample_param;
+use vkcurves::eval::{evaluate_cpu, evaluate_cpu_at, GpuEvaluator};
 use vkcurves::output_file::OutputFile;
 use vkcurves::png_io::{read_png, write_png, write_png_atomic, PngCompression};
 use vkcurves::render::{EvalStage, RenderOptions, Renderer};
-use vkcurves::scene::Scene;
+use vkcurves::scene::{Param, Scene};
 use vkcurves::shaders::Variant;
 use vkcurves::suite;
 use vkcurves::vk::{context, Context, ContextOptions};
@@ -73,6 +75,14 @@ enum Format {
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum ParamArg {
+    /// t_i = i / (n - 1)
+    Uniform,
+    /// Sample i at i / (n - 1) of the curve's arc length (measured on x/w, y/w, z/w)
+    Arclength,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
 enum Stage {
     /// A compute pass evaluates every sample on all cores; at --msaa 1 a compute tile
     /// rasterizer strokes them, at --msaa 4 the vertex shader expands quads
@@ -115,6 +125,11 @@ enum Command {
         /// Output format
         #[arg(long, value_enum, default_value = "csv")]
         format: Format,
+        /// Where samples lie along each curve: uniform in t (t_i = i/(n-1)), or at equal
+        /// steps of arc length (the t column then gives the parameter found there). Default:
+        /// each curve's `param` (uniform unless the scene says "arclength")
+        #[arg(long, value_enum)]
+        param: Option<ParamArg>,
         /// Most samples in all curves together, checked before anything is allocated
         /// (2^26 by default: 1 GiB of positions, 3 GiB with derivatives)
         #[arg(long, value_name = "N", default_value_t = DEFAULT_MAX_SAMPLES)]
@@ -236,6 +251,24 @@ A case that reuses another scene, my-plots/spline-msaa4.toml:\n  \
         #[arg(long, value_name = "DIR", default_value = "target/vkcurves-test")]
         out: PathBuf,
     },
+    /// Report what each curve of a scene is: kind, segments, arc length, tight bounding box,
+    /// the continuity at every weld, and cusps (CPU, f64; no GPU needed).
+    ///
+    /// A weld's continuity is the highest of C0 < G1 < C1 < G2 < C2 that holds within 1e-6
+    /// relative (G1: one tangent direction; G2: also one curvature), with the jumps |dP|,
+    /// |dP'|, |dP''| in the global t; "none" at a path's move-to. The book's composite spline
+    /// (fig. 4.16) comes out C1, not C2 (erratum 4); a B-spline is C2. Lengths and boxes are
+    /// of the projected point (x/w, y/w, z/w).
+    ///
+    /// Example: vkcurves check examples/fig-4-16-spline.toml --json
+    Check {
+        /// Scene file (TOML)
+        scene: PathBuf,
+        /// Print {"curves":[{"index","kind","segments","length","bbox","welds":[{"t",
+        /// "continuity","jump"}],"cusps"}]} instead of a table
+        #[arg(long)]
+        json: bool,
+    },
     /// List Vulkan devices, drivers and API versions, and which device would be chosen.
     Info,
 }
@@ -337,6 +370,7 @@ fn run(cli: Cli) -> Result<i32> {
             output,
             format,
             max_samples,
+            param,
         } => done(eval(
             &options,
             &scene,
@@ -346,6 +380,10 @@ fn run(cli: Cli) -> Result<i32> {
                 derivatives,
                 format,
                 max_samples,
+                param: param.map(|p| match p {
+                    ParamArg::Uniform => Param::Uniform,
+                    ParamArg::Arclength => Param::ArcLength,
+                }),
             },
             output.as_deref(),
         )),
@@ -394,6 +432,7 @@ fn run(cli: Cli) -> Result<i32> {
             },
             diff.as_deref(),
         ),
+        Command::Check { scene, json } => done(check(&scene, json)),
         Command::Info => done(info(&options)),
         Command::Test {
             dir,
@@ -574,6 +613,8 @@ struct EvalRequest {
     derivatives: bool,
     format: Format,
     max_samples: u64,
+    /// Overrides every curve's `param`.
+    param: Option<Param>,
 }
 
 fn eval(
@@ -588,6 +629,7 @@ fn eval(
         derivatives,
         format,
         max_samples,
+        param,
     } = request;
     // A bad -o fails before any work.
     let mut file = output
@@ -620,12 +662,47 @@ fn eval(
              with --max-samples, or ask for fewer curves or samples"
         );
     }
+    // Arc-length placement: the parameters at equal length steps, found on the CPU (f64)
+    // and evaluated where asked like any others.
+    let params: Option<Vec<Vec<f32>>> = scene
+        .curves
+        .iter()
+        .any(|c| param.unwrap_or(c.param) == Param::ArcLength)
+        .then(|| {
+            scene
+                .curves
+                .iter()
+                .zip(&batch)
+                .map(|(c, &(curve, n))| match param.unwrap_or(c.param) {
+                    Param::ArcLength => ArcLength::new(curve)
+                        .equal_steps(n)
+                        .into_iter()
+                        .map(|t| t as f32)
+                        .collect(),
+                    Param::Uniform => (0..n).map(|i| sample_param(i, n)).collect(),
+                })
+                .collect()
+        });
+    let at: Option<Vec<(&vkcurves::Curve, &[f32])>> = params.as_ref().map(|p| {
+        batch
+            .iter()
+            .zip(p)
+            .map(|(&(c, _), t)| (c, &t[..]))
+            .collect()
+    });
     let mut ctx: Option<Context> = None;
     let result = match backend {
-        Backend::Cpu => evaluate_cpu(&batch, derivatives)?,
+        Backend::Cpu => match &at {
+            Some(at) => evaluate_cpu_at(at, derivatives)?,
+            None => evaluate_cpu(&batch, derivatives)?,
+        },
         Backend::Gpu => {
             let ctx = ctx.insert(Context::new(options)?);
-            let r = GpuEvaluator::new(ctx, Variant::Fixed)?.evaluate(&batch, derivatives)?;
+            let evaluator = GpuEvaluator::new(ctx, Variant::Fixed)?;
+            let r = match &at {
+                Some(at) => evaluator.evaluate_at(at, derivatives)?,
+                None => evaluator.evaluate(&batch, derivatives)?,
+            };
             let messages = ctx.take_validation_messages();
             if !messages.is_empty() {
                 bail!("{} Vulkan validation message(s), see above", messages.len());
@@ -780,6 +857,22 @@ fn render_all(
         }
     }
     Ok(failed)
+}
+
+fn check(path: &Path, json: bool) -> Result<()> {
+    let scene = Scene::load(path)?;
+    let reports: Vec<_> = scene
+        .curves
+        .iter()
+        .enumerate()
+        .map(|(i, c)| vkcurves::check::check(i, &c.curve))
+        .collect();
+    let text = if json {
+        vkcurves::check::to_json(&reports)
+    } else {
+        vkcurves::check::to_text(&reports)
+    };
+    say(format_args!("{}", text.trim_end()))
 }
 
 fn info(options: &ContextOptions) -> Result<()> {

@@ -90,6 +90,33 @@ pub struct SceneCurve {
     pub samples: SampleCount,
     /// Draw the control polygon of this curve.
     pub show_control: bool,
+    /// Where `eval` places the samples along the curve.
+    pub param: Param,
+    /// Dash pattern in output pixels (at scale 1): on, off, on, ... (empty: solid).
+    pub dash: Vec<f32>,
+    /// Where along the pattern the curve starts, in output pixels.
+    pub dash_offset: f32,
+}
+
+/// How sample parameters are placed along a curve.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Param {
+    /// `t_i = i / (n - 1)`.
+    #[default]
+    Uniform,
+    /// At equal steps of arc length: sample i at `i / (n - 1)` of the length.
+    ArcLength,
+}
+
+impl Param {
+    /// Parses `uniform` or `arclength`.
+    pub fn from_name(name: &str) -> Option<Param> {
+        match name {
+            "uniform" => Some(Param::Uniform),
+            "arclength" => Some(Param::ArcLength),
+            _ => None,
+        }
+    }
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -154,6 +181,9 @@ struct RawCurve {
     samples: Option<Spanned<RawSamples>>,
     tolerance: Option<Spanned<f64>>,
     show_control: Option<bool>,
+    param: Option<Spanned<String>>,
+    dash: Option<Spanned<Vec<f64>>>,
+    dash_offset: Option<Spanned<f64>>,
 }
 
 /// Parses `#rrggbb` or `#rrggbbaa`.
@@ -778,6 +808,38 @@ impl Scene {
             width,
             samples,
             show_control: raw.show_control.unwrap_or(false),
+            param: match &raw.param {
+                None => Param::Uniform,
+                Some(p) => Param::from_name(p.get_ref()).ok_or_else(|| {
+                    cx.err(
+                        Some(p.span()),
+                        here,
+                        format!(
+                            "param must be \"uniform\" or \"arclength\", got {:?}",
+                            p.get_ref()
+                        ),
+                    )
+                })?,
+            },
+            dash: match &raw.dash {
+                None => Vec::new(),
+                Some(d) => {
+                    dash_pattern(d.get_ref()).map_err(|m| cx.err(Some(d.span()), here, m))?
+                }
+            },
+            dash_offset: match &raw.dash_offset {
+                None => 0.0,
+                Some(o) if o.get_ref().is_finite() && o.get_ref().abs() <= 1e9 => {
+                    *o.get_ref() as f32
+                }
+                Some(o) => {
+                    return Err(cx.err(
+                        Some(o.span()),
+                        here,
+                        format!("dash_offset must be finite (pixels), got {}", o.get_ref()),
+                    ))
+                }
+            },
         })
     }
 }
@@ -812,6 +874,27 @@ fn path_curve(
     let v = |q: glam::DVec2| Vec4::new(q.x as f32, q.y as f32, 0.0, 1.0);
     let points = data.segments.iter().flatten().map(|&q| v(q)).collect();
     Curve::path(points, data.subpaths).map_err(|e| cx.err(Some(d.span()), curve, e.to_string()))
+}
+
+/// A dash pattern as SVG's `stroke-dasharray`: lengths in pixels, at least 0 and not all 0;
+/// an odd count repeats the list (so `[4]` is 4 on, 4 off).
+fn dash_pattern(d: &[f64]) -> Result<Vec<f32>, String> {
+    if d.is_empty() {
+        return Ok(Vec::new());
+    }
+    if let Some(bad) = d.iter().find(|v| !v.is_finite() || **v < 0.0 || **v > 1e6) {
+        return Err(format!(
+            "dash lengths must be 0 to 1000000 pixels, got {bad}"
+        ));
+    }
+    if d.iter().all(|&v| v == 0.0) {
+        return Err("a dash pattern of zeros draws nothing: give an on length above 0".into());
+    }
+    let mut out: Vec<f32> = d.iter().map(|&v| v as f32).collect();
+    if out.len() % 2 == 1 {
+        out.extend_from_within(..);
+    }
+    Ok(out)
 }
 
 /// The error for a scene of `points` points and velocities in all, if that is over
@@ -1070,6 +1153,58 @@ samples = 9
         .unwrap_err()
         .to_string();
         assert!(e.starts_with("s.toml:13:9: curve 0: invalid type"), "{e}");
+    }
+
+    /// The new keys' errors name their place: alpha, d, param, dash.
+    #[test]
+    fn new_keys_are_checked() {
+        let curve = |body: &str| format!("[[curve]]\n{body}\n");
+        let cases = [
+            (
+                "kind = \"catmull-rom\"\npoints = [[0, 0], [1, 1]]\nalpha = 1.5",
+                "s.toml:4:9: curve 0: alpha must be 0 to 1",
+            ),
+            (
+                "kind = \"cubic\"\npoints = [[0, 0], [1, 1], [2, 0], [3, 1]]\nalpha = 0.5",
+                "s.toml:4:9: curve 0: alpha is for catmull-rom",
+            ),
+            ("kind = \"path\"", "s.toml:2:8: curve 0: a path needs `d`"),
+            (
+                "kind = \"cubic\"\nd = \"M 0 0 L 1 1\"",
+                "s.toml:3:5: curve 0: `d` is for paths only",
+            ),
+            (
+                "kind = \"path\"\nd = \"M 0 0 L 1 1 A 1 1 0 0 1 2 2\"",
+                "s.toml:3:18: curve 0: path data: arcs",
+            ),
+            (
+                "kind = \"path\"\nd = \"M 0 0 L 1 x\"",
+                "s.toml:3:16: curve 0: path data: expected a number",
+            ),
+            (
+                "kind = \"line\"\npoints = [[0, 0], [1, 1]]\nparam = \"arc\"",
+                "s.toml:4:9: curve 0: param must be",
+            ),
+            (
+                "kind = \"line\"\npoints = [[0, 0], [1, 1]]\ndash = [1, -2]",
+                "s.toml:4:8: curve 0: dash lengths must be 0",
+            ),
+            (
+                "kind = \"line\"\npoints = [[0, 0], [1, 1]]\ndash = [0, 0]",
+                "s.toml:4:8: curve 0: a dash pattern of zeros",
+            ),
+        ];
+        for (body, want) in cases {
+            let e = error(&curve(body));
+            assert!(e.starts_with(want), "{body:?}: {e}");
+        }
+        let s = Scene::parse(
+            &curve("kind = \"line\"\npoints = [[0, 0], [1, 1]]\ndash = [3]\nparam = \"arclength\""),
+            "s.toml",
+        )
+        .unwrap();
+        assert_eq!(s.curves[0].dash, vec![3.0, 3.0], "an odd list repeats");
+        assert_eq!(s.curves[0].param, Param::ArcLength);
     }
 
     #[test]

@@ -40,40 +40,56 @@ const MAX_LEAVES: usize = 1 << 20;
 #[derive(Clone, Debug)]
 pub struct ArcLength {
     curve: CurveF64,
+    /// Per-axis scale of the space lengths are measured in ([`ArcLength::in_space`]).
+    metric: DVec3,
     /// Leaf boundaries in t, from 0 to 1.
     t: Vec<f64>,
     /// Length from 0 to `t[i]`.
     s: Vec<f64>,
 }
 
-/// The speed `|q'(t)|` of the projected point.
-pub fn speed(curve: &CurveF64, t: f64) -> f64 {
+/// The speed `|q'(t)|` of the projected point, each axis scaled by `metric`.
+pub fn speed(curve: &CurveF64, metric: DVec3, t: f64) -> f64 {
     let e = curve.evaluate(t);
     let (p, d, w, dw) = (e.p.truncate(), e.d1.truncate(), e.p.w, e.d1.w);
-    ((d * w - p * dw) / (w * w)).length()
+    (metric * (d * w - p * dw) / (w * w)).length()
 }
 
-fn gauss(curve: &CurveF64, a: f64, b: f64) -> f64 {
+fn gauss(curve: &CurveF64, metric: DVec3, a: f64, b: f64) -> f64 {
     let (m, h) = ((a + b) / 2.0, (b - a) / 2.0);
     h * GL8
         .iter()
-        .map(|&(x, w)| w * speed(curve, m + h * x))
+        .map(|&(x, w)| w * speed(curve, metric, m + h * x))
         .sum::<f64>()
 }
 
 impl ArcLength {
+    /// Lengths in world units.
     pub fn new(curve: &Curve) -> ArcLength {
+        ArcLength::in_space(curve, DVec3::ONE)
+    }
+
+    /// Lengths after scaling each axis of the projected point by `metric` (an orthographic
+    /// view's world-to-pixel scale: lengths in output pixels, for dashes).
+    pub fn in_space(curve: &Curve, metric: DVec3) -> ArcLength {
         let c = CurveF64::new(curve);
         let k = curve.segments();
-        let mut t = vec![0.0];
-        let mut s = vec![0.0];
+        let mut table = Table {
+            t: vec![0.0],
+            s: vec![0.0],
+        };
         for i in 0..k {
             let (a, b) = (f64::from(i) / f64::from(k), f64::from(i + 1) / f64::from(k));
             // Integrate strictly inside the segment: the speed may jump at its welds.
-            let whole = gauss(&c, a, b);
-            split(&c, a, b, whole, 0, &mut t, &mut s);
+            let whole = gauss(&c, metric, a, b);
+            split(&c, metric, [a, b], whole, 0, &mut table);
         }
-        ArcLength { curve: c, t, s }
+        ArcLength {
+            curve: c,
+            metric,
+            t: table.t,
+            s: table.s,
+        }
     }
 
     /// The whole length.
@@ -89,7 +105,7 @@ impl ArcLength {
             .partition_point(|&x| x <= t)
             .clamp(1, self.t.len() - 1)
             - 1;
-        self.s[i] + gauss(&self.curve, self.t[i], t)
+        self.s[i] + gauss(&self.curve, self.metric, self.t[i], t)
     }
 
     /// The parameter at arc length `s` (clamped to [0, total]): the smallest t with
@@ -111,7 +127,7 @@ impl ArcLength {
         // Newton on f(t) = length(t_i..t) - target, kept inside the bracket [lo, hi].
         let mut t = lo + (hi - lo) * (target / leaf);
         for _ in 0..60 {
-            let f = gauss(&self.curve, self.t[i], t) - target;
+            let f = gauss(&self.curve, self.metric, self.t[i], t) - target;
             if f.abs() <= 1e-14 * self.total().max(f64::MIN_POSITIVE) {
                 break;
             }
@@ -120,7 +136,7 @@ impl ArcLength {
             } else {
                 lo = t;
             }
-            let v = speed(&self.curve, t);
+            let v = speed(&self.curve, self.metric, t);
             let newton = t - f / v;
             t = if v > 0.0 && newton > lo && newton < hi {
                 newton
@@ -148,25 +164,31 @@ impl ArcLength {
     }
 }
 
+/// The table adaptive quadrature fills: leaf boundaries and cumulative lengths.
+struct Table {
+    t: Vec<f64>,
+    s: Vec<f64>,
+}
+
 /// Adaptive quadrature of `[a, b]`, whose whole-interval estimate is `whole`: appends leaf
-/// boundaries and cumulative lengths.
-fn split(c: &CurveF64, a: f64, b: f64, whole: f64, depth: u32, t: &mut Vec<f64>, s: &mut Vec<f64>) {
+/// boundaries and cumulative lengths to `table`.
+fn split(c: &CurveF64, metric: DVec3, [a, b]: [f64; 2], whole: f64, depth: u32, table: &mut Table) {
     let m = (a + b) / 2.0;
-    let (l, r) = (gauss(c, a, m), gauss(c, m, b));
-    let last = *s.last().expect("starts at 0");
+    let (l, r) = (gauss(c, metric, a, m), gauss(c, metric, m, b));
+    let last = *table.s.last().expect("starts at 0");
     let scale = (last + whole.abs()).max(f64::MIN_POSITIVE);
     // Non-finite speeds (coordinates near f32's limit) cannot converge: take the estimate.
     let done = !(l + r).is_finite()
         || (l + r - whole).abs() <= TOLERANCE * scale
         || depth >= MAX_DEPTH
-        || t.len() >= MAX_LEAVES;
+        || table.t.len() >= MAX_LEAVES;
     if done {
         let v = if (l + r).is_finite() { l + r } else { 0.0 };
-        t.push(b);
-        s.push(last + v);
+        table.t.push(b);
+        table.s.push(last + v);
     } else {
-        split(c, a, m, l, depth + 1, t, s);
-        split(c, m, b, r, depth + 1, t, s);
+        split(c, metric, [a, m], l, depth + 1, table);
+        split(c, metric, [m, b], r, depth + 1, table);
     }
 }
 
@@ -197,9 +219,10 @@ mod tests {
             let h = (b - a) / f64::from(n);
             // The end nodes a hair inside: at a weld t = b belongs to the next segment, whose
             // speed may differ.
-            let mut acc = speed(&c, a + 1e-13) + speed(&c, b - 1e-13);
+            let mut acc = speed(&c, DVec3::ONE, a + 1e-13) + speed(&c, DVec3::ONE, b - 1e-13);
             for j in 1..n {
-                acc += speed(&c, a + h * f64::from(j)) * if j % 2 == 1 { 4.0 } else { 2.0 };
+                acc += speed(&c, DVec3::ONE, a + h * f64::from(j))
+                    * if j % 2 == 1 { 4.0 } else { 2.0 };
             }
             total += acc * h / 3.0;
         }

@@ -2,9 +2,12 @@
 //! shaders in drawing order.
 
 use super::RenderOptions;
+use crate::cpu::arclength::ArcLength;
 use crate::curve::Curve;
+use crate::dash::dash_intervals;
 use crate::eval::Packed;
-use crate::scene::{Color, Scene};
+use crate::render::MAX_DRAWN_CURVES;
+use crate::scene::{Color, Scene, SceneCurve};
 use crate::shader_types::{CurveDesc, FLAG_DISCS, KIND_POLYLINE};
 use glam::Vec4;
 
@@ -86,7 +89,22 @@ impl DrawList {
                     &crate::projection::ortho_vk(&scene.canvas.view),
                     scene.canvas.viewport(s),
                 );
-                list.curve(&part, samples, c.color, c.width * s / 2.0);
+                if c.dash.is_empty() {
+                    list.curve(&part, samples, c.color, c.width * s / 2.0);
+                } else {
+                    for range in dashes(scene, c, &part, s) {
+                        // Each dash gets its share of the curve's samples, and is a dot
+                        // (one sample) where it has no length.
+                        let share = f64::from(range[1] - range[0]) * f64::from(samples);
+                        let n = if range[1] > range[0] {
+                            (share.ceil() as u32).clamp(2, samples.max(2))
+                        } else {
+                            1
+                        };
+                        list.curve(&part, n, c.color, c.width * s / 2.0);
+                        list.packed.descs.last_mut().expect("just pushed").t_range = range;
+                    }
+                }
                 if overlay {
                     let pick = |on: bool| -> Vec<Vec4> {
                         poly.iter().filter(|p| p.1 == on).map(|p| p.0).collect()
@@ -104,6 +122,31 @@ impl DrawList {
         }
         list
     }
+}
+
+/// The parameter ranges of `curve`'s dashes (a part of `c`), laid along its arc length in
+/// output pixels at `scale`. At most [`MAX_DRAWN_CURVES`] + 1 of them: the renderer refuses
+/// more than it can draw.
+fn dashes(scene: &Scene, c: &SceneCurve, curve: &Curve, scale: f32) -> Vec<[f32; 2]> {
+    let v = &scene.canvas.view;
+    let px = scene.canvas.viewport(scale);
+    let metric = glam::DVec3::new(
+        f64::from(px.x) / (f64::from(v.right) - f64::from(v.left)),
+        f64::from(px.y) / (f64::from(v.top) - f64::from(v.bottom)),
+        0.0,
+    )
+    .abs();
+    let arc = ArcLength::in_space(curve, metric);
+    let pattern: Vec<f32> = c.dash.iter().map(|d| d * scale).collect();
+    dash_intervals(
+        arc.total(),
+        &pattern,
+        c.dash_offset * scale,
+        MAX_DRAWN_CURVES + 1,
+    )
+    .into_iter()
+    .map(|[a, b]| [arc.param_at(a) as f32, arc.param_at(b) as f32])
+    .collect()
 }
 
 #[cfg(test)]

@@ -704,3 +704,81 @@ fn big_render_under_a_memory_cap() {
     );
     assert!(!e.contains("panicked") && !out.exists(), "{e}");
 }
+
+/// `check`: the book's spline is C1 at both welds (not C2), the B-spline on its points is
+/// C2; `--json` has the documented shape; errors are one line.
+#[test]
+fn check_reports_continuity() {
+    let o = vkcurves(&["check", "examples/fig-4-16-spline.toml"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let text = stdout(&o);
+    assert_eq!(text.matches(" C1 ").count(), 2, "{text}");
+    assert!(!text.contains("C2"), "{text}");
+    let o = vkcurves(&["check", "examples/bspline.toml", "--json"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let curves = v["curves"].as_array().unwrap();
+    assert_eq!(curves[0]["kind"], "bezier-spline");
+    let bspline = &curves[1];
+    assert_eq!(bspline["kind"], "bspline");
+    let welds = bspline["welds"].as_array().unwrap();
+    assert_eq!(welds.len(), 10);
+    assert!(welds.iter().all(|w| w["continuity"] == "C2"), "{welds:?}");
+    assert_eq!(bspline["bbox"].as_array().unwrap().len(), 4);
+    let o = vkcurves(&["check", "no-such.toml"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert_eq!(stderr(&o).lines().count(), 1, "{}", stderr(&o));
+}
+
+/// `eval --param arclength` (and a curve's `param = "arclength"`) places samples at equal
+/// steps of arc length: consecutive chords of 65 samples agree within 1%, while uniform t on
+/// the same curve varies by more than 10% (negative control). Both backends agree.
+#[test]
+fn eval_at_equal_arc_length() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("s.toml");
+    std::fs::write(
+        &scene,
+        "[[curve]]\nkind = \"cubic\"\npoints = [[0, 0], [1, 3], [5, 3], [4, 0]]\nsamples = 65\n",
+    )
+    .unwrap();
+    let chords = |csv: &str| -> Vec<f32> {
+        let r = rows(csv);
+        r.windows(2)
+            .map(|w| ((w[1][3] - w[0][3]).powi(2) + (w[1][4] - w[0][4]).powi(2)).sqrt())
+            .collect()
+    };
+    let spread = |c: &[f32]| {
+        let (lo, hi) = c
+            .iter()
+            .fold((f32::MAX, 0f32), |(l, h), &v| (l.min(v), h.max(v)));
+        (hi - lo) / hi
+    };
+    let s = scene.to_str().unwrap();
+    let gpu = vkcurves(&["eval", s, "--param", "arclength"]);
+    assert!(gpu.status.success(), "{}", stderr(&gpu));
+    let cpu = vkcurves(&["eval", s, "--param", "arclength", "--backend", "cpu"]);
+    if crate::common::gpu().ctx.info().is_lavapipe() {
+        assert_eq!(stdout(&gpu), stdout(&cpu));
+    }
+    let equal = spread(&chords(&stdout(&gpu)));
+    assert!(equal < 0.01, "arc-length chords spread {equal}");
+    let uniform = vkcurves(&["eval", s]);
+    let spread_t = spread(&chords(&stdout(&uniform)));
+    assert!(spread_t > 0.1, "uniform chords spread only {spread_t}");
+    // The t column is the parameter found, not i/(n-1).
+    let t: Vec<f32> = rows(&stdout(&gpu)).iter().map(|r| r[2]).collect();
+    assert_eq!((t[0], t[64]), (0.0, 1.0));
+    assert!((t[32] - 0.5).abs() > 1e-3, "{}", t[32]);
+    // The same from the scene file.
+    std::fs::write(
+        &scene,
+        "[[curve]]\nkind = \"cubic\"\npoints = [[0, 0], [1, 3], [5, 3], [4, 0]]\nsamples = 65\nparam = \"arclength\"\n",
+    )
+    .unwrap();
+    assert_eq!(stdout(&vkcurves(&["eval", s])), stdout(&gpu));
+    assert_eq!(
+        stdout(&vkcurves(&["eval", s, "--param", "uniform"])),
+        stdout(&uniform)
+    );
+}

@@ -425,3 +425,106 @@ fn empty_scene_draws_the_background() {
         );
     }
 }
+
+const DASHED: &str = r##"
+[canvas]
+width = 320
+height = 240
+view = { left = 0.0, right = 8.0, bottom = 0.0, top = 6.0 }
+
+[[curve]]
+kind = "cubic"
+points = [[1, 1], [2, 5], [6, 5], [7, 1]]
+width = 4.0
+dash = [14, 7]
+
+[[curve]]
+kind = "catmull-rom"
+points = [[0.5, 5.5], [3, 4], [5, 5.5], [7.5, 4]]
+alpha = 0.5
+width = 3.0
+dash = [20, 6, 3, 6]
+dash_offset = 9
+"##;
+
+/// The same dashed scene by tiny-skia: each curve as a dense polyline in pixels (2048
+/// samples, so its length is the arc length to ~1e-6), dashed by tiny-skia's StrokeDash.
+fn tiny_skia_dashed(s: &Scene, extra_offset: f32) -> RgbaImage {
+    let (w, h) = (s.canvas.width, s.canvas.height);
+    let mut pixmap = tiny_skia::Pixmap::new(w, h).unwrap();
+    pixmap.fill(tiny_skia::Color::WHITE);
+    let m = ortho_vk(&s.canvas.view);
+    for c in &s.curves {
+        let mut pb = tiny_skia::PathBuilder::new();
+        for (i, (_, e)) in evaluate_samples(&c.curve, 2048).enumerate() {
+            let clip = m * e.p;
+            let x = (clip.x / clip.w * 0.5 + 0.5) * w as f32;
+            let y = (clip.y / clip.w * 0.5 + 0.5) * h as f32;
+            if i == 0 {
+                pb.move_to(x, y);
+            } else {
+                pb.line_to(x, y);
+            }
+        }
+        let path = pb.finish().expect("path");
+        let mut paint = tiny_skia::Paint::default();
+        paint.set_color_rgba8(0, 0, 0, 255);
+        paint.anti_alias = true;
+        let stroke = tiny_skia::Stroke {
+            width: c.width,
+            line_cap: tiny_skia::LineCap::Round,
+            line_join: tiny_skia::LineJoin::Round,
+            dash: tiny_skia::StrokeDash::new(c.dash.clone(), c.dash_offset + extra_offset),
+            ..Default::default()
+        };
+        pixmap.stroke_path(
+            &path,
+            &paint,
+            &stroke,
+            tiny_skia::Transform::identity(),
+            None,
+        );
+    }
+    RgbaImage::from_raw(w, h, pixmap.data().to_vec()).unwrap()
+}
+
+/// Dashes laid along arc length cover the pixels tiny-skia's dashes of the same curves do,
+/// within 1 px both ways, on both rasterizers and both eval stages; the same pattern shifted
+/// by 5 px along the curve fails (negative control).
+#[test]
+fn dashes_match_tiny_skia() {
+    let g = gpu();
+    let s = scene(DASHED);
+    let reference = tiny_skia_dashed(&s, 0.0);
+    for (msaa, eval_stage) in [
+        (1, EvalStage::Compute),
+        (4, EvalStage::Compute),
+        (1, EvalStage::Vertex),
+    ] {
+        let o = RenderOptions {
+            msaa,
+            eval_stage,
+            ..RenderOptions::default()
+        };
+        let img = g.renderer.render(&s, &o).unwrap();
+        let (ours, theirs, total) = mismatches(&img, &reference);
+        println!("dashes, msaa {msaa} {eval_stage:?}: {total} inked, {ours} ours-only, {theirs} tiny-skia-only beyond 1 px");
+        assert!(total > 1500, "too little ink: {total}");
+        if (ours, theirs) != (0, 0) {
+            let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"));
+            img.save(dir.join(format!("dashes-msaa{msaa}-{eval_stage:?}.png")))
+                .unwrap();
+            reference.save(dir.join("dashes-tiny-skia.png")).unwrap();
+            panic!(
+                "msaa {msaa} {eval_stage:?}: dashes differ from tiny-skia; images in {}",
+                dir.display()
+            );
+        }
+    }
+    let img = g.renderer.render(&s, &RenderOptions::default()).unwrap();
+    let m = mismatches(&img, &tiny_skia_dashed(&s, 5.0));
+    assert!(
+        m.0 > 0 && m.1 > 0,
+        "a pattern shifted by 5 px must not match: {m:?}"
+    );
+}

@@ -1,0 +1,511 @@
+//! `vkcurves check`: what a curve really is (beyond the book): its arc length, its tight
+//! bounding box, the continuity at every weld, and its cusps.
+//!
+//! Everything is computed in f64 on the Bezier form of each segment
+//! ([`CurveF64::bezier_segments`]), on the projected point `q = (x, y, z) / w`:
+//!
+//! * **bounding box**: the segment ends plus every zero of `x'` and `y'` inside a segment
+//!   (sign changes of the projected derivative on a fine grid, refined by bisection), not the
+//!   control hull;
+//! * **welds** (the ends of a spline's segments, inside the curve): the jumps `|dq|`,
+//!   `|dq'|`, `|dq''|` in the global t between the two sides, and the highest of
+//!   C0 < G1 < C1 < G2 < C2 that holds within [`TOLERANCE`] relative (G1: equal unit
+//!   tangents; G2: G1 and equal curvature vectors). A path's move-to is a weld whose
+//!   continuity is "none";
+//! * **cusps**: parameters where `q' = 0` (local minima of `|q'|^2` refined by golden-section
+//!   search, kept where `|q'|` is below [`TOLERANCE`] of the segment's largest speed).
+//!
+//! The book claims its composite Bezier spline is C2 at its welds (erratum 4); this is how
+//! to see that it is C1 (Hermite, aligned handles) or only C0/G1 in general.
+
+use crate::cpu::arclength::ArcLength;
+use crate::cpu::curve::CurveF64;
+use crate::curve::{Curve, CurveKind};
+use glam::{DVec3, DVec4};
+use serde::Serialize;
+
+/// Relative tolerance of the continuity and cusp tests.
+pub const TOLERANCE: f64 = 1e-6;
+
+/// One weld's continuity.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize)]
+pub enum Continuity {
+    /// Not even C0 (a path's move-to).
+    #[serde(rename = "none")]
+    None,
+    C0,
+    G1,
+    C1,
+    G2,
+    C2,
+}
+
+impl std::fmt::Display for Continuity {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let s = match self {
+            Continuity::None => "none",
+            Continuity::C0 => "C0",
+            Continuity::G1 => "G1",
+            Continuity::C1 => "C1",
+            Continuity::G2 => "G2",
+            Continuity::C2 => "C2",
+        };
+        f.write_str(s)
+    }
+}
+
+/// A weld: where two segments meet, inside the curve.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Weld {
+    /// Its global parameter.
+    pub t: f64,
+    pub continuity: Continuity,
+    /// `|dq|`, `|dq'|`, `|dq''|` across it (derivatives in the global t).
+    pub jump: [f64; 3],
+}
+
+/// What `check` reports of one curve.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct CurveReport {
+    pub index: usize,
+    pub kind: String,
+    pub segments: u32,
+    pub length: f64,
+    /// `[x0, y0, x1, y1]` of the projected curve.
+    pub bbox: [f64; 4],
+    pub welds: Vec<Weld>,
+    /// Parameters where the derivative vanishes.
+    pub cusps: Vec<f64>,
+}
+
+/// A Bezier segment's value and first two derivatives in its own s, by de Casteljau.
+fn bezier_d(p: &[DVec4], s: f64) -> [DVec4; 3] {
+    let n = p.len() - 1;
+    let mut levels = vec![p.to_vec()];
+    while levels.last().unwrap().len() > 1 {
+        let l = levels.last().unwrap();
+        let next: Vec<DVec4> = l.windows(2).map(|w| w[0].lerp(w[1], s)).collect();
+        levels.push(next);
+    }
+    let value = levels[n][0];
+    // The derivative is n times the difference of the last level's two points, the second
+    // n (n - 1) times the second difference of the level before.
+    let d1 = if n >= 1 {
+        (levels[n - 1][1] - levels[n - 1][0]) * n as f64
+    } else {
+        DVec4::ZERO
+    };
+    let d2 = if n >= 2 {
+        let l = &levels[n - 2];
+        (l[2] - 2.0 * l[1] + l[0]) * (n * (n - 1)) as f64
+    } else {
+        DVec4::ZERO
+    };
+    [value, d1, d2]
+}
+
+/// The projected point and its first two derivatives (quotient rule) from homogeneous ones.
+fn project([p, d1, d2]: [DVec4; 3]) -> [DVec3; 3] {
+    let (w, w1, w2) = (p.w, d1.w, d2.w);
+    let q = p.truncate() / w;
+    let q1 = (d1.truncate() - q * w1) / w;
+    let q2 = (d2.truncate() - 2.0 * w1 * q1 - w2 * q) / w;
+    [q, q1, q2]
+}
+
+/// The projected derivatives at `s` of a segment, scaled to the global t of `k` segments.
+fn at(seg: &[DVec4], s: f64, k: f64) -> [DVec3; 3] {
+    let [q, q1, q2] = project(bezier_d(seg, s));
+    [q, q1 * k, q2 * (k * k)]
+}
+
+fn near(a: DVec3, b: DVec3, scale: f64) -> bool {
+    (a - b).length() <= TOLERANCE * scale.max(f64::MIN_POSITIVE)
+}
+
+/// The highest continuity of the two sides `l` and `r` (value, d1, d2), with `size` the
+/// curve's coordinate scale and `k` its segment count: derivatives are compared relative to
+/// the larger side, but at least to `size k^j` (the scale of a j-th derivative in the global
+/// t), so that two sides both near zero (an inflection) count as equal.
+fn continuity(l: [DVec3; 3], r: [DVec3; 3], size: f64, k: f64) -> Continuity {
+    if !near(l[0], r[0], size) {
+        return Continuity::None;
+    }
+    let speed = l[1].length().max(r[1].length()).max(size * k);
+    let accel = l[2].length().max(r[2].length()).max(size * k * k);
+    let c1 = near(l[1], r[1], speed);
+    let c2 = c1 && near(l[2], r[2], accel);
+    let unit = |v: DVec3| v.normalize_or_zero();
+    // With a zero derivative on either side (a cusp at the weld) no tangent is defined.
+    let g1 = l[1].length() > TOLERANCE * speed
+        && r[1].length() > TOLERANCE * speed
+        && near(unit(l[1]), unit(r[1]), 1.0);
+    // The curvature vector (q'' - (q''.T) T) / |q'|^2.
+    let kappa = |d: [DVec3; 3]| {
+        let t = unit(d[1]);
+        (d[2] - t * d[2].dot(t)) / d[1].length_squared()
+    };
+    let g2 = g1 && {
+        let (kl, kr) = (kappa(l), kappa(r));
+        near(kl, kr, kl.length().max(kr.length()).max(1.0 / size))
+    };
+    match (c2, g2, c1, g1) {
+        (true, ..) => Continuity::C2,
+        (_, true, ..) => Continuity::G2,
+        (_, _, true, _) => Continuity::C1,
+        (.., true) => Continuity::G1,
+        _ => Continuity::C0,
+    }
+}
+
+/// Parameters in (0, 1) where `f` changes sign, refined by bisection.
+fn sign_changes(f: impl Fn(f64) -> f64) -> Vec<f64> {
+    const GRID: u32 = 128;
+    let mut out = Vec::new();
+    let mut prev = f(0.0);
+    for i in 1..=GRID {
+        let b = f64::from(i) / f64::from(GRID);
+        let fb = f(b);
+        if fb == 0.0 && i < GRID {
+            out.push(b);
+        } else if prev != 0.0 && fb != 0.0 && (prev < 0.0) != (fb < 0.0) {
+            let (mut lo, mut hi) = (f64::from(i - 1) / f64::from(GRID), b);
+            let neg_lo = prev < 0.0;
+            for _ in 0..60 {
+                let m = (lo + hi) / 2.0;
+                if (f(m) < 0.0) == neg_lo {
+                    lo = m;
+                } else {
+                    hi = m;
+                }
+            }
+            out.push((lo + hi) / 2.0);
+        }
+        prev = fb;
+    }
+    out
+}
+
+/// Local minima of `f` on (0, 1) (grid, then golden-section search), as (s, f(s)).
+fn minima(f: impl Fn(f64) -> f64) -> Vec<(f64, f64)> {
+    const GRID: u32 = 128;
+    let v: Vec<f64> = (0..=GRID)
+        .map(|i| f(f64::from(i) / f64::from(GRID)))
+        .collect();
+    let mut out = Vec::new();
+    for i in 0..=GRID as usize {
+        let left = if i == 0 { f64::INFINITY } else { v[i - 1] };
+        let right = if i == GRID as usize {
+            f64::INFINITY
+        } else {
+            v[i + 1]
+        };
+        if v[i] <= left && v[i] < right {
+            let g = f64::from(GRID);
+            let (mut a, mut b) = ((i as f64 - 1.0).max(0.0) / g, (i as f64 + 1.0).min(g) / g);
+            let r = (5f64.sqrt() - 1.0) / 2.0;
+            for _ in 0..200 {
+                let (c, d) = (b - r * (b - a), a + r * (b - a));
+                if f(c) < f(d) {
+                    b = d;
+                } else {
+                    a = c;
+                }
+                if b - a < 1e-15 {
+                    break;
+                }
+            }
+            let s = (a + b) / 2.0;
+            out.push((s, f(s)));
+        }
+    }
+    out
+}
+
+/// Checks one curve.
+pub fn check(index: usize, curve: &Curve) -> CurveReport {
+    let c = CurveF64::new(curve);
+    let segments = c.bezier_segments();
+    let k = segments.len() as f64;
+    let size = curve
+        .points()
+        .iter()
+        .map(|p| f64::from(p.abs().max_element()))
+        .fold(1e-30, f64::max);
+    let global = |i: usize, s: f64| (i as f64 + s) / k;
+    let mut bbox = [
+        f64::INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::NEG_INFINITY,
+    ];
+    let mut grow = |q: DVec3| {
+        bbox[0] = bbox[0].min(q.x);
+        bbox[1] = bbox[1].min(q.y);
+        bbox[2] = bbox[2].max(q.x);
+        bbox[3] = bbox[3].max(q.y);
+    };
+    let mut cusps = Vec::new();
+    for (i, (_, seg)) in segments.iter().enumerate() {
+        grow(at(seg, 0.0, k)[0]);
+        grow(at(seg, 1.0, k)[0]);
+        for axis in 0..2 {
+            for s in sign_changes(|s| at(seg, s, k)[1][axis]) {
+                grow(at(seg, s, k)[0]);
+            }
+        }
+        let speed2 = |s: f64| at(seg, s, k)[1].length_squared();
+        let top = (0..=64)
+            .map(|j| speed2(f64::from(j) / 64.0))
+            .fold(0.0, f64::max);
+        for (s, v) in minima(speed2) {
+            if v.sqrt() <= TOLERANCE * top.sqrt() {
+                // Ends of a segment count once, at exactly 0 or 1.
+                let t = match s {
+                    s if s < 1e-9 => global(i, 0.0),
+                    s if s > 1.0 - 1e-9 => global(i, 1.0),
+                    s => global(i, s),
+                };
+                if cusps.last().map_or(true, |&l: &f64| (t - l).abs() > 1e-9) {
+                    cusps.push(t);
+                }
+            }
+        }
+    }
+    let gaps: Vec<u32> = curve.subpaths().iter().skip(1).copied().collect();
+    let welds = (1..segments.len())
+        .map(|i| {
+            let l = at(&segments[i - 1].1, 1.0, k);
+            let r = at(&segments[i].1, 0.0, k);
+            let jump = [0, 1, 2].map(|j| (l[j] - r[j]).length());
+            let continuity = if gaps.contains(&(i as u32)) {
+                Continuity::None
+            } else {
+                continuity(l, r, size, k)
+            };
+            Weld {
+                t: i as f64 / k,
+                continuity,
+                jump,
+            }
+        })
+        .collect();
+    CurveReport {
+        index,
+        kind: curve.kind().name().to_string(),
+        segments: curve.segments(),
+        length: ArcLength::new(curve).total(),
+        bbox,
+        welds,
+        cusps,
+    }
+}
+
+/// `check`'s text output: one block per curve.
+pub fn to_text(reports: &[CurveReport]) -> String {
+    let mut out = String::new();
+    for r in reports {
+        out += &format!(
+            "curve {}: {}, {} segment{}, length {:.6}, bbox x {:.6} .. {:.6}, y {:.6} .. {:.6}\n",
+            r.index,
+            r.kind,
+            r.segments,
+            if r.segments == 1 { "" } else { "s" },
+            r.length,
+            r.bbox[0],
+            r.bbox[2],
+            r.bbox[1],
+            r.bbox[3]
+        );
+        if !r.welds.is_empty() {
+            out += "  weld t      continuity  |dP|        |dP'|       |dP''|\n";
+            for w in &r.welds {
+                out += &format!(
+                    "  {:<10.7} {:<11} {:<11.4e} {:<11.4e} {:.4e}\n",
+                    w.t,
+                    w.continuity.to_string(),
+                    w.jump[0],
+                    w.jump[1],
+                    w.jump[2]
+                );
+            }
+        }
+        if !r.cusps.is_empty() {
+            let ts: Vec<String> = r.cusps.iter().map(|t| format!("{t:.7}")).collect();
+            out += &format!("  cusps at t = {}\n", ts.join(", "));
+        }
+    }
+    out
+}
+
+/// `check --json`: `{"curves":[...]}`.
+pub fn to_json(reports: &[CurveReport]) -> String {
+    #[derive(Serialize)]
+    struct All<'a> {
+        curves: &'a [CurveReport],
+    }
+    serde_json::to_string(&All { curves: reports }).expect("plain data")
+}
+
+/// Whether `kind` has welds (segments joined inside the curve).
+pub fn has_welds(kind: CurveKind) -> bool {
+    kind.is_spline()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::Vec4;
+
+    fn v(x: f32, y: f32) -> Vec4 {
+        Vec4::new(x, y, 0.0, 1.0)
+    }
+
+    fn book_spline() -> Curve {
+        let p = [
+            (1., 1.),
+            (1.5, 4.),
+            (3., 5.),
+            (4., 3.5),
+            (5., 2.),
+            (6., 1.),
+            (7., 2.5),
+            (8., 4.),
+            (9.5, 5.),
+            (10., 2.),
+        ];
+        Curve::new(
+            CurveKind::BezierSpline,
+            p.iter().map(|&(x, y)| v(x, y)).collect(),
+            vec![],
+        )
+        .unwrap()
+    }
+
+    /// The book's spline (fig. 4.16, aligned handles at equal distances) is C1, not C2
+    /// (erratum 4); the B-spline on the same points is C2.
+    #[test]
+    fn book_spline_is_c1_and_bspline_c2() {
+        let r = check(0, &book_spline());
+        assert_eq!(r.welds.len(), 2);
+        for w in &r.welds {
+            assert_eq!(w.continuity, Continuity::C1, "{w:?}");
+            assert!(w.jump[2] > 1.0, "{w:?}");
+        }
+        let b = Curve::new(CurveKind::BSpline, book_spline().points().to_vec(), vec![]).unwrap();
+        let r = check(0, &b);
+        assert_eq!(r.welds.len(), 6);
+        assert!(
+            r.welds.iter().all(|w| w.continuity == Continuity::C2),
+            "{:?}",
+            r.welds
+        );
+    }
+
+    #[test]
+    fn each_level_is_found() {
+        // A kink: C0.
+        let kink = Curve::new(
+            CurveKind::BezierSpline,
+            vec![
+                v(0., 0.),
+                v(1., 1.),
+                v(2., 1.),
+                v(3., 0.),
+                v(4., 1.),
+                v(5., 1.),
+                v(6., 0.),
+            ],
+            vec![],
+        )
+        .unwrap();
+        assert_eq!(check(0, &kink).welds[0].continuity, Continuity::C0);
+        // Aligned handles of unequal length: G1.
+        let g1 = Curve::new(
+            CurveKind::BezierSpline,
+            vec![
+                v(0., 0.),
+                v(1., 1.),
+                v(2., 1.),
+                v(3., 1.),
+                v(5., 1.),
+                v(6., 2.),
+                v(7., 0.),
+            ],
+            vec![],
+        )
+        .unwrap();
+        assert_eq!(check(0, &g1).welds[0].continuity, Continuity::G1);
+        // Uniform Catmull-Rom: C1; centripetal with unequal chords: G1 in the global t.
+        let p = vec![v(0., 0.), v(1., 2.), v(4., 2.5), v(5., 0.)];
+        let cr = Curve::new(CurveKind::CatmullRom, p.clone(), vec![]).unwrap();
+        assert!(check(0, &cr)
+            .welds
+            .iter()
+            .all(|w| w.continuity == Continuity::C1));
+        let centripetal = cr.with_alpha(0.5).unwrap();
+        assert!(check(0, &centripetal)
+            .welds
+            .iter()
+            .all(|w| w.continuity == Continuity::G1));
+        // A path's move-to: none.
+        let d = crate::svg_path::parse("M 0 0 L 1 0 M 5 5 L 6 5", 10).unwrap();
+        let pts = d
+            .segments
+            .iter()
+            .flatten()
+            .map(|q| v(q.x as f32, q.y as f32))
+            .collect();
+        let path = Curve::path(pts, d.subpaths).unwrap();
+        assert_eq!(check(0, &path).welds[0].continuity, Continuity::None);
+    }
+
+    /// The tight box, not the control hull: (0,0) (1,3) (3,3) (4,0) peaks at y = 2.25.
+    #[test]
+    fn bbox_is_tight() {
+        let c = Curve::new(
+            CurveKind::Cubic,
+            vec![v(0., 0.), v(1., 3.), v(3., 3.), v(4., 0.)],
+            vec![],
+        )
+        .unwrap();
+        let b = check(0, &c).bbox;
+        assert!(
+            (b[3] - 2.25).abs() < 1e-12 && b[0] == 0.0 && b[2] == 4.0 && b[1] == 0.0,
+            "{b:?}"
+        );
+    }
+
+    #[test]
+    fn cusps_are_found_once() {
+        let cusp = Curve::new(
+            CurveKind::Cubic,
+            vec![v(0., 0.), v(4., 4.), v(0., 4.), v(4., 0.)],
+            vec![],
+        )
+        .unwrap();
+        let r = check(0, &cusp);
+        assert_eq!(r.cusps.len(), 1, "{:?}", r.cusps);
+        assert!((r.cusps[0] - 0.5).abs() < 1e-6);
+        // Negative control: a plain arch has none.
+        let arch = Curve::new(
+            CurveKind::Cubic,
+            vec![v(0., 0.), v(1., 3.), v(3., 3.), v(4., 0.)],
+            vec![],
+        )
+        .unwrap();
+        assert!(check(0, &arch).cusps.is_empty());
+    }
+
+    #[test]
+    fn json_has_the_documented_shape() {
+        let j = to_json(&[check(0, &book_spline())]);
+        assert!(
+            j.starts_with(
+                "{\"curves\":[{\"index\":0,\"kind\":\"bezier-spline\",\"segments\":3,\"length\":"
+            ),
+            "{j}"
+        );
+        assert!(j.contains("\"continuity\":\"C1\""), "{j}");
+    }
+}
