@@ -13,7 +13,8 @@ use std::path::Path;
 const MAX_ERROR_CHARS: usize = 320;
 
 /// Scene text: it parses, or fails with one bounded line naming the file. A parsed scene's
-/// curves resolve a sample count within the limits and evaluate on the CPU without panicking.
+/// curves resolve a sample count within the limits, evaluate on the CPU, and go through
+/// `check` and the dash layout without panicking or running without end.
 pub fn scene(data: &[u8]) {
     let Ok(text) = std::str::from_utf8(data) else {
         return;
@@ -27,6 +28,19 @@ pub fn scene(data: &[u8]) {
                 for (t, e) in evaluate_samples(&c.curve, n.min(17)) {
                     assert!((0.0..=1.0).contains(&t));
                     let _ = e;
+                }
+                // `check` and the dash layout terminate on whatever the parser accepts.
+                let report = crate::check::check(0, &c.curve);
+                assert_eq!(report.welds.len() + 1, c.curve.segments() as usize);
+                if !c.dash.is_empty() {
+                    let arc = crate::cpu::arclength::ArcLength::new(&c.curve);
+                    let dashes =
+                        crate::dash::dash_intervals(arc.total(), &c.dash, c.dash_offset, 1000);
+                    assert!(dashes.len() <= 1000);
+                    for [a, b] in dashes {
+                        assert!(a <= b, "dash [{a}, {b}]");
+                        let _ = arc.param_at(a);
+                    }
                 }
             }
         }
