@@ -2,8 +2,12 @@
 //! `$OUT_DIR/shaders.rs`: one `&[u32]` per (shader, variant) and a table of them all.
 //!
 //! Stages are chosen by extension (.comp, .vert, .frag); `.glsl` files are include-only.
-//! `#include "x"` resolves from `glsl/`. Any glslang error fails the build with its message,
-//! which names the file and line.
+//! `#include "x"` resolves from `glsl/`, except `contract.glsl`, which is generated from the
+//! Rust definitions (build-support/contract.rs). Any glslang error fails the build with its
+//! message, which names the file and line.
+
+#[path = "build-support/contract.rs"]
+mod contract;
 
 use std::cell::RefCell;
 use std::fmt::Write as _;
@@ -11,7 +15,8 @@ use std::path::{Path, PathBuf};
 use std::rc::Rc;
 
 /// Shader variants: every stage is compiled once per entry with these macros defined.
-/// Keep in sync with `Variant` in src/shaders.rs.
+/// Each name is a `Variant` in src/shaders.rs (the generated table names it, so a mismatch
+/// fails to compile).
 const VARIANTS: &[(&str, &[&str])] = &[
     ("Fixed", &[]),
     // The book's `s = fract(t)` spline bug (erratum 1), for negative-control tests only.
@@ -27,6 +32,22 @@ fn main() {
     let mut stages: Vec<PathBuf> = Vec::new();
     collect(&root, &mut stages);
     stages.sort();
+
+    let manifest = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let sources = [
+        "src/curve.rs",
+        "src/shader_types.rs",
+        "build-support/contract.rs",
+    ];
+    for f in sources {
+        println!("cargo:rerun-if-changed={}", manifest.join(f).display());
+    }
+    let read_src =
+        |f: &str| std::fs::read_to_string(manifest.join(f)).expect("read contract source");
+    let contract = contract::generate(&read_src(sources[0]), &read_src(sources[1]));
+    let out_dir = PathBuf::from(std::env::var("OUT_DIR").unwrap());
+    // Written out for reading (and for the README's pointer); shaders get it from memory.
+    std::fs::write(out_dir.join("contract.glsl"), &contract).expect("write contract.glsl");
 
     let compiler = shaderc::Compiler::new().expect("shaderc: could not create a compiler");
     let read: Rc<RefCell<Vec<PathBuf>>> = Rc::default();
@@ -63,7 +84,14 @@ fn main() {
             }
             let root_inc = root.clone();
             let read_inc = Rc::clone(&read);
+            let contract_inc = contract.clone();
             options.set_include_callback(move |name, _ty, _from, _depth| {
+                if name == "contract.glsl" {
+                    return Ok(shaderc::ResolvedInclude {
+                        resolved_name: "contract.glsl (generated)".into(),
+                        content: contract_inc.clone(),
+                    });
+                }
                 let file = root_inc.join(name);
                 let content = std::fs::read_to_string(&file)
                     .map_err(|e| format!("cannot include {}: {e}", file.display()))?;
@@ -110,7 +138,7 @@ fn main() {
         std::process::exit(1);
     }
     writeln!(out, "/// Every compiled shader, in path order.\npub static SHADERS: &[ShaderSpirv] = &[\n{table}];").unwrap();
-    let dest = PathBuf::from(std::env::var("OUT_DIR").unwrap()).join("shaders.rs");
+    let dest = out_dir.join("shaders.rs");
     std::fs::write(dest, out).expect("write shaders.rs");
 }
 

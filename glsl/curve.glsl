@@ -1,53 +1,23 @@
 // One curve of any kind, as laid out in the `curves` texel buffer, and its evaluation.
 // The includer defines `vec4 curve_point(int index)` (see curves/spline.glsl) and
-// `usamplerBuffer curves`. Keep in sync with src/shader_types.rs (CurveDesc, kind numbers) and
-// src/cpu/curve.rs.
+// `usamplerBuffer curves`. Mirror: src/cpu/curve.rs.
 #ifndef VKCURVES_CURVE_GLSL
 #define VKCURVES_CURVE_GLSL
 
+#include "contract.glsl"
 #include "curves/hermite.glsl"
 #include "curves/catmull_rom.glsl"
 #include "curves/bspline.glsl"
 #include "curves/path.glsl"
 
-const uint KIND_LINE = 0u;
-const uint KIND_QUADRATIC = 1u;
-const uint KIND_CUBIC = 2u;
-const uint KIND_QUINTIC = 3u;
-const uint KIND_BEZIER_SPLINE = 4u;
-const uint KIND_HERMITE = 5u;
-const uint KIND_CATMULL_ROM = 6u;
-const uint KIND_BSPLINE = 7u;
-const uint KIND_PATH = 8u;
-// Renderer-only: sample i is control point i itself (control polygons and their dots).
-const uint KIND_POLYLINE = 9u;
-
-// CurveDesc::flags. Renderer-only: one disc per sample instead of segments between them.
-const uint FLAG_DISCS = 1u;
-
-// Four RGBA32UI texels per curve (64 bytes). Keep in sync with src/shader_types.rs.
-//   0: first_point, segments, first_velocity, sample_count
-//   1: first_sample, kind, flags, first_param
-//   2: color (float bits)
-//   3: half_width, depth, t0, t1 (float bits)
-struct CurveDesc {
-    uint first_point;    // index of the first control point (or weld) in the points buffer
-    uint segments;       // k for splines, 1 otherwise
-    uint first_velocity; // hermite: first velocity; catmull-rom: first knot vec4 (points buffer)
-    uint sample_count;   // n >= 1
-    uint first_sample;   // index of the curve's first sample in the output
-    uint kind;
-    uint flags;
-    uint first_param;    // explicit parameters: the vec4 in the points buffer holding t_0..t_3
-    float t0, t1;        // uniform samples span [t0, t1] ([0, 1] but for partial curves)
-};
-
+// One curve's description: CurveDesc and curve_desc_from are generated from
+// src/shader_types.rs (contract.glsl), as are the kind ids (from CurveKind) and FLAG_DISCS.
+// Texels: 0 = first_point, segments, first_velocity, sample_count; 1 = first_sample, kind,
+// flags, first_param; 2 = color; 3 = half_width, depth, t_range (floats as bits).
 CurveDesc load_curve(uint index)
 {
-    uvec4 a = texelFetch(curves, int(4u * index));
-    uvec4 b = texelFetch(curves, int(4u * index + 1u));
-    uvec2 r = texelFetch(curves, int(4u * index + 3u)).zw;
-    return CurveDesc(a.x, a.y, a.z, a.w, b.x, b.y, b.z, b.w, uintBitsToFloat(r.x), uintBitsToFloat(r.y));
+    return curve_desc_from(texelFetch(curves, int(4u * index)), texelFetch(curves, int(4u * index + 1u)),
+                           texelFetch(curves, int(4u * index + 2u)), texelFetch(curves, int(4u * index + 3u)));
 }
 
 // t_i = i / (n - 1), and t = 0 for a single sample.
@@ -56,12 +26,12 @@ float sample_param(uint i, uint n)
     return n <= 1u ? 0.0 : float(i) / float(n - 1u);
 }
 
-// Sample i of the curve's uniform samples over [t0, t1]: t0 (1 - u) + t1 u at u = t_i, which
+// Sample i of the curve's uniform samples over t_range = [t0, t1]: t0 (1 - u) + t1 u at u = t_i, which
 // is u itself, bit for bit, on [0, 1]. `precise`: no fused multiply-add, as in the CPU mirror.
 float curve_param(CurveDesc c, uint i)
 {
     float u = sample_param(i, c.sample_count);
-    precise float t = c.t0 * (1.0 - u) + c.t1 * u;
+    precise float t = c.t_range.x * (1.0 - u) + c.t_range.y * u;
     return t;
 }
 

@@ -1,4 +1,5 @@
 #version 460
+#include "contract.glsl"
 // Evaluates a batch of curves of one kind, each at its own sample count: PER_INVOCATION
 // consecutive samples per invocation, one workgroup per tile of consecutive samples of one
 // curve (the schedule
@@ -7,23 +8,23 @@
 // and what is written are specialization constants, so each pipeline holds one kind's code
 // (lavapipe would otherwise run every kind's code for every sample). Inputs are texel buffers:
 // on lavapipe a texelFetch costs about a fifth of a storage-buffer load.
-// Keep the push constants in sync with src/shader_types.rs (EvalPush).
+// Specialization ids, the push-constant block and CurveDesc come from contract.glsl, generated
+// from src/shader_types.rs.
 
-layout(local_size_x_id = 0) in;
-layout(constant_id = 1) const uint KIND = 0u;
+layout(local_size_x_id = EVAL_SPEC_LOCAL_SIZE) in;
+layout(constant_id = EVAL_SPEC_KIND) const uint KIND = 0u;
 // What a sample writes: 0 its position; 1 position, first and second derivative; 2 for the
 // stroke renderer, (pixel x, pixel y, depth) as float bits and the curve index.
-layout(constant_id = 2) const uint OUTPUT = 0u;
+layout(constant_id = EVAL_SPEC_OUTPUT) const uint OUTPUT = 0u;
 // Samples per invocation: the curve's description and points are loaded once for all of
 // them (lavapipe gathers every load per invocation, and loads bound this shader), so long
 // curves use 4; batches of short curves 1, to keep their tiles full.
-layout(constant_id = 3) const uint PER_INVOCATION = 1u;
+layout(constant_id = EVAL_SPEC_PER_INVOCATION) const uint PER_INVOCATION = 1u;
 // Sample parameters given in the points buffer (four to a vec4 from CurveDesc.first_param:
 // arc-length or other explicit placements) instead of spaced uniformly.
-layout(constant_id = 4) const bool EXPLICIT_T = false;
-const uint OUTPUT_POSITIONS = 0u;
-const uint OUTPUT_DERIVATIVES = 1u;
-const uint OUTPUT_STROKE = 2u;
+layout(constant_id = EVAL_SPEC_EXPLICIT_T) const bool EXPLICIT_T = false;
+const uint OUTPUT_DERIVATIVES = EVAL_SPEC_OUTPUT_DERIVATIVES;
+const uint OUTPUT_STROKE = EVAL_SPEC_OUTPUT_STROKE;
 
 layout(set = 0, binding = 0) uniform samplerBuffer points;
 layout(set = 0, binding = 1) uniform usamplerBuffer curves;
@@ -41,11 +42,9 @@ vec4 curve_point(int index)
 #include "curve.glsl"
 #include "stroke.glsl"
 
-layout(push_constant) uniform EvalPush {
-    mat4 clip_from_world; // OUTPUT_STROKE only
-    vec2 viewport;        // OUTPUT_STROKE only
-    uint tile_base;       // schedule entry of this dispatch's first workgroup
-} pc;
+// clip_from_world and viewport (OUTPUT_STROKE only), tile_base: the schedule entry of this
+// dispatch's first workgroup.
+layout(push_constant) uniform EvalPush { EVAL_PUSH_MEMBERS } pc;
 
 void main()
 {

@@ -1,4 +1,5 @@
 #version 460
+#include "contract.glsl"
 // Strokes every curve by tiles on the compute cores: one workgroup per 8x8-pixel tile, one
 // invocation per row of it, eight pixels each: all invocations of a tile read the same list
 // entry, so each load serves 64 pixels (lavapipe gathers a load for every invocation, and
@@ -9,7 +10,8 @@
 // changes it composites that curve once, premultiplied "over". So translucent strokes blend
 // once per curve and no fixed-function rasterizer is involved: on lavapipe triangle setup,
 // binning and per-fragment overhead run largely on one thread and dominate thin strokes.
-// Keep the push constants in sync with src/shader_types.rs (RasterPush).
+// The push-constant block (RasterPush: premultiplied background, image size, tiles per row)
+// comes from contract.glsl, generated from src/shader_types.rs.
 
 layout(local_size_x = 8) in;
 const uint TILE = 8u;
@@ -26,13 +28,7 @@ layout(set = 0, binding = 3) uniform usamplerBuffer entries;
 // Premultiplied RGBA8 per pixel, row-major.
 layout(std430, set = 0, binding = 4) writeonly buffer Image { uint pixels[]; };
 
-layout(push_constant) uniform RasterPush {
-    vec4 background;  // premultiplied
-    uint width;
-    uint height;
-    uint tiles_x;
-    uint pad;
-} pc;
+layout(push_constant) uniform RasterPush { RASTER_PUSH_MEMBERS } pc;
 
 const uint DISC = 0x80000000u;
 

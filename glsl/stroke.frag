@@ -1,4 +1,5 @@
 #version 460
+#include "contract.glsl"
 // Keeps the pixels (or MSAA samples) within half the stroke width of the segment: a capsule
 // with round ends. Each curve has its own depth, written here, and the depth test is LESS with
 // later curves nearer: the first fragment of a curve at a pixel (or sample) wins and the
@@ -12,7 +13,7 @@
 // (cusps of thick strokes), a farther capsule's edge can reach a pixel first: see the depth
 // rule at the end for how opaque curves recover.
 
-layout(constant_id = 1) const bool ANALYTIC = true;
+layout(constant_id = STROKE_SPEC_ANALYTIC) const bool ANALYTIC = true;
 
 layout(location = 0) sample in vec2 v_pixel;
 layout(location = 1) flat in vec4 v_segment;    // a.xy, b.xy

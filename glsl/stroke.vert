@@ -1,4 +1,5 @@
 #version 460
+#include "contract.glsl"
 // Strokes curves as chains of capsules, one quad per segment between consecutive samples; no
 // vertex buffer. The fragment shader keeps the pixels within half the stroke width of the
 // segment, so the union of capsules is the polyline's exact stroke with round joins and caps,
@@ -10,11 +11,13 @@
 //   (nothing where g is a curve's last sample). One draw covers every curve.
 // * true: one draw per curve (push constant `curve`) and this shader evaluates samples s and
 //   s + 1 itself with the curve library: the book's "curves in the vertex shader".
-// Keep the push constants in sync with src/shader_types.rs (StrokePush).
+// Specialization ids, the push-constant block (StrokePush: `curve` is the curve an
+// EVAL_IN_VERTEX draw strokes, `sample_total` the samples otherwise) and CurveDesc come from
+// contract.glsl, generated from src/shader_types.rs.
 
-layout(constant_id = 0) const bool EVAL_IN_VERTEX = false;
+layout(constant_id = STROKE_SPEC_EVAL_IN_VERTEX) const bool EVAL_IN_VERTEX = false;
 // Analytic coverage at one sample per pixel (true) or exact coverage per MSAA sample (false).
-layout(constant_id = 1) const bool ANALYTIC = true;
+layout(constant_id = STROKE_SPEC_ANALYTIC) const bool ANALYTIC = true;
 
 layout(set = 0, binding = 0) uniform samplerBuffer points;
 layout(set = 0, binding = 1) uniform usamplerBuffer curves;
@@ -29,12 +32,7 @@ vec4 curve_point(int index)
 #include "curve.glsl"
 #include "stroke.glsl"
 
-layout(push_constant) uniform StrokePush {
-    mat4 clip_from_world;
-    vec2 viewport;
-    uint curve;         // EVAL_IN_VERTEX: the curve this draw strokes
-    uint sample_total;  // otherwise: samples in the `samples` buffer
-} pc;
+layout(push_constant) uniform StrokePush { STROKE_PUSH_MEMBERS } pc;
 
 // Packed into few vec4s: lavapipe stores every input of every triangle while binning, so
 // each one costs memory and time in proportion to the triangle count.
@@ -93,8 +91,8 @@ void main()
             next = quad_index + 2u < n && sn.w == id ? uintBitsToFloat(sn.xy) : b.xy;
         }
     }
-    uvec4 style = texelFetch(curves, int(4u * id + 3u));
-    float half_width = uintBitsToFloat(style.x);
+    CurveDesc style = load_curve(id);
+    float half_width = style.half_width;
 
     vec2 chord = b.xy - a.xy;
     float len = length(chord);
@@ -112,8 +110,8 @@ void main()
     v_pixel = pixel;
     v_segment = vec4(a.xy, b.xy);
     v_neighbours = vec4(prev, next);
-    v_color = uintBitsToFloat(texelFetch(curves, int(4u * id + 2u)));
-    v_radius_depth = vec2(half_width, uintBitsToFloat(style.y));
+    v_color = style.color;
+    v_radius_depth = vec2(half_width, style.depth);
     // A skipped quad collapses to a point: no fragments. The point is inside the view volume,
     // since a primitive that needs clipping sends lavapipe down its slow path.
     gl_Position = draw ? vec4(pixel / pc.viewport * 2.0 - 1.0, base.z, 1.0) : vec4(0.0, 0.0, 0.5, 1.0);

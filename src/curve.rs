@@ -6,7 +6,8 @@ use thiserror::Error;
 /// Most segments a spline may have (keeps GPU indices and per-curve work bounded).
 pub const MAX_SEGMENTS: usize = 65_536;
 
-/// The curve kinds of the seed chapter. Numbers are the GPU kind ids (`glsl/curve.glsl`).
+/// The curve kinds: the seed chapter's and three beyond it. The discriminants are the GPU
+/// kind ids (build.rs generates `KIND_*` in `contract.glsl` from them).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum CurveKind {
     /// Linear interpolation between 2 points (`mix`).

@@ -1,7 +1,9 @@
-//! Rust mirrors of the structs, push constants and specialization constants the shaders use.
-//! Keep in sync with `glsl/curve.glsl` (CurveDesc), `glsl/eval.comp` (EvalPush, its
-//! specialization constants) and `glsl/stroke.vert` (StrokePush); the tests below pin sizes
-//! and offsets.
+//! The shader contract's one source: the structs, push constants and specialization
+//! constants the shaders use. build.rs generates their GLSL side from this file
+//! (`contract.glsl`, see build-support/contract.rs): constants, `pub mod *_spec` ids,
+//! `CurveDesc` with its texel loader, and the members of every `*Push` block (fields named
+//! `pad*` are padding). The tests below read the compiled SPIR-V back and compare every
+//! push-constant offset and specialization id with these definitions.
 
 use bytemuck::{Pod, Zeroable};
 
@@ -146,5 +148,139 @@ mod tests {
         assert_eq!(offset_of!(StrokePush, viewport), 64);
         assert_eq!(offset_of!(StrokePush, curve), 72);
         assert_eq!(offset_of!(StrokePush, sample_total), 76);
+    }
+}
+
+/// The compiled shaders' own view of the contract: push-constant member offsets and
+/// specialization ids read from the SPIR-V (OpName, OpMemberName, OpMemberDecorate Offset,
+/// OpDecorate SpecId; SPIR-V 1.6 spec, 2.3 and 3.20), compared with the Rust definitions.
+/// (rspirv 0.13 rejects the SPIR-V 1.6 that Vulkan 1.3 builds emit; this reads just what it
+/// needs.)
+#[cfg(test)]
+mod spirv_reflection {
+    use super::*;
+    use crate::shaders::{spirv, Variant};
+    use std::collections::HashMap;
+    use std::mem::offset_of;
+
+    /// Instructions after the 5-word header: (opcode, operands).
+    fn instructions(words: &[u32]) -> Vec<(u32, &[u32])> {
+        let mut out = Vec::new();
+        let mut i = 5;
+        while i < words.len() {
+            let count = (words[i] >> 16) as usize;
+            out.push((words[i] & 0xffff, &words[i + 1..i + count]));
+            i += count.max(1);
+        }
+        out
+    }
+
+    fn string(words: &[u32]) -> String {
+        let bytes: Vec<u8> = words.iter().flat_map(|w| w.to_le_bytes()).collect();
+        let end = bytes.iter().position(|&b| b == 0).unwrap_or(bytes.len());
+        String::from_utf8_lossy(&bytes[..end]).into_owned()
+    }
+
+    /// The members of the struct named `block`, as (name, offset), in member order.
+    fn block_offsets(shader: &str, block: &str) -> Vec<(String, u32)> {
+        let ins = instructions(spirv(shader, Variant::Fixed));
+        let id = ins
+            .iter()
+            .find(|(op, a)| *op == 5 && string(&a[1..]) == block)
+            .unwrap_or_else(|| panic!("{shader}: no {block}"))
+            .1[0];
+        let mut names = HashMap::new();
+        let mut offsets = HashMap::new();
+        for (op, a) in &ins {
+            match op {
+                6 if a[0] == id => {
+                    names.insert(a[1], string(&a[2..]));
+                }
+                72 if a[0] == id && a[2] == 35 => {
+                    offsets.insert(a[1], a[3]);
+                }
+                _ => {}
+            }
+        }
+        let mut members: Vec<_> = names.into_iter().collect();
+        members.sort();
+        members
+            .into_iter()
+            .map(|(m, name)| (name, offsets[&m]))
+            .collect()
+    }
+
+    /// Specialization ids by constant name.
+    fn spec_ids(shader: &str) -> HashMap<String, u32> {
+        let ins = instructions(spirv(shader, Variant::Fixed));
+        let names: HashMap<u32, String> = ins
+            .iter()
+            .filter(|(op, _)| *op == 5)
+            .map(|(_, a)| (a[0], string(&a[1..])))
+            .collect();
+        ins.iter()
+            .filter(|(op, a)| *op == 71 && a[1] == 1)
+            .filter_map(|(_, a)| names.get(&a[0]).map(|n| (n.clone(), a[2])))
+            .collect()
+    }
+
+    fn rust(fields: &[(&str, usize)]) -> Vec<(String, u32)> {
+        fields
+            .iter()
+            .map(|&(n, o)| (n.to_string(), o as u32))
+            .collect()
+    }
+
+    #[test]
+    fn push_constant_offsets_match() {
+        assert_eq!(
+            block_offsets("eval.comp", "EvalPush"),
+            rust(&[
+                ("clip_from_world", offset_of!(EvalPush, clip_from_world)),
+                ("viewport", offset_of!(EvalPush, viewport)),
+                ("tile_base", offset_of!(EvalPush, tile_base)),
+            ])
+        );
+        assert_eq!(
+            block_offsets("raster.comp", "RasterPush"),
+            rust(&[
+                ("background", offset_of!(RasterPush, background)),
+                ("width", offset_of!(RasterPush, width)),
+                ("height", offset_of!(RasterPush, height)),
+                ("tiles_x", offset_of!(RasterPush, tiles_x)),
+            ])
+        );
+        assert_eq!(
+            block_offsets("stroke.vert", "StrokePush"),
+            rust(&[
+                ("clip_from_world", offset_of!(StrokePush, clip_from_world)),
+                ("viewport", offset_of!(StrokePush, viewport)),
+                ("curve", offset_of!(StrokePush, curve)),
+                ("sample_total", offset_of!(StrokePush, sample_total)),
+            ])
+        );
+    }
+
+    #[test]
+    fn specialization_ids_match() {
+        let eval = spec_ids("eval.comp");
+        for (name, id) in [
+            ("KIND", eval_spec::KIND),
+            ("OUTPUT", eval_spec::OUTPUT),
+            ("PER_INVOCATION", eval_spec::PER_INVOCATION),
+            ("EXPLICIT_T", eval_spec::EXPLICIT_T),
+        ] {
+            assert_eq!(eval.get(name), Some(&id), "eval.comp {name}: {eval:?}");
+        }
+        let vert = spec_ids("stroke.vert");
+        assert_eq!(
+            vert.get("EVAL_IN_VERTEX"),
+            Some(&stroke_spec::EVAL_IN_VERTEX)
+        );
+        assert_eq!(vert.get("ANALYTIC"), Some(&stroke_spec::ANALYTIC));
+        assert_eq!(
+            spec_ids("stroke.frag").get("ANALYTIC"),
+            Some(&stroke_spec::ANALYTIC)
+        );
     }
 }

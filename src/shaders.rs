@@ -1,7 +1,8 @@
 //! SPIR-V compiled from `glsl/` by build.rs, embedded in the binary.
 
 /// Which build of a shader: the library as fixed, or with one of the book's bugs put back
-/// (for negative controls, and to show the bug). Keep in sync with `VARIANTS` in build.rs.
+/// (for negative controls, and to show the bug). build.rs's `VARIANTS` lists the same names:
+/// its generated table names each variant, so one missing here fails to compile.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum Variant {
     /// The library with every erratum fixed.

@@ -15,7 +15,8 @@
 // For alpha = 0 (a = b = c = 1) this is V = (E2 - E0) / 2 at every weld. The spline is C1 in the
 // knot parameter; with unequal intervals the global t (which spans segments equally) sees the
 // speed change at a weld: G1 there, not C1.
-// Mirror: src/cpu/catmull_rom.rs (same names, same operation order).
+// Mirror: src/cpu/catmull_rom.rs (same names, same operation order; tests/gpu/eval.rs checks the two
+// agree bit for bit on lavapipe).
 #ifndef VKCURVES_CATMULL_ROM_GLSL
 #define VKCURVES_CATMULL_ROM_GLSL
 

@@ -1,5 +1,6 @@
 // Linear interpolation: the degree-1 Bezier curve (SuperBible ch. 4, "Interpolation", fig. 4.13).
-// Keep in sync with src/cpu/line.rs (same names, same operation order).
+// Mirror: src/cpu/line.rs (same names, same operation order; tests/gpu/eval.rs checks the two
+// agree bit for bit on lavapipe).
 #ifndef VKCURVES_LINE_GLSL
 #define VKCURVES_LINE_GLSL
 
