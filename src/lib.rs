@@ -9,13 +9,17 @@
 //! * [`render`]: stroking curves to an image (samples from a compute pass or the vertex stage).
 //! * [`samples_io`]: evaluation results as CSV or NumPy `.npy`; [`output_file`]: atomic writes.
 //! * [`scene`]: the TOML scene file.
+//! * [`construction`]: de Casteljau's construction and animation frames; [`animate`]: frame
+//!   sequences as APNG or GIF.
 //! * [`suite`]: golden-image suites (`vkcurves test`) and their JUnit / HTML reports.
 
 // `unsafe` is allowed in `vk` alone: the rest of the crate records and submits GPU work
 // through its safe API.
 #![deny(unsafe_code)]
 
+pub mod animate;
 pub mod compare;
+pub mod construction;
 pub mod cpu;
 pub mod curve;
 pub mod eval;

@@ -3,9 +3,11 @@
 
 use anyhow::{bail, Context as _, Result};
 use clap::{Parser, Subcommand, ValueEnum};
-use std::io::Write;
+use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
+use vkcurves::animate::{AnimationOptions, Container};
 use vkcurves::compare::{diff_image, Budget, Threshold};
+use vkcurves::construction::FrameStyle;
 use vkcurves::eval::{evaluate_cpu, GpuEvaluator};
 use vkcurves::output_file::OutputFile;
 use vkcurves::png_io::{read_png, write_png, write_png_atomic, PngCompression};
@@ -161,6 +163,48 @@ enum Command {
         /// interior control points (Hermite: the handles P +- V/3)
         #[arg(long)]
         control_polygon: bool,
+        /// Draw frame T (0 to 1) of `vkcurves animate` instead: each curve traced to t = T
+        /// with a marker at P(T)
+        #[arg(long, value_name = "T", value_parser = parse_at)]
+        at: Option<f32>,
+        #[command(flatten)]
+        frame: FrameFlags,
+    },
+    /// Animate a scene as t runs from 0 to 1: an APNG (OUT.png) or a GIF (OUT.gif).
+    ///
+    /// Frame j of N traces every curve from t = 0 to t_j = j/(N-1) and marks P(t_j). The
+    /// scene's [animation] table may set frames, fps, construction, constant_speed and ghost;
+    /// the command line wins. The file is written atomically, and loops forever.
+    #[command(after_help = "Examples:\n  \
+vkcurves animate examples/fig-4-15-cubic.toml -o cubic.png --construction\n  \
+vkcurves animate examples/fig-4-16-spline.toml -o spline.gif --construction --ghost --fps 25\n\n\
+Frames are the same pixels as `vkcurves render SCENE --at t_j` with the same options.")]
+    Animate {
+        /// Scene file (TOML)
+        scene: PathBuf,
+        /// Output: .png (APNG) or .gif
+        #[arg(short, long)]
+        output: PathBuf,
+        /// Frame count (default 60, or the scene's)
+        #[arg(long, value_parser = clap::value_parser!(u32).range(1..=i64::from(vkcurves::scene::MAX_FRAMES)))]
+        frames: Option<u32>,
+        /// Frames per second (default 30, or the scene's; a GIF at most 50)
+        #[arg(long, value_parser = clap::value_parser!(u32).range(1..=i64::from(vkcurves::scene::MAX_FPS)))]
+        fps: Option<u32>,
+        #[command(flatten)]
+        frame: FrameFlags,
+        /// Samples per pixel, as for render
+        #[arg(long, default_value_t = 1)]
+        msaa: u32,
+        /// Multiply the canvas size and stroke widths by K
+        #[arg(long, default_value_t = 1.0, value_name = "K")]
+        scale: f32,
+        /// Draw every curve's control polygon
+        #[arg(long)]
+        control_polygon: bool,
+        /// APNG compression
+        #[arg(long, value_enum, default_value = "fast")]
+        png_compression: Compression,
     },
     /// Compare two PNGs with the golden-test metric: exit 0 on match, 1 on mismatch, 2 on error.
     ///
@@ -238,6 +282,53 @@ A case that reuses another scene, my-plots/spline-msaa4.toml:\n  \
     },
     /// List Vulkan devices, drivers and API versions, and which device would be chosen.
     Info,
+}
+
+/// What a frame of an animation draws besides the traced curves and markers.
+#[derive(clap::Args, Clone, Copy)]
+struct FrameFlags {
+    /// Draw de Casteljau's construction at t: every level of the nested mix (a color per
+    /// level); for splines the active segment's, on its Bezier form
+    #[arg(long)]
+    construction: bool,
+    /// Draw the untraced rest of each curve faintly
+    #[arg(long)]
+    ghost: bool,
+    /// Move at equal arc-length steps: t is the fraction of each curve's length
+    #[arg(long)]
+    constant_speed: bool,
+}
+
+impl FrameFlags {
+    /// These flags over the scene's [animation] table: a flag given wins.
+    fn style(self, scene: &Scene) -> FrameStyle {
+        let a = scene.animation;
+        FrameStyle {
+            construction: self.construction || a.construction.unwrap_or(false),
+            ghost: self.ghost || a.ghost.unwrap_or(false),
+            constant_speed: self.constant_speed || a.constant_speed.unwrap_or(false),
+        }
+    }
+}
+
+fn parse_at(s: &str) -> Result<f32, String> {
+    match s.parse::<f32>() {
+        Ok(t) if (0.0..=1.0).contains(&t) => Ok(t),
+        _ => Err(format!("{s:?} is not a number from 0 to 1")),
+    }
+}
+
+/// A progress bar on stderr with rate and ETA, only when stderr is a terminal: nothing on a
+/// pipe or in CI logs.
+fn progress(len: u64, unit: &str) -> indicatif::ProgressBar {
+    if !std::io::stderr().is_terminal() {
+        return indicatif::ProgressBar::hidden();
+    }
+    let template = format!("{{bar:32}} {{pos}}/{{len}} {unit}, {{per_sec}}, ETA {{eta}}");
+    let style = indicatif::ProgressStyle::with_template(&template)
+        .expect("a valid template")
+        .progress_chars("=> ");
+    indicatif::ProgressBar::new(len).with_style(style)
 }
 
 /// Default of `eval --max-samples`.
@@ -358,27 +449,31 @@ fn run(cli: Cli) -> Result<i32> {
             png_compression,
             scale,
             control_polygon,
-        } => render(
-            &options,
-            &scenes,
-            output.as_deref(),
-            out_dir.as_deref(),
-            &RenderOptions {
-                msaa,
-                scale,
-                control_polygon,
-                variant: Variant::Fixed,
-                eval_stage: match eval_stage {
-                    Stage::Compute => EvalStage::Compute,
-                    Stage::Vertex => EvalStage::Vertex,
+            at,
+            frame,
+        } => {
+            if at.is_none() && (frame.construction || frame.ghost || frame.constant_speed) {
+                bail!("--construction, --ghost and --constant-speed draw a frame: give --at T");
+            }
+            render(
+                &options,
+                &scenes,
+                output.as_deref(),
+                out_dir.as_deref(),
+                at.map(|t| (t, frame)),
+                &RenderOptions {
+                    msaa,
+                    scale,
+                    control_polygon,
+                    variant: Variant::Fixed,
+                    eval_stage: match eval_stage {
+                        Stage::Compute => EvalStage::Compute,
+                        Stage::Vertex => EvalStage::Vertex,
+                    },
                 },
-            },
-            match png_compression {
-                Compression::Fast => PngCompression::Fast,
-                Compression::Balanced => PngCompression::Balanced,
-                Compression::High => PngCompression::High,
-            },
-        ),
+                compression(png_compression),
+            )
+        }
         Command::Compare {
             expected,
             actual,
@@ -395,6 +490,29 @@ fn run(cli: Cli) -> Result<i32> {
             diff.as_deref(),
         ),
         Command::Info => done(info(&options)),
+        Command::Animate {
+            scene,
+            output,
+            frames,
+            fps,
+            frame,
+            msaa,
+            scale,
+            control_polygon,
+            png_compression,
+        } => done(animate(
+            &options,
+            &scene,
+            &output,
+            (frames, fps, frame),
+            RenderOptions {
+                msaa,
+                scale,
+                control_polygon,
+                ..RenderOptions::default()
+            },
+            compression(png_compression),
+        )),
         Command::Test {
             dir,
             bless,
@@ -424,6 +542,63 @@ fn run(cli: Cli) -> Result<i32> {
             html.as_deref(),
         ),
     }
+}
+
+fn compression(c: Compression) -> PngCompression {
+    match c {
+        Compression::Fast => PngCompression::Fast,
+        Compression::Balanced => PngCompression::Balanced,
+        Compression::High => PngCompression::High,
+    }
+}
+
+/// `vkcurves animate`: one context and renderer for every frame.
+fn animate(
+    options: &ContextOptions,
+    scene_path: &Path,
+    output: &Path,
+    (frames, fps, flags): (Option<u32>, Option<u32>, FrameFlags),
+    render_options: RenderOptions,
+    compression: PngCompression,
+) -> Result<()> {
+    let Some(container) = Container::for_path(output) else {
+        bail!(
+            "{}: the output must end in .png (APNG) or .gif",
+            output.display()
+        );
+    };
+    let mut out = create_output(output, &[scene_path.to_path_buf()])?;
+    let scene = Scene::load(scene_path)?;
+    let settings = AnimationOptions {
+        frames: frames
+            .or(scene.animation.frames)
+            .unwrap_or(vkcurves::animate::DEFAULT_FRAMES),
+        fps: fps
+            .or(scene.animation.fps)
+            .unwrap_or(vkcurves::animate::DEFAULT_FPS),
+        style: flags.style(&scene),
+        render: render_options,
+        compression,
+    };
+    let ctx = Context::new(options)?;
+    {
+        let renderer = Renderer::new(&ctx)?;
+        let bar = progress(u64::from(settings.frames), "frames");
+        let shown = out.path().display().to_string();
+        vkcurves::animate::animate(
+            &ctx,
+            &renderer,
+            &scene,
+            &settings,
+            container,
+            out.file(),
+            &|| bar.inc(1),
+        )
+        .with_context(|| format!("{}: {shown}", scene_path.display()))?;
+        bar.finish_and_clear();
+    }
+    out.commit()?;
+    close(ctx)
 }
 
 /// `path` made absolute with its existing part's symlinks resolved, so two spellings of one
@@ -673,6 +848,7 @@ fn render(
     scenes: &[PathBuf],
     output: Option<&Path>,
     out_dir: Option<&Path>,
+    at: Option<(f32, FrameFlags)>,
     render_options: &RenderOptions,
     compression: PngCompression,
 ) -> Result<i32> {
@@ -720,6 +896,7 @@ fn render(
         scenes,
         &target,
         first_out,
+        at,
         render_options,
         compression,
     )?;
@@ -740,12 +917,19 @@ fn render_all(
     scenes: &[PathBuf],
     target: &dyn Fn(&Path) -> PathBuf,
     mut first_out: Option<OutputFile>,
+    at: Option<(f32, FrameFlags)>,
     render_options: &RenderOptions,
     compression: PngCompression,
 ) -> Result<usize> {
     let renderer = Renderer::new(ctx)?;
     let driver = ctx.info().driver_description();
     let mut failed = 0;
+    // Many scenes: a progress bar (on a terminal only).
+    let bar = if scenes.len() > 1 {
+        progress(scenes.len() as u64, "scenes")
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
     for scene_path in scenes {
         let mut one = || -> Result<()> {
             let out = match first_out.take() {
@@ -754,7 +938,13 @@ fn render_all(
             };
             let mut out = out;
             let scene = Scene::load(scene_path)?;
-            let image = renderer.render(&scene, render_options)?;
+            let image = match at {
+                None => renderer.render(&scene, render_options)?,
+                Some((t, flags)) => {
+                    let frame = vkcurves::construction::frame_at(&scene, t, flags.style(&scene));
+                    renderer.render_frame(&scene, render_options, &frame)?
+                }
+            };
             let messages = ctx.take_validation_messages();
             if !messages.is_empty() {
                 bail!(
@@ -775,10 +965,12 @@ fn render_all(
             if scenes.len() == 1 {
                 return Err(e);
             }
-            eprintln!("vkcurves: error: {}: {e:#}", scene_path.display());
+            bar.suspend(|| eprintln!("vkcurves: error: {}: {e:#}", scene_path.display()));
             failed += 1;
         }
+        bar.inc(1);
     }
+    bar.finish_and_clear();
     Ok(failed)
 }
 

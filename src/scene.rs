@@ -96,6 +96,33 @@ pub struct SceneCurve {
 pub struct Scene {
     pub canvas: Canvas,
     pub curves: Vec<SceneCurve>,
+    /// The `[animation]` table: `vkcurves animate`'s defaults (the command line wins).
+    pub animation: Animation,
+}
+
+/// Most frames of one animation.
+pub const MAX_FRAMES: u32 = 10_000;
+/// Highest frame rate.
+pub const MAX_FPS: u32 = 240;
+
+/// The `[animation]` table; unset keys are None.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Animation {
+    pub frames: Option<u32>,
+    pub fps: Option<u32>,
+    pub construction: Option<bool>,
+    pub constant_speed: Option<bool>,
+    pub ghost: Option<bool>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawAnimation {
+    frames: Option<Spanned<i64>>,
+    fps: Option<Spanned<i64>>,
+    construction: Option<bool>,
+    constant_speed: Option<bool>,
+    ghost: Option<bool>,
 }
 
 #[derive(Deserialize)]
@@ -104,6 +131,7 @@ struct RawScene {
     canvas: Option<Spanned<RawCanvas>>,
     #[serde(default)]
     curve: Vec<Spanned<RawCurve>>,
+    animation: Option<RawAnimation>,
     /// Settings for `vkcurves test` (see `crate::suite`): not part of the drawing.
     #[allow(dead_code)]
     test: Option<serde::de::IgnoredAny>,
@@ -337,7 +365,7 @@ pub fn test_table<'a, T: serde::de::DeserializeOwned>(
 ) -> Result<Option<(T, Locator<'a>)>, SceneError> {
     if let Some(tables) = split_tables(text) {
         let mut found = tables.iter().filter(|(h, _)| h == "[test]");
-        let known = |h: &str| matches!(h, "[canvas]" | "[[curve]]" | "[test]");
+        let known = |h: &str| matches!(h, "[canvas]" | "[[curve]]" | "[test]" | "[animation]");
         if tables.iter().all(|(h, _)| known(h)) {
             let Some((_, range)) = found.next() else {
                 return Ok(None);
@@ -413,6 +441,7 @@ impl Scene {
         let mut canvas: Option<(usize, usize)> = None;
         let mut curves: Vec<(usize, usize)> = Vec::new();
         let mut test = false;
+        let mut animation: Option<(usize, usize)> = None;
         for (header, range) in split_tables(text)? {
             match header.as_str() {
                 "[[curve]]" => curves.push((range.start, range.end)),
@@ -421,6 +450,10 @@ impl Scene {
                 "[canvas]" => {}
                 "[test]" if std::mem::replace(&mut test, true) => return None,
                 "[test]" => {}
+                "[animation]" if animation.replace((range.start, range.end)).is_some() => {
+                    return None
+                }
+                "[animation]" => {}
                 _ => return None,
             }
         }
@@ -449,6 +482,15 @@ impl Scene {
                     Self::canvas(&cx, Some(Spanned::new(0..body.len(), raw)))?
                 }
             };
+            let animation = match animation {
+                None => Animation::default(),
+                Some(range) => {
+                    let (cx, body) = table(range);
+                    let raw: RawAnimation = toml::from_str(body)
+                        .map_err(|e| cx.err(e.span(), None, e.message().to_string()))?;
+                    Self::animation(&cx, raw)?
+                }
+            };
             if curves.is_empty() {
                 return Err(Ctx {
                     file,
@@ -467,7 +509,11 @@ impl Scene {
                     Self::curve(&cx, i, Spanned::new(0..body.len(), raw), canvas.samples)
                 })
                 .collect::<Result<_, _>>()
-                .map(|curves| Scene { canvas, curves })
+                .map(|curves| Scene {
+                    canvas,
+                    curves,
+                    animation,
+                })
         })())
     }
 
@@ -480,6 +526,10 @@ impl Scene {
         let raw: RawScene =
             toml::from_str(text).map_err(|e| cx.err(e.span(), None, e.message().to_string()))?;
         let canvas = Self::canvas(&cx, raw.canvas)?;
+        let animation = match raw.animation {
+            None => Animation::default(),
+            Some(a) => Self::animation(&cx, a)?,
+        };
         if raw.curve.is_empty() {
             return Err(cx.err(None, None, "the scene has no [[curve]] tables".into()));
         }
@@ -489,7 +539,30 @@ impl Scene {
             .enumerate()
             .map(|(i, c)| Self::curve(&cx, i, c, canvas.samples))
             .collect::<Result<_, _>>()?;
-        Ok(Scene { canvas, curves })
+        Ok(Scene {
+            canvas,
+            curves,
+            animation,
+        })
+    }
+
+    fn animation(cx: &Ctx<'_>, raw: RawAnimation) -> Result<Animation, SceneError> {
+        let count = |v: Option<Spanned<i64>>, name: &str, max: u32| match v {
+            None => Ok(None),
+            Some(s) if (1..=i64::from(max)).contains(s.get_ref()) => Ok(Some(*s.get_ref() as u32)),
+            Some(s) => Err(cx.err(
+                Some(s.span()),
+                None,
+                format!("animation {name} must be 1 to {max}, got {}", s.get_ref()),
+            )),
+        };
+        Ok(Animation {
+            frames: count(raw.frames, "frames", MAX_FRAMES)?,
+            fps: count(raw.fps, "fps", MAX_FPS)?,
+            construction: raw.construction,
+            constant_speed: raw.constant_speed,
+            ghost: raw.ghost,
+        })
     }
 
     fn canvas(cx: &Ctx<'_>, raw: Option<Spanned<RawCanvas>>) -> Result<Canvas, SceneError> {
@@ -1070,6 +1143,46 @@ samples = 9
         .unwrap_err()
         .to_string();
         assert!(e.starts_with("s.toml:13:9: curve 0: invalid type"), "{e}");
+    }
+
+    /// `[animation]` reads the same table by table and whole-file, and a bad value names its
+    /// place in the file on both paths.
+    #[test]
+    fn animation_table() {
+        let text = format!("{GOOD}\n[animation]\nframes = 48\nfps = 24\nconstruction = true\n");
+        let fast = Scene::parse_by_tables(&text, "a").expect("splits").unwrap();
+        assert_eq!(fast, Scene::parse_whole(&text, "a").unwrap());
+        let want = Animation {
+            frames: Some(48),
+            fps: Some(24),
+            construction: Some(true),
+            ..Animation::default()
+        };
+        assert_eq!(fast.animation, want);
+        assert_eq!(
+            Scene::parse(GOOD, "a").unwrap().animation,
+            Animation::default()
+        );
+        let line = text.lines().position(|l| l == "fps = 24").unwrap() + 1;
+        let bad = text.replace("fps = 24", "fps = 0");
+        let e = Scene::parse(&bad, "a.toml").unwrap_err().to_string();
+        assert_eq!(
+            e,
+            format!("a.toml:{line}:7: animation fps must be 1 to {MAX_FPS}, got 0")
+        );
+        let whole = Scene::parse_whole(&bad, "a.toml").unwrap_err().to_string();
+        assert_eq!(whole, e);
+        let e = Scene::parse(&text.replace("fps = 24", "fsp = 24"), "a.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with(&format!("a.toml:{line}:1:")) && e.contains("fsp"),
+            "{e}"
+        );
+        let e = Scene::parse(&text.replace("frames = 48", "frames = 10001"), "a.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("animation frames must be 1 to 10000"), "{e}");
     }
 
     #[test]

@@ -9,14 +9,14 @@ use crate::shader_types::{CurveDesc, FLAG_DISCS, KIND_POLYLINE};
 use glam::Vec4;
 
 /// Overlay styles, in pixels at scale 1.
-const POLYGON_COLOR: Color = [0.55, 0.55, 0.55, 1.0];
-const POLYGON_WIDTH: f32 = 1.5;
-const WELD_COLOR: Color = [0.1, 0.1, 0.1, 1.0];
-const WELD_RADIUS: f32 = 4.5;
-const HANDLE_COLOR: Color = [0.35, 0.35, 0.35, 1.0];
-const HANDLE_RADIUS: f32 = 4.0;
-const HANDLE_HOLE: f32 = 2.5;
-const HOLE_COLOR: Color = [1.0, 1.0, 1.0, 1.0];
+pub(super) const POLYGON_COLOR: Color = [0.55, 0.55, 0.55, 1.0];
+pub(super) const POLYGON_WIDTH: f32 = 1.5;
+pub(super) const WELD_COLOR: Color = [0.1, 0.1, 0.1, 1.0];
+pub(super) const WELD_RADIUS: f32 = 4.5;
+pub(super) const HANDLE_COLOR: Color = [0.35, 0.35, 0.35, 1.0];
+pub(super) const HANDLE_RADIUS: f32 = 4.0;
+pub(super) const HANDLE_HOLE: f32 = 2.5;
+pub(super) const HOLE_COLOR: Color = [1.0, 1.0, 1.0, 1.0];
 
 /// What the vertex shader draws: points and descs in its buffers, and the quad count of each
 /// desc, in drawing order.
@@ -39,14 +39,14 @@ impl DrawList {
         self.quads.push(quads);
     }
 
-    fn curve(&mut self, curve: &Curve, samples: u32, color: Color, half_width: f32) {
+    pub(super) fn curve(&mut self, curve: &Curve, samples: u32, color: Color, half_width: f32) {
         let desc = self.packed.push_curve(curve, samples);
         desc.color = color;
         desc.half_width = half_width;
         self.count_quads();
     }
 
-    fn polyline(&mut self, points: &[Vec4], color: Color, half_width: f32, discs: bool) {
+    pub(super) fn polyline(&mut self, points: &[Vec4], color: Color, half_width: f32, discs: bool) {
         if points.is_empty() {
             return;
         }
@@ -63,6 +63,13 @@ impl DrawList {
             },
         );
         self.count_quads();
+    }
+
+    /// Later curves nearer: with the depth test LESS, each curve covers a pixel once.
+    pub(super) fn set_depths(&mut self) {
+        for (i, d) in self.packed.descs.iter_mut().enumerate() {
+            d.depth = 1.0 - (i + 1) as f32 * (1.0 / 65536.0);
+        }
     }
 
     /// Every curve of the scene, each with its overlay if asked: the control polygon under

@@ -11,10 +11,12 @@
 //!   value per curve makes each curve cover a pixel once.
 
 mod draw_list;
+mod frame_list;
 mod quads;
 mod tile_raster;
 
 pub use draw_list::DrawList;
+pub use frame_list::{LEVEL_COLORS, MARKER_COLOR};
 
 use crate::eval::{EvalKernel, MAX_SAMPLES};
 use crate::scene::{Color, Scene, MAX_CANVAS};
@@ -181,6 +183,28 @@ impl<'c> Renderer<'c> {
 
     /// Renders `scene` to an image of the canvas size times `options.scale`.
     pub fn render(&self, scene: &Scene, options: &RenderOptions) -> Result<RgbaImage, RenderError> {
+        self.render_list(scene, options, &|| DrawList::for_scene(scene, options))
+    }
+
+    /// Renders one frame of an animation of `scene` ([`DrawList::for_frame`]).
+    pub fn render_frame(
+        &self,
+        scene: &Scene,
+        options: &RenderOptions,
+        frame: &crate::construction::Frame,
+    ) -> Result<RgbaImage, RenderError> {
+        self.render_list(scene, options, &|| {
+            DrawList::for_frame(scene, options, frame)
+        })
+    }
+
+    /// Renders what `list` builds (after the options are checked) over `scene`'s canvas.
+    fn render_list(
+        &self,
+        scene: &Scene,
+        options: &RenderOptions,
+        list: &dyn Fn() -> DrawList,
+    ) -> Result<RgbaImage, RenderError> {
         let supported = self.supported_msaa();
         if !supported.contains(&options.msaa) {
             return Err(RenderError::Msaa {
@@ -193,7 +217,7 @@ impl<'c> Renderer<'c> {
             options.scale,
             self.ctx.limits().max_image_dimension2_d,
         )?;
-        let list = DrawList::for_scene(scene, options);
+        let list = list();
         if list.packed.descs.len() > MAX_DRAWN_CURVES {
             return Err(RenderError::TooManyCurves(list.packed.descs.len()));
         }

@@ -1,0 +1,183 @@
+//! What one frame of an animation draws ([`Frame`]): each curve traced from 0 to its t (the
+//! rest faint with `ghost`), the construction at t, and a marker at P(t).
+
+use super::draw_list::{self as o, DrawList};
+use super::RenderOptions;
+use crate::construction::{construction, Frame};
+use crate::cpu::spline::spline_segment;
+use crate::curve::Curve;
+use crate::scene::{Color, Scene};
+use glam::Vec4;
+
+/// Construction styles, in pixels at scale 1: level r of de Casteljau in `LEVEL_COLORS[r]`
+/// (level 0, the control polygon, gray; then the tab10 green, orange, cyan, pink).
+pub const LEVEL_COLORS: [Color; 5] = [
+    [0.498, 0.498, 0.498, 1.0],
+    [0.173, 0.627, 0.173, 1.0],
+    [1.0, 0.498, 0.055, 1.0],
+    [0.090, 0.745, 0.812, 1.0],
+    [0.890, 0.467, 0.761, 1.0],
+];
+const LEVEL_WIDTH: f32 = 1.5;
+const LEVEL_RADIUS: f32 = 3.5;
+/// The marker at P(t): tab10 red.
+pub const MARKER_COLOR: Color = [0.839, 0.153, 0.157, 1.0];
+const MARKER_RADIUS: f32 = 6.0;
+/// How much of the background a ghost's color takes.
+const GHOST_FADE: f32 = 0.75;
+
+/// `color` faded toward the background (kept opaque where it was, so the renderer's
+/// opaque path still applies).
+fn ghost_color(color: Color, background: Color) -> Color {
+    let f = |c: f32, b: f32| c * (1.0 - GHOST_FADE) + b * GHOST_FADE;
+    [
+        f(color[0], background[0]),
+        f(color[1], background[1]),
+        f(color[2], background[2]),
+        color[3],
+    ]
+}
+
+/// For a curve traced to global `t`, each subpath part's own traced fraction: a path's
+/// subpaths are stroked apart and span their share of its segments; other curves are one part.
+fn part_fractions(curve: &Curve, t: f32) -> Vec<f32> {
+    let starts = curve.subpaths();
+    if starts.len() <= 1 {
+        return vec![t];
+    }
+    let k = curve.segments();
+    let (i, s) = spline_segment(t, k);
+    let f = i as f32 + s;
+    let ends = starts.iter().skip(1).copied().chain(std::iter::once(k));
+    starts
+        .iter()
+        .zip(ends)
+        .map(|(&a, b)| ((f - a as f32) / (b - a) as f32).clamp(0.0, 1.0))
+        .collect()
+}
+
+impl DrawList {
+    /// One frame of `scene`: every curve traced from 0 to `frame.t[i]` (the rest drawn
+    /// faintly with `frame.ghost`), the overlays of [`DrawList::for_scene`], the construction
+    /// at t with `frame.construction`, and on top a marker at P(t) for every curve.
+    pub fn for_frame(scene: &Scene, options: &RenderOptions, frame: &Frame) -> DrawList {
+        let s = options.scale;
+        let mut list = DrawList::default();
+        let clip = crate::projection::ortho_vk(&scene.canvas.view);
+        let viewport = scene.canvas.viewport(s);
+        for (c, &t) in scene.curves.iter().zip(&frame.t) {
+            let overlay = options.control_polygon || c.show_control;
+            let parts = c.curve.subpath_curves();
+            for (part, traced) in parts.iter().zip(part_fractions(&c.curve, t)) {
+                let poly = part.control_polygon();
+                if overlay {
+                    let all: Vec<Vec4> = poly.iter().map(|p| p.0).collect();
+                    list.polyline(&all, o::POLYGON_COLOR, o::POLYGON_WIDTH * s / 2.0, false);
+                }
+                let n = c.samples.resolve(part, &clip, viewport);
+                // Each piece gets samples in proportion to its share of t, at least 2; a piece
+                // of no length is left out.
+                let mut piece = |range: [f32; 2], color: Color| {
+                    let share = range[1] - range[0];
+                    if share > 0.0 {
+                        let samples = ((n as f32 * share).ceil() as u32).clamp(2, n.max(2));
+                        list.curve(part, samples, color, c.width * s / 2.0);
+                        list.packed.descs.last_mut().expect("pushed").t_range = range;
+                    }
+                };
+                if frame.ghost {
+                    piece([traced, 1.0], ghost_color(c.color, scene.canvas.background));
+                }
+                piece([0.0, traced], c.color);
+                if overlay {
+                    let pick = |on: bool| -> Vec<Vec4> {
+                        poly.iter().filter(|p| p.1 == on).map(|p| p.0).collect()
+                    };
+                    let interior = pick(false);
+                    list.polyline(&interior, o::HANDLE_COLOR, o::HANDLE_RADIUS * s, true);
+                    list.polyline(&interior, o::HOLE_COLOR, o::HANDLE_HOLE * s, true);
+                    list.polyline(&pick(true), o::WELD_COLOR, o::WELD_RADIUS * s, true);
+                }
+            }
+        }
+        if frame.construction {
+            for (c, &t) in scene.curves.iter().zip(&frame.t) {
+                let k = construction(&c.curve, t);
+                for (r, level) in k.levels.iter().enumerate().filter(|(_, l)| l.len() > 1) {
+                    let color = LEVEL_COLORS[r % LEVEL_COLORS.len()];
+                    list.polyline(level, color, LEVEL_WIDTH * s / 2.0, false);
+                    list.polyline(level, color, LEVEL_RADIUS * s, true);
+                }
+            }
+        }
+        let markers: Vec<Vec4> = scene
+            .curves
+            .iter()
+            .zip(&frame.t)
+            .map(|(c, &t)| crate::cpu::curve::evaluate(&c.curve, t).p)
+            .collect();
+        list.polyline(&markers, MARKER_COLOR, MARKER_RADIUS * s, true);
+        list.set_depths();
+        list
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::tests::{scene, CUBIC};
+    use super::*;
+    use crate::construction::{frame_at, FrameStyle};
+    use crate::shader_types::FLAG_DISCS;
+
+    #[test]
+    fn frame_traces_ghosts_constructs_and_marks() {
+        let s = scene(CUBIC);
+        let style = FrameStyle {
+            construction: true,
+            ghost: true,
+            constant_speed: false,
+        };
+        let l = DrawList::for_frame(&s, &RenderOptions::default(), &frame_at(&s, 0.25, style));
+        // ghost, traced, 3 construction levels (lines, discs), marker
+        assert_eq!(l.packed.descs.len(), 2 + 3 * 2 + 1);
+        assert_eq!(l.packed.descs[0].t_range, [0.25, 1.0]);
+        assert_eq!(l.packed.descs[1].t_range, [0.0, 0.25]);
+        // 10 samples for the whole curve: ceil(7.5) and ceil(2.5).
+        assert_eq!(l.quads[..2], [7, 2]);
+        assert_eq!(l.packed.descs[1].color, s.curves[0].color);
+        assert_ne!(l.packed.descs[0].color, s.curves[0].color);
+        let marker = l.packed.descs.last().unwrap();
+        assert_eq!(marker.flags, FLAG_DISCS);
+        assert_eq!(marker.color, MARKER_COLOR);
+        let at = l.packed.points[marker.first_point as usize];
+        assert_eq!(at, crate::cpu::curve::evaluate(&s.curves[0].curve, 0.25).p);
+        // Without ghost and construction: the traced part and the marker.
+        let plain = DrawList::for_frame(
+            &s,
+            &RenderOptions::default(),
+            &frame_at(&s, 0.25, FrameStyle::default()),
+        );
+        assert_eq!(plain.packed.descs.len(), 2);
+        // At t = 0 nothing is traced yet: only the marker.
+        let start = DrawList::for_frame(
+            &s,
+            &RenderOptions::default(),
+            &frame_at(&s, 0.0, FrameStyle::default()),
+        );
+        assert_eq!(start.packed.descs.len(), 1);
+    }
+
+    #[test]
+    fn path_parts_trace_in_turn() {
+        let c = Curve::path(
+            (0..12)
+                .map(|i| Vec4::new(i as f32, 0.0, 0.0, 1.0))
+                .collect(),
+            vec![0, 2],
+        )
+        .unwrap();
+        assert_eq!(part_fractions(&c, 0.5), vec![0.75, 0.0]);
+        assert_eq!(part_fractions(&c, 0.75), vec![1.0, 0.25]);
+        assert_eq!(part_fractions(&c, 1.0), vec![1.0, 1.0]);
+    }
+}
