@@ -243,6 +243,8 @@ flip_threshold = 0.005   largest mean FLIP error, with --metric flip\n  \
 msaa = 4                 render options, as render --msaa / --scale / --control-polygon\n  \
 scale = 0.5\n  \
 control_polygon = true\n  \
+at = 0.3                 draw frame t = 0.3 of `animate` (as render --at), with\n  \
+construction = true      its overlays: construction, ghost, constant_speed\n  \
 reason = \"why\"           printed with failures\n  \
 scene = \"../x.toml\"      draw that scene (relative to this file) instead\n\n\
 Examples:\n  \

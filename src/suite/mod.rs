@@ -10,6 +10,7 @@
 pub mod report;
 
 use crate::compare::{compare, diff_image, Budget, Comparison, Threshold};
+use crate::construction::{frame_at, FrameStyle};
 use crate::png_io::{decode_png, encode_png, PngCompression};
 use crate::render::{RenderOptions, Renderer};
 use crate::scene::{self, Locator, Scene, SceneError};
@@ -66,6 +67,12 @@ pub struct Settings {
     pub msaa: u32,
     pub scale: f32,
     pub control_polygon: bool,
+    /// Draw frame `at` of the scene's animation (as `render --at`), with these overlays
+    /// (each also on where the scene's `[animation]` table sets it).
+    pub at: Option<f32>,
+    pub construction: bool,
+    pub ghost: bool,
+    pub constant_speed: bool,
     /// Why the threshold is what it is (shown with failures).
     pub reason: Option<String>,
 }
@@ -78,6 +85,10 @@ impl Default for Settings {
             msaa: 1,
             scale: 1.0,
             control_polygon: false,
+            at: None,
+            construction: false,
+            ghost: false,
+            constant_speed: false,
             reason: None,
         }
     }
@@ -92,6 +103,32 @@ impl Settings {
             ..RenderOptions::default()
         }
     }
+
+    /// The frame overlays for `scene`: these settings or its `[animation]` table.
+    pub fn frame_style(&self, scene: &Scene) -> FrameStyle {
+        let a = scene.animation;
+        FrameStyle {
+            construction: self.construction || a.construction.unwrap_or(false),
+            ghost: self.ghost || a.ghost.unwrap_or(false),
+            constant_speed: self.constant_speed || a.constant_speed.unwrap_or(false),
+        }
+    }
+
+    /// Renders `scene` as these settings ask: the still, or frame `at`.
+    pub fn render(
+        &self,
+        renderer: &Renderer<'_>,
+        scene: &Scene,
+    ) -> Result<RgbaImage, crate::render::RenderError> {
+        let options = self.render_options();
+        match self.at {
+            None => renderer.render(scene, &options),
+            Some(t) => {
+                let frame = frame_at(scene, t, self.frame_style(scene));
+                renderer.render_frame(scene, &options, &frame)
+            }
+        }
+    }
 }
 
 /// The keys of a `[test]` table and of [`DEFAULTS_FILE`].
@@ -104,6 +141,10 @@ struct RawSettings {
     msaa: Option<Spanned<i64>>,
     scale: Option<Spanned<f64>>,
     control_polygon: Option<bool>,
+    at: Option<Spanned<f64>>,
+    construction: Option<bool>,
+    ghost: Option<bool>,
+    constant_speed: Option<bool>,
     reason: Option<String>,
     scene: Option<Spanned<String>>,
 }
@@ -171,6 +212,28 @@ impl RawSettings {
         }
         if let Some(c) = self.control_polygon {
             s.control_polygon = c;
+        }
+        if let Some(a) = &self.at {
+            let v = *a.get_ref();
+            if !(0.0..=1.0).contains(&v) {
+                return Err(bad(a.span(), format!("at must be 0 to 1, got {v}")));
+            }
+            s.at = Some(v as f32);
+        }
+        for (flag, slot) in [
+            (self.construction, &mut s.construction),
+            (self.ghost, &mut s.ghost),
+            (self.constant_speed, &mut s.constant_speed),
+        ] {
+            if let Some(v) = flag {
+                *slot = v;
+            }
+        }
+        if s.at.is_none() && (s.construction || s.ghost || s.constant_speed) {
+            return Err(at.error(
+                None,
+                "construction, ghost and constant_speed draw a frame: set at (0 to 1) too".into(),
+            ));
         }
         if let Some(r) = &self.reason {
             s.reason = Some(r.clone());
@@ -568,8 +631,8 @@ pub fn run(
             let image = Scene::load(&case.scene_file)
                 .map_err(|e| e.to_string())
                 .and_then(|s| {
-                    renderer
-                        .render(&s, &case.settings.render_options())
+                    case.settings
+                        .render(renderer, &s)
                         .map_err(|e| format!("{}: {e}", case.scene_file.display()))
                 })
                 .and_then(|image| {

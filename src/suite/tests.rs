@@ -245,3 +245,33 @@ fn html_inlines_images_and_collapses_passes() {
     assert_eq!(bytes, results[1].pictures.expected.as_ref().unwrap().png);
     use base64::Engine as _;
 }
+
+/// The frame keys of `[test]`: `at` with its overlays; an overlay without `at`, or `at` out
+/// of range, is an error at its place.
+#[test]
+fn frame_keys() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    write(
+        d,
+        "f.toml",
+        &format!(
+            "{LINE}\n[test]\nat = 0.25\nconstruction = true\nghost = true\nconstant_speed = true\n"
+        ),
+    );
+    let s = &discover(d, None).unwrap().cases[0].settings;
+    assert_eq!(s.at, Some(0.25));
+    assert!(s.construction && s.ghost && s.constant_speed);
+    write(d, "f.toml", &format!("{LINE}\n[test]\nat = 1.5\n"));
+    let e = error_of(d);
+    assert!(
+        e.ends_with("f.toml:10:6: at must be 0 to 1, got 1.5"),
+        "{e}"
+    );
+    write(d, "f.toml", &format!("{LINE}\n[test]\nghost = true\n"));
+    let e = error_of(d);
+    assert!(
+        e.contains("f.toml: construction, ghost and constant_speed draw a frame"),
+        "{e}"
+    );
+}

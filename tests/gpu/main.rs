@@ -2,6 +2,7 @@
 //! through [`common::gpu`]; any validation warning or error fails the test that caused it.
 //! Without a Vulkan device these tests fail: they are never skipped.
 
+mod animate;
 mod cli;
 mod common;
 mod eval;
