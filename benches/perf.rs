@@ -12,8 +12,12 @@
 //! * suite: `vkcurves test tests/golden` (one process) vs a `vkcurves render` and a
 //!   `vkcurves compare` process per case, with the same settings.
 //!
+//! * animate: `vkcurves animate`'s work (60 frames of fig. 4.15 with `--construction`, one
+//!   renderer, APNG and GIF) vs 60 stills of the same scene rendered and PNG-encoded in one
+//!   process.
+//!
 //! `VKCURVES_BENCH_ROUNDS` sets the rounds (default 9); `VKCURVES_BENCH_ONLY=eval,csv,render,
-//! process,suite` runs some sections only.
+//! process,suite,animate` runs some sections only.
 
 use glam::Vec4;
 use std::path::{Path, PathBuf};
@@ -327,6 +331,84 @@ fn render_section(ctx: &Context, rounds: usize, scenes: &[(&str, PathBuf)]) {
     }
 }
 
+fn animate_section(ctx: &Context, rounds: usize, scene: &Path) {
+    use vkcurves::animate::{animate, AnimationOptions, Container};
+    let renderer = Renderer::new(ctx).unwrap();
+    let scene = Scene::load(scene).unwrap();
+    let frames = 60;
+    let options = AnimationOptions {
+        frames,
+        fps: 30,
+        style: vkcurves::construction::FrameStyle {
+            construction: true,
+            ..Default::default()
+        },
+        render: RenderOptions::default(),
+        compression: PngCompression::Fast,
+    };
+    let (mut apng, mut gif) = (0, 0);
+    let t = alternate(
+        rounds,
+        &mut [
+            &mut || {
+                let mut out = Vec::new();
+                animate(
+                    ctx,
+                    &renderer,
+                    &scene,
+                    &options,
+                    Container::Apng,
+                    &mut out,
+                    &|| {},
+                )
+                .unwrap();
+                apng = out.len();
+            },
+            &mut || {
+                let mut out = Vec::new();
+                animate(
+                    ctx,
+                    &renderer,
+                    &scene,
+                    &options,
+                    Container::Gif,
+                    &mut out,
+                    &|| {},
+                )
+                .unwrap();
+                gif = out.len();
+            },
+            &mut || {
+                for _ in 0..frames {
+                    let img = renderer.render(&scene, &options.render).unwrap();
+                    let mut png = Vec::new();
+                    encode_png(&mut png, &img, &[], PngCompression::Fast).unwrap();
+                    std::hint::black_box(png);
+                }
+            },
+        ],
+    );
+    println!(
+        "\n## animate: {frames} frames of fig-4-15-cubic --construction ({}x{}) vs {frames} stills (render + PNG fast) in one process",
+        scene.canvas.width, scene.canvas.height
+    );
+    println!("| job | ms | ms per frame | vs stills | bytes |");
+    println!("|---|---|---|---|---|");
+    for (name, i, bytes) in [
+        ("animate APNG (fast)", 0, Some(apng)),
+        ("animate GIF", 1, Some(gif)),
+        ("60 stills", 2, None),
+    ] {
+        println!(
+            "| {name} | {:.1} | {:.2} | {:.2}x | {} |",
+            ms(t[i]),
+            ms(t[i]) / f64::from(frames),
+            t[i].as_secs_f64() / t[2].as_secs_f64(),
+            bytes.map_or("-".into(), |b| b.to_string())
+        );
+    }
+}
+
 /// Runs `program args` to completion: its wall time, and its peak resident memory in KiB
 /// as GNU time reports it (0 without /usr/bin/time). The child's own rusage would not do:
 /// Linux counts the benchmark's memory at fork, before the exec.
@@ -624,5 +706,8 @@ fn main() {
     }
     if run("suite") {
         suite_section(rounds, &dir);
+    }
+    if run("animate") {
+        animate_section(&ctx, rounds, &root.join("examples/fig-4-15-cubic.toml"));
     }
 }

@@ -212,9 +212,18 @@ fn write_gif(
     let mut cache = HashMap::new();
     let mut written = 0;
     for (image, delay) in frames.into_iter().zip(delays) {
+        // Runs of one color (the background, mostly) skip the lookup.
+        let mut last = None;
         let indices: Vec<u8> = image
             .pixels()
-            .map(|p| palette.index(p.0, &mut cache))
+            .map(|p| match last {
+                Some((px, i)) if px == p.0 => i,
+                _ => {
+                    let i = palette.index(p.0, &mut cache);
+                    last = Some((p.0, i));
+                    i
+                }
+            })
             .collect();
         enc.write_frame(&gif::Frame {
             width: width as u16,
