@@ -41,6 +41,7 @@ messages (objects left at exit too) and fail on any\n  \
 VK_DRIVER_FILES      pick a Vulkan driver, e.g. /usr/share/vulkan/icd.d/lvp_icd.x86_64.json",
     after_help = "Examples:\n  vkcurves render examples/all-kinds.toml -o all-kinds.png\n  \
 vkcurves render examples/fig-4-16-spline.toml -o spline.png --control-polygon --scale 2\n  \
+vkcurves animate examples/fig-4-15-cubic.toml -o cubic.png --construction\n  \
 vkcurves eval examples/fig-4-15-cubic.toml --samples 5\n  \
 vkcurves eval examples/all-kinds.toml --backend cpu --derivatives\n  \
 vkcurves compare tests/golden/fig-4-15-cubic.png out.png --diff diff.png\n  \

@@ -80,9 +80,11 @@ fn construction_stills_fail_mirrored_or_plain() {
     }
 }
 
-/// Decodes every frame of an APNG: (num_frames, num_plays), and per frame its delay and
-/// RGBA pixels.
-fn apng_frames(path: &Path) -> ((u32, u32), Vec<((u16, u16), RgbaImage)>) {
+/// A decoded APNG frame: its delay (numerator, denominator) and RGBA pixels.
+type ApngFrame = ((u16, u16), RgbaImage);
+
+/// Decodes every frame of an APNG: (num_frames, num_plays), and the frames.
+fn apng_frames(path: &Path) -> ((u32, u32), Vec<ApngFrame>) {
     let file = std::io::BufReader::new(std::fs::File::open(path).unwrap());
     let mut reader = png::Decoder::new(file).read_info().unwrap();
     let actl = reader.info().animation_control.expect("an APNG");
