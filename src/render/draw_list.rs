@@ -12,14 +12,14 @@ use crate::shader_types::{CurveDesc, FLAG_DISCS, KIND_POLYLINE};
 use glam::Vec4;
 
 /// Overlay styles, in pixels at scale 1.
-const POLYGON_COLOR: Color = [0.55, 0.55, 0.55, 1.0];
-const POLYGON_WIDTH: f32 = 1.5;
-const WELD_COLOR: Color = [0.1, 0.1, 0.1, 1.0];
-const WELD_RADIUS: f32 = 4.5;
-const HANDLE_COLOR: Color = [0.35, 0.35, 0.35, 1.0];
-const HANDLE_RADIUS: f32 = 4.0;
-const HANDLE_HOLE: f32 = 2.5;
-const HOLE_COLOR: Color = [1.0, 1.0, 1.0, 1.0];
+pub(super) const POLYGON_COLOR: Color = [0.55, 0.55, 0.55, 1.0];
+pub(super) const POLYGON_WIDTH: f32 = 1.5;
+pub(super) const WELD_COLOR: Color = [0.1, 0.1, 0.1, 1.0];
+pub(super) const WELD_RADIUS: f32 = 4.5;
+pub(super) const HANDLE_COLOR: Color = [0.35, 0.35, 0.35, 1.0];
+pub(super) const HANDLE_RADIUS: f32 = 4.0;
+pub(super) const HANDLE_HOLE: f32 = 2.5;
+pub(super) const HOLE_COLOR: Color = [1.0, 1.0, 1.0, 1.0];
 
 /// What the vertex shader draws: points and descs in its buffers, and the quad count of each
 /// desc, in drawing order.
@@ -42,14 +42,14 @@ impl DrawList {
         self.quads.push(quads);
     }
 
-    fn curve(&mut self, curve: &Curve, samples: u32, color: Color, half_width: f32) {
+    pub(super) fn curve(&mut self, curve: &Curve, samples: u32, color: Color, half_width: f32) {
         let desc = self.packed.push_curve(curve, samples);
         desc.color = color;
         desc.half_width = half_width;
         self.count_quads();
     }
 
-    fn polyline(&mut self, points: &[Vec4], color: Color, half_width: f32, discs: bool) {
+    pub(super) fn polyline(&mut self, points: &[Vec4], color: Color, half_width: f32, discs: bool) {
         if points.is_empty() {
             return;
         }
@@ -68,6 +68,13 @@ impl DrawList {
         self.count_quads();
     }
 
+    /// Later curves nearer: with the depth test LESS, each curve covers a pixel once.
+    pub(super) fn set_depths(&mut self) {
+        for (i, d) in self.packed.descs.iter_mut().enumerate() {
+            d.depth = 1.0 - (i + 1) as f32 * (1.0 / 65536.0);
+        }
+    }
+
     /// Every curve of the scene, each with its overlay if asked: the control polygon under
     /// the curve, and on top of it solid dots at end points and welds and rings at interior
     /// control points (for Hermite splines, the handles P +- V/3, which show the velocities).
@@ -81,46 +88,82 @@ impl DrawList {
             for part in c.curve.subpath_curves() {
                 let poly = part.control_polygon();
                 if overlay {
-                    let all: Vec<Vec4> = poly.iter().map(|p| p.0).collect();
-                    list.polyline(&all, POLYGON_COLOR, POLYGON_WIDTH * s / 2.0, false);
+                    list.overlay_polygon(&poly, s);
                 }
                 let samples = c.samples.resolve(
                     &part,
                     &crate::projection::ortho_vk(&scene.canvas.view),
                     scene.canvas.viewport(s),
                 );
-                if c.dash.is_empty() {
-                    list.curve(&part, samples, c.color, c.width * s / 2.0);
-                } else {
-                    for range in dashes(scene, c, &part, s) {
-                        // Each dash gets its share of the curve's samples, and is a dot
-                        // (one sample) where it has no length.
-                        let share = f64::from(range[1] - range[0]) * f64::from(samples);
-                        let n = if range[1] > range[0] {
-                            (share.ceil() as u32).clamp(2, samples.max(2))
-                        } else {
-                            1
-                        };
-                        list.curve(&part, n, c.color, c.width * s / 2.0);
-                        list.packed.descs.last_mut().expect("just pushed").t_range = range;
-                    }
-                }
+                list.stroke(scene, c, &part, samples, [0.0, 1.0], c.color, s);
                 if overlay {
-                    let pick = |on: bool| -> Vec<Vec4> {
-                        poly.iter().filter(|p| p.1 == on).map(|p| p.0).collect()
-                    };
-                    let interior = pick(false);
-                    list.polyline(&interior, HANDLE_COLOR, HANDLE_RADIUS * s, true);
-                    list.polyline(&interior, HOLE_COLOR, HANDLE_HOLE * s, true);
-                    list.polyline(&pick(true), WELD_COLOR, WELD_RADIUS * s, true);
+                    list.overlay_points(&poly, s);
                 }
             }
         }
-        // Later curves nearer: with the depth test LESS, each curve covers a pixel once.
-        for (i, d) in list.packed.descs.iter_mut().enumerate() {
-            d.depth = 1.0 - (i + 1) as f32 * (1.0 / 65536.0);
-        }
+        list.set_depths();
         list
+    }
+
+    /// A curve's control polygon (drawn under it).
+    pub(super) fn overlay_polygon(&mut self, poly: &[(Vec4, bool)], s: f32) {
+        let all: Vec<Vec4> = poly.iter().map(|p| p.0).collect();
+        self.polyline(&all, POLYGON_COLOR, POLYGON_WIDTH * s / 2.0, false);
+    }
+
+    /// A curve's control points (drawn over it): rings at interior points, dots on the curve.
+    pub(super) fn overlay_points(&mut self, poly: &[(Vec4, bool)], s: f32) {
+        let pick =
+            |on: bool| -> Vec<Vec4> { poly.iter().filter(|p| p.1 == on).map(|p| p.0).collect() };
+        let interior = pick(false);
+        self.polyline(&interior, HANDLE_COLOR, HANDLE_RADIUS * s, true);
+        self.polyline(&interior, HOLE_COLOR, HANDLE_HOLE * s, true);
+        self.polyline(&pick(true), WELD_COLOR, WELD_RADIUS * s, true);
+    }
+
+    /// Strokes `range` of the parameter of `part` (a subpath of `c`, whose whole has
+    /// `samples` samples) in `color`: one piece with its share of the samples (at least 2;
+    /// none if it has no length), or, for a dashed curve, the parts of its dashes within
+    /// `range` (a dash of no length is a dot, one sample). The whole curve keeps exactly
+    /// `samples`.
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn stroke(
+        &mut self,
+        scene: &Scene,
+        c: &SceneCurve,
+        part: &Curve,
+        samples: u32,
+        range: [f32; 2],
+        color: Color,
+        s: f32,
+    ) {
+        let half_width = c.width * s / 2.0;
+        let piece = |list: &mut Self, r: [f32; 2], dot: bool| {
+            let n = if r == [0.0, 1.0] {
+                samples
+            } else if r[1] > r[0] {
+                ((f64::from(r[1] - r[0]) * f64::from(samples)).ceil() as u32)
+                    .clamp(2, samples.max(2))
+            } else if dot {
+                1
+            } else {
+                return;
+            };
+            list.curve(part, n, color, half_width);
+            list.packed.descs.last_mut().expect("just pushed").t_range = r;
+        };
+        if c.dash.is_empty() {
+            piece(self, range, false);
+            return;
+        }
+        for [a, b] in dashes(scene, c, part, s) {
+            let (a0, b0) = (a.max(range[0]), b.min(range[1]));
+            if a == b && a >= range[0] && a <= range[1] {
+                piece(self, [a, a], true);
+            } else if a0 < b0 {
+                piece(self, [a0, b0], false);
+            }
+        }
     }
 }
 
