@@ -3,6 +3,7 @@
 //! thread encodes them as an APNG (`.png`, loops forever) or a GIF (`.gif`).
 
 use crate::construction::{frame_fraction, frames, Frame, FrameStyle};
+pub use crate::limits::MAX_GIF_FPS;
 use crate::png_io::PngCompression;
 use crate::render::{DrawList, RenderError, RenderOptions, Renderer};
 use crate::scene::{Color, Scene};
@@ -16,9 +17,6 @@ use thiserror::Error;
 /// Default frame count and rate.
 pub const DEFAULT_FRAMES: u32 = 60;
 pub const DEFAULT_FPS: u32 = 30;
-/// Highest GIF frame rate: GIF delays are whole 1/100 s, and browsers show delays under
-/// 2/100 s as 10/100 s.
-pub const MAX_GIF_FPS: u32 = 50;
 
 #[derive(Debug, Error)]
 pub enum AnimateError {

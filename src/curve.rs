@@ -1,10 +1,8 @@
 //! The curve kinds of the library and a validated curve value.
 
+pub use crate::limits::MAX_SEGMENTS;
 use glam::Vec4;
 use thiserror::Error;
-
-/// Most segments a spline may have (keeps GPU indices and per-curve work bounded).
-pub const MAX_SEGMENTS: usize = 65_536;
 
 /// The curve kinds: the seed chapter's and three beyond it. The discriminants are the GPU
 /// kind ids (build.rs generates `KIND_*` in `contract.glsl` from them).

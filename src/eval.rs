@@ -4,6 +4,8 @@
 
 use crate::cpu::curve::{evaluate_samples, Eval};
 use crate::curve::Curve;
+pub use crate::limits::{MAX_BATCH_BYTES, MAX_SAMPLES};
+use crate::packing::{KindGroup, Packed, KINDS};
 use crate::shader_types::{eval_spec, CurveDesc, EvalPush, ScheduleEntry, KIND_POLYLINE};
 use crate::shaders::{self, Variant};
 use crate::vk::command::{submit_and_wait, Recorder, Scope};
@@ -15,19 +17,8 @@ use gpu_allocator::MemoryLocation;
 use std::sync::{Arc, Mutex, OnceLock};
 use thiserror::Error;
 
-/// Most samples one curve may be evaluated at.
-pub const MAX_SAMPLES: u32 = 1 << 20;
-
-/// Most bytes of results one batch may have (positions: 16 bytes a sample; with
-/// derivatives 48), whichever backend: past it a batch is refused before any allocation.
-pub const MAX_BATCH_BYTES: u64 = 1 << 32;
-
 /// Invocations per workgroup of `eval.comp` (its `local_size_x`), where the device allows.
 const LOCAL_SIZE: u32 = 256;
-
-/// GPU kind ids `eval.comp` has a pipeline for: the six curve kinds and the renderer's
-/// polylines.
-const KINDS: usize = KIND_POLYLINE as usize + 1;
 
 #[derive(Debug, Error)]
 #[non_exhaustive]
@@ -54,128 +45,6 @@ pub enum EvalError {
     },
     #[error(transparent)]
     Vulkan(#[from] VkError),
-}
-
-/// The shader-side layout of a batch: every curve's points (and velocities) in one array and
-/// one [`CurveDesc`] per curve with running sample offsets.
-#[derive(Clone, Debug, Default)]
-pub struct Packed {
-    pub points: Vec<Vec4>,
-    pub descs: Vec<CurveDesc>,
-    pub total_samples: u64,
-    /// Every curve's sample parameters are explicit ([`Packed::push_params`]), for
-    /// `eval.comp`'s `EXPLICIT_T` pipelines.
-    pub explicit_params: bool,
-}
-
-impl Packed {
-    /// Appends `curve`'s points (then its velocities) and its desc, and returns the desc so a
-    /// caller can fill in the rendering fields.
-    pub fn push_curve(&mut self, curve: &Curve, samples: u32) -> &mut CurveDesc {
-        let (points, extra) = curve.shader_inputs();
-        let first_point = self.points.len() as u32;
-        self.points.extend_from_slice(points);
-        let first_velocity = self.points.len() as u32;
-        self.points.extend_from_slice(extra);
-        self.push_desc(CurveDesc {
-            kind: curve.kind().gpu_id(),
-            first_point,
-            segments: curve.segments(),
-            first_velocity: if extra.is_empty() { 0 } else { first_velocity },
-            sample_count: samples,
-            t_range: [0.0, 1.0],
-            ..CurveDesc::default()
-        })
-    }
-
-    /// Appends the last curve's sample parameters (one per sample), four to a vec4, for a
-    /// batch evaluated with explicit parameters.
-    pub fn push_params(&mut self, params: &[f32]) {
-        let desc = self
-            .descs
-            .last_mut()
-            .expect("a curve to give parameters to");
-        debug_assert_eq!(params.len(), desc.sample_count as usize);
-        desc.first_param = self.points.len() as u32;
-        self.points.extend(params.chunks(4).map(|c| {
-            let mut v = [0.0; 4];
-            v[..c.len()].copy_from_slice(c);
-            Vec4::from_array(v)
-        }));
-    }
-
-    /// Appends `points` and a desc drawing them (its `first_point` is set here).
-    pub fn push_points(&mut self, points: &[Vec4], desc: CurveDesc) -> &mut CurveDesc {
-        let first_point = self.points.len() as u32;
-        self.points.extend_from_slice(points);
-        self.push_desc(CurveDesc {
-            first_point,
-            ..desc
-        })
-    }
-
-    fn push_desc(&mut self, desc: CurveDesc) -> &mut CurveDesc {
-        let first_sample = self.total_samples as u32;
-        self.total_samples += u64::from(desc.sample_count);
-        self.descs.push(CurveDesc {
-            first_sample,
-            ..desc
-        });
-        self.descs.last_mut().unwrap()
-    }
-}
-
-impl Packed {
-    /// The work of `eval.comp` in tiles of `tile` consecutive samples of one curve (one
-    /// workgroup each, so no invocation searches for its curve), grouped by kind: one
-    /// dispatch per kind, so each pipeline runs one kind's code. Within a kind, curves keep
-    /// their order.
-    pub fn schedule(&self, tile: u32) -> Schedule {
-        let mut entries = Vec::new();
-        let mut groups = Vec::new();
-        for kind in 0..KINDS as u32 {
-            let first = entries.len() as u32;
-            for (i, d) in self.descs.iter().enumerate() {
-                if d.kind == kind {
-                    entries.extend((0..d.sample_count).step_by(tile as usize).map(|s| {
-                        ScheduleEntry {
-                            first_sample: s,
-                            curve: i as u32,
-                        }
-                    }));
-                }
-            }
-            let tiles = entries.len() as u32 - first;
-            if tiles > 0 {
-                groups.push(KindGroup { kind, first, tiles });
-            }
-        }
-        Schedule { entries, groups }
-    }
-}
-
-/// [`Packed::schedule`]: the `schedule` texel buffer's tiles and one group per kind.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct Schedule {
-    pub entries: Vec<ScheduleEntry>,
-    pub groups: Vec<KindGroup>,
-}
-
-/// The tiles of one kind: `entries[first..first + tiles]`.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct KindGroup {
-    pub kind: u32,
-    pub first: u32,
-    pub tiles: u32,
-}
-
-/// Packs `(curve, sample count)` pairs. Rendering fields of the descs are left zero.
-pub fn pack<'a>(curves: impl IntoIterator<Item = (&'a Curve, u32)>) -> Packed {
-    let mut out = Packed::default();
-    for (curve, samples) in curves {
-        out.push_curve(curve, samples);
-    }
-    out
 }
 
 /// Where evaluation results live: a vector (CPU backend) or the mapped GPU buffer the
@@ -859,6 +728,7 @@ impl<'c> GpuEvaluator<'c> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::packing::pack;
     use crate::CurveKind;
 
     #[test]

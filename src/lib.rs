@@ -27,7 +27,9 @@ pub mod dash;
 pub mod eval;
 #[doc(hidden)]
 pub mod fuzzing;
+pub mod limits;
 pub mod output_file;
+pub mod packing;
 pub mod png_io;
 pub mod projection;
 pub mod render;

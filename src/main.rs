@@ -8,13 +8,13 @@ use std::path::{Path, PathBuf};
 use vkcurves::animate::{AnimationOptions, Container};
 use vkcurves::compare::{diff_image, Budget, Threshold};
 use vkcurves::construction::FrameStyle;
-use vkcurves::cpu::arclength::ArcLength;
-use vkcurves::cpu::curve::sample_param;
 use vkcurves::eval::{evaluate_cpu, evaluate_cpu_at, GpuEvaluator};
+use vkcurves::limits::DEFAULT_MAX_SAMPLES;
 use vkcurves::output_file::OutputFile;
 use vkcurves::png_io::{read_png, write_png, write_png_atomic, PngCompression};
 use vkcurves::render::{EvalStage, RenderOptions, Renderer};
-use vkcurves::scene::{Param, Scene};
+use vkcurves::sampling::{sample_params, Param};
+use vkcurves::scene::Scene;
 use vkcurves::shaders::Variant;
 use vkcurves::suite;
 use vkcurves::vk::{context, Context, ContextOptions};
@@ -366,9 +366,6 @@ fn progress(len: u64, unit: &str) -> indicatif::ProgressBar {
         .progress_chars("=> ");
     indicatif::ProgressBar::new(len).with_style(style)
 }
-
-/// Default of `eval --max-samples`.
-const DEFAULT_MAX_SAMPLES: u64 = 1 << 26;
 
 #[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
 enum MetricArg {
@@ -851,14 +848,7 @@ fn eval(
                 .curves
                 .iter()
                 .zip(&batch)
-                .map(|(c, &(curve, n))| match param.unwrap_or(c.param) {
-                    Param::ArcLength => ArcLength::new(curve)
-                        .equal_steps(n)
-                        .into_iter()
-                        .map(|t| t as f32)
-                        .collect(),
-                    Param::Uniform => (0..n).map(|i| sample_param(i, n)).collect(),
-                })
+                .map(|(c, &(curve, n))| sample_params(curve, n, param.unwrap_or(c.param)))
                 .collect()
         });
     let at: Option<Vec<(&vkcurves::Curve, &[f32])>> = params.as_ref().map(|p| {

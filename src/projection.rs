@@ -4,8 +4,18 @@
 //! (erratum 9). [`ortho_vk`] is the one place where the renderer converts: it maps the view's
 //! top edge to the top row of the image, so world +y is up in every PNG.
 
-use crate::scene::View;
 use glam::{Mat4, Vec4};
+
+/// The book's `ortho(left, right, bottom, top, near, far)` view volume, world +y up.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct View {
+    pub left: f32,
+    pub right: f32,
+    pub bottom: f32,
+    pub top: f32,
+    pub near: f32,
+    pub far: f32,
+}
 
 /// OpenGL's `glOrtho`, as the SuperBible's vmath `ortho` intends it: x and y to -1..1, eye
 /// z = -near to -1 and z = -far to +1. The depth translation is `-(f + n) / (f - n)`; the

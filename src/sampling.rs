@@ -17,13 +17,12 @@
 //! for them the bound is applied to the projected points and then doubled, a heuristic.
 
 use crate::curve::Curve;
-use crate::eval::MAX_SAMPLES;
+use crate::limits::MAX_SAMPLES;
+pub use crate::limits::MIN_TOLERANCE;
 use glam::{Mat4, Vec2, Vec4};
 
 /// Default tolerance of `samples = "auto"`, in output pixels.
 pub const DEFAULT_TOLERANCE: f32 = 0.1;
-/// Smallest tolerance a scene may ask for.
-pub const MIN_TOLERANCE: f32 = 1e-3;
 
 /// A curve's sample count as the scene gives it.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -77,6 +76,42 @@ pub fn auto_samples(curve: &Curve, clip_from_world: &Mat4, viewport: Vec2, toler
     }
     let total = steps * f64::from(curve.segments()) + 1.0;
     total.min(f64::from(MAX_SAMPLES)) as u32
+}
+
+/// How sample parameters are placed along a curve.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Param {
+    /// `t_i = i / (n - 1)`.
+    #[default]
+    Uniform,
+    /// At equal steps of arc length: sample i at `i / (n - 1)` of the length.
+    ArcLength,
+}
+
+impl Param {
+    /// Parses `uniform` or `arclength`.
+    pub fn from_name(name: &str) -> Option<Param> {
+        match name {
+            "uniform" => Some(Param::Uniform),
+            "arclength" => Some(Param::ArcLength),
+            _ => None,
+        }
+    }
+}
+
+/// The parameters of `n` samples of `curve` placed by `param`: `i / (n - 1)`, or at equal
+/// steps of arc length (found in f64, [`crate::cpu::arclength`], rounded once).
+pub fn sample_params(curve: &Curve, n: u32, param: Param) -> Vec<f32> {
+    match param {
+        Param::Uniform => (0..n)
+            .map(|i| crate::cpu::curve::sample_param(i, n))
+            .collect(),
+        Param::ArcLength => crate::cpu::arclength::ArcLength::new(curve)
+            .equal_steps(n)
+            .into_iter()
+            .map(|t| t as f32)
+            .collect(),
+    }
 }
 
 impl SampleCount {

@@ -18,7 +18,12 @@
 //! Errors name the file, the line and column, and the curve index where they apply.
 
 use crate::curve::{Curve, CurveKind};
-use crate::eval::MAX_SAMPLES;
+use crate::limits::MAX_SAMPLES;
+pub use crate::limits::{
+    MAX_CANVAS, MAX_FPS, MAX_FRAMES, MAX_POINTS, MAX_SCENE_BYTES, MAX_STROKE_WIDTH,
+};
+pub use crate::projection::View;
+pub use crate::sampling::Param;
 use crate::sampling::{SampleCount, DEFAULT_TOLERANCE, MIN_TOLERANCE};
 use glam::Vec4;
 use serde::Deserialize;
@@ -26,15 +31,6 @@ use std::ops::Range;
 use std::path::Path;
 use thiserror::Error;
 use toml::Spanned;
-
-/// Largest canvas side a scene may ask for (the renderer also checks the device's limit).
-pub const MAX_CANVAS: u32 = 16_384;
-/// Largest scene file [`Scene::load`] reads (a million curves take about 130 MiB).
-pub const MAX_SCENE_BYTES: u64 = 128 << 20;
-/// Most control points (velocities included) in one scene: 256 MiB of GPU input.
-pub const MAX_POINTS: usize = 1 << 24;
-/// Widest stroke, in pixels.
-pub const MAX_STROKE_WIDTH: f32 = 1_000.0;
 
 /// A scene that failed to load: where and why.
 #[derive(Debug, Error)]
@@ -59,17 +55,6 @@ fn location(line: Option<usize>, column: Option<usize>) -> String {
 
 /// RGBA color, straight alpha, components 0..1 (as written in the file, sRGB-encoded).
 pub type Color = [f32; 4];
-
-/// The book's `ortho(left, right, bottom, top, near, far)` view volume, world +y up.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct View {
-    pub left: f32,
-    pub right: f32,
-    pub bottom: f32,
-    pub top: f32,
-    pub near: f32,
-    pub far: f32,
-}
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Canvas {
@@ -98,27 +83,6 @@ pub struct SceneCurve {
     pub dash_offset: f32,
 }
 
-/// How sample parameters are placed along a curve.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum Param {
-    /// `t_i = i / (n - 1)`.
-    #[default]
-    Uniform,
-    /// At equal steps of arc length: sample i at `i / (n - 1)` of the length.
-    ArcLength,
-}
-
-impl Param {
-    /// Parses `uniform` or `arclength`.
-    pub fn from_name(name: &str) -> Option<Param> {
-        match name {
-            "uniform" => Some(Param::Uniform),
-            "arclength" => Some(Param::ArcLength),
-            _ => None,
-        }
-    }
-}
-
 #[derive(Clone, Debug, PartialEq)]
 pub struct Scene {
     pub canvas: Canvas,
@@ -126,11 +90,6 @@ pub struct Scene {
     /// The `[animation]` table: `vkcurves animate`'s defaults (the command line wins).
     pub animation: Animation,
 }
-
-/// Most frames of one animation.
-pub const MAX_FRAMES: u32 = 10_000;
-/// Highest frame rate.
-pub const MAX_FPS: u32 = 240;
 
 /// The `[animation]` table; unset keys are None.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]

@@ -5,7 +5,7 @@ use super::RenderOptions;
 use crate::cpu::arclength::ArcLength;
 use crate::curve::Curve;
 use crate::dash::dash_intervals;
-use crate::eval::Packed;
+use crate::packing::Packed;
 use crate::render::MAX_DRAWN_CURVES;
 use crate::scene::{Color, Scene, SceneCurve};
 use crate::shader_types::{CurveDesc, FLAG_DISCS, KIND_POLYLINE};

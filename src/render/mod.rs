@@ -19,6 +19,7 @@ pub use draw_list::DrawList;
 pub use frame_list::{LEVEL_COLORS, MARKER_COLOR};
 
 use crate::eval::{EvalKernel, MAX_SAMPLES};
+pub use crate::limits::{MAX_DRAWN_CURVES, MAX_PIXELS, MAX_SCALE};
 use crate::scene::{Color, Scene, MAX_CANVAS};
 use crate::shaders::Variant;
 use crate::vk::pipeline::Pipeline;
@@ -28,11 +29,6 @@ use image::RgbaImage;
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex};
 use thiserror::Error;
-
-/// Most pixels one image may have (64 Mpx: 1 GiB of 4x MSAA color).
-pub const MAX_PIXELS: u64 = 1 << 26;
-/// Largest `--scale`.
-pub const MAX_SCALE: f32 = 16.0;
 
 const COLOR_FORMAT: vk::Format = vk::Format::R8G8B8A8_UNORM;
 
@@ -59,12 +55,6 @@ pub enum RenderError {
     #[error(transparent)]
     Vulkan(#[from] VkError),
 }
-
-/// Most curves (overlays included) one image may draw: curve i gets the depth
-/// `1 - (i + 1) 2^-16`, with 256 steps of 2^-24 below it for its coverage levels
-/// (`glsl/stroke.frag`): exact in D32; in D24 (devices without D32 depth attachments) a
-/// curve's top levels may round onto its successor's depth near 0.5.
-pub const MAX_DRAWN_CURVES: usize = (1 << 16) - 2;
 
 /// Where curve samples are evaluated.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]

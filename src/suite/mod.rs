@@ -11,6 +11,7 @@ pub mod report;
 
 use crate::compare::{compare, diff_image, Budget, Comparison, Threshold};
 use crate::construction::{frame_at, FrameStyle};
+pub use crate::limits::MAX_JOBS;
 use crate::png_io::{decode_png, encode_png, PngCompression};
 use crate::render::{RenderOptions, Renderer};
 use crate::scene::{self, Locator, Scene, SceneError};
@@ -27,8 +28,6 @@ use toml::Spanned;
 pub const DEFAULTS_FILE: &str = "vkcurves-test.toml";
 /// The text chunk that records the driver a reference was made with.
 pub const DRIVER_KEY: &str = "vkcurves-driver";
-/// Most worker threads `--jobs` may ask for.
-pub const MAX_JOBS: usize = 64;
 
 /// A suite that cannot run: a missing directory, a bad setting (file:line:col), no cases.
 #[derive(Debug, Error)]

@@ -1,0 +1,124 @@
+//! Every user-facing limit, in one place: each is checked where its input is read (the scene
+//! parser, the evaluator, the renderer, the CLI) and stated in the README's lists, which a
+//! test below compares with these values. Limits keep bad or huge input a one-line error
+//! instead of an abort: they bound memory, GPU indices and work.
+
+/// Most segments of one spline or path (GPU indices and per-curve work stay bounded).
+pub const MAX_SEGMENTS: usize = 65_536;
+/// Largest canvas side a scene may ask for (the renderer also checks the device's limit).
+pub const MAX_CANVAS: u32 = 16_384;
+/// Most pixels of one image (an RGBA8 image of 256 MiB).
+pub const MAX_PIXELS: u64 = 1 << 26;
+/// Largest `--scale`.
+pub const MAX_SCALE: f32 = 16.0;
+/// Largest scene file read (a million curves take about 130 MiB).
+pub const MAX_SCENE_BYTES: u64 = 128 << 20;
+/// Most control points (velocities included) in one scene: 256 MiB of GPU input.
+pub const MAX_POINTS: usize = 1 << 24;
+/// Widest stroke, in pixels.
+pub const MAX_STROKE_WIDTH: f32 = 1_000.0;
+/// Most samples one curve may be evaluated at.
+pub const MAX_SAMPLES: u32 = 1 << 20;
+/// Default of `eval --max-samples`: samples of all curves together (1 GiB of positions).
+pub const DEFAULT_MAX_SAMPLES: u64 = 1 << 26;
+/// Most bytes of results one batch may have (positions: 16 bytes a sample; with
+/// derivatives 48), whichever backend: past it a batch is refused before any allocation.
+pub const MAX_BATCH_BYTES: u64 = 1 << 32;
+/// Most pieces one image draws (curves, dashes, subpaths, overlays): each gets its own depth
+/// in 16-bit steps of the depth range (`glsl/stroke.frag`), exact in D32.
+pub const MAX_DRAWN_CURVES: usize = (1 << 16) - 2;
+/// Smallest `tolerance` of `samples = "auto"`, output pixels.
+pub const MIN_TOLERANCE: f32 = 1e-3;
+/// Most frames of one animation.
+pub const MAX_FRAMES: u32 = 10_000;
+/// Highest frame rate.
+pub const MAX_FPS: u32 = 240;
+/// Highest GIF frame rate: delays are whole 1/100 s, and browsers slow shorter ones down.
+pub const MAX_GIF_FPS: u32 = 50;
+/// Most worker threads `vkcurves test --jobs` may ask for.
+pub const MAX_JOBS: usize = 64;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `2^k` for a power of two, else the number.
+    fn pow2(v: u64) -> String {
+        if v.is_power_of_two() && v >= 1 << 10 {
+            format!("2^{}", v.trailing_zeros())
+        } else {
+            v.to_string()
+        }
+    }
+
+    /// The README states every limit as these phrases, made from the values: changing a
+    /// limit without the README fails here.
+    #[test]
+    fn readme_states_every_limit() {
+        let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md"))
+            .unwrap()
+            .split_whitespace()
+            .collect::<Vec<_>>()
+            .join(" ");
+        let phrases = [
+            ("MAX_CANVAS", format!("canvas sides 1..{MAX_CANVAS}")),
+            (
+                "MAX_PIXELS",
+                format!("at most {} pixels per image", pow2(MAX_PIXELS)),
+            ),
+            (
+                "MAX_STROKE_WIDTH",
+                format!("stroke width up to {MAX_STROKE_WIDTH} px"),
+            ),
+            ("MAX_SCALE", format!("scale up to {MAX_SCALE}")),
+            (
+                "MAX_SAMPLES",
+                format!("1..{} samples per curve", pow2(u64::from(MAX_SAMPLES))),
+            ),
+            (
+                "MAX_SEGMENTS",
+                format!("{MAX_SEGMENTS} segments per spline or path"),
+            ),
+            (
+                "MAX_POINTS",
+                format!(
+                    "{} points and velocities per scene",
+                    pow2(MAX_POINTS as u64)
+                ),
+            ),
+            (
+                "MAX_DRAWN_CURVES",
+                format!("{MAX_DRAWN_CURVES} drawn pieces per image"),
+            ),
+            (
+                "MAX_SCENE_BYTES",
+                format!("scene files up to {} MiB", MAX_SCENE_BYTES >> 20),
+            ),
+            (
+                "DEFAULT_MAX_SAMPLES",
+                format!("(default {};", pow2(DEFAULT_MAX_SAMPLES)),
+            ),
+            (
+                "MAX_BATCH_BYTES",
+                format!("more than {} GiB of results", MAX_BATCH_BYTES >> 30),
+            ),
+            (
+                "MIN_TOLERANCE",
+                format!("tolerance {MIN_TOLERANCE} to 100 pixels"),
+            ),
+            ("MAX_FRAMES", format!("1..{MAX_FRAMES}, default 60")),
+            ("MAX_FPS", format!("1..{MAX_FPS}, default 30")),
+            (
+                "MAX_GIF_FPS",
+                format!("GIF plays at most {MAX_GIF_FPS} fps"),
+            ),
+            ("MAX_JOBS", format!("`--jobs N` (1-{MAX_JOBS}")),
+        ];
+        for (name, phrase) in phrases {
+            assert!(
+                readme.contains(&phrase),
+                "README does not state {name} as {phrase:?}"
+            );
+        }
+    }
+}
