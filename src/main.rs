@@ -38,7 +38,7 @@ points = [[1, 1], [2, 5], [6, 5], [7, 1]]   # 2, 3, 4, 5, 3k+1, or k+1 welds\n  
 velocities = []    # hermite: one dP/ds per weld\n  \
 color = \"#1f77b4\"\n  width = 4.0        # pixels\n  show_control = true\n\n\
 Environment:\n  VKCURVES_DEVICE      device index or name part (as `vkcurves info` lists)\n  \
-VKCURVES_VALIDATION  1/true/yes = enable the Khronos validation layer, report its \
+VKCURVES_VALIDATION  1/true/yes/on = enable the Khronos validation layer, report its \
 messages (objects left at exit too) and fail on any\n  \
 VK_DRIVER_FILES      pick a Vulkan driver, e.g. /usr/share/vulkan/icd.d/lvp_icd.x86_64.json",
     after_help = "Examples:\n  vkcurves render examples/all-kinds.toml -o all-kinds.png\n  \

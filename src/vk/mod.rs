@@ -62,7 +62,7 @@ pub enum VkError {
          installed: apt-get install -y vulkan-validationlayers"
     )]
     NoValidationLayer,
-    #[error("{var}={value:?}: use 1, true or yes to turn it on, 0, false or no for off")]
+    #[error("{var}={value:?}: use 1, true, yes or on to turn it on, 0, false, no or off for off (any case)")]
     BadSwitch { var: &'static str, value: String },
     #[error("the device lacks {0}, which vkcurves needs")]
     MissingFeature(&'static str),
