@@ -45,6 +45,7 @@ fn main() {
     let read_src =
         |f: &str| std::fs::read_to_string(manifest.join(f)).expect("read contract source");
     let contract = contract::generate(&read_src(sources[0]), &read_src(sources[1]));
+    let kind_ids = contract::kind_ids(&read_src(sources[0]), &read_src(sources[1]));
     let out_dir = PathBuf::from(std::env::var("OUT_DIR").unwrap());
     // Written out for reading (and for the README's pointer); shaders get it from memory.
     std::fs::write(out_dir.join("contract.glsl"), &contract).expect("write contract.glsl");
@@ -69,7 +70,17 @@ fn main() {
         };
         let source = std::fs::read_to_string(path).expect("read shader");
         read.borrow_mut().push(path.clone());
-        for (variant, defines) in VARIANTS {
+        // eval.comp knows its kind at pipeline creation: one build per kind, holding that
+        // kind's code alone (glsl/curve.glsl, VKCURVES_ONLY_KIND).
+        let kinds: Vec<Option<u32>> = if rel == "eval.comp" {
+            kind_ids.iter().map(|&k| Some(k)).collect()
+        } else {
+            vec![None]
+        };
+        for (kind_id, (variant, defines)) in kinds
+            .iter()
+            .flat_map(|k| VARIANTS.iter().map(move |v| (*k, v)))
+        {
             let mut options = shaderc::CompileOptions::new().unwrap();
             options.set_target_env(
                 shaderc::TargetEnv::Vulkan,
@@ -81,6 +92,9 @@ fn main() {
             options.set_warnings_as_errors();
             for d in *defines {
                 options.add_macro_definition(d, Some("1"));
+            }
+            if let Some(k) = kind_id {
+                options.add_macro_definition("VKCURVES_ONLY_KIND", Some(&k.to_string()));
             }
             let root_inc = root.clone();
             let read_inc = Rc::clone(&read);
@@ -105,9 +119,10 @@ fn main() {
             match compiler.compile_into_spirv(&source, kind, &shown, "main", Some(&options)) {
                 Ok(artifact) => {
                     let ident = format!(
-                        "{}_{}",
+                        "{}_{}{}",
                         rel.replace(['/', '.', '-'], "_").to_uppercase(),
-                        variant.to_uppercase()
+                        variant.to_uppercase(),
+                        kind_id.map_or(String::new(), |k| format!("_KIND{k}"))
                     );
                     let words = artifact.as_binary();
                     write!(out, "pub static {ident}: &[u32] = &[").unwrap();
@@ -120,12 +135,12 @@ fn main() {
                     out.push_str("\n];\n\n");
                     writeln!(
                         table,
-                        "    ShaderSpirv {{ name: {rel:?}, variant: Variant::{variant}, words: {ident} }},"
+                        "    ShaderSpirv {{ name: {rel:?}, variant: Variant::{variant}, kind: {kind_id:?}, words: {ident} }},"
                     )
                     .unwrap();
                 }
                 Err(e) => {
-                    eprintln!("error: shader {shown} (variant {variant}) failed to compile:\n{e}");
+                    eprintln!("error: shader {shown} (variant {variant}, kind {kind_id:?}) failed to compile:\n{e}");
                     failed = true;
                 }
             }

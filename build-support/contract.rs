@@ -86,6 +86,20 @@ fn upper_snake(name: &str) -> String {
     out
 }
 
+/// Every GPU kind id: `CurveKind`'s and the renderer-only `KIND_*` constants, ascending
+/// (build.rs compiles eval.comp once per id).
+pub fn kind_ids(curve_rs: &str, shader_types_rs: &str) -> Vec<u32> {
+    let text = generate(curve_rs, shader_types_rs);
+    let mut ids: Vec<u32> = text
+        .lines()
+        .filter_map(|l| l.strip_prefix("#define KIND_"))
+        .filter_map(|l| l.split_whitespace().nth(1)?.parse().ok())
+        .collect();
+    ids.sort_unstable();
+    ids.dedup();
+    ids
+}
+
 /// The generated `contract.glsl`.
 pub fn generate(curve_rs: &str, shader_types_rs: &str) -> String {
     let mut out = String::from(
@@ -123,6 +137,9 @@ pub fn generate(curve_rs: &str, shader_types_rs: &str) -> String {
             syn::Item::Const(c) => {
                 let v = int_value(&c.expr).expect("contract: constants are integer literals");
                 writeln!(out, "const uint {} = {v}u;", c.ident).unwrap();
+                if c.ident.to_string().starts_with("KIND_") {
+                    writeln!(out, "#define {}_ID {v}", c.ident).unwrap();
+                }
             }
             // Specialization constants: ids as macros, since `constant_id` takes a literal.
             syn::Item::Mod(m) if m.ident.to_string().ends_with("_spec") => {

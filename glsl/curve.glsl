@@ -35,6 +35,16 @@ float curve_param(CurveDesc c, uint i)
     return t;
 }
 
+// A build of eval.comp for one kind defines VKCURVES_ONLY_KIND (build.rs): its module then
+// holds that kind's code alone. Specialization would remove the rest too, but lavapipe
+// translates the whole module at every pipeline creation first, so each kind's code there
+// costs start-up time in every process.
+#ifdef VKCURVES_ONLY_KIND
+#define VKCURVES_HAS_KIND(id) (VKCURVES_ONLY_KIND == id)
+#else
+#define VKCURVES_HAS_KIND(id) 1
+#endif
+
 // Position and first and second derivatives with respect to the curve's global t, for sample
 // i at parameter t. Every shader passes a specialization constant (or a constant) as `kind`
 // where it can: lavapipe executes both sides of every branch, so only then does a sample pay
@@ -46,54 +56,84 @@ void evaluate_curve(uint kind, CurveDesc c, uint i, float t, out vec4 p, out vec
 {
     int f = int(c.first_point);
     int k = int(c.segments);
+    p = vec4(0.0);
+    d1 = vec4(0.0);
+    d2 = vec4(0.0);
+#if VKCURVES_HAS_KIND(KIND_LINE_ID)
     if (kind == KIND_LINE) {
         vec4 A = curve_point(f), B = curve_point(f + 1);
         p = linear_bezier(A, B, t);
         d1 = linear_bezier_d1(A, B, t);
         d2 = linear_bezier_d2(A, B, t);
-    } else if (kind == KIND_QUADRATIC) {
+    }
+#endif
+#if VKCURVES_HAS_KIND(KIND_QUADRATIC_ID)
+    if (kind == KIND_QUADRATIC) {
         vec4 A = curve_point(f), B = curve_point(f + 1), C = curve_point(f + 2);
         p = quadratic_bezier(A, B, C, t);
         d1 = quadratic_bezier_d1(A, B, C, t);
         d2 = quadratic_bezier_d2(A, B, C, t);
-    } else if (kind == KIND_CUBIC) {
+    }
+#endif
+#if VKCURVES_HAS_KIND(KIND_CUBIC_ID)
+    if (kind == KIND_CUBIC) {
         vec4 A = curve_point(f), B = curve_point(f + 1), C = curve_point(f + 2), D = curve_point(f + 3);
         p = cubic_bezier(A, B, C, D, t);
         d1 = cubic_bezier_d1(A, B, C, D, t);
         d2 = cubic_bezier_d2(A, B, C, D, t);
-    } else if (kind == KIND_QUINTIC) {
+    }
+#endif
+#if VKCURVES_HAS_KIND(KIND_QUINTIC_ID)
+    if (kind == KIND_QUINTIC) {
         vec4 A = curve_point(f), B = curve_point(f + 1), C = curve_point(f + 2);
         vec4 D = curve_point(f + 3), E = curve_point(f + 4);
         p = quintic_bezier(A, B, C, D, E, t);
         d1 = quintic_bezier_d1(A, B, C, D, E, t);
         d2 = quintic_bezier_d2(A, B, C, D, E, t);
-    } else if (kind == KIND_BEZIER_SPLINE) {
+    }
+#endif
+#if VKCURVES_HAS_KIND(KIND_BEZIER_SPLINE_ID)
+    if (kind == KIND_BEZIER_SPLINE) {
         p = bezier_spline(f, k, t);
         d1 = bezier_spline_d1(f, k, t);
         d2 = bezier_spline_d2(f, k, t);
-    } else if (kind == KIND_HERMITE) {
+    }
+#endif
+#if VKCURVES_HAS_KIND(KIND_HERMITE_ID)
+    if (kind == KIND_HERMITE) {
         int v = int(c.first_velocity);
         p = hermite_spline(f, v, k, t);
         d1 = hermite_spline_d1(f, v, k, t);
         d2 = hermite_spline_d2(f, v, k, t);
-    } else if (kind == KIND_CATMULL_ROM) {
+    }
+#endif
+#if VKCURVES_HAS_KIND(KIND_CATMULL_ROM_ID)
+    if (kind == KIND_CATMULL_ROM) {
         int knots = int(c.first_velocity);
         p = catmull_rom_spline(f, knots, k, t);
         d1 = catmull_rom_spline_d1(f, knots, k, t);
         d2 = catmull_rom_spline_d2(f, knots, k, t);
-    } else if (kind == KIND_BSPLINE) {
+    }
+#endif
+#if VKCURVES_HAS_KIND(KIND_BSPLINE_ID)
+    if (kind == KIND_BSPLINE) {
         p = bspline(f, k, t);
         d1 = bspline_d1(f, k, t);
         d2 = bspline_d2(f, k, t);
-    } else if (kind == KIND_PATH) {
+    }
+#endif
+#if VKCURVES_HAS_KIND(KIND_PATH_ID)
+    if (kind == KIND_PATH) {
         p = path_spline(f, k, t);
         d1 = path_spline_d1(f, k, t);
         d2 = path_spline_d2(f, k, t);
-    } else {
-        p = curve_point(f + int(i));
-        d1 = vec4(0.0);
-        d2 = vec4(0.0);
     }
+#endif
+#if VKCURVES_HAS_KIND(KIND_POLYLINE_ID)
+    if (kind == KIND_POLYLINE) {
+        p = curve_point(f + int(i));
+    }
+#endif
 }
 
 #endif

@@ -421,7 +421,7 @@ impl<'c> EvalKernel<'c> {
         }
         let p = Pipeline::compute(
             self.ctx,
-            shaders::spirv("eval.comp", self.variant),
+            shaders::spirv_for_kind("eval.comp", self.variant, kind),
             &[
                 (eval_spec::LOCAL_SIZE, self.local_size),
                 (eval_spec::KIND, kind),

@@ -18,12 +18,15 @@ pub struct ShaderSpirv {
     /// Path under `glsl/`, e.g. `eval.comp`.
     pub name: &'static str,
     pub variant: Variant,
+    /// `eval.comp` is built once per GPU kind id, with that kind's code alone.
+    pub kind: Option<u32>,
     pub words: &'static [u32],
 }
 
 include!(concat!(env!("OUT_DIR"), "/shaders.rs"));
 
-/// The SPIR-V of `name` (a path under `glsl/`) in `variant`.
+/// The SPIR-V of `name` (a path under `glsl/`) in `variant` (for a shader built per kind,
+/// its first kind's build).
 ///
 /// # Panics
 /// If no such shader was compiled: the names are fixed at build time.
@@ -32,6 +35,18 @@ pub fn spirv(name: &str, variant: Variant) -> &'static [u32] {
         .iter()
         .find(|s| s.name == name && s.variant == variant)
         .unwrap_or_else(|| panic!("no compiled shader {name} ({variant:?})"))
+        .words
+}
+
+/// The SPIR-V of `name` in `variant` built for GPU kind `kind` alone (`eval.comp`).
+///
+/// # Panics
+/// If no such build exists: the kinds are fixed at build time.
+pub fn spirv_for_kind(name: &str, variant: Variant, kind: u32) -> &'static [u32] {
+    SHADERS
+        .iter()
+        .find(|s| s.name == name && s.variant == variant && s.kind == Some(kind))
+        .unwrap_or_else(|| panic!("no compiled shader {name} ({variant:?}) for kind {kind}"))
         .words
 }
 
@@ -59,14 +74,26 @@ mod tests {
                 assert_eq!(words[0], 0x0723_0203, "{name}: SPIR-V magic");
             }
         }
-        assert_eq!(SHADERS.len(), 2 * stages.len());
-        // The bug variant differs where the spline code is compiled in.
-        for name in ["eval.comp", "stroke.vert"] {
-            assert_ne!(
-                spirv(name, Variant::Fixed),
-                spirv(name, Variant::BookFractBug),
-                "{name}"
+        // eval.comp once per GPU kind (the curve kinds and the polyline), the others once.
+        let kinds = crate::CurveKind::ALL.len() + 1;
+        assert_eq!(SHADERS.len(), 2 * (stages.len() - 1 + kinds));
+        for k in 0..kinds as u32 {
+            assert_eq!(
+                spirv_for_kind("eval.comp", Variant::Fixed, k)[0],
+                0x0723_0203
             );
+        }
+        // The bug variant differs where the spline code is compiled in, and only there.
+        assert_ne!(
+            spirv("stroke.vert", Variant::Fixed),
+            spirv("stroke.vert", Variant::BookFractBug)
+        );
+        for kind in crate::CurveKind::ALL {
+            let (fixed, bug) = (
+                spirv_for_kind("eval.comp", Variant::Fixed, kind.gpu_id()),
+                spirv_for_kind("eval.comp", Variant::BookFractBug, kind.gpu_id()),
+            );
+            assert_eq!(fixed != bug, kind.is_spline(), "eval.comp for {kind}");
         }
     }
 }
