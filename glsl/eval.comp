@@ -40,6 +40,7 @@ vec4 curve_point(int index)
 }
 
 #include "curve.glsl"
+#include "schedule.glsl"
 #include "stroke.glsl"
 
 // clip_from_world and viewport (OUTPUT_STROKE only), tile_base: the schedule entry of this
@@ -51,7 +52,7 @@ void main()
     uvec2 entry = texelFetch(schedule, int(pc.tile_base + gl_WorkGroupID.x)).xy;
     CurveDesc c = load_curve(entry.y);
     for (uint k = 0u; k < PER_INVOCATION; k++) {
-        uint i = entry.x + gl_LocalInvocationID.x * PER_INVOCATION + k;
+        uint i = tile_sample(entry.x, gl_LocalInvocationID.x, PER_INVOCATION, k);
         if (i >= c.sample_count) {
             return;
         }

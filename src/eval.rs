@@ -859,6 +859,7 @@ impl<'c> GpuEvaluator<'c> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::cpu::schedule::workgroup_samples;
     use crate::CurveKind;
 
     #[test]
@@ -902,6 +903,72 @@ mod tests {
         let s = evaluate_cpu(&[(&c, 3)], true).unwrap();
         assert_eq!(s.get(0, 1).p, Vec4::splat(0.5));
         assert_eq!(s.get(0, 1).d1, Vec4::ONE);
+    }
+
+    /// How many times eval.comp writes each output sample of `packed` when dispatched over
+    /// `schedule` with `local_size` invocations of `per` samples (the CPU mirror of its
+    /// lookup, [`crate::cpu::schedule`]).
+    fn writes_per_sample(
+        packed: &Packed,
+        schedule: &Schedule,
+        local_size: u32,
+        per: u32,
+    ) -> Vec<u32> {
+        let mut writes = vec![0u32; packed.total_samples as usize];
+        for g in &schedule.groups {
+            for entry in &schedule.entries[g.first as usize..(g.first + g.tiles) as usize] {
+                let desc = &packed.descs[entry.curve as usize];
+                // Each group's pipeline runs its kind's code only.
+                assert_eq!(desc.kind, g.kind, "{entry:?}");
+                let samples =
+                    workgroup_samples(entry.first_sample, desc.sample_count, local_size, per);
+                for i in samples {
+                    // eval.comp's `at`.
+                    writes[(desc.first_sample + i) as usize] += 1;
+                }
+            }
+        }
+        writes
+    }
+
+    /// Every sample of every curve is written exactly once, for the tile sizes KernelInputs
+    /// uses (local size times samples per invocation) and others; a schedule tiled with the
+    /// wrong size leaves gaps or writes twice, and is caught.
+    #[test]
+    fn schedule_writes_every_sample_once() {
+        use crate::cpu::testing::{random_curve, Rng};
+        let mut rng = Rng::new(11);
+        let mut curves = Vec::new();
+        for _ in 0..40 {
+            let kind = CurveKind::ALL[(rng.next_u64() % CurveKind::ALL.len() as u64) as usize];
+            let n = match rng.next_u64() % 4 {
+                0 => 1,
+                1 => 1 + (rng.next_u64() % 8) as u32,
+                2 => 255 + (rng.next_u64() % 3) as u32,
+                _ => 1 + (rng.next_u64() % 5000) as u32,
+            };
+            curves.push((random_curve(&mut rng, kind, 3), n));
+        }
+        let packed = pack(curves.iter().map(|(c, n)| (c, *n)));
+        for local_size in [1, 7, 64, LOCAL_SIZE] {
+            for per in [1, PER_INVOCATION_LONG] {
+                let tile = local_size * per;
+                let writes = writes_per_sample(&packed, &packed.schedule(tile), local_size, per);
+                let wrong: Vec<_> = writes.iter().enumerate().filter(|(_, &w)| w != 1).collect();
+                assert!(
+                    wrong.is_empty(),
+                    "tile {local_size} x {per}: (sample, writes) {wrong:?}"
+                );
+                // Negative controls: tiles one sample too long leave gaps; too short, overlaps.
+                let gaps = writes_per_sample(&packed, &packed.schedule(tile + 1), local_size, per);
+                assert!(gaps.contains(&0), "tile {local_size} x {per} + 1");
+                if tile > 1 {
+                    let twice =
+                        writes_per_sample(&packed, &packed.schedule(tile - 1), local_size, per);
+                    assert!(twice.contains(&2), "tile {local_size} x {per} - 1");
+                }
+            }
+        }
     }
 
     #[test]

@@ -2,8 +2,11 @@
 //! the same function names and the same operation order, so that on a driver that evaluates
 //! `mix` as `x * (1 - a) + y * a` without fusing (lavapipe does) the GPU result is bit-identical.
 //!
-//! Every function is generic over [`Vector`], so the same code runs in `f32` (the mirror of the
-//! shader) and in `f64` (the accurate value that error bounds are measured against).
+//! Every curve function is generic over [`Vector`], so the same code runs in `f32` (the mirror
+//! of the shader) and in `f64` (the accurate value that error bounds are measured against).
+//!
+//! The stage code has mirrors too: [`schedule`] (`glsl/schedule.glsl`, which sample each
+//! `eval.comp` invocation evaluates).
 
 pub mod arclength;
 pub mod bezier;
@@ -13,6 +16,7 @@ pub mod curve;
 pub mod hermite;
 pub mod line;
 pub mod path;
+pub mod schedule;
 pub mod spline;
 
 use glam::{DVec4, Vec4};
