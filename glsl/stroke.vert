@@ -94,18 +94,8 @@ void main()
     CurveDesc style = load_curve(id);
     float half_width = style.half_width;
 
-    vec2 chord = b.xy - a.xy;
-    float len = length(chord);
-    vec2 T = len > 1e-6 ? chord / len : vec2(1.0, 0.0);
-    vec2 N = vec2(-T.y, T.x);
-    // Margin so every pixel center (analytic: coverage reaches 0 half a pixel out) or MSAA
-    // sample position that can be covered lies inside the quad.
-    float R = half_width + (ANALYTIC ? 0.5 : 1.0);
-    // Corners: 0 = start, right side; 1 = end, right; 2 = end, left; 3 = start, left.
-    bool at_end = q == 1u || q == 2u;
-    float side = (q == 0u || q == 1u) ? -1.0 : 1.0;
-    vec3 base = at_end ? b : a;
-    vec2 pixel = base.xy + T * (at_end ? R : -R) + N * (side * R);
+    vec2 pixel = capsule_corner(a.xy, b.xy, half_width, ANALYTIC, q);
+    float depth = capsule_corner_at_end(q) ? b.z : a.z;
 
     v_pixel = pixel;
     v_segment = vec4(a.xy, b.xy);
@@ -114,5 +104,5 @@ void main()
     v_radius_depth = vec2(half_width, style.depth);
     // A skipped quad collapses to a point: no fragments. The point is inside the view volume,
     // since a primitive that needs clipping sends lavapipe down its slow path.
-    gl_Position = draw ? vec4(pixel / pc.viewport * 2.0 - 1.0, base.z, 1.0) : vec4(0.0, 0.0, 0.5, 1.0);
+    gl_Position = draw ? vec4(pixel / pc.viewport * 2.0 - 1.0, depth, 1.0) : vec4(0.0, 0.0, 0.5, 1.0);
 }

@@ -29,6 +29,8 @@ pub mod eval;
 pub mod fuzzing;
 pub mod output_file;
 pub mod png_io;
+#[doc(hidden)]
+pub mod probes;
 pub mod projection;
 pub mod render;
 pub mod samples_io;

@@ -116,6 +116,14 @@ pub struct StrokePush {
     pub sample_total: u32,
 }
 
+/// Push constants of `glsl/probe/capsule.comp` (a test probe, [`crate::probes`]).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct CapsuleProbePush {
+    /// Inputs in the buffer.
+    pub count: u32,
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -258,6 +266,10 @@ mod spirv_reflection {
                 ("curve", offset_of!(StrokePush, curve)),
                 ("sample_total", offset_of!(StrokePush, sample_total)),
             ])
+        );
+        assert_eq!(
+            block_offsets("probe/capsule.comp", "CapsuleProbePush"),
+            rust(&[("count", offset_of!(CapsuleProbePush, count))])
         );
     }
 

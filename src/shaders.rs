@@ -41,17 +41,38 @@ mod tests {
 
     #[test]
     fn every_stage_in_every_variant() {
-        // Every stage file under glsl/, found on disk, is in the table in both variants.
-        let root = concat!(env!("CARGO_MANIFEST_DIR"), "/glsl");
-        let mut stages: Vec<String> = std::fs::read_dir(root)
-            .unwrap()
-            .map(|e| e.unwrap().file_name().into_string().unwrap())
-            .filter(|n| n.ends_with(".comp") || n.ends_with(".vert") || n.ends_with(".frag"))
-            .collect();
+        // Every stage file under glsl/ (subfolders too), found on disk, is in the table in
+        // both variants.
+        fn find(dir: &std::path::Path, prefix: &str, out: &mut Vec<String>) {
+            for e in std::fs::read_dir(dir).unwrap() {
+                let e = e.unwrap();
+                let name = format!("{prefix}{}", e.file_name().into_string().unwrap());
+                if e.path().is_dir() {
+                    find(&e.path(), &format!("{name}/"), out);
+                } else if [".comp", ".vert", ".frag"]
+                    .iter()
+                    .any(|x| name.ends_with(x))
+                {
+                    out.push(name);
+                }
+            }
+        }
+        let mut stages = Vec::new();
+        find(
+            std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/glsl")),
+            "",
+            &mut stages,
+        );
         stages.sort();
         assert_eq!(
             stages,
-            ["eval.comp", "raster.comp", "stroke.frag", "stroke.vert"]
+            [
+                "eval.comp",
+                "probe/capsule.comp",
+                "raster.comp",
+                "stroke.frag",
+                "stroke.vert"
+            ]
         );
         for name in &stages {
             for v in [Variant::Fixed, Variant::BookFractBug] {

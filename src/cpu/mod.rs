@@ -6,7 +6,8 @@
 //! of the shader) and in `f64` (the accurate value that error bounds are measured against).
 //!
 //! The stage code has mirrors too: [`schedule`] (`glsl/schedule.glsl`, which sample each
-//! `eval.comp` invocation evaluates).
+//! `eval.comp` invocation evaluates) and [`stroke`] (`glsl/stroke.glsl`'s capsule expansion,
+//! the quad corners of `stroke.vert`), in `f32` only.
 
 pub mod arclength;
 pub mod bezier;
@@ -18,6 +19,7 @@ pub mod line;
 pub mod path;
 pub mod schedule;
 pub mod spline;
+pub mod stroke;
 
 use glam::{DVec4, Vec4};
 use std::ops::{Add, Mul, Sub};

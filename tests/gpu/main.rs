@@ -8,5 +8,6 @@ mod common;
 mod eval;
 mod golden;
 mod render;
+mod stroke;
 mod suite;
 mod teardown;
