@@ -31,6 +31,8 @@ pub mod limits;
 pub mod output_file;
 pub mod packing;
 pub mod png_io;
+#[doc(hidden)]
+pub mod probes;
 pub mod projection;
 pub mod render;
 pub mod samples_io;
