@@ -110,7 +110,11 @@ fn main() {
                         variant.to_uppercase()
                     );
                     let words = artifact.as_binary();
-                    write!(out, "pub static {ident}: &[u32] = &[").unwrap();
+                    write!(
+                        out,
+                        "/// SPIR-V of `glsl/{rel}`, variant `{variant}`.\npub static {ident}: &[u32] = &["
+                    )
+                    .unwrap();
                     for (i, w) in words.iter().enumerate() {
                         if i % 8 == 0 {
                             out.push_str("\n    ");

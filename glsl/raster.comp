@@ -7,8 +7,8 @@
 // eval.comp, OUTPUT_STROKE) into the tiles their capsules reach, in draw order (src/tiles.rs).
 // A pixel walks its tile's list: within a curve it keeps the largest coverage of any of the
 // curve's capsules (the stroke's coverage, whatever the segment lengths), and when the curve
-// changes it composites that curve once, premultiplied "over". So translucent strokes blend
-// once per curve and no fixed-function rasterizer is involved: on lavapipe triangle setup,
+// changes it composites that curve once, premultiplied "over" (the once-per-curve rule:
+// src/render/mod.rs). No fixed-function rasterizer is involved: on lavapipe triangle setup,
 // binning and per-fragment overhead run largely on one thread and dominate thin strokes.
 // The push-constant block (RasterPush: premultiplied background, image size, tiles per row)
 // comes from contract.glsl, generated from src/shader_types.rs.

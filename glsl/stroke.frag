@@ -1,10 +1,8 @@
 #version 460
 #include "contract.glsl"
 // Keeps the pixels (or MSAA samples) within half the stroke width of the segment: a capsule
-// with round ends. Each curve has its own depth, written here, and the depth test is LESS with
-// later curves nearer: the first fragment of a curve at a pixel (or sample) wins and the
-// curve's other capsules there fail the test, so a translucent stroke blends once per curve
-// even where its capsules overlap, and all curves go in one draw.
+// with round ends. Each curve blends into a pixel once, by depth (written here): the rule and
+// why are in src/render/mod.rs, "Each curve once per pixel".
 //
 // Because the first fragment wins, its coverage must be the stroke's, not its own capsule's:
 // near a join the neighbouring capsule may cover a pixel more. So the distance is the least to

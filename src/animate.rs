@@ -273,7 +273,7 @@ impl Palette {
         let picks = [0, frames.len() / 2, frames.len().saturating_sub(1)];
         for &j in picks.iter().filter(|&&j| j < frames.len()) {
             let list = DrawList::for_frame(scene, options, &frames[j]);
-            drawn.extend(list.packed.descs.iter().map(|d| d.color));
+            drawn.extend(list.batch.descs.iter().map(|d| d.color));
         }
         Palette::new(scene.canvas.background, &drawn)
     }

@@ -5,11 +5,12 @@
 use crate::cpu::curve::{evaluate_samples, Eval};
 use crate::curve::Curve;
 pub use crate::limits::{MAX_BATCH_BYTES, MAX_SAMPLES};
-use crate::packing::{KindGroup, Packed, KINDS};
+use crate::packing::{GpuBatch, KindGroup, KINDS};
 use crate::shader_types::{eval_spec, CurveDesc, EvalPush, ScheduleEntry, KIND_POLYLINE};
 use crate::shaders::{self, Variant};
-use crate::vk::command::{submit_and_wait, Recorder, Scope};
-use crate::vk::pipeline::{BindingKind, DescriptorSet, Interface, Pipeline, Resource};
+use crate::vk::command::scopes::{COPY_READ, HOST_READ, SHADER_WRITE};
+use crate::vk::command::{submit_and_wait, Recorder};
+use crate::vk::pipeline::{BindingKind, DescriptorSet, Pipeline, PipelineLayoutDesc, Resource};
 use crate::vk::{Buffer, Context, VkError};
 use ash::vk;
 use glam::Vec4;
@@ -303,12 +304,6 @@ pub(crate) struct EvalKernel<'c> {
 const PER_INVOCATION_LONG: u32 = 4;
 const LONG_CURVE: u64 = 1024;
 
-/// Compute-shader writes to the sample buffer, one side of a barrier.
-pub(crate) const SHADER_WRITE: Scope = (
-    vk::PipelineStageFlags2::COMPUTE_SHADER,
-    vk::AccessFlags2::SHADER_STORAGE_WRITE,
-);
-
 /// The buffers `eval.comp` reads, for one packed batch.
 pub(crate) struct KernelInputs<'c> {
     points: Buffer<'c>,
@@ -321,27 +316,27 @@ pub(crate) struct KernelInputs<'c> {
 }
 
 impl<'c> KernelInputs<'c> {
-    /// The inputs for `packed`, tiled for `kernel`.
+    /// The inputs for `batch`, tiled for `kernel`.
     pub(crate) fn new(
         ctx: &'c Context,
         kernel: &EvalKernel<'_>,
-        packed: &Packed,
+        batch: &GpuBatch,
     ) -> Result<Self, VkError> {
         let usage = vk::BufferUsageFlags::UNIFORM_TEXEL_BUFFER;
-        let long = packed.total_samples >= LONG_CURVE * packed.descs.len() as u64;
+        let long = batch.total_samples >= LONG_CURVE * batch.descs.len() as u64;
         let per_invocation = if long { PER_INVOCATION_LONG } else { 1 };
-        let schedule = packed.schedule(kernel.local_size * per_invocation);
+        let schedule = batch.schedule(kernel.local_size * per_invocation);
         let no_curve = [CurveDesc::default()];
-        let descs: &[CurveDesc] = if packed.descs.is_empty() {
+        let descs: &[CurveDesc] = if batch.descs.is_empty() {
             &no_curve
         } else {
-            &packed.descs
+            &batch.descs
         };
         // A texel view may not be empty: a batch without points still binds one.
-        let points: &[Vec4] = if packed.points.is_empty() {
+        let points: &[Vec4] = if batch.points.is_empty() {
             &[Vec4::ZERO]
         } else {
-            &packed.points
+            &batch.points
         };
         Ok(KernelInputs {
             points: Buffer::with_data(ctx, "eval points", usage, points)?,
@@ -350,7 +345,7 @@ impl<'c> KernelInputs<'c> {
             tiles: schedule.entries.len(),
             groups: schedule.groups,
             per_invocation,
-            explicit_params: packed.explicit_params,
+            explicit_params: batch.explicit_params,
         })
     }
 }
@@ -358,11 +353,11 @@ impl<'c> KernelInputs<'c> {
 /// Texel views of [`KernelInputs`]: points (RGBA32F), curves (RGBA32UI), schedule (RG32UI).
 pub(crate) fn texel_views<'a>(
     inputs: &'a KernelInputs<'_>,
-    packed: &Packed,
+    batch: &GpuBatch,
 ) -> Result<[crate::vk::buffer::TexelView<'a>; 3], VkError> {
-    let points = (packed.points.len().max(1) * 16) as u64;
+    let points = (batch.points.len().max(1) * 16) as u64;
     // Empty views are invalid: a batch without curves (a scene built in code) binds one.
-    let curves = (packed.descs.len().max(1) * std::mem::size_of::<CurveDesc>()) as u64;
+    let curves = (batch.descs.len().max(1) * std::mem::size_of::<CurveDesc>()) as u64;
     let schedule = (inputs.tiles.max(1) * std::mem::size_of::<ScheduleEntry>()) as u64;
     Ok([
         inputs
@@ -391,8 +386,8 @@ impl<'c> EvalKernel<'c> {
         }
     }
 
-    fn interface() -> Interface<'static> {
-        Interface {
+    fn layout_desc() -> PipelineLayoutDesc<'static> {
+        PipelineLayoutDesc {
             bindings: &[
                 BindingKind::UniformTexelBuffer,
                 BindingKind::UniformTexelBuffer,
@@ -429,7 +424,7 @@ impl<'c> EvalKernel<'c> {
                 (eval_spec::PER_INVOCATION, per),
                 (eval_spec::EXPLICIT_T, u32::from(explicit)),
             ],
-            &Self::interface(),
+            &Self::layout_desc(),
         )?;
         // Another thread may have made it meanwhile; either is fine.
         let _ = cell.set(p);
@@ -666,17 +661,17 @@ impl<'c> GpuEvaluator<'c> {
         offset: u64,
         bytes: u64,
     ) -> Result<(), EvalError> {
-        let mut packed = Packed::default();
+        let mut batch = GpuBatch::default();
         for item in curves {
-            packed.push_curve(item.curve, item.n);
+            batch.push_curve(item.curve, item.n);
             if let Some(ts) = item.params {
-                packed.push_params(ts);
-                packed.explicit_params = true;
+                batch.push_params(ts);
+                batch.explicit_params = true;
             }
         }
         let ctx = self.ctx;
-        let inputs = KernelInputs::new(ctx, &self.kernel, &packed)?;
-        let views = texel_views(&inputs, &packed)?;
+        let inputs = KernelInputs::new(ctx, &self.kernel, &batch)?;
+        let views = texel_views(&inputs, &batch)?;
         let device_side = match self.readback {
             Readback::Direct => None,
             Readback::Copy => Some(Buffer::new(
@@ -705,20 +700,11 @@ impl<'c> GpuEvaluator<'c> {
                 .record(rec, &set, &inputs, output, EvalPush::default());
             match &device_side {
                 Some(b) => {
-                    rec.barrier(
-                        SHADER_WRITE,
-                        (
-                            vk::PipelineStageFlags2::COPY,
-                            vk::AccessFlags2::TRANSFER_READ,
-                        ),
-                    );
+                    rec.barrier(SHADER_WRITE, COPY_READ);
                     rec.copy_buffer(b, host, offset, bytes);
                     rec.transfer_to_host();
                 }
-                None => rec.barrier(
-                    SHADER_WRITE,
-                    (vk::PipelineStageFlags2::HOST, vk::AccessFlags2::HOST_READ),
-                ),
+                None => rec.barrier(SHADER_WRITE, HOST_READ),
             }
         })?;
         Ok(())
@@ -736,10 +722,10 @@ mod tests {
         let p = |n: usize| (0..n).map(|i| Vec4::splat(i as f32)).collect::<Vec<_>>();
         let cubic = Curve::new(CurveKind::Cubic, p(4), vec![]).unwrap();
         let herm = Curve::new(CurveKind::Hermite, p(3), p(3)).unwrap();
-        let packed = pack([(&cubic, 5), (&herm, 7), (&cubic, 1)]);
-        assert_eq!(packed.points.len(), 4 + 6 + 4);
-        assert_eq!(packed.total_samples, 13);
-        let d = &packed.descs;
+        let batch = pack([(&cubic, 5), (&herm, 7), (&cubic, 1)]);
+        assert_eq!(batch.points.len(), 4 + 6 + 4);
+        assert_eq!(batch.total_samples, 13);
+        let d = &batch.descs;
         assert_eq!(
             (d[0].first_point, d[0].first_sample, d[0].segments),
             (0, 0, 1)
@@ -779,8 +765,8 @@ mod tests {
         let p = |n: usize| (0..n).map(|i| Vec4::splat(i as f32)).collect::<Vec<_>>();
         let cubic = Curve::new(CurveKind::Cubic, p(4), vec![]).unwrap();
         let line = Curve::new(CurveKind::Line, p(2), vec![]).unwrap();
-        let packed = pack([(&cubic, 5), (&line, 7), (&cubic, 3), (&line, 1)]);
-        let s = packed.schedule(4);
+        let batch = pack([(&cubic, 5), (&line, 7), (&cubic, 3), (&line, 1)]);
+        let s = batch.schedule(4);
         let e = |first_sample, curve| ScheduleEntry {
             first_sample,
             curve,

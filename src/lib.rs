@@ -16,6 +16,7 @@
 // `unsafe` is allowed in `vk` alone: the rest of the crate records and submits GPU work
 // through its safe API.
 #![deny(unsafe_code)]
+#![warn(missing_docs)]
 
 pub mod animate;
 pub mod check;

@@ -12,16 +12,16 @@ pub(crate) const KINDS: usize = KIND_POLYLINE as usize + 1;
 /// The shader-side layout of a batch: every curve's points (and velocities) in one array and
 /// one [`CurveDesc`] per curve with running sample offsets.
 #[derive(Clone, Debug, Default)]
-pub struct Packed {
+pub struct GpuBatch {
     pub points: Vec<Vec4>,
     pub descs: Vec<CurveDesc>,
     pub total_samples: u64,
-    /// Every curve's sample parameters are explicit ([`Packed::push_params`]), for
+    /// Every curve's sample parameters are explicit ([`GpuBatch::push_params`]), for
     /// `eval.comp`'s `EXPLICIT_T` pipelines.
     pub explicit_params: bool,
 }
 
-impl Packed {
+impl GpuBatch {
     /// Appends `curve`'s points (then its velocities) and its desc, and returns the desc so a
     /// caller can fill in the rendering fields.
     pub fn push_curve(&mut self, curve: &Curve, samples: u32) -> &mut CurveDesc {
@@ -78,7 +78,7 @@ impl Packed {
     }
 }
 
-impl Packed {
+impl GpuBatch {
     /// The work of `eval.comp` in tiles of `tile` consecutive samples of one curve (one
     /// workgroup each, so no invocation searches for its curve), grouped by kind: one
     /// dispatch per kind, so each pipeline runs one kind's code. Within a kind, curves keep
@@ -107,7 +107,7 @@ impl Packed {
     }
 }
 
-/// [`Packed::schedule`]: the `schedule` texel buffer's tiles and one group per kind.
+/// [`GpuBatch::schedule`]: the `schedule` texel buffer's tiles and one group per kind.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Schedule {
     pub entries: Vec<ScheduleEntry>,
@@ -123,8 +123,8 @@ pub struct KindGroup {
 }
 
 /// Packs `(curve, sample count)` pairs. Rendering fields of the descs are left zero.
-pub fn pack<'a>(curves: impl IntoIterator<Item = (&'a Curve, u32)>) -> Packed {
-    let mut out = Packed::default();
+pub fn pack<'a>(curves: impl IntoIterator<Item = (&'a Curve, u32)>) -> GpuBatch {
+    let mut out = GpuBatch::default();
     for (curve, samples) in curves {
         out.push_curve(curve, samples);
     }

@@ -187,7 +187,9 @@ pub fn parse_color(s: &str) -> Option<Color> {
     Some(c)
 }
 
-struct Ctx<'a> {
+/// The text being parsed and where it is: the file name and the whole text, so an error can
+/// say `file:line:col` (see [`Source::err`]).
+struct Source<'a> {
     file: &'a str,
     text: &'a str,
     /// Where the text the spans index starts in `text` (a table parsed on its own).
@@ -229,7 +231,7 @@ fn table_header(line: &str) -> Option<String> {
     name_like.then(|| l.replace(' ', ""))
 }
 
-impl Ctx<'_> {
+impl Source<'_> {
     fn err(&self, span: Option<Range<usize>>, curve: Option<usize>, message: String) -> SceneError {
         let mut curve = curve;
         let (line, column) = match &span {
@@ -332,12 +334,12 @@ pub fn table_headers(text: &str) -> Vec<String> {
 
 /// Places spans of a TOML text (or of one table parsed on its own) in their file, for
 /// errors as `file:line:col: message` like the scene's own.
-pub struct Locator<'a>(Ctx<'a>);
+pub struct Locator<'a>(Source<'a>);
 
 impl<'a> Locator<'a> {
     /// Spans are byte offsets into `text[base..]`.
     pub fn new(file: &'a str, text: &'a str, base: usize) -> Self {
-        Locator(Ctx { file, text, base })
+        Locator(Source { file, text, base })
     }
 
     pub fn error(&self, span: Option<Range<usize>>, message: String) -> SceneError {
@@ -411,7 +413,7 @@ impl Scene {
             .map(|c| c.curve.points().len() + c.curve.velocities().len())
             .sum();
         match point_total_error(points) {
-            Some(message) => Err(Ctx {
+            Some(message) => Err(Source {
                 file,
                 text,
                 base: 0,
@@ -447,17 +449,17 @@ impl Scene {
             }
         }
         let table = |(start, end): (usize, usize)| {
-            let cx = Ctx {
+            let src = Source {
                 file,
                 text,
                 base: start,
             };
-            (cx, &text[start..end])
+            (src, &text[start..end])
         };
         Some((|| {
             let canvas = match canvas {
                 None => Self::canvas(
-                    &Ctx {
+                    &Source {
                         file,
                         text,
                         base: 0,
@@ -465,23 +467,23 @@ impl Scene {
                     None,
                 )?,
                 Some(range) => {
-                    let (cx, body) = table(range);
+                    let (src, body) = table(range);
                     let raw: RawCanvas = toml::from_str(body)
-                        .map_err(|e| cx.err(e.span(), None, e.message().to_string()))?;
-                    Self::canvas(&cx, Some(Spanned::new(0..body.len(), raw)))?
+                        .map_err(|e| src.err(e.span(), None, e.message().to_string()))?;
+                    Self::canvas(&src, Some(Spanned::new(0..body.len(), raw)))?
                 }
             };
             let animation = match animation {
                 None => Animation::default(),
                 Some(range) => {
-                    let (cx, body) = table(range);
+                    let (src, body) = table(range);
                     let raw: RawAnimation = toml::from_str(body)
-                        .map_err(|e| cx.err(e.span(), None, e.message().to_string()))?;
-                    Self::animation(&cx, raw)?
+                        .map_err(|e| src.err(e.span(), None, e.message().to_string()))?;
+                    Self::animation(&src, raw)?
                 }
             };
             if curves.is_empty() {
-                return Err(Ctx {
+                return Err(Source {
                     file,
                     text,
                     base: 0,
@@ -492,10 +494,10 @@ impl Scene {
                 .into_iter()
                 .enumerate()
                 .map(|(i, range)| {
-                    let (cx, body) = table(range);
+                    let (src, body) = table(range);
                     let raw: RawCurve = toml::from_str(body)
-                        .map_err(|e| cx.err(e.span(), Some(i), e.message().to_string()))?;
-                    Self::curve(&cx, i, Spanned::new(0..body.len(), raw), canvas.samples)
+                        .map_err(|e| src.err(e.span(), Some(i), e.message().to_string()))?;
+                    Self::curve(&src, i, Spanned::new(0..body.len(), raw), canvas.samples)
                 })
                 .collect::<Result<_, _>>()
                 .map(|curves| Scene {
@@ -507,26 +509,26 @@ impl Scene {
     }
 
     fn parse_whole(text: &str, file: &str) -> Result<Scene, SceneError> {
-        let cx = Ctx {
+        let src = Source {
             file,
             text,
             base: 0,
         };
         let raw: RawScene =
-            toml::from_str(text).map_err(|e| cx.err(e.span(), None, e.message().to_string()))?;
-        let canvas = Self::canvas(&cx, raw.canvas)?;
+            toml::from_str(text).map_err(|e| src.err(e.span(), None, e.message().to_string()))?;
+        let canvas = Self::canvas(&src, raw.canvas)?;
         let animation = match raw.animation {
             None => Animation::default(),
-            Some(a) => Self::animation(&cx, a)?,
+            Some(a) => Self::animation(&src, a)?,
         };
         if raw.curve.is_empty() {
-            return Err(cx.err(None, None, "the scene has no [[curve]] tables".into()));
+            return Err(src.err(None, None, "the scene has no [[curve]] tables".into()));
         }
         let curves = raw
             .curve
             .into_iter()
             .enumerate()
-            .map(|(i, c)| Self::curve(&cx, i, c, canvas.samples))
+            .map(|(i, c)| Self::curve(&src, i, c, canvas.samples))
             .collect::<Result<_, _>>()?;
         Ok(Scene {
             canvas,
@@ -535,11 +537,11 @@ impl Scene {
         })
     }
 
-    fn animation(cx: &Ctx<'_>, raw: RawAnimation) -> Result<Animation, SceneError> {
+    fn animation(src: &Source<'_>, raw: RawAnimation) -> Result<Animation, SceneError> {
         let count = |v: Option<Spanned<i64>>, name: &str, max: u32| match v {
             None => Ok(None),
             Some(s) if (1..=i64::from(max)).contains(s.get_ref()) => Ok(Some(*s.get_ref() as u32)),
-            Some(s) => Err(cx.err(
+            Some(s) => Err(src.err(
                 Some(s.span()),
                 None,
                 format!("animation {name} must be 1 to {max}, got {}", s.get_ref()),
@@ -554,7 +556,7 @@ impl Scene {
         })
     }
 
-    fn canvas(cx: &Ctx<'_>, raw: Option<Spanned<RawCanvas>>) -> Result<Canvas, SceneError> {
+    fn canvas(src: &Source<'_>, raw: Option<Spanned<RawCanvas>>) -> Result<Canvas, SceneError> {
         let Some(raw) = raw else {
             return Ok(Canvas {
                 width: 800,
@@ -577,7 +579,7 @@ impl Scene {
         let side = |v: Option<Spanned<i64>>, name: &str, default: u32| match v {
             None => Ok(default),
             Some(s) if (1..=i64::from(MAX_CANVAS)).contains(s.get_ref()) => Ok(*s.get_ref() as u32),
-            Some(s) => Err(cx.err(
+            Some(s) => Err(src.err(
                 Some(s.span()),
                 None,
                 format!(
@@ -591,7 +593,7 @@ impl Scene {
         let background = match raw.background {
             None => [1.0; 4],
             Some(s) => parse_color(s.get_ref()).ok_or_else(|| {
-                cx.err(
+                src.err(
                     Some(s.span()),
                     None,
                     format!("background {:?} is not #rrggbb or #rrggbbaa", s.get_ref()),
@@ -627,10 +629,10 @@ impl Scene {
                     view.far,
                 ];
                 if all.iter().any(|x| !x.is_finite()) {
-                    return Err(cx.err(Some(span), None, "view bounds must be finite".into()));
+                    return Err(src.err(Some(span), None, "view bounds must be finite".into()));
                 }
                 if view.left == view.right || view.bottom == view.top || view.near == view.far {
-                    return Err(cx.err(
+                    return Err(src.err(
                         Some(span),
                         None,
                         "view is empty: left/right, bottom/top and near/far must differ".into(),
@@ -646,7 +648,7 @@ impl Scene {
                     .iter()
                     .any(|e| !(1.0 / e).is_finite() || !e.is_finite())
                 {
-                    return Err(cx.err(
+                    return Err(src.err(
                         Some(span),
                         None,
                         format!(
@@ -660,11 +662,11 @@ impl Scene {
         };
         let tolerance = match &raw.tolerance {
             None => DEFAULT_TOLERANCE,
-            Some(t) => tolerance(cx, t, None)?,
+            Some(t) => tolerance(src, t, None)?,
         };
         let samples = match raw.samples {
             None => SampleCount::Auto { tolerance },
-            Some(s) => sample_count(cx, &s, None, tolerance)?,
+            Some(s) => sample_count(src, &s, None, tolerance)?,
         };
         Ok(Canvas {
             width,
@@ -676,7 +678,7 @@ impl Scene {
     }
 
     fn curve(
-        cx: &Ctx<'_>,
+        src: &Source<'_>,
         index: usize,
         raw: Spanned<RawCurve>,
         default_samples: SampleCount,
@@ -685,7 +687,7 @@ impl Scene {
         let here = Some(index);
         let kind = CurveKind::from_name(raw.kind.get_ref()).ok_or_else(|| {
             let names: Vec<&str> = CurveKind::ALL.iter().map(|k| k.name()).collect();
-            cx.err(
+            src.err(
                 Some(raw.kind.span()),
                 here,
                 format!(
@@ -718,34 +720,34 @@ impl Scene {
                     Ok(v)
                 })
                 .collect::<Result<Vec<_>, _>>()
-                .map_err(|m| cx.err(Some(list.span()), here, m))
+                .map_err(|m| src.err(Some(list.span()), here, m))
         };
         let kind_span = Some(raw.kind.span());
         let curve = match (kind, &raw.points, &raw.d) {
             (CurveKind::Path, Some(p), _) => {
-                return Err(cx.err(
+                return Err(src.err(
                     Some(p.span()),
                     here,
                     "a path takes its segments from `d` (SVG path data), not `points`".into(),
                 ))
             }
             (CurveKind::Path, None, None) => {
-                return Err(cx.err(
+                return Err(src.err(
                     kind_span,
                     here,
                     "a path needs `d`, SVG path data such as \"M 0 0 C 1 2, 3 2, 4 0\"".into(),
                 ))
             }
-            (CurveKind::Path, None, Some(d)) => path_curve(cx, here, d)?,
+            (CurveKind::Path, None, Some(d)) => path_curve(src, here, d)?,
             (_, _, Some(d)) => {
-                return Err(cx.err(
+                return Err(src.err(
                     Some(d.span()),
                     here,
                     format!("`d` is for paths only, not for a {kind} curve"),
                 ))
             }
             (_, None, None) => {
-                return Err(cx.err(kind_span, here, format!("a {kind} curve needs `points`")))
+                return Err(src.err(kind_span, here, format!("a {kind} curve needs `points`")))
             }
             (_, Some(raw_points), None) => {
                 // Points default w = 1; velocities are vectors, w = 0.
@@ -763,7 +765,7 @@ impl Scene {
                     _ => raw_points.span(),
                 };
                 Curve::new(kind, points, velocities)
-                    .map_err(|e| cx.err(Some(span), here, e.to_string()))?
+                    .map_err(|e| src.err(Some(span), here, e.to_string()))?
             }
         };
         let curve = match (&raw.alpha, kind) {
@@ -771,7 +773,7 @@ impl Scene {
             (Some(a), CurveKind::CatmullRom) => {
                 let v = *a.get_ref();
                 curve.with_alpha(v as f32).map_err(|_| {
-                    cx.err(
+                    src.err(
                         Some(a.span()),
                         here,
                         format!(
@@ -782,7 +784,7 @@ impl Scene {
                 })?
             }
             (Some(a), _) => {
-                return Err(cx.err(
+                return Err(src.err(
                     Some(a.span()),
                     here,
                     format!("alpha is for catmull-rom splines only, not for a {kind} curve"),
@@ -792,7 +794,7 @@ impl Scene {
         let color = match &raw.color {
             None => [0.0, 0.0, 0.0, 1.0],
             Some(s) => parse_color(s.get_ref()).ok_or_else(|| {
-                cx.err(
+                src.err(
                     Some(s.span()),
                     here,
                     format!("color {:?} is not #rrggbb or #rrggbbaa", s.get_ref()),
@@ -805,7 +807,7 @@ impl Scene {
                 let v = *w.get_ref();
                 // Checked as f32 too: 1e-300 is above 0 but rounds to a stroke of nothing.
                 if !(v > 0.0 && v <= f64::from(MAX_STROKE_WIDTH) && (v as f32) > 0.0) {
-                    return Err(cx.err(
+                    return Err(src.err(
                         Some(w.span()),
                         here,
                         format!(
@@ -820,7 +822,7 @@ impl Scene {
         let own_tolerance = raw
             .tolerance
             .as_ref()
-            .map(|t| tolerance(cx, t, here))
+            .map(|t| tolerance(src, t, here))
             .transpose()?;
         let canvas_tolerance = match default_samples {
             SampleCount::Auto { tolerance } => tolerance,
@@ -832,7 +834,7 @@ impl Scene {
                 (SampleCount::Auto { .. }, Some(t)) => SampleCount::Auto { tolerance: t },
                 (d, _) => d,
             },
-            Some(s) => sample_count(cx, s, here, tol)?,
+            Some(s) => sample_count(src, s, here, tol)?,
         };
         Ok(SceneCurve {
             curve,
@@ -843,7 +845,7 @@ impl Scene {
             param: match &raw.param {
                 None => Param::Uniform,
                 Some(p) => Param::from_name(p.get_ref()).ok_or_else(|| {
-                    cx.err(
+                    src.err(
                         Some(p.span()),
                         here,
                         format!(
@@ -856,7 +858,7 @@ impl Scene {
             dash: match &raw.dash {
                 None => Vec::new(),
                 Some(d) => {
-                    dash_pattern(d.get_ref()).map_err(|m| cx.err(Some(d.span()), here, m))?
+                    dash_pattern(d.get_ref()).map_err(|m| src.err(Some(d.span()), here, m))?
                 }
             },
             dash_offset: match &raw.dash_offset {
@@ -865,7 +867,7 @@ impl Scene {
                     *o.get_ref() as f32
                 }
                 Some(o) => {
-                    return Err(cx.err(
+                    return Err(src.err(
                         Some(o.span()),
                         here,
                         format!("dash_offset must be finite (pixels), got {}", o.get_ref()),
@@ -878,7 +880,7 @@ impl Scene {
 
 /// A `kind = "path"` curve from its `d`; syntax errors point at their character in the file.
 fn path_curve(
-    cx: &Ctx<'_>,
+    src: &Source<'_>,
     curve: Option<usize>,
     d: &Spanned<String>,
 ) -> Result<Curve, SceneError> {
@@ -886,9 +888,9 @@ fn path_curve(
         // The value's text in the file: the error's character is at the same place inside
         // the quotes when the string has no escapes (else point at the string).
         let span = d.span();
-        let raw = cx
+        let raw = src
             .text
-            .get(span.start + cx.base..span.end + cx.base)
+            .get(span.start + src.base..span.end + src.base)
             .unwrap_or("");
         let open = if raw.starts_with("\"\"\"") || raw.starts_with("'''") {
             3 + usize::from(raw[3..].starts_with('\n'))
@@ -901,11 +903,11 @@ fn path_curve(
             None if plain => span.start + open + d.get_ref().len(),
             _ => span.start,
         };
-        cx.err(Some(at..at + 1), curve, format!("path data: {}", e.message))
+        src.err(Some(at..at + 1), curve, format!("path data: {}", e.message))
     })?;
     let v = |q: glam::DVec2| Vec4::new(q.x as f32, q.y as f32, 0.0, 1.0);
     let points = data.segments.iter().flatten().map(|&q| v(q)).collect();
-    Curve::path(points, data.subpaths).map_err(|e| cx.err(Some(d.span()), curve, e.to_string()))
+    Curve::path(points, data.subpaths).map_err(|e| src.err(Some(d.span()), curve, e.to_string()))
 }
 
 /// A dash pattern as SVG's `stroke-dasharray`: lengths in pixels, at least 0 and not all 0;
@@ -941,7 +943,7 @@ fn point_total_error(points: usize) -> Option<String> {
 }
 
 fn sample_count(
-    cx: &Ctx<'_>,
+    src: &Source<'_>,
     s: &Spanned<RawSamples>,
     curve: Option<usize>,
     tolerance: f32,
@@ -951,12 +953,12 @@ fn sample_count(
             Ok(SampleCount::Fixed(*v as u32))
         }
         RawSamples::Word(w) if w == "auto" => Ok(SampleCount::Auto { tolerance }),
-        RawSamples::Count(v) => Err(cx.err(
+        RawSamples::Count(v) => Err(src.err(
             Some(s.span()),
             curve,
             format!("samples must be 1 to {MAX_SAMPLES} or \"auto\", got {v}"),
         )),
-        RawSamples::Word(w) => Err(cx.err(
+        RawSamples::Word(w) => Err(src.err(
             Some(s.span()),
             curve,
             format!("samples must be 1 to {MAX_SAMPLES} or \"auto\", got {w:?}"),
@@ -964,12 +966,12 @@ fn sample_count(
     }
 }
 
-fn tolerance(cx: &Ctx<'_>, t: &Spanned<f64>, curve: Option<usize>) -> Result<f32, SceneError> {
+fn tolerance(src: &Source<'_>, t: &Spanned<f64>, curve: Option<usize>) -> Result<f32, SceneError> {
     let v = *t.get_ref();
     if v.is_finite() && v >= f64::from(MIN_TOLERANCE) && v <= 100.0 {
         Ok(v as f32)
     } else {
-        Err(cx.err(
+        Err(src.err(
             Some(t.span()),
             curve,
             format!("tolerance must be {MIN_TOLERANCE} to 100 pixels, got {v}"),

@@ -21,7 +21,7 @@ void spline_segment(float t, int k, out int i, out float s)
     float f = clamp(t, 0.0, 1.0) * float(k);
     i = min(int(floor(f)), k - 1);
 #ifdef VKCURVES_BOOK_FRACT_BUG
-    // The book's bug, compiled only into the test-only "book_fract_bug" shader variants that
+    // The book's bug, compiled only into the test-only `Variant::BookFractBug` shaders that
     // the negative controls use to prove our comparisons can fail.
     s = fract(clamp(t, 0.0, 1.0));
 #else

@@ -5,7 +5,7 @@
 //! `n * B_{n-1}(P_{j+1} - P_j)`, and second derivative `n (n-1) * B_{n-2}(second differences)`.
 
 use super::line::linear_bezier;
-use super::{times, Vector};
+use super::{int_times, Vector};
 
 /// `P(t) = (1-t)^2 A + 2t(1-t) B + t^2 C`.
 pub fn quadratic_bezier<V: Vector>(a: V, b: V, c: V, t: V::S) -> V {
@@ -16,12 +16,12 @@ pub fn quadratic_bezier<V: Vector>(a: V, b: V, c: V, t: V::S) -> V {
 
 /// `P'(t) = 2 [(1-t)(B - A) + t(C - B)]`.
 pub fn quadratic_bezier_d1<V: Vector>(a: V, b: V, c: V, t: V::S) -> V {
-    times(2, linear_bezier(b - a, c - b, t))
+    int_times(2, linear_bezier(b - a, c - b, t))
 }
 
 /// `P''(t) = 2 (C - 2B + A)`.
 pub fn quadratic_bezier_d2<V: Vector>(a: V, b: V, c: V, _t: V::S) -> V {
-    times(2, (c - b) - (b - a))
+    int_times(2, (c - b) - (b - a))
 }
 
 /// `P(t) = (1-t)^3 A + 3t(1-t)^2 B + 3t^2(1-t) C + t^3 D`, built on [`quadratic_bezier`].
@@ -34,12 +34,12 @@ pub fn cubic_bezier<V: Vector>(a: V, b: V, c: V, d: V, t: V::S) -> V {
 
 /// `P'(t) = 3 Q(t)`, `Q` the quadratic on `(B - A, C - B, D - C)`.
 pub fn cubic_bezier_d1<V: Vector>(a: V, b: V, c: V, d: V, t: V::S) -> V {
-    times(3, quadratic_bezier(b - a, c - b, d - c, t))
+    int_times(3, quadratic_bezier(b - a, c - b, d - c, t))
 }
 
 /// `P''(t) = 6 L(t)`, `L` the line on `(C - 2B + A, D - 2C + B)`.
 pub fn cubic_bezier_d2<V: Vector>(a: V, b: V, c: V, d: V, t: V::S) -> V {
-    times(6, linear_bezier((c - b) - (b - a), (d - c) - (c - b), t))
+    int_times(6, linear_bezier((c - b) - (b - a), (d - c) - (c - b), t))
 }
 
 /// The book's "quintic": five control points, so degree 4 (quartic), erratum 2.
@@ -54,12 +54,12 @@ pub fn quintic_bezier<V: Vector>(a: V, b: V, c: V, d: V, e: V, t: V::S) -> V {
 
 /// `P'(t) = 4 K(t)`, `K` the cubic on the first differences.
 pub fn quintic_bezier_d1<V: Vector>(a: V, b: V, c: V, d: V, e: V, t: V::S) -> V {
-    times(4, cubic_bezier(b - a, c - b, d - c, e - d, t))
+    int_times(4, cubic_bezier(b - a, c - b, d - c, e - d, t))
 }
 
 /// `P''(t) = 12 Q(t)`, `Q` the quadratic on the second differences.
 pub fn quintic_bezier_d2<V: Vector>(a: V, b: V, c: V, d: V, e: V, t: V::S) -> V {
-    times(
+    int_times(
         12,
         quadratic_bezier((c - b) - (b - a), (d - c) - (c - b), (e - d) - (d - c), t),
     )

@@ -11,16 +11,16 @@
 
 use super::bezier::{cubic_bezier, cubic_bezier_d1, cubic_bezier_d2};
 use super::spline::spline_segment;
-use super::{times, Scalar, Vector};
+use super::{int_times, Scalar, Vector};
 
 /// The Bezier points of the segment on `p[0..4]`.
 pub fn bspline_bezier<V: Vector>(p: &[V]) -> [V; 4] {
     let (three, six) = (V::S::from_u32(3), V::S::from_u32(6));
     [
-        (p[0] + times(4, p[1]) + p[2]).div(six),
-        (times(2, p[1]) + p[2]).div(three),
-        (p[1] + times(2, p[2])).div(three),
-        (p[1] + times(4, p[2]) + p[3]).div(six),
+        (p[0] + int_times(4, p[1]) + p[2]).div(six),
+        (int_times(2, p[1]) + p[2]).div(three),
+        (p[1] + int_times(2, p[2])).div(three),
+        (p[1] + int_times(4, p[2]) + p[3]).div(six),
     ]
 }
 
@@ -41,7 +41,7 @@ pub fn bspline_d1<V: Vector>(p: &[V], t: V::S) -> V {
     let k = segments(p);
     let (i, s) = spline_segment(t, k);
     let [b0, b1, b2, b3] = bspline_bezier(&p[i as usize..]);
-    times(k, cubic_bezier_d1(b0, b1, b2, b3, s))
+    int_times(k, cubic_bezier_d1(b0, b1, b2, b3, s))
 }
 
 /// `d2P/dt2 = k^2 d2P/ds2`.

@@ -99,7 +99,7 @@ impl Vector for DVec4 {
 }
 
 /// `n * v` for a small integer factor, written as in the GLSL (`3.0 * v`).
-pub(crate) fn times<V: Vector>(n: u32, v: V) -> V {
+pub(crate) fn int_times<V: Vector>(n: u32, v: V) -> V {
     v * V::S::from_u32(n)
 }
 

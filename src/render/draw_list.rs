@@ -5,7 +5,7 @@ use super::RenderOptions;
 use crate::cpu::arclength::ArcLength;
 use crate::curve::Curve;
 use crate::dash::dash_intervals;
-use crate::packing::Packed;
+use crate::packing::GpuBatch;
 use crate::render::MAX_DRAWN_CURVES;
 use crate::scene::{Color, Scene, SceneCurve};
 use crate::shader_types::{CurveDesc, FLAG_DISCS, KIND_POLYLINE};
@@ -25,14 +25,14 @@ pub(super) const HOLE_COLOR: Color = [1.0, 1.0, 1.0, 1.0];
 /// desc, in drawing order.
 #[derive(Debug, Default)]
 pub struct DrawList {
-    pub packed: Packed,
+    pub batch: GpuBatch,
     pub quads: Vec<u32>,
 }
 
 impl DrawList {
     /// One quad per segment between samples, or per sample for discs.
     fn count_quads(&mut self) {
-        let desc = self.packed.descs.last().unwrap();
+        let desc = self.batch.descs.last().unwrap();
         let n = desc.sample_count;
         let quads = if desc.flags & FLAG_DISCS != 0 {
             n
@@ -43,7 +43,7 @@ impl DrawList {
     }
 
     pub(super) fn curve(&mut self, curve: &Curve, samples: u32, color: Color, half_width: f32) {
-        let desc = self.packed.push_curve(curve, samples);
+        let desc = self.batch.push_curve(curve, samples);
         desc.color = color;
         desc.half_width = half_width;
         self.count_quads();
@@ -53,7 +53,7 @@ impl DrawList {
         if points.is_empty() {
             return;
         }
-        self.packed.push_points(
+        self.batch.push_points(
             points,
             CurveDesc {
                 kind: KIND_POLYLINE,
@@ -68,9 +68,10 @@ impl DrawList {
         self.count_quads();
     }
 
-    /// Later curves nearer: with the depth test LESS, each curve covers a pixel once.
+    /// Later curves nearer, 2^-16 apart: the quad path's depth test lets each curve blend into
+    /// a pixel once ([`crate::render`], "Each curve once per pixel").
     pub(super) fn set_depths(&mut self) {
-        for (i, d) in self.packed.descs.iter_mut().enumerate() {
+        for (i, d) in self.batch.descs.iter_mut().enumerate() {
             d.depth = 1.0 - (i + 1) as f32 * (1.0 / 65536.0);
         }
     }
@@ -150,7 +151,7 @@ impl DrawList {
                 return;
             };
             list.curve(part, n, color, half_width);
-            list.packed.descs.last_mut().expect("just pushed").t_range = r;
+            list.batch.descs.last_mut().expect("just pushed").t_range = r;
         };
         if c.dash.is_empty() {
             piece(self, range, false);
@@ -201,9 +202,9 @@ mod tests {
     fn draw_list_without_and_with_overlay() {
         let s = scene(CUBIC);
         let plain = DrawList::for_scene(&s, &RenderOptions::default());
-        assert_eq!(plain.packed.descs.len(), 1);
+        assert_eq!(plain.batch.descs.len(), 1);
         assert_eq!(plain.quads, vec![9]);
-        assert_eq!(plain.packed.descs[0].half_width, 1.5);
+        assert_eq!(plain.batch.descs[0].half_width, 1.5);
         let o = RenderOptions {
             control_polygon: true,
             scale: 2.0,
@@ -211,10 +212,10 @@ mod tests {
         };
         let l = DrawList::for_scene(&s, &o);
         // polygon, curve, handle rings (outer, hole), end points
-        assert_eq!(l.packed.descs.len(), 5);
-        assert_eq!(l.packed.descs[1].half_width, 3.0);
+        assert_eq!(l.batch.descs.len(), 5);
+        assert_eq!(l.batch.descs[1].half_width, 3.0);
         assert_eq!(l.quads, vec![3, 9, 2, 2, 2]);
-        assert_eq!(l.packed.descs[2].flags, FLAG_DISCS);
-        assert_eq!(l.packed.descs[4].first_point, 4 + 4 + 2 + 2);
+        assert_eq!(l.batch.descs[2].flags, FLAG_DISCS);
+        assert_eq!(l.batch.descs[4].first_point, 4 + 4 + 2 + 2);
     }
 }

@@ -123,17 +123,17 @@ mod tests {
         };
         let l = DrawList::for_frame(&s, &RenderOptions::default(), &frame_at(&s, 0.25, style));
         // ghost, traced, 3 construction levels (lines, discs), marker
-        assert_eq!(l.packed.descs.len(), 2 + 3 * 2 + 1);
-        assert_eq!(l.packed.descs[0].t_range, [0.25, 1.0]);
-        assert_eq!(l.packed.descs[1].t_range, [0.0, 0.25]);
+        assert_eq!(l.batch.descs.len(), 2 + 3 * 2 + 1);
+        assert_eq!(l.batch.descs[0].t_range, [0.25, 1.0]);
+        assert_eq!(l.batch.descs[1].t_range, [0.0, 0.25]);
         // 10 samples for the whole curve: ceil(7.5) and ceil(2.5).
         assert_eq!(l.quads[..2], [7, 2]);
-        assert_eq!(l.packed.descs[1].color, s.curves[0].color);
-        assert_ne!(l.packed.descs[0].color, s.curves[0].color);
-        let marker = l.packed.descs.last().unwrap();
+        assert_eq!(l.batch.descs[1].color, s.curves[0].color);
+        assert_ne!(l.batch.descs[0].color, s.curves[0].color);
+        let marker = l.batch.descs.last().unwrap();
         assert_eq!(marker.flags, FLAG_DISCS);
         assert_eq!(marker.color, MARKER_COLOR);
-        let at = l.packed.points[marker.first_point as usize];
+        let at = l.batch.points[marker.first_point as usize];
         assert_eq!(at, crate::cpu::curve::evaluate(&s.curves[0].curve, 0.25).p);
         // Without ghost and construction: the traced part and the marker.
         let plain = DrawList::for_frame(
@@ -141,14 +141,14 @@ mod tests {
             &RenderOptions::default(),
             &frame_at(&s, 0.25, FrameStyle::default()),
         );
-        assert_eq!(plain.packed.descs.len(), 2);
+        assert_eq!(plain.batch.descs.len(), 2);
         // At t = 0 nothing is traced yet: only the marker.
         let start = DrawList::for_frame(
             &s,
             &RenderOptions::default(),
             &frame_at(&s, 0.0, FrameStyle::default()),
         );
-        assert_eq!(start.packed.descs.len(), 1);
+        assert_eq!(start.batch.descs.len(), 1);
     }
 
     #[test]

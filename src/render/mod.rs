@@ -4,11 +4,32 @@
 //!
 //! * tiles (the default: analytic coverage, samples from the compute pass): the CPU bins
 //!   segments into 8x8-pixel tiles ([`crate::tiles`]) and `glsl/raster.comp` strokes every
-//!   pixel on the compute cores, compositing each curve once with the largest coverage of
-//!   its capsules;
+//!   pixel on the compute cores;
 //! * quads (MSAA, the vertex-stage path, and tile lists too large): `glsl/stroke.vert` expands
-//!   a quad per segment and `glsl/stroke.frag` covers it, with dynamic rendering; a depth
-//!   value per curve makes each curve cover a pixel once.
+//!   a quad per segment and `glsl/stroke.frag` covers it, with dynamic rendering.
+//!
+//! # Each curve once per pixel
+//!
+//! A stroke is the union of one capsule per segment, and neighbouring capsules overlap at
+//! every join (many overlap where segments are shorter than the stroke is wide). Blending each
+//! capsule would darken a translucent stroke where its own capsules overlap, so both
+//! rasterizers blend a curve into a pixel once, with the stroke's coverage there, and curves
+//! over each other in drawing order (scene order). This is the rule's home; the shaders and
+//! [`DrawList::set_depths`] point here.
+//!
+//! * Tiles (`raster.comp`): a tile's list keeps drawing order; a pixel keeps the largest
+//!   coverage of the current curve's capsules and composites the curve once, premultiplied
+//!   "over", when the curve changes. Exact for any segment lengths.
+//! * Quads (`stroke.frag`): each curve has its own depth, later curves nearer and 2^-16 apart
+//!   ([`DrawList::set_depths`]), and the depth test is LESS with writes on, so a curve's first
+//!   fragment at a pixel (or MSAA sample) blends and its other capsules there fail. That first
+//!   fragment's coverage must then be the stroke's, so it measures the distance to its segment
+//!   and both neighbours. Where segments are much shorter than the stroke is wide, a farther
+//!   capsule can still come first with less coverage. An opaque curve recovers: its fragment
+//!   sits up to 255 steps of 2^-24 nearer by coverage, and blending the same opaque color again
+//!   only raises coverage. A translucent one cannot blend twice, so at one sample per pixel
+//!   the quad path draws scenes with translucent strokes with 4x MSAA, whose per-sample
+//!   coverage needs no second blend ([`Renderer::render`]).
 
 mod draw_list;
 mod frame_list;
@@ -208,12 +229,12 @@ impl<'c> Renderer<'c> {
             self.ctx.limits().max_image_dimension2_d,
         )?;
         let list = list();
-        if list.packed.descs.len() > MAX_DRAWN_CURVES {
-            return Err(RenderError::TooManyCurves(list.packed.descs.len()));
+        if list.batch.descs.len() > MAX_DRAWN_CURVES {
+            return Err(RenderError::TooManyCurves(list.batch.descs.len()));
         }
         // Scenes from files are checked when parsed; ones built in code may not be.
         if let Some((curve, d)) = list
-            .packed
+            .batch
             .descs
             .iter()
             .enumerate()
@@ -226,9 +247,9 @@ impl<'c> Renderer<'c> {
         }
         let limit = u64::from(self.ctx.limits().max_storage_buffer_range / 16)
             .min(u64::from(self.ctx.limits().max_texel_buffer_elements));
-        if list.packed.total_samples > limit {
+        if list.batch.total_samples > limit {
             return Err(RenderError::TooManySamples {
-                samples: list.packed.total_samples,
+                samples: list.batch.total_samples,
                 limit,
             });
         }
@@ -239,12 +260,8 @@ impl<'c> Renderer<'c> {
                 return Ok(image);
             }
         }
-        // Quads through the fixed-function rasterizer. With analytic coverage there, an
-        // opaque curve raises a pixel's coverage with a later capsule (glsl/stroke.frag); a
-        // translucent curve cannot blend twice, and would keep the first capsule's partial
-        // coverage, which leaves light spots where segments are much shorter than the stroke
-        // is wide. So such scenes use 4x MSAA, whose exact per-sample coverage needs no
-        // second blend.
+        // Quads through the fixed-function rasterizer; translucent scenes at one sample per
+        // pixel take 4x MSAA (the module docs, "Each curve once per pixel", say why).
         let translucent = scene.curves.iter().any(|c| c.color[3] < 1.0);
         let msaa = if options.msaa == 1 && translucent && supported.contains(&4) {
             4

@@ -1,19 +1,22 @@
 //! The quad rasterizer: `glsl/stroke.vert` expands a quad per segment (samples from the
 //! compute pass, or evaluated in the vertex shader) and `glsl/stroke.frag` covers its capsule,
-//! analytically or per MSAA sample, through dynamic rendering. Each curve writes its own depth,
-//! so the depth test lets it cover a pixel (or sample) once; all curves go in one indexed draw.
+//! analytically or per MSAA sample, through dynamic rendering; all curves go in one indexed
+//! draw. Each curve covers a pixel once by depth: see [`super`], "Each curve once per pixel".
 
 use super::{
     premultiplied, straight_image, variant_index, DrawList, EvalStage, RenderError, RenderOptions,
     Renderer, COLOR_FORMAT,
 };
-use crate::eval::{texel_views, KernelInputs, SHADER_WRITE};
+use crate::eval::{texel_views, KernelInputs};
 use crate::projection::ortho_vk;
 use crate::scene::Scene;
 use crate::shader_types::{eval_spec, stroke_spec, EvalPush, StrokePush};
 use crate::shaders::{self, Variant};
-use crate::vk::command::{submit_and_wait, Target, Transition, NONE};
-use crate::vk::pipeline::{BindingKind, GraphicsDesc, Interface, Pipeline, Resource};
+use crate::vk::command::scopes::{
+    COLOR_ATTACHMENT_WRITE, COPY_READ, DEPTH_ATTACHMENT, NONE, SHADER_WRITE, VERTEX_SAMPLED_READ,
+};
+use crate::vk::command::{submit_and_wait, Target, Transition};
+use crate::vk::pipeline::{BindingKind, GraphicsDesc, Pipeline, PipelineLayoutDesc, Resource};
 use crate::vk::{conv, Buffer, Image, VkError};
 use ash::vk;
 use gpu_allocator::MemoryLocation;
@@ -24,7 +27,30 @@ use std::sync::Arc;
 /// (0 1 2 0 2 3, 4 5 6 4 6 7, ...), reused by every draw with a vertex offset.
 const QUADS_PER_DRAW: u32 = 1 << 16;
 
+/// Premultiplied "over", `src + (1 - src.a) dst` on color and alpha alike: `stroke.frag`
+/// writes premultiplied color times coverage, and the target is cleared to the premultiplied
+/// background, as `raster.comp` composites.
+const PREMULTIPLIED_OVER: vk::PipelineColorBlendAttachmentState =
+    vk::PipelineColorBlendAttachmentState {
+        blend_enable: vk::TRUE,
+        src_color_blend_factor: vk::BlendFactor::ONE,
+        dst_color_blend_factor: vk::BlendFactor::ONE_MINUS_SRC_ALPHA,
+        color_blend_op: vk::BlendOp::ADD,
+        src_alpha_blend_factor: vk::BlendFactor::ONE,
+        dst_alpha_blend_factor: vk::BlendFactor::ONE_MINUS_SRC_ALPHA,
+        alpha_blend_op: vk::BlendOp::ADD,
+        color_write_mask: vk::ColorComponentFlags::RGBA,
+    };
+
+/// With writes on and later curves nearer ([`DrawList::set_depths`]), a strictly-nearer test
+/// lets a curve's first fragment at a pixel blend and fails its other capsules there: the
+/// depth half of the once-per-curve rule ([`super`], "Each curve once per pixel").
+const ONCE_PER_CURVE_DEPTH_TEST: vk::CompareOp = vk::CompareOp::LESS;
+
 impl<'c> Renderer<'c> {
+    /// The quad pipeline for these states, made at first use. The cache's lock is held only
+    /// to look up or insert, never while a pipeline is created or drawn with: callers get an
+    /// `Arc` (two threads may both create one; the first inserted is kept).
     pub(super) fn pipeline(
         &self,
         msaa: u32,
@@ -51,16 +77,6 @@ impl<'c> Renderer<'c> {
         variant: Variant,
         stage: EvalStage,
     ) -> Result<Pipeline<'c>, VkError> {
-        let blend = vk::PipelineColorBlendAttachmentState {
-            blend_enable: vk::TRUE,
-            src_color_blend_factor: vk::BlendFactor::ONE,
-            dst_color_blend_factor: vk::BlendFactor::ONE_MINUS_SRC_ALPHA,
-            color_blend_op: vk::BlendOp::ADD,
-            src_alpha_blend_factor: vk::BlendFactor::ONE,
-            dst_alpha_blend_factor: vk::BlendFactor::ONE_MINUS_SRC_ALPHA,
-            alpha_blend_op: vk::BlendOp::ADD,
-            color_write_mask: vk::ColorComponentFlags::RGBA,
-        };
         Pipeline::graphics(
             self.ctx,
             &GraphicsDesc {
@@ -77,10 +93,10 @@ impl<'c> Renderer<'c> {
                 depth_format: Some(self.depth_format),
                 samples: conv::sample_count_flags(msaa).unwrap(),
                 sample_shading: msaa > 1,
-                depth_test: Some(vk::CompareOp::LESS),
-                blend,
+                depth_test: Some(ONCE_PER_CURVE_DEPTH_TEST),
+                blend: PREMULTIPLIED_OVER,
             },
-            &Interface {
+            &PipelineLayoutDesc {
                 bindings: &[BindingKind::UniformTexelBuffer; 3],
                 stages: vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT,
                 push_constant_size: std::mem::size_of::<StrokePush>() as u32,
@@ -123,14 +139,14 @@ impl<'c> Renderer<'c> {
 
         // Inputs of both stages, and (compute path) the samples eval.comp writes for the
         // vertex stage: (pixel x, pixel y, depth as float bits, curve index).
-        let packed = &list.packed;
+        let batch = &list.batch;
         let kernel = &self.kernels[variant_index(options.variant)];
-        let inputs = KernelInputs::new(ctx, kernel, packed)?;
-        let views = texel_views(&inputs, packed)?;
-        let compute = options.eval_stage == EvalStage::Compute && !packed.descs.is_empty();
+        let inputs = KernelInputs::new(ctx, kernel, batch)?;
+        let views = texel_views(&inputs, batch)?;
+        let compute = options.eval_stage == EvalStage::Compute && !batch.descs.is_empty();
         // The vertex-stage path binds a one-texel buffer here: it reads no samples.
         let sample_bytes = if compute {
-            packed.total_samples * 16
+            batch.total_samples * 16
         } else {
             16
         };
@@ -207,19 +223,15 @@ impl<'c> Renderer<'c> {
             clip_from_world,
             viewport,
             curve: 0,
-            sample_total: packed.total_samples as u32,
+            sample_total: batch.total_samples as u32,
         };
 
-        let attach = (
-            vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT,
-            vk::AccessFlags2::COLOR_ATTACHMENT_WRITE,
-        );
         let to_attachment = |image| Transition {
             image,
             old: vk::ImageLayout::UNDEFINED,
             new: vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
             src: NONE,
-            dst: attach,
+            dst: COLOR_ATTACHMENT_WRITE,
         };
         let mut transitions: Vec<_> = [Some(&resolved), multisampled.as_ref()]
             .into_iter()
@@ -231,12 +243,7 @@ impl<'c> Renderer<'c> {
             old: vk::ImageLayout::UNDEFINED,
             new: vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL,
             src: NONE,
-            dst: (
-                vk::PipelineStageFlags2::EARLY_FRAGMENT_TESTS
-                    | vk::PipelineStageFlags2::LATE_FRAGMENT_TESTS,
-                vk::AccessFlags2::DEPTH_STENCIL_ATTACHMENT_READ
-                    | vk::AccessFlags2::DEPTH_STENCIL_ATTACHMENT_WRITE,
-            ),
+            dst: DEPTH_ATTACHMENT,
         });
         let target = Target {
             color: multisampled.as_ref().unwrap_or(&resolved),
@@ -258,13 +265,7 @@ impl<'c> Renderer<'c> {
                         ..EvalPush::default()
                     },
                 );
-                rec.barrier(
-                    SHADER_WRITE,
-                    (
-                        vk::PipelineStageFlags2::VERTEX_SHADER,
-                        vk::AccessFlags2::SHADER_SAMPLED_READ,
-                    ),
-                );
+                rec.barrier(SHADER_WRITE, VERTEX_SAMPLED_READ);
             }
             rec.transitions(&transitions);
             rec.begin_rendering(&target);
@@ -281,7 +282,7 @@ impl<'c> Renderer<'c> {
             if compute {
                 // Every curve at once: a quad per sample (none after a curve's last).
                 rec.push_constants(pipeline, &push_base);
-                draw_quads(packed.total_samples as u32);
+                draw_quads(batch.total_samples as u32);
             } else {
                 for (i, &quads) in list.quads.iter().enumerate() {
                     rec.push_constants(
@@ -299,11 +300,8 @@ impl<'c> Renderer<'c> {
                 image: &resolved,
                 old: vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
                 new: vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-                src: attach,
-                dst: (
-                    vk::PipelineStageFlags2::COPY,
-                    vk::AccessFlags2::TRANSFER_READ,
-                ),
+                src: COLOR_ATTACHMENT_WRITE,
+                dst: COPY_READ,
             }]);
             rec.copy_image_to_buffer(&resolved, &readback, extent);
             rec.transfer_to_host();

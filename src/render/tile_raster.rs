@@ -1,19 +1,20 @@
 //! The tile rasterizer, the default: samples from `eval.comp` into host-visible memory, binned
 //! into 8x8-pixel tiles on the CPU ([`crate::tiles`]), then `glsl/raster.comp` strokes every
-//! pixel on the compute cores, compositing each curve once with the largest coverage of its
-//! capsules.
+//! pixel on the compute cores, compositing each curve once ([`super`], "Each curve once per
+//! pixel").
 
 use super::{
     premultiplied, straight_image, variant_index, DrawList, RenderError, RenderOptions, Renderer,
 };
-use crate::eval::{texel_views, KernelInputs, SHADER_WRITE};
+use crate::eval::{texel_views, KernelInputs};
 use crate::projection::ortho_vk;
 use crate::scene::Scene;
 use crate::shader_types::{eval_spec, EvalPush, RasterPush};
 use crate::shaders::{self, Variant};
 use crate::tiles::{self, CurveSpan};
+use crate::vk::command::scopes::{HOST_AND_COMPUTE_READ, HOST_READ, SHADER_WRITE};
 use crate::vk::command::submit_and_wait;
-use crate::vk::pipeline::{BindingKind, Interface, Pipeline, Resource};
+use crate::vk::pipeline::{BindingKind, Pipeline, PipelineLayoutDesc, Resource};
 use crate::vk::{Buffer, VkError};
 use ash::vk;
 use glam::Vec4;
@@ -33,7 +34,7 @@ impl<'c> Renderer<'c> {
             self.ctx,
             shaders::spirv("raster.comp", Variant::Fixed),
             &[],
-            &Interface {
+            &PipelineLayoutDesc {
                 bindings: &[
                     BindingKind::UniformTexelBuffer,
                     BindingKind::UniformTexelBuffer,
@@ -65,14 +66,14 @@ impl<'c> Renderer<'c> {
         let limits = ctx.limits();
         let bytes = u64::from(width) * u64::from(height) * 4;
         // A scene without curves leaves the quad path to draw its background.
-        if list.packed.descs.is_empty() || bytes > u64::from(limits.max_storage_buffer_range) {
+        if list.batch.descs.is_empty() || bytes > u64::from(limits.max_storage_buffer_range) {
             return Ok(None);
         }
-        let packed = &list.packed;
+        let batch = &list.batch;
         let kernel = &self.kernels[variant_index(options.variant)];
-        let inputs = KernelInputs::new(ctx, kernel, packed)?;
-        let views = texel_views(&inputs, packed)?;
-        let total = packed.total_samples as usize;
+        let inputs = KernelInputs::new(ctx, kernel, batch)?;
+        let views = texel_views(&inputs, batch)?;
+        let total = batch.total_samples as usize;
         let samples = Buffer::new(
             ctx,
             "stroke samples",
@@ -100,15 +101,9 @@ impl<'c> Renderer<'c> {
                 },
             );
             // The CPU bins the samples, and the next submission's raster.comp reads them.
-            rec.barrier(
-                SHADER_WRITE,
-                (
-                    vk::PipelineStageFlags2::HOST | vk::PipelineStageFlags2::COMPUTE_SHADER,
-                    vk::AccessFlags2::HOST_READ | vk::AccessFlags2::SHADER_SAMPLED_READ,
-                ),
-            );
+            rec.barrier(SHADER_WRITE, HOST_AND_COMPUTE_READ);
         })?;
-        let spans: Vec<CurveSpan> = packed
+        let spans: Vec<CurveSpan> = batch
             .descs
             .iter()
             .map(|d| CurveSpan {
@@ -124,7 +119,7 @@ impl<'c> Renderer<'c> {
             return Ok(None);
         };
         // Scene colors are 8 bits a channel, so RGBA8 loses nothing.
-        let styles: Vec<[u32; 2]> = packed
+        let styles: Vec<[u32; 2]> = batch
             .descs
             .iter()
             .map(|d| {
@@ -185,10 +180,7 @@ impl<'c> Renderer<'c> {
                 },
             );
             rec.dispatch(tiles_x, tiles_y);
-            rec.barrier(
-                SHADER_WRITE,
-                (vk::PipelineStageFlags2::HOST, vk::AccessFlags2::HOST_READ),
-            );
+            rec.barrier(SHADER_WRITE, HOST_READ);
         })?;
         Ok(Some(straight_image(&image, width, height)))
     }

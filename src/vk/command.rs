@@ -74,11 +74,46 @@ impl Drop for PoolGuard<'_> {
     }
 }
 
-/// A pipeline stage and the accesses made there, one side of a barrier.
+/// A pipeline stage and the accesses made there, one side of a barrier ([`scopes`] names
+/// every one the crate uses).
 pub(crate) type Scope = (vk::PipelineStageFlags2, vk::AccessFlags2);
 
-/// Nothing before: the first use of a resource.
-pub(crate) const NONE: Scope = (vk::PipelineStageFlags2::NONE, vk::AccessFlags2::NONE);
+/// The sides of every barrier and layout transition in the crate, named for what they order,
+/// so a call site reads `rec.barrier(SHADER_WRITE, HOST_READ)`.
+pub(crate) mod scopes {
+    use super::Scope;
+    use ash::vk::{AccessFlags2 as A, PipelineStageFlags2 as S};
+
+    /// Nothing before: the first use of a resource (from layout UNDEFINED).
+    pub const NONE: Scope = (S::NONE, A::NONE);
+    /// Storage writes of a compute shader: `eval.comp`'s results, `raster.comp`'s pixels.
+    pub const SHADER_WRITE: Scope = (S::COMPUTE_SHADER, A::SHADER_STORAGE_WRITE);
+    /// The host reading mapped memory after the fence wait.
+    pub const HOST_READ: Scope = (S::HOST, A::HOST_READ);
+    /// The host binning samples after the wait, then the next submission's `raster.comp`
+    /// reading them as a texel buffer.
+    pub const HOST_AND_COMPUTE_READ: Scope = (
+        S::from_raw(S::HOST.as_raw() | S::COMPUTE_SHADER.as_raw()),
+        A::from_raw(A::HOST_READ.as_raw() | A::SHADER_SAMPLED_READ.as_raw()),
+    );
+    /// `stroke.vert` reading `eval.comp`'s samples as a texel buffer.
+    pub const VERTEX_SAMPLED_READ: Scope = (S::VERTEX_SHADER, A::SHADER_SAMPLED_READ);
+    /// The source side of a copy (buffer to buffer, image to buffer).
+    pub const COPY_READ: Scope = (S::COPY, A::TRANSFER_READ);
+    /// The destination side of a copy.
+    pub const COPY_WRITE: Scope = (S::COPY, A::TRANSFER_WRITE);
+    /// Color attachment writes (blending reads the attachment in the same stage and access).
+    pub const COLOR_ATTACHMENT_WRITE: Scope =
+        (S::COLOR_ATTACHMENT_OUTPUT, A::COLOR_ATTACHMENT_WRITE);
+    /// The depth test and depth writes, early or late (`stroke.frag` writes `gl_FragDepth`,
+    /// so the tests run late).
+    pub const DEPTH_ATTACHMENT: Scope = (
+        S::from_raw(S::EARLY_FRAGMENT_TESTS.as_raw() | S::LATE_FRAGMENT_TESTS.as_raw()),
+        A::from_raw(
+            A::DEPTH_STENCIL_ATTACHMENT_READ.as_raw() | A::DEPTH_STENCIL_ATTACHMENT_WRITE.as_raw(),
+        ),
+    );
+}
 
 /// A layout transition of a whole single-level image.
 pub(crate) struct Transition<'a> {
@@ -121,13 +156,7 @@ impl Recorder<'_> {
 
     /// Makes transfer writes visible to the host after the fence wait.
     pub fn transfer_to_host(&self) {
-        self.barrier(
-            (
-                vk::PipelineStageFlags2::COPY,
-                vk::AccessFlags2::TRANSFER_WRITE,
-            ),
-            (vk::PipelineStageFlags2::HOST, vk::AccessFlags2::HOST_READ),
-        );
+        self.barrier(scopes::COPY_WRITE, scopes::HOST_READ);
     }
 
     pub fn transitions(&self, transitions: &[Transition<'_>]) {

@@ -37,7 +37,7 @@ impl BindingKind {
 
 /// What a pipeline binds: `bindings[i]` at binding i of set 0, visible to `stages`, and
 /// `push_constant_size` bytes of push constants.
-pub struct Interface<'a> {
+pub struct PipelineLayoutDesc<'a> {
     pub bindings: &'a [BindingKind],
     pub stages: vk::ShaderStageFlags,
     pub push_constant_size: u32,
@@ -115,16 +115,19 @@ fn shader_module(device: &ash::Device, words: &[u32]) -> Result<vk::ShaderModule
 }
 
 impl<'c> Pipeline<'c> {
-    fn layouts(ctx: &'c Context, iface: &Interface<'_>) -> Result<Pipeline<'c>, VkError> {
+    fn layouts(
+        ctx: &'c Context,
+        layout_desc: &PipelineLayoutDesc<'_>,
+    ) -> Result<Pipeline<'c>, VkError> {
         let device = ctx.device();
         let bindings: Vec<_> = (0..)
-            .zip(iface.bindings)
+            .zip(layout_desc.bindings)
             .map(|(i, kind)| {
                 vk::DescriptorSetLayoutBinding::default()
                     .binding(i)
                     .descriptor_type(kind.descriptor_type())
                     .descriptor_count(1)
-                    .stage_flags(iface.stages)
+                    .stage_flags(layout_desc.stages)
             })
             .collect();
         let info = vk::DescriptorSetLayoutCreateInfo::default().bindings(&bindings);
@@ -137,13 +140,13 @@ impl<'c> Pipeline<'c> {
             layout: vk::PipelineLayout::null(),
             raw: vk::Pipeline::null(),
             bind_point: vk::PipelineBindPoint::COMPUTE,
-            push_stages: iface.stages,
-            bindings: iface.bindings.to_vec(),
+            push_stages: layout_desc.stages,
+            bindings: layout_desc.bindings.to_vec(),
         };
         let ranges = [vk::PushConstantRange::default()
-            .stage_flags(iface.stages)
+            .stage_flags(layout_desc.stages)
             .offset(0)
-            .size(iface.push_constant_size)];
+            .size(layout_desc.push_constant_size)];
         let set_layouts = [set_layout];
         let info = vk::PipelineLayoutCreateInfo::default()
             .set_layouts(&set_layouts)
@@ -158,9 +161,9 @@ impl<'c> Pipeline<'c> {
         ctx: &'c Context,
         spirv: &[u32],
         specialization: Specialization<'_>,
-        iface: &Interface<'_>,
+        layout_desc: &PipelineLayoutDesc<'_>,
     ) -> Result<Self, VkError> {
-        let mut p = Self::layouts(ctx, iface)?;
+        let mut p = Self::layouts(ctx, layout_desc)?;
         let device = ctx.device();
         let module = shader_module(device, spirv)?;
         let spec = SpecData::new(specialization);
@@ -188,9 +191,9 @@ impl<'c> Pipeline<'c> {
     pub fn graphics(
         ctx: &'c Context,
         desc: &GraphicsDesc<'_>,
-        iface: &Interface<'_>,
+        layout_desc: &PipelineLayoutDesc<'_>,
     ) -> Result<Self, VkError> {
-        let mut p = Self::layouts(ctx, iface)?;
+        let mut p = Self::layouts(ctx, layout_desc)?;
         p.bind_point = vk::PipelineBindPoint::GRAPHICS;
         let device = ctx.device();
         let vs = shader_module(device, desc.vertex)?;
@@ -274,7 +277,7 @@ impl<'c> Pipeline<'c> {
     /// A descriptor set binding `resources` to bindings 0.., in a pool of its own.
     ///
     /// # Panics
-    /// If the resources do not match the pipeline's [`Interface`] one for one.
+    /// If the resources do not match the pipeline's [`PipelineLayoutDesc`] one for one.
     pub fn bind(&self, resources: &[Resource<'_>]) -> Result<DescriptorSet<'c>, VkError> {
         assert_eq!(
             resources.len(),
