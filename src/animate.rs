@@ -14,23 +14,50 @@ use std::io::Write;
 use std::path::Path;
 use thiserror::Error;
 
-/// Default frame count and rate.
+/// Default frame count.
 pub const DEFAULT_FRAMES: u32 = 60;
+/// Default frame rate, frames per second.
 pub const DEFAULT_FPS: u32 = 30;
 
+/// Why an animation could not be made.
 #[derive(Debug, Error)]
 pub enum AnimateError {
+    /// Rendering a frame failed.
     #[error("frame {frame}: {source}")]
-    Render { frame: u32, source: RenderError },
+    Render {
+        /// The frame's index.
+        frame: u32,
+        /// Why.
+        source: RenderError,
+    },
+    /// A frame raised validation messages (with `VKCURVES_VALIDATION`).
     #[error("frame {frame}: {count} Vulkan validation message(s), see above")]
-    Validation { frame: u32, count: usize },
+    Validation {
+        /// The frame's index.
+        frame: u32,
+        /// Messages it raised.
+        count: usize,
+    },
+    /// The APNG or GIF encoder failed.
     #[error("encoding {what} failed: {message}")]
-    Encode { what: &'static str, message: String },
+    Encode {
+        /// "APNG" or "GIF".
+        what: &'static str,
+        /// The encoder's message.
+        message: String,
+    },
+    /// The image is larger than a GIF can be.
     #[error(
         "a GIF is at most 65535 pixels a side; this one would be {width}x{height}: \
          write an APNG (.png) or lower --scale"
     )]
-    GifTooLarge { width: u32, height: u32 },
+    GifTooLarge {
+        /// Width in pixels.
+        width: u32,
+        /// Height in pixels.
+        height: u32,
+    },
+    /// More frames per second than a GIF plays reliably ([`MAX_GIF_FPS`]).
     #[error(
         "a GIF plays at most {MAX_GIF_FPS} frames per second (delays are whole 1/100 s, and \
          browsers slow shorter ones down), got {0}: write an APNG (.png) for more"
@@ -41,7 +68,9 @@ pub enum AnimateError {
 /// The file format, from the output's extension.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Container {
+    /// Animated PNG.
     Apng,
+    /// GIF, with one global palette ([`Palette`]).
     Gif,
 }
 
@@ -60,10 +89,15 @@ impl Container {
 /// What to animate and how.
 #[derive(Clone, Debug, PartialEq)]
 pub struct AnimationOptions {
+    /// Frames in the animation.
     pub frames: u32,
+    /// Frames per second.
     pub fps: u32,
+    /// What each frame draws.
     pub style: FrameStyle,
+    /// How each frame is rendered.
     pub render: RenderOptions,
+    /// PNG compression of APNG frames.
     pub compression: PngCompression,
 }
 
@@ -255,6 +289,7 @@ fn write_gif(
 /// anti-aliasing blends of each with the background, evenly spaced in the rest.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Palette {
+    /// The palette, at most 256 colors (255 with a transparent index).
     pub colors: Vec<[u8; 3]>,
     /// The index of transparent pixels, when the background is translucent.
     pub transparent: Option<u8>,
@@ -278,6 +313,8 @@ impl Palette {
         Palette::new(scene.canvas.background, &drawn)
     }
 
+    /// The palette for `background` and the colors `drawn`: those first, then the blends of each
+    /// with the background.
     pub fn new(background: Color, drawn: &[Color]) -> Palette {
         let transparent = background[3] < 1.0;
         let size = if transparent { 255 } else { 256 };

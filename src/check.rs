@@ -33,10 +33,15 @@ pub enum Continuity {
     /// Not even C0 (a path's move-to).
     #[serde(rename = "none")]
     None,
+    /// Continuous position.
     C0,
+    /// Equal unit tangents.
     G1,
+    /// Continuous first derivative.
     C1,
+    /// G1 and equal curvature vectors.
     G2,
+    /// Continuous first and second derivatives.
     C2,
 }
 
@@ -59,6 +64,7 @@ impl std::fmt::Display for Continuity {
 pub struct Weld {
     /// Its global parameter.
     pub t: f64,
+    /// The highest continuity that holds within [`TOLERANCE`].
     pub continuity: Continuity,
     /// `|dq|`, `|dq'|`, `|dq''|` across it (derivatives in the global t).
     pub jump: [f64; 3],
@@ -67,12 +73,17 @@ pub struct Weld {
 /// What `check` reports of one curve.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct CurveReport {
+    /// The curve's index in the scene.
     pub index: usize,
+    /// Its kind's name, as the scene spells it.
     pub kind: String,
+    /// Segments it has.
     pub segments: u32,
+    /// Arc length of the projected curve (world units).
     pub length: f64,
     /// `[x0, y0, x1, y1]` of the projected curve.
     pub bbox: [f64; 4],
+    /// Every interior weld, in order.
     pub welds: Vec<Weld>,
     /// Parameters where the derivative vanishes.
     pub cusps: Vec<f64>,

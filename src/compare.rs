@@ -24,12 +24,14 @@ pub struct Threshold {
 /// Allowed differing pixels: a count or a fraction of all pixels.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Budget {
+    /// A number of pixels.
     Pixels(u64),
     /// Percent of the image's pixels.
     Percent(f64),
 }
 
 impl Budget {
+    /// The allowed count for an image of `total` pixels (a percentage rounds down).
     pub fn pixels(self, total: u64) -> u64 {
         match self {
             Budget::Pixels(n) => n,
@@ -70,11 +72,15 @@ impl Default for Threshold {
     }
 }
 
+/// Why two images cannot be compared.
 #[derive(Debug, Error, PartialEq)]
 pub enum CompareError {
+    /// They differ in size, so no pixel corresponds.
     #[error("images differ in size: expected {expected:?}, actual {actual:?}")]
     Size {
+        /// The expected image's width and height.
         expected: (u32, u32),
+        /// The actual image's.
         actual: (u32, u32),
     },
 }
@@ -82,7 +88,9 @@ pub enum CompareError {
 /// What a comparison found.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Comparison {
+    /// Image width in pixels.
     pub width: u32,
+    /// Image height in pixels.
     pub height: u32,
     /// Pixels with a channel difference above the tolerance.
     pub differing: u64,
@@ -92,10 +100,12 @@ pub struct Comparison {
     pub max_channel_diff: u8,
     /// Mean absolute channel difference over all pixels and channels.
     pub mean_abs_diff: f64,
+    /// The threshold it was judged by.
     pub threshold: Threshold,
 }
 
 impl Comparison {
+    /// Within the threshold: no more differing pixels than allowed.
     pub fn matches(&self) -> bool {
         self.differing <= self.allowed
     }

@@ -69,7 +69,9 @@ pub struct Frame {
 /// How frames are made.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct FrameStyle {
+    /// Draw de Casteljau's construction of each curve's point (levels, lines, the marker).
     pub construction: bool,
+    /// Draw the untraced rest of each curve faintly (`--ghost`).
     pub ghost: bool,
     /// Frame fraction `u` is a fraction of each curve's arc length instead of its t.
     pub constant_speed: bool,

@@ -128,24 +128,52 @@ impl std::fmt::Display for CurveKind {
 /// Why a curve is invalid.
 #[derive(Debug, Error, PartialEq)]
 pub enum CurveError {
+    /// The points do not fit the kind (or its k-segment form).
     #[error("a {kind} curve needs {} points, got {got}", kind.expected_points())]
-    PointCount { kind: CurveKind, got: usize },
+    PointCount {
+        /// The curve's kind.
+        kind: CurveKind,
+        /// Points given.
+        got: usize,
+    },
+    /// More segments than the shaders' `MAX_SEGMENTS`.
     #[error("a {kind} spline may have at most {MAX_SEGMENTS} segments, got {got}")]
-    TooManySegments { kind: CurveKind, got: usize },
+    TooManySegments {
+        /// The curve's kind.
+        kind: CurveKind,
+        /// Segments the points make.
+        got: usize,
+    },
+    /// A Hermite spline's velocities do not match its welds one for one.
     #[error(
         "a hermite spline needs one velocity per weld: {welds} welds, {velocities} velocities"
     )]
-    VelocityCount { welds: usize, velocities: usize },
+    VelocityCount {
+        /// Welds (points) given.
+        welds: usize,
+        /// Velocities given.
+        velocities: usize,
+    },
+    /// Velocities given to a kind that has none.
     #[error("velocities are only used by hermite splines, not by a {kind} curve")]
-    UnexpectedVelocities { kind: CurveKind },
+    UnexpectedVelocities {
+        /// The curve's kind.
+        kind: CurveKind,
+    },
+    /// A coordinate is NaN or infinite.
     #[error("{what} {index} is not finite ({value})")]
     NotFinite {
+        /// Which list: "point" or "velocity".
         what: &'static str,
+        /// Its index in its list.
         index: usize,
+        /// The offending value.
         value: Vec4,
     },
+    /// A Catmull-Rom alpha outside [0, 1].
     #[error("alpha must be 0 to 1 (0 uniform, 0.5 centripetal, 1 chordal), got {0}")]
     Alpha(f32),
+    /// A path's subpath starts are not increasing from 0 within its segments.
     #[error("subpath starts {0:?} must rise from 0 within the path's segments")]
     Subpaths(Vec<u32>),
 }
@@ -249,6 +277,7 @@ impl Curve {
         }
     }
 
+    /// The curve's kind.
     pub fn kind(&self) -> CurveKind {
         self.kind
     }

@@ -21,29 +21,52 @@ use thiserror::Error;
 /// Invocations per workgroup of `eval.comp` (its `local_size_x`), where the device allows.
 const LOCAL_SIZE: u32 = 256;
 
+/// Why a batch cannot be evaluated.
 #[derive(Debug, Error)]
 #[non_exhaustive]
 pub enum EvalError {
+    /// A curve's sample count is 0 or above [`MAX_SAMPLES`].
     #[error("curve {curve}: sample count must be 1 to {MAX_SAMPLES}, got {got}")]
-    SampleCount { curve: usize, got: u32 },
+    SampleCount {
+        /// The curve's index in the batch.
+        curve: usize,
+        /// Its sample count.
+        got: u32,
+    },
+    /// The batch has no curves.
     #[error("nothing to evaluate: the batch has no curves")]
     Empty,
+    /// The results would exceed [`MAX_BATCH_BYTES`].
     #[error(
         "the batch has {samples} samples, {bytes} bytes of results; the limit is \
          {MAX_BATCH_BYTES} bytes: evaluate fewer curves or fewer samples at a time"
     )]
-    BatchTooLarge { samples: u64, bytes: u64 },
+    BatchTooLarge {
+        /// Samples in the batch.
+        samples: u64,
+        /// Bytes of results they make.
+        bytes: u64,
+    },
+    /// The host could not hold the results.
     #[error("could not allocate {bytes} bytes of host memory for the results")]
-    HostMemory { bytes: u64 },
+    HostMemory {
+        /// Bytes asked for.
+        bytes: u64,
+    },
+    /// One curve's results exceed what one buffer binding may hold on this device.
     #[error(
         "curve {curve} needs {bytes} bytes of output, more than this device allows in one \
          buffer ({limit} bytes): evaluate it at fewer samples"
     )]
     TooLarge {
+        /// The curve's index in the batch.
         curve: usize,
+        /// Bytes of its results.
         bytes: u64,
+        /// The most one binding may hold (`maxStorageBufferRange`, below 4 GiB).
         limit: u64,
     },
+    /// A Vulkan failure.
     #[error(transparent)]
     Vulkan(#[from] VkError),
 }
@@ -88,14 +111,17 @@ pub struct Samples<'c> {
 }
 
 impl Samples<'_> {
+    /// Curves in the batch.
     pub fn curve_count(&self) -> usize {
         self.counts.len()
     }
 
+    /// Samples of curve `curve`.
     pub fn sample_count(&self, curve: usize) -> u32 {
         self.counts[curve]
     }
 
+    /// Whether each sample holds the first and second derivatives besides the position.
     pub fn has_derivatives(&self) -> bool {
         self.stride == 3
     }

@@ -7,19 +7,31 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use thiserror::Error;
 
+/// Why an output could not be written.
 #[derive(Debug, Error)]
 pub enum OutputError {
+    /// A file operation failed.
     #[error("{path}: {source}")]
     Io {
+        /// The output's path.
         path: String,
+        /// The error.
         source: std::io::Error,
     },
+    /// The path is a directory.
     #[error("{0}: is a directory; give a file path")]
     IsDirectory(String),
+    /// The path is a symlink, device or other non-regular file, which is never replaced.
     #[error("{0}: exists and is not a regular file; refusing to replace it")]
     NotRegular(String),
+    /// The output's directory does not exist.
     #[error("{path}: the directory {dir} does not exist")]
-    NoDirectory { path: String, dir: String },
+    NoDirectory {
+        /// The output's path.
+        path: String,
+        /// Its directory.
+        dir: String,
+    },
 }
 
 fn io(path: &Path) -> impl FnOnce(std::io::Error) -> OutputError + '_ {
@@ -121,6 +133,7 @@ impl OutputFile {
         })
     }
 
+    /// The final path (not the temporary file's).
     pub fn path(&self) -> &Path {
         &self.path
     }

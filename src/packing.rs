@@ -13,8 +13,12 @@ pub(crate) const KINDS: usize = KIND_POLYLINE as usize + 1;
 /// one [`CurveDesc`] per curve with running sample offsets.
 #[derive(Clone, Debug, Default)]
 pub struct GpuBatch {
+    /// The `points` texel buffer: control points, then velocities or knot intervals, then any
+    /// explicit sample parameters, curve after curve.
     pub points: Vec<Vec4>,
+    /// The `curves` texel buffer, in drawing (or evaluation) order.
     pub descs: Vec<CurveDesc>,
+    /// Samples of all curves: the next curve's `first_sample`.
     pub total_samples: u64,
     /// Every curve's sample parameters are explicit ([`GpuBatch::push_params`]), for
     /// `eval.comp`'s `EXPLICIT_T` pipelines.
@@ -110,15 +114,20 @@ impl GpuBatch {
 /// [`GpuBatch::schedule`]: the `schedule` texel buffer's tiles and one group per kind.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Schedule {
+    /// The tiles, grouped by kind, each group's tiles consecutive.
     pub entries: Vec<ScheduleEntry>,
+    /// One group per kind that has tiles: one dispatch each.
     pub groups: Vec<KindGroup>,
 }
 
 /// The tiles of one kind: `entries[first..first + tiles]`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct KindGroup {
+    /// GPU kind id: the pipeline that evaluates these tiles.
     pub kind: u32,
+    /// Index of the group's first entry.
     pub first: u32,
+    /// Entries in the group: the dispatch's workgroup count.
     pub tiles: u32,
 }
 

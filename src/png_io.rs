@@ -7,17 +7,34 @@ use std::io::{BufWriter, Write};
 use std::path::Path;
 use thiserror::Error;
 
+/// Why a PNG could not be read or written.
 #[derive(Debug, Error)]
 pub enum PngError {
+    /// Reading or writing the file failed.
     #[error("{path}: {source}")]
     Io {
+        /// The file's path.
         path: String,
+        /// The error.
         source: std::io::Error,
     },
+    /// The file is not a PNG the decoder reads.
     #[error("{path}: not a readable PNG: {message}")]
-    Decode { path: String, message: String },
+    Decode {
+        /// The file's path.
+        path: String,
+        /// The decoder's message.
+        message: String,
+    },
+    /// Encoding failed.
     #[error("{path}: encoding PNG failed: {message}")]
-    Encode { path: String, message: String },
+    Encode {
+        /// The output's path.
+        path: String,
+        /// The encoder's message.
+        message: String,
+    },
+    /// Writing the output failed.
     #[error(transparent)]
     Output(#[from] OutputError),
 }

@@ -9,11 +9,17 @@ use glam::{Mat4, Vec4};
 /// The book's `ortho(left, right, bottom, top, near, far)` view volume, world +y up.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct View {
+    /// World x at the image's left edge.
     pub left: f32,
+    /// World x at the right edge.
     pub right: f32,
+    /// World y at the bottom edge.
     pub bottom: f32,
+    /// World y at the top edge.
     pub top: f32,
+    /// Distance to the near plane: eye z = -near maps to the nearest depth (as `glOrtho`).
     pub near: f32,
+    /// Distance to the far plane: eye z = -far maps to the farthest depth.
     pub far: f32,
 }
 

@@ -23,7 +23,9 @@ fn columns(derivatives: bool) -> Vec<&'static str> {
 /// a register while a row is formatted (appending through a `&mut Vec` reloads and stores its
 /// length for every byte, which cost more than the digits).
 pub trait Text {
+    /// Appends a byte.
     fn push(&mut self, b: u8);
+    /// Appends bytes.
     fn extend_from_slice(&mut self, s: &[u8]);
 }
 

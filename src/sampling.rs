@@ -30,7 +30,10 @@ pub enum SampleCount {
     /// Exactly this many samples.
     Fixed(u32),
     /// The fewest samples within `tolerance` output pixels of the curve.
-    Auto { tolerance: f32 },
+    Auto {
+        /// Largest allowed distance from the curve, output pixels.
+        tolerance: f32,
+    },
 }
 
 /// World to output pixels: `viewport * (ndc * 0.5 + 0.5)` after `clip_from_world`, as the

@@ -36,12 +36,15 @@ use toml::Spanned;
 #[derive(Debug, Error)]
 #[error("{file}{}: {}{message}", location(*.line, *.column), curve.map(|c| format!("curve {c}: ")).unwrap_or_default())]
 pub struct SceneError {
+    /// The scene file's name, as given.
     pub file: String,
     /// 1-based line and column, where known.
     pub line: Option<usize>,
+    /// 1-based column, in characters.
     pub column: Option<usize>,
     /// Index of the `[[curve]]` table in file order, where the error is in one.
     pub curve: Option<usize>,
+    /// What is wrong.
     pub message: String,
 }
 
@@ -56,22 +59,31 @@ fn location(line: Option<usize>, column: Option<usize>) -> String {
 /// RGBA color, straight alpha, components 0..1 (as written in the file, sRGB-encoded).
 pub type Color = [f32; 4];
 
+/// The `[canvas]` table: the image and the world rectangle it shows.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Canvas {
+    /// Image width in pixels at scale 1.
     pub width: u32,
+    /// Image height in pixels at scale 1.
     pub height: u32,
+    /// Background color (opaque white by default).
     pub background: Color,
+    /// The world rectangle the image shows (by default the canvas in pixels, y up).
     pub view: View,
     /// Default sample count of a curve (`auto` unless the file says otherwise).
     pub samples: SampleCount,
 }
 
+/// One `[[curve]]` table: a validated curve and how to stroke it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SceneCurve {
+    /// The curve.
     pub curve: Curve,
+    /// Stroke color.
     pub color: Color,
     /// Stroke width in pixels.
     pub width: f32,
+    /// How many samples it is evaluated at (the canvas's default unless given).
     pub samples: SampleCount,
     /// Draw the control polygon of this curve.
     pub show_control: bool,
@@ -83,9 +95,12 @@ pub struct SceneCurve {
     pub dash_offset: f32,
 }
 
+/// A parsed scene file: the canvas, and the curves in drawing order.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Scene {
+    /// The `[canvas]` table.
     pub canvas: Canvas,
+    /// The `[[curve]]` tables, in file (drawing) order.
     pub curves: Vec<SceneCurve>,
     /// The `[animation]` table: `vkcurves animate`'s defaults (the command line wins).
     pub animation: Animation,
@@ -94,10 +109,15 @@ pub struct Scene {
 /// The `[animation]` table; unset keys are None.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Animation {
+    /// Frames in the animation.
     pub frames: Option<u32>,
+    /// Frames per second.
     pub fps: Option<u32>,
+    /// Draw de Casteljau's construction.
     pub construction: Option<bool>,
+    /// Frame fractions are fractions of arc length, not of t.
     pub constant_speed: Option<bool>,
+    /// Draw the untraced rest of each curve faintly.
     pub ghost: Option<bool>,
 }
 
@@ -342,6 +362,7 @@ impl<'a> Locator<'a> {
         Locator(Source { file, text, base })
     }
 
+    /// An error at `span` (None: the whole text), as `file:line:col: message`.
     pub fn error(&self, span: Option<Range<usize>>, message: String) -> SceneError {
         self.0.err(span, None, message)
     }

@@ -16,14 +16,19 @@ pub const FLAG_DISCS: u32 = 1;
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct CurveDesc {
+    /// Index of the curve's first control point in the points buffer.
     pub first_point: u32,
+    /// Segments of a composite curve (1 for a single one).
     pub segments: u32,
     /// Hermite: the first velocity; Catmull-Rom: the first knot-interval vec4.
     pub first_velocity: u32,
+    /// Samples to evaluate.
     pub sample_count: u32,
     /// Index of the curve's first sample in the output (per sample, not per vec4).
     pub first_sample: u32,
+    /// GPU kind id ([`crate::CurveKind::gpu_id`], or [`KIND_POLYLINE`]).
     pub kind: u32,
+    /// `FLAG_*` bits.
     pub flags: u32,
     /// `eval.comp` with `EXPLICIT_T`: index of the vec4 in the points buffer holding the
     /// parameters of samples 0..4 (then 4..8, ...).
@@ -58,8 +63,11 @@ pub mod eval_spec {
     pub const KIND: u32 = 1;
     /// What a sample writes: one of the `OUTPUT_*` values.
     pub const OUTPUT: u32 = 2;
+    /// One vec4 per sample: the position.
     pub const OUTPUT_POSITIONS: u32 = 0;
+    /// Three vec4s per sample: the position and the first and second derivatives.
     pub const OUTPUT_DERIVATIVES: u32 = 1;
+    /// One uvec4 per sample for the renderer: pixel x, y, depth (float bits) and curve index.
     pub const OUTPUT_STROKE: u32 = 2;
     /// Consecutive samples each invocation evaluates.
     pub const PER_INVOCATION: u32 = 3;
@@ -86,6 +94,7 @@ pub struct EvalPush {
     pub viewport: [f32; 2],
     /// Schedule entry (tile) of this dispatch's first workgroup.
     pub tile_base: u32,
+    /// Pads the block to a multiple of 16 bytes.
     pub pad: [u32; 5],
 }
 
@@ -95,10 +104,13 @@ pub struct EvalPush {
 pub struct RasterPush {
     /// Premultiplied background color.
     pub background: [f32; 4],
+    /// Image width in pixels.
     pub width: u32,
+    /// Image height in pixels.
     pub height: u32,
     /// Tiles per row.
     pub tiles_x: u32,
+    /// Pads the block to a multiple of 16 bytes.
     pub pad: u32,
 }
 

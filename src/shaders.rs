@@ -17,7 +17,9 @@ pub enum Variant {
 pub struct ShaderSpirv {
     /// Path under `glsl/`, e.g. `eval.comp`.
     pub name: &'static str,
+    /// The build it is.
     pub variant: Variant,
+    /// The SPIR-V words.
     pub words: &'static [u32],
 }
 

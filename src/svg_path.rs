@@ -12,6 +12,7 @@ use thiserror::Error;
 /// Path data parsed: cubic segments and where each subpath starts.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct PathData {
+    /// Every segment as a cubic Bezier curve (lines and quadratics raised), in drawing order.
     pub segments: Vec<[DVec2; 4]>,
     /// Index of the first segment of each subpath, ascending, starting at 0.
     pub subpaths: Vec<u32>,
@@ -23,6 +24,7 @@ pub struct PathData {
 pub struct PathError {
     /// 0-based character offset in the data.
     pub at: usize,
+    /// What is wrong there.
     pub message: String,
 }
 

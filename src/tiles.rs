@@ -13,9 +13,13 @@ pub const DISC: u32 = 0x8000_0000;
 /// One curve as the binner sees it: where its samples are and how wide it is drawn.
 #[derive(Clone, Copy, Debug)]
 pub struct CurveSpan {
+    /// Index of its first sample in the samples buffer.
     pub first_sample: u32,
+    /// Its samples.
     pub sample_count: u32,
+    /// Half its stroke width, pixels: how far its capsules reach.
     pub half_width: f32,
+    /// `CurveDesc::flags` ([`crate::shader_types::FLAG_DISCS`]: a disc per sample, no segments).
     pub flags: u32,
 }
 
@@ -30,7 +34,9 @@ struct Run {
 /// joining them can write straight into the GPU's buffer ([`Bins::write_entries`]).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Bins {
+    /// Tiles per row.
     pub tiles_x: u32,
+    /// Tile rows.
     pub tiles_y: u32,
     runs: Vec<Run>,
 }
@@ -41,6 +47,7 @@ impl Bins {
         self.runs.iter().map(|r| r.entries.len()).sum()
     }
 
+    /// No entries in any tile.
     pub fn is_empty(&self) -> bool {
         self.len() == 0
     }

@@ -39,6 +39,8 @@ fn segments<V>(ext: &[V]) -> u32 {
     (ext.len() - 3) as u32
 }
 
+/// The spline at global `t`: the segment's Hermite form with its tangents from the knots
+/// (`ext` holds the welds with a neighbour added at each end).
 pub fn catmull_rom_spline<V: Vector>(ext: &[V], knots: &[V], t: V::S) -> V {
     let (i, s) = spline_segment(t, segments(ext));
     let [p1, v1, p2, v2] = catmull_rom_segment(ext, knots, i as usize);

@@ -15,8 +15,11 @@ use glam::{DVec4, Vec4};
 /// Position and first and second derivatives with respect to the global t.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Eval<V> {
+    /// Position.
     pub p: V,
+    /// First derivative.
     pub d1: V,
+    /// Second derivative.
     pub d2: V,
 }
 
@@ -145,6 +148,7 @@ pub struct CurveF64 {
 }
 
 impl CurveF64 {
+    /// The curve's inputs in f64.
     pub fn new(curve: &Curve) -> CurveF64 {
         let d = |s: &[Vec4]| s.iter().map(|p| p.as_dvec4()).collect::<Vec<_>>();
         let (p, v) = match curve.kind() {
@@ -160,10 +164,12 @@ impl CurveF64 {
         }
     }
 
+    /// Position and derivatives at `t`, in f64.
     pub fn evaluate(&self, t: f64) -> Eval<DVec4> {
         evaluate_generic(self.kind, &self.p, &self.v, t)
     }
 
+    /// The curve's kind.
     pub fn kind(&self) -> CurveKind {
         self.kind
     }

@@ -16,11 +16,13 @@ pub fn hermite_segment<V: Vector>(p0: V, v0: V, p1: V, v1: V, s: V::S) -> V {
     cubic_bezier(p0, p0 + v0.div(three), p1 - v1.div(three), p1, s)
 }
 
+/// `dP/ds` of one segment: the Bezier derivative of its handles (`V` at either end).
 pub fn hermite_segment_d1<V: Vector>(p0: V, v0: V, p1: V, v1: V, s: V::S) -> V {
     let three = V::S::from_u32(3);
     cubic_bezier_d1(p0, p0 + v0.div(three), p1 - v1.div(three), p1, s)
 }
 
+/// `d2P/ds2` of one segment.
 pub fn hermite_segment_d2<V: Vector>(p0: V, v0: V, p1: V, v1: V, s: V::S) -> V {
     let three = V::S::from_u32(3);
     cubic_bezier_d2(p0, p0 + v0.div(three), p1 - v1.div(three), p1, s)

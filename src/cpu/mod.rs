@@ -22,9 +22,11 @@ use std::ops::{Add, Mul, Sub};
 pub trait Scalar:
     Copy + PartialOrd + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self>
 {
+    /// `v as Self`, as GLSL `float(v)`.
     fn from_u32(v: u32) -> Self;
     /// `floor` then conversion to an index, like GLSL `int(floor(x))` for x >= 0.
     fn floor_index(self) -> u32;
+    /// Clamped to [0, 1], as GLSL `clamp(x, 0.0, 1.0)`.
     fn clamp01(self) -> Self;
 }
 
@@ -56,11 +58,13 @@ impl Scalar for f64 {
 pub trait Vector:
     Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Self::S, Output = Self>
 {
+    /// The component type.
     type S: Scalar;
     /// GLSL `mix(self, other, t) = self * (1 - t) + other * t`.
     fn mix(self, other: Self, t: Self::S) -> Self;
     /// Component-wise division by a scalar, GLSL `v / s`.
     fn div(self, s: Self::S) -> Self;
+    /// The zero vector, GLSL `vec4(0.0)`.
     fn zero() -> Self;
     /// The first three components (Catmull-Rom knot intervals travel as a vec4).
     fn xyz(self) -> [Self::S; 3];

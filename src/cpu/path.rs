@@ -14,6 +14,7 @@ fn segments<V>(p: &[V]) -> u32 {
     (p.len() / 4) as u32
 }
 
+/// The path at global `t`: the cubic Bezier segment [`spline_segment`] picks, at its own `s`.
 pub fn path_spline<V: Vector>(p: &[V], t: V::S) -> V {
     let (i, s) = spline_segment(t, segments(p));
     let j = 4 * i as usize;

@@ -25,7 +25,9 @@ pub(super) const HOLE_COLOR: Color = [1.0, 1.0, 1.0, 1.0];
 /// desc, in drawing order.
 #[derive(Debug, Default)]
 pub struct DrawList {
+    /// The shaders' inputs: every drawn curve's points and desc, in drawing order.
     pub batch: GpuBatch,
+    /// Per desc, the quads the vertex stage draws (one per segment, or per sample for discs).
     pub quads: Vec<u32>,
 }
 

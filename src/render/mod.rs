@@ -53,26 +53,56 @@ use thiserror::Error;
 
 const COLOR_FORMAT: vk::Format = vk::Format::R8G8B8A8_UNORM;
 
+/// Why a scene cannot be rendered with these options.
 #[derive(Debug, Error)]
 pub enum RenderError {
+    /// The image would exceed the device's or vkcurves' size limits.
     #[error(
         "the image would be {width}x{height} pixels; the limit is {limit} pixels a side \
          (the device's maxImageDimension2D, at most {MAX_CANVAS}) and {MAX_PIXELS} pixels in all"
     )]
-    TooLarge { width: u64, height: u64, limit: u32 },
+    TooLarge {
+        /// Width asked for, pixels.
+        width: u64,
+        /// Height asked for, pixels.
+        height: u64,
+        /// The most pixels a side here.
+        limit: u32,
+    },
+    /// `--scale` outside (0, [`MAX_SCALE`]].
     #[error("--scale must be above 0 and at most {MAX_SCALE}, got {0}")]
     Scale(f32),
+    /// The device does not offer this MSAA sample count.
     #[error("MSAA {requested}x is not supported here; this device offers {supported:?}")]
-    Msaa { requested: u32, supported: Vec<u32> },
+    Msaa {
+        /// Samples per pixel asked for.
+        requested: u32,
+        /// The counts the device offers for color and depth.
+        supported: Vec<u32>,
+    },
+    /// The samples (with overlays) exceed one buffer binding or texel buffer here.
     #[error(
         "the scene needs {samples} samples (with overlays), more than this device's {limit} \
          for one image: use fewer samples or a larger tolerance"
     )]
-    TooManySamples { samples: u64, limit: u64 },
+    TooManySamples {
+        /// Samples the image needs.
+        samples: u64,
+        /// The most this device binds at once.
+        limit: u64,
+    },
+    /// More drawn curves (with overlays) than [`MAX_DRAWN_CURVES`].
     #[error("the scene draws {0} curves (with overlays); the limit is {MAX_DRAWN_CURVES}")]
     TooManyCurves(usize),
+    /// A drawn curve's sample count is 0 or above [`MAX_SAMPLES`] (scenes built in code).
     #[error("drawn curve {curve}: sample count must be 1 to {MAX_SAMPLES}, got {got}")]
-    SampleCount { curve: usize, got: u32 },
+    SampleCount {
+        /// Its index in the draw list.
+        curve: usize,
+        /// Its sample count.
+        got: u32,
+    },
+    /// A Vulkan failure.
     #[error(transparent)]
     Vulkan(#[from] VkError),
 }
@@ -160,6 +190,8 @@ fn variant_index(v: Variant) -> usize {
 }
 
 impl<'c> Renderer<'c> {
+    /// A renderer on `ctx`; pipelines and buffers are made at first use. Fails without
+    /// `sampleRateShading` or a depth attachment format.
     pub fn new(ctx: &'c Context) -> Result<Self, VkError> {
         if !ctx.sample_rate_shading() {
             return Err(VkError::MissingFeature("sampleRateShading"));

@@ -32,10 +32,17 @@ pub const DRIVER_KEY: &str = "vkcurves-driver";
 /// A suite that cannot run: a missing directory, a bad setting (file:line:col), no cases.
 #[derive(Debug, Error)]
 pub enum SuiteError {
+    /// A bad setting in a case's `[test]` table or the defaults file.
     #[error(transparent)]
     Setting(#[from] SceneError),
+    /// The directory, a case or a reference cannot be used.
     #[error("{path}: {message}")]
-    Setup { path: String, message: String },
+    Setup {
+        /// The file or directory.
+        path: String,
+        /// What is wrong with it.
+        message: String,
+    },
 }
 
 fn setup(path: &Path, message: impl Into<String>) -> SuiteError {
@@ -61,16 +68,24 @@ pub const DEFAULT_FLIP_THRESHOLD: f32 = 0.005;
 /// One case's settings: the suite defaults with its `[test]` table applied.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Settings {
+    /// Pixel tolerance and budget ([`Metric::Tolerance`]).
     pub threshold: Threshold,
+    /// Largest mean FLIP error ([`Metric::Flip`]).
     pub flip_threshold: f32,
+    /// MSAA sample count to render with (1: analytic coverage).
     pub msaa: u32,
+    /// Multiplies the canvas size and stroke widths.
     pub scale: f32,
+    /// Draw every curve's control polygon.
     pub control_polygon: bool,
     /// Draw frame `at` of the scene's animation (as `render --at`), with these overlays
     /// (each also on where the scene's `[animation]` table sets it).
     pub at: Option<f32>,
+    /// Draw de Casteljau's construction (with `at`).
     pub construction: bool,
+    /// Draw the untraced rest faintly (with `at`).
     pub ghost: bool,
+    /// Frame fractions are fractions of arc length (with `at`).
     pub constant_speed: bool,
     /// Why the threshold is what it is (shown with failures).
     pub reason: Option<String>,
@@ -94,6 +109,7 @@ impl Default for Settings {
 }
 
 impl Settings {
+    /// The renderer's options for these settings.
     pub fn render_options(&self) -> RenderOptions {
         RenderOptions {
             msaa: self.msaa,
@@ -246,17 +262,22 @@ impl RawSettings {
 pub struct Case {
     /// The path relative to the suite directory, without `.toml`, `/`-separated.
     pub name: String,
+    /// The case file, `NAME.toml`.
     pub case_file: PathBuf,
     /// The case file itself, or the file its `scene` key names.
     pub scene_file: PathBuf,
+    /// The reference image, `NAME.png`.
     pub reference: PathBuf,
+    /// Its settings.
     pub settings: Settings,
 }
 
+/// The cases of one directory tree, in name order.
 #[derive(Clone, Debug)]
 pub struct Suite {
     /// As given (messages quote it in commands).
     pub dir: PathBuf,
+    /// The cases found.
     pub cases: Vec<Case>,
 }
 
@@ -408,6 +429,7 @@ fn read_case(name: String, case_file: PathBuf, defaults: &Settings) -> Result<Ca
 /// How a run behaves.
 #[derive(Clone, Debug)]
 pub struct RunOptions {
+    /// How renders are judged.
     pub metric: Metric,
     /// Write the references of missing and failing cases.
     pub bless: bool,
@@ -420,11 +442,19 @@ pub struct RunOptions {
 /// What the metric measured.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Measure {
+    /// What [`crate::compare`] found.
     Tolerance(Comparison),
-    Flip { mean: f32, threshold: f32 },
+    /// The mean FLIP error and the threshold it was held to.
+    Flip {
+        /// Mean FLIP error over the image.
+        mean: f32,
+        /// The largest allowed.
+        threshold: f32,
+    },
 }
 
 impl Measure {
+    /// Within the metric's threshold.
     pub fn matches(&self) -> bool {
         match self {
             Measure::Tolerance(c) => c.matches(),
@@ -451,8 +481,10 @@ impl fmt::Display for Measure {
     }
 }
 
+/// What became of one case.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Outcome {
+    /// The render matches the reference.
     Pass,
     /// A mismatch, a size change or a missing reference.
     Fail(String),
@@ -460,7 +492,9 @@ pub enum Outcome {
     Error(String),
     /// `--bless` wrote the reference (of this many bytes).
     Blessed {
+        /// Size of the reference written.
         bytes: u64,
+        /// What the reference was before: "was missing", "was unreadable" or "was failing".
         was: String,
     },
 }
@@ -468,23 +502,35 @@ pub enum Outcome {
 /// A PNG written for a failure: where, and its bytes (for the HTML page).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Picture {
+    /// Where it was written.
     pub path: PathBuf,
+    /// Its bytes.
     pub png: Vec<u8>,
 }
 
+/// The pictures written for a failing case.
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct Pictures {
+    /// The reference as decoded.
     pub expected: Option<Picture>,
+    /// The render.
     pub actual: Option<Picture>,
+    /// Where the two differ.
     pub diff: Option<Picture>,
 }
 
+/// One case's result.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CaseResult {
+    /// The case.
     pub case: Case,
+    /// What became of it.
     pub outcome: Outcome,
+    /// What the metric measured, where it ran.
     pub measure: Option<Measure>,
+    /// Failure pictures (none for a pass).
     pub pictures: Pictures,
+    /// Seconds taken to render and check it.
     pub seconds: f64,
 }
 
@@ -519,13 +565,18 @@ impl CaseResult {
 /// Counts of a finished run.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Summary {
+    /// Cases that passed.
     pub passed: usize,
+    /// Cases that failed.
     pub failed: usize,
+    /// Cases that could not be checked.
     pub errors: usize,
+    /// Cases whose references were written.
     pub blessed: usize,
 }
 
 impl Summary {
+    /// Counts `results`' outcomes.
     pub fn of(results: &[CaseResult]) -> Summary {
         let mut s = Summary::default();
         for r in results {
@@ -539,6 +590,7 @@ impl Summary {
         s
     }
 
+    /// No failures and no errors (blessed cases count as done).
     pub fn success(&self) -> bool {
         self.failed == 0 && self.errors == 0
     }

@@ -81,10 +81,12 @@ impl<'c> Buffer<'c> {
         Ok(b)
     }
 
+    /// The `VkBuffer`, to bind or copy.
     pub fn raw(&self) -> vk::Buffer {
         self.raw
     }
 
+    /// Its size in bytes (at least 16).
     pub fn size(&self) -> u64 {
         self.size
     }
@@ -164,6 +166,7 @@ pub struct TexelView<'a> {
 }
 
 impl TexelView<'_> {
+    /// The `VkBufferView`, to bind.
     pub fn raw(&self) -> vk::BufferView {
         self.raw
     }

@@ -47,17 +47,25 @@ impl ContextOptions {
 /// What `vkcurves info` shows of a physical device.
 #[derive(Clone, Debug)]
 pub struct DeviceInfo {
+    /// Its index in the instance's device list, as `--device` takes it.
     pub index: usize,
+    /// `deviceName`.
     pub name: String,
+    /// Discrete, integrated, CPU (lavapipe), ...
     pub device_type: vk::PhysicalDeviceType,
+    /// The device's Vulkan version (`VK_MAKE_API_VERSION`).
     pub api_version: u32,
+    /// The driver's name (`VkPhysicalDeviceDriverProperties`), e.g. "llvmpipe".
     pub driver_name: String,
+    /// The driver's version string, e.g. "Mesa 22.3.6 (LLVM 15.0.6)".
     pub driver_info: String,
+    /// Which driver, to recognise lavapipe whatever its name.
     pub driver_id: vk::DriverId,
     /// Vulkan 1.3 and a queue family with graphics and compute.
     pub usable: bool,
     /// Why the device is not usable (empty when it is).
     pub unusable_because: String,
+    /// The limits the engine checks against (image size, buffer ranges, sample counts).
     pub limits: vk::PhysicalDeviceLimits,
 }
 
@@ -68,6 +76,7 @@ impl DeviceInfo {
         format!("{}, {} {}", self.name, self.driver_name, self.driver_info)
     }
 
+    /// Mesa's lavapipe: the driver references are made on, where GPU and CPU agree bit for bit.
     pub fn is_lavapipe(&self) -> bool {
         self.driver_id == vk::DriverId::MESA_LLVMPIPE
     }
@@ -76,8 +85,11 @@ impl DeviceInfo {
 /// The devices of a Vulkan instance and which one [`Context::new`] would choose.
 #[derive(Debug)]
 pub struct Probe {
+    /// The instance's Vulkan version.
     pub instance_version: u32,
+    /// Every physical device, in instance order.
     pub devices: Vec<DeviceInfo>,
+    /// The index into `devices` that [`Context::new`] would pick, or why none.
     pub chosen: Result<usize, String>,
 }
 
@@ -282,6 +294,9 @@ pub fn probe(options: &ContextOptions) -> Result<Probe, VkError> {
 }
 
 impl Context {
+    /// Loads Vulkan, creates the instance (with validation if asked), picks a device
+    /// ([`choose_device`]) and creates the device, its queue and the allocator. The errors say
+    /// what to install or choose when something is missing.
     pub fn new(options: &ContextOptions) -> Result<Context, VkError> {
         // SAFETY: loading the system Vulkan loader; its symbols are used only through ash.
         let entry = unsafe { ash::Entry::load() }?;
@@ -415,18 +430,22 @@ impl Context {
         })
     }
 
+    /// The logical device.
     pub fn device(&self) -> &ash::Device {
         &self.device
     }
 
+    /// The Vulkan instance.
     pub fn instance(&self) -> &ash::Instance {
         &self.instance
     }
 
+    /// The chosen physical device.
     pub fn physical_device(&self) -> vk::PhysicalDevice {
         self.physical
     }
 
+    /// The family of the one queue that every submission uses (graphics and compute).
     pub fn queue_family(&self) -> u32 {
         self.queue_family
     }
@@ -445,6 +464,7 @@ impl Context {
         &self.info
     }
 
+    /// The chosen device's limits.
     pub fn limits(&self) -> &vk::PhysicalDeviceLimits {
         &self.info.limits
     }

@@ -12,6 +12,7 @@ pub fn api_version_string(v: u32) -> String {
     )
 }
 
+/// The name `vkcurves info` prints for a device type.
 pub fn device_type_name(t: vk::PhysicalDeviceType) -> &'static str {
     match t {
         vk::PhysicalDeviceType::DISCRETE_GPU => "discrete GPU",

@@ -9,6 +9,7 @@ use std::sync::Mutex;
 pub struct Messages(Mutex<Vec<String>>);
 
 impl Messages {
+    /// The messages reported so far, emptying the list.
     pub fn take(&self) -> Vec<String> {
         std::mem::take(&mut self.0.lock().unwrap_or_else(|e| e.into_inner()))
     }

@@ -5,6 +5,8 @@ use ash::vk;
 use gpu_allocator::vulkan::{Allocation, AllocationCreateDesc, AllocationScheme};
 use gpu_allocator::MemoryLocation;
 
+/// A 2D image with one view and its memory, for attachments. Borrows the [`Context`], so it
+/// cannot outlive the device.
 pub struct Image<'c> {
     ctx: &'c Context,
     raw: vk::Image,
@@ -72,10 +74,12 @@ impl<'c> Image<'c> {
         Ok(image)
     }
 
+    /// The `VkImage`.
     pub fn raw(&self) -> vk::Image {
         self.raw
     }
 
+    /// Its view (of the aspect it was made with).
     pub fn view(&self) -> vk::ImageView {
         self.view
     }

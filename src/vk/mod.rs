@@ -24,27 +24,34 @@ use thiserror::Error;
 /// What went wrong in the engine, naming the Vulkan call where one failed.
 #[derive(Debug, Error)]
 pub enum VkError {
+    /// The loader library itself is missing.
     #[error(
         "could not load the Vulkan loader (libvulkan.so.1): {0}. \
          Install it and a driver: apt-get install -y libvulkan1 mesa-vulkan-drivers"
     )]
     Loader(#[from] ash::LoadingError),
+    /// The loader found no usable driver (`vkCreateInstance` failed).
     #[error(
         "no Vulkan driver could be loaded ({0}). Install one, e.g. the software driver \
          lavapipe: apt-get install -y mesa-vulkan-drivers; VK_DRIVER_FILES picks a driver"
     )]
     NoDriver(vk::Result),
+    /// A Vulkan call failed.
     #[error("{call} failed: {result}")]
     Call {
+        /// The call's name, e.g. `vkCreateBuffer`.
         call: &'static str,
+        /// What it returned.
         result: vk::Result,
     },
+    /// No device has what vkcurves needs.
     #[error(
         "no Vulkan 1.3 device with a graphics+compute queue was found. For the software \
          driver lavapipe: apt-get install -y mesa-vulkan-drivers; `vkcurves info` lists the \
          devices, and --device or VKCURVES_DEVICE picks one"
     )]
     NoDevice,
+    /// `--device` / `VKCURVES_DEVICE` matched no usable device.
     #[error(
         "no Vulkan device could be chosen{}: {reason}; devices: {available}. \
          `vkcurves info` lists them; --device or VKCURVES_DEVICE takes an index or a part \
@@ -54,23 +61,40 @@ pub enum VkError {
     DeviceNotFound {
         /// The --device / VKCURVES_DEVICE value, empty when none was given.
         selector: String,
+        /// Why nothing matched.
         reason: String,
+        /// The devices there are, for the message.
         available: String,
     },
+    /// Validation was asked for (`VKCURVES_VALIDATION`) but the layer is not installed.
     #[error(
         "validation was requested but the layer VK_LAYER_KHRONOS_validation is not \
          installed: apt-get install -y vulkan-validationlayers"
     )]
     NoValidationLayer,
+    /// An on/off environment variable holds something else.
     #[error("{var}={value:?}: use 1, true or yes to turn it on, 0, false or no for off")]
-    BadSwitch { var: &'static str, value: String },
+    BadSwitch {
+        /// The variable's name.
+        var: &'static str,
+        /// Its value.
+        value: String,
+    },
+    /// A device feature or format vkcurves needs is missing.
     #[error("the device lacks {0}, which vkcurves needs")]
     MissingFeature(&'static str),
+    /// A texel buffer would exceed `maxTexelBufferElements`.
     #[error(
         "{elements} texels in one texel buffer, more than this device's \
          maxTexelBufferElements ({limit}): use fewer curves, points or samples at a time"
     )]
-    TexelBufferTooLarge { elements: u64, limit: u64 },
+    TexelBufferTooLarge {
+        /// Texels asked for.
+        elements: u64,
+        /// The device's limit.
+        limit: u64,
+    },
+    /// gpu-allocator could not provide memory.
     #[error("device memory: {0}")]
     Allocation(#[from] gpu_allocator::AllocationError),
 }

@@ -38,8 +38,11 @@ impl BindingKind {
 /// What a pipeline binds: `bindings[i]` at binding i of set 0, visible to `stages`, and
 /// `push_constant_size` bytes of push constants.
 pub struct PipelineLayoutDesc<'a> {
+    /// The descriptor type of each binding, in binding order.
     pub bindings: &'a [BindingKind],
+    /// The stages that see the bindings and the push constants.
     pub stages: vk::ShaderStageFlags,
+    /// Size of the push-constant block (one range from offset 0).
     pub push_constant_size: u32,
 }
 
@@ -47,12 +50,16 @@ pub struct PipelineLayoutDesc<'a> {
 pub enum Resource<'a> {
     /// `range` bytes of a buffer from `offset` (a multiple of minStorageBufferOffsetAlignment).
     Storage {
+        /// The buffer.
         buffer: &'a Buffer<'a>,
+        /// Byte offset of the range.
         offset: u64,
+        /// Bytes in the range.
         range: u64,
     },
     /// A whole storage buffer.
     WholeStorage(&'a Buffer<'a>),
+    /// A texel-buffer view (`samplerBuffer` / `usamplerBuffer`).
     Texel(&'a TexelView<'a>),
 }
 
@@ -94,17 +101,23 @@ impl SpecData {
 /// The graphics state [`Pipeline::graphics`] takes: stroke-style pipelines draw triangle
 /// lists without vertex buffers into one color attachment (plus an optional depth one).
 pub struct GraphicsDesc<'a> {
+    /// SPIR-V of the vertex stage.
     pub vertex: &'a [u32],
+    /// SPIR-V of the fragment stage.
     pub fragment: &'a [u32],
     /// Applied to both stages.
     pub specialization: Specialization<'a>,
+    /// The color attachment's format.
     pub color_format: vk::Format,
+    /// The depth attachment's format, if there is one.
     pub depth_format: Option<vk::Format>,
+    /// Samples per pixel of the attachments.
     pub samples: vk::SampleCountFlags,
     /// Run the fragment shader per sample (exact coverage of analytic shapes under MSAA).
     pub sample_shading: bool,
     /// Depth test with this compare op, depth writes on.
     pub depth_test: Option<vk::CompareOp>,
+    /// The color attachment's blend state.
     pub blend: vk::PipelineColorBlendAttachmentState,
 }
 
