@@ -19,7 +19,7 @@ fn columns(derivatives: bool) -> Vec<&'static str> {
     c
 }
 
-/// Where [`write_f32`] appends: a vector, or [`Row`], a fixed buffer whose length stays in
+/// Where [`write_f32`] appends: a vector, or `Row`, a fixed buffer whose length stays in
 /// a register while a row is formatted (appending through a `&mut Vec` reloads and stores its
 /// length for every byte, which cost more than the digits).
 pub trait Text {

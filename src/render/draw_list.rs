@@ -82,7 +82,7 @@ impl DrawList {
     /// the curve, and on top of it solid dots at end points and welds and rings at interior
     /// control points (for Hermite splines, the handles P +- V/3, which show the velocities).
     pub fn for_scene(scene: &Scene, options: &RenderOptions) -> DrawList {
-        let s = options.scale;
+        let scale = options.scale;
         let mut list = DrawList::default();
         for c in &scene.curves {
             let overlay = options.control_polygon || c.show_control;
@@ -91,16 +91,16 @@ impl DrawList {
             for part in c.curve.subpath_curves() {
                 let poly = part.control_polygon();
                 if overlay {
-                    list.overlay_polygon(&poly, s);
+                    list.overlay_polygon(&poly, scale);
                 }
                 let samples = c.samples.resolve(
                     &part,
                     &crate::projection::ortho_vk(&scene.canvas.view),
-                    scene.canvas.viewport(s),
+                    scene.canvas.viewport(scale),
                 );
-                list.stroke(scene, c, &part, samples, [0.0, 1.0], c.color, s);
+                list.stroke(scene, c, &part, samples, [0.0, 1.0], c.color, scale);
                 if overlay {
-                    list.overlay_points(&poly, s);
+                    list.overlay_points(&poly, scale);
                 }
             }
         }
@@ -109,19 +109,19 @@ impl DrawList {
     }
 
     /// A curve's control polygon (drawn under it).
-    pub(super) fn overlay_polygon(&mut self, poly: &[(Vec4, bool)], s: f32) {
+    pub(super) fn overlay_polygon(&mut self, poly: &[(Vec4, bool)], scale: f32) {
         let all: Vec<Vec4> = poly.iter().map(|p| p.0).collect();
-        self.polyline(&all, POLYGON_COLOR, POLYGON_WIDTH * s / 2.0, false);
+        self.polyline(&all, POLYGON_COLOR, POLYGON_WIDTH * scale / 2.0, false);
     }
 
     /// A curve's control points (drawn over it): rings at interior points, dots on the curve.
-    pub(super) fn overlay_points(&mut self, poly: &[(Vec4, bool)], s: f32) {
+    pub(super) fn overlay_points(&mut self, poly: &[(Vec4, bool)], scale: f32) {
         let pick =
             |on: bool| -> Vec<Vec4> { poly.iter().filter(|p| p.1 == on).map(|p| p.0).collect() };
         let interior = pick(false);
-        self.polyline(&interior, HANDLE_COLOR, HANDLE_RADIUS * s, true);
-        self.polyline(&interior, HOLE_COLOR, HANDLE_HOLE * s, true);
-        self.polyline(&pick(true), WELD_COLOR, WELD_RADIUS * s, true);
+        self.polyline(&interior, HANDLE_COLOR, HANDLE_RADIUS * scale, true);
+        self.polyline(&interior, HOLE_COLOR, HANDLE_HOLE * scale, true);
+        self.polyline(&pick(true), WELD_COLOR, WELD_RADIUS * scale, true);
     }
 
     /// Strokes `range` of the parameter of `part` (a subpath of `c`, whose whole has
@@ -138,9 +138,9 @@ impl DrawList {
         samples: u32,
         range: [f32; 2],
         color: Color,
-        s: f32,
+        scale: f32,
     ) {
-        let half_width = c.width * s / 2.0;
+        let half_width = c.width * scale / 2.0;
         let piece = |list: &mut Self, r: [f32; 2], dot: bool| {
             let n = if r == [0.0, 1.0] {
                 samples
@@ -159,7 +159,7 @@ impl DrawList {
             piece(self, range, false);
             return;
         }
-        for [a, b] in dashes(scene, c, part, s) {
+        for [a, b] in dashes(scene, c, part, scale) {
             let (a0, b0) = (a.max(range[0]), b.min(range[1]));
             if a == b && a >= range[0] && a <= range[1] {
                 piece(self, [a, a], true);

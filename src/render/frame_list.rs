@@ -61,26 +61,26 @@ impl DrawList {
     /// faintly with `frame.ghost`), the overlays of [`DrawList::for_scene`], the construction
     /// at t with `frame.construction`, and on top a marker at P(t) for every curve.
     pub fn for_frame(scene: &Scene, options: &RenderOptions, frame: &Frame) -> DrawList {
-        let s = options.scale;
+        let scale = options.scale;
         let mut list = DrawList::default();
         let clip = crate::projection::ortho_vk(&scene.canvas.view);
-        let viewport = scene.canvas.viewport(s);
+        let viewport = scene.canvas.viewport(scale);
         for (c, &t) in scene.curves.iter().zip(&frame.t) {
             let overlay = options.control_polygon || c.show_control;
             let parts = c.curve.subpath_curves();
             for (part, traced) in parts.iter().zip(part_fractions(&c.curve, t)) {
                 let poly = part.control_polygon();
                 if overlay {
-                    list.overlay_polygon(&poly, s);
+                    list.overlay_polygon(&poly, scale);
                 }
                 let n = c.samples.resolve(part, &clip, viewport);
                 if frame.ghost {
                     let faint = ghost_color(c.color, scene.canvas.background);
-                    list.stroke(scene, c, part, n, [traced, 1.0], faint, s);
+                    list.stroke(scene, c, part, n, [traced, 1.0], faint, scale);
                 }
-                list.stroke(scene, c, part, n, [0.0, traced], c.color, s);
+                list.stroke(scene, c, part, n, [0.0, traced], c.color, scale);
                 if overlay {
-                    list.overlay_points(&poly, s);
+                    list.overlay_points(&poly, scale);
                 }
             }
         }
@@ -89,8 +89,8 @@ impl DrawList {
                 let k = construction(&c.curve, t);
                 for (r, level) in k.levels.iter().enumerate().filter(|(_, l)| l.len() > 1) {
                     let color = LEVEL_COLORS[r % LEVEL_COLORS.len()];
-                    list.polyline(level, color, LEVEL_WIDTH * s / 2.0, false);
-                    list.polyline(level, color, LEVEL_RADIUS * s, true);
+                    list.polyline(level, color, LEVEL_WIDTH * scale / 2.0, false);
+                    list.polyline(level, color, LEVEL_RADIUS * scale, true);
                 }
             }
         }
@@ -100,7 +100,7 @@ impl DrawList {
             .zip(&frame.t)
             .map(|(c, &t)| crate::cpu::curve::evaluate(&c.curve, t).p)
             .collect();
-        list.polyline(&markers, MARKER_COLOR, MARKER_RADIUS * s, true);
+        list.polyline(&markers, MARKER_COLOR, MARKER_RADIUS * scale, true);
         list.set_depths();
         list
     }

@@ -14,14 +14,14 @@
 //! every join (many overlap where segments are shorter than the stroke is wide). Blending each
 //! capsule would darken a translucent stroke where its own capsules overlap, so both
 //! rasterizers blend a curve into a pixel once, with the stroke's coverage there, and curves
-//! over each other in drawing order (scene order). This is the rule's home; the shaders and
-//! [`DrawList::set_depths`] point here.
+//! composite over each other in drawing order (scene order). This is the rule's home; the shaders and
+//! `DrawList::set_depths` point here.
 //!
 //! * Tiles (`raster.comp`): a tile's list keeps drawing order; a pixel keeps the largest
 //!   coverage of the current curve's capsules and composites the curve once, premultiplied
 //!   "over", when the curve changes. Exact for any segment lengths.
 //! * Quads (`stroke.frag`): each curve has its own depth, later curves nearer and 2^-16 apart
-//!   ([`DrawList::set_depths`]), and the depth test is LESS with writes on, so a curve's first
+//!   (`DrawList::set_depths`), and the depth test is LESS with writes on, so a curve's first
 //!   fragment at a pixel (or MSAA sample) blends and its other capsules there fail. That first
 //!   fragment's coverage must then be the stroke's, so it measures the distance to its segment
 //!   and both neighbours. Where segments are much shorter than the stroke is wide, a farther

@@ -1,4 +1,4 @@
-//! One-shot command submission ([`submit_and_wait`]) and the [`Recorder`] through which the
+//! One-shot command submission (`submit_and_wait`) and the `Recorder` through which the
 //! rest of the crate records commands without `unsafe`.
 //!
 //! Every GPU job of vkcurves is synchronous: record, submit, wait. Resources used by the
