@@ -289,7 +289,8 @@ fn write_gif(
 /// anti-aliasing blends of each with the background, evenly spaced in the rest.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Palette {
-    /// The palette, at most 256 colors (255 with a transparent index).
+    /// The palette, at most 256 entries (with a translucent background the last is the
+    /// transparent one).
     pub colors: Vec<[u8; 3]>,
     /// The index of transparent pixels, when the background is translucent.
     pub transparent: Option<u8>,
@@ -313,8 +314,8 @@ impl Palette {
         Palette::new(scene.canvas.background, &drawn)
     }
 
-    /// The palette for `background` and the colors `drawn`: those first, then the blends of each
-    /// with the background.
+    /// The palette for `background` and the colors `drawn`: the background, then each drawn
+    /// color once, then blends of each with the background in the entries left.
     pub fn new(background: Color, drawn: &[Color]) -> Palette {
         let transparent = background[3] < 1.0;
         let size = if transparent { 255 } else { 256 };

@@ -102,7 +102,7 @@ pub(crate) mod scopes {
     pub const COPY_READ: Scope = (S::COPY, A::TRANSFER_READ);
     /// The destination side of a copy.
     pub const COPY_WRITE: Scope = (S::COPY, A::TRANSFER_WRITE);
-    /// Color attachment writes (blending reads the attachment in the same stage and access).
+    /// Color attachment writes.
     pub const COLOR_ATTACHMENT_WRITE: Scope =
         (S::COLOR_ATTACHMENT_OUTPUT, A::COLOR_ATTACHMENT_WRITE);
     /// The depth test and depth writes, early or late (`stroke.frag` writes `gl_FragDepth`,
