@@ -2,11 +2,11 @@
 //! of inputs and return its raw results, so tests can compare a stage with its CPU mirror
 //! without capturing a draw. Not used for rendering.
 
-use crate::eval::SHADER_WRITE;
 use crate::shader_types::CapsuleProbePush;
 use crate::shaders::{self, Variant};
+use crate::vk::command::scopes::{HOST_READ, SHADER_WRITE};
 use crate::vk::command::submit_and_wait;
-use crate::vk::pipeline::{BindingKind, Interface, Pipeline, Resource};
+use crate::vk::pipeline::{BindingKind, Pipeline, PipelineLayoutDesc, Resource};
 use crate::vk::{Buffer, Context, VkError};
 use ash::vk;
 use glam::Vec2;
@@ -53,7 +53,7 @@ pub fn capsule_corners(ctx: &Context, inputs: &[CapsuleInput]) -> Result<Vec<Vec
         ctx,
         shaders::spirv("probe/capsule.comp", Variant::Fixed),
         &[],
-        &Interface {
+        &PipelineLayoutDesc {
             bindings: &[BindingKind::StorageBuffer, BindingKind::StorageBuffer],
             stages: vk::ShaderStageFlags::COMPUTE,
             push_constant_size: std::mem::size_of::<CapsuleProbePush>() as u32,
@@ -82,10 +82,7 @@ pub fn capsule_corners(ctx: &Context, inputs: &[CapsuleInput]) -> Result<Vec<Vec
         rec.bind(&pipeline, &set);
         rec.push_constants(&pipeline, &CapsuleProbePush { count });
         rec.dispatch(count.div_ceil(CAPSULE_LOCAL_SIZE), 1);
-        rec.barrier(
-            SHADER_WRITE,
-            (vk::PipelineStageFlags2::HOST, vk::AccessFlags2::HOST_READ),
-        );
+        rec.barrier(SHADER_WRITE, HOST_READ);
     })?;
     let bits: &[[u32; 2]] = &output.mapped_as()[..inputs.len()];
     Ok(bits

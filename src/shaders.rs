@@ -17,9 +17,11 @@ pub enum Variant {
 pub struct ShaderSpirv {
     /// Path under `glsl/`, e.g. `eval.comp`.
     pub name: &'static str,
+    /// The build it is.
     pub variant: Variant,
     /// `eval.comp` is built once per GPU kind id, with that kind's code alone.
     pub kind: Option<u32>,
+    /// The SPIR-V words.
     pub words: &'static [u32],
 }
 

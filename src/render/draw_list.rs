@@ -5,7 +5,7 @@ use super::RenderOptions;
 use crate::cpu::arclength::ArcLength;
 use crate::curve::Curve;
 use crate::dash::dash_intervals;
-use crate::packing::Packed;
+use crate::packing::GpuBatch;
 use crate::render::MAX_DRAWN_CURVES;
 use crate::scene::{Color, Scene, SceneCurve};
 use crate::shader_types::{CurveDesc, FLAG_DISCS, KIND_POLYLINE};
@@ -25,14 +25,16 @@ pub(super) const HOLE_COLOR: Color = [1.0, 1.0, 1.0, 1.0];
 /// desc, in drawing order.
 #[derive(Debug, Default)]
 pub struct DrawList {
-    pub packed: Packed,
+    /// The shaders' inputs: every drawn curve's points and desc, in drawing order.
+    pub batch: GpuBatch,
+    /// Per desc, the quads the vertex stage draws (one per segment, or per sample for discs).
     pub quads: Vec<u32>,
 }
 
 impl DrawList {
     /// One quad per segment between samples, or per sample for discs.
     fn count_quads(&mut self) {
-        let desc = self.packed.descs.last().unwrap();
+        let desc = self.batch.descs.last().unwrap();
         let n = desc.sample_count;
         let quads = if desc.flags & FLAG_DISCS != 0 {
             n
@@ -43,7 +45,7 @@ impl DrawList {
     }
 
     pub(super) fn curve(&mut self, curve: &Curve, samples: u32, color: Color, half_width: f32) {
-        let desc = self.packed.push_curve(curve, samples);
+        let desc = self.batch.push_curve(curve, samples);
         desc.color = color;
         desc.half_width = half_width;
         self.count_quads();
@@ -53,7 +55,7 @@ impl DrawList {
         if points.is_empty() {
             return;
         }
-        self.packed.push_points(
+        self.batch.push_points(
             points,
             CurveDesc {
                 kind: KIND_POLYLINE,
@@ -68,9 +70,10 @@ impl DrawList {
         self.count_quads();
     }
 
-    /// Later curves nearer: with the depth test LESS, each curve covers a pixel once.
+    /// Later curves nearer, 2^-16 apart: the quad path's depth test lets each curve blend into
+    /// a pixel once ([`crate::render`], "Each curve once per pixel").
     pub(super) fn set_depths(&mut self) {
-        for (i, d) in self.packed.descs.iter_mut().enumerate() {
+        for (i, d) in self.batch.descs.iter_mut().enumerate() {
             d.depth = 1.0 - (i + 1) as f32 * (1.0 / 65536.0);
         }
     }
@@ -79,7 +82,7 @@ impl DrawList {
     /// the curve, and on top of it solid dots at end points and welds and rings at interior
     /// control points (for Hermite splines, the handles P +- V/3, which show the velocities).
     pub fn for_scene(scene: &Scene, options: &RenderOptions) -> DrawList {
-        let s = options.scale;
+        let scale = options.scale;
         let mut list = DrawList::default();
         for c in &scene.curves {
             let overlay = options.control_polygon || c.show_control;
@@ -88,16 +91,16 @@ impl DrawList {
             for part in c.curve.subpath_curves() {
                 let poly = part.control_polygon();
                 if overlay {
-                    list.overlay_polygon(&poly, s);
+                    list.overlay_polygon(&poly, scale);
                 }
                 let samples = c.samples.resolve(
                     &part,
                     &crate::projection::ortho_vk(&scene.canvas.view),
-                    scene.canvas.viewport(s),
+                    scene.canvas.viewport(scale),
                 );
-                list.stroke(scene, c, &part, samples, [0.0, 1.0], c.color, s);
+                list.stroke(scene, c, &part, samples, [0.0, 1.0], c.color, scale);
                 if overlay {
-                    list.overlay_points(&poly, s);
+                    list.overlay_points(&poly, scale);
                 }
             }
         }
@@ -106,19 +109,19 @@ impl DrawList {
     }
 
     /// A curve's control polygon (drawn under it).
-    pub(super) fn overlay_polygon(&mut self, poly: &[(Vec4, bool)], s: f32) {
+    pub(super) fn overlay_polygon(&mut self, poly: &[(Vec4, bool)], scale: f32) {
         let all: Vec<Vec4> = poly.iter().map(|p| p.0).collect();
-        self.polyline(&all, POLYGON_COLOR, POLYGON_WIDTH * s / 2.0, false);
+        self.polyline(&all, POLYGON_COLOR, POLYGON_WIDTH * scale / 2.0, false);
     }
 
     /// A curve's control points (drawn over it): rings at interior points, dots on the curve.
-    pub(super) fn overlay_points(&mut self, poly: &[(Vec4, bool)], s: f32) {
+    pub(super) fn overlay_points(&mut self, poly: &[(Vec4, bool)], scale: f32) {
         let pick =
             |on: bool| -> Vec<Vec4> { poly.iter().filter(|p| p.1 == on).map(|p| p.0).collect() };
         let interior = pick(false);
-        self.polyline(&interior, HANDLE_COLOR, HANDLE_RADIUS * s, true);
-        self.polyline(&interior, HOLE_COLOR, HANDLE_HOLE * s, true);
-        self.polyline(&pick(true), WELD_COLOR, WELD_RADIUS * s, true);
+        self.polyline(&interior, HANDLE_COLOR, HANDLE_RADIUS * scale, true);
+        self.polyline(&interior, HOLE_COLOR, HANDLE_HOLE * scale, true);
+        self.polyline(&pick(true), WELD_COLOR, WELD_RADIUS * scale, true);
     }
 
     /// Strokes `range` of the parameter of `part` (a subpath of `c`, whose whole has
@@ -135,9 +138,9 @@ impl DrawList {
         samples: u32,
         range: [f32; 2],
         color: Color,
-        s: f32,
+        scale: f32,
     ) {
-        let half_width = c.width * s / 2.0;
+        let half_width = c.width * scale / 2.0;
         let piece = |list: &mut Self, r: [f32; 2], dot: bool| {
             let n = if r == [0.0, 1.0] {
                 samples
@@ -150,13 +153,13 @@ impl DrawList {
                 return;
             };
             list.curve(part, n, color, half_width);
-            list.packed.descs.last_mut().expect("just pushed").t_range = r;
+            list.batch.descs.last_mut().expect("just pushed").t_range = r;
         };
         if c.dash.is_empty() {
             piece(self, range, false);
             return;
         }
-        for [a, b] in dashes(scene, c, part, s) {
+        for [a, b] in dashes(scene, c, part, scale) {
             let (a0, b0) = (a.max(range[0]), b.min(range[1]));
             if a == b && a >= range[0] && a <= range[1] {
                 piece(self, [a, a], true);
@@ -201,9 +204,9 @@ mod tests {
     fn draw_list_without_and_with_overlay() {
         let s = scene(CUBIC);
         let plain = DrawList::for_scene(&s, &RenderOptions::default());
-        assert_eq!(plain.packed.descs.len(), 1);
+        assert_eq!(plain.batch.descs.len(), 1);
         assert_eq!(plain.quads, vec![9]);
-        assert_eq!(plain.packed.descs[0].half_width, 1.5);
+        assert_eq!(plain.batch.descs[0].half_width, 1.5);
         let o = RenderOptions {
             control_polygon: true,
             scale: 2.0,
@@ -211,10 +214,10 @@ mod tests {
         };
         let l = DrawList::for_scene(&s, &o);
         // polygon, curve, handle rings (outer, hole), end points
-        assert_eq!(l.packed.descs.len(), 5);
-        assert_eq!(l.packed.descs[1].half_width, 3.0);
+        assert_eq!(l.batch.descs.len(), 5);
+        assert_eq!(l.batch.descs[1].half_width, 3.0);
         assert_eq!(l.quads, vec![3, 9, 2, 2, 2]);
-        assert_eq!(l.packed.descs[2].flags, FLAG_DISCS);
-        assert_eq!(l.packed.descs[4].first_point, 4 + 4 + 2 + 2);
+        assert_eq!(l.batch.descs[2].flags, FLAG_DISCS);
+        assert_eq!(l.batch.descs[4].first_point, 4 + 4 + 2 + 2);
     }
 }

@@ -61,26 +61,26 @@ impl DrawList {
     /// faintly with `frame.ghost`), the overlays of [`DrawList::for_scene`], the construction
     /// at t with `frame.construction`, and on top a marker at P(t) for every curve.
     pub fn for_frame(scene: &Scene, options: &RenderOptions, frame: &Frame) -> DrawList {
-        let s = options.scale;
+        let scale = options.scale;
         let mut list = DrawList::default();
         let clip = crate::projection::ortho_vk(&scene.canvas.view);
-        let viewport = scene.canvas.viewport(s);
+        let viewport = scene.canvas.viewport(scale);
         for (c, &t) in scene.curves.iter().zip(&frame.t) {
             let overlay = options.control_polygon || c.show_control;
             let parts = c.curve.subpath_curves();
             for (part, traced) in parts.iter().zip(part_fractions(&c.curve, t)) {
                 let poly = part.control_polygon();
                 if overlay {
-                    list.overlay_polygon(&poly, s);
+                    list.overlay_polygon(&poly, scale);
                 }
                 let n = c.samples.resolve(part, &clip, viewport);
                 if frame.ghost {
                     let faint = ghost_color(c.color, scene.canvas.background);
-                    list.stroke(scene, c, part, n, [traced, 1.0], faint, s);
+                    list.stroke(scene, c, part, n, [traced, 1.0], faint, scale);
                 }
-                list.stroke(scene, c, part, n, [0.0, traced], c.color, s);
+                list.stroke(scene, c, part, n, [0.0, traced], c.color, scale);
                 if overlay {
-                    list.overlay_points(&poly, s);
+                    list.overlay_points(&poly, scale);
                 }
             }
         }
@@ -89,8 +89,8 @@ impl DrawList {
                 let k = construction(&c.curve, t);
                 for (r, level) in k.levels.iter().enumerate().filter(|(_, l)| l.len() > 1) {
                     let color = LEVEL_COLORS[r % LEVEL_COLORS.len()];
-                    list.polyline(level, color, LEVEL_WIDTH * s / 2.0, false);
-                    list.polyline(level, color, LEVEL_RADIUS * s, true);
+                    list.polyline(level, color, LEVEL_WIDTH * scale / 2.0, false);
+                    list.polyline(level, color, LEVEL_RADIUS * scale, true);
                 }
             }
         }
@@ -100,7 +100,7 @@ impl DrawList {
             .zip(&frame.t)
             .map(|(c, &t)| crate::cpu::curve::evaluate(&c.curve, t).p)
             .collect();
-        list.polyline(&markers, MARKER_COLOR, MARKER_RADIUS * s, true);
+        list.polyline(&markers, MARKER_COLOR, MARKER_RADIUS * scale, true);
         list.set_depths();
         list
     }
@@ -123,17 +123,17 @@ mod tests {
         };
         let l = DrawList::for_frame(&s, &RenderOptions::default(), &frame_at(&s, 0.25, style));
         // ghost, traced, 3 construction levels (lines, discs), marker
-        assert_eq!(l.packed.descs.len(), 2 + 3 * 2 + 1);
-        assert_eq!(l.packed.descs[0].t_range, [0.25, 1.0]);
-        assert_eq!(l.packed.descs[1].t_range, [0.0, 0.25]);
+        assert_eq!(l.batch.descs.len(), 2 + 3 * 2 + 1);
+        assert_eq!(l.batch.descs[0].t_range, [0.25, 1.0]);
+        assert_eq!(l.batch.descs[1].t_range, [0.0, 0.25]);
         // 10 samples for the whole curve: ceil(7.5) and ceil(2.5).
         assert_eq!(l.quads[..2], [7, 2]);
-        assert_eq!(l.packed.descs[1].color, s.curves[0].color);
-        assert_ne!(l.packed.descs[0].color, s.curves[0].color);
-        let marker = l.packed.descs.last().unwrap();
+        assert_eq!(l.batch.descs[1].color, s.curves[0].color);
+        assert_ne!(l.batch.descs[0].color, s.curves[0].color);
+        let marker = l.batch.descs.last().unwrap();
         assert_eq!(marker.flags, FLAG_DISCS);
         assert_eq!(marker.color, MARKER_COLOR);
-        let at = l.packed.points[marker.first_point as usize];
+        let at = l.batch.points[marker.first_point as usize];
         assert_eq!(at, crate::cpu::curve::evaluate(&s.curves[0].curve, 0.25).p);
         // Without ghost and construction: the traced part and the marker.
         let plain = DrawList::for_frame(
@@ -141,14 +141,14 @@ mod tests {
             &RenderOptions::default(),
             &frame_at(&s, 0.25, FrameStyle::default()),
         );
-        assert_eq!(plain.packed.descs.len(), 2);
+        assert_eq!(plain.batch.descs.len(), 2);
         // At t = 0 nothing is traced yet: only the marker.
         let start = DrawList::for_frame(
             &s,
             &RenderOptions::default(),
             &frame_at(&s, 0.0, FrameStyle::default()),
         );
-        assert_eq!(start.packed.descs.len(), 1);
+        assert_eq!(start.batch.descs.len(), 1);
     }
 
     #[test]
