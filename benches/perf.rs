@@ -623,6 +623,21 @@ fn suite_section(rounds: usize, dir: &Path) {
             if s.control_polygon {
                 args.push("--control-polygon".as_ref());
             }
+            // Frame cases (`at`): the still of that frame, with its overlays.
+            let at = s.at.map(|t| t.to_string());
+            if let Some(t) = &at {
+                args.push("--at".as_ref());
+                args.push(t.as_ref());
+                for (on, flag) in [
+                    (s.construction, "--construction"),
+                    (s.ghost, "--ghost"),
+                    (s.constant_speed, "--constant-speed"),
+                ] {
+                    if on {
+                        args.push(flag.as_ref());
+                    }
+                }
+            }
             run_measured(bin, &args);
             let (tolerance, budget) = (
                 s.threshold.tolerance.to_string(),

@@ -19,6 +19,8 @@
 #![warn(missing_docs)]
 
 pub mod animate;
+#[doc(hidden)]
+pub mod book;
 pub mod check;
 pub mod compare;
 pub mod construction;

@@ -86,10 +86,9 @@ mod tests {
         let m = ortho_gl(&VIEW);
         assert!(apply(m, 1.0, -2.0, -0.5).abs_diff_eq(Vec3::new(-1.0, -1.0, -1.0), 1e-6));
         assert!(apply(m, 9.0, 4.0, -10.0).abs_diff_eq(Vec3::new(1.0, 1.0, 1.0), 1e-6));
-        // With the published vmath sign, near would not map to -1 when n != -f.
-        let (n, f) = (VIEW.near, VIEW.far);
-        let wrong = -2.0 / (f - n) * -n + (f + n) / (f - n);
-        assert!((wrong + 1.0).abs() > 0.5);
+        // The published vmath (erratum 8) misses: near does not map to -1 when n != -f.
+        let book = crate::book::vmath_ortho(&VIEW);
+        assert!((apply(book, 1.0, -2.0, -0.5).z + 1.0).abs() > 0.5);
     }
 
     /// Vulkan's matrix is OpenGL's followed by the usual clip-space correction

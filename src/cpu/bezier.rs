@@ -156,37 +156,39 @@ mod tests {
         }
     }
 
-    #[test]
-    fn derivatives_equal_finite_differences() {
+    /// The worst difference between `d1`, `d2` and central finite differences of `f` and
+    /// `d1`, over 200 random curves of `n` points.
+    fn worst_derivative_error(n: usize, f: Curve, d1: Curve, d2: Curve) -> f64 {
         let mut rng = Rng::new(3);
         let h = 1e-5;
+        let mut worst: f64 = 0.0;
+        for _ in 0..200 {
+            let p = rng.points(n);
+            let t = rng.range(h, 1.0 - h);
+            let fd1 = (f(&p, t + h) - f(&p, t - h)) / (2.0 * h);
+            let fd2 = (d1(&p, t + h) - d1(&p, t - h)) / (2.0 * h);
+            worst = worst
+                .max((d1(&p, t) - fd1).abs().max_element())
+                .max((d2(&p, t) - fd2).abs().max_element());
+        }
+        worst
+    }
+
+    #[test]
+    fn derivatives_equal_finite_differences() {
         for (n, f, d1, d2) in CURVES {
-            for _ in 0..200 {
-                let p = rng.points(n);
-                let t = rng.range(h, 1.0 - h);
-                let fd1 = (f(&p, t + h) - f(&p, t - h)) / (2.0 * h);
-                let fd2 = (d1(&p, t + h) - d1(&p, t - h)) / (2.0 * h);
-                assert_close(d1(&p, t), fd1, 1e-6, "first derivative");
-                assert_close(d2(&p, t), fd2, 1e-6, "second derivative");
-            }
+            let e = worst_derivative_error(n, f, d1, d2);
+            assert!(e < 1e-6, "{n} points: {e}");
         }
     }
 
-    /// A wrong derivative (the book's velocity mistake, a missing factor 3) is caught by the
-    /// same finite-difference comparison: the check can fail.
+    /// A wrong derivative (a velocity without the hodograph's factor 3, `book.rs`) fails the
+    /// same finite-difference harness: the check can fail.
     #[test]
     fn finite_difference_check_catches_a_wrong_derivative() {
-        let p = [
-            DVec4::new(0.0, 0.0, 0.0, 1.0),
-            DVec4::new(1.0, 3.0, 0.0, 1.0),
-            DVec4::new(4.0, 3.0, 0.0, 1.0),
-            DVec4::new(5.0, 0.0, 0.0, 1.0),
-        ];
-        let (t, h) = (0.4, 1e-5);
-        let fd = (cubic_bezier(p[0], p[1], p[2], p[3], t + h)
-            - cubic_bezier(p[0], p[1], p[2], p[3], t - h))
-            / (2.0 * h);
-        let wrong = quadratic_bezier(p[1] - p[0], p[2] - p[1], p[3] - p[2], t);
-        assert!((wrong - fd).abs().max_element() > 1.0);
+        let (_, f, _, d2) = CURVES[1];
+        let wrong: Curve =
+            |p, t| crate::book::cubic_bezier_d1_without_factor(p[0], p[1], p[2], p[3], t);
+        assert!(worst_derivative_error(4, f, wrong, d2) > 1.0);
     }
 }

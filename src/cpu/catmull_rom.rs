@@ -81,20 +81,28 @@ fn knot_interval(p: DVec4, q: DVec4, alpha: f64) -> f64 {
     }
 }
 
-/// The shader's inputs for the welds `p` (at least 2): the extended points
-/// `2 P_0 - P_1, P_0 .. P_k, 2 P_k - P_(k-1)` (in f32, as the GPU reads them) and per segment
-/// the intervals `(a, b, c)` of its three chords, computed in f64 and rounded once.
-pub fn catmull_rom_inputs(p: &[Vec4], alpha: f32) -> (Vec<Vec4>, Vec<Vec4>) {
+/// The welds `p` with a reflected neighbour at each end: `2 P_0 - P_1, P_0 .. P_k,
+/// 2 P_k - P_(k-1)`, and the knot interval (in f64) of each chord between them.
+fn extended<V: Vector>(p: &[V], to_f64: impl Fn(V) -> DVec4, alpha: f64) -> (Vec<V>, Vec<f64>) {
     let n = p.len();
     debug_assert!(n >= 2);
+    let two = V::S::from_u32(2);
     let mut ext = Vec::with_capacity(n + 2);
-    ext.push(2.0 * p[0] - p[1]);
+    ext.push(p[0] * two - p[1]);
     ext.extend_from_slice(p);
-    ext.push(2.0 * p[n - 1] - p[n - 2]);
-    let d: Vec<f64> = ext
+    ext.push(p[n - 1] * two - p[n - 2]);
+    let d = ext
         .windows(2)
-        .map(|w| knot_interval(w[0].as_dvec4(), w[1].as_dvec4(), f64::from(alpha)))
+        .map(|w| knot_interval(to_f64(w[0]), to_f64(w[1]), alpha))
         .collect();
+    (ext, d)
+}
+
+/// The shader's inputs for the welds `p` (at least 2): the extended points (in f32, as the
+/// GPU reads them) and per segment the intervals `(a, b, c, 0)` of its three chords, computed
+/// in f64 and rounded once.
+pub fn catmull_rom_inputs(p: &[Vec4], alpha: f32) -> (Vec<Vec4>, Vec<Vec4>) {
+    let (ext, d) = extended(p, Vec4::as_dvec4, f64::from(alpha));
     let knots = d
         .windows(3)
         .map(|w| Vec4::new(w[0] as f32, w[1] as f32, w[2] as f32, 0.0))
@@ -104,15 +112,7 @@ pub fn catmull_rom_inputs(p: &[Vec4], alpha: f32) -> (Vec<Vec4>, Vec<Vec4>) {
 
 /// [`catmull_rom_inputs`] in f64 throughout, for reference values.
 pub fn catmull_rom_inputs_f64(p: &[DVec4], alpha: f64) -> (Vec<DVec4>, Vec<DVec4>) {
-    let n = p.len();
-    let mut ext = Vec::with_capacity(n + 2);
-    ext.push(2.0 * p[0] - p[1]);
-    ext.extend_from_slice(p);
-    ext.push(2.0 * p[n - 1] - p[n - 2]);
-    let d: Vec<f64> = ext
-        .windows(2)
-        .map(|w| knot_interval(w[0], w[1], alpha))
-        .collect();
+    let (ext, d) = extended(p, |v| v, alpha);
     let knots = d
         .windows(3)
         .map(|w| DVec4::new(w[0], w[1], w[2], 0.0))

@@ -97,10 +97,13 @@ mod tests {
                 "P1",
             );
         }
-        // The book's handles at D + V would give 3V: the check above would catch that.
+        // The book's handles at P + V (erratum 5) leave with 3V: the check above would fail.
         let (p, v) = random(&mut rng, 2);
-        let book = cubic_bezier_d1(p[0], p[0] + v[0], p[1] - v[1], p[1], 0.0);
-        assert_close(book, v[0] * 3.0, 1e-12, "book's 3V");
+        let h = 1e-6;
+        let book = |s| crate::book::hermite_segment_full_handles(p[0], v[0], p[1], v[1], s);
+        let velocity = (book(h) - book(0.0)) / h;
+        assert_close(velocity, v[0] * 3.0, 1e-4, "book's 3V");
+        assert!((velocity - v[0]).length() > 1e-2);
     }
 
     /// C0 and C1 hold at every weld (global t); C2 does not: the second derivative jumps.

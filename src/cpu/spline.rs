@@ -102,12 +102,8 @@ mod tests {
         for w in [1.0 / 3.0, 2.0 / 3.0] {
             let jump = (bezier_spline(&cp, w + e) - bezier_spline(&cp, w - e)).length();
             assert!(jump < 1e-6, "C0 at weld t = {w}: jump {jump}");
-            // The book's version: segment chosen by floor(3t), parameter fract(t).
-            let book = |t: f64| {
-                let i = ((t * 3.0).floor() as usize).min(2);
-                let s = t.fract();
-                cubic_bezier(cp[3 * i], cp[3 * i + 1], cp[3 * i + 2], cp[3 * i + 3], s)
-            };
+            // The book's version (erratum 1): segment by floor(3t), parameter fract(t).
+            let book = |t: f64| crate::book::bezier_spline_fract(&cp, t);
             assert!(
                 (book(w + e) - book(w - e)).length() > 1e-3,
                 "book's bug shows a jump"

@@ -96,6 +96,26 @@ fn mismatches(a: &RgbaImage, b: &RgbaImage) -> (usize, usize, usize) {
     out
 }
 
+/// Saves our image and tiny-skia's under the test target directory and fails, naming them.
+fn fail_with_images(
+    what: &str,
+    ours: &RgbaImage,
+    theirs: &RgbaImage,
+    msaa: u32,
+    stage: EvalStage,
+) -> ! {
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"));
+    ours.save(dir.join(format!("{what}-msaa{msaa}-{stage:?}.png")))
+        .unwrap();
+    theirs
+        .save(dir.join(format!("{what}-tiny-skia.png")))
+        .unwrap();
+    panic!(
+        "{what}, msaa {msaa} {stage:?}: coverage differs from tiny-skia; images in {}",
+        dir.display()
+    );
+}
+
 const STROKES: &str = r##"
 [canvas]
 width = 320
@@ -150,14 +170,7 @@ fn strokes_match_tiny_skia() {
         );
         assert!(total > 3000, "too little ink: {total}");
         if (ours, theirs) != (0, 0) {
-            let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"));
-            img.save(dir.join(format!("strokes-msaa{msaa}-{eval_stage:?}.png")))
-                .unwrap();
-            reference.save(dir.join("strokes-tiny-skia.png")).unwrap();
-            panic!(
-                "msaa {msaa} {eval_stage:?}: coverage differs from tiny-skia; images in {}",
-                dir.display()
-            );
+            fail_with_images("strokes", &img, &reference, msaa, eval_stage);
         }
     }
     let img = g.renderer.render(&s, &RenderOptions::default()).unwrap();
@@ -511,14 +524,7 @@ fn dashes_match_tiny_skia() {
         println!("dashes, msaa {msaa} {eval_stage:?}: {total} inked, {ours} ours-only, {theirs} tiny-skia-only beyond 1 px");
         assert!(total > 1500, "too little ink: {total}");
         if (ours, theirs) != (0, 0) {
-            let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"));
-            img.save(dir.join(format!("dashes-msaa{msaa}-{eval_stage:?}.png")))
-                .unwrap();
-            reference.save(dir.join("dashes-tiny-skia.png")).unwrap();
-            panic!(
-                "msaa {msaa} {eval_stage:?}: dashes differ from tiny-skia; images in {}",
-                dir.display()
-            );
+            fail_with_images("dashes", &img, &reference, msaa, eval_stage);
         }
     }
     let img = g.renderer.render(&s, &RenderOptions::default()).unwrap();
