@@ -229,7 +229,7 @@ fn check_batch(items: &[Item<'_>], derivatives: bool) -> Result<(), EvalError> {
         return Err(EvalError::Empty);
     }
     for (i, item) in items.iter().enumerate() {
-        if item.n == 0 || item.n > MAX_SAMPLES {
+        if !crate::limits::samples_allowed(i64::from(item.n)) {
             return Err(EvalError::SampleCount {
                 curve: i,
                 got: item.n,

@@ -38,6 +38,12 @@ pub const MAX_GIF_FPS: u32 = 50;
 /// Most worker threads `vkcurves test --jobs` may ask for.
 pub const MAX_JOBS: usize = 64;
 
+/// Whether `n` samples of one curve are allowed (1 to [`MAX_SAMPLES`]): the one check the
+/// scene parser, `eval --samples`, the evaluator and the renderer share.
+pub fn samples_allowed(n: i64) -> bool {
+    (1..=i64::from(MAX_SAMPLES)).contains(&n)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

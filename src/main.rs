@@ -812,10 +812,10 @@ fn eval(
         .transpose()?;
     let scene = Scene::load(path)?;
     if let Some(n) = samples {
-        if n == 0 || n > vkcurves::eval::MAX_SAMPLES {
+        if !vkcurves::limits::samples_allowed(i64::from(n)) {
             bail!(
                 "--samples must be 1 to {}, got {n}",
-                vkcurves::eval::MAX_SAMPLES
+                vkcurves::limits::MAX_SAMPLES
             );
         }
     }

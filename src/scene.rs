@@ -143,7 +143,7 @@ struct RawScene {
     test: Option<serde::de::IgnoredAny>,
 }
 
-#[derive(Deserialize)]
+#[derive(Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawCanvas {
     width: Option<Spanned<i64>>,
@@ -578,25 +578,8 @@ impl Scene {
     }
 
     fn canvas(src: &Source<'_>, raw: Option<Spanned<RawCanvas>>) -> Result<Canvas, SceneError> {
-        let Some(raw) = raw else {
-            return Ok(Canvas {
-                width: 800,
-                height: 600,
-                background: [1.0; 4],
-                view: View {
-                    left: 0.0,
-                    right: 800.0,
-                    bottom: 0.0,
-                    top: 600.0,
-                    near: -1.0,
-                    far: 1.0,
-                },
-                samples: SampleCount::Auto {
-                    tolerance: DEFAULT_TOLERANCE,
-                },
-            });
-        };
-        let raw = raw.into_inner();
+        // No [canvas] table is an empty one: every default is written once, below.
+        let raw = raw.map(Spanned::into_inner).unwrap_or_default();
         let side = |v: Option<Spanned<i64>>, name: &str, default: u32| match v {
             None => Ok(default),
             Some(s) if (1..=i64::from(MAX_CANVAS)).contains(s.get_ref()) => Ok(*s.get_ref() as u32),
@@ -970,7 +953,7 @@ fn sample_count(
     tolerance: f32,
 ) -> Result<SampleCount, SceneError> {
     match s.get_ref() {
-        RawSamples::Count(v) if (1..=i64::from(MAX_SAMPLES)).contains(v) => {
+        RawSamples::Count(v) if crate::limits::samples_allowed(*v) => {
             Ok(SampleCount::Fixed(*v as u32))
         }
         RawSamples::Word(w) if w == "auto" => Ok(SampleCount::Auto { tolerance }),

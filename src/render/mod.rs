@@ -270,7 +270,7 @@ impl<'c> Renderer<'c> {
             .descs
             .iter()
             .enumerate()
-            .find(|(_, d)| d.sample_count == 0 || d.sample_count > MAX_SAMPLES)
+            .find(|(_, d)| !crate::limits::samples_allowed(i64::from(d.sample_count)))
         {
             return Err(RenderError::SampleCount {
                 curve,
