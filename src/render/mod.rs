@@ -92,7 +92,10 @@ pub enum RenderError {
         limit: u64,
     },
     /// More drawn curves (with overlays) than [`MAX_DRAWN_CURVES`].
-    #[error("the scene draws {0} curves (with overlays); the limit is {MAX_DRAWN_CURVES}")]
+    #[error(
+        "the scene draws {0} or more pieces (curves, their dashes and subpaths, overlays); the \
+         limit is {MAX_DRAWN_CURVES}: use fewer curves, or longer dashes and gaps"
+    )]
     TooManyCurves(usize),
     /// A drawn curve's sample count is 0 or above [`MAX_SAMPLES`] (scenes built in code).
     #[error("drawn curve {curve}: sample count must be 1 to {MAX_SAMPLES}, got {got}")]

@@ -782,3 +782,44 @@ fn eval_at_equal_arc_length() {
         stdout(&uniform)
     );
 }
+
+/// A dash pattern far finer than the curve is refused with one line naming the limit, not
+/// drawn as millions of pieces.
+#[test]
+fn too_many_dashes_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("d.toml");
+    std::fs::write(
+        &scene,
+        "[[curve]]\nkind = \"cubic\"\npoints = [[0, 0], [200, 600], [600, 600], [800, 0]]\ndash = [0.001, 0.001]\n",
+    )
+    .unwrap();
+    let out = dir.path().join("d.png");
+    let o = vkcurves(&[
+        "render",
+        scene.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    let e = stderr(&o);
+    assert!(
+        e.contains("the limit is 65534") && e.contains("longer dashes"),
+        "{e}"
+    );
+    assert_eq!(e.lines().count(), 1, "{e}");
+    assert!(!out.exists());
+    // A pattern within the limit draws.
+    std::fs::write(
+        &scene,
+        "[[curve]]\nkind = \"cubic\"\npoints = [[0, 0], [200, 600], [600, 600], [800, 0]]\ndash = [1, 1]\n",
+    )
+    .unwrap();
+    let o = vkcurves(&[
+        "render",
+        scene.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+}
