@@ -92,27 +92,40 @@ pub struct CurveReport {
 /// A Bezier segment's value and first two derivatives in its own s, by de Casteljau.
 fn bezier_d(p: &[DVec4], s: f64) -> [DVec4; 3] {
     let n = p.len() - 1;
-    let mut levels = vec![p.to_vec()];
-    while levels.last().unwrap().len() > 1 {
-        let l = levels.last().unwrap();
-        let next: Vec<DVec4> = l.windows(2).map(|w| w[0].lerp(w[1], s)).collect();
-        levels.push(next);
+    // De Casteljau in place (degree at most 4): after the pass that leaves `m` points, keep
+    // the level of three (for the second derivative) and of two (for the first).
+    let mut q = [DVec4::ZERO; 5];
+    q[..=n].copy_from_slice(p);
+    let (mut two, mut three) = ([q[0], q[1]], [q[0], q[1], q[2]]);
+    if n >= 2 {
+        three.copy_from_slice(&q[..3]);
     }
-    let value = levels[n][0];
+    if n >= 1 {
+        two.copy_from_slice(&q[..2]);
+    }
+    for m in (1..=n).rev() {
+        for j in 0..m {
+            q[j] = q[j].lerp(q[j + 1], s);
+        }
+        match m {
+            3 => three.copy_from_slice(&q[..3]),
+            2 => two.copy_from_slice(&q[..2]),
+            _ => {}
+        }
+    }
     // The derivative is n times the difference of the last level's two points, the second
-    // n (n - 1) times the second difference of the level before.
+    // n (n - 1) times the second difference of the level of three.
     let d1 = if n >= 1 {
-        (levels[n - 1][1] - levels[n - 1][0]) * n as f64
+        (two[1] - two[0]) * n as f64
     } else {
         DVec4::ZERO
     };
     let d2 = if n >= 2 {
-        let l = &levels[n - 2];
-        (l[2] - 2.0 * l[1] + l[0]) * (n * (n - 1)) as f64
+        (three[2] - 2.0 * three[1] + three[0]) * (n * (n - 1)) as f64
     } else {
         DVec4::ZERO
     };
-    [value, d1, d2]
+    [q[0], d1, d2]
 }
 
 /// The projected point and its first two derivatives (quotient rule) from homogeneous ones.
