@@ -117,6 +117,24 @@ pub fn gif_delays(n: u32, fps: u32) -> Vec<u16> {
     (0..n).map(|j| (at(j + 1) - at(j)) as u16).collect()
 }
 
+/// How many of the colors `scene`'s frames draw a GIF palette cannot hold exactly (0 for up
+/// to 255 or so): those are drawn with the nearest palette entry.
+pub fn gif_colors_lost(scene: &Scene, options: &AnimationOptions) -> usize {
+    let list = animation_frames(scene, options);
+    let mut drawn: Vec<[u8; 3]> = Vec::new();
+    for j in [0, list.len() / 2, list.len().saturating_sub(1)] {
+        if let Some(frame) = list.get(j) {
+            let l = DrawList::for_frame(scene, &options.render, frame);
+            drawn.extend(l.batch.descs.iter().map(|d| rgb8(d.color)));
+        }
+    }
+    drawn.push(rgb8(scene.canvas.background));
+    drawn.sort_unstable();
+    drawn.dedup();
+    let palette = Palette::for_frames(scene, &options.render, &list);
+    drawn.iter().filter(|c| !palette.colors.contains(c)).count()
+}
+
 /// Renders every frame of `scene` with `renderer` and writes the animation to `out`;
 /// `on_frame` is called as each frame is encoded. Validation messages (on `ctx`) after any
 /// frame are an error. The caller commits the output only on success.

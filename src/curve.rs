@@ -170,6 +170,20 @@ pub enum CurveError {
         /// The offending value.
         value: Vec4,
     },
+    /// The curve's Bezier form (the reflected ends of a Catmull-Rom spline, a B-spline's
+    /// Bezier points, Hermite handles) overflows f32.
+    #[error(
+        "the {0} curve's derived control points overflow f32 (coordinates near 3.4e38): \
+         scale the curve down"
+    )]
+    Overflow(CurveKind),
+    /// Control points (of the Bezier form) whose w differ in sign: the projected curve
+    /// passes through infinity where w crosses 0.
+    #[error(
+        "the points' w must all have one sign: where w crosses 0 the curve passes through \
+         infinity"
+    )]
+    WSign,
     /// A Catmull-Rom alpha outside [0, 1].
     #[error("alpha must be 0 to 1 (0 uniform, 0.5 centripetal, 1 chordal), got {0}")]
     Alpha(f32),
@@ -240,7 +254,7 @@ impl Curve {
             extended: Vec::new(),
             knots: Vec::new(),
         };
-        curve.prepare();
+        curve.prepare()?;
         Ok(curve)
     }
 
@@ -250,7 +264,7 @@ impl Curve {
             return Err(CurveError::Alpha(alpha));
         }
         self.alpha = alpha;
-        self.prepare();
+        self.prepare()?;
         Ok(self)
     }
 
@@ -267,14 +281,25 @@ impl Curve {
         Ok(c)
     }
 
-    /// Derived inputs of the shader (Catmull-Rom only).
-    fn prepare(&mut self) {
+    /// Derived inputs of the shader (Catmull-Rom only), and the checks that need them: the
+    /// Bezier form is finite in f32, and its w keep one sign (so w(t), a convex combination of
+    /// them, never crosses 0).
+    fn prepare(&mut self) -> Result<(), CurveError> {
         if self.kind == CurveKind::CatmullRom {
             let (extended, knots) =
                 crate::cpu::catmull_rom::catmull_rom_inputs(&self.points, self.alpha);
             self.extended = extended;
             self.knots = knots;
         }
+        let segments = self.bezier_segments();
+        let all = || segments.iter().flat_map(|(_, p)| p);
+        if all().any(|p| !p.is_finite()) || self.knots.iter().any(|k| !k.is_finite()) {
+            return Err(CurveError::Overflow(self.kind));
+        }
+        if all().any(|p| p.w > 0.0) && all().any(|p| p.w < 0.0) {
+            return Err(CurveError::WSign);
+        }
+        Ok(())
     }
 
     /// The curve's kind.
@@ -420,6 +445,48 @@ mod tests {
             Curve::new(Cubic, nan, vec![]),
             Err(CurveError::NotFinite { index: 2, .. })
         ));
+    }
+
+    /// Curves whose Bezier form overflows f32, or whose w change sign (the projected curve
+    /// passes through infinity), are refused rather than evaluated to NaN or infinity.
+    #[test]
+    fn overflowing_and_sign_changing_curves_are_refused() {
+        let v = |x: f32, y: f32, w: f32| Vec4::new(x, y, 0.0, w);
+        let big = Curve::new(
+            CurveKind::CatmullRom,
+            vec![v(-2e38, 0.0, 1.0), v(2e38, 0.0, 1.0)],
+            vec![],
+        );
+        assert_eq!(big, Err(CurveError::Overflow(CurveKind::CatmullRom)));
+        let b = [
+            v(3e38, 3e38, 1.0),
+            v(-3e38, 3e38, 1.0),
+            v(3e38, -3e38, 1.0),
+            v(-3e38, -3e38, 1.0),
+        ];
+        assert_eq!(
+            Curve::new(CurveKind::BSpline, b.to_vec(), vec![]),
+            Err(CurveError::Overflow(CurveKind::BSpline))
+        );
+        let w = Curve::new(
+            CurveKind::Line,
+            vec![v(1.0, 1.0, -1.0), v(2.0, 3.0, 1.0)],
+            vec![],
+        );
+        assert_eq!(w, Err(CurveError::WSign));
+        // One sign throughout is fine, negative included; so are large finite curves.
+        assert!(Curve::new(
+            CurveKind::Line,
+            vec![v(1.0, 1.0, -1.0), v(2.0, 3.0, -2.0)],
+            vec![]
+        )
+        .is_ok());
+        assert!(Curve::new(
+            CurveKind::CatmullRom,
+            vec![v(-1e37, 0.0, 1.0), v(1e37, 0.0, 1.0)],
+            vec![]
+        )
+        .is_ok());
     }
 
     #[test]

@@ -26,7 +26,8 @@ use vkcurves::vk::{context, Context, ContextOptions};
     about = "The OpenGL SuperBible's curves (ch. 4) evaluated and drawn on Vulkan",
     long_about = "vkcurves runs the curve functions of the OpenGL SuperBible, chapter 4 \
 (linear interpolation with mix, quadratic, cubic and \"quintic\" Bezier curves, the ten-point \
-cubic Bezier spline and the cubic Hermite spline) as GLSL on Vulkan: in a compute shader \
+cubic Bezier spline and the cubic Hermite spline), and beyond it Catmull-Rom splines, uniform \
+cubic B-splines and SVG path data, as GLSL on Vulkan: in a compute shader \
 (`eval`, and `render` by default, whose strokes a compute tile rasterizer draws) or in the \
 vertex shader of the stroke renderer (`render --eval-stage vertex`).\n\n\
 Scenes are TOML files (examples/*.toml; README):\n\n  \
@@ -34,9 +35,15 @@ Scenes are TOML files (examples/*.toml; README):\n\n  \
 view = { left = 0.0, right = 8.0, bottom = 0.0, top = 6.0 }   # the book's ortho(); +y up\n  \
 samples = \"auto\"        # or a count; auto keeps the polyline within tolerance\n  tolerance = 0.1       # output pixels\n\n  [[curve]]\n  \
 kind = \"cubic\"     # line | quadratic | cubic | quintic (quartic) | bezier-spline | hermite\n  \
-points = [[1, 1], [2, 5], [6, 5], [7, 1]]   # 2, 3, 4, 5, 3k+1, or k+1 welds\n  \
+#                  | catmull-rom | bspline | path\n  \
+points = [[1, 1], [2, 5], [6, 5], [7, 1]]   # 2, 3, 4, 5, 3k+1, k+1 welds, or k+3 (bspline)\n  \
 velocities = []    # hermite: one dP/ds per weld\n  \
-color = \"#1f77b4\"\n  width = 4.0        # pixels\n  show_control = true\n\n\
+alpha = 0.5        # catmull-rom: 0 uniform, 0.5 centripetal, 1 chordal\n  \
+d = \"M 1 1 C 2 5, 6 5, 7 1\"   # path (instead of points): SVG path data, no arcs\n  \
+color = \"#1f77b4\"\n  width = 4.0        # pixels\n  show_control = true\n  \
+dash = [12, 6]     # on, off, ... output pixels along the arc length; dash_offset = 0\n  \
+param = \"uniform\"  # or \"arclength\": where `eval` places samples\n\n  \
+[animation]        # optional: animate's defaults (frames, fps, construction, ghost, constant_speed)\n\n\
 Environment:\n  VKCURVES_DEVICE      device index or name part (as `vkcurves info` lists)\n  \
 VKCURVES_VALIDATION  1/true/yes/on = enable the Khronos validation layer, report its \
 messages (objects left at exit too) and fail on any\n  \
@@ -46,6 +53,8 @@ vkcurves render examples/fig-4-16-spline.toml -o spline.png --control-polygon --
 vkcurves animate examples/fig-4-15-cubic.toml -o cubic.png --construction\n  \
 vkcurves eval examples/fig-4-15-cubic.toml --samples 5\n  \
 vkcurves eval examples/all-kinds.toml --backend cpu --derivatives\n  \
+vkcurves eval examples/dashes.toml --param arclength --samples 9\n  \
+vkcurves check examples/fig-4-16-spline.toml\n  \
 vkcurves compare tests/golden/fig-4-15-cubic.png out.png --diff diff.png\n  \
 vkcurves test tests/golden --html report.html\n  vkcurves info\n\n\
 Exit codes: 0 success; 1 error (or any of several scenes failed); compare and test: \
@@ -173,7 +182,7 @@ enum Command {
         #[arg(long, value_enum, default_value = "fast")]
         png_compression: Compression,
         /// Multiply the canvas size and stroke widths by K (e.g. 2 for a high-DPI image)
-        #[arg(long, default_value_t = 1.0, value_name = "K")]
+        #[arg(long, default_value_t = 1.0, value_name = "K", value_parser = parse_scale)]
         scale: f32,
         /// Draw every curve's control polygon: dots at end points and welds, rings at
         /// interior control points (Hermite: the handles P +- V/3)
@@ -213,7 +222,7 @@ Frames are the same pixels as `vkcurves render SCENE --at t_j` with the same opt
         #[arg(long, default_value_t = 1)]
         msaa: u32,
         /// Multiply the canvas size and stroke widths by K
-        #[arg(long, default_value_t = 1.0, value_name = "K")]
+        #[arg(long, default_value_t = 1.0, value_name = "K", value_parser = parse_scale)]
         scale: f32,
         /// Draw every curve's control polygon
         #[arg(long)]
@@ -266,7 +275,7 @@ scene = \"../x.toml\"      draw that scene (relative to this file) instead\n\n\
 Examples:\n  \
 vkcurves test tests/golden\n  \
 vkcurves test tests/golden --filter kind- --junit report.xml --html report.html\n  \
-vkcurves test my-plots --bless --filter axes/log-scale     # write a missing/failing reference\n  \
+vkcurves test my-plots --bless --filter =axes/log-scale    # write one missing/failing reference\n  \
 vkcurves test my-plots --metric flip                       # references from another renderer\n\n\
 A case that reuses another scene, my-plots/spline-msaa4.toml:\n  \
 [test]\n  scene = \"spline.toml\"\n  msaa = 4\n  threshold = 4\n  reason = \"MSAA edges differ by a level across drivers\""
@@ -278,7 +287,7 @@ A case that reuses another scene, my-plots/spline-msaa4.toml:\n  \
         #[arg(long)]
         bless: bool,
         /// Only cases whose name (path under DIR without .toml) contains PATTERN; with * or ?,
-        /// a glob on the whole name
+        /// a glob on the whole name; =NAME for that one case
         #[arg(long, value_name = "PATTERN")]
         filter: Option<String>,
         /// Write JUnit XML here (for CI)
@@ -373,6 +382,15 @@ enum MetricArg {
     Tolerance,
     /// NVIDIA FLIP's mean perceptual error, at most flip_threshold
     Flip,
+}
+
+/// `--scale`: above 0, at most the renderer's limit.
+fn parse_scale(s: &str) -> Result<f32, String> {
+    let max = vkcurves::limits::MAX_SCALE;
+    match s.parse::<f32>() {
+        Ok(k) if k > 0.0 && k <= max => Ok(k),
+        _ => Err(format!("{s:?} is not a scale above 0 and at most {max}")),
+    }
 }
 
 fn parse_budget(s: &str) -> Result<Budget, String> {
@@ -491,7 +509,14 @@ fn run(cli: Cli) -> Result<i32> {
             frame,
         } => {
             if at.is_none() && (frame.construction || frame.ghost || frame.constant_speed) {
-                bail!("--construction, --ghost and --constant-speed draw a frame: give --at T");
+                // A usage error: clap's message format and exit code 2.
+                use clap::CommandFactory;
+                Cli::command()
+                    .error(
+                        clap::error::ErrorKind::MissingRequiredArgument,
+                        "--construction, --ghost and --constant-speed draw a frame: give --at T",
+                    )
+                    .exit();
             }
             render(
                 &options,
@@ -602,7 +627,7 @@ fn animate(
 ) -> Result<()> {
     let Some(container) = Container::for_path(output) else {
         bail!(
-            "{}: the output must end in .png (APNG) or .gif",
+            "{}: the output's name must end in .png (APNG) or .gif, e.g. out.png",
             output.display()
         );
     };
@@ -619,6 +644,15 @@ fn animate(
         render: render_options,
         compression,
     };
+    if container == Container::Gif {
+        let lost = vkcurves::animate::gif_colors_lost(&scene, &settings);
+        if lost > 0 {
+            eprintln!(
+                "vkcurves: warning: {lost} of the scene's colors do not fit a GIF's 256-color \
+                 palette and are drawn with the nearest entry (an APNG, OUT.png, keeps them)"
+            );
+        }
+    }
     let ctx = Context::new(options)?;
     {
         let renderer = Renderer::new(&ctx)?;
@@ -698,6 +732,15 @@ fn test(
         if inputs.contains(&real) {
             bail!(
                 "{flag} {}: that is a case, scene or reference of the suite; give another path",
+                path.display()
+            );
+        }
+        // Inside the suite, a .toml report would become a case and a .png one a reference.
+        let becomes_input = real.extension().is_some_and(|e| e == "toml" || e == "png");
+        if real.starts_with(&root) && becomes_input {
+            bail!(
+                "{flag} {}: a .toml or .png inside the suite would be read as a case or a \
+                 reference; give another path",
                 path.display()
             );
         }
@@ -1008,17 +1051,20 @@ fn render_all(
             };
             let mut out = out;
             let scene = Scene::load(scene_path)?;
+            // Render errors (limits, the device) name the scene; load errors already do.
             let image = match at {
-                None => renderer.render(&scene, render_options)?,
+                None => renderer.render(&scene, render_options),
                 Some((t, flags)) => {
                     let frame = vkcurves::construction::frame_at(&scene, t, flags.style(&scene));
-                    renderer.render_frame(&scene, render_options, &frame)?
+                    renderer.render_frame(&scene, render_options, &frame)
                 }
-            };
+            }
+            .with_context(|| scene_path.display().to_string())?;
             let messages = ctx.take_validation_messages();
             if !messages.is_empty() {
                 bail!(
-                    "{} Vulkan validation message(s), see above; nothing written",
+                    "{}: {} Vulkan validation message(s), see above; nothing written",
+                    scene_path.display(),
                     messages.len()
                 );
             }
@@ -1035,7 +1081,7 @@ fn render_all(
             if scenes.len() == 1 {
                 return Err(e);
             }
-            bar.suspend(|| eprintln!("vkcurves: error: {}: {e:#}", scene_path.display()));
+            bar.suspend(|| eprintln!("vkcurves: error: {e:#}"));
             failed += 1;
         }
         bar.inc(1);

@@ -874,7 +874,10 @@ impl Scene {
                     return Err(src.err(
                         Some(o.span()),
                         here,
-                        format!("dash_offset must be finite (pixels), got {}", o.get_ref()),
+                        format!(
+                            "dash_offset must be -1e9 to 1e9 pixels, got {}",
+                            o.get_ref()
+                        ),
                     ))
                 }
             },

@@ -169,6 +169,8 @@ struct RawSettings {
 #[serde(untagged)]
 enum RawBudget {
     Pixels(i64),
+    /// Neither a count nor a percentage: read only to say so in the error.
+    Number(#[allow(dead_code)] f64),
     Text(String),
 }
 
@@ -188,7 +190,7 @@ impl RawSettings {
         if let Some(b) = &self.budget {
             s.threshold.budget = match b.get_ref() {
                 RawBudget::Pixels(n) if *n >= 0 => Some(Budget::Pixels(*n as u64)),
-                RawBudget::Pixels(_) => None,
+                RawBudget::Pixels(_) | RawBudget::Number(_) => None,
                 RawBudget::Text(t) => Budget::parse(t),
             }
             .ok_or_else(|| {
@@ -281,9 +283,12 @@ pub struct Suite {
     pub cases: Vec<Case>,
 }
 
-/// Whether `name` is selected by `pattern`: a glob on the whole name when it holds `*` or
-/// `?`, otherwise a substring.
+/// Whether `name` is selected by `pattern`: `=NAME` is that case alone, a pattern with `*` or
+/// `?` a glob on the whole name, anything else a substring.
 pub fn filter_matches(pattern: &str, name: &str) -> bool {
+    if let Some(exact) = pattern.strip_prefix('=') {
+        return name == exact;
+    }
     if !pattern.contains(['*', '?']) {
         return name.contains(pattern);
     }
@@ -308,6 +313,9 @@ pub fn discover(dir: &Path, filter: Option<&str>) -> Result<Suite, SuiteError> {
     }
     let defaults_path = dir.join(DEFAULTS_FILE);
     let defaults = match std::fs::symlink_metadata(&defaults_path) {
+        Ok(m) if !m.is_file() => {
+            return Err(setup(&defaults_path, "not a regular file"));
+        }
         Ok(_) => {
             let text = scene::read_text(&defaults_path)?;
             let file = defaults_path.display().to_string();
@@ -334,7 +342,21 @@ pub fn discover(dir: &Path, filter: Option<&str>) -> Result<Suite, SuiteError> {
         if filter.is_some_and(|f| !filter_matches(f, &name)) {
             continue;
         }
-        cases.push(read_case(name, path, &defaults)?);
+        match read_case(name.clone(), path.clone(), &defaults) {
+            Ok(case) => cases.push(case),
+            // A case that is not TOML at all is that case's error (its scene cannot load);
+            // a bad [test] value in valid TOML stays a setup error.
+            Err(_) if !scene::read_text(&path).is_ok_and(|t| t.parse::<toml::Table>().is_ok()) => {
+                cases.push(Case {
+                    name,
+                    reference: path.with_extension("png"),
+                    scene_file: path.clone(),
+                    case_file: path,
+                    settings: defaults.clone(),
+                })
+            }
+            Err(e) => return Err(e),
+        }
     }
     if cases.is_empty() {
         return Err(setup(
@@ -407,9 +429,12 @@ fn read_case(name: String, case_file: PathBuf, defaults: &Settings) -> Result<Ca
                         .into());
                     }
                     if !target.is_file() {
-                        return Err(
-                            place(format!("scene {}: no such file", target.display())).into()
-                        );
+                        let why = if target.exists() {
+                            "is not a regular file"
+                        } else {
+                            "no such file"
+                        };
+                        return Err(place(format!("scene {}: {why}", target.display())).into());
                     }
                     target
                 }
@@ -558,7 +583,17 @@ impl CaseResult {
                 )
             }
         };
+        // Control characters (in a case's name, its paths) would forge or split lines.
         format!("{:<7} {}: {detail}", self.verdict(), self.case.name)
+            .chars()
+            .map(|c| {
+                if c.is_control() {
+                    c.escape_default().to_string()
+                } else {
+                    c.to_string()
+                }
+            })
+            .collect()
     }
 }
 
@@ -627,7 +662,7 @@ pub fn bless_command(dir: &Path, case: &str) -> String {
     format!(
         "vkcurves test {} --bless --filter {}",
         shell_word(&dir.display().to_string()),
-        shell_word(case)
+        shell_word(&format!("={case}"))
     )
 }
 
@@ -768,7 +803,15 @@ fn check(
         )
     };
     // A missing reference fails; an unreadable one is an error; either may be blessed.
-    let expected = match std::fs::read(&case.reference) {
+    // Only a regular file is read: a FIFO would block the run.
+    let regular = std::fs::metadata(&case.reference).map(|m| m.is_file());
+    let expected = match regular.and_then(|ok| {
+        if ok {
+            std::fs::read(&case.reference)
+        } else {
+            Err(std::io::Error::other("not a regular file"))
+        }
+    }) {
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => Err(Outcome::Fail(format!(
             "missing reference {}: {}",
             case.reference.display(),

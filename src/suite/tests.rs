@@ -120,15 +120,19 @@ fn filters_and_bless_commands() {
     assert!(filter_matches("cubic", "kind-cubic"));
     assert!(!filter_matches("kind-*", "widths"));
     assert!(filter_matches("kind-*", "kind-line"));
+    // `=NAME` is that case alone: the bless command for "a" must not bless "sp ace/c a".
+    assert!(filter_matches("=a", "a"));
+    assert!(!filter_matches("=a", "sp ace/c a"));
+    assert!(!filter_matches("=q?z", "qXz"));
     assert!(filter_matches("*/a?c", "x/abc"));
     assert!(!filter_matches("*/a?c", "x/abcd"));
     assert_eq!(
         bless_command(Path::new("tests/golden"), "kind-line"),
-        "vkcurves test tests/golden --bless --filter kind-line"
+        "vkcurves test tests/golden --bless --filter =kind-line"
     );
     assert_eq!(
         bless_command(Path::new("my suite"), "it's"),
-        r"vkcurves test 'my suite' --bless --filter 'it'\''s'"
+        r"vkcurves test 'my suite' --bless --filter '=it'\''s'"
     );
 }
 

@@ -253,8 +253,17 @@ fn render_writes_atomically_and_rejects_bad_input() {
             vec!["--msaa", "3"],
             "MSAA 3x is not supported",
         ),
-        (ex_text, vec!["--scale", "0"], "--scale must be above 0"),
     ];
+    // Bad flag values are usage errors: clap's message, exit 2, nothing written.
+    for extra in [vec!["--scale", "0"], vec!["--construction"]] {
+        let mut args = vec!["render", ex.to_str().unwrap(), "-o", out.to_str().unwrap()];
+        args.extend(&extra);
+        let o = vkcurves(&args);
+        assert_eq!(o.status.code(), Some(2), "{extra:?}: {}", stderr(&o));
+        assert!(stderr(&o).starts_with("error: "), "{}", stderr(&o));
+        assert_eq!(std::fs::read(&out).unwrap(), before);
+    }
+    drop(ex_text);
     let path = dir.join("s.toml");
     for (body, extra, want) in cases {
         std::fs::write(&path, body).unwrap();
@@ -822,4 +831,51 @@ fn too_many_dashes_are_refused() {
         out.to_str().unwrap(),
     ]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+}
+
+/// A GIF of more colors than its palette holds says so on stderr (and still writes the
+/// file); a scene of few colors gets no warning.
+#[test]
+fn gif_palette_overflow_is_reported() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("many.toml");
+    let mut text = String::from("[canvas]\nwidth = 64\nheight = 64\n");
+    for i in 0..300u32 {
+        let x = f64::from(i % 60) + 2.0;
+        text += &format!(
+            "[[curve]]\nkind = \"line\"\npoints = [[{x}, 2], [{x}, 60]]\nwidth = 1\ncolor = \"#{:02x}{:02x}{:02x}\"\n",
+            i % 256,
+            (i * 7) % 256,
+            (i * 13) % 256
+        );
+    }
+    std::fs::write(&scene, text).unwrap();
+    let out = dir.path().join("many.gif");
+    let args = [
+        "animate",
+        scene.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--frames",
+        "2",
+    ];
+    let o = vkcurves(&args);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("warning") && stderr(&o).contains("256-color"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(out.exists());
+    let few = dir.path().join("few.gif");
+    let o = vkcurves(&[
+        "animate",
+        "examples/fig-4-15-cubic.toml",
+        "-o",
+        few.to_str().unwrap(),
+        "--frames",
+        "2",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(o.stderr.is_empty(), "{}", stderr(&o));
 }

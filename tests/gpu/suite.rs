@@ -80,7 +80,7 @@ fn suite_lifecycle() {
     assert_eq!(code(&o), 1, "{out}{}", text(&o.stderr));
     assert!(
         out.contains("missing reference")
-            && out.contains("`vkcurves test suite --bless --filter sub/c`"),
+            && out.contains("`vkcurves test suite --bless --filter =sub/c`"),
         "{out}"
     );
     assert!(out.contains("0 passed, 3 failed, 0 errors"), "{out}");
@@ -226,4 +226,56 @@ fn suite_setup_errors() {
     );
     one_line(&["test", "s"], "s/a.toml:12:10: budget must be");
     assert!(!cwd.join("target").exists());
+}
+
+/// Hostile suites (found by testing the binary): a FIFO as a reference or defaults file is
+/// refused instead of blocking, a report path that would become a case is refused, a case
+/// that is not TOML is that case's error (exit 1), and control characters in a case name
+/// stay on its line.
+#[test]
+fn odd_files_in_suites_are_handled() {
+    let dir = tempfile::tempdir().unwrap();
+    let cwd = dir.path();
+    let s = cwd.join("s");
+    std::fs::create_dir(&s).unwrap();
+    let scene = "[canvas]\nwidth = 16\nheight = 16\n[[curve]]\nkind = \"line\"\npoints = [[1, 1], [15, 15]]\n";
+    std::fs::write(s.join("a.toml"), scene).unwrap();
+    let fifo = |p: &std::path::Path| {
+        assert!(std::process::Command::new("mkfifo")
+            .arg(p)
+            .status()
+            .unwrap()
+            .success());
+    };
+    fifo(&s.join("a.png"));
+    let o = vkcurves(&["test", "s", "--out", "out"], cwd);
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o.stderr));
+    assert!(
+        text(&o.stdout).contains("not a regular file"),
+        "{}",
+        text(&o.stdout)
+    );
+    std::fs::remove_file(s.join("a.png")).unwrap();
+    fifo(&s.join("vkcurves-test.toml"));
+    let o = vkcurves(&["test", "s", "--out", "out"], cwd);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o.stderr));
+    assert!(
+        text(&o.stderr).contains("not a regular file"),
+        "{}",
+        text(&o.stderr)
+    );
+    std::fs::remove_file(s.join("vkcurves-test.toml")).unwrap();
+    let o = vkcurves(&["test", "s", "--out", "out", "--junit", "s/zz.toml"], cwd);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o.stderr));
+    assert!(!s.join("zz.toml").exists());
+    std::fs::write(s.join("broken.toml"), "this is = = not toml").unwrap();
+    std::fs::write(s.join("evil\nPASS    fake.toml"), scene).unwrap();
+    let o = vkcurves(&["test", "s", "--out", "out"], cwd);
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o.stderr));
+    let out = text(&o.stdout);
+    assert!(
+        out.lines().any(|l| l.starts_with("ERROR   broken")),
+        "{out}"
+    );
+    assert!(!out.lines().any(|l| l.starts_with("PASS    fake")), "{out}");
 }
