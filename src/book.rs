@@ -6,7 +6,7 @@
 use crate::cpu::bezier::cubic_bezier;
 use crate::cpu::Vector;
 use crate::projection::View;
-use glam::{Mat4, Vec4};
+use glam::Mat4;
 
 /// The book's segment lookup (erratum 1): segment `min(floor(t k), k - 1)`, but the segment's
 /// own parameter taken as `fract(t)` of the global t.
@@ -33,18 +33,9 @@ pub fn hermite_segment_full_handles<V: Vector>(p0: V, v0: V, p1: V, v1: V, s: V:
 /// The published vmath `ortho` (erratum 8): depth translation `+(f + n) / (f - n)`, right
 /// only when `n = -f`.
 pub fn vmath_ortho(v: &View) -> Mat4 {
-    let (l, r, b, t, n, f) = (v.left, v.right, v.bottom, v.top, v.near, v.far);
-    Mat4::from_cols(
-        Vec4::new(2.0 / (r - l), 0.0, 0.0, 0.0),
-        Vec4::new(0.0, 2.0 / (t - b), 0.0, 0.0),
-        Vec4::new(0.0, 0.0, -2.0 / (f - n), 0.0),
-        Vec4::new(
-            -(r + l) / (r - l),
-            -(t + b) / (t - b),
-            (f + n) / (f - n),
-            1.0,
-        ),
-    )
+    let mut m = crate::projection::ortho_gl(v);
+    m.w_axis.z = (v.far + v.near) / (v.far - v.near);
+    m
 }
 
 /// A cubic's first derivative without the hodograph's factor 3 (the mistake a velocity
