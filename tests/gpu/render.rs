@@ -96,6 +96,37 @@ fn mismatches(a: &RgbaImage, b: &RgbaImage) -> (usize, usize, usize) {
     out
 }
 
+/// Our render of `s` covers `reference`'s inked pixels within 1 px both ways, with at least
+/// `min_ink` inked, on the tile rasterizer, the quads at MSAA 4 and the vertex stage.
+fn assert_matches_tiny_skia(
+    g: &crate::common::GpuGuard,
+    what: &str,
+    s: &Scene,
+    reference: &RgbaImage,
+    min_ink: usize,
+) {
+    for (msaa, eval_stage) in [
+        (4, EvalStage::Compute),
+        (1, EvalStage::Compute),
+        (1, EvalStage::Vertex),
+    ] {
+        let o = RenderOptions {
+            msaa,
+            eval_stage,
+            ..RenderOptions::default()
+        };
+        let img = g.renderer.render(s, &o).unwrap();
+        let (ours, theirs, total) = mismatches(&img, reference);
+        println!(
+            "{what}, msaa {msaa} {eval_stage:?}: {total} inked, {ours} ours-only, {theirs} tiny-skia-only beyond 1 px"
+        );
+        assert!(total > min_ink, "{what}: too little ink: {total}");
+        if (ours, theirs) != (0, 0) {
+            fail_with_images(what, &img, reference, msaa, eval_stage);
+        }
+    }
+}
+
 /// Saves our image and tiny-skia's under the test target directory and fails, naming them.
 fn fail_with_images(
     what: &str,
@@ -153,26 +184,7 @@ fn strokes_match_tiny_skia() {
     let g = gpu();
     let s = scene(STROKES);
     let reference = tiny_skia_reference(&s, 0.0, (0.0, 0.0));
-    for (msaa, eval_stage) in [
-        (4, EvalStage::Compute),
-        (1, EvalStage::Compute),
-        (1, EvalStage::Vertex),
-    ] {
-        let o = RenderOptions {
-            msaa,
-            eval_stage,
-            ..RenderOptions::default()
-        };
-        let img = g.renderer.render(&s, &o).unwrap();
-        let (ours, theirs, total) = mismatches(&img, &reference);
-        println!(
-            "msaa {msaa} {eval_stage:?}: {total} inked, {ours} ours-only, {theirs} tiny-skia-only beyond 1 px"
-        );
-        assert!(total > 3000, "too little ink: {total}");
-        if (ours, theirs) != (0, 0) {
-            fail_with_images("strokes", &img, &reference, msaa, eval_stage);
-        }
-    }
+    assert_matches_tiny_skia(&g, "strokes", &s, &reference, 3000);
     let img = g.renderer.render(&s, &RenderOptions::default()).unwrap();
     let wide = tiny_skia_reference(&s, 4.0, (0.0, 0.0));
     assert_ne!(
@@ -509,24 +521,7 @@ fn dashes_match_tiny_skia() {
     let g = gpu();
     let s = scene(DASHED);
     let reference = tiny_skia_dashed(&s, 0.0);
-    for (msaa, eval_stage) in [
-        (1, EvalStage::Compute),
-        (4, EvalStage::Compute),
-        (1, EvalStage::Vertex),
-    ] {
-        let o = RenderOptions {
-            msaa,
-            eval_stage,
-            ..RenderOptions::default()
-        };
-        let img = g.renderer.render(&s, &o).unwrap();
-        let (ours, theirs, total) = mismatches(&img, &reference);
-        println!("dashes, msaa {msaa} {eval_stage:?}: {total} inked, {ours} ours-only, {theirs} tiny-skia-only beyond 1 px");
-        assert!(total > 1500, "too little ink: {total}");
-        if (ours, theirs) != (0, 0) {
-            fail_with_images("dashes", &img, &reference, msaa, eval_stage);
-        }
-    }
+    assert_matches_tiny_skia(&g, "dashes", &s, &reference, 1500);
     let img = g.renderer.render(&s, &RenderOptions::default()).unwrap();
     let m = mismatches(&img, &tiny_skia_dashed(&s, 5.0));
     assert!(
