@@ -482,7 +482,7 @@ fn process_section(rounds: usize, dir: &Path, cubics: (&Path, &Path)) {
     let bin = env!("CARGO_BIN_EXE_vkcurves");
     let out = dir.join("out.png");
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let spline = root.join("examples/bench/one-spline.toml");
+    let spline = root.join("scenes/bench/one-spline.toml");
     let spline_svg_path = dir.join("one-spline.svg");
     spline_svg(&Scene::load(&spline).unwrap(), &spline_svg_path);
     let big = dir.join("one-curve-2-20.toml");
@@ -551,7 +551,7 @@ fn process_section(rounds: usize, dir: &Path, cubics: (&Path, &Path)) {
         }
     }
     // Marginal time per small scene: 1 vs 21 scenes in one process.
-    let mut small: Vec<PathBuf> = std::fs::read_dir(root.join("examples"))
+    let mut small: Vec<PathBuf> = std::fs::read_dir(root.join("scenes"))
         .unwrap()
         .map(|e| e.unwrap().path())
         .filter(|p| p.extension().is_some_and(|e| e == "toml"))
@@ -579,7 +579,7 @@ fn process_section(rounds: usize, dir: &Path, cubics: (&Path, &Path)) {
     }
     let (one, many) = (median(one), median(many));
     println!(
-        "\nmany scenes in one process (examples/*.toml): 1 scene {:.0} ms, 21 scenes {:.0} ms: \
+        "\nmany scenes in one process (scenes/*.toml): 1 scene {:.0} ms, 21 scenes {:.0} ms: \
          {:.1} ms per additional scene",
         ms(one),
         ms(many),
@@ -711,7 +711,7 @@ fn main() {
             &ctx,
             rounds,
             &[
-                ("one-spline", root.join("examples/bench/one-spline.toml")),
+                ("one-spline", root.join("scenes/bench/one-spline.toml")),
                 ("cubics-5000", cubics_toml.clone()),
             ],
         );
@@ -723,6 +723,6 @@ fn main() {
         suite_section(rounds, &dir);
     }
     if run("animate") {
-        animate_section(&ctx, rounds, &root.join("examples/fig-4-15-cubic.toml"));
+        animate_section(&ctx, rounds, &root.join("scenes/fig-4-15-cubic.toml"));
     }
 }

@@ -18,7 +18,7 @@ if ! cargo +nightly fuzz --version >/dev/null 2>&1; then
 fi
 
 mkdir -p fuzz/corpus/scene fuzz/corpus/png
-cp examples/*.toml examples/*/*.toml tests/golden/scenes/*.toml fuzz/corpus/scene/ 2>/dev/null || true
+cp scenes/*.toml scenes/*/*.toml tests/golden/scenes/*.toml fuzz/corpus/scene/ 2>/dev/null || true
 cp tests/golden/*.png fuzz/corpus/png/
 
 for t in $targets; do

@@ -6,7 +6,7 @@
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 B=$ROOT/target/release/vkcurves
 export VK_DRIVER_FILES=${VK_DRIVER_FILES:-/usr/share/vulkan/icd.d/lvp_icd.x86_64.json}
-ok=$ROOT/examples/hermite.toml
+ok=$ROOT/scenes/hermite.toml
 cd "$(mktemp -d)" || exit 1
 scratch=$PWD
 trap 'rm -rf "$scratch"' EXIT

@@ -47,7 +47,7 @@ export MESA_SHADER_CACHE_DIR="${MESA_SHADER_CACHE_DIR:-$PWD/target/mesa-shader-c
 case "${1:-}" in
   example)
     cargo build --release --locked
-    ./target/release/vkcurves render examples/all-kinds.toml -o all-kinds.png
+    ./target/release/vkcurves render scenes/all-kinds.toml -o all-kinds.png
     echo "setup: wrote all-kinds.png"
     ;;
   test)

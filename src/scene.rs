@@ -1092,7 +1092,7 @@ samples = 9
     /// never panic, and every error is one bounded line naming the file.
     #[test]
     fn mutated_scenes_give_one_line_errors() {
-        let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/examples");
+        let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes");
         let mut texts: Vec<String> = std::fs::read_dir(dir)
             .unwrap()
             .map(|e| e.unwrap().path())
@@ -1138,7 +1138,7 @@ samples = 9
     fn table_by_table_equals_whole_file() {
         let root = env!("CARGO_MANIFEST_DIR");
         let mut checked = 0;
-        for dir in ["examples", "examples/bench", "tests/golden"] {
+        for dir in ["scenes", "scenes/bench", "tests/golden"] {
             for e in std::fs::read_dir(format!("{root}/{dir}")).unwrap() {
                 let path = e.unwrap().path();
                 if path.extension().is_none_or(|x| x != "toml") {

@@ -34,7 +34,7 @@ fn rows(csv: &str) -> Vec<Vec<f32>> {
 fn eval_examples_on_both_backends() {
     let lavapipe = crate::common::gpu().ctx.info().is_lavapipe();
     let mut examples: Vec<_> =
-        std::fs::read_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("examples"))
+        std::fs::read_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes"))
             .unwrap()
             .map(|e| e.unwrap().path())
             .filter(|p| p.extension().is_some_and(|e| e == "toml"))
@@ -87,7 +87,7 @@ fn eval_examples_on_both_backends() {
 
 #[test]
 fn eval_csv_shape_and_known_values() {
-    let o = vkcurves(&["eval", "examples/fig-4-15-cubic.toml", "--samples", "3"]);
+    let o = vkcurves(&["eval", "scenes/fig-4-15-cubic.toml", "--samples", "3"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let out = stdout(&o);
     let mut lines = out.lines();
@@ -96,7 +96,7 @@ fn eval_csv_shape_and_known_values() {
     assert_eq!(lines.nth(1), Some("0,1,0.5,4,4,0,1"));
     let o = vkcurves(&[
         "eval",
-        "examples/fig-4-15-cubic.toml",
+        "scenes/fig-4-15-cubic.toml",
         "--samples",
         "1",
         "--derivatives",
@@ -168,10 +168,10 @@ fn bad_input_is_one_clear_line() {
     let o = vkcurves(&["eval", "no-such-file.toml"]);
     assert_eq!(o.status.code(), Some(1));
     assert!(stderr(&o).contains("no-such-file.toml: cannot read the scene file"));
-    let o = vkcurves(&["eval", "examples/all-kinds.toml", "--samples", "0"]);
+    let o = vkcurves(&["eval", "scenes/all-kinds.toml", "--samples", "0"]);
     assert_eq!(o.status.code(), Some(1));
     assert!(stderr(&o).contains("--samples must be 1 to"));
-    let o = vkcurves(&["eval", "examples/all-kinds.toml", "--device", "no-such-gpu"]);
+    let o = vkcurves(&["eval", "scenes/all-kinds.toml", "--device", "no-such-gpu"]);
     assert_eq!(o.status.code(), Some(1));
     assert!(
         stderr(&o).contains("could be chosen for \"no-such-gpu\": no device matches"),
@@ -185,7 +185,7 @@ fn bad_input_is_one_clear_line() {
 #[test]
 fn no_driver_says_what_to_install() {
     let o = Command::new(env!("CARGO_BIN_EXE_vkcurves"))
-        .args(["eval", "examples/all-kinds.toml"])
+        .args(["eval", "scenes/all-kinds.toml"])
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .env("VK_DRIVER_FILES", "/nonexistent/icd.json")
         .env("VK_ICD_FILENAMES", "/nonexistent/icd.json")
@@ -203,7 +203,7 @@ fn render_writes_atomically_and_rejects_bad_input() {
     let dir = std::env::temp_dir().join(format!("vkcurves-render-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let out = dir.join("out.png");
-    let ex = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/fig-4-15-cubic.toml");
+    let ex = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/fig-4-15-cubic.toml");
     let o = vkcurves(&[
         "render",
         ex.to_str().unwrap(),
@@ -375,7 +375,7 @@ fn eval_npy_loads_in_numpy_and_equals_csv() {
     let dir = tempfile::tempdir().unwrap();
     let npy = dir.path().join("all.npy");
     let csv = dir.path().join("all.csv");
-    let ex = "examples/all-kinds.toml";
+    let ex = "scenes/all-kinds.toml";
     for (path, format) in [(&npy, "npy"), (&csv, "csv")] {
         let o = vkcurves(&[
             "eval",
@@ -451,9 +451,9 @@ fn render_many_scenes_to_a_directory() {
     std::fs::create_dir(&out).unwrap();
     let o = vkcurves(&[
         "render",
-        "examples/fig-4-13-line.toml",
+        "scenes/fig-4-13-line.toml",
         bad.to_str().unwrap(),
-        "examples/hermite.toml",
+        "scenes/hermite.toml",
         "--out-dir",
         out.to_str().unwrap(),
     ]);
@@ -473,7 +473,7 @@ fn render_many_scenes_to_a_directory() {
     let single = dir.path().join("single.png");
     let o = vkcurves(&[
         "render",
-        "examples/hermite.toml",
+        "scenes/hermite.toml",
         "-o",
         single.to_str().unwrap(),
     ]);
@@ -483,8 +483,8 @@ fn render_many_scenes_to_a_directory() {
     assert!(a == b, "batch render differs from a single one");
     let o = vkcurves(&[
         "render",
-        "examples/hermite.toml",
-        "examples/fig-4-13-line.toml",
+        "scenes/hermite.toml",
+        "scenes/fig-4-13-line.toml",
         "-o",
         single.to_str().unwrap(),
     ]);
@@ -493,12 +493,12 @@ fn render_many_scenes_to_a_directory() {
     // Two scenes named alike would write one PNG twice: refused before any work.
     let other = dir.path().join("sub");
     std::fs::create_dir(&other).unwrap();
-    std::fs::copy("examples/hermite.toml", other.join("hermite.toml")).unwrap();
+    std::fs::copy("scenes/hermite.toml", other.join("hermite.toml")).unwrap();
     let again = dir.path().join("again");
     std::fs::create_dir(&again).unwrap();
     let o = vkcurves(&[
         "render",
-        "examples/hermite.toml",
+        "scenes/hermite.toml",
         other.join("hermite.toml").to_str().unwrap(),
         "--out-dir",
         again.to_str().unwrap(),
@@ -515,7 +515,7 @@ fn render_many_scenes_to_a_directory() {
 fn hardening_outputs_stdout_and_limits() {
     let dir = tempfile::tempdir().unwrap();
     let scene = dir.path().join("s.toml");
-    std::fs::copy("examples/hermite.toml", &scene).unwrap();
+    std::fs::copy("scenes/hermite.toml", &scene).unwrap();
     let before = std::fs::read(&scene).unwrap();
     let o = vkcurves(&[
         "render",
@@ -544,7 +544,7 @@ fn hardening_outputs_stdout_and_limits() {
     assert!(stderr(&o).contains("No space left"), "{}", stderr(&o));
     // A reader that closes the pipe at once: exit 0, nothing on stderr.
     let mut child = Command::new(env!("CARGO_BIN_EXE_vkcurves"))
-        .args(["eval", "examples/all-kinds.toml", "--samples", "100000"])
+        .args(["eval", "scenes/all-kinds.toml", "--samples", "100000"])
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .stdout(std::process::Stdio::piped())
         .stderr(std::process::Stdio::piped())
@@ -599,7 +599,7 @@ fn hardening_outputs_stdout_and_limits() {
     // Within a raised budget the work is done.
     let o = vkcurves(&[
         "eval",
-        "examples/fig-4-15-cubic.toml",
+        "scenes/fig-4-15-cubic.toml",
         "--samples",
         "101",
         "--max-samples",
@@ -608,7 +608,7 @@ fn hardening_outputs_stdout_and_limits() {
     assert_eq!(o.status.code(), Some(1), "101 samples are over 100");
     let o = vkcurves(&[
         "eval",
-        "examples/fig-4-15-cubic.toml",
+        "scenes/fig-4-15-cubic.toml",
         "--samples",
         "100",
         "--max-samples",
@@ -718,12 +718,12 @@ fn big_render_under_a_memory_cap() {
 /// C2; `--json` has the documented shape; errors are one line.
 #[test]
 fn check_reports_continuity() {
-    let o = vkcurves(&["check", "examples/fig-4-16-spline.toml"]);
+    let o = vkcurves(&["check", "scenes/fig-4-16-spline.toml"]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let text = stdout(&o);
     assert_eq!(text.matches(" C1 ").count(), 2, "{text}");
     assert!(!text.contains("C2"), "{text}");
-    let o = vkcurves(&["check", "examples/bspline.toml", "--json"]);
+    let o = vkcurves(&["check", "scenes/bspline.toml", "--json"]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
     let curves = v["curves"].as_array().unwrap();
@@ -870,7 +870,7 @@ fn gif_palette_overflow_is_reported() {
     let few = dir.path().join("few.gif");
     let o = vkcurves(&[
         "animate",
-        "examples/fig-4-15-cubic.toml",
+        "scenes/fig-4-15-cubic.toml",
         "-o",
         few.to_str().unwrap(),
         "--frames",

@@ -23,7 +23,7 @@ fn close_reports_no_leaks_and_catches_one() {
     {
         let scene = Scene::load(std::path::Path::new(concat!(
             env!("CARGO_MANIFEST_DIR"),
-            "/examples/all-kinds.toml"
+            "/scenes/all-kinds.toml"
         )))
         .unwrap();
         let renderer = Renderer::new(&ctx).unwrap();
@@ -92,8 +92,7 @@ fn repeated_contexts_and_many_scenes_stay_clean_and_bounded() {
         .iter()
         .map(|n| {
             Scene::load(
-                &std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-                    .join(format!("examples/{n}.toml")),
+                &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("scenes/{n}.toml")),
             )
             .unwrap()
         })

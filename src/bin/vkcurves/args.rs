@@ -1,0 +1,383 @@
+//! The command line's arguments (clap): commands, flags and their parsers.
+
+use anyhow::Result;
+use clap::{Parser, Subcommand, ValueEnum};
+use std::path::PathBuf;
+use vkcurves::compare::{Budget, Threshold};
+use vkcurves::construction::FrameStyle;
+use vkcurves::limits::DEFAULT_MAX_SAMPLES;
+use vkcurves::scene::Scene;
+use vkcurves::vk::ContextOptions;
+
+#[derive(Parser)]
+#[command(
+    name = "vkcurves",
+    version,
+    about = "The OpenGL SuperBible's curves (ch. 4) evaluated and drawn on Vulkan",
+    long_about = "vkcurves runs the curve functions of the OpenGL SuperBible, chapter 4 \
+(linear interpolation with mix, quadratic, cubic and \"quintic\" Bezier curves, the ten-point \
+cubic Bezier spline and the cubic Hermite spline), and beyond it Catmull-Rom splines, uniform \
+cubic B-splines and SVG path data, as GLSL on Vulkan: in a compute shader \
+(`eval`, and `render` by default, whose strokes a compute tile rasterizer draws) or in the \
+vertex shader of the stroke renderer (`render --eval-stage vertex`).\n\n\
+Scenes are TOML files (scenes/*.toml; README):\n\n  \
+[canvas]\n  width = 800\n  height = 600\n  background = \"#ffffff\"\n  \
+view = { left = 0.0, right = 8.0, bottom = 0.0, top = 6.0 }   # the book's ortho(); +y up\n  \
+samples = \"auto\"        # or a count; auto keeps the polyline within tolerance\n  tolerance = 0.1       # output pixels\n\n  [[curve]]\n  \
+kind = \"cubic\"     # line | quadratic | cubic | quintic (quartic) | bezier-spline | hermite\n  \
+#                  | catmull-rom | bspline | path\n  \
+points = [[1, 1], [2, 5], [6, 5], [7, 1]]   # 2, 3, 4, 5, 3k+1, k+1 welds, or k+3 (bspline)\n  \
+velocities = []    # hermite: one dP/ds per weld\n  \
+alpha = 0.5        # catmull-rom: 0 uniform, 0.5 centripetal, 1 chordal\n  \
+d = \"M 1 1 C 2 5, 6 5, 7 1\"   # path (instead of points): SVG path data, no arcs\n  \
+color = \"#1f77b4\"\n  width = 4.0        # pixels\n  show_control = true\n  \
+dash = [12, 6]     # on, off, ... output pixels along the arc length; dash_offset = 0\n  \
+param = \"uniform\"  # or \"arclength\": where `eval` places samples\n\n  \
+[animation]        # optional: animate's defaults (frames, fps, construction, ghost, constant_speed)\n\n\
+Environment:\n  VKCURVES_DEVICE      device index or name part (as `vkcurves info` lists)\n  \
+VKCURVES_VALIDATION  1/true/yes/on = enable the Khronos validation layer, report its \
+messages (objects left at exit too) and fail on any\n  \
+VK_DRIVER_FILES      pick a Vulkan driver, e.g. /usr/share/vulkan/icd.d/lvp_icd.x86_64.json",
+    after_help = "Examples:\n  vkcurves render scenes/all-kinds.toml -o all-kinds.png\n  \
+vkcurves render scenes/fig-4-16-spline.toml -o spline.png --control-polygon --scale 2\n  \
+vkcurves animate scenes/fig-4-15-cubic.toml -o cubic.png --construction\n  \
+vkcurves eval scenes/fig-4-15-cubic.toml --samples 5\n  \
+vkcurves eval scenes/all-kinds.toml --backend cpu --derivatives\n  \
+vkcurves eval scenes/dashes.toml --param arclength --samples 9\n  \
+vkcurves check scenes/fig-4-16-spline.toml\n  \
+vkcurves compare tests/golden/fig-4-15-cubic.png out.png --diff diff.png\n  \
+vkcurves test tests/golden --html report.html\n  vkcurves info\n\n\
+Exit codes: 0 success; 1 error (or any of several scenes failed); compare and test: \
+0 match, 1 mismatch, 2 error; 2 for usage errors. A closed stdout pipe ends quietly."
+)]
+pub(crate) struct Cli {
+    /// Vulkan device: index or part of its name (overrides VKCURVES_DEVICE).
+    #[arg(long, global = true)]
+    pub(crate) device: Option<String>,
+    #[command(subcommand)]
+    pub(crate) command: Command,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub(crate) enum Backend {
+    /// Vulkan compute shader (glsl/eval.comp)
+    Gpu,
+    /// CPU reference (src/cpu), f32, same operations as the shader
+    Cpu,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub(crate) enum Format {
+    /// curve,sample,t,x,y,z,w[,dx..ddw], numbers in the shortest form that reads back as
+    /// the same f32
+    Csv,
+    /// NumPy structured array with the CSV's columns (curve, sample: <u4; the rest <f4):
+    /// numpy.load(FILE), pandas.DataFrame(numpy.load(FILE))
+    Npy,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub(crate) enum ParamArg {
+    /// t_i = i / (n - 1)
+    Uniform,
+    /// Sample i at i / (n - 1) of the curve's arc length (measured on x/w, y/w, z/w)
+    Arclength,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub(crate) enum Stage {
+    /// A compute pass evaluates every sample on all cores; at --msaa 1 a compute tile
+    /// rasterizer strokes them, at --msaa 4 the vertex shader expands quads
+    Compute,
+    /// The vertex shader evaluates the curve itself, as in the book (slower on lavapipe)
+    Vertex,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub(crate) enum Compression {
+    /// Fast to write (tens of ms for 2048x2048), files somewhat larger
+    Fast,
+    /// zlib's default level
+    Balanced,
+    /// Smallest files; seconds for large images
+    High,
+}
+
+#[derive(Subcommand)]
+pub(crate) enum Command {
+    /// Evaluate every curve of a scene: one row per sample (CSV on stdout, or -o FILE).
+    ///
+    /// Columns: curve,sample,t,x,y,z,w (plus dx..dw,ddx..ddw with --derivatives); `curve`
+    /// is the curve's index in file order, t_i = i/(n-1).
+    Eval {
+        /// Scene file (TOML)
+        scene: PathBuf,
+        /// Sample count for every curve (overrides the file's samples)
+        #[arg(long)]
+        samples: Option<u32>,
+        /// Where to evaluate
+        #[arg(long, value_enum, default_value = "gpu")]
+        backend: Backend,
+        /// Also write first and second derivatives with respect to t
+        #[arg(long)]
+        derivatives: bool,
+        /// Write to FILE (atomically) instead of stdout; checked before any work
+        #[arg(short, long, value_name = "FILE")]
+        output: Option<PathBuf>,
+        /// Output format
+        #[arg(long, value_enum, default_value = "csv")]
+        format: Format,
+        /// Where samples lie along each curve: uniform in t (t_i = i/(n-1)), or at equal
+        /// steps of arc length (the t column then gives the parameter found there). Default:
+        /// each curve's `param` (uniform unless the scene says "arclength")
+        #[arg(long, value_enum)]
+        param: Option<ParamArg>,
+        /// Most samples in all curves together, checked before anything is allocated
+        /// (2^26 by default: 1 GiB of positions, 3 GiB with derivatives)
+        #[arg(long, value_name = "N", default_value_t = DEFAULT_MAX_SAMPLES)]
+        max_samples: u64,
+    },
+    /// Draw scenes to PNGs: curves are evaluated on the GPU and stroked as capsules.
+    ///
+    /// Each curve gets `samples` samples, by default "auto": the fewest for which the
+    /// polyline stays within `tolerance` (0.1) output pixels of the curve at this --scale.
+    ///
+    /// Strokes are `width` pixels wide with round caps and joins, anti-aliased. Each PNG is
+    /// written atomically: on any failure its path is left as it was. With several scenes
+    /// (one process, one Vulkan context), each goes to --out-dir/NAME.png; a failing scene
+    /// reports its error, the others still render, and the exit code is 1.
+    Render {
+        /// Scene files (TOML)
+        #[arg(required = true)]
+        scenes: Vec<PathBuf>,
+        /// Output PNG (one scene)
+        #[arg(
+            short,
+            long,
+            conflicts_with = "out_dir",
+            required_unless_present = "out_dir"
+        )]
+        output: Option<PathBuf>,
+        /// Output directory: each scene becomes DIR/NAME.png
+        #[arg(long, value_name = "DIR")]
+        out_dir: Option<PathBuf>,
+        /// Samples per pixel: 1 = analytic coverage (fast, smooth); 4 = MSAA with exact
+        /// coverage per sample (lavapipe offers 1 and 4)
+        #[arg(long, default_value_t = 1)]
+        msaa: u32,
+        /// Where curve samples are evaluated
+        #[arg(long, value_enum, default_value = "compute")]
+        eval_stage: Stage,
+        /// PNG compression
+        #[arg(long, value_enum, default_value = "fast")]
+        png_compression: Compression,
+        /// Multiply the canvas size and stroke widths by K (e.g. 2 for a high-DPI image)
+        #[arg(long, default_value_t = 1.0, value_name = "K", value_parser = parse_scale)]
+        scale: f32,
+        /// Draw every curve's control polygon: dots at end points and welds, rings at
+        /// interior control points (Hermite: the handles P +- V/3)
+        #[arg(long)]
+        control_polygon: bool,
+        /// Draw frame T (0 to 1) of `vkcurves animate` instead: each curve traced to t = T
+        /// with a marker at P(T)
+        #[arg(long, value_name = "T", value_parser = parse_at)]
+        at: Option<f32>,
+        #[command(flatten)]
+        frame: FrameFlags,
+    },
+    /// Animate a scene as t runs from 0 to 1: an APNG (OUT.png) or a GIF (OUT.gif).
+    ///
+    /// Frame j of N traces every curve from t = 0 to t_j = j/(N-1) and marks P(t_j). The
+    /// scene's [animation] table may set frames, fps, construction, constant_speed and ghost;
+    /// the command line wins. The file is written atomically, and loops forever.
+    #[command(after_help = "Examples:\n  \
+vkcurves animate scenes/fig-4-15-cubic.toml -o cubic.png --construction\n  \
+vkcurves animate scenes/fig-4-16-spline.toml -o spline.gif --construction --ghost --fps 25\n\n\
+Frames are the same pixels as `vkcurves render SCENE --at t_j` with the same options.")]
+    Animate {
+        /// Scene file (TOML)
+        scene: PathBuf,
+        /// Output: .png (APNG) or .gif
+        #[arg(short, long)]
+        output: PathBuf,
+        /// Frame count (default 60, or the scene's)
+        #[arg(long, value_parser = clap::value_parser!(u32).range(1..=i64::from(vkcurves::scene::MAX_FRAMES)))]
+        frames: Option<u32>,
+        /// Frames per second (default 30, or the scene's; a GIF at most 50)
+        #[arg(long, value_parser = clap::value_parser!(u32).range(1..=i64::from(vkcurves::scene::MAX_FPS)))]
+        fps: Option<u32>,
+        #[command(flatten)]
+        frame: FrameFlags,
+        /// Samples per pixel, as for render
+        #[arg(long, default_value_t = 1)]
+        msaa: u32,
+        /// Multiply the canvas size and stroke widths by K
+        #[arg(long, default_value_t = 1.0, value_name = "K", value_parser = parse_scale)]
+        scale: f32,
+        /// Draw every curve's control polygon
+        #[arg(long)]
+        control_polygon: bool,
+        /// APNG compression
+        #[arg(long, value_enum, default_value = "fast")]
+        png_compression: Compression,
+    },
+    /// Compare two PNGs with the golden-test metric: exit 0 on match, 1 on mismatch, 2 on error.
+    ///
+    /// A pixel differs when any channel differs by more than --threshold; the images match
+    /// when at most --budget pixels differ. Prints one summary line on stdout.
+    Compare {
+        /// Reference image
+        expected: PathBuf,
+        /// Image to check
+        actual: PathBuf,
+        /// Per-channel tolerance, 0-255
+        #[arg(long, default_value_t = Threshold::default().tolerance, value_name = "0-255")]
+        threshold: u8,
+        /// Differing pixels allowed: a count (25) or a percentage of the image (0.05%)
+        #[arg(long, default_value = "0.05%", value_parser = parse_budget)]
+        budget: Budget,
+        /// Write a picture of the differences here (PNG; red = over the threshold)
+        #[arg(long, value_name = "OUT.png")]
+        diff: Option<PathBuf>,
+    },
+    /// Run a golden-image suite: render every DIR/**/NAME.toml in one process and compare it
+    /// with NAME.png beside it. Exit 0 all match, 1 any fails, 2 usage or setup error.
+    ///
+    /// A case's optional [test] table (ignored by `render`) and DIR/vkcurves-test.toml (the
+    /// suite's defaults, same keys at top level) set its threshold and render options (keys
+    /// below).
+    ///
+    /// A missing reference fails with the command that blesses it. --bless writes the
+    /// references of missing and failing cases (and nothing else ever writes one). Failure
+    /// images (NAME-expected/-actual/-diff.png) go to --out.
+    #[command(
+        after_help = "Keys of [test] (and of DIR/vkcurves-test.toml, but scene):\n  \
+threshold = 2            per-channel tolerance 0-255 (default 2)\n  \
+budget = \"0.1%\"          differing pixels allowed: a count or a percentage (default 0.05%)\n  \
+flip_threshold = 0.005   largest mean FLIP error, with --metric flip\n  \
+msaa = 4                 render options, as render --msaa / --scale / --control-polygon\n  \
+scale = 0.5\n  \
+control_polygon = true\n  \
+at = 0.3                 draw frame t = 0.3 of `animate` (as render --at), with\n  \
+construction = true      its overlays: construction, ghost, constant_speed\n  \
+reason = \"why\"           printed with failures\n  \
+scene = \"../x.toml\"      draw that scene (relative to this file) instead\n\n\
+Examples:\n  \
+vkcurves test tests/golden\n  \
+vkcurves test tests/golden --filter kind- --junit report.xml --html report.html\n  \
+vkcurves test my-plots --bless --filter =axes/log-scale    # write one missing/failing reference\n  \
+vkcurves test my-plots --metric flip                       # references from another renderer\n\n\
+A case that reuses another scene, my-plots/spline-msaa4.toml:\n  \
+[test]\n  scene = \"spline.toml\"\n  msaa = 4\n  threshold = 4\n  reason = \"MSAA edges differ by a level across drivers\""
+    )]
+    Test {
+        /// The suite's directory
+        dir: PathBuf,
+        /// Write the reference of every missing or failing case (review them before committing)
+        #[arg(long)]
+        bless: bool,
+        /// Only cases whose name (path under DIR without .toml) contains PATTERN; with * or ?,
+        /// a glob on the whole name; =NAME for that one case
+        #[arg(long, value_name = "PATTERN")]
+        filter: Option<String>,
+        /// Write JUnit XML here (for CI)
+        #[arg(long, value_name = "FILE.xml")]
+        junit: Option<PathBuf>,
+        /// Write one self-contained HTML page here: failing cases with expected, actual and
+        /// diff side by side, passing ones collapsed
+        #[arg(long, value_name = "FILE.html")]
+        html: Option<PathBuf>,
+        /// Threads that compare and encode PNGs while rendering goes on (default: CPUs, at most 8)
+        #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..=64))]
+        jobs: Option<u16>,
+        /// How images are compared
+        #[arg(long, value_enum, default_value = "tolerance")]
+        metric: MetricArg,
+        /// Where failure images go (not inside DIR)
+        #[arg(long, value_name = "DIR", default_value = "target/vkcurves-test")]
+        out: PathBuf,
+    },
+    /// Report what each curve of a scene is: kind, segments, arc length, tight bounding box,
+    /// the continuity at every weld, and cusps (CPU, f64; no GPU needed).
+    ///
+    /// A weld's continuity is the highest of C0 < G1 < C1 < G2 < C2 that holds within 1e-6
+    /// relative (G1: one tangent direction; G2: also one curvature), with the jumps |dP|,
+    /// |dP'|, |dP''| in the global t; "none" at a path's move-to. The book's composite spline
+    /// (fig. 4.16) comes out C1, not C2 (erratum 4); a B-spline is C2. Lengths and boxes are
+    /// of the projected point (x/w, y/w, z/w).
+    ///
+    /// Example: vkcurves check scenes/fig-4-16-spline.toml --json
+    Check {
+        /// Scene file (TOML)
+        scene: PathBuf,
+        /// Print {"curves":[{"index","kind","segments","length","bbox","welds":[{"t",
+        /// "continuity","jump"}],"cusps"}]} instead of a table
+        #[arg(long)]
+        json: bool,
+    },
+    /// List Vulkan devices, drivers and API versions, and which device would be chosen.
+    Info,
+}
+
+/// What a frame of an animation draws besides the traced curves and markers.
+#[derive(clap::Args, Clone, Copy)]
+pub(crate) struct FrameFlags {
+    /// Draw de Casteljau's construction at t: every level of the nested mix (a color per
+    /// level); for splines the active segment's, on its Bezier form
+    #[arg(long)]
+    pub(crate) construction: bool,
+    /// Draw the untraced rest of each curve faintly
+    #[arg(long)]
+    pub(crate) ghost: bool,
+    /// Move at equal arc-length steps: t is the fraction of each curve's length
+    #[arg(long)]
+    pub(crate) constant_speed: bool,
+}
+
+impl FrameFlags {
+    /// These flags over the scene's [animation] table: a flag given wins.
+    pub(crate) fn style(self, scene: &Scene) -> FrameStyle {
+        let a = scene.animation;
+        FrameStyle {
+            construction: self.construction || a.construction.unwrap_or(false),
+            ghost: self.ghost || a.ghost.unwrap_or(false),
+            constant_speed: self.constant_speed || a.constant_speed.unwrap_or(false),
+        }
+    }
+}
+
+pub(crate) fn parse_at(s: &str) -> Result<f32, String> {
+    match s.parse::<f32>() {
+        Ok(t) if (0.0..=1.0).contains(&t) => Ok(t),
+        _ => Err(format!("{s:?} is not a number from 0 to 1")),
+    }
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub(crate) enum MetricArg {
+    /// Pixels over the per-channel threshold, at most budget of them (as `compare`)
+    Tolerance,
+    /// NVIDIA FLIP's mean perceptual error, at most flip_threshold
+    Flip,
+}
+
+/// `--scale`: above 0, at most the renderer's limit.
+pub(crate) fn parse_scale(s: &str) -> Result<f32, String> {
+    let max = vkcurves::limits::MAX_SCALE;
+    match s.parse::<f32>() {
+        Ok(k) if k > 0.0 && k <= max => Ok(k),
+        _ => Err(format!("{s:?} is not a scale above 0 and at most {max}")),
+    }
+}
+
+pub(crate) fn parse_budget(s: &str) -> Result<Budget, String> {
+    Budget::parse(s).ok_or_else(|| format!("{s:?} is not a pixel count or a percentage like 0.1%"))
+}
+
+pub(crate) fn context_options(cli_device: Option<String>) -> Result<ContextOptions> {
+    let mut o = ContextOptions::from_env()?;
+    if cli_device.is_some() {
+        o.device = cli_device;
+    }
+    Ok(o)
+}

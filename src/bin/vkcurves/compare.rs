@@ -1,0 +1,44 @@
+//! `vkcurves compare`.
+
+use crate::io::{is_broken_pipe, same_file, say};
+use anyhow::{bail, Context as _, Result};
+use vkcurves::compare::{diff_image, Threshold};
+use vkcurves::png_io::{read_png, write_png_atomic, PngCompression};
+
+pub(crate) fn compare(
+    expected: &std::path::Path,
+    actual: &std::path::Path,
+    threshold: Threshold,
+    diff: Option<&std::path::Path>,
+) -> Result<i32> {
+    if let Some(d) = diff {
+        for input in [expected, actual] {
+            if same_file(d, input) {
+                bail!(
+                    "--diff {} is {}, an input: give another path",
+                    d.display(),
+                    input.display()
+                );
+            }
+        }
+    }
+    let (e, _) = read_png(expected)?;
+    let (a, _) = read_png(actual)?;
+    let c = vkcurves::compare::compare(&e, &a, threshold)
+        .with_context(|| format!("{} vs {}", expected.display(), actual.display()))?;
+    if let Some(path) = diff {
+        write_png_atomic(
+            path,
+            &diff_image(&e, &a, threshold.tolerance),
+            &[],
+            PngCompression::Fast,
+        )?;
+    }
+    let code = if c.matches() { 0 } else { 1 };
+    match say(format_args!("{c}")) {
+        // The verdict is the exit code; a reader that left does not change it.
+        Err(e) if is_broken_pipe(&e) => Ok(code),
+        Err(e) => Err(e),
+        Ok(()) => Ok(code),
+    }
+}

@@ -1,0 +1,131 @@
+//! `vkcurves eval`.
+
+use crate::args::{Backend, Format};
+use crate::io::{close, create_output};
+use anyhow::{bail, Context as _, Result};
+use std::io::Write;
+use std::path::Path;
+use vkcurves::eval::{evaluate_cpu, evaluate_cpu_at, GpuEvaluator};
+use vkcurves::sampling::{sample_params, Param};
+use vkcurves::scene::Scene;
+use vkcurves::shaders::Variant;
+use vkcurves::vk::{Context, ContextOptions};
+
+/// What `vkcurves eval` was asked for.
+pub(crate) struct EvalRequest {
+    pub(crate) samples: Option<u32>,
+    pub(crate) backend: Backend,
+    pub(crate) derivatives: bool,
+    pub(crate) format: Format,
+    pub(crate) max_samples: u64,
+    /// Overrides every curve's `param`.
+    pub(crate) param: Option<Param>,
+}
+
+pub(crate) fn eval(
+    options: &ContextOptions,
+    path: &Path,
+    request: EvalRequest,
+    output: Option<&Path>,
+) -> Result<()> {
+    let EvalRequest {
+        samples,
+        backend,
+        derivatives,
+        format,
+        max_samples,
+        param,
+    } = request;
+    // A bad -o fails before any work.
+    let mut file = output
+        .map(|o| create_output(o, &[path.to_path_buf()]))
+        .transpose()?;
+    let scene = Scene::load(path)?;
+    if let Some(n) = samples {
+        if !vkcurves::limits::samples_allowed(i64::from(n)) {
+            bail!(
+                "--samples must be 1 to {}, got {n}",
+                vkcurves::limits::MAX_SAMPLES
+            );
+        }
+    }
+    let batch: Vec<_> = scene
+        .curves
+        .iter()
+        .map(|c| {
+            (
+                &c.curve,
+                samples.unwrap_or_else(|| c.sample_count(&scene.canvas, 1.0)),
+            )
+        })
+        .collect();
+    // The budget comes before any allocation that scales with it.
+    let total: u64 = batch.iter().map(|&(_, n)| u64::from(n)).sum();
+    if total > max_samples {
+        bail!(
+            "the scene asks for {total} samples in all; the limit is {max_samples}: raise it \
+             with --max-samples, or ask for fewer curves or samples"
+        );
+    }
+    // Arc-length placement: the parameters at equal length steps, found on the CPU (f64)
+    // and evaluated where asked like any others.
+    let params: Option<Vec<Vec<f32>>> = scene
+        .curves
+        .iter()
+        .any(|c| param.unwrap_or(c.param) == Param::ArcLength)
+        .then(|| {
+            scene
+                .curves
+                .iter()
+                .zip(&batch)
+                .map(|(c, &(curve, n))| sample_params(curve, n, param.unwrap_or(c.param)))
+                .collect()
+        });
+    let at: Option<Vec<(&vkcurves::Curve, &[f32])>> = params.as_ref().map(|p| {
+        batch
+            .iter()
+            .zip(p)
+            .map(|(&(c, _), t)| (c, &t[..]))
+            .collect()
+    });
+    let mut ctx: Option<Context> = None;
+    let result = match backend {
+        Backend::Cpu => match &at {
+            Some(at) => evaluate_cpu_at(at, derivatives)?,
+            None => evaluate_cpu(&batch, derivatives)?,
+        },
+        Backend::Gpu => {
+            let ctx = ctx.insert(Context::new(options)?);
+            let evaluator = GpuEvaluator::new(ctx, Variant::Fixed)?;
+            let r = match &at {
+                Some(at) => evaluator.evaluate_at(at, derivatives)?,
+                None => evaluator.evaluate(&batch, derivatives)?,
+            };
+            let messages = ctx.take_validation_messages();
+            if !messages.is_empty() {
+                bail!("{} Vulkan validation message(s), see above", messages.len());
+            }
+            r
+        }
+    };
+    let write = |out: &mut dyn Write| -> std::io::Result<()> {
+        let mut out = out;
+        match format {
+            Format::Csv => vkcurves::samples_io::write_csv(&mut out, &result),
+            Format::Npy => vkcurves::samples_io::write_npy(&mut out, &result),
+        }?;
+        out.flush()
+    };
+    match &mut file {
+        Some(f) => {
+            let shown = f.path().display().to_string();
+            write(f.file()).with_context(|| format!("writing {shown}"))?;
+        }
+        None => write(&mut std::io::stdout().lock()).context("writing to stdout")?,
+    }
+    if let Some(f) = file {
+        f.commit()?;
+    }
+    drop(result);
+    ctx.map_or(Ok(()), close)
+}

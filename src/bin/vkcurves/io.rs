@@ -1,0 +1,90 @@
+//! What every command shares: outputs that never replace an input, stdout that reports
+//! its failures, progress bars on a terminal only, and closing the context.
+
+use anyhow::{bail, Context as _, Result};
+use std::io::{IsTerminal, Write};
+use std::path::{Path, PathBuf};
+use vkcurves::output_file::OutputFile;
+use vkcurves::vk::Context;
+
+/// A progress bar on stderr with rate and ETA, only when stderr is a terminal: nothing on a
+/// pipe or in CI logs.
+pub(crate) fn progress(len: u64, unit: &str) -> indicatif::ProgressBar {
+    if !std::io::stderr().is_terminal() {
+        return indicatif::ProgressBar::hidden();
+    }
+    let template = format!("{{bar:32}} {{pos}}/{{len}} {unit}, {{per_sec}}, ETA {{eta}}");
+    let style = indicatif::ProgressStyle::with_template(&template)
+        .expect("a valid template")
+        .progress_chars("=> ");
+    indicatif::ProgressBar::new(len).with_style(style)
+}
+/// Whether `output` names the same existing file as `input` (an output would replace it).
+pub(crate) fn same_file(output: &Path, input: &Path) -> bool {
+    match (std::fs::canonicalize(output), std::fs::canonicalize(input)) {
+        (Ok(a), Ok(b)) => a == b,
+        _ => false,
+    }
+}
+
+/// Opens an output (see [`OutputFile`]) unless it would replace one of `inputs`.
+pub(crate) fn create_output(path: &Path, inputs: &[PathBuf]) -> Result<OutputFile> {
+    if let Some(input) = inputs.iter().find(|i| same_file(path, i)) {
+        bail!(
+            "{} is the input {}: writing it would replace it; give another output path",
+            path.display(),
+            input.display()
+        );
+    }
+    Ok(OutputFile::create(path)?)
+}
+
+pub(crate) fn is_broken_pipe(e: &anyhow::Error) -> bool {
+    e.chain().any(|c| {
+        c.downcast_ref::<std::io::Error>()
+            .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
+    })
+}
+
+/// Writes `text` and a newline to stdout, returning failures (a full disk, a closed pipe)
+/// instead of panicking as `println!` does.
+pub(crate) fn say(text: std::fmt::Arguments<'_>) -> Result<()> {
+    let mut out = std::io::stdout().lock();
+    writeln!(out, "{text}")
+        .and_then(|()| out.flush())
+        .context("writing to stdout")
+}
+/// `path` made absolute with its existing part's symlinks resolved, so two spellings of one
+/// file compare equal even before it exists.
+pub(crate) fn resolved(path: &Path) -> PathBuf {
+    let mut rest = Vec::new();
+    let mut at = path;
+    loop {
+        if let Ok(real) = std::fs::canonicalize(at) {
+            return rest.iter().rev().fold(real, |p, r| p.join(r));
+        }
+        match (at.parent(), at.file_name()) {
+            (Some(parent), Some(name)) => {
+                rest.push(name.to_os_string());
+                at = if parent.as_os_str().is_empty() {
+                    Path::new(".")
+                } else {
+                    parent
+                };
+            }
+            _ => return path.to_path_buf(),
+        }
+    }
+}
+
+/// Destroys the context; with validation on, objects still alive are an error.
+pub(crate) fn close(ctx: Context) -> Result<()> {
+    let leaks = ctx.close();
+    if !leaks.is_empty() {
+        bail!(
+            "{} Vulkan object(s) outlived the device (validation, see above)",
+            leaks.len()
+        );
+    }
+    Ok(())
+}

@@ -1,0 +1,199 @@
+//! The `vkcurves` command line: evaluate, render and compare curves of the OpenGL
+//! SuperBible's chapter 4 on Vulkan.
+
+mod animate;
+mod args;
+mod check;
+mod compare;
+mod eval;
+mod info;
+mod io;
+mod render;
+mod test;
+
+use anyhow::Result;
+use args::{Cli, Command, Compression, MetricArg, ParamArg, Stage};
+use clap::Parser;
+use eval::EvalRequest;
+use io::is_broken_pipe;
+use vkcurves::compare::Threshold;
+use vkcurves::png_io::PngCompression;
+use vkcurves::render::{EvalStage, RenderOptions};
+use vkcurves::sampling::Param;
+use vkcurves::shaders::Variant;
+use vkcurves::suite;
+
+fn main() {
+    // Ctrl-C or SIGTERM mid-write: remove the unfinished temporary files, exit 130.
+    let _ = ctrlc::set_handler(|| {
+        vkcurves::output_file::remove_unfinished();
+        std::process::exit(130);
+    });
+    let cli = Cli::parse();
+    // `compare` and `test` have their own exit codes: 1 is a mismatch, so their errors exit
+    // with 2.
+    let error_code = if matches!(cli.command, Command::Compare { .. } | Command::Test { .. }) {
+        2
+    } else {
+        1
+    };
+    match run(cli) {
+        Ok(code) => std::process::exit(code),
+        // The reader went away (`vkcurves eval ... | head`): nothing more to say, as for
+        // other Unix tools.
+        Err(e) if is_broken_pipe(&e) => std::process::exit(0),
+        Err(e) => {
+            eprintln!("vkcurves: error: {e:#}");
+            std::process::exit(error_code);
+        }
+    }
+}
+
+fn run(cli: Cli) -> Result<i32> {
+    let options = args::context_options(cli.device)?;
+    let done = |r: Result<()>| r.map(|()| 0);
+    match cli.command {
+        Command::Eval {
+            scene,
+            samples,
+            backend,
+            derivatives,
+            output,
+            format,
+            max_samples,
+            param,
+        } => done(eval::eval(
+            &options,
+            &scene,
+            EvalRequest {
+                samples,
+                backend,
+                derivatives,
+                format,
+                max_samples,
+                param: param.map(|p| match p {
+                    ParamArg::Uniform => Param::Uniform,
+                    ParamArg::Arclength => Param::ArcLength,
+                }),
+            },
+            output.as_deref(),
+        )),
+        Command::Render {
+            scenes,
+            output,
+            out_dir,
+            msaa,
+            eval_stage,
+            png_compression,
+            scale,
+            control_polygon,
+            at,
+            frame,
+        } => {
+            if at.is_none() && (frame.construction || frame.ghost || frame.constant_speed) {
+                // A usage error: clap's message format and exit code 2.
+                use clap::CommandFactory;
+                Cli::command()
+                    .error(
+                        clap::error::ErrorKind::MissingRequiredArgument,
+                        "--construction, --ghost and --constant-speed draw a frame: give --at T",
+                    )
+                    .exit();
+            }
+            render::render(
+                &options,
+                &scenes,
+                output.as_deref(),
+                out_dir.as_deref(),
+                at.map(|t| (t, frame)),
+                &RenderOptions {
+                    msaa,
+                    scale,
+                    control_polygon,
+                    variant: Variant::Fixed,
+                    eval_stage: match eval_stage {
+                        Stage::Compute => EvalStage::Compute,
+                        Stage::Vertex => EvalStage::Vertex,
+                    },
+                },
+                compression(png_compression),
+            )
+        }
+        Command::Compare {
+            expected,
+            actual,
+            threshold,
+            budget,
+            diff,
+        } => compare::compare(
+            &expected,
+            &actual,
+            Threshold {
+                tolerance: threshold,
+                budget,
+            },
+            diff.as_deref(),
+        ),
+        Command::Check { scene, json } => done(check::check(&scene, json)),
+        Command::Info => done(info::info(&options)),
+        Command::Animate {
+            scene,
+            output,
+            frames,
+            fps,
+            frame,
+            msaa,
+            scale,
+            control_polygon,
+            png_compression,
+        } => done(animate::animate(
+            &options,
+            &scene,
+            &output,
+            (frames, fps, frame),
+            RenderOptions {
+                msaa,
+                scale,
+                control_polygon,
+                ..RenderOptions::default()
+            },
+            compression(png_compression),
+        )),
+        Command::Test {
+            dir,
+            bless,
+            filter,
+            junit,
+            html,
+            jobs,
+            metric,
+            out,
+        } => test::test(
+            &options,
+            &dir,
+            filter.as_deref(),
+            &suite::RunOptions {
+                metric: match metric {
+                    MetricArg::Tolerance => suite::Metric::Tolerance,
+                    MetricArg::Flip => suite::Metric::Flip,
+                },
+                bless,
+                jobs: jobs.map_or_else(
+                    || std::thread::available_parallelism().map_or(1, |n| n.get().min(8)),
+                    usize::from,
+                ),
+                out_dir: out,
+            },
+            junit.as_deref(),
+            html.as_deref(),
+        ),
+    }
+}
+
+fn compression(c: Compression) -> PngCompression {
+    match c {
+        Compression::Fast => PngCompression::Fast,
+        Compression::Balanced => PngCompression::Balanced,
+        Compression::High => PngCompression::High,
+    }
+}

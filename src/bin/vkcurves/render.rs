@@ -1,0 +1,146 @@
+//! `vkcurves render`.
+
+use crate::args::FrameFlags;
+use crate::io::{close, create_output, progress};
+use anyhow::{bail, Context as _, Result};
+use std::path::{Path, PathBuf};
+use vkcurves::output_file::OutputFile;
+use vkcurves::png_io::{write_png, PngCompression};
+use vkcurves::render::{RenderOptions, Renderer};
+use vkcurves::scene::Scene;
+use vkcurves::vk::{Context, ContextOptions};
+
+/// Renders each scene with one context and renderer. Returns exit code 1 if any failed.
+pub(crate) fn render(
+    options: &ContextOptions,
+    scenes: &[PathBuf],
+    output: Option<&Path>,
+    out_dir: Option<&Path>,
+    at: Option<(f32, FrameFlags)>,
+    render_options: &RenderOptions,
+    compression: PngCompression,
+) -> Result<i32> {
+    if output.is_some() && scenes.len() > 1 {
+        bail!(
+            "{} scenes but one -o file: use --out-dir DIR for several",
+            scenes.len()
+        );
+    }
+    if let Some(dir) = out_dir {
+        if !dir.is_dir() {
+            bail!("--out-dir {}: not a directory", dir.display());
+        }
+    }
+    let target = |scene: &Path| -> PathBuf {
+        match (output, out_dir) {
+            (Some(o), _) => o.to_path_buf(),
+            (None, Some(d)) => {
+                let stem = scene.file_stem().unwrap_or(scene.as_os_str());
+                d.join(Path::new(stem).with_extension("png"))
+            }
+            (None, None) => unreachable!("clap requires -o or --out-dir"),
+        }
+    };
+    // Two scenes with one file name would write one PNG twice.
+    let mut names = std::collections::HashSet::new();
+    for scene in scenes {
+        if !names.insert(target(scene)) {
+            bail!(
+                "{}: another scene also renders to {}; rename one or render them apart",
+                scene.display(),
+                target(scene).display()
+            );
+        }
+    }
+    // With one scene, a bad -o fails before the context is made.
+    let first_out = if scenes.len() == 1 {
+        Some(create_output(&target(&scenes[0]), scenes)?)
+    } else {
+        None
+    };
+    let ctx = Context::new(options)?;
+    let failed = render_all(
+        &ctx,
+        scenes,
+        &target,
+        first_out,
+        at,
+        render_options,
+        compression,
+    )?;
+    close(ctx)?;
+    if failed > 0 {
+        eprintln!(
+            "vkcurves: {failed} of {} scenes failed; the others were written",
+            scenes.len()
+        );
+        return Ok(1);
+    }
+    Ok(0)
+}
+
+/// Renders each scene with one renderer; returns how many failed (each reported on stderr).
+pub(crate) fn render_all(
+    ctx: &Context,
+    scenes: &[PathBuf],
+    target: &dyn Fn(&Path) -> PathBuf,
+    mut first_out: Option<OutputFile>,
+    at: Option<(f32, FrameFlags)>,
+    render_options: &RenderOptions,
+    compression: PngCompression,
+) -> Result<usize> {
+    let renderer = Renderer::new(ctx)?;
+    let driver = ctx.info().driver_description();
+    let mut failed = 0;
+    // Many scenes: a progress bar (on a terminal only).
+    let bar = if scenes.len() > 1 {
+        progress(scenes.len() as u64, "scenes")
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    for scene_path in scenes {
+        let mut one = || -> Result<()> {
+            let out = match first_out.take() {
+                Some(o) => o,
+                None => create_output(&target(scene_path), scenes)?,
+            };
+            let mut out = out;
+            let scene = Scene::load(scene_path)?;
+            // Render errors (limits, the device) name the scene; load errors already do.
+            let image = match at {
+                None => renderer.render(&scene, render_options),
+                Some((t, flags)) => {
+                    let frame = vkcurves::construction::frame_at(&scene, t, flags.style(&scene));
+                    renderer.render_frame(&scene, render_options, &frame)
+                }
+            }
+            .with_context(|| scene_path.display().to_string())?;
+            let messages = ctx.take_validation_messages();
+            if !messages.is_empty() {
+                bail!(
+                    "{}: {} Vulkan validation message(s), see above; nothing written",
+                    scene_path.display(),
+                    messages.len()
+                );
+            }
+            write_png(
+                &mut out,
+                &image,
+                &[("Software", "vkcurves"), ("vkcurves-driver", &driver)],
+                compression,
+            )?;
+            out.commit()?;
+            Ok(())
+        };
+        if let Err(e) = one() {
+            if scenes.len() == 1 {
+                return Err(e);
+            }
+            bar.suspend(|| eprintln!("vkcurves: error: {e:#}"));
+            failed += 1;
+        }
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    Ok(failed)
+}

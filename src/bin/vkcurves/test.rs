@@ -1,0 +1,99 @@
+//! `vkcurves test`: golden-image suites.
+
+use crate::io::{close, resolved, say};
+use anyhow::{bail, Context as _, Result};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use vkcurves::output_file::OutputFile;
+use vkcurves::render::Renderer;
+use vkcurves::suite;
+use vkcurves::vk::{Context, ContextOptions};
+
+pub(crate) fn test(
+    options: &ContextOptions,
+    dir: &Path,
+    filter: Option<&str>,
+    run_options: &suite::RunOptions,
+    junit: Option<&Path>,
+    html: Option<&Path>,
+) -> Result<i32> {
+    if !suite::metric_available(run_options.metric) {
+        bail!("--metric flip: this vkcurves was built without the `flip` feature (NVIDIA FLIP)");
+    }
+    let suite = suite::discover(dir, filter)?;
+    // Reports never replace a case, a scene or a reference; failure images stay out of DIR.
+    let root = resolved(dir);
+    if resolved(&run_options.out_dir).starts_with(&root) {
+        bail!(
+            "--out {} is inside the suite {}: failure images would mix with references",
+            run_options.out_dir.display(),
+            dir.display()
+        );
+    }
+    let inputs: Vec<PathBuf> = suite
+        .cases
+        .iter()
+        .flat_map(|c| [&c.case_file, &c.scene_file, &c.reference])
+        .map(|p| resolved(p))
+        .chain([resolved(&dir.join(suite::DEFAULTS_FILE))])
+        .collect();
+    let mut reports = Vec::new();
+    for (flag, path) in [("--junit", junit), ("--html", html)] {
+        let Some(path) = path else { continue };
+        let real = resolved(path);
+        if inputs.contains(&real) {
+            bail!(
+                "{flag} {}: that is a case, scene or reference of the suite; give another path",
+                path.display()
+            );
+        }
+        // Inside the suite, a .toml report would become a case and a .png one a reference.
+        let becomes_input = real.extension().is_some_and(|e| e == "toml" || e == "png");
+        if real.starts_with(&root) && becomes_input {
+            bail!(
+                "{flag} {}: a .toml or .png inside the suite would be read as a case or a \
+                 reference; give another path",
+                path.display()
+            );
+        }
+        if reports.iter().any(|(_, p, _): &(_, PathBuf, _)| *p == real) {
+            bail!("--junit and --html name the same file {}", path.display());
+        }
+        // Opened now, so a bad path fails before any rendering.
+        reports.push((flag, real, OutputFile::create(path)?));
+    }
+    let ctx = Context::new(options)?;
+    let results = {
+        let renderer = Renderer::new(&ctx)?;
+        let print = |r: &suite::CaseResult| {
+            // The exit code carries the verdict; a closed stdout does not change it.
+            let _ = say(format_args!("{}", r.line()));
+        };
+        suite::run(&ctx, &renderer, &suite, run_options, &print)
+    };
+    let summary = suite::Summary::of(&results);
+    let name = dir.display().to_string();
+    for (flag, _, mut out) in reports {
+        let text = if flag == "--junit" {
+            suite::report::junit(&name, &results)
+        } else {
+            suite::report::html(&name, &results)
+        };
+        let shown = out.path().display().to_string();
+        out.file()
+            .write_all(text.as_bytes())
+            .with_context(|| format!("writing {shown}"))?;
+        out.commit()?;
+        let _ = say(format_args!("wrote {shown}"));
+    }
+    let _ = say(format_args!("{}: {summary}", dir.display()));
+    if !summary.success() && summary.failed > 0 {
+        let _ = say(format_args!(
+            "failure images are in {}; bless intended changes with `vkcurves test {} --bless`",
+            run_options.out_dir.display(),
+            dir.display()
+        ));
+    }
+    close(ctx)?;
+    Ok(if summary.success() { 0 } else { 1 })
+}
