@@ -2,7 +2,7 @@
 //! and its anchor alternately on the same work in one process and reports medians and their
 //! ratio, because this machine is shared and noisy; absolute times alone mean little.
 //!
-//! * eval: GPU (`GpuEvaluator`, end to end into host memory) vs the CPU reference vs a memcpy
+//! * eval: GPU (`Evaluator`, end to end into host memory) vs the CPU reference vs a memcpy
 //!   of the same bytes, on mixed-kind batches of 2^20 and 2^22 samples.
 //! * render: `Renderer::render` + PNG encoding vs tiny-skia stroking the same flattened
 //!   curves (same samples, round caps and joins, anti-aliased) + the same PNG encoding.
@@ -23,14 +23,14 @@ use glam::Vec4;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::{Duration, Instant};
+use vkcurves::cpu::evaluate as evaluate_cpu;
 use vkcurves::cpu::testing::{random_curve, Rng};
-use vkcurves::eval::{evaluate_cpu, GpuEvaluator};
-use vkcurves::png_io::{encode_png, PngCompression};
-use vkcurves::render::{RenderOptions, Renderer};
-use vkcurves::scene::Scene;
-use vkcurves::shaders::Variant;
-use vkcurves::vk::{Context, ContextOptions};
+use vkcurves::io::{encode_png, PngCompression};
+use vkcurves::Evaluator;
+use vkcurves::Scene;
+use vkcurves::{Context, ContextOptions};
 use vkcurves::{Curve, CurveKind};
+use vkcurves::{RenderOptions, Renderer};
 
 fn ms(d: Duration) -> f64 {
     d.as_secs_f64() * 1e3
@@ -58,7 +58,7 @@ fn alternate(rounds: usize, jobs: &mut [&mut dyn FnMut()]) -> Vec<Duration> {
 }
 
 fn eval_section(ctx: &Context, rounds: usize) {
-    let gpu = GpuEvaluator::new(ctx, Variant::Fixed).unwrap();
+    let gpu = Evaluator::new(ctx).unwrap();
     let mut rng = Rng::new(42);
     // 16 curves of each kind, in mixed order.
     let curves: Vec<Curve> = (0..96)
@@ -127,7 +127,7 @@ fn eval_section(ctx: &Context, rounds: usize) {
 }
 
 /// The CSV writer `vkcurves eval` had before (fmt's `{}` per number), as the anchor.
-fn csv_with_fmt(out: &mut impl std::io::Write, s: &vkcurves::eval::Samples<'_>) {
+fn csv_with_fmt(out: &mut impl std::io::Write, s: &vkcurves::Samples<'_>) {
     use std::io::Write as _;
     let mut out = std::io::BufWriter::new(out);
     let d = s.has_derivatives();
@@ -167,14 +167,14 @@ fn csv_section(rounds: usize) {
         let s = evaluate_cpu(&batch, derivatives).unwrap();
         let (mut a, mut b) = (Vec::new(), Vec::new());
         csv_with_fmt(&mut a, &s);
-        vkcurves::samples_io::write_csv(&mut b, &s).unwrap();
+        vkcurves::io::write_csv(&mut b, &s).unwrap();
         assert!(a == b, "CSV bytes differ");
         let t = alternate(
             rounds,
             &mut [
                 &mut || csv_with_fmt(&mut std::io::sink(), &s),
-                &mut || vkcurves::samples_io::write_csv(&mut std::io::sink(), &s).unwrap(),
-                &mut || vkcurves::samples_io::write_npy(&mut std::io::sink(), &s).unwrap(),
+                &mut || vkcurves::io::write_csv(&mut std::io::sink(), &s).unwrap(),
+                &mut || vkcurves::io::write_npy(&mut std::io::sink(), &s).unwrap(),
             ],
         );
         println!(
@@ -195,7 +195,7 @@ fn tiny_skia_render(scene: &Scene, options: &RenderOptions) -> tiny_skia::Pixmap
     let mut pixmap = tiny_skia::Pixmap::new(viewport.x as u32, viewport.y as u32).unwrap();
     let bg = c.background;
     pixmap.fill(tiny_skia::Color::from_rgba(bg[0], bg[1], bg[2], bg[3]).unwrap());
-    let m = vkcurves::projection::ortho_vk(&c.view);
+    let m = vkcurves::testing::ortho_vk(&c.view);
     for sc in &scene.curves {
         let n = sc.sample_count(c, options.scale);
         let mut pb = tiny_skia::PathBuilder::new();
@@ -339,7 +339,7 @@ fn animate_section(ctx: &Context, rounds: usize, scene: &Path) {
     let options = AnimationOptions {
         frames,
         fps: 30,
-        style: vkcurves::construction::FrameStyle {
+        style: vkcurves::animate::FrameStyle {
             construction: true,
             ..Default::default()
         },
@@ -447,7 +447,7 @@ fn resvg_binary() -> Option<PathBuf> {
 /// The bench spline as SVG: its cubic segments mapped to the canvas.
 fn spline_svg(scene: &Scene, path: &Path) {
     let c = &scene.canvas;
-    let m = vkcurves::projection::ortho_vk(&c.view);
+    let m = vkcurves::testing::ortho_vk(&c.view);
     let viewport = c.viewport(1.0);
     let sc = &scene.curves[0];
     let pts: Vec<_> = sc

@@ -1,9 +1,12 @@
-//! `vkcurves animate`: the frames of a scene as t runs from 0 to 1
-//! ([`crate::construction`]), rendered one after another by one [`Renderer`] while another
+//! Animation: de Casteljau's construction at t ([`construction`], [`de_casteljau`]), the
+//! frames of a scene as t runs from 0 to 1 ([`frames`], [`frame_at`]), rendered one after another by one [`Renderer`] while another
 //! thread encodes them as an APNG (`.png`, loops forever) or a GIF (`.gif`).
 
-use crate::construction::{frame_fraction, frames, Frame, FrameStyle};
-pub use crate::limits::MAX_GIF_FPS;
+pub use crate::construction::{
+    construction, curve_params, de_casteljau, frame_at, frame_fraction, frames, Construction,
+    Frame, FrameStyle,
+};
+use crate::limits::MAX_GIF_FPS;
 use crate::png_io::PngCompression;
 use crate::render::{DrawList, RenderError, RenderOptions, Renderer};
 use crate::scene::{Color, Scene};

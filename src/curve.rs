@@ -1,6 +1,6 @@
 //! The curve kinds of the library and a validated curve value.
 
-pub use crate::limits::MAX_SEGMENTS;
+use crate::limits::MAX_SEGMENTS;
 use glam::Vec4;
 use thiserror::Error;
 

@@ -4,7 +4,7 @@
 
 use crate::cpu::curve::{evaluate_samples, Eval};
 use crate::curve::Curve;
-pub use crate::limits::{MAX_BATCH_BYTES, MAX_SAMPLES};
+use crate::limits::{MAX_BATCH_BYTES, MAX_SAMPLES};
 use crate::packing::{GpuBatch, KindGroup, KINDS};
 use crate::shader_types::{eval_spec, CurveDesc, EvalPush, ScheduleEntry, KIND_POLYLINE};
 use crate::shaders::{self, Variant};
@@ -253,7 +253,7 @@ pub fn evaluate_cpu<'c>(
     evaluate_cpu_items(&uniform_items(curves), derivatives)
 }
 
-/// [`evaluate_cpu`] at the given parameters of each curve (as [`GpuEvaluator::evaluate_at`]).
+/// [`evaluate_cpu`] at the given parameters of each curve (as [`Evaluator::evaluate_at`]).
 pub fn evaluate_cpu_at<'c>(
     curves: &[(&Curve, &[f32])],
     derivatives: bool,
@@ -315,7 +315,7 @@ pub enum Readback {
 }
 
 /// `eval.comp` with its pipelines (one per kind and output, made at first use), shared by
-/// [`GpuEvaluator`] and the renderer's compute pass.
+/// [`Evaluator`] and the renderer's compute pass.
 pub(crate) struct EvalKernel<'c> {
     ctx: &'c Context,
     variant: Variant,
@@ -524,7 +524,7 @@ impl<'c> EvalKernel<'c> {
 }
 
 /// Runs `glsl/eval.comp`. Reusable: create once, evaluate many batches.
-pub struct GpuEvaluator<'c> {
+pub struct Evaluator<'c> {
     ctx: &'c Context,
     kernel: EvalKernel<'c>,
     spare: Spare<'c>,
@@ -532,11 +532,34 @@ pub struct GpuEvaluator<'c> {
     readback: Readback,
 }
 
-impl<'c> GpuEvaluator<'c> {
-    /// The evaluator for `variant` ([`Variant::Fixed`] unless you want the book's bug).
-    /// Pipelines are made at first use, one per curve kind in a batch.
-    pub fn new(ctx: &'c Context, variant: Variant) -> Result<Self, VkError> {
-        Ok(GpuEvaluator {
+impl<'c> Evaluator<'c> {
+    /// An evaluator on `ctx`. Pipelines are made at first use, one per curve kind in a
+    /// batch.
+    ///
+    /// ```
+    /// # let ctx = vkcurves::Context::new(&vkcurves::ContextOptions::from_env()?)?;
+    /// let line = vkcurves::Curve::new(
+    ///     vkcurves::CurveKind::Line,
+    ///     vec![glam::Vec4::new(0.0, 0.0, 0.0, 1.0), glam::Vec4::new(2.0, 4.0, 0.0, 1.0)],
+    ///     Vec::new(),
+    /// )?;
+    /// let samples = vkcurves::Evaluator::new(&ctx)?.evaluate(&[(&line, 3)], false)?;
+    /// assert_eq!(samples.curve(0)[1], glam::Vec4::new(1.0, 2.0, 0.0, 1.0));
+    /// # Ok::<(), vkcurves::Error>(())
+    /// ```
+    pub fn new(ctx: &'c Context) -> Result<Self, VkError> {
+        Self::with_shader_variant(ctx, Variant::Fixed)
+    }
+
+    /// An evaluator whose shaders are built as `variant` (the book's `fract(t)` bug, for
+    /// negative controls).
+    #[cfg(feature = "testing")]
+    pub fn with_variant(ctx: &'c Context, variant: Variant) -> Result<Self, VkError> {
+        Self::with_shader_variant(ctx, variant)
+    }
+
+    fn with_shader_variant(ctx: &'c Context, variant: Variant) -> Result<Self, VkError> {
+        Ok(Evaluator {
             ctx,
             kernel: EvalKernel::new(ctx, variant),
             spare: Spare::default(),
@@ -590,7 +613,7 @@ impl<'c> GpuEvaluator<'c> {
     }
 
     /// Evaluates every curve at the parameters given for it (e.g. at equal arc-length
-    /// steps, [`crate::cpu::arclength`]), otherwise as [`GpuEvaluator::evaluate`].
+    /// steps, [`crate::cpu::arclength`]), otherwise as [`Evaluator::evaluate`].
     pub fn evaluate_at(
         &self,
         curves: &[(&Curve, &[f32])],

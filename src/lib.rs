@@ -1,17 +1,48 @@
-//! vkcurves: the curve functions of the OpenGL SuperBible, chapter 4 ("Interpolation, Lines,
-//! Curves, and Splines") as a GLSL library, run by a raw Vulkan 1.3 engine (ash) in compute and
-//! vertex stages, and checked against a CPU reference ([`cpu`]).
+//! The curve functions of the OpenGL SuperBible, chapter 4 ("Interpolation, Lines, Curves,
+//! and Splines"), as a GLSL library run by a raw Vulkan 1.3 engine ([ash]) in compute and
+//! vertex stages, and checked against a CPU reference ([`cpu`]) that performs the same
+//! floating-point operations in the same order.
 //!
-//! * [`curve`]: curve kinds and validated curves.
-//! * [`cpu`]: the CPU mirror of `glsl/`, function for function.
-//! * [`vk`]: the Vulkan engine; all `unsafe` Vulkan code lives there.
-//! * [`eval`]: evaluating batches of curves on the GPU (compute) or the CPU.
-//! * [`render`]: stroking curves to an image (samples from a compute pass or the vertex stage).
-//! * [`samples_io`]: evaluation results as CSV or NumPy `.npy`; [`output_file`]: atomic writes.
-//! * [`scene`]: the TOML scene file.
-//! * [`construction`]: de Casteljau's construction and animation frames; [`animate`]: frame
-//!   sequences as APNG or GIF.
-//! * [`suite`]: golden-image suites (`vkcurves test`) and their JUnit / HTML reports.
+//! ```
+//! use vkcurves::{Context, ContextOptions, Curve, CurveKind, Evaluator};
+//! use glam::Vec4;
+//!
+//! # fn main() -> Result<(), vkcurves::Error> {
+//! // Figure 4.15's cubic Bezier curve, evaluated on the GPU at 5 parameters.
+//! let points = [[0.0, 0.0], [1.0, 2.0], [3.0, 2.0], [4.0, 0.0]]
+//!     .map(|[x, y]| Vec4::new(x, y, 0.0, 1.0));
+//! let cubic = Curve::new(CurveKind::Cubic, points.to_vec(), Vec::new())?;
+//! let ctx = Context::new(&ContextOptions::from_env()?)?;
+//! let evaluator = Evaluator::new(&ctx)?;
+//! let samples = evaluator.evaluate(&[(&cubic, 5)], false)?;
+//! assert_eq!(samples.curve(0)[2], Vec4::new(2.0, 1.5, 0.0, 1.0)); // t = 0.5
+//! // The CPU reference gives the same bits (on lavapipe; other drivers may fuse to FMA).
+//! let reference = vkcurves::cpu::evaluate(&[(&cubic, 5)], false)?;
+//! if ctx.info().is_lavapipe() {
+//!     assert_eq!(samples, reference);
+//! }
+//! # Ok(())
+//! # }
+//! ```
+//!
+//! The root holds the engine: a [`Context`] (its own Vulkan device, or yours:
+//! [`Context::from_raw`]), the [`Evaluator`] of curve batches and the stroke [`Renderer`],
+//! scenes ([`Scene`]) and curves ([`Curve`], [`CurveKind`]), and one [`Error`]. Beside it:
+//!
+//! * [`cpu`]: the CPU mirror of `glsl/`, function for function, generic over f32 and f64;
+//! * [`sampling`]: how many samples a curve gets and where (uniform t, equal arc length);
+//! * [`check`]: length, tight bounding box, continuity at welds, cusps;
+//! * [`animate`]: de Casteljau's construction and frame sequences (APNG, GIF);
+//! * [`suite`] and [`compare`]: golden-image suites and their metric;
+//! * [`io`]: PNG, CSV and NumPy outputs, written atomically;
+//! * [`limits`]: every limit the library enforces;
+//! * [`vk`]: the Vulkan objects the engine is built from, for recording into your own
+//!   command buffers.
+//!
+//! The `vkcurves` command line is this crate's binary (feature `cli`, on by default); a
+//! library user depends on it with `default-features = false`.
+//!
+//! [ash]: https://docs.rs/ash
 
 // `unsafe` is allowed in `vk` alone: the rest of the crate records and submits GPU work
 // through its safe API.
@@ -19,34 +50,39 @@
 #![warn(missing_docs)]
 
 pub mod animate;
-#[doc(hidden)]
-pub mod book;
 pub mod check;
 pub mod compare;
-pub mod construction;
+mod construction;
 pub mod cpu;
-pub mod curve;
-pub mod dash;
-pub mod eval;
-#[doc(hidden)]
-pub mod fuzzing;
+mod curve;
+mod dash;
+mod error;
+mod eval;
+pub mod io;
 pub mod limits;
-pub mod output_file;
-pub mod packing;
-pub mod png_io;
-#[doc(hidden)]
-pub mod probes;
-pub mod projection;
-pub mod render;
-pub mod samples_io;
+mod output_file;
+mod packing;
+mod png_io;
+mod projection;
+mod render;
+mod samples_io;
 pub mod sampling;
-pub mod scene;
-pub mod shader_types;
-pub mod shaders;
+mod scene;
+mod shader_types;
+mod shaders;
 pub mod suite;
-pub mod svg_path;
-pub mod tiles;
+mod svg_path;
+#[cfg(any(test, feature = "testing"))]
+pub mod testing;
+mod tiles;
 #[allow(unsafe_code)]
 pub mod vk;
 
 pub use curve::{Curve, CurveError, CurveKind};
+pub use error::Error;
+pub use eval::{EvalError, Evaluator, Readback, Samples};
+pub use projection::View;
+pub use render::{EvalStage, RenderError, RenderOptions, Renderer};
+pub use scene::{Animation, Canvas, Color, Scene, SceneCurve, SceneError};
+pub use vk::context::{Context, ContextOptions, DeviceInfo, Probe, RawDevice};
+pub use vk::VkError;

@@ -131,6 +131,7 @@ pub struct KindGroup {
     pub tiles: u32,
 }
 
+#[cfg(test)]
 /// Packs `(curve, sample count)` pairs. Rendering fields of the descs are left zero.
 pub fn pack<'a>(curves: impl IntoIterator<Item = (&'a Curve, u32)>) -> GpuBatch {
     let mut out = GpuBatch::default();

@@ -179,7 +179,7 @@ mod tests {
                     _ => bytes.insert(at, rng.next_u64() as u8),
                 }
             }
-            crate::fuzzing::png(&bytes);
+            crate::testing::fuzzing::png(&bytes);
             match decode_png(&bytes, path) {
                 Ok(_) => ok += 1,
                 Err(_) => errors += 1,

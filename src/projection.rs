@@ -26,6 +26,7 @@ pub struct View {
 /// OpenGL's `glOrtho`, as the SuperBible's vmath `ortho` intends it: x and y to -1..1, eye
 /// z = -near to -1 and z = -far to +1. The depth translation is `-(f + n) / (f - n)`; the
 /// published vmath has `+(f + n) / (f - n)` (erratum 8), which only works when `n = -f`.
+#[cfg(any(test, feature = "testing"))]
 pub fn ortho_gl(v: &View) -> Mat4 {
     let (l, r, b, t, n, f) = (v.left, v.right, v.bottom, v.top, v.near, v.far);
     Mat4::from_cols(
@@ -87,7 +88,7 @@ mod tests {
         assert!(apply(m, 1.0, -2.0, -0.5).abs_diff_eq(Vec3::new(-1.0, -1.0, -1.0), 1e-6));
         assert!(apply(m, 9.0, 4.0, -10.0).abs_diff_eq(Vec3::new(1.0, 1.0, 1.0), 1e-6));
         // The published vmath (erratum 8) misses: near does not map to -1 when n != -f.
-        let book = crate::book::vmath_ortho(&VIEW);
+        let book = crate::testing::book::vmath_ortho(&VIEW);
         assert!((apply(book, 1.0, -2.0, -0.5).z + 1.0).abs() > 0.5);
     }
 

@@ -18,7 +18,6 @@
 
 use crate::curve::Curve;
 use crate::limits::MAX_SAMPLES;
-pub use crate::limits::MIN_TOLERANCE;
 use glam::{Mat4, Vec2, Vec4};
 
 /// Default tolerance of `samples = "auto"`, in output pixels.
@@ -223,7 +222,7 @@ mod tests {
         )
         .unwrap();
         assert_eq!(
-            auto_samples(&big, &m, Vec2::splat(1e4), MIN_TOLERANCE),
+            auto_samples(&big, &m, Vec2::splat(1e4), crate::limits::MIN_TOLERANCE),
             MAX_SAMPLES
         );
     }

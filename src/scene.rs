@@ -19,12 +19,13 @@
 
 use crate::curve::{Curve, CurveKind};
 use crate::limits::MAX_SAMPLES;
-pub use crate::limits::{
+use crate::limits::MIN_TOLERANCE;
+use crate::limits::{
     MAX_CANVAS, MAX_FPS, MAX_FRAMES, MAX_POINTS, MAX_SCENE_BYTES, MAX_STROKE_WIDTH,
 };
 pub use crate::projection::View;
 pub use crate::sampling::Param;
-use crate::sampling::{SampleCount, DEFAULT_TOLERANCE, MIN_TOLERANCE};
+use crate::sampling::{SampleCount, DEFAULT_TOLERANCE};
 use glam::Vec4;
 use serde::Deserialize;
 use std::ops::Range;
@@ -891,7 +892,7 @@ fn path_curve(
     curve: Option<usize>,
     d: &Spanned<String>,
 ) -> Result<Curve, SceneError> {
-    let data = crate::svg_path::parse(d.get_ref(), crate::curve::MAX_SEGMENTS).map_err(|e| {
+    let data = crate::svg_path::parse(d.get_ref(), crate::limits::MAX_SEGMENTS).map_err(|e| {
         // The value's text in the file: the error's character is at the same place inside
         // the quotes when the string has no escapes (else point at the string).
         let span = d.span();
@@ -1122,7 +1123,7 @@ samples = 9
             let text = String::from_utf8_lossy(&bytes);
             // The fuzz target's properties: one bounded line naming the file, or a scene
             // whose curves sample and evaluate.
-            crate::fuzzing::scene(text.as_bytes());
+            crate::testing::fuzzing::scene(text.as_bytes());
             match Scene::parse(&text, "m.toml") {
                 Ok(_) => ok += 1,
                 Err(_) => errors += 1,

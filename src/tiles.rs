@@ -47,11 +47,6 @@ impl Bins {
         self.runs.iter().map(|r| r.entries.len()).sum()
     }
 
-    /// No entries in any tile.
-    pub fn is_empty(&self) -> bool {
-        self.len() == 0
-    }
-
     /// `starts()[t]..starts()[t + 1]` indexes tile t's entries in [`Bins::write_entries`]'s
     /// output.
     pub fn starts(&self) -> Vec<u32> {
@@ -84,6 +79,7 @@ impl Bins {
         }
     }
 
+    #[cfg(test)]
     /// Tile `t`'s entries (for tests).
     pub fn tile(&self, t: usize) -> Vec<u32> {
         self.runs

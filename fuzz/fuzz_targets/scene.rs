@@ -1,3 +1,3 @@
-//! Scene text -> parse, sample counts, CPU evaluation (`vkcurves::fuzzing::scene`).
+//! Scene text -> parse, sample counts, CPU evaluation (`vkcurves::testing::fuzzing::scene`).
 #![no_main]
-libfuzzer_sys::fuzz_target!(|data: &[u8]| vkcurves::fuzzing::scene(data));
+libfuzzer_sys::fuzz_target!(|data: &[u8]| vkcurves::testing::fuzzing::scene(data));

@@ -188,7 +188,7 @@ mod tests {
     fn finite_difference_check_catches_a_wrong_derivative() {
         let (_, f, _, d2) = CURVES[1];
         let wrong: Curve =
-            |p, t| crate::book::cubic_bezier_d1_without_factor(p[0], p[1], p[2], p[3], t);
+            |p, t| crate::testing::book::cubic_bezier_d1_without_factor(p[0], p[1], p[2], p[3], t);
         assert!(worst_derivative_error(4, f, wrong, d2) > 1.0);
     }
 }

@@ -100,7 +100,8 @@ mod tests {
         // The book's handles at P + V (erratum 5) leave with 3V: the check above would fail.
         let (p, v) = random(&mut rng, 2);
         let h = 1e-6;
-        let book = |s| crate::book::hermite_segment_full_handles(p[0], v[0], p[1], v[1], s);
+        let book =
+            |s| crate::testing::book::hermite_segment_full_handles(p[0], v[0], p[1], v[1], s);
         let velocity = (book(h) - book(0.0)) / h;
         assert_close(velocity, v[0] * 3.0, 1e-4, "book's 3V");
         assert!((velocity - v[0]).length() > 1e-2);

@@ -9,6 +9,9 @@
 //! `eval.comp` invocation evaluates) and [`stroke`] (`glsl/stroke.glsl`'s capsule expansion,
 //! the quad corners of `stroke.vert`), in `f32` only.
 
+// The f32 reference over a whole batch, with the GPU evaluator's result type.
+pub use crate::eval::{evaluate_cpu as evaluate, evaluate_cpu_at as evaluate_at};
+
 pub mod arclength;
 pub mod bezier;
 pub mod bspline;
@@ -113,8 +116,8 @@ pub(crate) fn int_times<V: Vector>(n: u32, v: V) -> V {
     v * V::S::from_u32(n)
 }
 
-/// Helpers for seeded property tests (here and in `tests/`).
-#[doc(hidden)]
+/// Helpers for seeded property tests (here and in `tests/`; feature `testing`).
+#[cfg(any(test, feature = "testing"))]
 pub mod testing {
     use glam::DVec4;
 
@@ -122,9 +125,11 @@ pub mod testing {
     pub struct Rng(u64);
 
     impl Rng {
+        /// A generator whose sequence depends only on `seed`.
         pub fn new(seed: u64) -> Self {
             Rng(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1)
         }
+        /// The next 64 random bits.
         pub fn next_u64(&mut self) -> u64 {
             self.0 ^= self.0 >> 12;
             self.0 ^= self.0 << 25;
@@ -135,6 +140,7 @@ pub mod testing {
         pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
             lo + (hi - lo) * ((self.next_u64() >> 11) as f64 / (1u64 << 53) as f64)
         }
+        /// A point with x, y, z uniform in [-10, 10) and w = 1.
         pub fn point(&mut self) -> DVec4 {
             DVec4::new(
                 self.range(-10.0, 10.0),
@@ -143,6 +149,7 @@ pub mod testing {
                 1.0,
             )
         }
+        /// `n` points as [`Rng::point`] makes them.
         pub fn points(&mut self, n: usize) -> Vec<DVec4> {
             (0..n).map(|_| self.point()).collect()
         }
@@ -169,6 +176,7 @@ pub mod testing {
         crate::Curve::new(kind, points, velocities).expect("counts fit the kind")
     }
 
+    /// Panics naming `what` unless every component of `a` and `b` is within `tol`.
     pub fn assert_close(a: DVec4, b: DVec4, tol: f64, what: &str) {
         let err = (a - b).abs().max_element();
         assert!(err <= tol, "{what}: {a} vs {b} (error {err:e} > {tol:e})");

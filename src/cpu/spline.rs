@@ -103,7 +103,7 @@ mod tests {
             let jump = (bezier_spline(&cp, w + e) - bezier_spline(&cp, w - e)).length();
             assert!(jump < 1e-6, "C0 at weld t = {w}: jump {jump}");
             // The book's version (erratum 1): segment by floor(3t), parameter fract(t).
-            let book = |t: f64| crate::book::bezier_spline_fract(&cp, t);
+            let book = |t: f64| crate::testing::book::bezier_spline_fract(&cp, t);
             assert!(
                 (book(w + e) - book(w - e)).length() > 1e-3,
                 "book's bug shows a jump"

@@ -37,11 +37,13 @@ mod quads;
 mod tile_raster;
 
 pub use draw_list::DrawList;
+#[cfg(any(test, feature = "testing"))]
 pub use frame_list::{LEVEL_COLORS, MARKER_COLOR};
 
-use crate::eval::{EvalKernel, MAX_SAMPLES};
-pub use crate::limits::{MAX_DRAWN_CURVES, MAX_PIXELS, MAX_SCALE};
-use crate::scene::{Color, Scene, MAX_CANVAS};
+use crate::eval::EvalKernel;
+use crate::limits::{MAX_CANVAS, MAX_SAMPLES};
+use crate::limits::{MAX_DRAWN_CURVES, MAX_PIXELS, MAX_SCALE};
+use crate::scene::{Color, Scene};
 use crate::shaders::Variant;
 use crate::vk::pipeline::Pipeline;
 use crate::vk::{conv, Buffer, Context, VkError};
@@ -134,8 +136,6 @@ pub struct RenderOptions {
     pub scale: f32,
     /// Draw every curve's control polygon (as a curve's `show_control = true` does).
     pub control_polygon: bool,
-    /// Shader variant ([`Variant::BookFractBug`] draws splines with the book's bug).
-    pub variant: Variant,
     /// Where samples are evaluated.
     pub eval_stage: EvalStage,
 }
@@ -146,7 +146,6 @@ impl Default for RenderOptions {
             msaa: 1,
             scale: 1.0,
             control_polygon: false,
-            variant: Variant::Fixed,
             eval_stage: EvalStage::Compute,
         }
     }
@@ -181,21 +180,26 @@ pub struct Renderer<'c> {
     /// Made at first use of the quad path (1.5 MiB).
     quad_indices: std::sync::OnceLock<Buffer<'c>>,
     pipelines: Mutex<HashMap<(u32, Variant, EvalStage), Arc<Pipeline<'c>>>>,
-    kernels: [EvalKernel<'c>; 2],
+    variant: Variant,
+    kernel: EvalKernel<'c>,
     raster: std::sync::OnceLock<Pipeline<'c>>,
-}
-
-fn variant_index(v: Variant) -> usize {
-    match v {
-        Variant::Fixed => 0,
-        Variant::BookFractBug => 1,
-    }
 }
 
 impl<'c> Renderer<'c> {
     /// A renderer on `ctx`; pipelines and buffers are made at first use. Fails without
     /// `sampleRateShading` or a depth attachment format.
     pub fn new(ctx: &'c Context) -> Result<Self, VkError> {
+        Self::with_shader_variant(ctx, Variant::Fixed)
+    }
+
+    /// A renderer whose shaders are built as `variant` (the book's `fract(t)` bug, for
+    /// negative controls).
+    #[cfg(feature = "testing")]
+    pub fn with_variant(ctx: &'c Context, variant: Variant) -> Result<Self, VkError> {
+        Self::with_shader_variant(ctx, variant)
+    }
+
+    fn with_shader_variant(ctx: &'c Context, variant: Variant) -> Result<Self, VkError> {
         if !ctx.sample_rate_shading() {
             return Err(VkError::MissingFeature("sampleRateShading"));
         }
@@ -213,10 +217,8 @@ impl<'c> Renderer<'c> {
             depth_format,
             quad_indices: std::sync::OnceLock::new(),
             pipelines: Mutex::new(HashMap::new()),
-            kernels: [
-                EvalKernel::new(ctx, Variant::Fixed),
-                EvalKernel::new(ctx, Variant::BookFractBug),
-            ],
+            variant,
+            kernel: EvalKernel::new(ctx, variant),
             raster: std::sync::OnceLock::new(),
         })
     }
@@ -291,7 +293,7 @@ impl<'c> Renderer<'c> {
         // Analytic coverage with samples from the compute pass: the tile rasterizer, exact
         // for translucent strokes too (unless its lists would be too large).
         if options.msaa == 1 && options.eval_stage == EvalStage::Compute {
-            if let Some(image) = self.draw_tiles(scene, &list, width, height, options)? {
+            if let Some(image) = self.draw_tiles(scene, &list, width, height)? {
                 return Ok(image);
             }
         }
@@ -307,7 +309,7 @@ impl<'c> Renderer<'c> {
             msaa,
             ..options.clone()
         };
-        let pipeline = self.pipeline(options.msaa, options.variant, options.eval_stage)?;
+        let pipeline = self.pipeline(options.msaa, self.variant, options.eval_stage)?;
         self.draw(&pipeline, scene, &list, width, height, options)
     }
 }

@@ -4,8 +4,8 @@
 //! draw. Each curve covers a pixel once by depth: see [`super`], "Each curve once per pixel".
 
 use super::{
-    premultiplied, straight_image, variant_index, DrawList, EvalStage, RenderError, RenderOptions,
-    Renderer, COLOR_FORMAT,
+    premultiplied, straight_image, DrawList, EvalStage, RenderError, RenderOptions, Renderer,
+    COLOR_FORMAT,
 };
 use crate::eval::{texel_views, KernelInputs};
 use crate::projection::ortho_vk;
@@ -140,7 +140,7 @@ impl<'c> Renderer<'c> {
         // Inputs of both stages, and (compute path) the samples eval.comp writes for the
         // vertex stage: (pixel x, pixel y, depth as float bits, curve index).
         let batch = &list.batch;
-        let kernel = &self.kernels[variant_index(options.variant)];
+        let kernel = &self.kernel;
         let inputs = KernelInputs::new(ctx, kernel, batch)?;
         let views = texel_views(&inputs, batch)?;
         let compute = options.eval_stage == EvalStage::Compute && !batch.descs.is_empty();

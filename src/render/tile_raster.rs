@@ -3,9 +3,7 @@
 //! pixel on the compute cores, compositing each curve once ([`super`], "Each curve once per
 //! pixel").
 
-use super::{
-    premultiplied, straight_image, variant_index, DrawList, RenderError, RenderOptions, Renderer,
-};
+use super::{premultiplied, straight_image, DrawList, RenderError, Renderer};
 use crate::eval::{texel_views, KernelInputs};
 use crate::projection::ortho_vk;
 use crate::scene::Scene;
@@ -60,7 +58,6 @@ impl<'c> Renderer<'c> {
         list: &DrawList,
         width: u32,
         height: u32,
-        options: &RenderOptions,
     ) -> Result<Option<RgbaImage>, RenderError> {
         let ctx = self.ctx;
         let limits = ctx.limits();
@@ -70,7 +67,7 @@ impl<'c> Renderer<'c> {
             return Ok(None);
         }
         let batch = &list.batch;
-        let kernel = &self.kernels[variant_index(options.variant)];
+        let kernel = &self.kernel;
         let inputs = KernelInputs::new(ctx, kernel, batch)?;
         let views = texel_views(&inputs, batch)?;
         let total = batch.total_samples as usize;

@@ -11,7 +11,7 @@ pub mod report;
 
 use crate::compare::{compare, diff_image, Budget, Comparison, Threshold};
 use crate::construction::{frame_at, FrameStyle};
-pub use crate::limits::MAX_JOBS;
+use crate::limits::MAX_JOBS;
 use crate::png_io::{decode_png, encode_png, PngCompression};
 use crate::render::{RenderOptions, Renderer};
 use crate::scene::{self, Locator, Scene, SceneError};
@@ -218,7 +218,7 @@ impl RawSettings {
         }
         if let Some(k) = &self.scale {
             let v = *k.get_ref();
-            let max = f64::from(crate::render::MAX_SCALE);
+            let max = f64::from(crate::limits::MAX_SCALE);
             if !(v > 0.0 && v <= max) {
                 return Err(bad(
                     k.span(),

@@ -111,7 +111,30 @@ pub struct Context {
     messages: Box<Messages>,
     /// Set by [`Context::close`], so that Drop does not destroy twice.
     closed: bool,
+    /// Whether the instance and device are ours to destroy ([`Context::new`]) or the
+    /// caller's ([`Context::from_raw`]).
+    owned: bool,
     _entry: ash::Entry,
+}
+
+/// A caller's Vulkan objects for [`Context::from_raw`].
+pub struct RawDevice {
+    /// The loader the instance was created with.
+    pub entry: ash::Entry,
+    /// An instance of Vulkan 1.3.
+    pub instance: ash::Instance,
+    /// The physical device `device` was created on.
+    pub physical_device: vk::PhysicalDevice,
+    /// A device created with the features of [`Context::required_features`] enabled.
+    pub device: ash::Device,
+    /// A queue family with graphics and compute.
+    pub queue_family: u32,
+    /// The index of the queue vkcurves submits to (its own jobs only, e.g.
+    /// [`crate::Renderer::render`]; recorded work goes into your command buffers).
+    pub queue_index: u32,
+    /// Whether the instance has `VK_EXT_debug_utils` enabled: then vkcurves names its objects
+    /// for your validation messages.
+    pub debug_utils: bool,
 }
 
 fn c_str(bytes: Result<&CStr, std::ffi::FromBytesUntilNulError>) -> String {
@@ -262,7 +285,7 @@ fn device_list(devices: &[DeviceInfo]) -> String {
 }
 
 /// Lists the devices without creating a [`Context`] (for `vkcurves info`).
-pub fn probe(options: &ContextOptions) -> Result<Probe, VkError> {
+pub(crate) fn probe(options: &ContextOptions) -> Result<Probe, VkError> {
     // SAFETY: loading the system Vulkan loader; its symbols are used only through ash.
     let entry = unsafe { ash::Entry::load() }?;
     let messages = Messages::default();
@@ -294,6 +317,30 @@ pub fn probe(options: &ContextOptions) -> Result<Probe, VkError> {
 }
 
 impl Context {
+    /// The device features a [`Context::from_raw`] device must have enabled: Vulkan 1.0's
+    /// `sampleRateShading` (MSAA strokes) and Vulkan 1.3's `synchronization2`,
+    /// `dynamicRendering`, `maintenance4` and `shaderDemoteToHelperInvocation`. Chain the second
+    /// into your `VkDeviceCreateInfo` (as `vkcurves`'s own device does).
+    pub fn required_features() -> (
+        vk::PhysicalDeviceFeatures,
+        vk::PhysicalDeviceVulkan13Features<'static>,
+    ) {
+        (
+            vk::PhysicalDeviceFeatures::default().sample_rate_shading(true),
+            vk::PhysicalDeviceVulkan13Features::default()
+                .synchronization2(true)
+                .dynamic_rendering(true)
+                .maintenance4(true)
+                .shader_demote_to_helper_invocation(true),
+        )
+    }
+
+    /// The devices Vulkan offers and which one [`Context::new`] would choose, without
+    /// creating a device.
+    pub fn probe(options: &ContextOptions) -> Result<Probe, VkError> {
+        probe(options)
+    }
+
     /// Loads Vulkan, creates the instance (with validation if asked), picks a device
     /// ([`choose_device`]) and creates the device, its queue and the allocator. The errors say
     /// what to install or choose when something is missing.
@@ -368,11 +415,7 @@ impl Context {
         let sample_rate_shading = features.sample_rate_shading == vk::TRUE;
         let enabled =
             vk::PhysicalDeviceFeatures::default().sample_rate_shading(sample_rate_shading);
-        let mut enabled13 = vk::PhysicalDeviceVulkan13Features::default()
-            .synchronization2(true)
-            .dynamic_rendering(true)
-            .maintenance4(true)
-            .shader_demote_to_helper_invocation(true);
+        let (_, mut enabled13) = Context::required_features();
         let mut enabled2 = vk::PhysicalDeviceFeatures2::default()
             .features(enabled)
             .push_next(&mut enabled13);
@@ -388,17 +431,7 @@ impl Context {
             .check("vkCreateDevice")?;
         // SAFETY: family and index exist (one queue requested).
         let queue = unsafe { device.get_device_queue(queue_family, 0) };
-        let allocator = Allocator::new(&AllocatorCreateDesc {
-            instance: instance.clone(),
-            device: device.clone(),
-            physical_device: physical,
-            debug_settings: AllocatorDebugSettings::default(),
-            buffer_device_address: false,
-            // gpu-allocator's default blocks are 256 MiB (device) and 64 MiB (host); lavapipe
-            // backs memory with zeroed host pages, so a large block costs its full size in
-            // page clearing and resident memory even for one small image.
-            allocation_sizes: AllocationSizes::new(BLOCK_SIZE, BLOCK_SIZE),
-        });
+        let allocator = new_allocator(&instance, &device, physical);
         let allocator = match allocator {
             Ok(a) => a,
             Err(e) => {
@@ -426,6 +459,63 @@ impl Context {
             instance,
             messages,
             closed: false,
+            owned: true,
+            _entry: entry,
+        })
+    }
+
+    /// A context on your instance and device (as ash's examples make them): vkcurves makes
+    /// its allocator, pipelines and buffers there and destroys only those, when the context
+    /// is dropped. Your validation messenger, if any, reports vkcurves' mistakes too;
+    /// [`Context::take_validation_messages`] stays empty.
+    ///
+    /// # Safety
+    /// * `raw.instance` (Vulkan 1.3), `raw.physical_device` and `raw.device` are valid, from
+    ///   `raw.entry`, and outlive the context; the device was created with the features of
+    ///   [`Context::required_features`] enabled and a queue `raw.queue_index` of `raw.queue_family`,
+    ///   which supports graphics and compute.
+    /// * While vkcurves submits to that queue (the methods that return results, such as
+    ///   [`crate::Renderer::render`]), nothing else uses it: Vulkan requires queues to be
+    ///   externally synchronised.
+    /// * `raw.debug_utils` is true only if the instance enabled `VK_EXT_debug_utils`.
+    pub unsafe fn from_raw(raw: RawDevice) -> Result<Context, VkError> {
+        let RawDevice {
+            entry,
+            instance,
+            physical_device: physical,
+            device,
+            queue_family,
+            queue_index,
+            debug_utils,
+        } = raw;
+        // SAFETY (whole body): the caller guarantees the handles are valid.
+        let pds =
+            unsafe { instance.enumerate_physical_devices() }.check("vkEnumeratePhysicalDevices")?;
+        let index = pds.iter().position(|&p| p == physical).unwrap_or(0);
+        let info = describe(&instance, index, physical);
+        if info.api_version < vk::API_VERSION_1_3 {
+            return Err(VkError::NoDevice);
+        }
+        let features = unsafe { instance.get_physical_device_features(physical) };
+        // SAFETY: the caller created the device with this queue.
+        let queue = unsafe { device.get_device_queue(queue_family, queue_index) };
+        let allocator = new_allocator(&instance, &device, physical)?;
+        let names = debug_utils.then(|| ash::ext::debug_utils::Device::new(&instance, &device));
+        Ok(Context {
+            allocator: ManuallyDrop::new(Mutex::new(allocator)),
+            device,
+            queue: Mutex::new(queue),
+            queue_family,
+            physical,
+            info,
+            // The caller promised to enable it where it exists.
+            sample_rate_shading: features.sample_rate_shading == vk::TRUE,
+            names,
+            debug: None,
+            instance,
+            messages: Box::default(),
+            closed: false,
+            owned: false,
             _entry: entry,
         })
     }
@@ -546,10 +636,14 @@ impl Context {
         self.closed = true;
         // SAFETY: every resource borrowing the Context is gone (the borrow checker ensures it),
         // so after the device is idle nothing uses these objects. Order: allocator (frees its
-        // memory blocks with the device), device, messenger, instance.
+        // memory blocks with the device), device, messenger, instance. A caller's device
+        // and instance ([`Context::from_raw`]) are theirs to destroy.
         unsafe {
             let _ = self.device.device_wait_idle();
             ManuallyDrop::drop(&mut self.allocator);
+            if !self.owned {
+                return;
+            }
             self.device.destroy_device(None);
             if let Some((loader, messenger)) = self.debug.take() {
                 loader.destroy_debug_utils_messenger(messenger, None);
@@ -563,6 +657,25 @@ impl Drop for Context {
     fn drop(&mut self) {
         self.teardown();
     }
+}
+
+/// The gpu-allocator allocator every buffer and image of a context comes from.
+fn new_allocator(
+    instance: &ash::Instance,
+    device: &ash::Device,
+    physical: vk::PhysicalDevice,
+) -> Result<Allocator, VkError> {
+    Ok(Allocator::new(&AllocatorCreateDesc {
+        instance: instance.clone(),
+        device: device.clone(),
+        physical_device: physical,
+        debug_settings: AllocatorDebugSettings::default(),
+        buffer_device_address: false,
+        // gpu-allocator's default blocks are 256 MiB (device) and 64 MiB (host); lavapipe
+        // backs memory with zeroed host pages, so a large block costs its full size in page
+        // clearing and resident memory even for one small image.
+        allocation_sizes: AllocationSizes::new(BLOCK_SIZE, BLOCK_SIZE),
+    })?)
 }
 
 /// Destroys a half-made context's instance-level objects on an early return.

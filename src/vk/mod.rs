@@ -8,14 +8,14 @@
 
 pub mod buffer;
 pub mod command;
-pub mod context;
+pub(crate) mod context;
 pub mod conv;
 pub mod debug;
 pub mod image;
 pub mod pipeline;
 
 pub use buffer::Buffer;
-pub use context::{Context, ContextOptions, DeviceInfo, Probe};
+pub(crate) use context::Context;
 pub use image::Image;
 
 use ash::vk;

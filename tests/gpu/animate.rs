@@ -7,14 +7,15 @@ use image::RgbaImage;
 use std::path::Path;
 use std::process::{Command, Output};
 use vkcurves::animate::gif_delays;
+use vkcurves::animate::{frame_at, frame_fraction, FrameStyle};
 use vkcurves::compare::compare;
-use vkcurves::construction::{frame_at, frame_fraction, FrameStyle};
 use vkcurves::cpu::arclength::ArcLength;
 use vkcurves::cpu::curve::evaluate_f64;
-use vkcurves::png_io::read_png;
-use vkcurves::render::{RenderOptions, MARKER_COLOR};
-use vkcurves::scene::Scene;
+use vkcurves::io::read_png;
 use vkcurves::suite;
+use vkcurves::testing::MARKER_COLOR;
+use vkcurves::RenderOptions;
+use vkcurves::Scene;
 
 fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))

@@ -64,7 +64,7 @@ fn eval_examples_on_both_backends() {
                 }
             }
         }
-        let scene = vkcurves::scene::Scene::load(Path::new(ex)).unwrap();
+        let scene = vkcurves::Scene::load(Path::new(ex)).unwrap();
         let r = rows(&stdout(&gpu));
         assert_eq!(
             r.len(),
@@ -213,7 +213,7 @@ fn render_writes_atomically_and_rejects_bad_input() {
         "1",
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
-    let (img, text) = vkcurves::png_io::read_png(&out).unwrap();
+    let (img, text) = vkcurves::io::read_png(&out).unwrap();
     assert_eq!(img.dimensions(), (400, 300));
     assert!(text
         .iter()

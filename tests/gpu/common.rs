@@ -1,17 +1,18 @@
 //! Shared GPU state for the tests: one Context with validation, created on first use.
 
 use std::sync::{Mutex, MutexGuard, OnceLock};
-use vkcurves::eval::{GpuEvaluator, Samples};
-use vkcurves::render::Renderer;
-use vkcurves::shaders::Variant;
-use vkcurves::vk::{Context, ContextOptions};
+use vkcurves::testing::Variant;
 use vkcurves::Curve;
+use vkcurves::Renderer;
+use vkcurves::{Context, ContextOptions};
+use vkcurves::{Evaluator, Samples};
 
 pub struct Gpu {
     pub ctx: &'static Context,
-    pub eval: GpuEvaluator<'static>,
-    pub eval_book_bug: GpuEvaluator<'static>,
+    pub eval: Evaluator<'static>,
+    pub eval_book_bug: Evaluator<'static>,
     pub renderer: Renderer<'static>,
+    pub renderer_book_bug: Renderer<'static>,
 }
 
 static GPU: OnceLock<Mutex<Gpu>> = OnceLock::new();
@@ -32,9 +33,10 @@ pub fn gpu() -> GpuGuard {
         eprintln!("GPU tests on {}", ctx.info().driver_description());
         Mutex::new(Gpu {
             ctx,
-            eval: GpuEvaluator::new(ctx, Variant::Fixed).unwrap(),
-            eval_book_bug: GpuEvaluator::new(ctx, Variant::BookFractBug).unwrap(),
+            eval: Evaluator::new(ctx).unwrap(),
+            eval_book_bug: Evaluator::with_variant(ctx, Variant::BookFractBug).unwrap(),
             renderer: Renderer::new(ctx).unwrap(),
+            renderer_book_bug: Renderer::with_variant(ctx, Variant::BookFractBug).unwrap(),
         })
     });
     let guard = m.lock().unwrap_or_else(|e| e.into_inner());
@@ -122,7 +124,7 @@ pub fn bound(curve: &Curve, order: usize) -> f32 {
 /// Asserts that `gpu` matches the CPU reference for `batch`: within [`bound`] everywhere,
 /// and bit for bit on lavapipe. Returns the comparison for reporting.
 pub fn assert_matches_cpu(ctx: &Context, batch: &[(&Curve, u32)], gpu: &Samples) -> Diff {
-    let cpu = vkcurves::eval::evaluate_cpu(batch, gpu.has_derivatives()).unwrap();
+    let cpu = vkcurves::cpu::evaluate(batch, gpu.has_derivatives()).unwrap();
     let d = compare(batch, gpu, &cpu);
     assert!(d.worst_ratio <= 1.0, "GPU outside the bound: {}", d.worst);
     if ctx.info().is_lavapipe() {

@@ -2,8 +2,8 @@
 
 use crate::common::{assert_matches_cpu, bound, compare, gpu, random_curve};
 use vkcurves::cpu::curve::evaluate_f64;
+use vkcurves::cpu::evaluate as evaluate_cpu;
 use vkcurves::cpu::testing::Rng;
-use vkcurves::eval::evaluate_cpu;
 use vkcurves::{Curve, CurveKind};
 
 /// Seeded random curves of every kind, several spline lengths, and awkward sample counts.
@@ -131,7 +131,7 @@ fn batches_beyond_one_dispatch() {
     assert_eq!(chunked.unwrap(), g.eval.evaluate(&b, true).unwrap());
     assert!(matches!(
         too_big,
-        Err(vkcurves::eval::EvalError::TooLarge { curve: 0, .. })
+        Err(vkcurves::EvalError::TooLarge { curve: 0, .. })
     ));
 }
 
@@ -162,11 +162,11 @@ fn long_curves_four_samples_per_invocation() {
 /// one, also when the batch is split over submissions into one host buffer.
 #[test]
 fn copy_readback_equals_direct() {
-    use vkcurves::eval::{GpuEvaluator, Readback};
+    use vkcurves::{Evaluator, Readback};
     let g = gpu();
     let owned = batch(9);
     let b = as_refs(&owned);
-    let mut copy = GpuEvaluator::new(g.ctx, vkcurves::shaders::Variant::Fixed).unwrap();
+    let mut copy = Evaluator::new(g.ctx).unwrap();
     copy.set_readback(Readback::Copy);
     assert_eq!(copy.readback(), Readback::Copy);
     for derivatives in [false, true] {
@@ -188,7 +188,7 @@ fn large_and_many() {
     let g = gpu();
     let mut rng = Rng::new(6);
     let c = random_curve(&mut rng, CurveKind::Hermite, 40);
-    let b = [(&c, vkcurves::eval::MAX_SAMPLES)];
+    let b = [(&c, vkcurves::limits::MAX_SAMPLES)];
     assert_matches_cpu(g.ctx, &b, &g.eval.evaluate(&b, false).unwrap());
     let many: Vec<_> = (0..2000)
         .map(|i| random_curve(&mut rng, CurveKind::ALL[i % 6], 1 + i % 4))
@@ -241,7 +241,7 @@ fn explicit_parameters_match_the_cpu() {
         .map(|((c, _), p)| (c, &p[..]))
         .collect();
     let gpu_at = g.eval.evaluate_at(&at, true).unwrap();
-    let cpu_at = vkcurves::eval::evaluate_cpu_at(&at, true).unwrap();
+    let cpu_at = vkcurves::cpu::evaluate_at(&at, true).unwrap();
     let b = as_refs(&owned);
     let d = compare(&b, &gpu_at, &cpu_at);
     assert!(d.worst_ratio <= 1.0, "{}", d.worst);

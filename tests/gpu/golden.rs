@@ -12,11 +12,10 @@ use crate::common::gpu;
 use image::RgbaImage;
 use std::path::{Path, PathBuf};
 use vkcurves::compare::compare;
-use vkcurves::png_io::read_png;
-use vkcurves::render::{RenderOptions, Renderer};
-use vkcurves::scene::Scene;
-use vkcurves::shaders::Variant;
+use vkcurves::io::read_png;
 use vkcurves::suite::{self, Case, Outcome};
+use vkcurves::Scene;
+use vkcurves::{RenderOptions, Renderer};
 
 fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -84,9 +83,13 @@ fn negative_controls() {
     let case = |name: &str| all.iter().find(|c| c.name == name).unwrap();
     let mut checked = 0;
     let mut flip_caught = 0;
-    let mut expect_mismatch = |what: &str, c: &Case, scene: &Scene, options: &RenderOptions| {
+    let mut expect_mismatch_with = |renderer: &vkcurves::Renderer<'_>,
+                                    what: &str,
+                                    c: &Case,
+                                    scene: &Scene,
+                                    options: &RenderOptions| {
         let expected = reference_for(c);
-        let actual = render(&g.renderer, scene, options);
+        let actual = render(renderer, scene, options);
         let r = compare(&expected, &actual, c.settings.threshold).unwrap();
         let pct = 100.0 * r.differing as f64 / f64::from(r.width * r.height);
         let (flip, _) = suite::flip::mean_error(&expected, &actual).unwrap();
@@ -111,6 +114,9 @@ fn negative_controls() {
         let px = (s.canvas.view.right - s.canvas.view.left) / s.canvas.width as f32;
         s.canvas.view.left -= px;
         s.canvas.view.right -= px;
+        let mut expect_mismatch = |what: &str, c: &Case, scene: &Scene, options: &RenderOptions| {
+            expect_mismatch_with(&g.renderer, what, c, scene, options)
+        };
         expect_mismatch("1 px shift", c, &s, &c.settings.render_options());
 
         let mut s = load_scene(c);
@@ -139,11 +145,13 @@ fn negative_controls() {
         "kind-path",
     ] {
         let c = case(name);
-        let bug = RenderOptions {
-            variant: Variant::BookFractBug,
-            ..c.settings.render_options()
-        };
-        expect_mismatch("book's fract(t) bug", c, &load_scene(c), &bug);
+        expect_mismatch_with(
+            &g.renderer_book_bug,
+            "book's fract(t) bug",
+            c,
+            &load_scene(c),
+            &c.settings.render_options(),
+        );
     }
     assert_eq!(checked, 22);
     println!("FLIP at the default threshold catches {flip_caught} of {checked}");

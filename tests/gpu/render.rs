@@ -4,9 +4,9 @@
 use crate::common::gpu;
 use image::RgbaImage;
 use vkcurves::cpu::curve::evaluate_samples;
-use vkcurves::projection::ortho_vk;
-use vkcurves::render::{EvalStage, RenderOptions};
-use vkcurves::scene::Scene;
+use vkcurves::testing::ortho_vk;
+use vkcurves::Scene;
+use vkcurves::{EvalStage, RenderOptions};
 
 fn scene(text: &str) -> Scene {
     Scene::parse(text, "test.toml").unwrap()
@@ -407,14 +407,13 @@ fn compute_and_vertex_stages_agree() {
         assert!(compute == vertex, "not pixel-identical: {c}");
     }
     let bug = g
-        .renderer
+        .renderer_book_bug
         .render(
             &scene(&format!(
                 "{STROKES}\n[[curve]]\nkind = \"bezier-spline\"\npoints = [[0,0],[1,5],[2,0],[3,5],[4,0],[5,5],[6,0]]\nwidth = 3\n"
             )),
             &RenderOptions {
                 eval_stage: EvalStage::Vertex,
-                variant: vkcurves::shaders::Variant::BookFractBug,
                 ..o.clone()
             },
         )

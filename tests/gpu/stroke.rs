@@ -6,7 +6,7 @@ use crate::common::gpu;
 use glam::Vec2;
 use vkcurves::cpu::stroke::{capsule_corner, capsule_corner_at_end};
 use vkcurves::cpu::testing::Rng;
-use vkcurves::probes::{capsule_corners, CapsuleInput};
+use vkcurves::testing::probes::{capsule_corners, CapsuleInput};
 
 /// 256 seeded segments, each at both margins and all four corners: 2,048 corners. Among them
 /// coincident ends (a == b), segments shorter than the 1e-6 px threshold (kept below 5e-7 px,

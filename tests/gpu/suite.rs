@@ -121,8 +121,8 @@ fn suite_lifecycle() {
     // `render` draws a case file with a [test] table: the same pixels as its reference.
     let o = vkcurves(&["render", "suite/b.toml", "-o", "b.png"], cwd);
     assert_eq!(code(&o), 0, "{}", text(&o.stderr));
-    let (rendered, _) = vkcurves::png_io::read_png(&cwd.join("b.png")).unwrap();
-    let (reference, _) = vkcurves::png_io::read_png(&refs[1]).unwrap();
+    let (rendered, _) = vkcurves::io::read_png(&cwd.join("b.png")).unwrap();
+    let (reference, _) = vkcurves::io::read_png(&refs[1]).unwrap();
     assert_eq!(rendered, reference);
 
     // The negative control: a changed scene fails, with images and both reports.

@@ -1,11 +1,11 @@
 //! Teardown leaves nothing behind: with validation on, destroying the device reports every
 //! object still alive, and [`Context::close`] returns those reports.
 
-use vkcurves::eval::GpuEvaluator;
-use vkcurves::render::{RenderOptions, Renderer};
-use vkcurves::scene::Scene;
-use vkcurves::shaders::Variant;
-use vkcurves::vk::{Buffer, Context, ContextOptions};
+use vkcurves::vk::Buffer;
+use vkcurves::Evaluator;
+use vkcurves::Scene;
+use vkcurves::{Context, ContextOptions};
+use vkcurves::{RenderOptions, Renderer};
 
 fn context() -> Context {
     Context::new(&ContextOptions {
@@ -35,7 +35,7 @@ fn close_reports_no_leaks_and_catches_one() {
             };
             renderer.render(&scene, &o).unwrap();
         }
-        let eval = GpuEvaluator::new(&ctx, Variant::Fixed).unwrap();
+        let eval = Evaluator::new(&ctx).unwrap();
         let batch: Vec<_> = scene.curves.iter().map(|c| (&c.curve, 100)).collect();
         let samples = eval.evaluate(&batch, true).unwrap();
         assert_eq!(samples.curve_count(), batch.len());
@@ -99,7 +99,7 @@ fn repeated_contexts_and_many_scenes_stay_clean_and_bounded() {
         .collect();
     {
         let renderer = Renderer::new(&ctx).unwrap();
-        let eval = GpuEvaluator::new(&ctx, Variant::Fixed).unwrap();
+        let eval = Evaluator::new(&ctx).unwrap();
         let round = |i: usize| {
             let s = &scenes[i % scenes.len()];
             let o = RenderOptions {

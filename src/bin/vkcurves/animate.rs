@@ -5,10 +5,10 @@ use crate::io::{close, create_output, progress};
 use anyhow::{bail, Context as _, Result};
 use std::path::Path;
 use vkcurves::animate::{AnimationOptions, Container};
-use vkcurves::png_io::PngCompression;
-use vkcurves::render::{RenderOptions, Renderer};
-use vkcurves::scene::Scene;
-use vkcurves::vk::{Context, ContextOptions};
+use vkcurves::io::PngCompression;
+use vkcurves::Scene;
+use vkcurves::{Context, ContextOptions};
+use vkcurves::{RenderOptions, Renderer};
 
 /// `vkcurves animate`: one context and renderer for every frame.
 pub(crate) fn animate(

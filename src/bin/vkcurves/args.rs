@@ -3,11 +3,11 @@
 use anyhow::Result;
 use clap::{Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
+use vkcurves::animate::FrameStyle;
 use vkcurves::compare::{Budget, Threshold};
-use vkcurves::construction::FrameStyle;
 use vkcurves::limits::DEFAULT_MAX_SAMPLES;
-use vkcurves::scene::Scene;
-use vkcurves::vk::ContextOptions;
+use vkcurves::ContextOptions;
+use vkcurves::Scene;
 
 #[derive(Parser)]
 #[command(
@@ -201,10 +201,10 @@ Frames are the same pixels as `vkcurves render SCENE --at t_j` with the same opt
         #[arg(short, long)]
         output: PathBuf,
         /// Frame count (default 60, or the scene's)
-        #[arg(long, value_parser = clap::value_parser!(u32).range(1..=i64::from(vkcurves::scene::MAX_FRAMES)))]
+        #[arg(long, value_parser = clap::value_parser!(u32).range(1..=i64::from(vkcurves::limits::MAX_FRAMES)))]
         frames: Option<u32>,
         /// Frames per second (default 30, or the scene's; a GIF at most 50)
-        #[arg(long, value_parser = clap::value_parser!(u32).range(1..=i64::from(vkcurves::scene::MAX_FPS)))]
+        #[arg(long, value_parser = clap::value_parser!(u32).range(1..=i64::from(vkcurves::limits::MAX_FPS)))]
         fps: Option<u32>,
         #[command(flatten)]
         frame: FrameFlags,

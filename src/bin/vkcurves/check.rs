@@ -3,7 +3,7 @@
 use crate::io::say;
 use anyhow::Result;
 use std::path::Path;
-use vkcurves::scene::Scene;
+use vkcurves::Scene;
 
 pub(crate) fn check(path: &Path, json: bool) -> Result<()> {
     let scene = Scene::load(path)?;

@@ -3,7 +3,7 @@
 use crate::io::{is_broken_pipe, same_file, say};
 use anyhow::{bail, Context as _, Result};
 use vkcurves::compare::{diff_image, Threshold};
-use vkcurves::png_io::{read_png, write_png_atomic, PngCompression};
+use vkcurves::io::{read_png, write_png_atomic, PngCompression};
 
 pub(crate) fn compare(
     expected: &std::path::Path,

@@ -5,11 +5,11 @@ use crate::io::{close, create_output};
 use anyhow::{bail, Context as _, Result};
 use std::io::Write;
 use std::path::Path;
-use vkcurves::eval::{evaluate_cpu, evaluate_cpu_at, GpuEvaluator};
+use vkcurves::cpu::{evaluate as evaluate_cpu, evaluate_at as evaluate_cpu_at};
 use vkcurves::sampling::{sample_params, Param};
-use vkcurves::scene::Scene;
-use vkcurves::shaders::Variant;
-use vkcurves::vk::{Context, ContextOptions};
+use vkcurves::Evaluator;
+use vkcurves::Scene;
+use vkcurves::{Context, ContextOptions};
 
 /// What `vkcurves eval` was asked for.
 pub(crate) struct EvalRequest {
@@ -96,7 +96,7 @@ pub(crate) fn eval(
         },
         Backend::Gpu => {
             let ctx = ctx.insert(Context::new(options)?);
-            let evaluator = GpuEvaluator::new(ctx, Variant::Fixed)?;
+            let evaluator = Evaluator::new(ctx)?;
             let r = match &at {
                 Some(at) => evaluator.evaluate_at(at, derivatives)?,
                 None => evaluator.evaluate(&batch, derivatives)?,
@@ -111,8 +111,8 @@ pub(crate) fn eval(
     let write = |out: &mut dyn Write| -> std::io::Result<()> {
         let mut out = out;
         match format {
-            Format::Csv => vkcurves::samples_io::write_csv(&mut out, &result),
-            Format::Npy => vkcurves::samples_io::write_npy(&mut out, &result),
+            Format::Csv => vkcurves::io::write_csv(&mut out, &result),
+            Format::Npy => vkcurves::io::write_npy(&mut out, &result),
         }?;
         out.flush()
     };

@@ -2,10 +2,10 @@
 
 use crate::io::say;
 use anyhow::Result;
-use vkcurves::vk::{context, ContextOptions};
+use vkcurves::{Context, ContextOptions};
 
 pub(crate) fn info(options: &ContextOptions) -> Result<()> {
-    let probe = context::probe(options)?;
+    let probe = Context::probe(options)?;
     say(format_args!(
         "Vulkan instance version {}",
         vkcurves::vk::conv::api_version_string(probe.instance_version)

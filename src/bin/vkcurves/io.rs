@@ -4,8 +4,8 @@
 use anyhow::{bail, Context as _, Result};
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
-use vkcurves::output_file::OutputFile;
-use vkcurves::vk::Context;
+use vkcurves::io::OutputFile;
+use vkcurves::Context;
 
 /// A progress bar on stderr with rate and ETA, only when stderr is a terminal: nothing on a
 /// pipe or in CI logs.

@@ -17,16 +17,15 @@ use clap::Parser;
 use eval::EvalRequest;
 use io::is_broken_pipe;
 use vkcurves::compare::Threshold;
-use vkcurves::png_io::PngCompression;
-use vkcurves::render::{EvalStage, RenderOptions};
+use vkcurves::io::PngCompression;
 use vkcurves::sampling::Param;
-use vkcurves::shaders::Variant;
 use vkcurves::suite;
+use vkcurves::{EvalStage, RenderOptions};
 
 fn main() {
     // Ctrl-C or SIGTERM mid-write: remove the unfinished temporary files, exit 130.
     let _ = ctrlc::set_handler(|| {
-        vkcurves::output_file::remove_unfinished();
+        vkcurves::io::remove_unfinished();
         std::process::exit(130);
     });
     let cli = Cli::parse();
@@ -110,7 +109,6 @@ fn run(cli: Cli) -> Result<i32> {
                     msaa,
                     scale,
                     control_polygon,
-                    variant: Variant::Fixed,
                     eval_stage: match eval_stage {
                         Stage::Compute => EvalStage::Compute,
                         Stage::Vertex => EvalStage::Vertex,

@@ -4,11 +4,11 @@ use crate::args::FrameFlags;
 use crate::io::{close, create_output, progress};
 use anyhow::{bail, Context as _, Result};
 use std::path::{Path, PathBuf};
-use vkcurves::output_file::OutputFile;
-use vkcurves::png_io::{write_png, PngCompression};
-use vkcurves::render::{RenderOptions, Renderer};
-use vkcurves::scene::Scene;
-use vkcurves::vk::{Context, ContextOptions};
+use vkcurves::io::OutputFile;
+use vkcurves::io::{write_png, PngCompression};
+use vkcurves::Scene;
+use vkcurves::{Context, ContextOptions};
+use vkcurves::{RenderOptions, Renderer};
 
 /// Renders each scene with one context and renderer. Returns exit code 1 if any failed.
 pub(crate) fn render(
@@ -110,7 +110,7 @@ pub(crate) fn render_all(
             let image = match at {
                 None => renderer.render(&scene, render_options),
                 Some((t, flags)) => {
-                    let frame = vkcurves::construction::frame_at(&scene, t, flags.style(&scene));
+                    let frame = vkcurves::animate::frame_at(&scene, t, flags.style(&scene));
                     renderer.render_frame(&scene, render_options, &frame)
                 }
             }

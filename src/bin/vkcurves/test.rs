@@ -4,10 +4,10 @@ use crate::io::{close, resolved, say};
 use anyhow::{bail, Context as _, Result};
 use std::io::Write;
 use std::path::{Path, PathBuf};
-use vkcurves::output_file::OutputFile;
-use vkcurves::render::Renderer;
+use vkcurves::io::OutputFile;
 use vkcurves::suite;
-use vkcurves::vk::{Context, ContextOptions};
+use vkcurves::Renderer;
+use vkcurves::{Context, ContextOptions};
 
 pub(crate) fn test(
     options: &ContextOptions,

@@ -16,9 +16,13 @@ use gpu_allocator::MemoryLocation;
 /// [`crate::cpu::stroke::capsule_corner`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CapsuleInput {
+    /// The segment's start, pixels.
     pub a: Vec2,
+    /// Its end.
     pub b: Vec2,
+    /// Half the stroke width, pixels.
     pub half_width: f32,
+    /// Analytic coverage (a 0.5 px margin) rather than MSAA's 1 px.
     pub analytic: bool,
     /// The corner, 0..3.
     pub q: u32,

@@ -23,7 +23,7 @@ pub fn scene(data: &[u8]) {
         Ok(scene) => {
             for c in &scene.curves {
                 let n = c.sample_count(&scene.canvas, 1.0);
-                assert!((1..=crate::eval::MAX_SAMPLES).contains(&n), "{n} samples");
+                assert!((1..=crate::limits::MAX_SAMPLES).contains(&n), "{n} samples");
                 // A few samples are enough to reach every segment's code path.
                 for (t, e) in evaluate_samples(&c.curve, n.min(17)) {
                     assert!((0.0..=1.0).contains(&t));

@@ -1,0 +1,38 @@
+//! [`Error`]: any failure of the library, for callers that do not need to tell them apart.
+//! Each part has its own typed error; this one wraps them, so `?` works across parts.
+
+use thiserror::Error;
+
+/// Any error of vkcurves. The messages say what is wrong with the value (a scene's
+/// `file:line:col`, a limit and the value over it), never which command-line flag to change.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// The Vulkan engine: no driver or device, a failed call, out of memory.
+    #[error(transparent)]
+    Vulkan(#[from] crate::VkError),
+    /// A scene file that cannot be read or is not valid.
+    #[error(transparent)]
+    Scene(#[from] crate::SceneError),
+    /// A curve's points do not make a curve of its kind.
+    #[error(transparent)]
+    Curve(#[from] crate::CurveError),
+    /// A batch that cannot be evaluated.
+    #[error(transparent)]
+    Eval(#[from] crate::EvalError),
+    /// A scene that cannot be rendered with these options.
+    #[error(transparent)]
+    Render(#[from] crate::RenderError),
+    /// Writing or reading a PNG.
+    #[error(transparent)]
+    Png(#[from] crate::io::PngError),
+    /// An output file.
+    #[error(transparent)]
+    Output(#[from] crate::io::OutputError),
+    /// An animation that cannot be written.
+    #[error(transparent)]
+    Animate(#[from] crate::animate::AnimateError),
+    /// An I/O failure elsewhere.
+    #[error(transparent)]
+    Io(#[from] std::io::Error),
+}

@@ -1,0 +1,17 @@
+//! Test support (feature `testing`, which the crate's own tests, benchmarks and fuzz targets
+//! enable): not part of the library's API, and free to change.
+//!
+//! * [`book`]: the chapter's formulas as published, errata included, for negative controls;
+//! * [`probes`]: compute shaders that run one piece of stage code on a list of inputs;
+//! * [`fuzzing`]: the bodies of the fuzz targets;
+//! * [`Variant`]: shaders built with the book's `fract(t)` bug put back
+//!   ([`crate::Evaluator::with_variant`], [`crate::Renderer::with_variant`]);
+//! * internals that tests check directly.
+
+pub mod book;
+pub mod fuzzing;
+pub mod probes;
+
+pub use crate::projection::{ortho_gl, ortho_vk};
+pub use crate::render::{DrawList, LEVEL_COLORS, MARKER_COLOR};
+pub use crate::shaders::Variant;
