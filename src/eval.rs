@@ -468,29 +468,33 @@ impl<'c> EvalKernel<'c> {
     /// A descriptor set for the kernel: `inputs` (through `views`) and `output` as the
     /// samples buffer, for the pipelines `inputs` need with `output_mode` (made here if
     /// needed; all share one set layout, so the first group's will do).
-    pub(crate) fn bind(
+    pub(crate) fn bind<'r>(
         &self,
-        views: &[crate::vk::buffer::TexelView<'_>; 3],
+        views: [crate::vk::buffer::TexelView<'r>; 3],
         inputs: &KernelInputs<'_>,
         output_mode: u32,
-        output: Resource<'_>,
-    ) -> Result<DescriptorSet<'c>, VkError> {
+        output: Resource<'r>,
+    ) -> Result<DescriptorSet<'r>, VkError>
+    where
+        'c: 'r,
+    {
         self.prepare(inputs, output_mode)?;
         let kind = inputs.groups.first().map_or(KIND_POLYLINE, |g| g.kind);
-        self.pipeline(kind, output_mode, inputs)?.bind(&[
-            Resource::Texel(&views[0]),
-            Resource::Texel(&views[1]),
-            Resource::Texel(&views[2]),
+        let [points, curves, schedule] = views;
+        self.pipeline(kind, output_mode, inputs)?.bind(vec![
+            Resource::Texel(points),
+            Resource::Texel(curves),
+            Resource::Texel(schedule),
             output,
         ])
     }
 
     /// Records one dispatch per kind group (split at the device's workgroup-count limit),
     /// with barriers between them. `set` must come from [`EvalKernel::bind`] for `inputs`.
-    pub(crate) fn record(
-        &self,
-        rec: &Recorder<'_>,
-        set: &DescriptorSet<'_>,
+    pub(crate) fn record<'a>(
+        &'a self,
+        rec: &Recorder<'a>,
+        set: &'a DescriptorSet<'_>,
         inputs: &KernelInputs<'_>,
         output: u32,
         push: EvalPush,
@@ -743,7 +747,7 @@ impl<'c> Evaluator<'c> {
                 range: bytes,
             },
         };
-        let set = self.kernel.bind(&views, &inputs, output, target)?;
+        let set = self.kernel.bind(views, &inputs, output, target)?;
         submit_and_wait(ctx, |rec| {
             self.kernel
                 .record(rec, &set, &inputs, output, EvalPush::default());
@@ -757,6 +761,111 @@ impl<'c> Evaluator<'c> {
             }
         })?;
         Ok(())
+    }
+}
+
+impl<'c> Evaluator<'c> {
+    /// Uploads `curves` for evaluation into a buffer of yours with [`EvalInputs::record`]
+    /// (one submission of yours: the batch's results must fit one storage-buffer range).
+    pub fn upload<'e>(
+        &'e self,
+        curves: &[(&Curve, u32)],
+        derivatives: bool,
+    ) -> Result<EvalInputs<'e, 'c>, EvalError> {
+        let items = uniform_items(curves);
+        check_batch(&items, derivatives)?;
+        let stride: u64 = if derivatives { 3 } else { 1 };
+        let limit = u64::from(self.ctx.limits().max_storage_buffer_range);
+        let mut batch = GpuBatch::default();
+        let mut first = Vec::with_capacity(curves.len());
+        let mut bytes = 0u64;
+        for (i, &(curve, n)) in curves.iter().enumerate() {
+            first.push(bytes);
+            bytes += u64::from(n) * stride * 16;
+            if bytes > limit {
+                return Err(EvalError::TooLarge {
+                    curve: i,
+                    bytes,
+                    limit,
+                });
+            }
+            batch.push_curve(curve, n);
+        }
+        Ok(EvalInputs {
+            evaluator: self,
+            inputs: KernelInputs::new(self.ctx, &self.kernel, &batch)?,
+            batch,
+            output: if derivatives {
+                eval_spec::OUTPUT_DERIVATIVES
+            } else {
+                eval_spec::OUTPUT_POSITIONS
+            },
+            first,
+            bytes,
+        })
+    }
+}
+
+/// A batch uploaded for evaluation into a buffer of yours ([`Evaluator::upload`]).
+pub struct EvalInputs<'e, 'c> {
+    evaluator: &'e Evaluator<'c>,
+    batch: GpuBatch,
+    inputs: KernelInputs<'c>,
+    output: u32,
+    first: Vec<u64>,
+    bytes: u64,
+}
+
+impl EvalInputs<'_, '_> {
+    /// Bytes the results take: per sample a position (4 f32: x, y, z, w), followed, with
+    /// derivatives, by the first and the second derivative; curves one after another in
+    /// batch order.
+    pub fn output_bytes(&self) -> u64 {
+        self.bytes
+    }
+
+    /// Where curve `curve`'s first sample lies, bytes after the output's offset.
+    pub fn curve_offset(&self, curve: usize) -> u64 {
+        self.first[curve]
+    }
+
+    /// Records the evaluation into `cmd`, writing [`EvalInputs::output_bytes`] bytes of
+    /// `buffer` from `offset`.
+    ///
+    /// Before: your earlier accesses to that range are ordered before `COMPUTE_SHADER` /
+    /// `SHADER_STORAGE_WRITE`. After: the results are written at `COMPUTE_SHADER` with
+    /// `SHADER_STORAGE_WRITE`; your barrier makes them visible to their reader (e.g.
+    /// `HOST` / `HOST_READ` to map them after the fence, or a vertex shader).
+    ///
+    /// # Safety
+    /// * `cmd` is a primary command buffer of the evaluator's device in the recording state,
+    ///   outside any render pass, from a pool of a queue family with compute.
+    /// * `buffer` has `STORAGE_BUFFER` usage, holds `offset + output_bytes()` bytes, and
+    ///   `offset` is a multiple of `minStorageBufferOffsetAlignment`.
+    /// * `self`, `buffer` and the returned [`crate::Recorded`] live until the commands have
+    ///   executed (or `cmd` is reset or freed without being submitted).
+    // Where a caller's raw handles enter (see `DrawInputs::record`); the unsafe calls are
+    // into `vk`.
+    #[allow(unsafe_code)]
+    pub unsafe fn record(
+        &self,
+        cmd: vk::CommandBuffer,
+        buffer: vk::Buffer,
+        offset: u64,
+    ) -> Result<crate::Recorded<'_>, VkError> {
+        let e = self.evaluator;
+        let views = texel_views(&self.inputs, &self.batch)?;
+        // SAFETY: the caller's contract covers the buffer range and its lifetime.
+        let output = unsafe { Resource::raw_storage(buffer, offset, self.bytes.max(16)) };
+        let set = e.kernel.bind(views, &self.inputs, self.output, output)?;
+        {
+            // SAFETY: the caller's contract covers cmd and keeping self and the set (moved
+            // into the result) alive until execution.
+            let rec = unsafe { Recorder::from_raw(e.ctx, cmd) };
+            e.kernel
+                .record(&rec, &set, &self.inputs, self.output, EvalPush::default());
+        }
+        Ok(crate::Recorded::new(vec![set]))
     }
 }
 

@@ -80,9 +80,9 @@ pub mod vk;
 
 pub use curve::{Curve, CurveError, CurveKind};
 pub use error::Error;
-pub use eval::{EvalError, Evaluator, Readback, Samples};
+pub use eval::{EvalError, EvalInputs, Evaluator, Readback, Samples};
 pub use projection::View;
-pub use render::{EvalStage, RenderError, RenderOptions, Renderer};
+pub use render::{DrawInputs, EvalStage, Recorded, RenderError, RenderOptions, Renderer};
 pub use scene::{Animation, Canvas, Color, Scene, SceneCurve, SceneError};
 pub use vk::context::{Context, ContextOptions, DeviceInfo, Probe, RawDevice};
 pub use vk::VkError;

@@ -253,6 +253,25 @@ impl<'c> Renderer<'c> {
         options: &RenderOptions,
         list: &dyn Fn() -> DrawList,
     ) -> Result<RgbaImage, RenderError> {
+        let (list, width, height) = self.checked_list(scene, options, list)?;
+        // Analytic coverage with samples from the compute pass: the tile rasterizer, exact
+        // for translucent strokes too (unless its lists would be too large).
+        if options.msaa == 1 && options.eval_stage == EvalStage::Compute {
+            if let Some(image) = self.draw_tiles(scene, &list, width, height)? {
+                return Ok(image);
+            }
+        }
+        let quads = self.upload_quad_list(scene, options, list, width, height)?;
+        self.draw(&quads)
+    }
+
+    /// Checks the options, the image size and the draw list against the limits.
+    fn checked_list(
+        &self,
+        scene: &Scene,
+        options: &RenderOptions,
+        list: &dyn Fn() -> DrawList,
+    ) -> Result<(DrawList, u32, u32), RenderError> {
         let supported = self.supported_msaa();
         if !supported.contains(&options.msaa) {
             return Err(RenderError::Msaa {
@@ -290,17 +309,21 @@ impl<'c> Renderer<'c> {
                 limit,
             });
         }
-        // Analytic coverage with samples from the compute pass: the tile rasterizer, exact
-        // for translucent strokes too (unless its lists would be too large).
-        if options.msaa == 1 && options.eval_stage == EvalStage::Compute {
-            if let Some(image) = self.draw_tiles(scene, &list, width, height)? {
-                return Ok(image);
-            }
-        }
-        // Quads through the fixed-function rasterizer; translucent scenes at one sample per
-        // pixel take 4x MSAA (the module docs, "Each curve once per pixel", say why).
+        Ok((list, width, height))
+    }
+
+    /// The quad path's inputs. Translucent scenes at one sample per pixel take 4x MSAA (the
+    /// module docs, "Each curve once per pixel", say why).
+    fn upload_quad_list(
+        &self,
+        scene: &Scene,
+        options: &RenderOptions,
+        list: DrawList,
+        width: u32,
+        height: u32,
+    ) -> Result<quads::QuadInputs<'c>, RenderError> {
         let translucent = scene.curves.iter().any(|c| c.color[3] < 1.0);
-        let msaa = if options.msaa == 1 && translucent && supported.contains(&4) {
+        let msaa = if options.msaa == 1 && translucent && self.supported_msaa().contains(&4) {
             4
         } else {
             options.msaa
@@ -310,7 +333,97 @@ impl<'c> Renderer<'c> {
             ..options.clone()
         };
         let pipeline = self.pipeline(options.msaa, self.variant, options.eval_stage)?;
-        self.draw(&pipeline, scene, &list, width, height, options)
+        let extent = vk::Extent2D { width, height };
+        self.upload_quads(pipeline, scene, list, extent, options)
+    }
+
+    /// Uploads `scene` for drawing into an image of yours with [`DrawInputs::record`]. It
+    /// draws what [`Renderer::render`] draws through its quad rasterizer (the one
+    /// `--msaa 4` and `--eval-stage vertex` use: the default tile rasterizer bins on the CPU
+    /// between two submissions, so it cannot go into one command buffer), at the canvas size
+    /// times `options.scale` ([`DrawInputs::extent`]).
+    pub fn upload<'r>(
+        &'r self,
+        scene: &Scene,
+        options: &RenderOptions,
+    ) -> Result<DrawInputs<'r, 'c>, RenderError> {
+        let (list, width, height) =
+            self.checked_list(scene, options, &|| DrawList::for_scene(scene, options))?;
+        Ok(DrawInputs {
+            renderer: self,
+            quads: self.upload_quad_list(scene, options, list, width, height)?,
+        })
+    }
+}
+
+/// A scene uploaded for drawing into your own image ([`Renderer::upload`]).
+pub struct DrawInputs<'r, 'c> {
+    renderer: &'r Renderer<'c>,
+    quads: quads::QuadInputs<'c>,
+}
+
+/// What commands recorded by [`DrawInputs::record`] or [`crate::EvalInputs::record`] use:
+/// keep it (and the inputs) until the GPU has executed them.
+#[must_use = "the recorded commands use it: drop it only after they have executed"]
+pub struct Recorded<'a> {
+    _sets: Vec<crate::vk::pipeline::DescriptorSet<'a>>,
+}
+
+impl Recorded<'_> {
+    pub(crate) fn new(sets: Vec<crate::vk::pipeline::DescriptorSet<'_>>) -> Recorded<'_> {
+        Recorded { _sets: sets }
+    }
+}
+
+impl DrawInputs<'_, '_> {
+    /// The image size the draw needs, pixels.
+    pub fn extent(&self) -> vk::Extent2D {
+        self.quads.extent
+    }
+
+    /// The color format the draw needs: `R8G8B8A8_UNORM`, premultiplied alpha.
+    pub fn format(&self) -> vk::Format {
+        COLOR_FORMAT
+    }
+
+    /// Records the draw into `cmd`, clearing `target` to the background and stroking every
+    /// curve. The commands evaluate (compute pass or vertex stage), draw with dynamic
+    /// rendering and resolve MSAA into `target`.
+    ///
+    /// Before: `target`'s image is in `COLOR_ATTACHMENT_OPTIMAL` layout, and your earlier
+    /// accesses to it are ordered before `COLOR_ATTACHMENT_OUTPUT` /
+    /// `COLOR_ATTACHMENT_WRITE` (its contents are cleared, not read). After: it is still in
+    /// `COLOR_ATTACHMENT_OPTIMAL`, written at `COLOR_ATTACHMENT_OUTPUT` with
+    /// `COLOR_ATTACHMENT_WRITE`: your barrier makes that visible to what reads it next (a
+    /// copy, a sampled read, a present). The commands also use compute and vertex stages on
+    /// vkcurves' own buffers, whose hazards they handle themselves.
+    ///
+    /// # Safety
+    /// * `cmd` is a primary command buffer of the renderer's device in the recording state,
+    ///   outside any render pass, from a pool of a queue family with graphics and compute.
+    /// * `target` is a 2D view of one mip level and layer of an image with
+    ///   `COLOR_ATTACHMENT` usage, format [`DrawInputs::format`], one sample per pixel and
+    ///   extent [`DrawInputs::extent`], in the state stated above when the commands run.
+    /// * `self` and the returned [`Recorded`] live until the commands have executed (or
+    ///   `cmd` is reset or freed without being submitted).
+    // One of the two places outside `vk` where `unsafe` is allowed: where a caller's raw
+    // handles enter (the other is `EvalInputs::record`). The unsafe calls are into `vk`.
+    #[allow(unsafe_code)]
+    pub unsafe fn record(
+        &self,
+        cmd: vk::CommandBuffer,
+        target: vk::ImageView,
+    ) -> Result<Recorded<'_>, VkError> {
+        let r = self.renderer;
+        let sets = r.bind_quads(&self.quads)?;
+        {
+            // SAFETY: the caller's contract covers cmd, target, and keeping what is
+            // recorded (self, and the sets moved into the result) alive until execution.
+            let rec = unsafe { crate::vk::command::Recorder::from_raw(r.ctx, cmd) };
+            let target = unsafe { crate::vk::command::Attachment::raw(target) };
+            r.record_quads(&rec, &self.quads, &sets, target);
+        }
+        Ok(Recorded::new(sets.into_vec()))
     }
 }
 

@@ -15,8 +15,10 @@ use crate::shaders::{self, Variant};
 use crate::vk::command::scopes::{
     COLOR_ATTACHMENT_WRITE, COPY_READ, DEPTH_ATTACHMENT, NONE, SHADER_WRITE, VERTEX_SAMPLED_READ,
 };
-use crate::vk::command::{submit_and_wait, Target, Transition};
-use crate::vk::pipeline::{BindingKind, GraphicsDesc, Pipeline, PipelineLayoutDesc, Resource};
+use crate::vk::command::{submit_and_wait, Attachment, Recorder, Target, Transition};
+use crate::vk::pipeline::{
+    BindingKind, DescriptorSet, GraphicsDesc, Pipeline, PipelineLayoutDesc, Resource,
+};
 use crate::vk::{conv, Buffer, Image, VkError};
 use ash::vk;
 use gpu_allocator::MemoryLocation;
@@ -121,30 +123,27 @@ impl<'c> Renderer<'c> {
         Ok(self.quad_indices.get().expect("set above"))
     }
 
-    pub(super) fn draw(
+    /// Uploads what a quad draw of `list` reads and makes its attachments except the final
+    /// color image (`resolved`), which the caller brings: one of ours ([`Renderer::draw`])
+    /// or yours ([`crate::DrawInputs::record`]).
+    pub(super) fn upload_quads(
         &self,
-        pipeline: &Pipeline<'_>,
+        pipeline: Arc<Pipeline<'c>>,
         scene: &Scene,
-        list: &DrawList,
-        width: u32,
-        height: u32,
+        list: DrawList,
+        extent: vk::Extent2D,
         options: &RenderOptions,
-    ) -> Result<RgbaImage, RenderError> {
+    ) -> Result<QuadInputs<'c>, RenderError> {
         let ctx = self.ctx;
         let msaa = options.msaa;
-        let extent = vk::Extent2D { width, height };
         let samples = conv::sample_count_flags(msaa).unwrap();
         let clip_from_world = ortho_vk(&scene.canvas.view).to_cols_array_2d();
-        let viewport = [width as f32, height as f32];
-
-        // Inputs of both stages, and (compute path) the samples eval.comp writes for the
-        // vertex stage: (pixel x, pixel y, depth as float bits, curve index).
+        let viewport = [extent.width as f32, extent.height as f32];
         let batch = &list.batch;
-        let kernel = &self.kernel;
-        let inputs = KernelInputs::new(ctx, kernel, batch)?;
-        let views = texel_views(&inputs, batch)?;
+        let inputs = KernelInputs::new(ctx, &self.kernel, batch)?;
         let compute = options.eval_stage == EvalStage::Compute && !batch.descs.is_empty();
-        // The vertex-stage path binds a one-texel buffer here: it reads no samples.
+        // Samples eval.comp writes for the vertex stage: (pixel x, pixel y, depth as float
+        // bits, curve index). The vertex-stage path binds a one-texel buffer: it reads none.
         let sample_bytes = if compute {
             batch.total_samples * 16
         } else {
@@ -157,34 +156,6 @@ impl<'c> Renderer<'c> {
             vk::BufferUsageFlags::STORAGE_BUFFER | vk::BufferUsageFlags::UNIFORM_TEXEL_BUFFER,
             MemoryLocation::GpuOnly,
         )?;
-        let sample_view =
-            sample_buffer.texel_view(vk::Format::R32G32B32A32_UINT, 0, sample_bytes)?;
-        let eval_set = if compute {
-            Some(kernel.bind(
-                &views,
-                &inputs,
-                eval_spec::OUTPUT_STROKE,
-                Resource::WholeStorage(&sample_buffer),
-            )?)
-        } else {
-            None
-        };
-        let set = pipeline.bind(&[
-            Resource::Texel(&views[0]),
-            Resource::Texel(&views[1]),
-            Resource::Texel(&sample_view),
-        ])?;
-
-        let color_aspect = vk::ImageAspectFlags::COLOR;
-        let resolved = Image::new(
-            ctx,
-            "resolved color",
-            extent,
-            COLOR_FORMAT,
-            vk::SampleCountFlags::TYPE_1,
-            vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC,
-            color_aspect,
-        )?;
         let multisampled = if msaa > 1 {
             Some(Image::new(
                 ctx,
@@ -193,7 +164,7 @@ impl<'c> Renderer<'c> {
                 COLOR_FORMAT,
                 samples,
                 vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSIENT_ATTACHMENT,
-                color_aspect,
+                vk::ImageAspectFlags::COLOR,
             )?)
         } else {
             None
@@ -208,8 +179,148 @@ impl<'c> Renderer<'c> {
                 | vk::ImageUsageFlags::TRANSIENT_ATTACHMENT,
             vk::ImageAspectFlags::DEPTH,
         )?;
-        let quad_indices = self.quad_indices()?;
-        let bytes = u64::from(width) * u64::from(height) * 4;
+        self.quad_indices()?;
+        Ok(QuadInputs {
+            push: StrokePush {
+                clip_from_world,
+                viewport,
+                curve: 0,
+                sample_total: batch.total_samples as u32,
+            },
+            clear: premultiplied(scene.canvas.background),
+            list,
+            inputs,
+            compute,
+            sample_bytes,
+            sample_buffer,
+            multisampled,
+            depth,
+            pipeline,
+            extent,
+        })
+    }
+
+    /// The descriptor sets of a quad draw (eval.comp's, when samples come from the compute
+    /// pass, and the draw's).
+    pub(super) fn bind_quads<'i>(&'i self, q: &'i QuadInputs<'_>) -> Result<QuadSets<'i>, VkError> {
+        let batch = &q.list.batch;
+        let eval = if q.compute {
+            Some(self.kernel.bind(
+                texel_views(&q.inputs, batch)?,
+                &q.inputs,
+                eval_spec::OUTPUT_STROKE,
+                Resource::WholeStorage(&q.sample_buffer),
+            )?)
+        } else {
+            None
+        };
+        let [points_view, curves_view, _] = texel_views(&q.inputs, batch)?;
+        let sample_view =
+            q.sample_buffer
+                .texel_view(vk::Format::R32G32B32A32_UINT, 0, q.sample_bytes)?;
+        let draw = q.pipeline.bind(vec![
+            Resource::Texel(points_view),
+            Resource::Texel(curves_view),
+            Resource::Texel(sample_view),
+        ])?;
+        Ok(QuadSets { eval, draw })
+    }
+
+    /// Records the quad draw into `resolved` (COLOR_ATTACHMENT_OPTIMAL before and after,
+    /// written at COLOR_ATTACHMENT_OUTPUT; see [`crate::DrawInputs::record`]).
+    pub(super) fn record_quads<'a>(
+        &'a self,
+        rec: &Recorder<'a>,
+        q: &'a QuadInputs<'_>,
+        sets: &'a QuadSets<'_>,
+        resolved: Attachment<'a>,
+    ) {
+        let kernel = &self.kernel;
+        let batch = &q.list.batch;
+        let pipeline: &'a Pipeline<'_> = &q.pipeline;
+        if let Some(eval_set) = &sets.eval {
+            kernel.record(
+                rec,
+                eval_set,
+                &q.inputs,
+                eval_spec::OUTPUT_STROKE,
+                EvalPush {
+                    clip_from_world: q.push.clip_from_world,
+                    viewport: q.push.viewport,
+                    ..EvalPush::default()
+                },
+            );
+            rec.barrier(SHADER_WRITE, VERTEX_SAMPLED_READ);
+        }
+        let mut transitions = Vec::new();
+        if let Some(ms) = &q.multisampled {
+            transitions.push(Transition {
+                image: ms,
+                old: vk::ImageLayout::UNDEFINED,
+                new: vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
+                src: NONE,
+                dst: COLOR_ATTACHMENT_WRITE,
+            });
+        }
+        transitions.push(Transition {
+            image: &q.depth,
+            old: vk::ImageLayout::UNDEFINED,
+            new: vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL,
+            src: NONE,
+            dst: DEPTH_ATTACHMENT,
+        });
+        rec.transitions(&transitions);
+        rec.begin_rendering(&Target {
+            color: q.multisampled.as_ref().map_or(resolved, Attachment::Image),
+            resolve: q.multisampled.as_ref().map(|_| resolved),
+            depth: &q.depth,
+            clear: q.clear,
+            extent: q.extent,
+        });
+        rec.bind(pipeline, &sets.draw);
+        rec.bind_index_buffer(self.quad_indices.get().expect("made by upload_quads"));
+        let draw_quads = |quads: u32| {
+            let mut done = 0;
+            while done < quads {
+                let n = QUADS_PER_DRAW.min(quads - done);
+                rec.draw_indexed(6 * n, (4 * done) as i32);
+                done += n;
+            }
+        };
+        if q.compute {
+            // Every curve at once: a quad per sample (none after a curve's last).
+            rec.push_constants(pipeline, &q.push);
+            draw_quads(batch.total_samples as u32);
+        } else {
+            for (i, &quads) in q.list.quads.iter().enumerate() {
+                rec.push_constants(
+                    pipeline,
+                    &StrokePush {
+                        curve: i as u32,
+                        ..q.push
+                    },
+                );
+                draw_quads(quads);
+            }
+        }
+        rec.end_rendering();
+    }
+
+    /// Draws `list` with quads into an image of ours and reads it back.
+    pub(super) fn draw(&self, q: &QuadInputs<'_>) -> Result<RgbaImage, RenderError> {
+        let ctx = self.ctx;
+        let extent = q.extent;
+        let sets = self.bind_quads(q)?;
+        let resolved = Image::new(
+            ctx,
+            "resolved color",
+            extent,
+            COLOR_FORMAT,
+            vk::SampleCountFlags::TYPE_1,
+            vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC,
+            vk::ImageAspectFlags::COLOR,
+        )?;
+        let bytes = u64::from(extent.width) * u64::from(extent.height) * 4;
         let readback = Buffer::new(
             ctx,
             "image readback",
@@ -217,85 +328,15 @@ impl<'c> Renderer<'c> {
             vk::BufferUsageFlags::TRANSFER_DST,
             MemoryLocation::GpuToCpu,
         )?;
-        let bg = scene.canvas.background;
-        let clear = premultiplied(bg);
-        let push_base = StrokePush {
-            clip_from_world,
-            viewport,
-            curve: 0,
-            sample_total: batch.total_samples as u32,
-        };
-
-        let to_attachment = |image| Transition {
-            image,
-            old: vk::ImageLayout::UNDEFINED,
-            new: vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
-            src: NONE,
-            dst: COLOR_ATTACHMENT_WRITE,
-        };
-        let mut transitions: Vec<_> = [Some(&resolved), multisampled.as_ref()]
-            .into_iter()
-            .flatten()
-            .map(to_attachment)
-            .collect();
-        transitions.push(Transition {
-            image: &depth,
-            old: vk::ImageLayout::UNDEFINED,
-            new: vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL,
-            src: NONE,
-            dst: DEPTH_ATTACHMENT,
-        });
-        let target = Target {
-            color: multisampled.as_ref().unwrap_or(&resolved),
-            resolve: multisampled.as_ref().map(|_| &resolved),
-            depth: &depth,
-            clear,
-            extent,
-        };
         submit_and_wait(ctx, |rec| {
-            if let Some(eval_set) = &eval_set {
-                kernel.record(
-                    rec,
-                    eval_set,
-                    &inputs,
-                    eval_spec::OUTPUT_STROKE,
-                    EvalPush {
-                        clip_from_world,
-                        viewport,
-                        ..EvalPush::default()
-                    },
-                );
-                rec.barrier(SHADER_WRITE, VERTEX_SAMPLED_READ);
-            }
-            rec.transitions(&transitions);
-            rec.begin_rendering(&target);
-            rec.bind(pipeline, &set);
-            rec.bind_index_buffer(quad_indices);
-            let draw_quads = |quads: u32| {
-                let mut done = 0;
-                while done < quads {
-                    let n = QUADS_PER_DRAW.min(quads - done);
-                    rec.draw_indexed(6 * n, (4 * done) as i32);
-                    done += n;
-                }
-            };
-            if compute {
-                // Every curve at once: a quad per sample (none after a curve's last).
-                rec.push_constants(pipeline, &push_base);
-                draw_quads(batch.total_samples as u32);
-            } else {
-                for (i, &quads) in list.quads.iter().enumerate() {
-                    rec.push_constants(
-                        pipeline,
-                        &StrokePush {
-                            curve: i as u32,
-                            ..push_base
-                        },
-                    );
-                    draw_quads(quads);
-                }
-            }
-            rec.end_rendering();
+            rec.transitions(&[Transition {
+                image: &resolved,
+                old: vk::ImageLayout::UNDEFINED,
+                new: vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
+                src: NONE,
+                dst: COLOR_ATTACHMENT_WRITE,
+            }]);
+            self.record_quads(rec, q, &sets, Attachment::Image(&resolved));
             rec.transitions(&[Transition {
                 image: &resolved,
                 old: vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
@@ -306,6 +347,33 @@ impl<'c> Renderer<'c> {
             rec.copy_image_to_buffer(&resolved, &readback, extent);
             rec.transfer_to_host();
         })?;
-        Ok(straight_image(&readback, width, height))
+        Ok(straight_image(&readback, extent.width, extent.height))
+    }
+}
+
+/// What a quad draw reads, uploaded ([`Renderer::upload_quads`]), and its own attachments.
+pub(crate) struct QuadInputs<'c> {
+    push: StrokePush,
+    clear: [f32; 4],
+    pub(super) list: DrawList,
+    inputs: KernelInputs<'c>,
+    compute: bool,
+    sample_bytes: u64,
+    sample_buffer: Buffer<'c>,
+    multisampled: Option<Image<'c>>,
+    depth: Image<'c>,
+    pipeline: Arc<Pipeline<'c>>,
+    pub(super) extent: vk::Extent2D,
+}
+
+/// The descriptor sets of a quad draw, borrowing its [`QuadInputs`].
+pub(crate) struct QuadSets<'i> {
+    eval: Option<DescriptorSet<'i>>,
+    draw: DescriptorSet<'i>,
+}
+
+impl<'i> QuadSets<'i> {
+    pub(super) fn into_vec(self) -> Vec<DescriptorSet<'i>> {
+        self.eval.into_iter().chain([self.draw]).collect()
     }
 }

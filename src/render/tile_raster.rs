@@ -79,7 +79,7 @@ impl<'c> Renderer<'c> {
             MemoryLocation::GpuToCpu,
         )?;
         let eval_set = kernel.bind(
-            &views,
+            views,
             &inputs,
             eval_spec::OUTPUT_STROKE,
             Resource::WholeStorage(&samples),
@@ -157,11 +157,12 @@ impl<'c> Renderer<'c> {
             entries_buf.texel_view(vk::Format::R32_UINT, 0, entry_count as u64 * 4)?,
         ];
         let pipeline = self.raster_pipeline()?;
-        let set = pipeline.bind(&[
-            Resource::Texel(&views[0]),
-            Resource::Texel(&views[1]),
-            Resource::Texel(&views[2]),
-            Resource::Texel(&views[3]),
+        let [samples_view, styles_view, starts_view, entries_view] = views;
+        let set = pipeline.bind(vec![
+            Resource::Texel(samples_view),
+            Resource::Texel(styles_view),
+            Resource::Texel(starts_view),
+            Resource::Texel(entries_view),
             Resource::WholeStorage(&image),
         ])?;
         submit_and_wait(ctx, |rec| {

@@ -15,3 +15,13 @@ pub mod probes;
 pub use crate::projection::{ortho_gl, ortho_vk};
 pub use crate::render::{DrawList, LEVEL_COLORS, MARKER_COLOR};
 pub use crate::shaders::Variant;
+
+/// The engine's recording internals, for the `compile_fail` doctests that show their
+/// lifetimes at work (`Pipeline::bind`, the `command` module).
+pub mod vk {
+    pub use crate::vk::command::{submit_and_wait, Recorder};
+    pub use crate::vk::pipeline::{DescriptorSet, Pipeline, Resource};
+    pub use crate::vk::Buffer;
+    pub use ash::vk::BufferUsageFlags as BufferUsage;
+    pub use gpu_allocator::MemoryLocation as Location;
+}

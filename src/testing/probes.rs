@@ -77,7 +77,7 @@ pub fn capsule_corners(ctx: &Context, inputs: &[CapsuleInput]) -> Result<Vec<Vec
         vk::BufferUsageFlags::STORAGE_BUFFER,
         MemoryLocation::GpuToCpu,
     )?;
-    let set = pipeline.bind(&[
+    let set = pipeline.bind(vec![
         Resource::WholeStorage(&input),
         Resource::WholeStorage(&output),
     ])?;

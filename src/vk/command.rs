@@ -1,20 +1,38 @@
 //! One-shot command submission (`submit_and_wait`) and the `Recorder` through which the
 //! rest of the crate records commands without `unsafe`.
 //!
-//! Every GPU job of vkcurves is synchronous: record, submit, wait. Resources used by the
-//! commands are borrowed by the recording closure, so they outlive the wait, which is what
-//! makes the recorder's methods sound to call. Whether a command sequence is *valid* (a draw
-//! inside rendering, barriers before reads) stays the caller's job; the test suite runs with
-//! core and synchronization validation and fails on any message.
+//! Every GPU job of vkcurves' own is synchronous: record, submit, wait. A [`Recorder<'a>`]
+//! takes only objects borrowed for `'a`, a lifetime of `submit_and_wait`'s caller, so nothing
+//! made inside the recording closure (and dropped at its end) can be recorded, and everything
+//! recorded outlives the wait. Descriptor sets borrow what they bind
+//! ([`super::pipeline::DescriptorSet`]), and binding checks that a set was made for the
+//! pipeline's layout. Whether a command sequence is *valid* (a draw inside rendering,
+//! barriers before reads) stays the crate's job: the recorder is not public, and the test
+//! suite runs with core and synchronization validation, whose messages turn into an error
+//! here, at the submit, for every caller.
+//!
+//! ```compile_fail,E0597
+//! # use vkcurves::testing::vk::*;
+//! # fn f(ctx: &vkcurves::Context, pipeline: &Pipeline<'_>) -> Result<(), vkcurves::VkError> {
+//! submit_and_wait(ctx, |rec| {
+//!     let set = pipeline.bind(vec![]).unwrap();
+//!     rec.bind(pipeline, &set); // error[E0597]: `set` does not live long enough
+//! })?;
+//! # Ok(())
+//! # }
+//! ```
 
 use super::pipeline::{DescriptorSet, Pipeline};
 use super::{Buffer, Check, Context, Image, VkError};
 use ash::vk;
+use std::marker::PhantomData;
 
-/// Records commands with `record`, submits them on the context's queue and waits.
-pub(crate) fn submit_and_wait(
-    ctx: &Context,
-    record: impl FnOnce(&Recorder<'_>),
+/// Records commands with `record`, submits them on the context's queue and waits. With
+/// validation on, any message raised since the last check fails the job
+/// ([`VkError::Validation`]).
+pub fn submit_and_wait<'a>(
+    ctx: &'a Context,
+    record: impl FnOnce(&Recorder<'a>),
 ) -> Result<(), VkError> {
     let device = ctx.device();
     let pool_info = vk::CommandPoolCreateInfo::default()
@@ -34,7 +52,11 @@ pub(crate) fn submit_and_wait(
     let begin =
         vk::CommandBufferBeginInfo::default().flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
     unsafe { device.begin_command_buffer(cmd, &begin) }.check("vkBeginCommandBuffer")?;
-    record(&Recorder { device, cmd });
+    record(&Recorder {
+        device,
+        cmd,
+        _invariant: PhantomData,
+    });
     unsafe { device.end_command_buffer(cmd) }.check("vkEndCommandBuffer")?;
 
     let fence = unsafe { device.create_fence(&vk::FenceCreateInfo::default(), None) }
@@ -59,7 +81,12 @@ pub(crate) fn submit_and_wait(
         device.destroy_fence(fence, None);
     }
     drop(guard);
-    result
+    result?;
+    let messages = ctx.take_validation_messages();
+    if !messages.is_empty() {
+        return Err(VkError::Validation(messages));
+    }
+    Ok(())
 }
 
 struct PoolGuard<'a> {
@@ -76,7 +103,7 @@ impl Drop for PoolGuard<'_> {
 
 /// A pipeline stage and the accesses made there, one side of a barrier ([`scopes`] names
 /// every one the crate uses).
-pub(crate) type Scope = (vk::PipelineStageFlags2, vk::AccessFlags2);
+pub type Scope = (vk::PipelineStageFlags2, vk::AccessFlags2);
 
 /// The sides of every barrier and layout transition in the crate, named for what they order,
 /// so a call site reads `rec.barrier(SHADER_WRITE, HOST_READ)`.
@@ -116,33 +143,92 @@ pub(crate) mod scopes {
 }
 
 /// A layout transition of a whole single-level image.
-pub(crate) struct Transition<'a> {
+pub struct Transition<'a> {
+    /// The image.
     pub image: &'a Image<'a>,
+    /// Its layout before.
     pub old: vk::ImageLayout,
+    /// Its layout after.
     pub new: vk::ImageLayout,
+    /// What comes before: stages and accesses.
     pub src: Scope,
+    /// What waits: stages and accesses.
     pub dst: Scope,
+}
+
+/// A color attachment: an image of vkcurves', or a view of a caller's.
+#[derive(Clone, Copy)]
+pub enum Attachment<'a> {
+    /// One of ours, borrowed.
+    Image(&'a Image<'a>),
+    /// A caller's view ([`Attachment::raw`]).
+    Raw(vk::ImageView),
+}
+
+impl Attachment<'_> {
+    /// A caller's color attachment.
+    ///
+    /// # Safety
+    /// `view` is a valid 2D view of one mip level and layer of an image of the context's
+    /// device with `COLOR_ATTACHMENT` usage, in the format and sample count of the pipeline
+    /// it is drawn with, and outlives the execution of the commands recorded with it.
+    pub(crate) unsafe fn raw(view: vk::ImageView) -> Attachment<'static> {
+        Attachment::Raw(view)
+    }
+
+    fn view(self) -> vk::ImageView {
+        match self {
+            Attachment::Image(image) => image.view(),
+            Attachment::Raw(view) => view,
+        }
+    }
 }
 
 /// Where a rendering pass draws: a color image (multisampled, then resolved into `resolve`,
 /// or drawn directly), cleared to `clear`, and a depth image cleared to 1.
-pub(crate) struct Target<'a> {
-    pub color: &'a Image<'a>,
-    pub resolve: Option<&'a Image<'a>>,
+pub struct Target<'a> {
+    /// Drawn into.
+    pub color: Attachment<'a>,
+    /// Where a multisampled `color` resolves to.
+    pub resolve: Option<Attachment<'a>>,
+    /// The depth attachment.
     pub depth: &'a Image<'a>,
+    /// The color cleared to, premultiplied.
     pub clear: [f32; 4],
+    /// The render area, from the origin.
     pub extent: vk::Extent2D,
 }
 
-/// Records into one command buffer in the recording state (see the module docs).
-pub(crate) struct Recorder<'a> {
+/// Records into one command buffer in the recording state (see the module docs). Invariant
+/// in `'a`, so `'a` cannot shrink to a borrow made inside the recording closure.
+pub struct Recorder<'a> {
     device: &'a ash::Device,
     cmd: vk::CommandBuffer,
+    _invariant: PhantomData<fn(&'a ()) -> &'a ()>,
+}
+
+impl<'a> Recorder<'a> {
+    /// A recorder on a caller's command buffer.
+    ///
+    /// # Safety
+    /// `cmd` is a primary command buffer of `ctx`'s device in the recording state, outside
+    /// any render pass, from a pool of a queue family with graphics and compute, and no one
+    /// else records into it while the recorder exists. Everything recorded (borrowed for
+    /// `'a`) must outlive the command buffer's execution: the caller waits for it before
+    /// dropping them.
+    pub(crate) unsafe fn from_raw(ctx: &'a Context, cmd: vk::CommandBuffer) -> Recorder<'a> {
+        Recorder {
+            device: ctx.device(),
+            cmd,
+            _invariant: PhantomData,
+        }
+    }
 }
 
 // SAFETY (every method): `cmd` is in the recording state for the life of the Recorder, and
-// every handle passed in is borrowed from an object that outlives the submission.
-impl Recorder<'_> {
+// every handle passed in is borrowed for 'a, which outlives the submission (see the module
+// docs and Recorder::from_raw).
+impl<'a> Recorder<'a> {
     /// A global memory barrier.
     pub fn barrier(&self, src: Scope, dst: Scope) {
         let barrier = [vk::MemoryBarrier2::default()
@@ -159,7 +245,8 @@ impl Recorder<'_> {
         self.barrier(scopes::COPY_WRITE, scopes::HOST_READ);
     }
 
-    pub fn transitions(&self, transitions: &[Transition<'_>]) {
+    /// Image layout transitions, in one barrier.
+    pub fn transitions(&self, transitions: &[Transition<'a>]) {
         let barriers: Vec<_> = transitions
             .iter()
             .map(|t| {
@@ -181,7 +268,15 @@ impl Recorder<'_> {
     }
 
     /// Binds `pipeline` and its descriptor set.
-    pub fn bind(&self, pipeline: &Pipeline<'_>, set: &DescriptorSet<'_>) {
+    ///
+    /// # Panics
+    /// If `set` or `pipeline` comes from another context than the recorder's.
+    pub fn bind(&self, pipeline: &'a Pipeline<'_>, set: &'a DescriptorSet<'_>) {
+        assert!(
+            std::ptr::eq(set.context().device(), self.device)
+                && std::ptr::eq(pipeline.context().device(), self.device),
+            "a descriptor set or pipeline of another context"
+        );
         unsafe {
             self.device
                 .cmd_bind_pipeline(self.cmd, pipeline.bind_point, pipeline.raw);
@@ -196,7 +291,8 @@ impl Recorder<'_> {
         }
     }
 
-    pub fn push_constants<T: bytemuck::Pod>(&self, pipeline: &Pipeline<'_>, value: &T) {
+    /// Sets the push constants of `pipeline`'s layout to `value`.
+    pub fn push_constants<T: bytemuck::Pod>(&self, pipeline: &'a Pipeline<'_>, value: &T) {
         unsafe {
             self.device.cmd_push_constants(
                 self.cmd,
@@ -208,12 +304,19 @@ impl Recorder<'_> {
         }
     }
 
+    /// Dispatches the bound compute pipeline.
     pub fn dispatch(&self, groups_x: u32, groups_y: u32) {
         unsafe { self.device.cmd_dispatch(self.cmd, groups_x, groups_y, 1) };
     }
 
     /// Copies `size` bytes from the start of `src` to `dst` at `dst_offset`.
-    pub fn copy_buffer(&self, src: &Buffer<'_>, dst: &Buffer<'_>, dst_offset: u64, size: u64) {
+    pub fn copy_buffer(
+        &self,
+        src: &'a Buffer<'_>,
+        dst: &'a Buffer<'_>,
+        dst_offset: u64,
+        size: u64,
+    ) {
         let region = [vk::BufferCopy {
             src_offset: 0,
             dst_offset,
@@ -226,7 +329,12 @@ impl Recorder<'_> {
     }
 
     /// Copies a color image in TRANSFER_SRC_OPTIMAL layout into a tightly packed buffer.
-    pub fn copy_image_to_buffer(&self, image: &Image<'_>, dst: &Buffer<'_>, extent: vk::Extent2D) {
+    pub fn copy_image_to_buffer(
+        &self,
+        image: &'a Image<'_>,
+        dst: &'a Buffer<'_>,
+        extent: vk::Extent2D,
+    ) {
         let region = [vk::BufferImageCopy {
             buffer_offset: 0,
             buffer_row_length: 0,
@@ -257,7 +365,7 @@ impl Recorder<'_> {
 
     /// Begins dynamic rendering into `target` (images in attachment layouts) and sets the
     /// viewport and scissor to the whole target.
-    pub fn begin_rendering(&self, target: &Target<'_>) {
+    pub fn begin_rendering(&self, target: &Target<'a>) {
         let color = vk::RenderingAttachmentInfo::default()
             .image_view(target.color.view())
             .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
@@ -311,12 +419,13 @@ impl Recorder<'_> {
         }
     }
 
+    /// Ends dynamic rendering.
     pub fn end_rendering(&self) {
         unsafe { self.device.cmd_end_rendering(self.cmd) };
     }
 
     /// Binds a buffer of u32 indices.
-    pub fn bind_index_buffer(&self, buffer: &Buffer<'_>) {
+    pub fn bind_index_buffer(&self, buffer: &'a Buffer<'_>) {
         unsafe {
             self.device
                 .cmd_bind_index_buffer(self.cmd, buffer.raw(), 0, vk::IndexType::UINT32)

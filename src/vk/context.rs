@@ -437,7 +437,7 @@ impl Context {
             Err(e) => {
                 // SAFETY: nothing was created from the device.
                 unsafe { device.destroy_device(None) };
-                return Err(e.into());
+                return Err(e);
             }
         };
         let debug = partial.debug.take();

@@ -7,12 +7,12 @@
 //! [`pipeline`] (shader modules, layouts, pipelines), and [`conv`] (pure conversions).
 
 pub mod buffer;
-pub mod command;
+pub(crate) mod command;
 pub(crate) mod context;
 pub mod conv;
-pub mod debug;
+pub(crate) mod debug;
 pub mod image;
-pub mod pipeline;
+pub(crate) mod pipeline;
 
 pub use buffer::Buffer;
 pub(crate) use context::Context;
@@ -94,6 +94,9 @@ pub enum VkError {
         /// The device's limit.
         limit: u64,
     },
+    /// The validation layer reported these messages (also printed on stderr) during a job.
+    #[error("{} Vulkan validation message(s), see above", .0.len())]
+    Validation(Vec<String>),
     /// gpu-allocator could not provide memory.
     #[error("device memory: {0}")]
     Allocation(#[from] gpu_allocator::AllocationError),

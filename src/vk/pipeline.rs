@@ -46,7 +46,8 @@ pub struct PipelineLayoutDesc<'a> {
     pub push_constant_size: u32,
 }
 
-/// One resource for [`Pipeline::bind`], in binding order.
+/// One resource for [`Pipeline::bind`], in binding order. The set borrows every buffer for
+/// `'a` and takes texel views over, so nothing it binds can go while it exists.
 pub enum Resource<'a> {
     /// `range` bytes of a buffer from `offset` (a multiple of minStorageBufferOffsetAlignment).
     Storage {
@@ -59,8 +60,34 @@ pub enum Resource<'a> {
     },
     /// A whole storage buffer.
     WholeStorage(&'a Buffer<'a>),
-    /// A texel-buffer view (`samplerBuffer` / `usamplerBuffer`).
-    Texel(&'a TexelView<'a>),
+    /// A texel-buffer view (`samplerBuffer` / `usamplerBuffer`), kept by the set.
+    Texel(TexelView<'a>),
+    /// A range of a buffer vkcurves did not create ([`Resource::raw_storage`]).
+    RawStorage {
+        /// The buffer.
+        buffer: vk::Buffer,
+        /// Byte offset of the range.
+        offset: u64,
+        /// Bytes in the range.
+        range: u64,
+    },
+}
+
+impl Resource<'_> {
+    /// A range of a caller's buffer.
+    ///
+    /// # Safety
+    /// `buffer` is a valid buffer of the context's device with `STORAGE_BUFFER` usage,
+    /// `offset..offset + range` lies inside it, `offset` is a multiple of
+    /// `minStorageBufferOffsetAlignment`, and it outlives every execution of commands
+    /// recorded with the set.
+    pub unsafe fn raw_storage(buffer: vk::Buffer, offset: u64, range: u64) -> Resource<'static> {
+        Resource::RawStorage {
+            buffer,
+            offset,
+            range,
+        }
+    }
 }
 
 /// Specialization constants: `(constant_id, value)`, every constant 32 bits wide (GLSL `uint`,
@@ -291,7 +318,24 @@ impl<'c> Pipeline<'c> {
     ///
     /// # Panics
     /// If the resources do not match the pipeline's [`PipelineLayoutDesc`] one for one.
-    pub fn bind(&self, resources: &[Resource<'_>]) -> Result<DescriptorSet<'c>, VkError> {
+    ///
+    /// The set borrows what it binds, so a bound buffer cannot be dropped while the set
+    /// exists (and [`super::command::Recorder`] keeps the set until the GPU is done):
+    ///
+    /// ```compile_fail,E0505
+    /// # use vkcurves::testing::vk::*;
+    /// # fn f(ctx: &vkcurves::Context, pipeline: &Pipeline<'_>) -> Result<(), vkcurves::VkError> {
+    /// let buffer = Buffer::new(ctx, "out", 64, BufferUsage::STORAGE_BUFFER, Location::GpuOnly)?;
+    /// let set = pipeline.bind(vec![Resource::WholeStorage(&buffer)])?;
+    /// drop(buffer); // error[E0505]: cannot move out of `buffer` because it is borrowed
+    /// submit_and_wait(ctx, |rec| rec.bind(pipeline, &set))?;
+    /// # Ok(())
+    /// # }
+    /// ```
+    pub fn bind<'r>(&self, resources: Vec<Resource<'r>>) -> Result<DescriptorSet<'r>, VkError>
+    where
+        'c: 'r,
+    {
         assert_eq!(
             resources.len(),
             self.bindings.len(),
@@ -316,6 +360,8 @@ impl<'c> Pipeline<'c> {
             ctx: self.ctx,
             pool,
             raw: vk::DescriptorSet::null(),
+            views: Vec::new(),
+            _bound: std::marker::PhantomData,
         };
         let layouts = [self.set_layout];
         let alloc = vk::DescriptorSetAllocateInfo::default()
@@ -340,6 +386,15 @@ impl<'c> Pipeline<'c> {
                     buffer: buffer.raw(),
                     offset: 0,
                     range: vk::WHOLE_SIZE,
+                }],
+                Resource::RawStorage {
+                    buffer,
+                    offset,
+                    range,
+                } => [vk::DescriptorBufferInfo {
+                    buffer,
+                    offset,
+                    range,
                 }],
                 Resource::Texel(_) => [vk::DescriptorBufferInfo::default()],
             })
@@ -374,6 +429,14 @@ impl<'c> Pipeline<'c> {
             .collect();
         // SAFETY: the set is not in use by any command buffer yet.
         unsafe { device.update_descriptor_sets(&writes, &[]) };
+        drop(writes);
+        set.views = resources
+            .into_iter()
+            .filter_map(|r| match r {
+                Resource::Texel(v) => Some(v),
+                _ => None,
+            })
+            .collect();
         Ok(set)
     }
 }
@@ -390,11 +453,29 @@ impl Drop for Pipeline<'_> {
     }
 }
 
-/// A descriptor set and the pool it came from.
-pub struct DescriptorSet<'c> {
-    ctx: &'c Context,
+/// A descriptor set and the pool it came from. `'r` is the borrow of everything it binds
+/// (and of the context); the texel views it binds are its own.
+pub struct DescriptorSet<'r> {
+    ctx: &'r Context,
     pool: vk::DescriptorPool,
     pub(crate) raw: vk::DescriptorSet,
+    /// Destroyed after the pool (fields drop after Drop::drop).
+    views: Vec<TexelView<'r>>,
+    _bound: std::marker::PhantomData<&'r ()>,
+}
+
+impl DescriptorSet<'_> {
+    /// The context it was made on.
+    pub(crate) fn context(&self) -> &Context {
+        self.ctx
+    }
+}
+
+impl Pipeline<'_> {
+    /// The context it was made on.
+    pub(crate) fn context(&self) -> &Context {
+        self.ctx
+    }
 }
 
 impl Drop for DescriptorSet<'_> {

@@ -6,6 +6,7 @@ mod animate;
 mod cli;
 mod common;
 mod eval;
+mod examples;
 mod golden;
 mod render;
 mod stroke;
