@@ -272,6 +272,9 @@ pub struct Case {
     pub reference: PathBuf,
     /// Its settings.
     pub settings: Settings,
+    /// Why it cannot be checked, found while reading it: its `[test]` table is not TOML
+    /// (`file:line:col: ...`). The case is that ERROR, never judged by the defaults instead.
+    pub error: Option<String>,
 }
 
 /// The cases of one directory tree, in name order.
@@ -344,15 +347,18 @@ pub fn discover(dir: &Path, filter: Option<&str>) -> Result<Suite, SuiteError> {
         }
         match read_case(name.clone(), path.clone(), &defaults) {
             Ok(case) => cases.push(case),
-            // A case that is not TOML at all is that case's error (its scene cannot load);
-            // a bad [test] value in valid TOML stays a setup error.
-            Err(_) if !scene::read_text(&path).is_ok_and(|t| t.parse::<toml::Table>().is_ok()) => {
+            // A case that is not TOML at all is that case's error: its scene's error if the
+            // scene cannot load, else this one (a TOML error inside the [test] table, which
+            // the table-by-table scene parser skips); a bad [test] value in valid TOML stays
+            // a setup error.
+            Err(e) if !scene::read_text(&path).is_ok_and(|t| t.parse::<toml::Table>().is_ok()) => {
                 cases.push(Case {
                     name,
                     reference: path.with_extension("png"),
                     scene_file: path.clone(),
                     case_file: path,
                     settings: defaults.clone(),
+                    error: Some(e.to_string()),
                 })
             }
             Err(e) => return Err(e),
@@ -448,6 +454,7 @@ fn read_case(name: String, case_file: PathBuf, defaults: &Settings) -> Result<Ca
         case_file,
         scene_file,
         settings,
+        error: None,
     })
 }
 
@@ -714,8 +721,11 @@ pub fn run(
         }
         for (index, case) in suite.cases.iter().enumerate() {
             let started = Instant::now();
+            // A case that could not be read is its error, after its scene's own (if any):
+            // neither rendered nor blessed.
             let image = Scene::load(&case.scene_file)
                 .map_err(|e| e.to_string())
+                .and_then(|s| case.error.clone().map_or(Ok(s), Err))
                 .and_then(|s| {
                     case.settings
                         .render(renderer, &s)

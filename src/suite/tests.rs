@@ -144,6 +144,7 @@ fn result(name: &str, outcome: Outcome, pictures: Pictures) -> CaseResult {
             scene_file: PathBuf::from(format!("s/{name}.toml")),
             reference: PathBuf::from(format!("s/{name}.png")),
             settings: Settings::default(),
+            error: None,
         },
         outcome,
         measure: None,
@@ -278,4 +279,43 @@ fn frame_keys() {
         e.contains("f.toml: construction, ghost and constant_speed draw a frame"),
         "{e}"
     );
+}
+
+/// A TOML error inside a case's `[test]` table (which the table-by-table scene parser skips,
+/// so the scene itself loads) is that case's error at its place, not a case judged by the
+/// suite's defaults; the other cases are still found.
+#[test]
+fn a_test_table_that_is_not_toml_is_the_cases_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    write(d, DEFAULTS_FILE, "budget = \"20%\"\n");
+    write(d, "a.toml", LINE);
+    let x = d.join("x.toml").display().to_string();
+    for (bad, col) in [
+        ("reason = \"unclosed", 19),
+        ("threshold =", 12),
+        ("budget = 1", 1),
+        ("reason = \"\\q\"", 12),
+        ("reason = 1979-13-45", 10),
+        ("threshold = 99999999999999999999", 13),
+        ("flip_threshold = 1e400", 18),
+    ] {
+        // Line 10 asks for an exact match; line 11 is the error.
+        write(
+            d,
+            "x.toml",
+            &format!("{LINE}\n[test]\nbudget = 0\n{bad}\nmsaa = 1\n"),
+        );
+        assert!(Scene::load(&d.join("x.toml")).is_ok(), "{bad}");
+        let s = discover(d, None).unwrap_or_else(|e| panic!("{bad}: {e}"));
+        let names: Vec<&str> = s.cases.iter().map(|c| c.name.as_str()).collect();
+        assert_eq!(names, ["a", "x"]);
+        assert_eq!(s.cases[0].error, None);
+        let e = s.cases[1]
+            .error
+            .as_deref()
+            .unwrap_or_else(|| panic!("{bad}"));
+        assert!(e.starts_with(&format!("{x}:11:{col}: ")), "{bad}: {e}");
+        assert!(!e.contains('\n'), "{e}");
+    }
 }

@@ -279,3 +279,41 @@ fn odd_files_in_suites_are_handled() {
     );
     assert!(!out.lines().any(|l| l.starts_with("PASS    fake")), "{out}");
 }
+
+/// A TOML error inside a case's `[test]` table (the scene itself loads: the table-by-table
+/// parser skips `[test]`) is that case's ERROR at its place, exit 1, with the rest of the
+/// suite run; it is never judged by the suite's defaults (here a 50% budget, which passes
+/// the changed color this case asks to match exactly), and `--bless` does not write it.
+#[test]
+fn a_bad_test_table_is_the_cases_error() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cwd = tmp.path();
+    let dir = cwd.join("s");
+    write(&dir, "vkcurves-test.toml", "budget = \"50%\"\n");
+    write(&dir, "a.toml", &scene("#000000"));
+    write(&dir, "x.toml", &scene("#000000"));
+    let o = vkcurves(&["test", "s", "--bless"], cwd);
+    assert_eq!(code(&o), 0, "{}{}", text(&o.stdout), text(&o.stderr));
+    let bad = format!(
+        "{}\n[test]\nbudget = 0\nthreshold = 0\nreason = \"unclosed\n",
+        scene("#1f77b4")
+    );
+    write(&dir, "x.toml", &bad);
+    for args in [&["test", "s"][..], &["test", "s", "--bless"]] {
+        let o = vkcurves(args, cwd);
+        let out = text(&o.stdout);
+        assert_eq!(code(&o), 1, "{args:?}: {out}{}", text(&o.stderr));
+        assert!(
+            out.contains("ERROR   x: s/x.toml:14:19: invalid basic string"),
+            "{args:?}: {out}"
+        );
+        assert!(out.contains("PASS    a: "), "{out}");
+        assert!(out.contains("1 passed, 0 failed, 1 errors"), "{out}");
+    }
+    // Without a reference, --bless still writes nothing for it.
+    std::fs::remove_file(dir.join("x.png")).unwrap();
+    let o = vkcurves(&["test", "s", "--bless"], cwd);
+    assert_eq!(code(&o), 1, "{}", text(&o.stdout));
+    assert!(text(&o.stdout).contains("ERROR   x: s/x.toml:14:19: "));
+    assert!(!dir.join("x.png").exists());
+}
