@@ -7,7 +7,8 @@
 pub const MAX_SEGMENTS: usize = 65_536;
 /// Largest canvas side a scene may ask for (the renderer also checks the device's limit).
 pub const MAX_CANVAS: u32 = 16_384;
-/// Most pixels of one image (an RGBA8 image of 256 MiB).
+/// Most pixels of one image (an RGBA8 image of 256 MiB), rendered or read: a PNG's header is
+/// checked before its pixels are decoded (`png_io::decode_png`).
 pub const MAX_PIXELS: u64 = 1 << 26;
 /// Largest `--scale`.
 pub const MAX_SCALE: f32 = 16.0;

@@ -1,6 +1,7 @@
 //! PNG files: atomic writes (temporary file + rename) with optional text chunks, and reading
 //! an image with its text chunks.
 
+use crate::limits::MAX_PIXELS;
 use crate::output_file::{OutputError, OutputFile};
 use image::RgbaImage;
 use std::io::{BufWriter, Write};
@@ -25,6 +26,17 @@ pub enum PngError {
         path: String,
         /// The decoder's message.
         message: String,
+    },
+    /// The image has more pixels than [`MAX_PIXELS`]: refused before decoding (a small file
+    /// can hold a huge image).
+    #[error("{path}: the image is {width}x{height} pixels, more than the limit of {MAX_PIXELS} pixels per image")]
+    TooLarge {
+        /// The file's path.
+        path: String,
+        /// Width in its header.
+        width: u32,
+        /// Height in its header.
+        height: u32,
     },
     /// Encoding failed.
     #[error("{path}: encoding PNG failed: {message}")]
@@ -131,7 +143,20 @@ pub fn read_png(path: &Path) -> Result<(RgbaImage, Vec<(String, String)>), PngEr
     decode_png(&bytes, path)
 }
 
-/// Decodes PNG bytes (read from `path`, which errors name) as RGBA8 and its tEXt chunks.
+/// A PNG's width and height, from its header alone: no pixel is decoded.
+pub(crate) fn png_size(bytes: &[u8], path: &Path) -> Result<(u32, u32), PngError> {
+    let reader = png::Decoder::new(std::io::Cursor::new(bytes))
+        .read_info()
+        .map_err(|e| PngError::Decode {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })?;
+    Ok(reader.info().size())
+}
+
+/// Decodes PNG bytes (read from `path`, which errors name) as RGBA8 and its tEXt chunks. The
+/// header is read first: an image of more than [`MAX_PIXELS`] pixels is refused before any
+/// pixel is decoded.
 pub fn decode_png(
     bytes: &[u8],
     path: &Path,
@@ -140,17 +165,25 @@ pub fn decode_png(
         path: path.display().to_string(),
         message: m,
     };
-    let image = image::load_from_memory_with_format(bytes, image::ImageFormat::Png)
-        .map_err(|e| decode(e.to_string()))?
-        .to_rgba8();
     let decoder = png::Decoder::new(std::io::Cursor::new(bytes));
     let reader = decoder.read_info().map_err(|e| decode(e.to_string()))?;
+    let (width, height) = reader.info().size();
+    if u64::from(width) * u64::from(height) > MAX_PIXELS {
+        return Err(PngError::TooLarge {
+            path: path.display().to_string(),
+            width,
+            height,
+        });
+    }
     let text = reader
         .info()
         .uncompressed_latin1_text
         .iter()
         .map(|t| (t.keyword.clone(), t.text.clone()))
         .collect();
+    let image = image::load_from_memory_with_format(bytes, image::ImageFormat::Png)
+        .map_err(|e| decode(e.to_string()))?
+        .to_rgba8();
     Ok((image, text))
 }
 
@@ -186,6 +219,54 @@ mod tests {
             }
         }
         assert!(errors > 500, "{ok} decoded, {errors} errors");
+    }
+
+    /// A grayscale PNG of zeros, streamed row by row: 16384x16384 is about 260 KB that would
+    /// decode to 1.3 GB (256 MiB of gray, then 1 GiB as RGBA8).
+    fn zeros_png(width: u32, height: u32) -> Vec<u8> {
+        let mut out = Vec::new();
+        let mut enc = png::Encoder::new(&mut out, width, height);
+        enc.set_color(png::ColorType::Grayscale);
+        enc.set_depth(png::BitDepth::Eight);
+        enc.set_compression(png::Compression::High);
+        enc.set_filter(png::Filter::NoFilter);
+        let mut writer = enc.write_header().unwrap();
+        let mut rows = writer.stream_writer().unwrap();
+        let row = vec![0u8; width as usize];
+        for _ in 0..height {
+            rows.write_all(&row).unwrap();
+        }
+        rows.finish().unwrap();
+        writer.finish().unwrap();
+        out
+    }
+
+    /// A decompression bomb: its header gives its size, and decoding refuses it in one line
+    /// before any pixel is decoded (undecoded, it took 1.3 GB and seconds). One pixel over
+    /// the limit is refused; a small image still decodes.
+    #[test]
+    fn huge_images_are_refused_before_decoding() {
+        let path = Path::new("bomb.png");
+        let bomb = zeros_png(16384, 16384);
+        assert!(bomb.len() < 1 << 20, "{} bytes", bomb.len());
+        assert_eq!(png_size(&bomb, path).unwrap(), (16384, 16384));
+        // (`err()`: a decoded bomb is not printed.)
+        let e = decode_png(&bomb, path).err().map(|e| e.to_string());
+        assert_eq!(
+            e.as_deref(),
+            Some(
+                "bomb.png: the image is 16384x16384 pixels, more than the limit of 67108864 \
+                 pixels per image"
+            )
+        );
+        let over = zeros_png(8193, 8192);
+        let e = decode_png(&over, path).err().map(|e| e.to_string());
+        assert!(e.is_some_and(|e| e.contains("8193x8192 pixels, more than the limit")));
+        let (small, _) = decode_png(&zeros_png(3, 2), path).unwrap();
+        assert_eq!(
+            small,
+            RgbaImage::from_pixel(3, 2, image::Rgba([0, 0, 0, 255]))
+        );
     }
 
     #[test]

@@ -12,7 +12,7 @@ pub mod report;
 use crate::compare::{compare, diff_image, Budget, Comparison, Threshold};
 use crate::construction::{frame_at, FrameStyle};
 pub use crate::limits::MAX_JOBS;
-use crate::png_io::{decode_png, encode_png, PngCompression};
+use crate::png_io::{decode_png, encode_png, png_size, PngCompression};
 use crate::render::{RenderOptions, Renderer};
 use crate::scene::{self, Locator, Scene, SceneError};
 use crate::vk::Context;
@@ -814,7 +814,10 @@ fn check(
     };
     // A missing reference fails; an unreadable one is an error; either may be blessed.
     // Only a regular file is read: a FIFO would block the run.
+    // The header is read first: a reference of another size fails without being decoded (a
+    // small file can hold a huge image).
     let regular = std::fs::metadata(&case.reference).map(|m| m.is_file());
+    let mut was = "was failing";
     let expected = match regular.and_then(|ok| {
         if ok {
             std::fs::read(&case.reference)
@@ -822,14 +825,26 @@ fn check(
             Err(std::io::Error::other("not a regular file"))
         }
     }) {
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Err(Outcome::Fail(format!(
-            "missing reference {}: {}",
-            case.reference.display(),
-            bless_hint()
-        ))),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            was = "was missing";
+            Err(Outcome::Fail(format!(
+                "missing reference {}: {}",
+                case.reference.display(),
+                bless_hint()
+            )))
+        }
         Err(e) => Err(Outcome::Error(format!("{}: {e}", case.reference.display()))),
-        Ok(bytes) => decode_png(&bytes, &case.reference).map_err(|e| Outcome::Error(e.to_string())),
+        Ok(bytes) => match png_size(&bytes, &case.reference) {
+            Ok(size) if size != actual.dimensions() => {
+                Err(Outcome::Fail(size_changed(size, actual.dimensions())))
+            }
+            Ok(_) => decode_png(&bytes, &case.reference).map_err(|e| Outcome::Error(e.to_string())),
+            Err(e) => Err(Outcome::Error(e.to_string())),
+        },
     };
+    if matches!(expected, Err(Outcome::Error(_))) {
+        was = "was unreadable";
+    }
     let failure = match &expected {
         Err(outcome) => Some(outcome.clone()),
         Ok((image, text)) => match measure(image, &actual, &case.settings, options.metric) {
@@ -862,11 +877,6 @@ fn check(
         return result;
     };
     if options.bless {
-        let was = match (&expected, &failure) {
-            (Err(Outcome::Error(_)), _) => "was unreadable",
-            (Err(_), _) => "was missing",
-            _ => "was failing",
-        };
         let png = png_bytes(&actual, &[(DRIVER_KEY, driver)], PngCompression::High);
         result.pictures = Pictures::default();
         result.outcome = match write_file(&case.reference, &png) {
@@ -906,11 +916,15 @@ fn check(
         Ok(paths) => message += &format!("; see {}", paths.join(" ")),
         Err(e) => message += &format!("; writing the failure images failed: {e}"),
     }
-    if expected.is_ok() {
+    if was == "was failing" {
         message += &format!("; if the change is intended, {}", bless_hint());
     }
     result.outcome = Outcome::Fail(message);
     result
+}
+
+fn size_changed(expected: (u32, u32), actual: (u32, u32)) -> String {
+    format!("size changed: the reference is {expected:?}, the render {actual:?}")
 }
 
 fn failure_path(options: &RunOptions, case: &Case, kind: &str) -> PathBuf {
@@ -925,11 +939,7 @@ fn measure(
     metric: Metric,
 ) -> Result<(Measure, RgbaImage), String> {
     if expected.dimensions() != actual.dimensions() {
-        return Err(format!(
-            "size changed: the reference is {:?}, the render {:?}",
-            expected.dimensions(),
-            actual.dimensions()
-        ));
+        return Err(size_changed(expected.dimensions(), actual.dimensions()));
     }
     match metric {
         Metric::Tolerance => {

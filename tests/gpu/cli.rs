@@ -363,6 +363,28 @@ fn compare_exit_codes_and_diff() {
         "lots",
     ]);
     assert_eq!(code, Some(2));
+    // A decompression bomb (16384x16384 in about 260 KB, 1.3 GB decoded), either side: refused
+    // from its header in one line, under a 1 GiB address-space cap that decoding would blow.
+    let bomb = dir.join("bomb.png");
+    crate::common::write_zeros_png(&bomb, 16384, 16384);
+    for pair in [[&bomb, &a], [&a, &bomb]] {
+        let args = [
+            "compare",
+            pair[0].to_str().unwrap(),
+            pair[1].to_str().unwrap(),
+        ];
+        let o = crate::common::vkcurves_capped(1 << 20, &dir, &args);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        assert_eq!(
+            err,
+            format!(
+                "vkcurves: error: {}: the image is 16384x16384 pixels, more than the limit of \
+                 67108864 pixels per image\n",
+                bomb.display()
+            )
+        );
+    }
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

@@ -163,3 +163,37 @@ pub fn compare(batch: &[(&Curve, u32)], a: &Samples, b: &Samples) -> Diff {
     }
     d
 }
+
+/// Writes a grayscale PNG of zeros, streamed row by row: a decompression bomb at 16384x16384
+/// (about 260 KB that decode to 1.3 GB: 256 MiB of gray, then 1 GiB as RGBA8).
+pub fn write_zeros_png(path: &std::path::Path, width: u32, height: u32) {
+    use std::io::Write as _;
+    let file = std::io::BufWriter::new(std::fs::File::create(path).unwrap());
+    let mut enc = png::Encoder::new(file, width, height);
+    enc.set_color(png::ColorType::Grayscale);
+    enc.set_depth(png::BitDepth::Eight);
+    enc.set_compression(png::Compression::High);
+    enc.set_filter(png::Filter::NoFilter);
+    let mut writer = enc.write_header().unwrap();
+    let mut rows = writer.stream_writer().unwrap();
+    let row = vec![0u8; width as usize];
+    for _ in 0..height {
+        rows.write_all(&row).unwrap();
+    }
+    rows.finish().unwrap();
+    writer.finish().unwrap();
+}
+
+/// Runs the built `vkcurves` with `args` in `cwd` under `ulimit -v` of `kib`, without
+/// validation (the layer's own memory would make the figure about it).
+pub fn vkcurves_capped(kib: u64, cwd: &std::path::Path, args: &[&str]) -> std::process::Output {
+    std::process::Command::new("sh")
+        .arg("-c")
+        .arg(format!("ulimit -v {kib} && exec \"$0\" \"$@\""))
+        .arg(env!("CARGO_BIN_EXE_vkcurves"))
+        .args(args)
+        .current_dir(cwd)
+        .env("VKCURVES_VALIDATION", "0")
+        .output()
+        .expect("run vkcurves")
+}

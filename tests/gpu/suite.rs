@@ -317,3 +317,34 @@ fn a_bad_test_table_is_the_cases_error() {
     assert!(text(&o.stdout).contains("ERROR   x: s/x.toml:14:19: "));
     assert!(!dir.join("x.png").exists());
 }
+
+/// A decompression bomb as a reference (16384x16384 in about 260 KB, 1.3 GB decoded): the
+/// header alone makes it a size mismatch, under a 1 GiB address-space cap that decoding it
+/// would blow; no panic, the failure images are the render's only, and `--bless` replaces it.
+#[test]
+fn a_huge_reference_is_a_size_mismatch_without_decoding() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cwd = tmp.path();
+    let dir = cwd.join("s");
+    write(&dir, "a.toml", &scene("#000000"));
+    crate::common::write_zeros_png(&dir.join("a.png"), 16384, 16384);
+    let o = crate::common::vkcurves_capped(1 << 20, cwd, &["test", "s", "--out", "out"]);
+    let (out, err) = (text(&o.stdout), text(&o.stderr));
+    assert_eq!(code(&o), 1, "{out}{err}");
+    assert!(
+        out.contains(
+            "FAIL    a: size changed: the reference is (16384, 16384), the render (16, 16)"
+        ),
+        "{out}"
+    );
+    assert!(out.contains("if the change is intended, bless it"), "{out}");
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(cwd.join("out/a-actual.png").is_file());
+    assert!(!cwd.join("out/a-expected.png").exists());
+    let o = crate::common::vkcurves_capped(1 << 20, cwd, &["test", "s", "--bless"]);
+    let out = text(&o.stdout);
+    assert_eq!(code(&o), 0, "{out}{}", text(&o.stderr));
+    assert!(out.contains("BLESSED a: was failing"), "{out}");
+    let (reference, _) = vkcurves::png_io::read_png(&dir.join("a.png")).unwrap();
+    assert_eq!(reference.dimensions(), (16, 16));
+}
