@@ -97,15 +97,11 @@ pub(crate) fn eval(
         Backend::Gpu => {
             let ctx = ctx.insert(Context::new(options)?);
             let evaluator = Evaluator::new(ctx)?;
-            let r = match &at {
+            // Validation messages fail the job itself (VkError::Validation).
+            match &at {
                 Some(at) => evaluator.evaluate_at(at, derivatives)?,
                 None => evaluator.evaluate(&batch, derivatives)?,
-            };
-            let messages = ctx.take_validation_messages();
-            if !messages.is_empty() {
-                bail!("{} Vulkan validation message(s), see above", messages.len());
             }
-            r
         }
     };
     let write = |out: &mut dyn Write| -> std::io::Result<()> {

@@ -114,15 +114,8 @@ pub(crate) fn render_all(
                     renderer.render_frame(&scene, render_options, &frame)
                 }
             }
+            // (A validation message fails the render itself: nothing is written.)
             .with_context(|| scene_path.display().to_string())?;
-            let messages = ctx.take_validation_messages();
-            if !messages.is_empty() {
-                bail!(
-                    "{}: {} Vulkan validation message(s), see above; nothing written",
-                    scene_path.display(),
-                    messages.len()
-                );
-            }
             write_png(
                 &mut out,
                 &image,
