@@ -24,7 +24,6 @@ const VARIANTS: &[(&str, &[&str])] = &[
 ];
 
 fn main() {
-    #[cfg(feature = "system-shaderc")]
     let _ = shaderc_debian_link::LINKED;
 
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("glsl");

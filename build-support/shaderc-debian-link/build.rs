@@ -18,6 +18,16 @@ fn main() {
     let dir = std::env::var("SHADERC_DEBIAN_LIB_DIR")
         .unwrap_or_else(|_| "/usr/lib/x86_64-linux-gnu".to_string());
     println!("cargo:rerun-if-env-changed=SHADERC_DEBIAN_LIB_DIR");
+    println!("cargo:rerun-if-env-changed=SHADERC_LIB_DIR");
+    // Only Debian's under-linked shared library needs the fix. Elsewhere (another system,
+    // SHADERC_LIB_DIR pointing at a complete shaderc, or shaderc built from source: feature
+    // `off`) there is nothing to add.
+    let debian_shaderc = Path::new(&dir).join("libshaderc.so").exists()
+        && std::env::var_os("SHADERC_LIB_DIR").is_none()
+        && std::env::var_os("CARGO_FEATURE_OFF").is_none();
+    if !debian_shaderc {
+        return;
+    }
     let missing: Vec<_> = ARCHIVES
         .iter()
         .filter(|a| !Path::new(&dir).join(format!("lib{a}.a")).exists())
