@@ -1,5 +1,5 @@
 //! Mirror of `glsl/curves/path.glsl`: a path as `k` cubic Bezier segments of four points each
-//! (lines and quadratics raised to cubics by [`crate::svg_path`]); the global `t` spans the
+//! (lines and quadratics raised to cubics by `crate::svg_path`); the global `t` spans the
 //! segments equally.
 
 use super::bezier::{cubic_bezier, cubic_bezier_d1, cubic_bezier_d2};

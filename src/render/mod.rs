@@ -234,7 +234,7 @@ impl<'c> Renderer<'c> {
         self.render_list(scene, options, &|| DrawList::for_scene(scene, options))
     }
 
-    /// Renders one frame of an animation of `scene` ([`DrawList::for_frame`]).
+    /// Renders one frame of an animation of `scene` (`DrawList::for_frame`).
     pub fn render_frame(
         &self,
         scene: &Scene,

@@ -342,7 +342,7 @@ impl Context {
     }
 
     /// Loads Vulkan, creates the instance (with validation if asked), picks a device
-    /// ([`choose_device`]) and creates the device, its queue and the allocator. The errors say
+    /// (`choose_device`) and creates the device, its queue and the allocator. The errors say
     /// what to install or choose when something is missing.
     pub fn new(options: &ContextOptions) -> Result<Context, VkError> {
         // SAFETY: loading the system Vulkan loader; its symbols are used only through ash.

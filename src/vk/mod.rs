@@ -2,9 +2,9 @@
 //!
 //! All `unsafe` Vulkan code of the crate lives under this module, behind RAII types that borrow
 //! the [`Context`] they were made from (so they cannot outlive it) and free themselves in Drop.
-//! One file per object family: [`context`] (instance, device, queue, allocator), [`debug`]
-//! (validation messenger), [`buffer`], [`image`], [`command`] (one-shot submissions),
-//! [`pipeline`] (shader modules, layouts, pipelines), and [`conv`] (pure conversions).
+//! One file per object family: `context` (instance, device, queue, allocator), `debug`
+//! (validation messenger), [`buffer`], [`image`], `command` (one-shot submissions),
+//! `pipeline` (shader modules, layouts, pipelines), and [`conv`] (pure conversions).
 
 pub mod buffer;
 pub(crate) mod command;
