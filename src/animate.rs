@@ -52,7 +52,7 @@ pub enum AnimateError {
     /// The image is larger than a GIF can be.
     #[error(
         "a GIF is at most 65535 pixels a side; this one would be {width}x{height}: \
-         write an APNG (.png) or lower --scale"
+         write an APNG (.png) or render at a smaller scale"
     )]
     GifTooLarge {
         /// Width in pixels.

@@ -71,8 +71,8 @@ pub enum RenderError {
         /// The most pixels a side here.
         limit: u32,
     },
-    /// `--scale` outside (0, [`MAX_SCALE`]].
-    #[error("--scale must be above 0 and at most {MAX_SCALE}, got {0}")]
+    /// [`RenderOptions::scale`] outside (0, [`MAX_SCALE`]].
+    #[error("the scale must be above 0 and at most {MAX_SCALE}, got {0}")]
     Scale(f32),
     /// The device does not offer this MSAA sample count.
     #[error("MSAA {requested}x is not supported here; this device offers {supported:?}")]
@@ -420,6 +420,7 @@ impl DrawInputs<'_, '_> {
             // SAFETY: the caller's contract covers cmd, target, and keeping what is
             // recorded (self, and the sets moved into the result) alive until execution.
             let rec = unsafe { crate::vk::command::Recorder::from_raw(r.ctx, cmd) };
+            // SAFETY: `target` is the caller's view, covered by this function's contract.
             let target = unsafe { crate::vk::command::Attachment::raw(target) };
             r.record_quads(&rec, &self.quads, &sets, target);
         }

@@ -368,7 +368,7 @@ pub fn discover(dir: &Path, filter: Option<&str>) -> Result<Suite, SuiteError> {
         return Err(setup(
             dir,
             match filter {
-                Some(f) => format!("no case matches --filter {f:?}"),
+                Some(f) => format!("no case matches the filter {f:?}"),
                 None => "no cases (NAME.toml scenes with NAME.png beside them)".into(),
             },
         ));

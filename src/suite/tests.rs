@@ -62,7 +62,7 @@ fn discovers_cases_with_settings() {
     assert_eq!(filtered.cases.len(), 2);
     assert_eq!(discover(d, Some("*c")).unwrap().cases.len(), 1);
     let e = discover(d, Some("zzz")).unwrap_err().to_string();
-    assert!(e.contains("no case matches --filter \"zzz\""), "{e}");
+    assert!(e.contains("no case matches the filter \"zzz\""), "{e}");
 }
 
 #[test]

@@ -33,6 +33,7 @@ impl<'c> Buffer<'c> {
         // SAFETY: valid create info; the buffer is destroyed in Drop or on the error path below.
         let raw = unsafe { device.create_buffer(&info, None) }.check("vkCreateBuffer")?;
         ctx.set_name(raw, name);
+        // SAFETY: a live object of this device.
         let requirements = unsafe { device.get_buffer_memory_requirements(raw) };
         let allocation = ctx.allocator().allocate(&AllocationCreateDesc {
             name,

@@ -51,14 +51,17 @@ pub fn submit_and_wait<'a>(
         unsafe { device.allocate_command_buffers(&alloc) }.check("vkAllocateCommandBuffers")?[0];
     let begin =
         vk::CommandBufferBeginInfo::default().flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
+    // SAFETY: a fresh command buffer of our pool.
     unsafe { device.begin_command_buffer(cmd, &begin) }.check("vkBeginCommandBuffer")?;
     record(&Recorder {
         device,
         cmd,
         _invariant: PhantomData,
     });
+    // SAFETY: the command buffer is recording; the closure has returned.
     unsafe { device.end_command_buffer(cmd) }.check("vkEndCommandBuffer")?;
 
+    // SAFETY: valid create info; destroyed below on every path.
     let fence = unsafe { device.create_fence(&vk::FenceCreateInfo::default(), None) }
         .check("vkCreateFence")?;
     let cmd_info = [vk::CommandBufferSubmitInfo::default().command_buffer(cmd)];
@@ -237,6 +240,7 @@ impl<'a> Recorder<'a> {
             .dst_stage_mask(dst.0)
             .dst_access_mask(dst.1)];
         let info = vk::DependencyInfo::default().memory_barriers(&barrier);
+        // SAFETY: `cmd` is recording and every handle is borrowed for 'a, past the submission.
         unsafe { self.device.cmd_pipeline_barrier2(self.cmd, &info) };
     }
 
@@ -264,6 +268,7 @@ impl<'a> Recorder<'a> {
             })
             .collect();
         let info = vk::DependencyInfo::default().image_memory_barriers(&barriers);
+        // SAFETY: `cmd` is recording and every handle is borrowed for 'a, past the submission.
         unsafe { self.device.cmd_pipeline_barrier2(self.cmd, &info) };
     }
 
@@ -277,6 +282,7 @@ impl<'a> Recorder<'a> {
                 && std::ptr::eq(pipeline.context().device(), self.device),
             "a descriptor set or pipeline of another context"
         );
+        // SAFETY: `cmd` is recording and every handle is borrowed for 'a, past the submission.
         unsafe {
             self.device
                 .cmd_bind_pipeline(self.cmd, pipeline.bind_point, pipeline.raw);
@@ -293,6 +299,7 @@ impl<'a> Recorder<'a> {
 
     /// Sets the push constants of `pipeline`'s layout to `value`.
     pub fn push_constants<T: bytemuck::Pod>(&self, pipeline: &'a Pipeline<'_>, value: &T) {
+        // SAFETY: `cmd` is recording and every handle is borrowed for 'a, past the submission.
         unsafe {
             self.device.cmd_push_constants(
                 self.cmd,
@@ -306,6 +313,7 @@ impl<'a> Recorder<'a> {
 
     /// Dispatches the bound compute pipeline.
     pub fn dispatch(&self, groups_x: u32, groups_y: u32) {
+        // SAFETY: `cmd` is recording and every handle is borrowed for 'a, past the submission.
         unsafe { self.device.cmd_dispatch(self.cmd, groups_x, groups_y, 1) };
     }
 
@@ -322,6 +330,7 @@ impl<'a> Recorder<'a> {
             dst_offset,
             size,
         }];
+        // SAFETY: `cmd` is recording and every handle is borrowed for 'a, past the submission.
         unsafe {
             self.device
                 .cmd_copy_buffer(self.cmd, src.raw(), dst.raw(), &region)
@@ -352,6 +361,7 @@ impl<'a> Recorder<'a> {
                 depth: 1,
             },
         }];
+        // SAFETY: `cmd` is recording and every handle is borrowed for 'a, past the submission.
         unsafe {
             self.device.cmd_copy_image_to_buffer(
                 self.cmd,
@@ -412,6 +422,7 @@ impl<'a> Recorder<'a> {
             min_depth: 0.0,
             max_depth: 1.0,
         };
+        // SAFETY: `cmd` is recording and every handle is borrowed for 'a, past the submission.
         unsafe {
             self.device.cmd_begin_rendering(self.cmd, &info);
             self.device.cmd_set_viewport(self.cmd, 0, &[viewport]);
@@ -421,11 +432,13 @@ impl<'a> Recorder<'a> {
 
     /// Ends dynamic rendering.
     pub fn end_rendering(&self) {
+        // SAFETY: `cmd` is recording and every handle is borrowed for 'a, past the submission.
         unsafe { self.device.cmd_end_rendering(self.cmd) };
     }
 
     /// Binds a buffer of u32 indices.
     pub fn bind_index_buffer(&self, buffer: &'a Buffer<'_>) {
+        // SAFETY: `cmd` is recording and every handle is borrowed for 'a, past the submission.
         unsafe {
             self.device
                 .cmd_bind_index_buffer(self.cmd, buffer.raw(), 0, vk::IndexType::UINT32)
@@ -435,6 +448,7 @@ impl<'a> Recorder<'a> {
     /// Draws `count` indices from the start of the bound index buffer, each offset by
     /// `vertex_offset`, one instance, without vertex buffers.
     pub fn draw_indexed(&self, count: u32, vertex_offset: i32) {
+        // SAFETY: `cmd` is recording and every handle is borrowed for 'a, past the submission.
         unsafe {
             self.device
                 .cmd_draw_indexed(self.cmd, count, 1, 0, vertex_offset, 0)

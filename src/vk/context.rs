@@ -302,6 +302,7 @@ pub(crate) fn probe(options: &ContextOptions) -> Result<Probe, VkError> {
             let chosen = choose_device(&devices, options.device.as_deref());
             (devices, chosen)
         });
+    // SAFETY: a plain query on a loaded entry.
     let version = unsafe { entry.try_enumerate_instance_version() }
         .ok()
         .flatten()
@@ -496,6 +497,7 @@ impl Context {
         if info.api_version < vk::API_VERSION_1_3 {
             return Err(VkError::NoDevice);
         }
+        // SAFETY: the caller's physical device of this instance (from_raw's contract).
         let features = unsafe { instance.get_physical_device_features(physical) };
         // SAFETY: the caller created the device with this queue.
         let queue = unsafe { device.get_device_queue(queue_family, queue_index) };

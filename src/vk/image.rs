@@ -52,6 +52,7 @@ impl<'c> Image<'c> {
             aspect,
             allocation: None,
         };
+        // SAFETY: a live object of this device.
         let requirements = unsafe { device.get_image_memory_requirements(raw) };
         let allocation = ctx.allocator().allocate(&AllocationCreateDesc {
             name,
@@ -63,12 +64,14 @@ impl<'c> Image<'c> {
         // SAFETY: the memory handle is only bound to this image, never freed by us directly.
         let (memory, offset) = (unsafe { allocation.memory() }, allocation.offset());
         image.allocation = Some(allocation);
+        // SAFETY: memory from the allocator meets the image's requirements.
         unsafe { device.bind_image_memory(raw, memory, offset) }.check("vkBindImageMemory")?;
         let view_info = vk::ImageViewCreateInfo::default()
             .image(raw)
             .view_type(vk::ImageViewType::TYPE_2D)
             .format(format)
             .subresource_range(subresource_range(aspect));
+        // SAFETY: a view of the image just bound to memory; destroyed in Drop.
         image.view =
             unsafe { device.create_image_view(&view_info, None) }.check("vkCreateImageView")?;
         Ok(image)

@@ -47,19 +47,16 @@ pub enum VkError {
     /// No device has what vkcurves needs.
     #[error(
         "no Vulkan 1.3 device with a graphics+compute queue was found. For the software \
-         driver lavapipe: apt-get install -y mesa-vulkan-drivers; `vkcurves info` lists the \
-         devices, and --device or VKCURVES_DEVICE picks one"
+         driver lavapipe: apt-get install -y mesa-vulkan-drivers"
     )]
     NoDevice,
-    /// `--device` / `VKCURVES_DEVICE` matched no usable device.
+    /// [`ContextOptions::device`](crate::ContextOptions::device) matched no usable device.
     #[error(
-        "no Vulkan device could be chosen{}: {reason}; devices: {available}. \
-         `vkcurves info` lists them; --device or VKCURVES_DEVICE takes an index or a part \
-         of the name",
+        "no Vulkan device could be chosen{}: {reason}; devices: {available}",
         if selector.is_empty() { String::new() } else { format!(" for {selector:?}") }
     )]
     DeviceNotFound {
-        /// The --device / VKCURVES_DEVICE value, empty when none was given.
+        /// The device selector, empty when none was given.
         selector: String,
         /// Why nothing matched.
         reason: String,
@@ -110,5 +107,83 @@ pub(crate) trait Check<T> {
 impl<T> Check<T> for Result<T, vk::Result> {
     fn check(self, call: &'static str) -> Result<T, VkError> {
         self.map_err(|result| VkError::Call { call, result })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    /// Lines `i` of `text` where an `unsafe` block has no `SAFETY:` comment on its line or in
+    /// the comments right above its statement.
+    fn unexplained_unsafe(text: &str) -> Vec<usize> {
+        let lines: Vec<&str> = text.lines().collect();
+        let mut missing = Vec::new();
+        for (i, line) in lines.iter().enumerate() {
+            let code = line.trim_start();
+            // Code, not a comment, and not inside a string literal (an odd count of quotes
+            // before it).
+            let opens = code.find(concat!("unsafe", " {")).is_some_and(|at| {
+                !code.starts_with("//") && code[..at].matches('"').count() % 2 == 0
+            });
+            if !opens || line.contains("SAFETY") {
+                continue;
+            }
+            let mut j = i;
+            let mut explained = false;
+            while j > 0 {
+                let above = lines[j - 1].trim();
+                let continues =
+                    above.ends_with('=') || above.ends_with('(') || above.starts_with('.');
+                if above.starts_with("//") {
+                    if above.contains("SAFETY") {
+                        explained = true;
+                        break;
+                    }
+                } else if !continues {
+                    break;
+                }
+                j -= 1;
+            }
+            if !explained {
+                missing.push(i + 1);
+            }
+        }
+        missing
+    }
+
+    fn rust_files(dir: &std::path::Path, out: &mut Vec<std::path::PathBuf>) {
+        for entry in std::fs::read_dir(dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                rust_files(&path, out);
+            } else if path.extension().is_some_and(|e| e == "rs") {
+                out.push(path);
+            }
+        }
+    }
+
+    #[test]
+    fn every_unsafe_block_says_why_it_is_sound() {
+        let mut files = Vec::new();
+        rust_files(
+            &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src"),
+            &mut files,
+        );
+        let mut missing = Vec::new();
+        for f in &files {
+            let text = std::fs::read_to_string(f).unwrap();
+            for line in unexplained_unsafe(&text) {
+                missing.push(format!("{}:{line}", f.display()));
+            }
+        }
+        assert!(files.len() > 40, "found only {} files", files.len());
+        assert!(
+            missing.is_empty(),
+            "unsafe blocks without a SAFETY comment: {missing:#?}"
+        );
+        // The negative control: the check sees a block without one.
+        let bare = "fn f() {\n    let x = 1;\n    unsafe { g() };\n}\n";
+        assert_eq!(unexplained_unsafe(bare), vec![3]);
+        let explained = "fn f() {\n    // SAFETY: g has no preconditions.\n    let y =\n        unsafe { g() };\n}\n";
+        assert!(unexplained_unsafe(explained).is_empty());
     }
 }

@@ -191,6 +191,7 @@ impl<'c> Pipeline<'c> {
         let info = vk::PipelineLayoutCreateInfo::default()
             .set_layouts(&set_layouts)
             .push_constant_ranges(&ranges);
+        // SAFETY: valid create info; destroyed in Drop (null handles are ignored).
         p.layout = unsafe { device.create_pipeline_layout(&info, None) }
             .check("vkCreatePipelineLayout")?;
         Ok(p)
@@ -219,6 +220,7 @@ impl<'c> Pipeline<'c> {
         // SAFETY: valid module and layout; the module may be destroyed after creation.
         let result =
             unsafe { device.create_compute_pipelines(vk::PipelineCache::null(), &info, None) };
+        // SAFETY: no pipeline creation uses the module after this.
         unsafe { device.destroy_shader_module(module, None) };
         p.raw = result
             .map_err(|(_, e)| e)
@@ -240,6 +242,7 @@ impl<'c> Pipeline<'c> {
         let fs = match shader_module(device, desc.fragment) {
             Ok(m) => m,
             Err(e) => {
+                // SAFETY: no pipeline creation uses the module after this.
                 unsafe { device.destroy_shader_module(vs, None) };
                 return Err(e);
             }
@@ -304,6 +307,7 @@ impl<'c> Pipeline<'c> {
         // SAFETY: every pointer in `info` refers to locals that outlive the call.
         let result =
             unsafe { device.create_graphics_pipelines(vk::PipelineCache::null(), &info, None) };
+        // SAFETY: no pipeline creation uses the module after this.
         unsafe {
             device.destroy_shader_module(vs, None);
             device.destroy_shader_module(fs, None);
@@ -367,6 +371,7 @@ impl<'c> Pipeline<'c> {
         let alloc = vk::DescriptorSetAllocateInfo::default()
             .descriptor_pool(pool)
             .set_layouts(&layouts);
+        // SAFETY: a pool made for one set of this layout.
         set.raw = unsafe { device.allocate_descriptor_sets(&alloc) }
             .check("vkAllocateDescriptorSets")?[0];
         let raw = set.raw;

@@ -217,7 +217,7 @@ fn suite_setup_errors() {
     assert!(text(&o.stderr).starts_with("error: invalid value '0' for '--jobs <N>'"));
     one_line(
         &["test", "s", "--filter", "zzz"],
-        "no case matches --filter \"zzz\"",
+        "no case matches the filter \"zzz\"",
     );
     write(
         &dir,

@@ -88,3 +88,21 @@ pub(crate) fn close(ctx: Context) -> Result<()> {
     }
     Ok(())
 }
+
+/// What the command line adds to a library error: which command or flag helps.
+pub(crate) fn hint(e: &anyhow::Error) -> &'static str {
+    match e
+        .chain()
+        .find_map(|c| c.downcast_ref::<vkcurves::VkError>())
+    {
+        Some(vkcurves::VkError::NoDevice) => {
+            "; `vkcurves info` lists the devices, and --device or VKCURVES_DEVICE picks one"
+        }
+        Some(vkcurves::VkError::DeviceNotFound { .. }) => {
+            ". `vkcurves info` lists them; --device or VKCURVES_DEVICE takes an index or a \
+             part of the name"
+        }
+        Some(vkcurves::VkError::Validation(_)) => "; nothing written",
+        _ => "",
+    }
+}
