@@ -34,7 +34,7 @@ fn main() {
 
     let manifest = Path::new(env!("CARGO_MANIFEST_DIR"));
     let sources = [
-        "src/curve.rs",
+        "src/cpu/kind.rs",
         "src/shader_types.rs",
         "build-support/contract.rs",
     ];

@@ -23,7 +23,6 @@ use glam::Vec4;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::{Duration, Instant};
-use vkcurves::cpu::evaluate as evaluate_cpu;
 use vkcurves::cpu::testing::{random_curve, Rng};
 use vkcurves::io::{encode_png, PngCompression};
 use vkcurves::Evaluator;
@@ -99,7 +98,7 @@ fn eval_section(ctx: &Context, rounds: usize) {
                         std::hint::black_box(s.values()[0]);
                     },
                     &mut || {
-                        let s = evaluate_cpu(&batch, derivatives).unwrap();
+                        let s = vkcurves::Samples::cpu(&batch, derivatives).unwrap();
                         std::hint::black_box(s.values()[0]);
                     },
                     &mut || {
@@ -164,7 +163,7 @@ fn csv_section(rounds: usize) {
     println!("| columns | fmt ms | write_csv ms | speed-up | write_npy ms |");
     println!("|---|---|---|---|---|");
     for derivatives in [false, true] {
-        let s = evaluate_cpu(&batch, derivatives).unwrap();
+        let s = vkcurves::Samples::cpu(&batch, derivatives).unwrap();
         let (mut a, mut b) = (Vec::new(), Vec::new());
         csv_with_fmt(&mut a, &s);
         vkcurves::io::write_csv(&mut b, &s).unwrap();

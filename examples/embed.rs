@@ -320,7 +320,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             Ok(v)
         };
         let got: Vec<Vec4> = bytemuck::pod_collect_to_vec(&map(samples_mem, sample_bytes)?);
-        let reference = vkcurves::cpu::evaluate(&curves, true)?;
+        let reference = vkcurves::Samples::cpu(&curves, true)?;
         let lavapipe = ctx.info().is_lavapipe();
         let mut worst = 0f32;
         for (c, &(_, n)) in curves.iter().enumerate() {

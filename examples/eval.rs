@@ -36,7 +36,7 @@ fn main() -> Result<(), vkcurves::Error> {
     let ctx = Context::new(&ContextOptions::from_env()?)?;
     println!("device: {}", ctx.info().driver_description());
     let gpu = Evaluator::new(&ctx)?.evaluate(&batch, true)?;
-    let cpu = vkcurves::cpu::evaluate(&batch, true)?;
+    let cpu = vkcurves::Samples::cpu(&batch, true)?;
     for (c, (curve, _)) in batch.iter().enumerate() {
         println!("{}:", curve.kind().name());
         for i in 0..gpu.sample_count(c) {

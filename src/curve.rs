@@ -1,129 +1,11 @@
-//! The curve kinds of the library and a validated curve value.
+//! A validated curve value: its kind's facts are in [`crate::cpu::kind`]'s table.
+
+pub use crate::cpu::kind::CurveKind;
+use crate::cpu::kind::{CurveInputs, Extra, OnCurve};
 
 use crate::limits::MAX_SEGMENTS;
 use glam::Vec4;
 use thiserror::Error;
-
-/// The curve kinds: the seed chapter's and three beyond it. The discriminants are the GPU
-/// kind ids (build.rs generates `KIND_*` in `contract.glsl` from them).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum CurveKind {
-    /// Linear interpolation between 2 points (`mix`).
-    Line = 0,
-    /// Quadratic Bezier curve, 3 points.
-    Quadratic = 1,
-    /// Cubic Bezier curve, 4 points.
-    Cubic = 2,
-    /// The book's "quintic": 5 points, degree 4 (erratum 2); `quartic` is accepted as its name.
-    Quintic = 3,
-    /// Composite cubic Bezier spline of `3k + 1` points, `k >= 1` segments.
-    BezierSpline = 4,
-    /// Cubic Hermite spline: `k + 1` welds and as many velocities.
-    Hermite = 5,
-    /// Catmull-Rom spline through `k + 1` welds, knot exponent `alpha` (beyond the book).
-    CatmullRom = 6,
-    /// Uniform cubic B-spline on `k + 3` control points (beyond the book).
-    BSpline = 7,
-    /// SVG path data as `k` cubic segments of 4 points each, in subpaths (beyond the book).
-    Path = 8,
-}
-
-impl CurveKind {
-    /// Every kind, in id order.
-    pub const ALL: [CurveKind; 9] = [
-        CurveKind::Line,
-        CurveKind::Quadratic,
-        CurveKind::Cubic,
-        CurveKind::Quintic,
-        CurveKind::BezierSpline,
-        CurveKind::Hermite,
-        CurveKind::CatmullRom,
-        CurveKind::BSpline,
-        CurveKind::Path,
-    ];
-
-    /// The scene-file name.
-    pub fn name(self) -> &'static str {
-        match self {
-            CurveKind::Line => "line",
-            CurveKind::Quadratic => "quadratic",
-            CurveKind::Cubic => "cubic",
-            CurveKind::Quintic => "quintic",
-            CurveKind::BezierSpline => "bezier-spline",
-            CurveKind::Hermite => "hermite",
-            CurveKind::CatmullRom => "catmull-rom",
-            CurveKind::BSpline => "bspline",
-            CurveKind::Path => "path",
-        }
-    }
-
-    /// Parses a scene-file name; `quartic` is an alias of `quintic`.
-    pub fn from_name(name: &str) -> Option<CurveKind> {
-        match name {
-            "quartic" => Some(CurveKind::Quintic),
-            _ => CurveKind::ALL.into_iter().find(|k| k.name() == name),
-        }
-    }
-
-    /// The id used in `CurveDesc::kind` on the GPU.
-    pub fn gpu_id(self) -> u32 {
-        self as u32
-    }
-
-    /// Points (welds, for hermite) a curve of this kind with `segments` segments has;
-    /// `segments` matters for splines only.
-    pub fn point_count(self, segments: usize) -> usize {
-        match self {
-            CurveKind::Line => 2,
-            CurveKind::Quadratic => 3,
-            CurveKind::Cubic => 4,
-            CurveKind::Quintic => 5,
-            CurveKind::BezierSpline => 3 * segments + 1,
-            CurveKind::Hermite | CurveKind::CatmullRom => segments + 1,
-            CurveKind::BSpline => segments + 3,
-            CurveKind::Path => 4 * segments,
-        }
-    }
-
-    /// The segments a curve of this kind with `points` points has, or None if no segment
-    /// count gives that many points (the inverse of [`CurveKind::point_count`]).
-    pub fn segments_for(self, points: usize) -> Option<usize> {
-        let k = match self {
-            CurveKind::Line | CurveKind::Quadratic | CurveKind::Cubic | CurveKind::Quintic => 1,
-            CurveKind::BezierSpline => points.checked_sub(1)? / 3,
-            CurveKind::Hermite | CurveKind::CatmullRom => points.checked_sub(1)?,
-            CurveKind::BSpline => points.checked_sub(3)?,
-            CurveKind::Path => points / 4,
-        };
-        (k >= 1 && self.point_count(k) == points).then_some(k)
-    }
-
-    /// Whether the kind is made of segments over a global t (every kind but the four
-    /// single Bezier curves).
-    pub fn is_spline(self) -> bool {
-        self.segments_for(self.point_count(2)) == Some(2)
-    }
-
-    /// What a point count must be, in words, for error messages.
-    pub fn expected_points(self) -> &'static str {
-        match self {
-            CurveKind::Line => "2",
-            CurveKind::Quadratic => "3",
-            CurveKind::Cubic => "4",
-            CurveKind::Quintic => "5",
-            CurveKind::BezierSpline => "3k+1 with k >= 1 (4, 7, 10, ...)",
-            CurveKind::Hermite | CurveKind::CatmullRom => "k+1 welds with k >= 1 (2 or more)",
-            CurveKind::BSpline => "k+3 with k >= 1 (4 or more)",
-            CurveKind::Path => "4k (cubic segments from `d`)",
-        }
-    }
-}
-
-impl std::fmt::Display for CurveKind {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.name())
-    }
-}
 
 /// Why a curve is invalid.
 #[derive(Debug, Error, PartialEq)]
@@ -229,16 +111,15 @@ impl Curve {
                 got: segments,
             });
         }
-        match kind {
-            CurveKind::Hermite if velocities.len() != n => {
-                return Err(CurveError::VelocityCount {
-                    welds: n,
-                    velocities: velocities.len(),
-                })
-            }
-            CurveKind::Hermite => {}
-            _ if !velocities.is_empty() => return Err(CurveError::UnexpectedVelocities { kind }),
-            _ => {}
+        let takes_velocities = kind.facts().extra == Extra::Velocities;
+        if takes_velocities && velocities.len() != n {
+            return Err(CurveError::VelocityCount {
+                welds: n,
+                velocities: velocities.len(),
+            });
+        }
+        if !takes_velocities && !velocities.is_empty() {
+            return Err(CurveError::UnexpectedVelocities { kind });
         }
         for (what, list) in [("point", &points), ("velocity", &velocities)] {
             if let Some((index, &value)) = list.iter().enumerate().find(|(_, p)| !p.is_finite()) {
@@ -333,7 +214,14 @@ impl Curve {
     pub fn shader_inputs(&self) -> (&[Vec4], &[Vec4]) {
         match self.kind {
             CurveKind::CatmullRom => (&self.extended, &self.knots),
-            _ => (&self.points, &self.velocities),
+            CurveKind::Line
+            | CurveKind::Quadratic
+            | CurveKind::Cubic
+            | CurveKind::Quintic
+            | CurveKind::BezierSpline
+            | CurveKind::Hermite
+            | CurveKind::BSpline
+            | CurveKind::Path => (&self.points, &self.velocities),
         }
     }
 
@@ -373,35 +261,58 @@ impl Curve {
     /// spline the interior points are the handles `P +- V/3`; a B-spline's polygon is its
     /// control points, none on the curve; a Catmull-Rom spline's are its welds.
     pub fn control_polygon(&self) -> Vec<(Vec4, bool)> {
-        match self.kind {
-            CurveKind::Hermite | CurveKind::Path => {
+        let last = self.points.len() - 1;
+        let on = |rule: fn(usize) -> bool| -> Vec<(Vec4, bool)> {
+            self.points
+                .iter()
+                .enumerate()
+                .map(|(i, &p)| (p, rule(i)))
+                .collect()
+        };
+        match self.kind.facts().on_curve {
+            OnCurve::BezierForm => {
                 let mut out = Vec::new();
                 for (i, (_, seg)) in self.bezier_segments().into_iter().enumerate() {
-                    // Path segments of a new subpath start a new weld; others share it.
-                    if i == 0 || self.kind == CurveKind::Path {
+                    // A path's segments may start new subpaths, so each brings its own
+                    // start; a spline's segments share their welds.
+                    if i == 0 || self.kind.facts().extra == Extra::PathData {
                         out.push((seg[0], true));
                     }
                     out.extend([(seg[1], false), (seg[2], false), (seg[3], true)]);
                 }
                 out
             }
-            CurveKind::BSpline => self.points.iter().map(|&p| (p, false)).collect(),
-            CurveKind::CatmullRom => self.points.iter().map(|&p| (p, true)).collect(),
-            CurveKind::BezierSpline => self
+            OnCurve::None => on(|_| false),
+            OnCurve::All => on(|_| true),
+            OnCurve::EveryThird => on(|i| i % 3 == 0),
+            OnCurve::Ends => self
                 .points
                 .iter()
                 .enumerate()
-                .map(|(i, &p)| (p, i % 3 == 0))
+                .map(|(i, &p)| (p, i == 0 || i == last))
                 .collect(),
-            _ => {
-                let last = self.points.len() - 1;
-                self.points
-                    .iter()
-                    .enumerate()
-                    .map(|(i, &p)| (p, i == 0 || i == last))
-                    .collect()
-            }
         }
+    }
+}
+
+impl CurveInputs for Curve {
+    fn kind(&self) -> CurveKind {
+        self.kind
+    }
+    fn points(&self) -> &[Vec4] {
+        &self.points
+    }
+    fn velocities(&self) -> &[Vec4] {
+        &self.velocities
+    }
+    fn alpha(&self) -> f32 {
+        self.alpha
+    }
+    fn shader_inputs(&self) -> (&[Vec4], &[Vec4]) {
+        Curve::shader_inputs(self)
+    }
+    fn segments(&self) -> u32 {
+        Curve::segments(self)
     }
 }
 

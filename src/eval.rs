@@ -110,7 +110,32 @@ pub struct Samples<'c> {
     values: Values<'c>,
 }
 
-impl Samples<'_> {
+impl<'s> Samples<'s> {
+    /// The batch evaluated on the CPU with the f32 reference (`vkcurves::cpu`): the same
+    /// operations as the shader, so on lavapipe the same bits as [`Evaluator::evaluate`].
+    ///
+    /// ```
+    /// # use vkcurves::{Curve, CurveKind, Samples};
+    /// let p = |x, y| glam::Vec4::new(x, y, 0.0, 1.0);
+    /// let quadratic = Curve::new(CurveKind::Quadratic, vec![p(0.0, 0.0), p(1.0, 2.0), p(2.0, 0.0)], vec![])?;
+    /// let samples = Samples::cpu(&[(&quadratic, 3)], false)?;
+    /// assert_eq!(samples.curve(0)[1], p(1.0, 1.0));
+    /// # Ok::<(), vkcurves::Error>(())
+    /// ```
+    /// (The result borrows nothing; its lifetime is free so that it can stand where a GPU
+    /// result does.)
+    pub fn cpu<'c>(curves: &[(&Curve, u32)], derivatives: bool) -> Result<Samples<'c>, EvalError> {
+        evaluate_cpu(curves, derivatives)
+    }
+
+    /// [`Samples::cpu`] at the given parameters of each curve (as [`Evaluator::evaluate_at`]).
+    pub fn cpu_at<'c>(
+        curves: &[(&Curve, &[f32])],
+        derivatives: bool,
+    ) -> Result<Samples<'c>, EvalError> {
+        evaluate_cpu_at(curves, derivatives)
+    }
+
     /// Curves in the batch.
     pub fn curve_count(&self) -> usize {
         self.counts.len()

@@ -17,7 +17,7 @@
 //! let samples = evaluator.evaluate(&[(&cubic, 5)], false)?;
 //! assert_eq!(samples.curve(0)[2], Vec4::new(2.0, 1.5, 0.0, 1.0)); // t = 0.5
 //! // The CPU reference gives the same bits (on lavapipe; other drivers may fuse to FMA).
-//! let reference = vkcurves::cpu::evaluate(&[(&cubic, 5)], false)?;
+//! let reference = vkcurves::Samples::cpu(&[(&cubic, 5)], false)?;
 //! if ctx.info().is_lavapipe() {
 //!     assert_eq!(samples, reference);
 //! }

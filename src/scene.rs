@@ -17,6 +17,7 @@
 //!
 //! Errors name the file, the line and column, and the curve index where they apply.
 
+use crate::cpu::kind::Extra;
 use crate::curve::{Curve, CurveKind};
 use crate::limits::MAX_SAMPLES;
 use crate::limits::MIN_TOLERANCE;
@@ -728,43 +729,44 @@ impl Scene {
                 .map_err(|m| src.err(Some(list.span()), here, m))
         };
         let kind_span = Some(raw.kind.span());
-        let curve = match (kind, &raw.points, &raw.d) {
-            (CurveKind::Path, Some(p), _) => {
+        // What the kind reads besides points: its row of the kind table (src/cpu/kind.rs).
+        let extra = kind.facts().extra;
+        let is_path = extra == Extra::PathData;
+        let curve = match (is_path, &raw.points, &raw.d) {
+            (true, Some(p), _) => {
                 return Err(src.err(
                     Some(p.span()),
                     here,
                     "a path takes its segments from `d` (SVG path data), not `points`".into(),
                 ))
             }
-            (CurveKind::Path, None, None) => {
+            (true, None, None) => {
                 return Err(src.err(
                     kind_span,
                     here,
                     "a path needs `d`, SVG path data such as \"M 0 0 C 1 2, 3 2, 4 0\"".into(),
                 ))
             }
-            (CurveKind::Path, None, Some(d)) => path_curve(src, here, d)?,
-            (_, _, Some(d)) => {
+            (true, None, Some(d)) => path_curve(src, here, d)?,
+            (false, _, Some(d)) => {
                 return Err(src.err(
                     Some(d.span()),
                     here,
                     format!("`d` is for paths only, not for a {kind} curve"),
                 ))
             }
-            (_, None, None) => {
+            (false, None, None) => {
                 return Err(src.err(kind_span, here, format!("a {kind} curve needs `points`")))
             }
-            (_, Some(raw_points), None) => {
+            (false, Some(raw_points), None) => {
                 // Points default w = 1; velocities are vectors, w = 0.
                 let points = vectors(raw_points, "point", 1.0)?;
                 let velocities = match &raw.velocities {
                     Some(v) => vectors(v, "velocity", 0.0)?,
                     None => Vec::new(),
                 };
-                let span = match (&raw.velocities, kind) {
-                    (Some(v), _)
-                        if kind != CurveKind::Hermite || v.get_ref().len() != points.len() =>
-                    {
+                let span = match &raw.velocities {
+                    Some(v) if extra != Extra::Velocities || v.get_ref().len() != points.len() => {
                         v.span()
                     }
                     _ => raw_points.span(),
@@ -773,9 +775,9 @@ impl Scene {
                     .map_err(|e| src.err(Some(span), here, e.to_string()))?
             }
         };
-        let curve = match (&raw.alpha, kind) {
+        let curve = match (&raw.alpha, extra) {
             (None, _) => curve,
-            (Some(a), CurveKind::CatmullRom) => {
+            (Some(a), Extra::Alpha) => {
                 let v = *a.get_ref();
                 curve.with_alpha(v as f32).map_err(|_| {
                     src.err(

@@ -7,8 +7,9 @@
 
 use bytemuck::{Pod, Zeroable};
 
-/// Renderer-only kind (`glsl/curve.glsl`): sample i is control point i itself.
-pub const KIND_POLYLINE: u32 = 9;
+/// Renderer-only kind (`glsl/curve.glsl`): sample i is control point i itself. Its id
+/// follows the curve kinds' (build.rs reads this expression as the kind count).
+pub const KIND_POLYLINE: u32 = crate::CurveKind::COUNT as u32;
 /// `CurveDesc::flags` (`glsl/curve.glsl`): one disc per sample instead of segments.
 pub const FLAG_DISCS: u32 = 1;
 

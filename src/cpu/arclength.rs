@@ -13,7 +13,7 @@
 //! curve at the parameters found here (`eval.comp`'s `EXPLICIT_T`).
 
 use super::curve::CurveF64;
-use crate::curve::Curve;
+use super::kind::CurveInputs;
 use glam::DVec3;
 
 /// Gauss-Legendre nodes and weights on [-1, 1], 8 points (Abramowitz and Stegun, 25.4.30).
@@ -65,13 +65,13 @@ fn gauss(curve: &CurveF64, metric: DVec3, a: f64, b: f64) -> f64 {
 
 impl ArcLength {
     /// Lengths in world units.
-    pub fn new(curve: &Curve) -> ArcLength {
+    pub fn new(curve: &(impl CurveInputs + ?Sized)) -> ArcLength {
         ArcLength::in_space(curve, DVec3::ONE)
     }
 
     /// Lengths after scaling each axis of the projected point by `metric` (an orthographic
     /// view's world-to-pixel scale: lengths in output pixels, for dashes).
-    pub fn in_space(curve: &Curve, metric: DVec3) -> ArcLength {
+    pub fn in_space(curve: &(impl CurveInputs + ?Sized), metric: DVec3) -> ArcLength {
         let c = CurveF64::new(curve);
         let k = curve.segments();
         let mut table = Table {
@@ -201,7 +201,7 @@ pub fn projected(p: glam::DVec4) -> DVec3 {
 mod tests {
     use super::*;
     use crate::cpu::testing::{random_curve, Rng};
-    use crate::CurveKind;
+    use crate::{Curve, CurveKind};
     use glam::Vec4;
 
     /// The independent reference: composite Simpson with 2^16 steps per segment, in f64.

@@ -1,15 +1,15 @@
-//! Mirror of `glsl/curve.glsl`: evaluation of a [`Curve`] of any kind, and the sample
+//! Mirror of `glsl/curve.glsl`: evaluation of a [`crate::Curve`] of any kind, and the sample
 //! parameters `t_i = i / (n - 1)`.
 
 use super::bezier::*;
 use super::bspline::{bspline, bspline_d1, bspline_d2};
 use super::catmull_rom::*;
 use super::hermite::{hermite_spline, hermite_spline_d1, hermite_spline_d2};
+use super::kind::{CurveInputs, CurveKind};
 use super::line::*;
 use super::path::{path_spline, path_spline_d1, path_spline_d2};
 use super::spline::*;
 use super::Vector;
-use crate::curve::{Curve, CurveKind};
 use glam::{DVec4, Vec4};
 
 /// Position and first and second derivatives with respect to the global t.
@@ -48,7 +48,7 @@ pub fn sample_param_f64(i: u32, n: u32) -> f64 {
     }
 }
 
-/// `p` and `v` are the kind's shader inputs ([`Curve::shader_inputs`]).
+/// `p` and `v` are the kind's shader inputs ([`crate::Curve::shader_inputs`]).
 fn evaluate_generic<V: Vector>(kind: CurveKind, p: &[V], v: &[V], t: V::S) -> Eval<V> {
     match kind {
         CurveKind::Line => Eval {
@@ -102,8 +102,8 @@ fn evaluate_generic<V: Vector>(kind: CurveKind, p: &[V], v: &[V], t: V::S) -> Ev
 }
 
 /// The Bezier form of every segment of a curve of `kind` with shader inputs `p`, `v`
-/// ([`Curve::shader_inputs`]), in segment order: (degree, control points). The one place
-/// that knows each kind's segments, in f32 ([`Curve::bezier_segments`]) and f64
+/// ([`crate::Curve::shader_inputs`]), in segment order: (degree, control points). The one place
+/// that knows each kind's segments, in f32 ([`crate::Curve::bezier_segments`]) and f64
 /// ([`CurveF64::bezier_segments`]).
 pub fn bezier_form<V: Vector>(kind: CurveKind, p: &[V], v: &[V]) -> Vec<(u32, Vec<V>)> {
     let three = <V::S as super::Scalar>::from_u32(3);
@@ -133,7 +133,7 @@ pub fn bezier_form<V: Vector>(kind: CurveKind, p: &[V], v: &[V]) -> Vec<(u32, Ve
 }
 
 /// f32 evaluation, operation for operation as on the GPU.
-pub fn evaluate(curve: &Curve, t: f32) -> Eval<Vec4> {
+pub fn evaluate(curve: &(impl CurveInputs + ?Sized), t: f32) -> Eval<Vec4> {
     let (p, v) = curve.shader_inputs();
     evaluate_generic(curve.kind(), p, v, t)
 }
@@ -149,13 +149,20 @@ pub struct CurveF64 {
 
 impl CurveF64 {
     /// The curve's inputs in f64.
-    pub fn new(curve: &Curve) -> CurveF64 {
+    pub fn new(curve: &(impl CurveInputs + ?Sized)) -> CurveF64 {
         let d = |s: &[Vec4]| s.iter().map(|p| p.as_dvec4()).collect::<Vec<_>>();
         let (p, v) = match curve.kind() {
             CurveKind::CatmullRom => {
                 catmull_rom_inputs_f64(&d(curve.points()), f64::from(curve.alpha()))
             }
-            _ => (d(curve.points()), d(curve.velocities())),
+            CurveKind::Line
+            | CurveKind::Quadratic
+            | CurveKind::Cubic
+            | CurveKind::Quintic
+            | CurveKind::BezierSpline
+            | CurveKind::Hermite
+            | CurveKind::BSpline
+            | CurveKind::Path => (d(curve.points()), d(curve.velocities())),
         };
         CurveF64 {
             kind: curve.kind(),
@@ -181,13 +188,13 @@ impl CurveF64 {
 }
 
 /// f64 evaluation of the same control points: the accurate value for error bounds.
-pub fn evaluate_f64(curve: &Curve, t: f64) -> Eval<DVec4> {
+pub fn evaluate_f64(curve: &(impl CurveInputs + ?Sized), t: f64) -> Eval<DVec4> {
     CurveF64::new(curve).evaluate(t)
 }
 
 /// Evaluates `samples` parameters of one curve on the CPU, in sample order.
 pub fn evaluate_samples(
-    curve: &Curve,
+    curve: &(impl CurveInputs + ?Sized),
     samples: u32,
 ) -> impl Iterator<Item = (f32, Eval<Vec4>)> + '_ {
     (0..samples).map(move |i| {
@@ -234,7 +241,7 @@ mod tests {
     /// The f32 mirror stays within a few ulp-scaled units of the f64 value.
     #[test]
     fn f32_tracks_f64() {
-        let c = Curve::new(
+        let c = crate::Curve::new(
             CurveKind::Cubic,
             vec![
                 Vec4::new(1.0, 1.0, 0.0, 1.0),

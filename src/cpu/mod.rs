@@ -9,15 +9,15 @@
 //! `eval.comp` invocation evaluates) and [`stroke`] (`glsl/stroke.glsl`'s capsule expansion,
 //! the quad corners of `stroke.vert`), in `f32` only.
 
-// The f32 reference over a whole batch, with the GPU evaluator's result type.
-pub use crate::eval::{evaluate_cpu as evaluate, evaluate_cpu_at as evaluate_at};
-
 pub mod arclength;
 pub mod bezier;
 pub mod bspline;
 pub mod catmull_rom;
 pub mod curve;
 pub mod hermite;
+pub(crate) mod kind;
+
+pub use kind::CurveInputs;
 pub mod line;
 pub mod path;
 pub mod schedule;

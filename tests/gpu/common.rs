@@ -124,7 +124,7 @@ pub fn bound(curve: &Curve, order: usize) -> f32 {
 /// Asserts that `gpu` matches the CPU reference for `batch`: within [`bound`] everywhere,
 /// and bit for bit on lavapipe. Returns the comparison for reporting.
 pub fn assert_matches_cpu(ctx: &Context, batch: &[(&Curve, u32)], gpu: &Samples) -> Diff {
-    let cpu = vkcurves::cpu::evaluate(batch, gpu.has_derivatives()).unwrap();
+    let cpu = vkcurves::Samples::cpu(batch, gpu.has_derivatives()).unwrap();
     let d = compare(batch, gpu, &cpu);
     assert!(d.worst_ratio <= 1.0, "GPU outside the bound: {}", d.worst);
     if ctx.info().is_lavapipe() {

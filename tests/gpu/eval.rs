@@ -2,7 +2,6 @@
 
 use crate::common::{assert_matches_cpu, bound, compare, gpu, random_curve};
 use vkcurves::cpu::curve::evaluate_f64;
-use vkcurves::cpu::evaluate as evaluate_cpu;
 use vkcurves::cpu::testing::Rng;
 use vkcurves::{Curve, CurveKind};
 
@@ -83,7 +82,7 @@ fn book_fract_bug_is_caught() {
             .filter(|(c, n)| c.kind() == kind && c.segments() > 1 && *n > 2)
             .collect();
         let bad = g.eval_book_bug.evaluate(&b, true).unwrap();
-        let cpu = evaluate_cpu(&b, true).unwrap();
+        let cpu = vkcurves::Samples::cpu(&b, true).unwrap();
         let d = compare(&b, &bad, &cpu);
         println!(
             "{kind} with the book's bug: worst {:.3e} of bound ({})",
@@ -103,7 +102,7 @@ fn book_fract_bug_is_caught() {
     let d = compare(
         &single,
         &g.eval_book_bug.evaluate(&single, true).unwrap(),
-        &evaluate_cpu(&single, true).unwrap(),
+        &vkcurves::Samples::cpu(&single, true).unwrap(),
     );
     assert!(d.worst_ratio <= 1.0, "{}", d.worst);
 }
@@ -241,7 +240,7 @@ fn explicit_parameters_match_the_cpu() {
         .map(|((c, _), p)| (c, &p[..]))
         .collect();
     let gpu_at = g.eval.evaluate_at(&at, true).unwrap();
-    let cpu_at = vkcurves::cpu::evaluate_at(&at, true).unwrap();
+    let cpu_at = vkcurves::Samples::cpu_at(&at, true).unwrap();
     let b = as_refs(&owned);
     let d = compare(&b, &gpu_at, &cpu_at);
     assert!(d.worst_ratio <= 1.0, "{}", d.worst);

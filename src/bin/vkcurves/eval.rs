@@ -5,7 +5,6 @@ use crate::io::{close, create_output};
 use anyhow::{bail, Context as _, Result};
 use std::io::Write;
 use std::path::Path;
-use vkcurves::cpu::{evaluate as evaluate_cpu, evaluate_at as evaluate_cpu_at};
 use vkcurves::sampling::{sample_params, Param};
 use vkcurves::Evaluator;
 use vkcurves::Scene;
@@ -91,8 +90,8 @@ pub(crate) fn eval(
     let mut ctx: Option<Context> = None;
     let result = match backend {
         Backend::Cpu => match &at {
-            Some(at) => evaluate_cpu_at(at, derivatives)?,
-            None => evaluate_cpu(&batch, derivatives)?,
+            Some(at) => vkcurves::Samples::cpu_at(at, derivatives)?,
+            None => vkcurves::Samples::cpu(&batch, derivatives)?,
         },
         Backend::Gpu => {
             let ctx = ctx.insert(Context::new(options)?);
