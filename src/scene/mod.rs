@@ -1,0 +1,181 @@
+//! The TOML scene file shared by `vkcurves eval` and `vkcurves render`.
+//!
+//! ```toml
+//! [canvas]
+//! width = 800
+//! height = 600
+//! background = "#ffffff"
+//! view = { left = 0.0, right = 8.0, bottom = 0.0, top = 6.0 }  # near/far default -1, 1
+//! samples = 128
+//!
+//! [[curve]]
+//! kind = "cubic"
+//! points = [[1, 1], [2, 5], [6, 5], [7, 1]]
+//! color = "#1f77b4"
+//! width = 4.0
+//! ```
+//!
+//! Errors name the file, the line and column, and the curve index where they apply.
+
+use crate::cpu::kind::Extra;
+use crate::curve::{Curve, CurveKind};
+use crate::limits::MAX_SAMPLES;
+use crate::limits::MIN_TOLERANCE;
+use crate::limits::{
+    MAX_CANVAS, MAX_FPS, MAX_FRAMES, MAX_POINTS, MAX_SCENE_BYTES, MAX_STROKE_WIDTH,
+};
+pub use crate::projection::View;
+pub use crate::sampling::Param;
+use crate::sampling::{SampleCount, DEFAULT_TOLERANCE};
+use glam::Vec4;
+use serde::Deserialize;
+use std::ops::Range;
+use std::path::Path;
+use thiserror::Error;
+
+mod locate;
+mod schema;
+mod tables;
+mod validate;
+
+use locate::*;
+pub use locate::{read_text, table_headers, test_table, Locator, SceneError};
+use schema::*;
+use tables::*;
+use toml::Spanned;
+use validate::*;
+
+/// RGBA color, straight alpha, components 0..1 (as written in the file, sRGB-encoded).
+pub type Color = [f32; 4];
+
+/// The `[canvas]` table: the image and the world rectangle it shows.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Canvas {
+    /// Image width in pixels at scale 1.
+    pub width: u32,
+    /// Image height in pixels at scale 1.
+    pub height: u32,
+    /// Background color (opaque white by default).
+    pub background: Color,
+    /// The world rectangle the image shows (by default the canvas in pixels, y up).
+    pub view: View,
+    /// Default sample count of a curve (`auto` unless the file says otherwise).
+    pub samples: SampleCount,
+}
+
+/// One `[[curve]]` table: a validated curve and how to stroke it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SceneCurve {
+    /// The curve.
+    pub curve: Curve,
+    /// Stroke color.
+    pub color: Color,
+    /// Stroke width in pixels.
+    pub width: f32,
+    /// How many samples it is evaluated at (the canvas's default unless given).
+    pub samples: SampleCount,
+    /// Draw the control polygon of this curve.
+    pub show_control: bool,
+    /// Where `eval` places the samples along the curve.
+    pub param: Param,
+    /// Dash pattern in output pixels (at scale 1): on, off, on, ... (empty: solid).
+    pub dash: Vec<f32>,
+    /// Where along the pattern the curve starts, in output pixels.
+    pub dash_offset: f32,
+}
+
+/// A parsed scene file: the canvas, and the curves in drawing order.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scene {
+    /// The `[canvas]` table.
+    pub canvas: Canvas,
+    /// The `[[curve]]` tables, in file (drawing) order.
+    pub curves: Vec<SceneCurve>,
+    /// The `[animation]` table: `vkcurves animate`'s defaults (the command line wins).
+    pub animation: Animation,
+}
+
+/// The `[animation]` table; unset keys are None.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Animation {
+    /// Frames in the animation.
+    pub frames: Option<u32>,
+    /// Frames per second.
+    pub fps: Option<u32>,
+    /// Draw de Casteljau's construction.
+    pub construction: Option<bool>,
+    /// Frame fractions are fractions of arc length, not of t.
+    pub constant_speed: Option<bool>,
+    /// Draw the untraced rest of each curve faintly.
+    pub ghost: Option<bool>,
+}
+
+/// Parses `#rrggbb` or `#rrggbbaa`.
+pub fn parse_color(s: &str) -> Option<Color> {
+    let hex = s.strip_prefix('#')?;
+    // Every character a hex digit: from_str_radix alone would take "+f" as 15.
+    if !(hex.len() == 6 || hex.len() == 8) || !hex.bytes().all(|b| b.is_ascii_hexdigit()) {
+        return None;
+    }
+    let mut c = [1.0; 4];
+    for (i, slot) in c.iter_mut().enumerate().take(hex.len() / 2) {
+        *slot = f32::from(u8::from_str_radix(&hex[2 * i..2 * i + 2], 16).ok()?) / 255.0;
+    }
+    Some(c)
+}
+
+impl Scene {
+    /// Reads and validates a scene file.
+    /// Reads at most [`MAX_SCENE_BYTES`], so a huge file or an endless one (`/dev/zero`)
+    /// is an error instead of exhausting memory.
+    pub fn load(path: &Path) -> Result<Scene, SceneError> {
+        let text = read_text(path)?;
+        Scene::parse(&text, &path.display().to_string())
+    }
+
+    /// Parses and validates scene text; `file` names it in errors.
+    pub fn parse(text: &str, file: &str) -> Result<Scene, SceneError> {
+        // Table by table when the file allows; any doubt or error goes to the whole-file
+        // parse, whose result is the reference (and whose errors are the ones reported).
+        let scene = match Self::parse_by_tables(text, file) {
+            Some(Ok(scene)) => scene,
+            _ => Self::parse_whole(text, file)?,
+        };
+        let points: usize = scene
+            .curves
+            .iter()
+            .map(|c| c.curve.points().len() + c.curve.velocities().len())
+            .sum();
+        match point_total_error(points) {
+            Some(message) => Err(Source {
+                file,
+                text,
+                base: 0,
+            }
+            .err(None, None, message)),
+            None => Ok(scene),
+        }
+    }
+}
+
+impl Canvas {
+    /// The size of the image at `scale` (as the renderer makes it) in pixels.
+    pub fn viewport(&self, scale: f32) -> glam::Vec2 {
+        let side = |v: u32| (f64::from(v) * f64::from(scale)).round().max(1.0) as f32;
+        glam::Vec2::new(side(self.width), side(self.height))
+    }
+}
+
+impl SceneCurve {
+    /// This curve's sample count when drawn at `scale` (or evaluated, at scale 1).
+    pub fn sample_count(&self, canvas: &Canvas, scale: f32) -> u32 {
+        self.samples.resolve(
+            &self.curve,
+            &crate::projection::ortho_vk(&canvas.view),
+            canvas.viewport(scale),
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,140 @@
+//! Parsing: table by table where the file allows (the `toml` crate's tree of a whole
+//! large file costs ~40x its size), the whole file otherwise.
+
+use super::*;
+
+/// The tables of `text` as (header, body range), split at header lines; None when there is
+/// content before the first header (top-level keys), so the caller parses the whole file.
+pub(super) fn split_tables(text: &str) -> Option<Vec<(String, Range<usize>)>> {
+    let mut tables: Vec<(String, Range<usize>)> = Vec::new();
+    let mut at = 0;
+    for line in text.split_inclusive('\n') {
+        let start = at;
+        at += line.len();
+        if let Some(header) = table_header(line) {
+            if let Some(last) = tables.last_mut() {
+                last.1.end = start;
+            }
+            tables.push((header, at..text.len()));
+        } else if tables.is_empty() && !line.split('#').next().unwrap_or("").trim().is_empty() {
+            return None;
+        }
+    }
+    Some(tables)
+}
+
+impl Scene {
+    /// Parses each `[canvas]` / `[[curve]]` table of `text` on its own (a `[test]` table is
+    /// skipped). The `toml` crate's document tree takes about 40 times the text's size; one
+    /// table at a time, peak memory is the scene itself. None when the file has other headers
+    /// (lines of `[name]` alone), more than one canvas or test table, or content before the
+    /// first header.
+    pub(super) fn parse_by_tables(text: &str, file: &str) -> Option<Result<Scene, SceneError>> {
+        let mut canvas: Option<(usize, usize)> = None;
+        let mut curves: Vec<(usize, usize)> = Vec::new();
+        let mut test = false;
+        let mut animation: Option<(usize, usize)> = None;
+        for (header, range) in split_tables(text)? {
+            match header.as_str() {
+                "[[curve]]" => curves.push((range.start, range.end)),
+                // A second canvas or test table is for the whole-file parse to report.
+                "[canvas]" if canvas.replace((range.start, range.end)).is_some() => return None,
+                "[canvas]" => {}
+                "[test]" if std::mem::replace(&mut test, true) => return None,
+                "[test]" => {}
+                "[animation]" if animation.replace((range.start, range.end)).is_some() => {
+                    return None
+                }
+                "[animation]" => {}
+                _ => return None,
+            }
+        }
+        let table = |(start, end): (usize, usize)| {
+            let src = Source {
+                file,
+                text,
+                base: start,
+            };
+            (src, &text[start..end])
+        };
+        Some((|| {
+            let canvas = match canvas {
+                None => Self::canvas(
+                    &Source {
+                        file,
+                        text,
+                        base: 0,
+                    },
+                    None,
+                )?,
+                Some(range) => {
+                    let (src, body) = table(range);
+                    let raw: RawCanvas = toml::from_str(body)
+                        .map_err(|e| src.err(e.span(), None, e.message().to_string()))?;
+                    Self::canvas(&src, Some(Spanned::new(0..body.len(), raw)))?
+                }
+            };
+            let animation = match animation {
+                None => Animation::default(),
+                Some(range) => {
+                    let (src, body) = table(range);
+                    let raw: RawAnimation = toml::from_str(body)
+                        .map_err(|e| src.err(e.span(), None, e.message().to_string()))?;
+                    Self::animation(&src, raw)?
+                }
+            };
+            if curves.is_empty() {
+                return Err(Source {
+                    file,
+                    text,
+                    base: 0,
+                }
+                .err(None, None, "the scene has no [[curve]] tables".into()));
+            }
+            curves
+                .into_iter()
+                .enumerate()
+                .map(|(i, range)| {
+                    let (src, body) = table(range);
+                    let raw: RawCurve = toml::from_str(body)
+                        .map_err(|e| src.err(e.span(), Some(i), e.message().to_string()))?;
+                    Self::curve(&src, i, Spanned::new(0..body.len(), raw), canvas.samples)
+                })
+                .collect::<Result<_, _>>()
+                .map(|curves| Scene {
+                    canvas,
+                    curves,
+                    animation,
+                })
+        })())
+    }
+
+    pub(super) fn parse_whole(text: &str, file: &str) -> Result<Scene, SceneError> {
+        let src = Source {
+            file,
+            text,
+            base: 0,
+        };
+        let raw: RawScene =
+            toml::from_str(text).map_err(|e| src.err(e.span(), None, e.message().to_string()))?;
+        let canvas = Self::canvas(&src, raw.canvas)?;
+        let animation = match raw.animation {
+            None => Animation::default(),
+            Some(a) => Self::animation(&src, a)?,
+        };
+        if raw.curve.is_empty() {
+            return Err(src.err(None, None, "the scene has no [[curve]] tables".into()));
+        }
+        let curves = raw
+            .curve
+            .into_iter()
+            .enumerate()
+            .map(|(i, c)| Self::curve(&src, i, c, canvas.samples))
+            .collect::<Result<_, _>>()?;
+        Ok(Scene {
+            canvas,
+            curves,
+            animation,
+        })
+    }
+}

@@ -1,0 +1,383 @@
+use super::*;
+
+const GOOD: &str = r##"
+[canvas]
+width = 80
+height = 60
+background = "#ffffff80"
+view = { left = 0.0, right = 8.0, bottom = 0.0, top = 6.0 }
+samples = 16
+
+[[curve]]
+kind = "cubic"
+points = [[1, 1], [2, 5], [6, 5], [7, 1]]
+color = "#1f77b4"
+width = 4.0
+
+[[curve]]
+kind = "hermite"
+points = [[1, 1, 0.5], [4, 2]]
+velocities = [[1, 0], [0, 1]]
+samples = 9
+"##;
+
+#[test]
+fn samples_auto_and_tolerance() {
+    let base = "[canvas]\nwidth = 80\nheight = 60\n";
+    let curve = "[[curve]]\nkind = \"line\"\npoints = [[0,0],[1,1]]\n";
+    let auto = |t| SampleCount::Auto { tolerance: t };
+    let s = Scene::parse(&format!("{base}{curve}"), "a.toml").unwrap();
+    assert_eq!(s.curves[0].samples, auto(DEFAULT_TOLERANCE));
+    let s = Scene::parse(&format!("{base}tolerance = 0.5\n{curve}"), "a.toml").unwrap();
+    assert_eq!(s.curves[0].samples, auto(0.5));
+    let s = Scene::parse(
+        &format!("{base}samples = 64\n{curve}samples = \"auto\"\ntolerance = 2\n"),
+        "a.toml",
+    )
+    .unwrap();
+    assert_eq!(s.curves[0].samples, auto(2.0));
+    let e = Scene::parse(&format!("{base}{curve}samples = \"many\"\n"), "a.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("curve 0: samples must be 1 to"), "{e}");
+    let e = Scene::parse(&format!("{base}{curve}tolerance = 0\n"), "a.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("curve 0: tolerance must be"), "{e}");
+}
+
+#[test]
+fn reader_errors_name_the_curve_and_stay_short() {
+    let two = "[[curve]]\nkind = \"line\"\npoints = [[0,0],[1,1]]\n\n[[curve]]\nkind = \"line\"\npoints = [[0,0],[1,1]]\n";
+    let e = Scene::parse(&format!("{two}width = \"4\"\n"), "f.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(e.starts_with("f.toml:8:9: curve 1: "), "{e}");
+    let e = Scene::parse(&format!("{two}widht = 4\n"), "f.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("curve 1: ") && e.contains("widht"), "{e}");
+    // After a multi-line points array, still in that curve.
+    let multi = "[[curve]]\nkind = \"line\"\npoints = [\n  [0, 0],\n  [1, 1],\n]\nwidht = 4\n";
+    let e = Scene::parse(multi, "f.toml").unwrap_err().to_string();
+    assert!(e.contains("curve 0: "), "{e}");
+    // Not in a curve: no curve named.
+    let e = Scene::parse(&format!("[canvas]\nwidht = 3\n{two}"), "f.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(!e.contains("curve "), "{e}");
+    let long = "a".repeat(100_000);
+    let e = Scene::parse(&format!("{two}color = \"{long}\"\n"), "f\nname.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(e.len() < 400, "{} bytes", e.len());
+    assert!(!e.contains('\n'), "{e}");
+    // Columns count characters: "é" is two bytes.
+    let e = Scene::parse("[canvas]\nwidth = 80 # é\nbackground = \"é\" x\n", "f.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(e.starts_with("f.toml:3:18:"), "{e}");
+}
+
+/// Mutated scenes (bytes flipped, deleted, duplicated, truncated; from every example)
+/// never panic, and every error is one bounded line naming the file.
+#[test]
+fn mutated_scenes_give_one_line_errors() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes");
+    let mut texts: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .map(|p| std::fs::read_to_string(p).unwrap())
+        .collect();
+    texts.sort();
+    let mut rng = crate::cpu::testing::Rng::new(77);
+    let alphabet = b"[]{}=,.\"#-+0123456789eEaz \n_";
+    let (mut ok, mut errors) = (0, 0);
+    for round in 0..3000 {
+        let mut bytes = texts[round % texts.len()].clone().into_bytes();
+        for _ in 0..1 + rng.next_u64() % 4 {
+            let at = (rng.next_u64() as usize) % bytes.len().max(1);
+            match rng.next_u64() % 4 {
+                0 => bytes[at] = alphabet[(rng.next_u64() as usize) % alphabet.len()],
+                1 => {
+                    bytes.remove(at);
+                }
+                2 => bytes.insert(at, alphabet[(rng.next_u64() as usize) % alphabet.len()]),
+                _ => bytes.truncate(at),
+            }
+            if bytes.is_empty() {
+                bytes.push(b'\n');
+            }
+        }
+        let text = String::from_utf8_lossy(&bytes);
+        // The fuzz target's properties: one bounded line naming the file, or a scene
+        // whose curves sample and evaluate.
+        crate::testing::fuzzing::scene(text.as_bytes());
+        match Scene::parse(&text, "m.toml") {
+            Ok(_) => ok += 1,
+            Err(_) => errors += 1,
+        }
+    }
+    // Both outcomes occur: the mutations are neither all harmless nor all fatal.
+    assert!(ok > 100 && errors > 1000, "{ok} parsed, {errors} errors");
+}
+
+/// Table by table gives the whole-file parse's scene for every example and golden scene,
+/// and steps aside for files it cannot split safely.
+#[test]
+fn table_by_table_equals_whole_file() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let mut checked = 0;
+    for dir in ["scenes", "scenes/bench", "tests/golden"] {
+        for e in std::fs::read_dir(format!("{root}/{dir}")).unwrap() {
+            let path = e.unwrap().path();
+            if path.extension().is_none_or(|x| x != "toml") {
+                continue;
+            }
+            let text = std::fs::read_to_string(&path).unwrap();
+            // Suite cases that name another scene (`[test] scene = ...`) draw nothing.
+            if !table_headers(&text).iter().any(|h| h == "[[curve]]") {
+                continue;
+            }
+            let fast = Scene::parse_by_tables(&text, "f").expect("splits").unwrap();
+            assert_eq!(fast, Scene::parse_whole(&text, "f").unwrap(), "{path:?}");
+            checked += 1;
+        }
+    }
+    assert!(checked >= 15, "{checked}");
+    // Other headers, a second canvas, keys before any header: the whole-file parse.
+    for text in [
+        "[canvas.view]\nleft = 0\n",
+        "[canvas]\n[canvas]\n",
+        "canvas = { width = 4 }\n[[curve]]\n",
+        "[[curve]]\npoints = [\n[0]\n]\n",
+    ] {
+        assert!(Scene::parse_by_tables(text, "f").is_none(), "{text:?}");
+    }
+    // A [test] table is skipped by both parses and found by `test_table` either way.
+    #[derive(Deserialize, Debug, PartialEq)]
+    struct T {
+        k: Spanned<i64>,
+    }
+    let with_test = format!("{GOOD}\n[test]\nk = 5\n");
+    assert_eq!(
+        Scene::parse_by_tables(&with_test, "f")
+            .expect("splits")
+            .unwrap(),
+        Scene::parse_whole(&with_test, "f").unwrap()
+    );
+    // Another header: the whole-file parse finds it.
+    let split = format!("{GOOD}\n[notes]\nx = 1\n\n[test]\nk = 5\n");
+    for text in [&with_test, &split] {
+        let (t, at) = test_table::<T>(text, "f").unwrap().unwrap();
+        assert_eq!(*t.k.get_ref(), 5);
+        let line = text.lines().position(|l| l == "k = 5").unwrap() + 1;
+        let e = at.error(Some(t.k.span()), "bad".into()).to_string();
+        assert_eq!(e, format!("f:{line}:5: bad"));
+    }
+    assert!(test_table::<T>(GOOD, "f").unwrap().is_none());
+    // Errors come from the whole-file parse, naming the place in the whole file.
+    let e = Scene::parse(
+        GOOD.replace("width = 4.0", "width = \"4\"").as_str(),
+        "s.toml",
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.starts_with("s.toml:13:9: curve 0: invalid type"), "{e}");
+}
+
+/// The new keys' errors name their place: alpha, d, param, dash.
+#[test]
+fn new_keys_are_checked() {
+    let curve = |body: &str| format!("[[curve]]\n{body}\n");
+    let cases = [
+        (
+            "kind = \"catmull-rom\"\npoints = [[0, 0], [1, 1]]\nalpha = 1.5",
+            "s.toml:4:9: curve 0: alpha must be 0 to 1",
+        ),
+        (
+            "kind = \"cubic\"\npoints = [[0, 0], [1, 1], [2, 0], [3, 1]]\nalpha = 0.5",
+            "s.toml:4:9: curve 0: alpha is for catmull-rom",
+        ),
+        ("kind = \"path\"", "s.toml:2:8: curve 0: a path needs `d`"),
+        (
+            "kind = \"cubic\"\nd = \"M 0 0 L 1 1\"",
+            "s.toml:3:5: curve 0: `d` is for paths only",
+        ),
+        (
+            "kind = \"path\"\nd = \"M 0 0 L 1 1 A 1 1 0 0 1 2 2\"",
+            "s.toml:3:18: curve 0: path data: arcs",
+        ),
+        (
+            "kind = \"path\"\nd = \"M 0 0 L 1 x\"",
+            "s.toml:3:16: curve 0: path data: expected a number",
+        ),
+        (
+            "kind = \"line\"\npoints = [[0, 0], [1, 1]]\nparam = \"arc\"",
+            "s.toml:4:9: curve 0: param must be",
+        ),
+        (
+            "kind = \"line\"\npoints = [[0, 0], [1, 1]]\ndash = [1, -2]",
+            "s.toml:4:8: curve 0: dash lengths must be 0",
+        ),
+        (
+            "kind = \"line\"\npoints = [[0, 0], [1, 1]]\ndash = [0, 0]",
+            "s.toml:4:8: curve 0: a dash pattern of zeros",
+        ),
+    ];
+    for (body, want) in cases {
+        let e = error(&curve(body));
+        assert!(e.starts_with(want), "{body:?}: {e}");
+    }
+    let s = Scene::parse(
+        &curve("kind = \"line\"\npoints = [[0, 0], [1, 1]]\ndash = [3]\nparam = \"arclength\""),
+        "s.toml",
+    )
+    .unwrap();
+    assert_eq!(s.curves[0].dash, vec![3.0, 3.0], "an odd list repeats");
+    assert_eq!(s.curves[0].param, Param::ArcLength);
+}
+
+/// `[animation]` reads the same table by table and whole-file, and a bad value names its
+/// place in the file on both paths.
+#[test]
+fn animation_table() {
+    let text = format!("{GOOD}\n[animation]\nframes = 48\nfps = 24\nconstruction = true\n");
+    let fast = Scene::parse_by_tables(&text, "a").expect("splits").unwrap();
+    assert_eq!(fast, Scene::parse_whole(&text, "a").unwrap());
+    let want = Animation {
+        frames: Some(48),
+        fps: Some(24),
+        construction: Some(true),
+        ..Animation::default()
+    };
+    assert_eq!(fast.animation, want);
+    assert_eq!(
+        Scene::parse(GOOD, "a").unwrap().animation,
+        Animation::default()
+    );
+    let line = text.lines().position(|l| l == "fps = 24").unwrap() + 1;
+    let bad = text.replace("fps = 24", "fps = 0");
+    let e = Scene::parse(&bad, "a.toml").unwrap_err().to_string();
+    assert_eq!(
+        e,
+        format!("a.toml:{line}:7: animation fps must be 1 to {MAX_FPS}, got 0")
+    );
+    let whole = Scene::parse_whole(&bad, "a.toml").unwrap_err().to_string();
+    assert_eq!(whole, e);
+    let e = Scene::parse(&text.replace("fps = 24", "fsp = 24"), "a.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.starts_with(&format!("a.toml:{line}:1:")) && e.contains("fsp"),
+        "{e}"
+    );
+    let e = Scene::parse(&text.replace("frames = 48", "frames = 10001"), "a.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("animation frames must be 1 to 10000"), "{e}");
+}
+
+#[test]
+fn point_total_is_limited() {
+    assert_eq!(point_total_error(MAX_POINTS), None);
+    let e = point_total_error(MAX_POINTS + 1).unwrap();
+    assert!(e.contains("the limit is 16777216"), "{e}");
+}
+
+#[test]
+fn colors_need_hex_digits() {
+    assert_eq!(parse_color("#ff8000"), Some([1.0, 128.0 / 255.0, 0.0, 1.0]));
+    assert_eq!(parse_color("#+f+f+f"), None);
+    assert_eq!(parse_color("#-1ffff"), None);
+    assert_eq!(parse_color("#ff8000 "), None);
+}
+
+#[test]
+fn parses_a_scene() {
+    let s = Scene::parse(GOOD, "good.toml").unwrap();
+    assert_eq!(s.canvas.width, 80);
+    assert_eq!(s.canvas.background[3], 128.0 / 255.0);
+    assert_eq!(s.canvas.view.near, -1.0);
+    assert_eq!(s.curves[0].samples, SampleCount::Fixed(16));
+    assert_eq!(s.curves[1].samples, SampleCount::Fixed(9));
+    assert_eq!(s.curves[1].curve.points()[0], Vec4::new(1.0, 1.0, 0.5, 1.0));
+    assert_eq!(
+        s.curves[1].curve.velocities()[1],
+        Vec4::new(0.0, 1.0, 0.0, 0.0)
+    );
+}
+
+fn error(text: &str) -> String {
+    Scene::parse(text, "s.toml").unwrap_err().to_string()
+}
+
+#[test]
+fn errors_name_file_line_and_curve() {
+    let bad_count = GOOD
+        .replace("[7, 1]]\ncolor", "]\ncolor")
+        .replace(", [6, 5]]", "]");
+    let e = error(&bad_count);
+    assert!(
+        e.starts_with("s.toml:11:10: curve 0: a cubic curve needs 4 points, got 3"),
+        "{e}"
+    );
+    let e = error(&GOOD.replace("\"cubic\"", "\"nurbs\""));
+    assert!(
+        e.contains("s.toml:10:8: curve 0: unknown kind \"nurbs\""),
+        "{e}"
+    );
+    let e = error(&GOOD.replace("width = 4.0", "widht = 4.0"));
+    assert!(
+        e.contains("s.toml:13:1") && e.contains("unknown field `widht`"),
+        "{e}"
+    );
+    let e = error(&GOOD.replace("width = 4.0", "width = 0.0"));
+    assert!(e.contains("curve 0: width must be above 0"), "{e}");
+    let e = error(&GOOD.replace("width = 4.0", "width = 1e-300"));
+    assert!(e.contains("curve 0: width must be above 0"), "{e}");
+    let e = error(&GOOD.replace("right = 8.0", "right = 1e-45"));
+    assert!(e.contains("too small"), "{e}");
+    let e = error(&GOOD.replace(
+        "[[1, 1], [2, 5], [6, 5], [7, 1]]",
+        "[[1, 1, 0, 0], [2, 5], [6, 5], [7, 1]]",
+    ));
+    assert!(e.contains("curve 0: point 0 has w = 0"), "{e}");
+    let e = error(&GOOD.replace("samples = 9", "samples = 0"));
+    assert!(e.contains("curve 1: samples must be 1 to"), "{e}");
+    let e = error(&GOOD.replace("[4, 2]]", "[4, nan]]"));
+    assert!(
+        e.contains("curve 1: point 1 has a non-finite coordinate"),
+        "{e}"
+    );
+    let e = error(&GOOD.replace("[[1, 0], [0, 1]]", "[[1, 0]]"));
+    assert!(e.contains("2 welds, 1 velocities"), "{e}");
+    let e = error(&GOOD.replace("color = \"#1f77b4\"", "velocities = [[1, 1]]"));
+    assert!(
+        e.contains("curve 0: velocities are only used by hermite"),
+        "{e}"
+    );
+    let e = error("[canvas]\nwidth = 0\n[[curve]]\nkind = \"line\"\npoints = [[0,0],[1,1]]\n");
+    assert!(
+        e.starts_with("s.toml:2:9: canvas width must be 1 to"),
+        "{e}"
+    );
+    let e = error("[[curve]\n");
+    assert!(e.starts_with("s.toml:1:"), "{e}");
+    let e = error("");
+    assert!(e.contains("no [[curve]]"), "{e}");
+    let e = Scene::load(Path::new("/nonexistent/x.toml"))
+        .unwrap_err()
+        .to_string();
+    assert!(e.starts_with("/nonexistent/x.toml: cannot read"), "{e}");
+}
+
+#[test]
+fn colors() {
+    assert_eq!(parse_color("#ff0000"), Some([1.0, 0.0, 0.0, 1.0]));
+    assert_eq!(parse_color("#00000000"), Some([0.0; 4]));
+    assert_eq!(parse_color("ff0000"), None);
+    assert_eq!(parse_color("#ff00"), None);
+    assert_eq!(parse_color("#gg0000"), None);
+}
