@@ -1,3 +1,4 @@
+use super::run::png_bytes;
 use super::*;
 
 const LINE: &str =

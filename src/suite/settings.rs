@@ -1,0 +1,210 @@
+//! A case's settings: the suite's defaults with its `[test]` table applied.
+
+use super::*;
+
+/// How a render is compared with its reference.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Metric {
+    /// [`crate::compare`]: pixels over a per-channel tolerance, within a budget.
+    #[default]
+    Tolerance,
+    /// NVIDIA FLIP's mean perceptual error, at most `flip_threshold`.
+    Flip,
+}
+
+/// Default largest mean FLIP error (see the README's table of negative controls).
+pub const DEFAULT_FLIP_THRESHOLD: f32 = 0.005;
+
+/// One case's settings: the suite defaults with its `[test]` table applied.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Settings {
+    /// Pixel tolerance and budget ([`Metric::Tolerance`]).
+    pub threshold: Threshold,
+    /// Largest mean FLIP error ([`Metric::Flip`]).
+    pub flip_threshold: f32,
+    /// MSAA sample count to render with (1: analytic coverage).
+    pub msaa: u32,
+    /// Multiplies the canvas size and stroke widths.
+    pub scale: f32,
+    /// Draw every curve's control polygon.
+    pub control_polygon: bool,
+    /// Draw frame `at` of the scene's animation (as `render --at`), with these overlays
+    /// (each also on where the scene's `[animation]` table sets it).
+    pub at: Option<f32>,
+    /// Draw de Casteljau's construction (with `at`).
+    pub construction: bool,
+    /// Draw the untraced rest faintly (with `at`).
+    pub ghost: bool,
+    /// Frame fractions are fractions of arc length (with `at`).
+    pub constant_speed: bool,
+    /// Why the threshold is what it is (shown with failures).
+    pub reason: Option<String>,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Settings {
+            threshold: Threshold::default(),
+            flip_threshold: DEFAULT_FLIP_THRESHOLD,
+            msaa: 1,
+            scale: 1.0,
+            control_polygon: false,
+            at: None,
+            construction: false,
+            ghost: false,
+            constant_speed: false,
+            reason: None,
+        }
+    }
+}
+
+impl Settings {
+    /// The renderer's options for these settings.
+    pub fn render_options(&self) -> RenderOptions {
+        RenderOptions {
+            msaa: self.msaa,
+            scale: self.scale,
+            control_polygon: self.control_polygon,
+            ..RenderOptions::default()
+        }
+    }
+
+    /// The frame overlays for `scene`: these settings or its `[animation]` table.
+    pub fn frame_style(&self, scene: &Scene) -> FrameStyle {
+        let a = scene.animation;
+        FrameStyle {
+            construction: self.construction || a.construction.unwrap_or(false),
+            ghost: self.ghost || a.ghost.unwrap_or(false),
+            constant_speed: self.constant_speed || a.constant_speed.unwrap_or(false),
+        }
+    }
+
+    /// Renders `scene` as these settings ask: the still, or frame `at`.
+    pub fn render(
+        &self,
+        renderer: &Renderer<'_>,
+        scene: &Scene,
+    ) -> Result<RgbaImage, crate::render::RenderError> {
+        let options = self.render_options();
+        match self.at {
+            None => renderer.render(scene, &options),
+            Some(t) => {
+                let frame = frame_at(scene, t, self.frame_style(scene));
+                renderer.render_frame(scene, &options, &frame)
+            }
+        }
+    }
+}
+
+/// The keys of a `[test]` table and of [`DEFAULTS_FILE`].
+#[derive(Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawSettings {
+    pub(super) threshold: Option<Spanned<i64>>,
+    pub(super) budget: Option<Spanned<RawBudget>>,
+    pub(super) flip_threshold: Option<Spanned<f64>>,
+    pub(super) msaa: Option<Spanned<i64>>,
+    pub(super) scale: Option<Spanned<f64>>,
+    pub(super) control_polygon: Option<bool>,
+    pub(super) at: Option<Spanned<f64>>,
+    pub(super) construction: Option<bool>,
+    pub(super) ghost: Option<bool>,
+    pub(super) constant_speed: Option<bool>,
+    pub(super) reason: Option<String>,
+    pub(super) scene: Option<Spanned<String>>,
+}
+
+/// `budget = 25` (pixels) or `budget = "0.1%"`.
+#[derive(Deserialize)]
+#[serde(untagged)]
+pub(super) enum RawBudget {
+    Pixels(i64),
+    /// Neither a count nor a percentage: read only to say so in the error.
+    Number(#[allow(dead_code)] f64),
+    Text(String),
+}
+
+impl RawSettings {
+    /// `base` with these settings applied; values checked, errors placed by `at`.
+    pub(super) fn apply(&self, base: &Settings, at: &Locator<'_>) -> Result<Settings, SceneError> {
+        let bad = |span: std::ops::Range<usize>, m: String| at.error(Some(span), m);
+        let mut s = base.clone();
+        if let Some(t) = &self.threshold {
+            s.threshold.tolerance = u8::try_from(*t.get_ref()).map_err(|_| {
+                bad(
+                    t.span(),
+                    format!("threshold must be 0 to 255, got {}", t.get_ref()),
+                )
+            })?;
+        }
+        if let Some(b) = &self.budget {
+            s.threshold.budget = match b.get_ref() {
+                RawBudget::Pixels(n) if *n >= 0 => Some(Budget::Pixels(*n as u64)),
+                RawBudget::Pixels(_) | RawBudget::Number(_) => None,
+                RawBudget::Text(t) => Budget::parse(t),
+            }
+            .ok_or_else(|| {
+                bad(
+                    b.span(),
+                    "budget must be a pixel count (25) or a percentage (\"0.1%\")".into(),
+                )
+            })?;
+        }
+        if let Some(f) = &self.flip_threshold {
+            let v = *f.get_ref();
+            if !(v > 0.0 && v <= 1.0) {
+                return Err(bad(
+                    f.span(),
+                    format!("flip_threshold must be above 0 and at most 1, got {v}"),
+                ));
+            }
+            s.flip_threshold = v as f32;
+        }
+        if let Some(m) = &self.msaa {
+            s.msaa = match *m.get_ref() {
+                v @ (1 | 2 | 4 | 8) => v as u32,
+                v => return Err(bad(m.span(), format!("msaa must be 1, 2, 4 or 8, got {v}"))),
+            };
+        }
+        if let Some(k) = &self.scale {
+            let v = *k.get_ref();
+            let max = f64::from(crate::limits::MAX_SCALE);
+            if !(v > 0.0 && v <= max) {
+                return Err(bad(
+                    k.span(),
+                    format!("scale must be above 0 and at most {max}, got {v}"),
+                ));
+            }
+            s.scale = v as f32;
+        }
+        if let Some(c) = self.control_polygon {
+            s.control_polygon = c;
+        }
+        if let Some(a) = &self.at {
+            let v = *a.get_ref();
+            if !(0.0..=1.0).contains(&v) {
+                return Err(bad(a.span(), format!("at must be 0 to 1, got {v}")));
+            }
+            s.at = Some(v as f32);
+        }
+        for (flag, slot) in [
+            (self.construction, &mut s.construction),
+            (self.ghost, &mut s.ghost),
+            (self.constant_speed, &mut s.constant_speed),
+        ] {
+            if let Some(v) = flag {
+                *slot = v;
+            }
+        }
+        if s.at.is_none() && (s.construction || s.ghost || s.constant_speed) {
+            return Err(at.error(
+                None,
+                "construction, ghost and constant_speed draw a frame: set at (0 to 1) too".into(),
+            ));
+        }
+        if let Some(r) = &self.reason {
+            s.reason = Some(r.clone());
+        }
+        Ok(s)
+    }
+}
