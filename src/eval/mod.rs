@@ -1,0 +1,144 @@
+//! Evaluating a batch of curves at many parameters: on the GPU with `glsl/eval.comp`, or on
+//! the CPU with [`crate::cpu`]. Both return the same [`Samples`] layout; GPU results are read
+//! in place from the memory the shader wrote, without a copy where the device allows it.
+
+use crate::cpu::curve::{evaluate_samples, Eval};
+use crate::curve::Curve;
+use crate::limits::{MAX_BATCH_BYTES, MAX_SAMPLES};
+use crate::packing::{GpuBatch, KindGroup, KINDS};
+use crate::shader_types::{eval_spec, CurveDesc, EvalPush, ScheduleEntry, KIND_POLYLINE};
+use crate::shaders::{self, Variant};
+use crate::vk::command::scopes::{COPY_READ, HOST_READ, SHADER_WRITE};
+use crate::vk::command::{submit_and_wait, Recorder};
+use crate::vk::pipeline::{BindingKind, DescriptorSet, Pipeline, PipelineLayoutDesc, Resource};
+use crate::vk::{Buffer, Context, VkError};
+use ash::vk;
+use glam::Vec4;
+use gpu_allocator::MemoryLocation;
+use std::sync::{Arc, Mutex, OnceLock};
+use thiserror::Error;
+
+mod cpu;
+mod gpu;
+mod kernel;
+mod samples;
+
+pub(crate) use cpu::{evaluate_cpu, evaluate_cpu_at};
+pub use gpu::{EvalInputs, Evaluator};
+pub(crate) use kernel::{texel_views, EvalKernel, KernelInputs};
+pub use samples::Samples;
+use samples::{Pooled, Spare, Values};
+
+/// Why a batch cannot be evaluated.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum EvalError {
+    /// A curve's sample count is 0 or above [`MAX_SAMPLES`].
+    #[error("curve {curve}: sample count must be 1 to {MAX_SAMPLES}, got {got}")]
+    SampleCount {
+        /// The curve's index in the batch.
+        curve: usize,
+        /// Its sample count.
+        got: u32,
+    },
+    /// The batch has no curves.
+    #[error("nothing to evaluate: the batch has no curves")]
+    Empty,
+    /// The results would exceed [`MAX_BATCH_BYTES`].
+    #[error(
+        "the batch has {samples} samples, {bytes} bytes of results; the limit is \
+         {MAX_BATCH_BYTES} bytes: evaluate fewer curves or fewer samples at a time"
+    )]
+    BatchTooLarge {
+        /// Samples in the batch.
+        samples: u64,
+        /// Bytes of results they make.
+        bytes: u64,
+    },
+    /// The host could not hold the results.
+    #[error("could not allocate {bytes} bytes of host memory for the results")]
+    HostMemory {
+        /// Bytes asked for.
+        bytes: u64,
+    },
+    /// One curve's results exceed what one buffer binding may hold on this device.
+    #[error(
+        "curve {curve} needs {bytes} bytes of output, more than this device allows in one \
+         buffer ({limit} bytes): evaluate it at fewer samples"
+    )]
+    TooLarge {
+        /// The curve's index in the batch.
+        curve: usize,
+        /// Bytes of its results.
+        bytes: u64,
+        /// The most one binding may hold (`maxStorageBufferRange`, below 4 GiB).
+        limit: u64,
+    },
+    /// A Vulkan failure.
+    #[error(transparent)]
+    Vulkan(#[from] VkError),
+}
+
+/// One curve of a batch: its sample count, and its parameters if they are explicit.
+#[derive(Clone, Copy)]
+struct Item<'a> {
+    curve: &'a Curve,
+    n: u32,
+    params: Option<&'a [f32]>,
+}
+
+fn uniform_items<'a>(curves: &[(&'a Curve, u32)]) -> Vec<Item<'a>> {
+    curves
+        .iter()
+        .map(|&(curve, n)| Item {
+            curve,
+            n,
+            params: None,
+        })
+        .collect()
+}
+
+fn explicit_items<'a>(curves: &[(&'a Curve, &'a [f32])]) -> Vec<Item<'a>> {
+    curves
+        .iter()
+        .map(|&(curve, params)| Item {
+            curve,
+            // Out-of-range lengths are refused by check_batch.
+            n: u32::try_from(params.len()).unwrap_or(u32::MAX),
+            params: Some(params),
+        })
+        .collect()
+}
+
+fn check_batch(items: &[Item<'_>], derivatives: bool) -> Result<(), EvalError> {
+    if items.is_empty() {
+        return Err(EvalError::Empty);
+    }
+    for (i, item) in items.iter().enumerate() {
+        if !crate::limits::samples_allowed(i64::from(item.n)) {
+            return Err(EvalError::SampleCount {
+                curve: i,
+                got: item.n,
+            });
+        }
+    }
+    let samples: u64 = items.iter().map(|item| u64::from(item.n)).sum();
+    let bytes = samples * if derivatives { 48 } else { 16 };
+    if bytes > MAX_BATCH_BYTES {
+        return Err(EvalError::BatchTooLarge { samples, bytes });
+    }
+    Ok(())
+}
+
+/// How results reach host memory.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Readback {
+    /// The shader writes into host-visible memory the caller reads in place (devices with
+    /// [`Context::unified_memory`], like lavapipe).
+    Direct,
+    /// The shader writes device-local memory, copied into a host buffer afterwards.
+    Copy,
+}
+
+#[cfg(test)]
+mod tests;
