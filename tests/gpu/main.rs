@@ -12,3 +12,4 @@ mod render;
 mod stroke;
 mod suite;
 mod teardown;
+mod view;

@@ -185,6 +185,50 @@ pub(crate) enum Command {
         #[command(flatten)]
         frame: FrameFlags,
     },
+    #[cfg(feature = "view")]
+    /// Open a live window on a scene: the pixels of `render`, reloaded when the file changes.
+    ///
+    /// The window opens at the canvas's size times --scale (smaller where the screen is) and
+    /// shows what `render` draws, or `render --at T` once t is set (--at, the wheel, the arrow
+    /// keys, Space). Saving the file from an editor redraws it; a broken file keeps the last
+    /// good picture and shows the error in the title and on stderr. Control points can be
+    /// dragged; Ctrl+S writes them back, the rest of the file unchanged.
+    #[command(after_help = crate::view::KEYS_HELP)]
+    View {
+        /// Scene file (TOML)
+        scene: PathBuf,
+        /// Start at frame T (0 to 1), as `render --at T`
+        #[arg(long, value_name = "T", value_parser = parse_at)]
+        at: Option<f32>,
+        #[command(flatten)]
+        frame: FrameFlags,
+        /// Draw every curve's control polygon
+        #[arg(long)]
+        control_polygon: bool,
+        /// Samples per pixel, as for `render`
+        #[arg(long, default_value_t = 1)]
+        msaa: u32,
+        /// Where curve samples are evaluated
+        #[arg(long, value_enum, default_value = "compute")]
+        eval_stage: Stage,
+        /// Multiply the canvas size and stroke widths by K
+        #[arg(long, default_value_t = 1.0, value_name = "K", value_parser = parse_scale)]
+        scale: f32,
+        /// Where `P` writes screenshots (NAME-tT.png)
+        #[arg(long, value_name = "DIR", default_value = ".")]
+        screenshot_dir: PathBuf,
+        /// Test hook: once a frame is shown and no event is pending, write the window's
+        /// content (read back from the swapchain) to FILE and exit 0
+        #[arg(long, value_name = "FILE", hide = true)]
+        screenshot_on_idle: Option<PathBuf>,
+        /// Test hook: each time a new picture is shown and no event is pending, write it to
+        /// DIR/shot-N.png (N = 0, 1, ...) and print its path on stderr
+        #[arg(long, value_name = "DIR", hide = true)]
+        idle_screenshots: Option<PathBuf>,
+        /// Print each redraw's render and present times on stderr
+        #[arg(long, hide = true)]
+        frame_times: bool,
+    },
     /// Animate a scene as t runs from 0 to 1: an APNG (OUT.png) or a GIF (OUT.gif).
     ///
     /// Frame j of N traces every curve from t = 0 to t_j = j/(N-1) and marks P(t_j). The
@@ -372,6 +416,16 @@ pub(crate) fn parse_scale(s: &str) -> Result<f32, String> {
 
 pub(crate) fn parse_budget(s: &str) -> Result<Budget, String> {
     Budget::parse(s).ok_or_else(|| format!("{s:?} is not a pixel count or a percentage like 0.1%"))
+}
+
+impl Cli {
+    /// Whether this is `vkcurves view` (which Ctrl+C ends normally).
+    pub(crate) fn is_view(&self) -> bool {
+        #[cfg(feature = "view")]
+        return matches!(self.command, Command::View { .. });
+        #[cfg(not(feature = "view"))]
+        false
+    }
 }
 
 pub(crate) fn context_options(cli_device: Option<String>) -> Result<ContextOptions> {

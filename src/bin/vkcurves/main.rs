@@ -10,6 +10,8 @@ mod info;
 mod io;
 mod render;
 mod test;
+#[cfg(feature = "view")]
+mod view;
 
 use anyhow::Result;
 use args::{Cli, Command, Compression, MetricArg, ParamArg, Stage};
@@ -23,12 +25,14 @@ use vkcurves::suite;
 use vkcurves::{EvalStage, RenderOptions};
 
 fn main() {
-    // Ctrl-C or SIGTERM mid-write: remove the unfinished temporary files, exit 130.
-    let _ = ctrlc::set_handler(|| {
-        vkcurves::io::remove_unfinished();
-        std::process::exit(130);
-    });
     let cli = Cli::parse();
+    // Ctrl-C or SIGTERM mid-write: remove the unfinished temporary files, exit 130. A
+    // viewer's window is closed by it: that is how it ends, so it exits 0.
+    let interrupted = if cli.is_view() { 0 } else { 130 };
+    let _ = ctrlc::set_handler(move || {
+        vkcurves::io::remove_unfinished();
+        std::process::exit(interrupted);
+    });
     // `compare` and `test` have their own exit codes: 1 is a mismatch, so their errors exit
     // with 2.
     let error_code = if matches!(cli.command, Command::Compare { .. } | Command::Test { .. }) {
@@ -157,6 +161,40 @@ fn run(cli: Cli) -> Result<i32> {
             },
             compression(png_compression),
         )),
+        #[cfg(feature = "view")]
+        Command::View {
+            scene,
+            at,
+            frame,
+            control_polygon,
+            msaa,
+            eval_stage,
+            scale,
+            screenshot_dir,
+            screenshot_on_idle,
+            idle_screenshots,
+            frame_times,
+        } => view::view(
+            &options,
+            view::ViewArgs {
+                scene,
+                at,
+                frame,
+                render: RenderOptions {
+                    msaa,
+                    scale,
+                    control_polygon,
+                    eval_stage: match eval_stage {
+                        Stage::Compute => EvalStage::Compute,
+                        Stage::Vertex => EvalStage::Vertex,
+                    },
+                },
+                screenshot_dir,
+                screenshot_on_idle,
+                idle_screenshots,
+                frame_times,
+            },
+        ),
         Command::Test {
             dir,
             bless,

@@ -1,0 +1,396 @@
+//! `vkcurves view` in a window on Xvfb (validation on): what the swapchain shows equals
+//! `render`; edits on disk reload; a drag with xdotool moves a point in the saved file.
+//! A missing Xvfb or xdotool fails these tests (scripts/setup.sh installs both).
+
+use std::io::{BufRead, BufReader};
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Output, Stdio};
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+use vkcurves::io::read_png;
+use vkcurves::Scene;
+
+/// One X server on a free display, killed on drop.
+struct Xvfb {
+    child: Child,
+    display: String,
+}
+
+/// Display numbers are picked one test at a time.
+static PICK: Mutex<()> = Mutex::new(());
+
+impl Xvfb {
+    fn start() -> Xvfb {
+        let _one = PICK.lock().unwrap_or_else(|e| e.into_inner());
+        let base = 40 + (std::process::id() % 50) * 10;
+        for n in base..base + 60 {
+            let socket = PathBuf::from(format!("/tmp/.X11-unix/X{n}"));
+            if socket.exists() || Path::new(&format!("/tmp/.X{n}-lock")).exists() {
+                continue;
+            }
+            let mut child = match Command::new("Xvfb")
+                .args([&format!(":{n}"), "-screen", "0", "1280x1024x24", "-nolisten", "tcp"])
+                .stdout(Stdio::null())
+                .stderr(Stdio::null())
+                .spawn()
+            {
+                Ok(c) => c,
+                Err(e) => panic!(
+                    "cannot start Xvfb ({e}): the view tests need it; install the xvfb package \
+                     (scripts/setup.sh does)"
+                ),
+            };
+            let deadline = Instant::now() + Duration::from_secs(15);
+            loop {
+                if let Ok(Some(_)) = child.try_wait() {
+                    break; // Lost the display to someone else: try the next one.
+                }
+                if socket.exists() {
+                    return Xvfb {
+                        child,
+                        display: format!(":{n}"),
+                    };
+                }
+                if Instant::now() > deadline {
+                    let _ = child.kill();
+                    let _ = child.wait();
+                    break;
+                }
+                std::thread::sleep(Duration::from_millis(20));
+            }
+        }
+        panic!("Xvfb did not start on any display from :{base}");
+    }
+
+    fn command(&self, program: &str) -> Command {
+        let mut c = Command::new(program);
+        c.env("DISPLAY", &self.display)
+            .env_remove("WAYLAND_DISPLAY")
+            .env("VKCURVES_VALIDATION", "1");
+        c
+    }
+
+    fn xdotool(&self, args: &[&str]) -> String {
+        let o = self.command("xdotool").args(args).output().unwrap_or_else(|e| {
+            panic!("cannot run xdotool ({e}): install the xdotool package (scripts/setup.sh does)")
+        });
+        assert!(o.status.success(), "xdotool {args:?}: {}", String::from_utf8_lossy(&o.stderr));
+        String::from_utf8_lossy(&o.stdout).into_owned()
+    }
+}
+
+impl Drop for Xvfb {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+fn exe() -> &'static str {
+    env!("CARGO_BIN_EXE_vkcurves")
+}
+
+/// A copy of scenes/NAME.toml in a fresh directory.
+fn scene_copy(name: &str) -> (tempfile::TempDir, PathBuf) {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join(format!("{name}.toml"));
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    std::fs::copy(root.join("scenes").join(format!("{name}.toml")), &path).unwrap();
+    (dir, path)
+}
+
+fn pixels(path: &Path) -> image::RgbaImage {
+    read_png(path)
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+        .0
+}
+
+/// `vkcurves render SCENE -o OUT ARGS...`, its pixels.
+fn render(scene: &Path, args: &[&str]) -> image::RgbaImage {
+    let out = scene.with_extension(format!("render-{}.png", args.join("").replace(['-', '.'], "")));
+    let o = Command::new(exe())
+        .arg("render")
+        .arg(scene)
+        .arg("-o")
+        .arg(&out)
+        .args(args)
+        .env("VKCURVES_VALIDATION", "1")
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "render: {}", String::from_utf8_lossy(&o.stderr));
+    pixels(&out)
+}
+
+/// Runs `view` to completion (with a time limit).
+fn run_view(x: &Xvfb, args: &[&std::ffi::OsStr]) -> Output {
+    let mut child = x
+        .command(exe())
+        .arg("view")
+        .args(args)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let deadline = Instant::now() + Duration::from_secs(180);
+    while child.try_wait().unwrap().is_none() {
+        if Instant::now() > deadline {
+            let _ = child.kill();
+            panic!("view did not exit within 180 s");
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    let o = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!err.contains("validation"), "validation messages:\n{err}");
+    o
+}
+
+/// The window's content via `--screenshot-on-idle`, with `extra` options.
+fn screenshot(x: &Xvfb, scene: &Path, extra: &[&str]) -> image::RgbaImage {
+    let shot = scene.with_extension("shot.png");
+    let mut args: Vec<&std::ffi::OsStr> = vec![scene.as_os_str()];
+    args.extend(extra.iter().map(std::ffi::OsStr::new));
+    args.push("--screenshot-on-idle".as_ref());
+    args.push(shot.as_os_str());
+    let o = run_view(x, &args);
+    assert!(
+        o.status.success(),
+        "view: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    pixels(&shot)
+}
+
+#[test]
+fn view_shows_what_render_draws() {
+    let x = Xvfb::start();
+    let (_dir, scene) = scene_copy("fig-4-16-spline");
+    let shown = screenshot(&x, &scene, &[]);
+    let want = render(&scene, &[]);
+    assert_eq!(shown.dimensions(), want.dimensions());
+    assert!(shown == want, "the window's pixels differ from `render`'s");
+    // Negative controls: a frame mid-way and another scene differ.
+    let (_d2, other) = scene_copy("fig-4-15-cubic");
+    assert!(render(&other, &[]) != shown);
+    assert!(render(&scene, &["--at", "0.5"]) != shown);
+}
+
+#[test]
+fn view_at_t_shows_what_render_at_draws() {
+    let x = Xvfb::start();
+    let (_dir, scene) = scene_copy("fig-4-15-cubic");
+    let args = ["--at", "0.5", "--construction", "--scale", "2"];
+    let shown = screenshot(&x, &scene, &args);
+    assert!(shown == render(&scene, &args), "differs from `render --at 0.5`");
+    assert!(shown != render(&scene, &["--at", "0.5", "--scale", "2"]));
+}
+
+#[test]
+fn view_without_a_display_says_so() {
+    let (_dir, scene) = scene_copy("fig-4-15-cubic");
+    let o = Command::new(exe())
+        .arg("view")
+        .arg(&scene)
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(err.contains("DISPLAY") && err.contains("WAYLAND_DISPLAY"), "{err}");
+}
+
+/// A running viewer whose stderr lines are collected.
+struct Running {
+    child: Child,
+    lines: Arc<Mutex<Vec<String>>>,
+}
+
+impl Running {
+    fn start(x: &Xvfb, args: &[&std::ffi::OsStr]) -> Running {
+        let mut child = x
+            .command(exe())
+            .arg("view")
+            .args(args)
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        let lines = Arc::new(Mutex::new(Vec::new()));
+        let stderr = child.stderr.take().unwrap();
+        let sink = lines.clone();
+        std::thread::spawn(move || {
+            for line in BufReader::new(stderr).lines().map_while(Result::ok) {
+                sink.lock().unwrap().push(line);
+            }
+        });
+        Running { child, lines }
+    }
+
+    /// Waits for a stderr line containing `text` after the first `skip` lines; returns its
+    /// index.
+    fn wait_line(&mut self, text: &str, skip: usize) -> usize {
+        let deadline = Instant::now() + Duration::from_secs(120);
+        loop {
+            if let Some(i) = self
+                .lines
+                .lock()
+                .unwrap()
+                .iter()
+                .skip(skip)
+                .position(|l| l.contains(text))
+            {
+                return skip + i;
+            }
+            if let Ok(Some(status)) = self.child.try_wait() {
+                panic!("view exited ({status}) before {text:?}: {:?}", self.lines());
+            }
+            assert!(Instant::now() < deadline, "no {text:?} on stderr: {:?}", self.lines());
+            std::thread::sleep(Duration::from_millis(10));
+        }
+    }
+
+    fn lines(&self) -> Vec<String> {
+        self.lines.lock().unwrap().clone()
+    }
+
+    /// Ctrl+C (SIGINT): the viewer exits 0.
+    fn interrupt(mut self) {
+        let ok = Command::new("kill")
+            .args(["-INT", &self.child.id().to_string()])
+            .status()
+            .unwrap();
+        assert!(ok.success());
+        let status = self.child.wait().unwrap();
+        assert_eq!(status.code(), Some(0), "{:?}", self.lines());
+        let lines = self.lines();
+        assert!(
+            !lines.iter().any(|l| l.contains("validation")),
+            "validation messages: {lines:?}"
+        );
+    }
+}
+
+/// Replaces the file as editors do: a new file renamed over it.
+fn save_as_editor(path: &Path, text: &str) {
+    let tmp = path.with_extension("toml.swp");
+    std::fs::write(&tmp, text).unwrap();
+    std::fs::rename(&tmp, path).unwrap();
+}
+
+#[test]
+fn view_reloads_edits_and_keeps_the_picture_on_errors() {
+    let x = Xvfb::start();
+    let (dir, scene) = scene_copy("fig-4-15-cubic");
+    let shots = dir.path().join("shots");
+    std::fs::create_dir(&shots).unwrap();
+    let original = std::fs::read_to_string(&scene).unwrap();
+    let mut view = Running::start(
+        &x,
+        &[
+            scene.as_os_str(),
+            "--idle-screenshots".as_ref(),
+            shots.as_os_str(),
+        ],
+    );
+    let first = view.wait_line("shot-0.png", 0);
+    assert!(pixels(&shots.join("shot-0.png")) == render(&scene, &[]));
+
+    // An edit: another color.
+    let edited = original.replacen("color = \"", "color = \"#2ca02c\" # was \"", 1);
+    assert_ne!(edited, original);
+    let start = Instant::now();
+    save_as_editor(&scene, &edited);
+    let second = view.wait_line("shot-1.png", first + 1);
+    eprintln!("reload shown after {:?}", start.elapsed());
+    let want = render(&scene, &[]);
+    assert!(pixels(&shots.join("shot-1.png")) == want, "shows the edit");
+
+    // A broken edit: the error as `render` words it, and no new picture.
+    save_as_editor(&scene, &original.replacen("kind = \"cubic\"", "kind = \"cubical\"", 1));
+    let broken = Scene::load(&scene).unwrap_err().to_string();
+    let at = view.wait_line(&broken, second + 1);
+    std::thread::sleep(Duration::from_millis(500));
+    assert!(!shots.join("shot-2.png").exists(), "a broken scene keeps the old picture");
+
+    // The fix recovers.
+    save_as_editor(&scene, &original);
+    view.wait_line("shot-2.png", at + 1);
+    assert!(pixels(&shots.join("shot-2.png")) == render(&scene, &[]));
+    view.interrupt();
+}
+
+#[test]
+fn view_drag_and_save_moves_one_point() {
+    let x = Xvfb::start();
+    let (dir, scene) = scene_copy("fig-4-16-spline");
+    let original = std::fs::read_to_string(&scene).unwrap();
+    let parsed = Scene::parse(&original, "s.toml").unwrap();
+    let shots = dir.path().join("shots");
+    std::fs::create_dir(&shots).unwrap();
+    let mut view = Running::start(
+        &x,
+        &[
+            scene.as_os_str(),
+            "--idle-screenshots".as_ref(),
+            shots.as_os_str(),
+        ],
+    );
+    let shown = view.wait_line("shot-0.png", 0);
+    let wid = x.xdotool(&["search", "--name", "vkcurves view"]);
+    let wid = wid.lines().next().expect("the window").trim().to_string();
+    // Weld D = (4, 3.5), point 3; the view is 11 x 6.1875 world units on 640 x 360 pixels.
+    let v = &parsed.canvas.view;
+    let (w, h) = (640.0, 360.0);
+    let px = |x: f32, y: f32| {
+        (
+            ((x - v.left) / (v.right - v.left) * w).round() as i32,
+            ((v.top - y) / (v.top - v.bottom) * h).round() as i32,
+        )
+    };
+    let (x0, y0) = px(4.0, 3.5);
+    let (dx, dy) = (40, -24);
+    let s = |n: i32| n.to_string();
+    x.xdotool(&["mousemove", "--window", &wid, &s(x0), &s(y0)]);
+    std::thread::sleep(Duration::from_millis(300));
+    x.xdotool(&["mousedown", "1"]);
+    std::thread::sleep(Duration::from_millis(100));
+    x.xdotool(&["mousemove", "--window", &wid, &s(x0 + dx / 2), &s(y0 + dy / 2)]);
+    std::thread::sleep(Duration::from_millis(100));
+    x.xdotool(&["mousemove", "--window", &wid, &s(x0 + dx), &s(y0 + dy)]);
+    std::thread::sleep(Duration::from_millis(100));
+    x.xdotool(&["mouseup", "1"]);
+    std::thread::sleep(Duration::from_millis(300));
+    x.xdotool(&["windowfocus", &wid]);
+    std::thread::sleep(Duration::from_millis(200));
+    x.xdotool(&["key", "ctrl+s"]);
+    view.wait_line("vkcurves: saved", shown + 1);
+    let saved = std::fs::read_to_string(&scene).unwrap();
+    let changed: Vec<(&str, &str)> = original
+        .lines()
+        .zip(saved.lines())
+        .filter(|(a, b)| a != b)
+        .collect();
+    assert_eq!(original.lines().count(), saved.lines().count(), "{saved}");
+    assert_eq!(changed.len(), 1, "one line changes: {changed:?}");
+    assert!(changed[0].0.contains("[4, 3.5]"), "{changed:?}");
+    let after = Scene::parse(&saved, "s.toml").unwrap();
+    let world_per_px = f64::from(v.right - v.left) / w as f64;
+    for (i, (a, b)) in parsed.curves[0]
+        .curve
+        .points()
+        .iter()
+        .zip(after.curves[0].curve.points())
+        .enumerate()
+    {
+        if i == 3 {
+            let mx = f64::from(b.x - a.x) / world_per_px;
+            let my = f64::from(a.y - b.y) / world_per_px;
+            assert!((mx - f64::from(dx)).abs() <= 0.125, "moved {mx} px in x, want {dx}");
+            assert!((my - f64::from(dy)).abs() <= 0.125, "moved {my} px in y, want {dy}");
+        } else {
+            assert_eq!(a, b, "point {i} stays");
+        }
+    }
+    view.interrupt();
+}
