@@ -29,7 +29,14 @@ impl Xvfb {
                 continue;
             }
             let mut child = match Command::new("Xvfb")
-                .args([&format!(":{n}"), "-screen", "0", "1280x1024x24", "-nolisten", "tcp"])
+                .args([
+                    &format!(":{n}"),
+                    "-screen",
+                    "0",
+                    "1280x1024x24",
+                    "-nolisten",
+                    "tcp",
+                ])
                 .stdout(Stdio::null())
                 .stderr(Stdio::null())
                 .spawn()
@@ -71,10 +78,20 @@ impl Xvfb {
     }
 
     fn xdotool(&self, args: &[&str]) -> String {
-        let o = self.command("xdotool").args(args).output().unwrap_or_else(|e| {
-            panic!("cannot run xdotool ({e}): install the xdotool package (scripts/setup.sh does)")
-        });
-        assert!(o.status.success(), "xdotool {args:?}: {}", String::from_utf8_lossy(&o.stderr));
+        let o = self
+            .command("xdotool")
+            .args(args)
+            .output()
+            .unwrap_or_else(|e| {
+                panic!(
+                    "cannot run xdotool ({e}): install the xdotool package (scripts/setup.sh does)"
+                )
+            });
+        assert!(
+            o.status.success(),
+            "xdotool {args:?}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
         String::from_utf8_lossy(&o.stdout).into_owned()
     }
 }
@@ -107,7 +124,10 @@ fn pixels(path: &Path) -> image::RgbaImage {
 
 /// `vkcurves render SCENE -o OUT ARGS...`, its pixels.
 fn render(scene: &Path, args: &[&str]) -> image::RgbaImage {
-    let out = scene.with_extension(format!("render-{}.png", args.join("").replace(['-', '.'], "")));
+    let out = scene.with_extension(format!(
+        "render-{}.png",
+        args.join("").replace(['-', '.'], "")
+    ));
     let o = Command::new(exe())
         .arg("render")
         .arg(scene)
@@ -117,7 +137,11 @@ fn render(scene: &Path, args: &[&str]) -> image::RgbaImage {
         .env("VKCURVES_VALIDATION", "1")
         .output()
         .unwrap();
-    assert!(o.status.success(), "render: {}", String::from_utf8_lossy(&o.stderr));
+    assert!(
+        o.status.success(),
+        "render: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
     pixels(&out)
 }
 
@@ -181,7 +205,10 @@ fn view_at_t_shows_what_render_at_draws() {
     let (_dir, scene) = scene_copy("fig-4-15-cubic");
     let args = ["--at", "0.5", "--construction", "--scale", "2"];
     let shown = screenshot(&x, &scene, &args);
-    assert!(shown == render(&scene, &args), "differs from `render --at 0.5`");
+    assert!(
+        shown == render(&scene, &args),
+        "differs from `render --at 0.5`"
+    );
     assert!(shown != render(&scene, &["--at", "0.5", "--scale", "2"]));
 }
 
@@ -198,7 +225,10 @@ fn view_without_a_display_says_so() {
     assert_eq!(o.status.code(), Some(1));
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(err.lines().count(), 1, "{err}");
-    assert!(err.contains("DISPLAY") && err.contains("WAYLAND_DISPLAY"), "{err}");
+    assert!(
+        err.contains("DISPLAY") && err.contains("WAYLAND_DISPLAY"),
+        "{err}"
+    );
 }
 
 /// A running viewer whose stderr lines are collected.
@@ -245,7 +275,11 @@ impl Running {
             if let Ok(Some(status)) = self.child.try_wait() {
                 panic!("view exited ({status}) before {text:?}: {:?}", self.lines());
             }
-            assert!(Instant::now() < deadline, "no {text:?} on stderr: {:?}", self.lines());
+            assert!(
+                Instant::now() < deadline,
+                "no {text:?} on stderr: {:?}",
+                self.lines()
+            );
             std::thread::sleep(Duration::from_millis(10));
         }
     }
@@ -307,11 +341,17 @@ fn view_reloads_edits_and_keeps_the_picture_on_errors() {
     assert!(pixels(&shots.join("shot-1.png")) == want, "shows the edit");
 
     // A broken edit: the error as `render` words it, and no new picture.
-    save_as_editor(&scene, &original.replacen("kind = \"cubic\"", "kind = \"cubical\"", 1));
+    save_as_editor(
+        &scene,
+        &original.replacen("kind = \"cubic\"", "kind = \"cubical\"", 1),
+    );
     let broken = Scene::load(&scene).unwrap_err().to_string();
     let at = view.wait_line(&broken, second + 1);
     std::thread::sleep(Duration::from_millis(500));
-    assert!(!shots.join("shot-2.png").exists(), "a broken scene keeps the old picture");
+    assert!(
+        !shots.join("shot-2.png").exists(),
+        "a broken scene keeps the old picture"
+    );
 
     // The fix recovers.
     save_as_editor(&scene, &original);
@@ -355,7 +395,13 @@ fn view_drag_and_save_moves_one_point() {
     std::thread::sleep(Duration::from_millis(300));
     x.xdotool(&["mousedown", "1"]);
     std::thread::sleep(Duration::from_millis(100));
-    x.xdotool(&["mousemove", "--window", &wid, &s(x0 + dx / 2), &s(y0 + dy / 2)]);
+    x.xdotool(&[
+        "mousemove",
+        "--window",
+        &wid,
+        &s(x0 + dx / 2),
+        &s(y0 + dy / 2),
+    ]);
     std::thread::sleep(Duration::from_millis(100));
     x.xdotool(&["mousemove", "--window", &wid, &s(x0 + dx), &s(y0 + dy)]);
     std::thread::sleep(Duration::from_millis(100));
@@ -386,8 +432,14 @@ fn view_drag_and_save_moves_one_point() {
         if i == 3 {
             let mx = f64::from(b.x - a.x) / world_per_px;
             let my = f64::from(a.y - b.y) / world_per_px;
-            assert!((mx - f64::from(dx)).abs() <= 0.125, "moved {mx} px in x, want {dx}");
-            assert!((my - f64::from(dy)).abs() <= 0.125, "moved {my} px in y, want {dy}");
+            assert!(
+                (mx - f64::from(dx)).abs() <= 0.125,
+                "moved {mx} px in x, want {dx}"
+            );
+            assert!(
+                (my - f64::from(dy)).abs() <= 0.125,
+                "moved {my} px in y, want {dy}"
+            );
         } else {
             assert_eq!(a, b, "point {i} stays");
         }

@@ -27,11 +27,16 @@ use vkcurves::{EvalStage, RenderOptions};
 fn main() {
     let cli = Cli::parse();
     // Ctrl-C or SIGTERM mid-write: remove the unfinished temporary files, exit 130. A
-    // viewer's window is closed by it: that is how it ends, so it exits 0.
-    let interrupted = if cli.is_view() { 0 } else { 130 };
+    // viewer is closed by it (that is how it ends): it tears down and exits 0.
+    let view = cli.is_view();
     let _ = ctrlc::set_handler(move || {
         vkcurves::io::remove_unfinished();
-        std::process::exit(interrupted);
+        #[cfg(feature = "view")]
+        if view {
+            return view::interrupt();
+        }
+        let _ = view;
+        std::process::exit(130);
     });
     // `compare` and `test` have their own exit codes: 1 is a mismatch, so their errors exit
     // with 2.

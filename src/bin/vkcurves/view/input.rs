@@ -176,7 +176,10 @@ view = { left = 0.0, right = 8.0, bottom = 0.0, top = 6.0 }\n\
         let ch = |s: &str| Key::Character(s.into());
         assert_eq!(action(&ch("c"), none), Some(Action::Construction));
         assert_eq!(action(&ch("S"), none), Some(Action::ConstantSpeed));
-        assert_eq!(action(&ch("s"), ModifiersState::CONTROL), Some(Action::Save));
+        assert_eq!(
+            action(&ch("s"), ModifiersState::CONTROL),
+            Some(Action::Save)
+        );
         assert_eq!(
             action(&ch("Z"), ModifiersState::CONTROL | ModifiersState::SHIFT),
             Some(Action::Redo)

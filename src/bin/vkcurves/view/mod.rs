@@ -53,6 +53,21 @@ pub(crate) struct ViewArgs {
 enum Wake {
     /// The scene file (or its directory entry) changed.
     FileChanged,
+    /// Ctrl+C or SIGTERM: close the window and exit 0.
+    Quit,
+}
+
+/// The running loop's proxy, for [`interrupt`].
+static PROXY: std::sync::Mutex<Option<EventLoopProxy<Wake>>> = std::sync::Mutex::new(None);
+
+/// Ctrl+C / SIGTERM (from the signal thread): ends the loop, which then tears the window and
+/// the Vulkan objects down and exits 0; before the loop exists, exits at once.
+pub(crate) fn interrupt() {
+    let proxy = PROXY.lock().ok().and_then(|p| p.clone());
+    match proxy {
+        Some(p) if p.send_event(Wake::Quit).is_ok() => {}
+        _ => std::process::exit(0),
+    }
 }
 
 /// A reload waits this long for more file events (an editor's write, rename, chmod...).
@@ -69,6 +84,9 @@ pub(crate) fn view(options: &ContextOptions, args: ViewArgs) -> Result<i32> {
         .build()
         .context("connecting to the display")?;
     let proxy = event_loop.create_proxy();
+    if let Ok(mut p) = PROXY.lock() {
+        *p = Some(proxy.clone());
+    }
     let _watcher = watch(&args.scene, proxy)?;
 
     let (w, h) = input::image_size(&scene, args.render.scale);
@@ -83,10 +101,13 @@ pub(crate) fn view(options: &ContextOptions, args: ViewArgs) -> Result<i32> {
         .context("opening the window")?;
     // Larger than the screen: the window and the image shrink to fit it.
     let mut render = args.render.clone();
-    if let Some(monitor) = window.current_monitor().or_else(|| window.primary_monitor()) {
+    if let Some(monitor) = window
+        .current_monitor()
+        .or_else(|| window.primary_monitor())
+    {
         let screen = monitor.size();
-        let fit = (f64::from(screen.width) / f64::from(w))
-            .min(f64::from(screen.height) / f64::from(h));
+        let fit =
+            (f64::from(screen.width) / f64::from(w)).min(f64::from(screen.height) / f64::from(h));
         if fit < 1.0 && screen.width > 0 && screen.height > 0 {
             render.scale = (f64::from(render.scale) * fit * 0.95) as f32;
             let (w, h) = input::image_size(&scene, render.scale);
@@ -120,7 +141,8 @@ pub(crate) fn view(options: &ContextOptions, args: ViewArgs) -> Result<i32> {
         serial: 0,
         shown: None,
         want_shot: None,
-        shots_taken: 0,
+        idle_count: 0,
+        idle_serial: 0,
         screenshot_dir: args.screenshot_dir,
         screenshot_on_idle: args.screenshot_on_idle,
         idle_screenshots: args.idle_screenshots,
@@ -136,6 +158,9 @@ pub(crate) fn view(options: &ContextOptions, args: ViewArgs) -> Result<i32> {
     };
     window.request_redraw();
     event_loop.run_app(&mut app)?;
+    if let Ok(mut p) = PROXY.lock() {
+        *p = None;
+    }
     let failure = app.failure.take();
     drop(app);
     drop(renderer);
@@ -160,21 +185,20 @@ fn watch(path: &Path, proxy: EventLoopProxy<Wake>) -> Result<notify::Recommended
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => PathBuf::from("."),
     };
-    let mut watcher =
-        notify::recommended_watcher(move |event: notify::Result<notify::Event>| {
-            let Ok(event) = event else { return };
-            if event.kind.is_access() {
-                return;
-            }
-            if event
-                .paths
-                .iter()
-                .any(|p| p.file_name().map(|n| n.to_os_string()) == name)
-            {
-                let _ = proxy.send_event(Wake::FileChanged);
-            }
-        })
-        .context("watching the scene file")?;
+    let mut watcher = notify::recommended_watcher(move |event: notify::Result<notify::Event>| {
+        let Ok(event) = event else { return };
+        if event.kind.is_access() {
+            return;
+        }
+        if event
+            .paths
+            .iter()
+            .any(|p| p.file_name().map(|n| n.to_os_string()) == name)
+        {
+            let _ = proxy.send_event(Wake::FileChanged);
+        }
+    })
+    .context("watching the scene file")?;
     watcher
         .watch(&dir, notify::RecursiveMode::NonRecursive)
         .with_context(|| format!("watching {}", dir.display()))?;
@@ -226,7 +250,9 @@ struct App<'a, 'c> {
     serial: u64,
     shown: Option<u64>,
     want_shot: Option<Shot>,
-    shots_taken: u64,
+    /// `--idle-screenshots`: how many were written, and the picture the last one showed.
+    idle_count: u64,
+    idle_serial: u64,
     screenshot_dir: PathBuf,
     screenshot_on_idle: Option<PathBuf>,
     idle_screenshots: Option<PathBuf>,
@@ -295,8 +321,10 @@ impl App<'_, '_> {
         match self.t {
             None => self.renderer.render(&self.scene, &self.options),
             Some(t) => {
-                let frame = vkcurves::animate::frame_at(&self.scene, t, self.flags.style(&self.scene));
-                self.renderer.render_frame(&self.scene, &self.options, &frame)
+                let frame =
+                    vkcurves::animate::frame_at(&self.scene, t, self.flags.style(&self.scene));
+                self.renderer
+                    .render_frame(&self.scene, &self.options, &frame)
             }
         }
     }
@@ -323,7 +351,11 @@ impl App<'_, '_> {
         }
         let rendered = start.elapsed();
         let Some(image) = &self.image else { return };
-        let bg = self.scene.canvas.background.map(|c| (c * 255.0).round() as u8);
+        let bg = self
+            .scene
+            .canvas
+            .background
+            .map(|c| (c * 255.0).round() as u8);
         let shot = self.want_shot.take();
         let presented = match self.gpu.present(image, bg, shot.is_some()) {
             Ok(p) => p,
@@ -354,12 +386,18 @@ impl App<'_, '_> {
         }
     }
 
-    fn write_shot(&mut self, event_loop: &ActiveEventLoop, shot: Shot, pixels: &RgbaImage) -> Result<()> {
+    fn write_shot(
+        &mut self,
+        event_loop: &ActiveEventLoop,
+        shot: Shot,
+        pixels: &RgbaImage,
+    ) -> Result<()> {
         let path = match shot {
             Shot::Exit => self.screenshot_on_idle.clone().expect("set with the flag"),
             Shot::Idle => {
                 let dir = self.idle_screenshots.clone().expect("set with the flag");
-                dir.join(format!("shot-{}.png", self.shots_taken))
+                self.idle_count += 1;
+                dir.join(format!("shot-{}.png", self.idle_count - 1))
             }
             Shot::Key => {
                 let stem = self
@@ -380,7 +418,6 @@ impl App<'_, '_> {
             vkcurves::io::PngCompression::Fast,
         )
         .with_context(|| path.display().to_string())?;
-        self.shots_taken += 1;
         eprintln!("vkcurves: screenshot {}", path.display());
         if shot == Shot::Exit {
             event_loop.exit();
@@ -495,9 +532,9 @@ impl App<'_, '_> {
                 }
             }
             Action::Save => {
-                let world_per_px = f64::from(
-                    self.scene.canvas.view.right - self.scene.canvas.view.left,
-                ) / f64::from(self.image_size().0);
+                let world_per_px =
+                    f64::from(self.scene.canvas.view.right - self.scene.canvas.view.left)
+                        / f64::from(self.image_size().0);
                 match save::save(&self.path, &self.base, &self.scene, world_per_px) {
                     Ok(n) => eprintln!(
                         "vkcurves: saved {} ({n} point{} moved)",
@@ -538,9 +575,10 @@ impl App<'_, '_> {
 impl ApplicationHandler<Wake> for App<'_, '_> {
     fn resumed(&mut self, _: &ActiveEventLoop) {}
 
-    fn user_event(&mut self, _: &ActiveEventLoop, event: Wake) {
+    fn user_event(&mut self, event_loop: &ActiveEventLoop, event: Wake) {
         match event {
             Wake::FileChanged => self.reload_due = Some(Instant::now() + RELOAD_SETTLE),
+            Wake::Quit => event_loop.exit(),
         }
     }
 
@@ -638,9 +676,9 @@ impl ApplicationHandler<Wake> for App<'_, '_> {
             if self.screenshot_on_idle.is_some() {
                 self.want_shot = Some(Shot::Exit);
                 self.window.request_redraw();
-            } else if self.idle_screenshots.is_some() && self.shots_taken < self.serial {
+            } else if self.idle_screenshots.is_some() && self.idle_serial < self.serial {
                 // One shot per new picture.
-                self.shots_taken = self.serial - 1;
+                self.idle_serial = self.serial;
                 self.want_shot = Some(Shot::Idle);
                 self.window.request_redraw();
             }

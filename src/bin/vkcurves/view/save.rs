@@ -29,8 +29,8 @@ pub(crate) fn short_number(v: f64, world_per_px: f64) -> Value {
 /// file at `path`, atomically. Returns how many points were written.
 pub(crate) fn save(path: &Path, base: &Scene, scene: &Scene, world_per_px: f64) -> Result<usize> {
     let text = std::fs::read_to_string(path).with_context(|| path.display().to_string())?;
-    let edited = edit(&text, base, scene, world_per_px)
-        .with_context(|| path.display().to_string())?;
+    let edited =
+        edit(&text, base, scene, world_per_px).with_context(|| path.display().to_string())?;
     let Some((edited, n)) = edited else {
         return Ok(0);
     };

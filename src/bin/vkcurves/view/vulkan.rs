@@ -157,8 +157,9 @@ impl Gpu {
         let surface_fn = ash::khr::surface::Instance::new(&entry, &instance);
         // SAFETY: the handles come from a live winit window and its event loop, which
         // outlive this Gpu (the caller drops the Gpu first).
-        let surface = unsafe { ash_window::create_surface(&entry, &instance, display, window, None) }
-            .context("creating the window's Vulkan surface")?;
+        let surface =
+            unsafe { ash_window::create_surface(&entry, &instance, display, window, None) }
+                .context("creating the window's Vulkan surface")?;
         let picked = pick_device(&instance, &surface_fn, surface, device_choice);
         let (physical, family, device) = match picked {
             Ok(p) => p,
@@ -273,14 +274,14 @@ impl Gpu {
                 caps.current_extent
             } else {
                 vk::Extent2D {
-                    width: self.window_size.0.clamp(
-                        caps.min_image_extent.width,
-                        caps.max_image_extent.width,
-                    ),
-                    height: self.window_size.1.clamp(
-                        caps.min_image_extent.height,
-                        caps.max_image_extent.height,
-                    ),
+                    width: self
+                        .window_size
+                        .0
+                        .clamp(caps.min_image_extent.width, caps.max_image_extent.width),
+                    height: self
+                        .window_size
+                        .1
+                        .clamp(caps.min_image_extent.height, caps.max_image_extent.height),
                 }
             };
             if extent.width == 0 || extent.height == 0 {
@@ -303,7 +304,10 @@ impl Gpu {
                     | vk::Format::B8G8R8A8_SRGB
                     | vk::Format::R8G8B8A8_SRGB
             ) {
-                bail!("the surface offers no 8-bit RGBA/BGRA format ({:?})", format.format);
+                bail!(
+                    "the surface offers no 8-bit RGBA/BGRA format ({:?})",
+                    format.format
+                );
             }
             let usage = vk::ImageUsageFlags::TRANSFER_DST
                 | (caps.supported_usage_flags & vk::ImageUsageFlags::TRANSFER_SRC);
@@ -381,9 +385,10 @@ impl Gpu {
                 self.device.destroy_buffer(old.buffer, None);
                 self.device.free_memory(old.memory, None);
             }
-            let buffer = self
-                .device
-                .create_buffer(&vk::BufferCreateInfo::default().size(size).usage(usage), None)?;
+            let buffer = self.device.create_buffer(
+                &vk::BufferCreateInfo::default().size(size).usage(usage),
+                None,
+            )?;
             let req = self.device.get_buffer_memory_requirements(buffer);
             let host =
                 vk::MemoryPropertyFlags::HOST_VISIBLE | vk::MemoryPropertyFlags::HOST_COHERENT;
@@ -402,10 +407,10 @@ impl Gpu {
                 None,
             )?;
             self.device.bind_buffer_memory(buffer, memory, 0)?;
-            let ptr = self
-                .device
-                .map_memory(memory, 0, vk::WHOLE_SIZE, vk::MemoryMapFlags::empty())?
-                as *mut u8;
+            let ptr =
+                self.device
+                    .map_memory(memory, 0, vk::WHOLE_SIZE, vk::MemoryMapFlags::empty())?
+                    as *mut u8;
             *slot = Some(HostBuffer {
                 buffer,
                 memory,
@@ -713,7 +718,9 @@ fn pick_device(
     let Some(&(_, physical, family)) = candidates.first() else {
         bail!(
             "no Vulkan 1.3 device{} has a graphics+compute queue that can present to this window",
-            choice.map(|c| format!(" matching {c:?}")).unwrap_or_default()
+            choice
+                .map(|c| format!(" matching {c:?}"))
+                .unwrap_or_default()
         );
     };
     let (features10, mut features13) = vkcurves::Context::required_features();
@@ -746,7 +753,10 @@ impl Drop for Gpu {
         // device is idle before anything is destroyed; every handle is destroyed once.
         unsafe {
             let _ = self.device.device_wait_idle();
-            for b in [self.staging.take(), self.readback.take()].into_iter().flatten() {
+            for b in [self.staging.take(), self.readback.take()]
+                .into_iter()
+                .flatten()
+            {
                 self.device.destroy_buffer(b.buffer, None);
                 self.device.free_memory(b.memory, None);
             }
