@@ -117,7 +117,7 @@ pub(crate) fn hit_test(scene: &Scene, size: (u32, u32), px: f64, py: f64) -> Opt
         for (i, p) in sc.curve.points().iter().enumerate() {
             let (x, y) = to_pixels(scene, size, f64::from(p.x / p.w), f64::from(p.y / p.w));
             let d = (x - px).hypot(y - py);
-            if d <= HIT_RADIUS && best.is_none_or(|(b, _)| d <= b) {
+            if d <= HIT_RADIUS && best.map_or(true, |(b, _)| d <= b) {
                 best = Some((d, Hit { curve: c, point: i }));
             }
         }

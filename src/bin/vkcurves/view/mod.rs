@@ -596,11 +596,9 @@ impl ApplicationHandler<Wake> for App<'_, '_> {
             }
             WindowEvent::RedrawRequested => self.redraw(event_loop),
             WindowEvent::ModifiersChanged(m) => self.modifiers = m.state(),
-            WindowEvent::KeyboardInput { event, .. } => {
-                if event.state == ElementState::Pressed {
-                    if let Some(a) = input::action(&event.logical_key, self.modifiers) {
-                        self.act(event_loop, a);
-                    }
+            WindowEvent::KeyboardInput { event, .. } if event.state == ElementState::Pressed => {
+                if let Some(a) = input::action(&event.logical_key, self.modifiers) {
+                    self.act(event_loop, a);
                 }
             }
             WindowEvent::MouseWheel { delta, .. } => {
