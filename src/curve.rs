@@ -8,6 +8,14 @@ use glam::Vec4;
 use thiserror::Error;
 
 /// Why a curve is invalid.
+///
+/// ```
+/// use vkcurves::{Curve, CurveError, CurveKind};
+/// let two = vec![glam::Vec4::W; 2];
+/// let e = Curve::new(CurveKind::Cubic, two, vec![]).unwrap_err();
+/// assert!(matches!(e, CurveError::PointCount { got: 2, .. }));
+/// assert_eq!(e.to_string(), "a cubic curve needs 4 points, got 2");
+/// ```
 #[derive(Debug, Error, PartialEq)]
 pub enum CurveError {
     /// The points do not fit the kind (or its k-segment form).
@@ -75,6 +83,19 @@ pub enum CurveError {
 }
 
 /// A curve whose point and velocity counts fit its kind and whose values are finite.
+///
+/// ```
+/// use glam::Vec4;
+/// use vkcurves::{Curve, CurveKind};
+/// let p = |x, y| Vec4::new(x, y, 0.0, 1.0);
+/// // Figure 4.16's spline has 3k + 1 = 10 points: three cubic segments.
+/// let points: Vec<Vec4> = (0..10).map(|i| p(i as f32, (i % 3) as f32)).collect();
+/// let spline = Curve::new(CurveKind::BezierSpline, points, vec![])?;
+/// assert_eq!(spline.segments(), 3);
+/// // Where the library evaluates it: the CPU reference here, the GPU with `Evaluator`.
+/// assert_eq!(vkcurves::cpu::curve::evaluate(&spline, 1.0).p, p(9.0, 0.0));
+/// # Ok::<(), vkcurves::CurveError>(())
+/// ```
 #[derive(Clone, Debug, PartialEq)]
 pub struct Curve {
     kind: CurveKind,

@@ -5,6 +5,14 @@ use thiserror::Error;
 
 /// Any error of vkcurves. The messages say what is wrong with the value (a scene's
 /// `file:line:col`, a limit and the value over it), never which command-line flag to change.
+///
+/// ```
+/// fn load_and_check(text: &str) -> Result<usize, vkcurves::Error> {
+///     let scene = vkcurves::Scene::parse(text, "s.toml")?; // a SceneError becomes an Error
+///     Ok(vkcurves::Samples::cpu(&[(&scene.curves[0].curve, 8)], false)?.curve_count())
+/// }
+/// assert!(matches!(load_and_check("nonsense"), Err(vkcurves::Error::Scene(_))));
+/// ```
 #[derive(Debug, Error)]
 #[non_exhaustive]
 pub enum Error {

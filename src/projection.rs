@@ -7,6 +7,13 @@
 use glam::{Mat4, Vec4};
 
 /// The book's `ortho(left, right, bottom, top, near, far)` view volume, world +y up.
+///
+/// ```
+/// # let scene = vkcurves::Scene::parse("[canvas]\nview = { left = -1.0, right = 1.0, bottom = -1.0, top = 1.0 }\n[[curve]]\nkind = \"line\"\npoints = [[0, 0], [1, 1]]\n", "s.toml")?;
+/// let v: vkcurves::View = scene.canvas.view;
+/// assert_eq!((v.left, v.right), (-1.0, 1.0));
+/// # Ok::<(), vkcurves::SceneError>(())
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct View {
     /// World x at the image's left edge.

@@ -7,6 +7,14 @@
 /// The curve kinds: the seed chapter's and three beyond it. The discriminants are the GPU
 /// kind ids (build.rs generates `KIND_*` in `contract.glsl` from them, and checks that
 /// [`CurveKind::ALL`] lists every variant).
+///
+/// ```
+/// use vkcurves::CurveKind;
+/// let k = CurveKind::from_name("quartic").unwrap(); // the book's "quintic" (erratum 2)
+/// assert_eq!(k, CurveKind::Quintic);
+/// assert_eq!(CurveKind::BezierSpline.point_count(3), 10);
+/// assert_eq!(CurveKind::Hermite.segments_for(4), Some(3));
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum CurveKind {
     /// Linear interpolation between 2 points (`mix`).

@@ -284,6 +284,16 @@ impl<'c> Evaluator<'c> {
 }
 
 /// A batch uploaded for evaluation into a buffer of yours ([`Evaluator::upload`]).
+///
+/// ```
+/// # let ctx = vkcurves::Context::new(&vkcurves::ContextOptions::from_env()?)?;
+/// # let line = vkcurves::Curve::new(vkcurves::CurveKind::Line, vec![glam::Vec4::W; 2], vec![])?;
+/// let evaluator = vkcurves::Evaluator::new(&ctx)?;
+/// let inputs = evaluator.upload(&[(&line, 100)], true)?;
+/// assert_eq!(inputs.output_bytes(), 100 * 3 * 16); // position, d1, d2 per sample
+/// // Then, into your command buffer and buffer: `unsafe { inputs.record(cmd, buffer, 0) }`.
+/// # Ok::<(), vkcurves::Error>(())
+/// ```
 pub struct EvalInputs<'e, 'c> {
     pub(super) evaluator: &'e Evaluator<'c>,
     pub(super) batch: GpuBatch,

@@ -30,6 +30,13 @@ pub use samples::Samples;
 use samples::{Pooled, Spare, Values};
 
 /// Why a batch cannot be evaluated.
+///
+/// ```
+/// # let line = vkcurves::Curve::new(vkcurves::CurveKind::Line, vec![glam::Vec4::W; 2], vec![])?;
+/// let e = vkcurves::Samples::cpu(&[(&line, 0)], false).unwrap_err();
+/// assert!(matches!(e, vkcurves::EvalError::SampleCount { curve: 0, got: 0 }));
+/// # Ok::<(), vkcurves::CurveError>(())
+/// ```
 #[derive(Debug, Error)]
 #[non_exhaustive]
 pub enum EvalError {
@@ -131,6 +138,14 @@ fn check_batch(items: &[Item<'_>], derivatives: bool) -> Result<(), EvalError> {
 }
 
 /// How results reach host memory.
+///
+/// ```
+/// # let ctx = vkcurves::Context::new(&vkcurves::ContextOptions::from_env()?)?;
+/// let mut evaluator = vkcurves::Evaluator::new(&ctx)?;
+/// evaluator.set_readback(vkcurves::Readback::Copy); // a staging copy even on unified memory
+/// assert_eq!(evaluator.readback(), vkcurves::Readback::Copy);
+/// # Ok::<(), vkcurves::Error>(())
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Readback {
     /// The shader writes into host-visible memory the caller reads in place (devices with

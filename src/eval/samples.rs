@@ -31,6 +31,16 @@ impl Drop for Pooled<'_> {
 }
 
 /// Evaluation results: per curve, per sample, the position and (if asked) derivatives.
+///
+/// ```
+/// # let p = |x, y| glam::Vec4::new(x, y, 0.0, 1.0);
+/// # let cubic = vkcurves::Curve::new(vkcurves::CurveKind::Cubic, vec![p(0.0, 0.0), p(1.0, 2.0), p(3.0, 2.0), p(4.0, 0.0)], vec![])?;
+/// let samples = vkcurves::Samples::cpu(&[(&cubic, 3)], true)?;
+/// let mid = samples.get(0, 1); // t = 0.5
+/// assert_eq!((samples.param(0, 1), mid.p), (0.5, p(2.0, 1.5)));
+/// assert_eq!(mid.d1, glam::Vec4::new(4.5, 0.0, 0.0, 0.0)); // dP/dt
+/// # Ok::<(), vkcurves::Error>(())
+/// ```
 pub struct Samples<'c> {
     pub(super) stride: usize,
     /// Per curve, the index of its first value in [`Samples::values`].

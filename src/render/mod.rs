@@ -56,6 +56,19 @@ use thiserror::Error;
 const COLOR_FORMAT: vk::Format = vk::Format::R8G8B8A8_UNORM;
 
 /// Why a scene cannot be rendered with these options.
+///
+/// ```
+/// # let ctx = vkcurves::Context::new(&vkcurves::ContextOptions::from_env()?)?;
+/// # let scene = vkcurves::Scene::parse(
+/// #     "[canvas]\nwidth = 40\nheight = 30\nview = { left = 0.0, right = 4.0, bottom = 0.0, top = 3.0 }\n[[curve]]\nkind = \"line\"\npoints = [[0, 0], [4, 3]]\n",
+/// #     "s.toml",
+/// # )?;
+/// let renderer = vkcurves::Renderer::new(&ctx)?;
+/// let options = vkcurves::RenderOptions { scale: 100.0, ..Default::default() };
+/// let e = renderer.render(&scene, &options).unwrap_err();
+/// assert!(matches!(e, vkcurves::RenderError::Scale(_)));
+/// # Ok::<(), vkcurves::Error>(())
+/// ```
 #[derive(Debug, Error)]
 pub enum RenderError {
     /// The image would exceed the device's or vkcurves' size limits.
@@ -113,6 +126,12 @@ pub enum RenderError {
 }
 
 /// Where curve samples are evaluated.
+///
+/// ```
+/// // The book's way: the vertex shader evaluates the curve (and MSAA covers the quads).
+/// let options = vkcurves::RenderOptions { eval_stage: vkcurves::EvalStage::Vertex, msaa: 4, ..Default::default() };
+/// # let _ = options;
+/// ```
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum EvalStage {
     /// In a compute pass (`eval.comp`) on every core; the vertex shader only expands them.
@@ -124,6 +143,11 @@ pub enum EvalStage {
 }
 
 /// How to render.
+///
+/// ```
+/// let options = vkcurves::RenderOptions { scale: 2.0, control_polygon: true, ..Default::default() };
+/// assert_eq!(options.msaa, 1); // analytic coverage by default
+/// ```
 #[derive(Clone, Debug, PartialEq)]
 pub struct RenderOptions {
     /// 1: analytic coverage at one sample per pixel (the default: fast, 256 levels of
@@ -174,6 +198,19 @@ pub fn output_size(scene: &Scene, scale: f32, side_limit: u32) -> Result<(u32, u
 }
 
 /// Renders scenes; keeps its pipelines for reuse.
+///
+/// ```
+/// # let ctx = vkcurves::Context::new(&vkcurves::ContextOptions::from_env()?)?;
+/// # let scene = vkcurves::Scene::parse(
+/// #     "[canvas]\nwidth = 40\nheight = 30\nview = { left = 0.0, right = 4.0, bottom = 0.0, top = 3.0 }\n[[curve]]\nkind = \"line\"\npoints = [[0, 0], [4, 3]]\n",
+/// #     "s.toml",
+/// # )?;
+/// let renderer = vkcurves::Renderer::new(&ctx)?;
+/// let image = renderer.render(&scene, &vkcurves::RenderOptions::default())?;
+/// assert_eq!(image.dimensions(), (40, 30));
+/// vkcurves::io::write_png_atomic(&std::env::temp_dir().join("line.png"), &image, &[], vkcurves::io::PngCompression::Fast)?;
+/// # Ok::<(), vkcurves::Error>(())
+/// ```
 pub struct Renderer<'c> {
     ctx: &'c Context,
     depth_format: vk::Format,
@@ -357,6 +394,20 @@ impl<'c> Renderer<'c> {
 }
 
 /// A scene uploaded for drawing into your own image ([`Renderer::upload`]).
+///
+/// ```
+/// # let ctx = vkcurves::Context::new(&vkcurves::ContextOptions::from_env()?)?;
+/// # let scene = vkcurves::Scene::parse(
+/// #     "[canvas]\nwidth = 40\nheight = 30\nview = { left = 0.0, right = 4.0, bottom = 0.0, top = 3.0 }\n[[curve]]\nkind = \"line\"\npoints = [[0, 0], [4, 3]]\n",
+/// #     "s.toml",
+/// # )?;
+/// let renderer = vkcurves::Renderer::new(&ctx)?;
+/// let draw = renderer.upload(&scene, &vkcurves::RenderOptions { msaa: 4, ..Default::default() })?;
+/// assert_eq!((draw.extent().width, draw.extent().height), (40, 30));
+/// // Then, into your command buffer and image view: `unsafe { draw.record(cmd, view) }`
+/// // (examples/embed.rs).
+/// # Ok::<(), vkcurves::Error>(())
+/// ```
 pub struct DrawInputs<'r, 'c> {
     renderer: &'r Renderer<'c>,
     quads: quads::QuadInputs<'c>,
@@ -364,6 +415,12 @@ pub struct DrawInputs<'r, 'c> {
 
 /// What commands recorded by [`DrawInputs::record`] or [`crate::EvalInputs::record`] use:
 /// keep it (and the inputs) until the GPU has executed them.
+///
+/// ```text
+/// let recorded = unsafe { draw.record(cmd, view) }?;
+/// // ... submit cmd, wait for its fence ...
+/// drop(recorded); // only now (examples/embed.rs)
+/// ```
 #[must_use = "the recorded commands use it: drop it only after they have executed"]
 pub struct Recorded<'a> {
     _sets: Vec<crate::vk::pipeline::DescriptorSet<'a>>,

@@ -4,6 +4,11 @@
 use super::*;
 
 /// A scene that failed to load: where and why.
+///
+/// ```
+/// let e = vkcurves::Scene::parse("[[curve]]\nkind = \"spiral\"\n", "s.toml").unwrap_err();
+/// assert_eq!((e.line, e.curve), (Some(2), Some(0)));
+/// ```
 #[derive(Debug, Error)]
 #[error("{file}{}: {}{message}", location(*.line, *.column), curve.map(|c| format!("curve {c}: ")).unwrap_or_default())]
 pub struct SceneError {

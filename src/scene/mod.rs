@@ -46,9 +46,27 @@ use toml::Spanned;
 use validate::*;
 
 /// RGBA color, straight alpha, components 0..1 (as written in the file, sRGB-encoded).
+///
+/// ```
+/// # let scene = vkcurves::Scene::parse("[[curve]]\nkind = \"line\"\npoints = [[0, 0], [1, 1]]\ncolor = \"#ff000080\"\n", "s.toml")?;
+/// let color: vkcurves::Color = scene.curves[0].color;
+/// assert_eq!(color[0], 1.0);
+/// assert!((color[3] - 128.0 / 255.0).abs() < 1e-6);
+/// # Ok::<(), vkcurves::SceneError>(())
+/// ```
 pub type Color = [f32; 4];
 
 /// The `[canvas]` table: the image and the world rectangle it shows.
+///
+/// ```
+/// # let scene = vkcurves::Scene::parse(
+/// #     "[canvas]\nwidth = 40\nheight = 30\nview = { left = 0.0, right = 4.0, bottom = 0.0, top = 3.0 }\n[[curve]]\nkind = \"line\"\npoints = [[0, 0], [4, 3]]\n",
+/// #     "s.toml",
+/// # )?;
+/// let c: &vkcurves::Canvas = &scene.canvas;
+/// assert_eq!((c.width, c.height), (40, 30));
+/// # Ok::<(), vkcurves::SceneError>(())
+/// ```
 #[derive(Clone, Debug, PartialEq)]
 pub struct Canvas {
     /// Image width in pixels at scale 1.
@@ -64,6 +82,16 @@ pub struct Canvas {
 }
 
 /// One `[[curve]]` table: a validated curve and how to stroke it.
+///
+/// ```
+/// # let scene = vkcurves::Scene::parse(
+/// #     "[canvas]\nwidth = 40\nheight = 30\nview = { left = 0.0, right = 4.0, bottom = 0.0, top = 3.0 }\n[[curve]]\nkind = \"line\"\npoints = [[0, 0], [4, 3]]\n",
+/// #     "s.toml",
+/// # )?;
+/// let c: &vkcurves::SceneCurve = &scene.curves[0];
+/// assert_eq!(c.curve.kind(), vkcurves::CurveKind::Line);
+/// # Ok::<(), vkcurves::SceneError>(())
+/// ```
 #[derive(Clone, Debug, PartialEq)]
 pub struct SceneCurve {
     /// The curve.
@@ -85,6 +113,25 @@ pub struct SceneCurve {
 }
 
 /// A parsed scene file: the canvas, and the curves in drawing order.
+///
+/// ```
+/// let scene = vkcurves::Scene::parse(
+///     r#"
+/// [canvas]
+/// width = 400
+/// height = 300
+/// [[curve]]
+/// kind = "quadratic"
+/// points = [[1, 1], [4, 5], [7, 1]]
+/// "#,
+///     "fig.toml",
+/// )?;
+/// assert_eq!(scene.curves.len(), 1);
+/// // Errors name the file, line:column and curve:
+/// let e = vkcurves::Scene::parse("[[curve]]\nkind = \"cubic\"\npoints = [[0, 0]]\n", "bad.toml").unwrap_err();
+/// assert_eq!(e.to_string(), "bad.toml:3:10: curve 0: a cubic curve needs 4 points, got 1");
+/// # Ok::<(), vkcurves::SceneError>(())
+/// ```
 #[derive(Clone, Debug, PartialEq)]
 pub struct Scene {
     /// The `[canvas]` table.
@@ -96,6 +143,13 @@ pub struct Scene {
 }
 
 /// The `[animation]` table; unset keys are None.
+///
+/// ```
+/// let scene = vkcurves::Scene::parse("[animation]\nfps = 24\n[[curve]]\nkind = \"line\"\npoints = [[0, 0], [1, 1]]\n", "a.toml")?;
+/// let a: vkcurves::Animation = scene.animation;
+/// assert_eq!(a.fps, Some(24));
+/// # Ok::<(), vkcurves::SceneError>(())
+/// ```
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Animation {
     /// Frames in the animation.

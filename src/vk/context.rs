@@ -16,6 +16,14 @@ const VALIDATION_LAYER: &CStr = c"VK_LAYER_KHRONOS_validation";
 const BLOCK_SIZE: u64 = 8 << 20;
 
 /// How to create a [`Context`].
+///
+/// ```
+/// // What `VKCURVES_VALIDATION` and `VKCURVES_DEVICE` say, with the validation layer forced on.
+/// let options = vkcurves::ContextOptions { validation: true, ..vkcurves::ContextOptions::from_env()? };
+/// let ctx = vkcurves::Context::new(&options)?;
+/// assert!(ctx.validation());
+/// # Ok::<(), vkcurves::Error>(())
+/// ```
 #[derive(Clone, Debug, Default)]
 pub struct ContextOptions {
     /// Enable `VK_LAYER_KHRONOS_validation` (core and synchronization validation) and collect
@@ -45,6 +53,13 @@ impl ContextOptions {
 }
 
 /// What `vkcurves info` shows of a physical device.
+///
+/// ```
+/// # let ctx = vkcurves::Context::new(&vkcurves::ContextOptions::from_env()?)?;
+/// let info: &vkcurves::DeviceInfo = ctx.info();
+/// println!("{} ({})", info.driver_description(), if info.is_lavapipe() { "bit-exact" } else { "within tolerance" });
+/// # Ok::<(), vkcurves::Error>(())
+/// ```
 #[derive(Clone, Debug)]
 pub struct DeviceInfo {
     /// Its index in the instance's device list, as `--device` takes it.
@@ -83,6 +98,14 @@ impl DeviceInfo {
 }
 
 /// The devices of a Vulkan instance and which one [`Context::new`] would choose.
+///
+/// ```
+/// let probe = vkcurves::Context::probe(&vkcurves::ContextOptions::default())?;
+/// for d in &probe.devices {
+///     println!("{}: {} usable: {}", d.index, d.name, d.usable);
+/// }
+/// # Ok::<(), vkcurves::Error>(())
+/// ```
 #[derive(Debug)]
 pub struct Probe {
     /// The instance's Vulkan version.
@@ -94,6 +117,15 @@ pub struct Probe {
 }
 
 /// Owns every Vulkan object that lives as long as the engine.
+///
+/// ```
+/// // Its own instance and device (`Context::from_raw` takes yours: examples/embed.rs).
+/// let ctx = vkcurves::Context::new(&vkcurves::ContextOptions::from_env()?)?;
+/// println!("on {}", ctx.info().name);
+/// // Dropping it destroys everything; `close` also reports objects that outlived it.
+/// assert!(ctx.close().is_empty());
+/// # Ok::<(), vkcurves::Error>(())
+/// ```
 pub struct Context {
     // Field order is irrelevant: Drop below destroys explicitly, allocator before device.
     allocator: ManuallyDrop<Mutex<Allocator>>,
@@ -118,6 +150,14 @@ pub struct Context {
 }
 
 /// A caller's Vulkan objects for [`Context::from_raw`].
+///
+/// The whole sequence (instance, device, `from_raw`, recording into your command buffer) is
+/// `examples/embed.rs`:
+///
+/// ```text
+/// let ctx = unsafe { Context::from_raw(RawDevice { entry, instance, physical_device, device,
+///     queue_family, queue_index: 0, debug_utils: false }) }?;
+/// ```
 pub struct RawDevice {
     /// The loader the instance was created with.
     pub entry: ash::Entry,

@@ -22,6 +22,11 @@ use ash::vk;
 use thiserror::Error;
 
 /// What went wrong in the engine, naming the Vulkan call where one failed.
+///
+/// ```
+/// let e = vkcurves::VkError::MissingFeature("sampleRateShading");
+/// assert_eq!(e.to_string(), "the device lacks sampleRateShading, which vkcurves needs");
+/// ```
 #[derive(Debug, Error)]
 pub enum VkError {
     /// The loader library itself is missing.
