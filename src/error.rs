@@ -25,6 +25,9 @@ pub enum Error {
     /// A curve's points do not make a curve of its kind.
     #[error(transparent)]
     Curve(#[from] crate::CurveError),
+    /// An evaluation that cannot be planned (a sample count or budget).
+    #[error(transparent)]
+    Plan(#[from] crate::PlanError),
     /// A batch that cannot be evaluated.
     #[error(transparent)]
     Eval(#[from] crate::EvalError),

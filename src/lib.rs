@@ -83,6 +83,8 @@ pub use error::Error;
 pub use eval::{EvalError, EvalInputs, Evaluator, Readback, Samples};
 pub use projection::View;
 pub use render::{DrawInputs, EvalStage, Recorded, RenderError, RenderOptions, Renderer};
-pub use scene::{Animation, Canvas, Color, Scene, SceneCurve, SceneError};
+pub use scene::{
+    Animation, Canvas, Color, EvalPlan, PlanError, PlanOptions, Scene, SceneCurve, SceneError,
+};
 pub use vk::context::{Context, ContextOptions, DeviceInfo, Probe, RawDevice};
 pub use vk::VkError;

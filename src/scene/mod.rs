@@ -34,12 +34,14 @@ use std::path::Path;
 use thiserror::Error;
 
 mod locate;
+mod plan;
 mod schema;
 mod tables;
 mod validate;
 
 use locate::*;
 pub use locate::{read_text, table_headers, test_table, Locator, SceneError};
+pub use plan::{EvalPlan, PlanError, PlanOptions};
 use schema::*;
 use tables::*;
 use toml::Spanned;

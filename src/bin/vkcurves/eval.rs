@@ -2,10 +2,10 @@
 
 use crate::args::{Backend, Format};
 use crate::io::{close, create_output};
-use anyhow::{bail, Context as _, Result};
+use anyhow::{Context as _, Result};
 use std::io::Write;
 use std::path::Path;
-use vkcurves::sampling::{sample_params, Param};
+use vkcurves::sampling::Param;
 use vkcurves::Evaluator;
 use vkcurves::Scene;
 use vkcurves::{Context, ContextOptions};
@@ -40,53 +40,23 @@ pub(crate) fn eval(
         .map(|o| create_output(o, &[path.to_path_buf()]))
         .transpose()?;
     let scene = Scene::load(path)?;
-    if let Some(n) = samples {
-        if !vkcurves::limits::samples_allowed(i64::from(n)) {
-            bail!(
+    let plan = scene
+        .eval_plan(&vkcurves::PlanOptions {
+            samples,
+            param,
+            max_samples,
+        })
+        .map_err(|e| match e {
+            vkcurves::PlanError::SampleCount(n) => anyhow::anyhow!(
                 "--samples must be 1 to {}, got {n}",
                 vkcurves::limits::MAX_SAMPLES
-            );
-        }
-    }
-    let batch: Vec<_> = scene
-        .curves
-        .iter()
-        .map(|c| {
-            (
-                &c.curve,
-                samples.unwrap_or_else(|| c.sample_count(&scene.canvas, 1.0)),
-            )
-        })
-        .collect();
-    // The budget comes before any allocation that scales with it.
-    let total: u64 = batch.iter().map(|&(_, n)| u64::from(n)).sum();
-    if total > max_samples {
-        bail!(
-            "the scene asks for {total} samples in all; the limit is {max_samples}: raise it \
-             with --max-samples, or ask for fewer curves or samples"
-        );
-    }
-    // Arc-length placement: the parameters at equal length steps, found on the CPU (f64)
-    // and evaluated where asked like any others.
-    let params: Option<Vec<Vec<f32>>> = scene
-        .curves
-        .iter()
-        .any(|c| param.unwrap_or(c.param) == Param::ArcLength)
-        .then(|| {
-            scene
-                .curves
-                .iter()
-                .zip(&batch)
-                .map(|(c, &(curve, n))| sample_params(curve, n, param.unwrap_or(c.param)))
-                .collect()
-        });
-    let at: Option<Vec<(&vkcurves::Curve, &[f32])>> = params.as_ref().map(|p| {
-        batch
-            .iter()
-            .zip(p)
-            .map(|(&(c, _), t)| (c, &t[..]))
-            .collect()
-    });
+            ),
+            e @ vkcurves::PlanError::OverBudget { .. } => anyhow::anyhow!(
+                "{e}: raise it with --max-samples, or ask for fewer curves or samples"
+            ),
+        })?;
+    let batch = plan.batch(&scene);
+    let at = plan.at(&scene);
     let mut ctx: Option<Context> = None;
     let result = match backend {
         Backend::Cpu => match &at {
