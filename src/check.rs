@@ -18,10 +18,11 @@
 //! The book claims its composite Bezier spline is C2 at its welds (erratum 4); this is how
 //! to see that it is C1 (Hermite, aligned handles) or only C0/G1 in general.
 
+use crate::analysis::{at, minima, sign_changes, Extrema, MaxCurvature};
 use crate::cpu::arclength::ArcLength;
 use crate::cpu::curve::CurveF64;
 use crate::curve::{Curve, CurveKind};
-use glam::{DVec3, DVec4};
+use glam::DVec3;
 use serde::Serialize;
 
 /// Relative tolerance of the continuity and cusp tests.
@@ -87,60 +88,12 @@ pub struct CurveReport {
     pub welds: Vec<Weld>,
     /// Parameters where the derivative vanishes.
     pub cusps: Vec<f64>,
-}
-
-/// A Bezier segment's value and first two derivatives in its own s, by de Casteljau.
-fn bezier_d(p: &[DVec4], s: f64) -> [DVec4; 3] {
-    let n = p.len() - 1;
-    // De Casteljau in place (degree at most 4): after the pass that leaves `m` points, keep
-    // the level of three (for the second derivative) and of two (for the first).
-    let mut q = [DVec4::ZERO; 5];
-    q[..=n].copy_from_slice(p);
-    let (mut two, mut three) = ([q[0], q[1]], [q[0], q[1], q[2]]);
-    if n >= 2 {
-        three.copy_from_slice(&q[..3]);
-    }
-    if n >= 1 {
-        two.copy_from_slice(&q[..2]);
-    }
-    for m in (1..=n).rev() {
-        for j in 0..m {
-            q[j] = q[j].lerp(q[j + 1], s);
-        }
-        match m {
-            3 => three.copy_from_slice(&q[..3]),
-            2 => two.copy_from_slice(&q[..2]),
-            _ => {}
-        }
-    }
-    // The derivative is n times the difference of the last level's two points, the second
-    // n (n - 1) times the second difference of the level of three.
-    let d1 = if n >= 1 {
-        (two[1] - two[0]) * n as f64
-    } else {
-        DVec4::ZERO
-    };
-    let d2 = if n >= 2 {
-        (three[2] - 2.0 * three[1] + three[0]) * (n * (n - 1)) as f64
-    } else {
-        DVec4::ZERO
-    };
-    [q[0], d1, d2]
-}
-
-/// The projected point and its first two derivatives (quotient rule) from homogeneous ones.
-fn project([p, d1, d2]: [DVec4; 3]) -> [DVec3; 3] {
-    let (w, w1, w2) = (p.w, d1.w, d2.w);
-    let q = p.truncate() / w;
-    let q1 = (d1.truncate() - q * w1) / w;
-    let q2 = (d2.truncate() - 2.0 * w1 * q1 - w2 * q) / w;
-    [q, q1, q2]
-}
-
-/// The projected derivatives at `s` of a segment, scaled to the global t of `k` segments.
-fn at(seg: &[DVec4], s: f64, k: f64) -> [DVec3; 3] {
-    let [q, q1, q2] = project(bezier_d(seg, s));
-    [q, q1 * k, q2 * (k * k)]
+    /// Parameters where the signed curvature changes sign ([`crate::analysis::inflections`]).
+    pub inflections: Vec<f64>,
+    /// Parameters where `dx/dt`, `dy/dt` change sign ([`crate::analysis::extrema`]).
+    pub extrema: Extrema,
+    /// The largest `|curvature|` away from cusps and where; null for a straight curve.
+    pub curvature: Option<MaxCurvature>,
 }
 
 fn near(a: DVec3, b: DVec3, scale: f64) -> bool {
@@ -180,70 +133,6 @@ fn continuity(l: [DVec3; 3], r: [DVec3; 3], size: f64, k: f64) -> Continuity {
         (.., true) => Continuity::G1,
         _ => Continuity::C0,
     }
-}
-
-/// Parameters in (0, 1) where `f` changes sign, refined by bisection.
-fn sign_changes(f: impl Fn(f64) -> f64) -> Vec<f64> {
-    const GRID: u32 = 128;
-    let mut out = Vec::new();
-    let mut prev = f(0.0);
-    for i in 1..=GRID {
-        let b = f64::from(i) / f64::from(GRID);
-        let fb = f(b);
-        if fb == 0.0 && i < GRID {
-            out.push(b);
-        } else if prev != 0.0 && fb != 0.0 && (prev < 0.0) != (fb < 0.0) {
-            let (mut lo, mut hi) = (f64::from(i - 1) / f64::from(GRID), b);
-            let neg_lo = prev < 0.0;
-            for _ in 0..60 {
-                let m = (lo + hi) / 2.0;
-                if (f(m) < 0.0) == neg_lo {
-                    lo = m;
-                } else {
-                    hi = m;
-                }
-            }
-            out.push((lo + hi) / 2.0);
-        }
-        prev = fb;
-    }
-    out
-}
-
-/// Local minima of `f` on (0, 1) (grid, then golden-section search), as (s, f(s)).
-fn minima(f: impl Fn(f64) -> f64) -> Vec<(f64, f64)> {
-    const GRID: u32 = 128;
-    let v: Vec<f64> = (0..=GRID)
-        .map(|i| f(f64::from(i) / f64::from(GRID)))
-        .collect();
-    let mut out = Vec::new();
-    for i in 0..=GRID as usize {
-        let left = if i == 0 { f64::INFINITY } else { v[i - 1] };
-        let right = if i == GRID as usize {
-            f64::INFINITY
-        } else {
-            v[i + 1]
-        };
-        if v[i] <= left && v[i] < right {
-            let g = f64::from(GRID);
-            let (mut a, mut b) = ((i as f64 - 1.0).max(0.0) / g, (i as f64 + 1.0).min(g) / g);
-            let r = (5f64.sqrt() - 1.0) / 2.0;
-            for _ in 0..200 {
-                let (c, d) = (b - r * (b - a), a + r * (b - a));
-                if f(c) < f(d) {
-                    b = d;
-                } else {
-                    a = c;
-                }
-                if b - a < 1e-15 {
-                    break;
-                }
-            }
-            let s = (a + b) / 2.0;
-            out.push((s, f(s)));
-        }
-    }
-    out
 }
 
 /// Checks one curve.
@@ -322,6 +211,9 @@ pub fn check(index: usize, curve: &Curve) -> CurveReport {
         bbox,
         welds,
         cusps,
+        inflections: crate::analysis::inflections(curve),
+        extrema: crate::analysis::extrema(curve),
+        curvature: crate::analysis::max_curvature(curve),
     }
 }
 
@@ -354,9 +246,25 @@ pub fn to_text(reports: &[CurveReport]) -> String {
                 );
             }
         }
+        let list = |ts: &[f64]| {
+            ts.iter()
+                .map(|t| format!("{t:.7}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
         if !r.cusps.is_empty() {
-            let ts: Vec<String> = r.cusps.iter().map(|t| format!("{t:.7}")).collect();
-            out += &format!("  cusps at t = {}\n", ts.join(", "));
+            out += &format!("  cusps at t = {}\n", list(&r.cusps));
+        }
+        if !r.inflections.is_empty() {
+            out += &format!("  inflections at t = {}\n", list(&r.inflections));
+        }
+        for (axis, ts) in [("x", &r.extrema.x), ("y", &r.extrema.y)] {
+            if !ts.is_empty() {
+                out += &format!("  {axis} extrema at t = {}\n", list(ts));
+            }
+        }
+        if let Some(c) = r.curvature {
+            out += &format!("  largest |curvature| {:.6} at t = {:.7}\n", c.max_abs, c.t);
         }
     }
     out

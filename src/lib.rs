@@ -31,7 +31,8 @@
 //!
 //! * [`cpu`]: the CPU mirror of `glsl/`, function for function, generic over f32 and f64;
 //! * [`sampling`]: how many samples a curve gets and where (uniform t, equal arc length);
-//! * [`check`]: length, tight bounding box, continuity at welds, cusps;
+//! * [`analysis`]: curvature, extrema, inflections, nearest point;
+//! * [`check`]: length, tight bounding box, continuity at welds, cusps, and the analysis;
 //! * [`animate`]: de Casteljau's construction and frame sequences (APNG, GIF);
 //! * [`suite`] and [`compare`]: golden-image suites and their metric;
 //! * [`io`]: PNG, CSV and NumPy outputs, written atomically;
@@ -49,6 +50,7 @@
 #![deny(unsafe_code)]
 #![warn(missing_docs)]
 
+pub mod analysis;
 pub mod animate;
 pub mod check;
 pub mod compare;

@@ -901,3 +901,56 @@ fn gif_palette_overflow_is_reported() {
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert!(o.stderr.is_empty(), "{}", stderr(&o));
 }
+
+/// `check` reports inflections, extrema and the largest curvature; `nearest` answers one
+/// query or a file of them as CSV or JSON. (The values are checked against independent
+/// references in src/analysis.rs.)
+#[test]
+fn check_analysis_and_nearest() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let spline = format!("{root}/scenes/fig-4-16-spline.toml");
+    let o = vkcurves(&["check", &spline, "--json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let c = &v["curves"][0];
+    // The book's spline turns the other way at both C1 welds (its curvature jumps there).
+    let inflections: Vec<f64> = c["inflections"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|t| t.as_f64().unwrap())
+        .collect();
+    assert_eq!(inflections.len(), 2, "{c}");
+    assert!(
+        (inflections[0] - 1.0 / 3.0).abs() < 1e-12 && (inflections[1] - 2.0 / 3.0).abs() < 1e-12
+    );
+    assert_eq!(c["extrema"]["y"].as_array().unwrap().len(), 3, "{c}");
+    assert!(c["curvature"]["max_abs"].as_f64().unwrap() > 0.0);
+
+    let o = vkcurves(&["nearest", &spline, "5", "3"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = String::from_utf8(o.stdout).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines[0], "query,curve,t,x,y,distance");
+    let row: Vec<f64> = lines[1].split(',').map(|v| v.parse().unwrap()).collect();
+    let (x, y, d) = (row[3], row[4], row[5]);
+    assert!((((x - 5.0).powi(2) + (y - 3.0).powi(2)).sqrt() - d).abs() < 1e-12);
+
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("q.csv");
+    std::fs::write(&csv, "x,y\n0,0\n5,3\n-2.5,10\n").unwrap();
+    let all = format!("{root}/scenes/all-kinds.toml");
+    let o = vkcurves(&["nearest", &all, "--points", csv.to_str().unwrap(), "--json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let scene = vkcurves::Scene::load(std::path::Path::new(&all)).unwrap();
+    assert_eq!(v.as_array().unwrap().len(), 3 * scene.curves.len());
+    // Bad input: one line, exit 1.
+    std::fs::write(&csv, "x,y\n1,nope\n").unwrap();
+    let o = vkcurves(&["nearest", &all, "--points", csv.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("q.csv:2: expected two numbers x,y"), "{err}");
+    let o = vkcurves(&["nearest", &all, "0", "0", "--curve", "99"]);
+    assert_eq!(o.status.code(), Some(1));
+}

@@ -355,7 +355,34 @@ A case that reuses another scene, my-plots/spline-msaa4.toml:\n  \
         /// Scene file (TOML)
         scene: PathBuf,
         /// Print {"curves":[{"index","kind","segments","length","bbox","welds":[{"t",
-        /// "continuity","jump"}],"cusps"}]} instead of a table
+        /// "continuity","jump"}],"cusps","inflections","extrema":{"x","y"},"curvature":
+        /// {"max_abs","t"}}]} instead of a table
+        #[arg(long)]
+        json: bool,
+    },
+    /// The point of each curve nearest to (X, Y): the global minimum over the whole curve,
+    /// end points included, on the projected curve (x/w, y/w) in world units.
+    ///
+    /// Prints CSV `query,curve,t,x,y,distance` (numbers that read back as the same f64), one
+    /// row per query and curve.
+    ///
+    /// Example: vkcurves nearest scenes/fig-4-16-spline.toml 5 3
+    Nearest {
+        /// Scene file (TOML)
+        scene: PathBuf,
+        /// The query's x (world units); leave out with --points
+        #[arg(allow_negative_numbers = true, required_unless_present = "points")]
+        x: Option<f64>,
+        /// The query's y
+        #[arg(allow_negative_numbers = true, required_unless_present = "points")]
+        y: Option<f64>,
+        /// Only curve I (its index in file order)
+        #[arg(long, value_name = "I")]
+        curve: Option<usize>,
+        /// Many queries: a CSV file of x,y rows (a header line is allowed)
+        #[arg(long, value_name = "FILE.csv", conflicts_with_all = ["x", "y"])]
+        points: Option<PathBuf>,
+        /// Print a JSON array of {"query","curve","t","x","y","distance"} instead
         #[arg(long)]
         json: bool,
     },

@@ -1,7 +1,7 @@
 //! `vkcurves check`.
 
 use crate::io::say;
-use anyhow::Result;
+use anyhow::{bail, Context as _, Result};
 use std::path::Path;
 use vkcurves::Scene;
 
@@ -19,4 +19,91 @@ pub(crate) fn check(path: &Path, json: bool) -> Result<()> {
         vkcurves::check::to_text(&reports)
     };
     say(format_args!("{}", text.trim_end()))
+}
+
+/// Reads `x,y` rows (a first line that is not two numbers is a header).
+fn read_points(path: &Path) -> Result<Vec<glam::DVec2>> {
+    let text = std::fs::read_to_string(path).with_context(|| path.display().to_string())?;
+    let mut out = Vec::new();
+    for (i, line) in text.lines().enumerate() {
+        let line = line.trim();
+        if line.is_empty() {
+            continue;
+        }
+        let nums: Vec<Option<f64>> = line.split(',').map(|v| v.trim().parse().ok()).collect();
+        match nums[..] {
+            [Some(x), Some(y)] if x.is_finite() && y.is_finite() => {
+                out.push(glam::DVec2::new(x, y))
+            }
+            _ if i == 0 => {} // a header
+            _ => bail!(
+                "{}:{}: expected two numbers x,y, got {:?}",
+                path.display(),
+                i + 1,
+                line.chars().take(60).collect::<String>()
+            ),
+        }
+    }
+    Ok(out)
+}
+
+/// `vkcurves nearest`.
+pub(crate) fn nearest(
+    path: &Path,
+    point: Option<(f64, f64)>,
+    points: Option<&Path>,
+    only: Option<usize>,
+    json: bool,
+) -> Result<()> {
+    let scene = Scene::load(path)?;
+    let queries = match (point, points) {
+        (_, Some(file)) => read_points(file)?,
+        (Some((x, y)), None) if x.is_finite() && y.is_finite() => vec![glam::DVec2::new(x, y)],
+        _ => bail!("the query point must be two finite numbers X Y"),
+    };
+    if let Some(i) = only {
+        if i >= scene.curves.len() {
+            bail!(
+                "--curve {i}: the scene has {} curve(s), 0 to {}",
+                scene.curves.len(),
+                scene.curves.len() - 1
+            );
+        }
+    }
+    let curves: Vec<(usize, &vkcurves::Curve)> = scene
+        .curves
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| only.map_or(true, |o| o == *i))
+        .map(|(i, c)| (i, &c.curve))
+        .collect();
+    let mut out = String::new();
+    if json {
+        out.push('[');
+    } else {
+        out += "query,curve,t,x,y,distance\n";
+    }
+    let mut first = true;
+    for (q, &point) in queries.iter().enumerate() {
+        for &(i, curve) in &curves {
+            let n = vkcurves::analysis::nearest(curve, point);
+            let [x, y] = n.point;
+            if json {
+                if !first {
+                    out.push(',');
+                }
+                out += &format!(
+                    "{{\"query\":{q},\"curve\":{i},\"t\":{},\"x\":{x},\"y\":{y},\"distance\":{}}}",
+                    n.t, n.distance
+                );
+            } else {
+                out += &format!("{q},{i},{},{x},{y},{}\n", n.t, n.distance);
+            }
+            first = false;
+        }
+    }
+    if json {
+        out.push(']');
+    }
+    say(format_args!("{}", out.trim_end()))
 }

@@ -142,6 +142,20 @@ fn run(cli: Cli) -> Result<i32> {
             diff.as_deref(),
         ),
         Command::Check { scene, json } => done(check::check(&scene, json)),
+        Command::Nearest {
+            scene,
+            x,
+            y,
+            curve,
+            points,
+            json,
+        } => done(check::nearest(
+            &scene,
+            x.zip(y),
+            points.as_deref(),
+            curve,
+            json,
+        )),
         Command::Info => done(info::info(&options)),
         Command::Animate {
             scene,

@@ -1,0 +1,625 @@
+//! Curve analysis on the projected curve `q = (x, y, z) / w` in f64, world units, the global
+//! `t` that `eval` uses: signed curvature, the parameters where `x'` or `y'` vanish (extrema),
+//! inflections, the largest curvature, and the point nearest to a given one. `check` reports
+//! them; the math is standard (e.g. do Carmo, "Differential Geometry of Curves and
+//! Surfaces", 1.5: the signed curvature of a plane curve is `(x'y'' - y'x'') / |q'|^3`).
+//!
+//! Each segment is taken in its Bezier form ([`CurveF64::bezier_segments`]) and evaluated by
+//! de Casteljau, so every kind is handled alike. Roots are bracketed on a grid of
+//! [`GRID`] steps per segment and refined by bisection; minima by golden-section search.
+//! The grid is the bound of what is found: two roots closer than a grid step apart with the
+//! same sign on both sides of the pair are not seen.
+
+use crate::cpu::curve::CurveF64;
+use crate::curve::Curve;
+use glam::{DVec2, DVec3, DVec4};
+use serde::Serialize;
+
+/// Grid steps per segment for brackets.
+pub const GRID: u32 = 128;
+
+/// A Bezier segment's value and first two derivatives in its own s, by de Casteljau.
+fn bezier_d(p: &[DVec4], s: f64) -> [DVec4; 3] {
+    let n = p.len() - 1;
+    // De Casteljau in place (degree at most 4): after the pass that leaves `m` points, keep
+    // the level of three (for the second derivative) and of two (for the first).
+    let mut q = [DVec4::ZERO; 5];
+    q[..=n].copy_from_slice(p);
+    let (mut two, mut three) = ([q[0], q[1]], [q[0], q[1], q[2]]);
+    if n >= 2 {
+        three.copy_from_slice(&q[..3]);
+    }
+    if n >= 1 {
+        two.copy_from_slice(&q[..2]);
+    }
+    for m in (1..=n).rev() {
+        for j in 0..m {
+            q[j] = q[j].lerp(q[j + 1], s);
+        }
+        match m {
+            3 => three.copy_from_slice(&q[..3]),
+            2 => two.copy_from_slice(&q[..2]),
+            _ => {}
+        }
+    }
+    // The derivative is n times the difference of the last level's two points, the second
+    // n (n - 1) times the second difference of the level of three.
+    let d1 = if n >= 1 {
+        (two[1] - two[0]) * n as f64
+    } else {
+        DVec4::ZERO
+    };
+    let d2 = if n >= 2 {
+        (three[2] - 2.0 * three[1] + three[0]) * (n * (n - 1)) as f64
+    } else {
+        DVec4::ZERO
+    };
+    [q[0], d1, d2]
+}
+
+/// The projected point and its first two derivatives (quotient rule) from homogeneous ones.
+fn project([p, d1, d2]: [DVec4; 3]) -> [DVec3; 3] {
+    let (w, w1, w2) = (p.w, d1.w, d2.w);
+    let q = p.truncate() / w;
+    let q1 = (d1.truncate() - q * w1) / w;
+    let q2 = (d2.truncate() - 2.0 * w1 * q1 - w2 * q) / w;
+    [q, q1, q2]
+}
+
+/// The projected derivatives at `s` of a segment, scaled to the global t of `k` segments.
+pub(crate) fn at(seg: &[DVec4], s: f64, k: f64) -> [DVec3; 3] {
+    let [q, q1, q2] = project(bezier_d(seg, s));
+    [q, q1 * k, q2 * (k * k)]
+}
+
+/// The parameters where the projected `x'` and `y'` vanish, in the global t: the extrema of
+/// each coordinate, where the tight bounding box touches the curve.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct Extrema {
+    /// Where `dx/dt` changes sign.
+    pub x: Vec<f64>,
+    /// Where `dy/dt` changes sign.
+    pub y: Vec<f64>,
+}
+
+/// The largest `|curvature|` over a curve and where ([`max_curvature`]).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct MaxCurvature {
+    /// `|kappa|`, 1 / world units.
+    pub max_abs: f64,
+    /// Its global parameter.
+    pub t: f64,
+}
+
+/// The point of a curve nearest to a query ([`nearest`]).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Nearest {
+    /// Its global parameter.
+    pub t: f64,
+    /// The point (x, y) on the projected curve.
+    pub point: [f64; 2],
+    /// Its distance to the query.
+    pub distance: f64,
+}
+
+/// A curve's segments in f64 with the global-t scale.
+struct Segments {
+    segments: Vec<Vec<DVec4>>,
+    k: f64,
+}
+
+impl Segments {
+    fn new(curve: &Curve) -> Segments {
+        let segments: Vec<Vec<DVec4>> = CurveF64::new(curve)
+            .bezier_segments()
+            .into_iter()
+            .map(|(_, p)| p)
+            .collect();
+        let k = segments.len() as f64;
+        Segments { segments, k }
+    }
+
+    /// Segment `i`'s projected value and derivatives at its own `s`.
+    fn at(&self, i: usize, s: f64) -> [DVec3; 3] {
+        at(&self.segments[i], s, self.k)
+    }
+
+    fn global(&self, i: usize, s: f64) -> f64 {
+        (i as f64 + s) / self.k
+    }
+
+    /// The segment and its own s for a global t in [0, 1].
+    fn local(&self, t: f64) -> (usize, f64) {
+        let f = t.clamp(0.0, 1.0) * self.k;
+        let i = (f.floor() as usize).min(self.segments.len() - 1);
+        (i, f - i as f64)
+    }
+}
+
+/// Signed curvature of the projected curve in the x-y plane: positive where it turns
+/// counter-clockwise (y up). NaN where `q' = 0` (a cusp).
+///
+/// ```
+/// use glam::Vec4;
+/// // The parabola y = x^2 as a quadratic Bezier: curvature 2 at its vertex.
+/// let p = |x, y| Vec4::new(x, y, 0.0, 1.0);
+/// let parabola = vkcurves::Curve::new(vkcurves::CurveKind::Quadratic, vec![p(-1.0, 1.0), p(0.0, -1.0), p(1.0, 1.0)], vec![])?;
+/// assert!((vkcurves::analysis::curvature(&parabola, 0.5) - 2.0).abs() < 1e-12);
+/// # Ok::<(), vkcurves::CurveError>(())
+/// ```
+pub fn curvature(curve: &Curve, t: f64) -> f64 {
+    let s = Segments::new(curve);
+    let (i, u) = s.local(t);
+    kappa(s.at(i, u))
+}
+
+fn cross(d: &[DVec3; 3]) -> f64 {
+    d[1].x * d[2].y - d[1].y * d[2].x
+}
+
+fn kappa(d: [DVec3; 3]) -> f64 {
+    let speed = d[1].truncate().length();
+    if speed == 0.0 {
+        return f64::NAN;
+    }
+    cross(&d) / (speed * speed * speed)
+}
+
+/// Where `dx/dt` and `dy/dt` change sign, sorted; a zero exactly at a weld or an end is not a
+/// sign change inside a segment and is left out.
+pub fn extrema(curve: &Curve) -> Extrema {
+    let s = Segments::new(curve);
+    let mut e = Extrema::default();
+    for i in 0..s.segments.len() {
+        for (axis, out) in [(0, &mut e.x), (1, &mut e.y)] {
+            out.extend(
+                sign_changes(|u| s.at(i, u)[1][axis])
+                    .into_iter()
+                    .map(|u| s.global(i, u)),
+            );
+        }
+    }
+    e
+}
+
+/// Where the signed curvature changes sign, sorted, each once: inside segments (sign
+/// changes of `x'y'' - y'x''`), and at a weld only where the sign really differs on its two
+/// sides. None for lines and quadratics (their curvature keeps its sign).
+///
+/// ```
+/// use glam::Vec4;
+/// // An S-shaped cubic turns left, then right: one inflection, at t = 0.5 by symmetry.
+/// let p = |x, y| Vec4::new(x, y, 0.0, 1.0);
+/// let s = vkcurves::Curve::new(vkcurves::CurveKind::Cubic, vec![p(0.0, 0.0), p(1.0, 1.0), p(2.0, -1.0), p(3.0, 0.0)], vec![])?;
+/// let t = vkcurves::analysis::inflections(&s);
+/// assert_eq!(t.len(), 1);
+/// assert!((t[0] - 0.5).abs() < 1e-12);
+/// # Ok::<(), vkcurves::CurveError>(())
+/// ```
+pub fn inflections(curve: &Curve) -> Vec<f64> {
+    let s = Segments::new(curve);
+    let mut out: Vec<f64> = Vec::new();
+    // A cross product that stays within rounding of zero (a line, a straight segment) has no
+    // sign to change.
+    let scale = |i: usize| {
+        (0..=16)
+            .map(|j| {
+                let d = s.at(i, f64::from(j) / 16.0);
+                d[1].truncate().length() * d[2].truncate().length()
+            })
+            .fold(0.0, f64::max)
+    };
+    let mut last_sign: Option<bool> = None;
+    for i in 0..s.segments.len() {
+        let f = |u: f64| cross(&s.at(i, u));
+        let grid: Vec<f64> = (0..=GRID)
+            .map(|j| f(f64::from(j) / f64::from(GRID)))
+            .collect();
+        let tiny = 1e-9 * scale(i);
+        if grid.iter().all(|c| c.abs() <= tiny) {
+            continue; // straight: no sign
+        }
+        let signed = |c: &&f64| c.abs() > tiny;
+        // The sign at the segment's start against the previous segment's end: a weld.
+        if let (Some(prev), Some(&c)) = (last_sign, grid.iter().find(signed)) {
+            if prev != (c < 0.0) {
+                out.push(s.global(i, 0.0));
+            }
+        }
+        out.extend(sign_changes(f).into_iter().map(|u| s.global(i, u)));
+        if let Some(&c) = grid.iter().rev().find(signed) {
+            last_sign = Some(c < 0.0);
+        }
+    }
+    out.dedup_by(|a, b| (*a - *b).abs() < 1e-12);
+    out
+}
+
+/// The largest `|curvature|` and where, leaving out the neighbourhood of cusps (where it
+/// grows without bound; `check` lists them apart). None for a straight curve.
+pub fn max_curvature(curve: &Curve) -> Option<MaxCurvature> {
+    let s = Segments::new(curve);
+    let mut best: Option<MaxCurvature> = None;
+    for i in 0..s.segments.len() {
+        let top = (0..=64)
+            .map(|j| s.at(i, f64::from(j) / 64.0)[1].truncate().length())
+            .fold(0.0, f64::max);
+        let neg_abs_kappa = |u: f64| {
+            let d = s.at(i, u);
+            if d[1].truncate().length() <= crate::check::TOLERANCE * top {
+                0.0 // a cusp: excluded
+            } else {
+                -kappa(d).abs()
+            }
+        };
+        for (u, v) in minima(neg_abs_kappa) {
+            let k = -v;
+            if k > 0.0 && best.is_none_or_smaller(k) {
+                best = Some(MaxCurvature {
+                    max_abs: k,
+                    t: s.global(i, u),
+                });
+            }
+        }
+        // The ends, which `minima` brackets only from inside.
+        for u in [0.0, 1.0] {
+            let k = -neg_abs_kappa(u);
+            if k > 0.0 && best.is_none_or_smaller(k) {
+                best = Some(MaxCurvature {
+                    max_abs: k,
+                    t: s.global(i, u),
+                });
+            }
+        }
+    }
+    best
+}
+
+trait Smaller {
+    fn is_none_or_smaller(&self, k: f64) -> bool;
+}
+
+impl Smaller for Option<MaxCurvature> {
+    fn is_none_or_smaller(&self, k: f64) -> bool {
+        self.map_or(true, |b| k > b.max_abs)
+    }
+}
+
+/// The point of the projected curve (x, y) nearest to `query`: the global minimum of the
+/// distance over the whole curve, end points included. Every local minimum of the squared
+/// distance on a grid of [`GRID`] steps per segment is refined by golden-section search, and
+/// the best kept; a minimum narrower than a grid step could be missed.
+///
+/// ```
+/// use glam::{DVec2, Vec4};
+/// let p = |x, y| Vec4::new(x, y, 0.0, 1.0);
+/// let line = vkcurves::Curve::new(vkcurves::CurveKind::Line, vec![p(0.0, 0.0), p(4.0, 0.0)], vec![])?;
+/// let n = vkcurves::analysis::nearest(&line, DVec2::new(1.0, 2.0));
+/// assert_eq!((n.t, n.point, n.distance), (0.25, [1.0, 0.0], 2.0));
+/// # Ok::<(), vkcurves::CurveError>(())
+/// ```
+pub fn nearest(curve: &Curve, query: DVec2) -> Nearest {
+    let s = Segments::new(curve);
+    let mut best = Nearest {
+        t: 0.0,
+        point: [f64::NAN; 2],
+        distance: f64::INFINITY,
+    };
+    for i in 0..s.segments.len() {
+        let d2 = |u: f64| (s.at(i, u)[0].truncate() - query).length_squared();
+        let ends = [(0.0, d2(0.0)), (1.0, d2(1.0))];
+        for (u, v) in minima(d2).into_iter().chain(ends) {
+            if v < best.distance * best.distance || best.distance.is_infinite() {
+                let q = s.at(i, u)[0];
+                best = Nearest {
+                    t: s.global(i, u),
+                    point: [q.x, q.y],
+                    distance: v.sqrt(),
+                };
+            }
+        }
+    }
+    best
+}
+
+/// Parameters in (0, 1) where `f` changes sign, refined by bisection.
+pub(crate) fn sign_changes(f: impl Fn(f64) -> f64) -> Vec<f64> {
+    const GRID: u32 = 128;
+    let mut out = Vec::new();
+    let mut prev = f(0.0);
+    for i in 1..=GRID {
+        let b = f64::from(i) / f64::from(GRID);
+        let fb = f(b);
+        if fb == 0.0 && i < GRID {
+            out.push(b);
+        } else if prev != 0.0 && fb != 0.0 && (prev < 0.0) != (fb < 0.0) {
+            let (mut lo, mut hi) = (f64::from(i - 1) / f64::from(GRID), b);
+            let neg_lo = prev < 0.0;
+            for _ in 0..60 {
+                let m = (lo + hi) / 2.0;
+                if (f(m) < 0.0) == neg_lo {
+                    lo = m;
+                } else {
+                    hi = m;
+                }
+            }
+            out.push((lo + hi) / 2.0);
+        }
+        prev = fb;
+    }
+    out
+}
+
+/// Local minima of `f` on (0, 1) (grid, then golden-section search), as (s, f(s)).
+pub(crate) fn minima(f: impl Fn(f64) -> f64) -> Vec<(f64, f64)> {
+    const GRID: u32 = 128;
+    let v: Vec<f64> = (0..=GRID)
+        .map(|i| f(f64::from(i) / f64::from(GRID)))
+        .collect();
+    let mut out = Vec::new();
+    for i in 0..=GRID as usize {
+        let left = if i == 0 { f64::INFINITY } else { v[i - 1] };
+        let right = if i == GRID as usize {
+            f64::INFINITY
+        } else {
+            v[i + 1]
+        };
+        if v[i] <= left && v[i] < right {
+            let g = f64::from(GRID);
+            let (mut a, mut b) = ((i as f64 - 1.0).max(0.0) / g, (i as f64 + 1.0).min(g) / g);
+            let r = (5f64.sqrt() - 1.0) / 2.0;
+            for _ in 0..200 {
+                let (c, d) = (b - r * (b - a), a + r * (b - a));
+                if f(c) < f(d) {
+                    b = d;
+                } else {
+                    a = c;
+                }
+                if b - a < 1e-15 {
+                    break;
+                }
+            }
+            let s = (a + b) / 2.0;
+            out.push((s, f(s)));
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::cpu::curve::evaluate_f64;
+    use crate::cpu::testing::{random_curve, Rng};
+    use crate::CurveKind;
+    use glam::Vec4;
+
+    fn p(x: f32, y: f32) -> Vec4 {
+        Vec4::new(x, y, 0.0, 1.0)
+    }
+
+    fn curve(kind: CurveKind, points: &[Vec4]) -> Curve {
+        Curve::new(kind, points.to_vec(), vec![]).unwrap()
+    }
+
+    /// The projected point at global t by the kind's own basis (`cpu::curve`), not the
+    /// Bezier form this module evaluates: the independent side of the comparisons.
+    fn point(c: &Curve, t: f64) -> DVec2 {
+        let q = evaluate_f64(c, t).p;
+        DVec2::new(q.x / q.w, q.y / q.w)
+    }
+
+    #[test]
+    fn curvature_of_a_parabola_and_a_circle_in_closed_form() {
+        // y = x^2 with x = 2t - 1: kappa = 2 / (1 + 4x^2)^(3/2).
+        let parabola = curve(
+            CurveKind::Quadratic,
+            &[p(-1.0, 1.0), p(0.0, -1.0), p(1.0, 1.0)],
+        );
+        // A rational quadratic with middle weight sqrt(2)/2 is a quarter of the unit circle,
+        // traced counter-clockwise: kappa = 1 everywhere.
+        let h = std::f32::consts::FRAC_1_SQRT_2;
+        let circle = curve(
+            CurveKind::Quadratic,
+            &[p(1.0, 0.0), Vec4::new(h, h, 0.0, h), p(0.0, 1.0)],
+        );
+        for i in 0..=20 {
+            let t = f64::from(i) / 20.0;
+            let x = 2.0 * t - 1.0;
+            let want = 2.0 / (1.0 + 4.0 * x * x).powf(1.5);
+            assert!((curvature(&parabola, t) - want).abs() < 1e-12, "t = {t}");
+            // The circle's weight is an f32, so its radius is 1 within f32 rounding.
+            assert!((curvature(&circle, t) - 1.0).abs() < 1e-6, "t = {t}");
+        }
+        // Clockwise is negative.
+        let cw = curve(
+            CurveKind::Quadratic,
+            &[p(1.0, 1.0), p(0.0, -1.0), p(-1.0, 1.0)],
+        );
+        assert!((curvature(&cw, 0.5) + 2.0).abs() < 1e-12);
+        assert!(curvature(&curve(CurveKind::Line, &[p(0.0, 0.0), p(0.0, 0.0)]), 0.5).is_nan());
+    }
+
+    /// Against central differences of the kind's own f64 evaluation, every kind.
+    #[test]
+    fn curvature_equals_finite_differences_for_every_kind() {
+        let mut rng = Rng::new(18);
+        let mut checked = 0;
+        for kind in CurveKind::ALL {
+            for _ in 0..6 {
+                let c = random_curve(&mut rng, kind, 3);
+                let k = f64::from(c.segments());
+                for _ in 0..8 {
+                    // Away from welds, where one-sided derivatives differ.
+                    let t = ((rng.range(0.0, k).floor() + rng.range(0.1, 0.9)) / k).min(0.999);
+                    let h = 1e-4 / k;
+                    let (a, m, b) = (point(&c, t - h), point(&c, t), point(&c, t + h));
+                    let d1 = (b - a) / (2.0 * h);
+                    let d2 = (b - 2.0 * m + a) / (h * h);
+                    let speed = d1.length();
+                    if speed < 1e-3 || kind == CurveKind::Line {
+                        continue;
+                    }
+                    let want = (d1.x * d2.y - d1.y * d2.x) / speed.powi(3);
+                    let got = curvature(&c, t);
+                    assert!(
+                        (got - want).abs() <= 1e-4 * want.abs().max(1e-2),
+                        "{kind} t = {t}: {got} vs finite differences {want}"
+                    );
+                    checked += 1;
+                }
+            }
+        }
+        assert!(checked > 300, "{checked}");
+    }
+
+    /// Roots in (0, 1) of a cubic's inflection polynomial: with P(t) = a t^3 + b t^2 + c t + d,
+    /// x'y'' - y'x'' is proportional to 3 (a x b) t^2 + 3 (a x c) t + (b x c).
+    fn closed_form_inflections(q: [DVec2; 4]) -> Vec<f64> {
+        let cross = |u: DVec2, v: DVec2| u.x * v.y - u.y * v.x;
+        let a = q[3] - 3.0 * q[2] + 3.0 * q[1] - q[0];
+        let b = 3.0 * (q[2] - 2.0 * q[1] + q[0]);
+        let c = 3.0 * (q[1] - q[0]);
+        let (qa, qb, qc) = (3.0 * cross(a, b), 3.0 * cross(a, c), cross(b, c));
+        let mut roots = if qa.abs() < 1e-12 {
+            vec![-qc / qb]
+        } else {
+            let disc = qb * qb - 4.0 * qa * qc;
+            if disc <= 0.0 {
+                vec![] // no real roots, or a double one (no sign change)
+            } else {
+                // The form without cancellation (Numerical Recipes, 5.6).
+                let q = -0.5 * (qb + qb.signum() * disc.sqrt());
+                vec![q / qa, qc / q]
+            }
+        };
+        roots.retain(|t| *t > 1e-6 && *t < 1.0 - 1e-6);
+        roots.sort_by(f64::total_cmp);
+        roots
+    }
+
+    #[test]
+    fn inflections_of_cubics_are_the_closed_form_roots() {
+        let mut rng = Rng::new(4);
+        let mut found = 0;
+        for _ in 0..500 {
+            let q: [DVec2; 4] = std::array::from_fn(|_| rng.point().truncate().truncate());
+            let c = curve(CurveKind::Cubic, &q.map(|v| p(v.x as f32, v.y as f32)));
+            // The f32 points, exactly, for the closed form.
+            let q = c
+                .points()
+                .iter()
+                .map(|v| v.truncate().truncate().as_dvec2())
+                .collect::<Vec<_>>();
+            let want = closed_form_inflections([q[0], q[1], q[2], q[3]]);
+            let got = inflections(&c);
+            assert_eq!(got.len(), want.len(), "{q:?}: {got:?} vs {want:?}");
+            for (g, w) in got.iter().zip(&want) {
+                assert!((g - w).abs() < 1e-9, "{q:?}: {g} vs {w}");
+            }
+            found += got.len();
+        }
+        assert!(found > 100, "{found}");
+        // The negative control: a convex arch has none, a line none.
+        let arch = curve(
+            CurveKind::Cubic,
+            &[p(0.0, 0.0), p(1.0, 2.0), p(3.0, 2.0), p(4.0, 0.0)],
+        );
+        assert_eq!(inflections(&arch), Vec::<f64>::new());
+        assert!(inflections(&curve(CurveKind::Line, &[p(0.0, 0.0), p(1.0, 1.0)])).is_empty());
+        assert!(inflections(&curve(
+            CurveKind::Quadratic,
+            &[p(0.0, 0.0), p(1.0, 1.0), p(2.0, 0.0)]
+        ))
+        .is_empty());
+    }
+
+    #[test]
+    fn extrema_and_the_largest_curvature_of_an_arch() {
+        let arch = curve(
+            CurveKind::Cubic,
+            &[p(0.0, 0.0), p(1.0, 2.0), p(3.0, 2.0), p(4.0, 0.0)],
+        );
+        let e = extrema(&arch);
+        assert!(e.x.is_empty());
+        assert_eq!(e.y.len(), 1);
+        assert!((e.y[0] - 0.5).abs() < 1e-12);
+        // The sharpest bend is at the top: q'(0.5) = (4.5, 0), q''(0.5) = (0, -12), so
+        // |kappa| = 12 / 4.5^2 = 16/27 (at the ends it is 72 / (3 sqrt 5)^3, about 0.24).
+        let c = max_curvature(&arch).unwrap();
+        assert!((c.max_abs - 16.0 / 27.0).abs() < 1e-12, "{c:?}");
+        assert!((c.t - 0.5).abs() < 1e-6, "{c:?}");
+        assert!((curvature(&arch, 0.5) + 16.0 / 27.0).abs() < 1e-12);
+        assert!(max_curvature(&curve(CurveKind::Line, &[p(0.0, 0.0), p(1.0, 1.0)])).is_none());
+    }
+
+    /// The brute-force reference: the kind's own evaluation at `n` parameters, the best few
+    /// refined by golden-section search.
+    fn brute_nearest(c: &Curve, q: DVec2, n: u32) -> f64 {
+        let d = |t: f64| (point(c, t) - q).length();
+        let mut samples: Vec<(f64, f64)> = (0..=n)
+            .map(|i| f64::from(i) / f64::from(n))
+            .map(|t| (d(t), t))
+            .collect();
+        samples.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let step = 1.0 / f64::from(n);
+        samples
+            .iter()
+            .take(8)
+            .map(|&(_, t)| {
+                let (mut a, mut b) = ((t - step).max(0.0), (t + step).min(1.0));
+                let r = (5f64.sqrt() - 1.0) / 2.0;
+                for _ in 0..100 {
+                    let (x, y) = (b - r * (b - a), a + r * (b - a));
+                    if d(x) < d(y) {
+                        b = y;
+                    } else {
+                        a = x;
+                    }
+                }
+                d((a + b) / 2.0)
+            })
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    #[test]
+    fn nearest_is_the_brute_force_minimum() {
+        let mut rng = Rng::new(10_000);
+        let kinds = CurveKind::ALL;
+        let mut queries = 0;
+        for i in 0..2_500 {
+            let kind = kinds[i % kinds.len()];
+            let c = random_curve(&mut rng, kind, 1 + i % 3);
+            for _ in 0..4 {
+                let q = DVec2::new(rng.range(-15.0, 15.0), rng.range(-15.0, 15.0));
+                let got = nearest(&c, q);
+                let want = brute_nearest(&c, q, 2_000);
+                // Never worse than the reference, and the reference never better.
+                assert!(
+                    (got.distance - want).abs() <= 1e-9 * want.max(1.0),
+                    "{kind} {q}: {} vs brute force {want}",
+                    got.distance
+                );
+                // The reported point is on the curve at t.
+                assert!((point(&c, got.t) - DVec2::from(got.point)).length() < 1e-9);
+                queries += 1;
+            }
+        }
+        assert_eq!(queries, 10_000);
+        // At an end point, at a cusp, equidistant from the two ends of an arch.
+        let cusp = curve(
+            CurveKind::Cubic,
+            &[p(0.0, 0.0), p(4.0, 4.0), p(0.0, 4.0), p(4.0, 0.0)],
+        );
+        let n = nearest(&cusp, DVec2::new(2.0, 3.0));
+        assert!(n.distance < 1e-6 && (n.t - 0.5).abs() < 1e-3, "{n:?}");
+        let arch = curve(
+            CurveKind::Cubic,
+            &[p(0.0, 0.0), p(1.0, 2.0), p(3.0, 2.0), p(4.0, 0.0)],
+        );
+        let n = nearest(&arch, DVec2::new(-1.0, -1.0));
+        assert_eq!((n.t, n.point), (0.0, [0.0, 0.0]));
+        let n = nearest(&arch, DVec2::new(2.0, -5.0));
+        assert!((n.distance - 29f64.sqrt()).abs() < 1e-12 && (n.t == 0.0 || n.t == 1.0));
+    }
+}
