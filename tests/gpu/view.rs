@@ -371,6 +371,119 @@ fn view_reloads_edits_and_keeps_the_picture_on_errors() {
     view.interrupt();
 }
 
+/// The viewer's window id.
+fn window(x: &Xvfb) -> String {
+    let wid = x.xdotool(&["search", "--name", "vkcurves view"]);
+    wid.lines().next().expect("the window").trim().to_string()
+}
+
+/// A left-button drag in the window from `a` to `b` (window pixels), in two moves.
+fn drag(x: &Xvfb, wid: &str, a: (i32, i32), b: (i32, i32)) {
+    let s = |n: i32| n.to_string();
+    let pause = || std::thread::sleep(Duration::from_millis(150));
+    x.xdotool(&["mousemove", "--window", wid, &s(a.0), &s(a.1)]);
+    std::thread::sleep(Duration::from_millis(300));
+    x.xdotool(&["mousedown", "1"]);
+    pause();
+    let mid = ((a.0 + b.0) / 2, (a.1 + b.1) / 2);
+    x.xdotool(&["mousemove", "--window", wid, &s(mid.0), &s(mid.1)]);
+    pause();
+    x.xdotool(&["mousemove", "--window", wid, &s(b.0), &s(b.1)]);
+    pause();
+    x.xdotool(&["mouseup", "1"]);
+    std::thread::sleep(Duration::from_millis(300));
+}
+
+/// Keys typed into the window (focused first).
+fn keys(x: &Xvfb, wid: &str, keys: &[&str]) {
+    x.xdotool(&["windowfocus", wid]);
+    std::thread::sleep(Duration::from_millis(200));
+    for k in keys {
+        x.xdotool(&["key", k]);
+        std::thread::sleep(Duration::from_millis(50));
+    }
+}
+
+/// `--idle-screenshots DIR`: waits for the next shot after stderr line `skip`; returns its
+/// pixels and its line's index.
+fn next_shot(view: &mut Running, skip: usize) -> (image::RgbaImage, usize) {
+    let at = view.wait_line("/shot-", skip);
+    let line = view.lines()[at].clone();
+    let path = line
+        .split_once("screenshot ")
+        .map(|(_, p)| p.trim().to_string())
+        .unwrap_or_else(|| panic!("not a screenshot line: {line}"));
+    (pixels(Path::new(&path)), at)
+}
+
+/// The viewer on a copy of scenes/NAME.toml with `--idle-screenshots` and `extra`; its first
+/// shot (the picture as opened) is checked against `render` with `extra`.
+fn start_with_shots(
+    x: &Xvfb,
+    name: &str,
+    extra: &[&str],
+) -> (tempfile::TempDir, PathBuf, Running, usize) {
+    let (dir, scene) = scene_copy(name);
+    let shots = dir.path().join("shots");
+    std::fs::create_dir(&shots).unwrap();
+    let mut args: Vec<&std::ffi::OsStr> = vec![scene.as_os_str()];
+    args.extend(extra.iter().map(std::ffi::OsStr::new));
+    args.push("--idle-screenshots".as_ref());
+    args.push(shots.as_os_str());
+    let mut view = Running::start(x, &args);
+    let (first, at) = next_shot(&mut view, 0);
+    assert!(
+        first == render(&scene, extra),
+        "the first picture is `render`'s"
+    );
+    (dir, scene, view, at)
+}
+
+#[test]
+fn view_pan_shows_the_shifted_view_and_0_restores_it() {
+    let x = Xvfb::start();
+    let (dir, scene, mut view, at) = start_with_shots(&x, "fig-4-16-spline", &[]);
+    let original = std::fs::read_to_string(&scene).unwrap();
+    let wid = window(&x);
+    // From a background pixel (no point within 8 px) by (dx, dy) window pixels.
+    let (dx, dy) = (-64, 30);
+    drag(&x, &wid, (600, 40), (600 + dx, 40 + dy));
+    let (panned, at) = next_shot(&mut view, at + 1);
+
+    // The same scene with its view moved against the drag by the matching world distance
+    // (the picture follows the cursor; world y is up), each edge in f64, rounded to f32.
+    let v = Scene::parse(&original, "s.toml").unwrap().canvas.view;
+    let (w, h) = (640.0, 360.0);
+    let sx = (f64::from(v.right) - f64::from(v.left)) / w;
+    let sy = (f64::from(v.top) - f64::from(v.bottom)) / h;
+    let (mx, my) = (f64::from(dx) * sx, f64::from(dy) * sy);
+    let e = |edge: f32, by: f64| f64::from((f64::from(edge) + by) as f32);
+    let line = "view = { left = 0.0, right = 11.0, bottom = 0.0, top = 6.1875 }";
+    assert!(original.contains(line), "the scene's view line changed");
+    let shifted_line = format!(
+        "view = {{ left = {}, right = {}, bottom = {}, top = {} }}",
+        e(v.left, -mx),
+        e(v.right, -mx),
+        e(v.bottom, my),
+        e(v.top, my)
+    );
+    let shifted = dir.path().join("shifted.toml");
+    std::fs::write(&shifted, original.replace(line, &shifted_line)).unwrap();
+    let want = render(&shifted, &[]);
+    assert!(want != render(&scene, &[]), "the shift shows");
+    assert!(
+        panned == want,
+        "the panned window differs from `render` of {shifted_line}"
+    );
+
+    // `0`: the scene's own view again.
+    keys(&x, &wid, &["0"]);
+    let (back, _) = next_shot(&mut view, at + 1);
+    assert!(back == render(&scene, &[]), "`0` restores the scene's view");
+    assert_eq!(std::fs::read_to_string(&scene).unwrap(), original);
+    view.interrupt();
+}
+
 #[test]
 fn view_drag_and_save_moves_one_point() {
     let x = Xvfb::start();
@@ -455,5 +568,55 @@ fn view_drag_and_save_moves_one_point() {
             assert_eq!(a, b, "point {i} stays");
         }
     }
+    view.interrupt();
+}
+
+#[test]
+fn view_drag_of_a_hermite_handle_saves_its_velocity() {
+    let x = Xvfb::start();
+    let (_dir, scene, mut view, at) = start_with_shots(&x, "hermite", &[]);
+    let original = std::fs::read_to_string(&scene).unwrap();
+    let parsed = Scene::parse(&original, "s.toml").unwrap();
+    let wid = window(&x);
+    // Weld 1 = (5, 7) with V = (9, 0): its outgoing handle P + V/3 = (8, 7) is at pixel
+    // (320, 80) (16 x 9 world units on 640 x 360 pixels, 0.025 a pixel).
+    let c = &parsed.curves[0].curve;
+    assert_eq!((c.points()[1].x, c.points()[1].y), (5.0, 7.0));
+    assert_eq!((c.velocities()[1].x, c.velocities()[1].y), (9.0, 0.0));
+    let (dx, dy) = (40, 24);
+    drag(&x, &wid, (320, 80), (320 + dx, 80 + dy));
+    let (moved, _) = next_shot(&mut view, at + 1);
+    assert!(moved != render(&scene, &[]), "the curve follows the handle");
+    keys(&x, &wid, &["ctrl+s"]);
+    view.wait_line("vkcurves: saved", at + 1);
+    let saved = std::fs::read_to_string(&scene).unwrap();
+    let changed: Vec<(&str, &str)> = original
+        .lines()
+        .zip(saved.lines())
+        .filter(|(a, b)| a != b)
+        .collect();
+    assert_eq!(original.lines().count(), saved.lines().count(), "{saved}");
+    assert_eq!(changed.len(), 1, "one line changes: {changed:?}");
+    assert!(changed[0].0.starts_with("velocities"), "{changed:?}");
+    let after = Scene::parse(&saved, "s.toml").unwrap();
+    let (a, b) = (&parsed.curves[0].curve, &after.curves[0].curve);
+    assert_eq!(a.points(), b.points(), "the welds stay");
+    let world_per_px = 16.0 / 640.0;
+    for (i, (va, vb)) in a.velocities().iter().zip(b.velocities()).enumerate() {
+        if i != 1 {
+            assert_eq!(va, vb, "velocity {i} stays");
+            continue;
+        }
+        // V = 3 (H - P): the handle moved (dx, -dy) pixels, so V by three times that.
+        let mx = f64::from(vb.x - va.x) / 3.0 / world_per_px;
+        let my = f64::from(va.y - vb.y) / 3.0 / world_per_px;
+        assert!((mx - f64::from(dx)).abs() <= 0.125, "{mx} px, want {dx}");
+        assert!((my - f64::from(dy)).abs() <= 0.125, "{my} px, want {dy}");
+    }
+    // The saved scene draws what the window showed.
+    assert!(
+        render(&scene, &[]) == moved,
+        "the saved file renders as shown"
+    );
     view.interrupt();
 }

@@ -12,7 +12,7 @@ use image::RgbaImage;
 use input::{Action, Hit};
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
-use vkcurves::{ContextOptions, RenderOptions, Renderer, Scene};
+use vkcurves::{ContextOptions, RenderOptions, Renderer, Scene, View};
 use vulkan::{Gpu, Presented};
 use winit::application::ApplicationHandler;
 use winit::dpi::{PhysicalPosition, PhysicalSize};
@@ -29,12 +29,14 @@ Space               play / pause at the scene's [animation] fps, looping\n  \
 Home / End          t = 0 / t = 1\n  \
 C G K S             toggle construction, ghost, control polygon, constant speed\n  \
 drag a point        move a control point, weld or end point (the curve follows)\n  \
+drag a handle       a hermite weld's ring P +- V/3: sets its velocity V\n  \
+drag the background pan; Ctrl+wheel zooms about the cursor; 0 back to the scene's view\n  \
 Ctrl+Z, Ctrl+Shift+Z  undo, redo\n  \
 Ctrl+S              write the moved points back into the scene file (comments and layout kept)\n  \
 P                   screenshot into --screenshot-dir: NAME-tT.png (NAME.png before t is set)\n  \
 ? or H              print this list\n  \
 Esc, Q, closing the window, Ctrl+C   quit (exit 0)\n\n\
-The title shows t, the cursor's world coordinates and the hovered point (curve:index).";
+The title shows t, the cursor's world coordinates and the hovered point or handle (curve:index).";
 
 /// What `vkcurves view` was asked for.
 pub(crate) struct ViewArgs {
@@ -131,6 +133,7 @@ pub(crate) fn view(options: &ContextOptions, args: ViewArgs) -> Result<i32> {
         path: args.scene.clone(),
         base: scene.clone(),
         scene,
+        view: None,
         error: None,
         options: render,
         flags: args.frame,
@@ -216,16 +219,29 @@ enum Shot {
     Key,
 }
 
-/// A point being dragged.
-struct Drag {
-    hit: Hit,
-    /// Where the button went down (window pixels) and the point's world (x, y) then: the
-    /// point moves by the cursor's displacement, so grabbing it off-centre does not jump.
-    from: PhysicalPosition<f64>,
-    origin: (f64, f64),
-    /// Whether it has moved (an unmoved click leaves no undo step).
-    moved: bool,
+/// What the left button is dragging.
+enum Drag {
+    /// A point.
+    Point {
+        hit: Hit,
+        /// Where the button went down (window pixels) and the point's world (x, y) then:
+        /// the point moves by the cursor's displacement, so grabbing it off-centre does not
+        /// jump.
+        from: PhysicalPosition<f64>,
+        origin: (f64, f64),
+        /// Whether it has moved (an unmoved click leaves no undo step).
+        moved: bool,
+    },
+    /// The background: the view pans with the cursor, from the view when the button went
+    /// down (so the result depends only on the cursor's displacement).
+    Pan {
+        from: PhysicalPosition<f64>,
+        view: View,
+    },
 }
+
+/// How much one wheel step (Ctrl held) zooms.
+const ZOOM_STEP: f64 = 1.25;
 
 struct App<'a, 'c> {
     window: &'a Window,
@@ -235,6 +251,8 @@ struct App<'a, 'c> {
     /// The scene as last loaded from the file; `scene` is it with the user's moves.
     base: Scene,
     scene: Scene,
+    /// The panned or zoomed view; None: the scene's own (`scene.canvas.view`).
+    view: Option<View>,
     /// The last reload's error (the picture is the last good scene's).
     error: Option<String>,
     options: RenderOptions,
@@ -300,11 +318,11 @@ impl App<'_, '_> {
             title += " (playing)";
         }
         if let Some(p) = self.cursor {
-            let (x, y) = input::to_world(&self.scene, self.image_size(), p.x, p.y);
+            let (x, y) = input::to_world(&self.view(), self.image_size(), p.x, p.y);
             title += &format!(" - ({x:.3}, {y:.3})");
         }
         if let Some(h) = self.hovered {
-            title += &format!(" - point {}:{}", h.curve, h.point);
+            title += &format!(" - {h}");
         }
         if self.scene != self.base {
             title += " - modified (Ctrl+S saves)";
@@ -316,8 +334,22 @@ impl App<'_, '_> {
         input::image_size(&self.scene, self.options.scale)
     }
 
-    /// Renders the current scene at the current t, as `render` (or `render --at`) would.
+    /// The view shown: the panned or zoomed one, else the scene's.
+    fn view(&self) -> View {
+        self.view.unwrap_or(self.scene.canvas.view)
+    }
+
+    /// Renders the current scene at the current t, as `render` (or `render --at`) would,
+    /// through the current view (the scene's own unless panned or zoomed).
     fn render(&mut self) -> Result<RgbaImage, vkcurves::RenderError> {
+        let own = self.scene.canvas.view;
+        self.scene.canvas.view = self.view();
+        let image = self.render_scene();
+        self.scene.canvas.view = own;
+        image
+    }
+
+    fn render_scene(&mut self) -> Result<RgbaImage, vkcurves::RenderError> {
         match self.t {
             None => self.renderer.render(&self.scene, &self.options),
             Some(t) => {
@@ -532,9 +564,8 @@ impl App<'_, '_> {
                 }
             }
             Action::Save => {
-                let world_per_px =
-                    f64::from(self.scene.canvas.view.right - self.scene.canvas.view.left)
-                        / f64::from(self.image_size().0);
+                // Digits for the current zoom.
+                let world_per_px = input::world_per_px(&self.view(), self.image_size()).0;
                 match save::save(&self.path, &self.base, &self.scene, world_per_px) {
                     Ok(n) => eprintln!(
                         "vkcurves: saved {} ({n} point{} moved)",
@@ -544,29 +575,65 @@ impl App<'_, '_> {
                     Err(e) => eprintln!("vkcurves: error: saving: {e:#}"),
                 }
             }
+            Action::ResetView => {
+                if self.view.take().is_some() {
+                    self.changed();
+                }
+            }
             Action::Quit => event_loop.exit(),
+        }
+    }
+
+    /// Ctrl + wheel: `steps` zoom steps (> 0 in) about the cursor.
+    fn zoom(&mut self, steps: i32) {
+        let size = self.image_size();
+        let (w, h) = size;
+        let p = self.cursor.unwrap_or(PhysicalPosition::new(
+            f64::from(w) / 2.0,
+            f64::from(h) / 2.0,
+        ));
+        let factor = ZOOM_STEP.powi(steps);
+        if let Some(v) = input::zoomed(&self.view(), size, p.x, p.y, factor) {
+            self.view = Some(v);
+            self.hovered = input::hit_test(&self.scene, &v, size, p.x, p.y);
+            self.changed();
         }
     }
 
     fn cursor_moved(&mut self, p: PhysicalPosition<f64>) {
         self.cursor = Some(p);
         let size = self.image_size();
-        if let Some(drag) = &mut self.drag {
-            let (x0, y0) = input::to_world(&self.scene, size, drag.from.x, drag.from.y);
-            let (x1, y1) = input::to_world(&self.scene, size, p.x, p.y);
-            let (x, y) = (drag.origin.0 + x1 - x0, drag.origin.1 + y1 - y0);
-            if let Some(curve) = input::moved_curve(&self.scene, drag.hit, x, y) {
-                if !drag.moved {
-                    drag.moved = true;
-                    self.undo.push(self.scene.clone());
-                    self.redo.clear();
+        let view = self.view();
+        match &mut self.drag {
+            Some(Drag::Point {
+                hit,
+                from,
+                origin,
+                moved,
+            }) => {
+                let (x0, y0) = input::to_world(&view, size, from.x, from.y);
+                let (x1, y1) = input::to_world(&view, size, p.x, p.y);
+                let (x, y) = (origin.0 + x1 - x0, origin.1 + y1 - y0);
+                if let Some(curve) = input::moved_curve(&self.scene, *hit, x, y) {
+                    if !*moved {
+                        *moved = true;
+                        self.undo.push(self.scene.clone());
+                        self.redo.clear();
+                    }
+                    self.scene.curves[hit.curve].curve = curve;
+                    self.dirty = true;
+                    self.window.request_redraw();
                 }
-                self.scene.curves[drag.hit.curve].curve = curve;
-                self.dirty = true;
-                self.window.request_redraw();
             }
-        } else {
-            self.hovered = input::hit_test(&self.scene, size, p.x, p.y);
+            Some(Drag::Pan { from, view: start }) => {
+                let v = input::panned(start, size, p.x - from.x, p.y - from.y);
+                if v != view {
+                    self.view = Some(v);
+                    self.dirty = true;
+                    self.window.request_redraw();
+                }
+            }
+            None => self.hovered = input::hit_test(&self.scene, &view, size, p.x, p.y),
         }
         self.update_title();
     }
@@ -606,8 +673,18 @@ impl ApplicationHandler<Wake> for App<'_, '_> {
                     MouseScrollDelta::LineDelta(_, y) => y.signum() as i32,
                     MouseScrollDelta::PixelDelta(p) => p.y.signum() as i32,
                 };
-                if steps != 0 {
+                if steps != 0 && self.modifiers.control_key() {
+                    self.zoom(steps);
+                } else if steps != 0 {
                     self.step_t(steps);
+                }
+            }
+            WindowEvent::PinchGesture { delta, .. } if delta.is_finite() && delta != 0.0 => {
+                let size = self.image_size();
+                let p = self.cursor.unwrap_or_default();
+                if let Some(v) = input::zoomed(&self.view(), size, p.x, p.y, delta.exp()) {
+                    self.view = Some(v);
+                    self.changed();
                 }
             }
             WindowEvent::CursorMoved { position, .. } => self.cursor_moved(position),
@@ -622,21 +699,28 @@ impl ApplicationHandler<Wake> for App<'_, '_> {
                 ..
             } => match state {
                 ElementState::Pressed => {
-                    if let (Some(hit), Some(from)) = (self.hovered, self.cursor) {
-                        let p = self.scene.curves[hit.curve].curve.points()[hit.point];
-                        let origin = (f64::from(p.x / p.w), f64::from(p.y / p.w));
-                        self.drag = Some(Drag {
-                            hit,
+                    self.drag = match (self.hovered, self.cursor) {
+                        (Some(hit), Some(from)) => {
+                            let origin = input::position(&self.scene, hit).unwrap_or_default();
+                            Some(Drag::Point {
+                                hit,
+                                from,
+                                origin,
+                                moved: false,
+                            })
+                        }
+                        (None, Some(from)) => Some(Drag::Pan {
                             from,
-                            origin,
-                            moved: false,
-                        });
-                    }
+                            view: self.view(),
+                        }),
+                        (_, None) => None,
+                    };
                 }
                 ElementState::Released => {
                     self.drag = None;
                     if let Some(p) = self.cursor {
-                        self.hovered = input::hit_test(&self.scene, self.image_size(), p.x, p.y);
+                        let (view, size) = (self.view(), self.image_size());
+                        self.hovered = input::hit_test(&self.scene, &view, size, p.x, p.y);
                     }
                     self.update_title();
                 }

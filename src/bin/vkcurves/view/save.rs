@@ -52,46 +52,68 @@ pub(crate) fn edit(
         bail!("the curves changed since the file was loaded");
     }
     let mut changed = 0;
-    for (c, (was, now)) in base.curves.iter().zip(&scene.curves).enumerate() {
-        let (was, now) = (was.curve.points(), now.curve.points());
-        if was == now {
-            continue;
-        }
-        let tables = doc
-            .get_mut("curve")
-            .and_then(|i| i.as_array_of_tables_mut())
-            .ok_or_else(|| anyhow!("no [[curve]] tables"))?;
-        let table = tables
-            .get_mut(c)
-            .ok_or_else(|| anyhow!("curve {c} is not in the file"))?;
-        let points = table
-            .get_mut("points")
-            .and_then(|i| i.as_array_mut())
-            .ok_or_else(|| anyhow!("curve {c}: no points array to write"))?;
-        for (j, (a, b)) in was.iter().zip(now).enumerate() {
-            if a == b {
+    // A velocity is 3 (H - P): a pixel's move of its handle H is three pixels' worth.
+    let lists = [("points", "point", 1.0), ("velocities", "velocity", 3.0)];
+    for (c, (before, after)) in base.curves.iter().zip(&scene.curves).enumerate() {
+        for (key, what, per_px) in lists {
+            let (was, now) = match key {
+                "points" => (before.curve.points(), after.curve.points()),
+                _ => (before.curve.velocities(), after.curve.velocities()),
+            };
+            if was == now {
                 continue;
             }
-            let point = points
-                .get_mut(j)
-                .and_then(|v| v.as_array_mut())
-                .ok_or_else(|| anyhow!("curve {c}: point {j} is not an array"))?;
-            for (k, (old, new)) in [(a.x, b.x), (a.y, b.y), (a.z, b.z), (a.w, b.w)]
-                .into_iter()
-                .enumerate()
-            {
-                if old == new {
-                    continue;
-                }
-                if k >= point.len() {
-                    bail!("curve {c}: point {j} has no component {k} to write");
-                }
-                point.replace(k, short_number(f64::from(new), world_per_px));
-            }
-            changed += 1;
+            changed += edit_list(&mut doc, c, key, what, was, now, world_per_px * per_px)?;
         }
     }
     Ok((changed > 0).then(|| (doc.to_string(), changed)))
+}
+
+/// Writes the entries of `now` that differ from `was` into curve `c`'s array `key`.
+fn edit_list(
+    doc: &mut DocumentMut,
+    c: usize,
+    key: &str,
+    what: &str,
+    was: &[glam::Vec4],
+    now: &[glam::Vec4],
+    world_per_px: f64,
+) -> Result<usize> {
+    let mut changed = 0;
+    let tables = doc
+        .get_mut("curve")
+        .and_then(|i| i.as_array_of_tables_mut())
+        .ok_or_else(|| anyhow!("no [[curve]] tables"))?;
+    let table = tables
+        .get_mut(c)
+        .ok_or_else(|| anyhow!("curve {c} is not in the file"))?;
+    let points = table
+        .get_mut(key)
+        .and_then(|i| i.as_array_mut())
+        .ok_or_else(|| anyhow!("curve {c}: no {key} array to write"))?;
+    for (j, (a, b)) in was.iter().zip(now).enumerate() {
+        if a == b {
+            continue;
+        }
+        let point = points
+            .get_mut(j)
+            .and_then(|v| v.as_array_mut())
+            .ok_or_else(|| anyhow!("curve {c}: {what} {j} is not an array"))?;
+        for (k, (old, new)) in [(a.x, b.x), (a.y, b.y), (a.z, b.z), (a.w, b.w)]
+            .into_iter()
+            .enumerate()
+        {
+            if old == new {
+                continue;
+            }
+            if k >= point.len() {
+                bail!("curve {c}: {what} {j} has no component {k} to write");
+            }
+            point.replace(k, short_number(f64::from(new), world_per_px));
+        }
+        changed += 1;
+    }
+    Ok(changed)
 }
 
 #[cfg(test)]
@@ -112,7 +134,7 @@ view = { left = 0.0, right = 8.0, bottom = 0.0, top = 6.0 }\n\n\
 [[curve]]\nkind = \"cubic\"   # the book's\npoints = [[1, 1], [2.0, 5], [6, 5], [7, 1]]\n";
         let base = Scene::parse(text, "t.toml").unwrap();
         let mut scene = base.clone();
-        let hit = super::super::input::Hit { curve: 0, point: 1 };
+        let hit = super::super::input::Hit::point(0, 1);
         scene.curves[0].curve =
             super::super::input::moved_curve(&base, hit, 2.5000001, 4.25).unwrap();
         let (out, n) = edit(text, &base, &scene, 0.01).unwrap().unwrap();
@@ -122,5 +144,25 @@ view = { left = 0.0, right = 8.0, bottom = 0.0, top = 6.0 }\n\n\
             text.replace("[2.0, 5]", "[2.5, 4.25]"),
             "only that point's numbers"
         );
+    }
+
+    #[test]
+    fn a_moved_handle_writes_its_velocity() {
+        let text = "[canvas]\nwidth = 640\nheight = 360\n\
+view = { left = 0.0, right = 16.0, bottom = 0.0, top = 9.0 }\n\
+[[curve]]\nkind = \"hermite\"\npoints = [[1, 2], [5, 7], [10, 3]]\n\
+velocities = [[6, 9], [9.0, 0], [6, -3]]  # dP/ds\n";
+        let base = Scene::parse(text, "t.toml").unwrap();
+        let mut scene = base.clone();
+        let hit = super::super::input::Hit {
+            curve: 0,
+            point: 1,
+            part: super::super::input::Part::Out,
+        };
+        scene.curves[0].curve =
+            super::super::input::moved_curve(&base, hit, 9.0000001, 6.5).unwrap();
+        let (out, n) = edit(text, &base, &scene, 0.025).unwrap().unwrap();
+        assert_eq!(n, 1);
+        assert_eq!(out, text.replace("[9.0, 0]", "[12, -1.5]"));
     }
 }
