@@ -221,6 +221,9 @@ fn view_at_t_shows_what_render_at_draws() {
         "differs from `render --at 0.5`"
     );
     assert!(shown != render(&scene, &["--at", "0.5", "--scale", "2"]));
+    // --construction without --at starts at t = 1.
+    let shown = screenshot(&x, &scene, &["--construction"]);
+    assert!(shown == render(&scene, &["--at", "1", "--construction"]));
 }
 
 #[test]
@@ -416,8 +419,9 @@ fn next_shot(view: &mut Running, skip: usize) -> (image::RgbaImage, usize) {
     (pixels(Path::new(&path)), at)
 }
 
-/// The viewer on a copy of scenes/NAME.toml with `--idle-screenshots` and `extra`; its first
-/// shot (the picture as opened) is checked against `render` with `extra`.
+/// The viewer on a copy of scenes/NAME.toml with `extra`, `--idle-screenshots DIR/shots` and
+/// `--screenshot-dir DIR/shots` (for `P`); its first shot (the picture as opened) is checked
+/// against `render` with `extra`.
 fn start_with_shots(
     x: &Xvfb,
     name: &str,
@@ -429,6 +433,8 @@ fn start_with_shots(
     let mut args: Vec<&std::ffi::OsStr> = vec![scene.as_os_str()];
     args.extend(extra.iter().map(std::ffi::OsStr::new));
     args.push("--idle-screenshots".as_ref());
+    args.push(shots.as_os_str());
+    args.push("--screenshot-dir".as_ref());
     args.push(shots.as_os_str());
     let mut view = Running::start(x, &args);
     let (first, at) = next_shot(&mut view, 0);
@@ -618,5 +624,93 @@ fn view_drag_of_a_hermite_handle_saves_its_velocity() {
         render(&scene, &[]) == moved,
         "the saved file renders as shown"
     );
+    view.interrupt();
+}
+
+/// `P`: the window's current picture, written as DIR/shots/NAME (NAME.png before t is set,
+/// NAME-tT.png after); waits for its stderr line after line `skip`.
+fn key_shot(
+    x: &Xvfb,
+    wid: &str,
+    view: &mut Running,
+    dir: &Path,
+    name: &str,
+    skip: usize,
+) -> (image::RgbaImage, usize) {
+    // The keys and moves sent before are handled before this one.
+    std::thread::sleep(Duration::from_millis(300));
+    keys(x, wid, &["p"]);
+    let at = view.wait_line(&format!("/{name}"), skip);
+    (pixels(&dir.join("shots").join(name)), at)
+}
+
+#[test]
+fn view_resize_keeps_the_picture_and_recreates_the_swapchain_cleanly() {
+    let x = Xvfb::start();
+    let (dir, scene, mut view, at) = start_with_shots(&x, "fig-4-16-spline", &[]);
+    let want = render(&scene, &[]);
+    let wid = window(&x);
+    let name = "fig-4-16-spline.png";
+    // Larger: the image at the top left, the rest the background; the readback is the
+    // image area. Smaller: the image's top-left part. Back: the whole image again.
+    let mut skip = at + 1;
+    for (w, h) in [(800, 500), (400, 300), (640, 360)] {
+        x.xdotool(&["windowsize", &wid, &w.to_string(), &h.to_string()]);
+        std::thread::sleep(Duration::from_millis(300));
+        let (shown, line) = key_shot(&x, &wid, &mut view, dir.path(), name, skip);
+        skip = line + 1;
+        let (cw, ch) = (w.min(640), h.min(360));
+        assert_eq!(shown.dimensions(), (cw, ch), "at {w}x{h}");
+        let crop = image::imageops::crop_imm(&want, 0, 0, cw, ch).to_image();
+        assert!(
+            shown == crop,
+            "at {w}x{h} the image area is not `render`'s pixels"
+        );
+    }
+    // interrupt() checks: exit 0, no validation message (swapchain recreated 3 times).
+    view.interrupt();
+}
+
+#[test]
+fn view_scrub_right_n_times_from_0_equals_render_at_n_over_60() {
+    let x = Xvfb::start();
+    let extra = ["--at", "0.5", "--construction"];
+    let (dir, scene, mut view, at) = start_with_shots(&x, "fig-4-15-cubic", &extra);
+    let wid = window(&x);
+    let n = 5;
+    let mut presses = vec!["Home"];
+    presses.extend(std::iter::repeat("Right").take(n));
+    keys(&x, &wid, &presses);
+    let t = n as f32 / 60.0;
+    let name = format!("fig-4-15-cubic-t{t:.3}.png");
+    let (shown, _) = key_shot(&x, &wid, &mut view, dir.path(), &name, at + 1);
+    let at_t = |t: f32| render(&scene, &["--at", &t.to_string(), "--construction"]);
+    assert!(shown == at_t(t), "differs from `render --at {t}`");
+    assert!(
+        shown != at_t((n - 1) as f32 / 60.0),
+        "negative control: one step less"
+    );
+    view.interrupt();
+}
+
+/// Weld D of fig-4-16 (4, 3.5) in window pixels (11 x 6.1875 world on 640 x 360).
+const WELD_D: (i32, i32) = (233, 156);
+
+#[test]
+fn view_undo_and_redo_a_drag() {
+    let x = Xvfb::start();
+    let (dir, scene, mut view, at) = start_with_shots(&x, "fig-4-16-spline", &[]);
+    let original = render(&scene, &[]);
+    let wid = window(&x);
+    drag(&x, &wid, WELD_D, (WELD_D.0 + 40, WELD_D.1 - 24));
+    let (dragged, at) = next_shot(&mut view, at + 1);
+    assert!(dragged != original, "the drag shows");
+    let name = "fig-4-16-spline.png";
+    keys(&x, &wid, &["ctrl+z"]);
+    let (undone, at) = key_shot(&x, &wid, &mut view, dir.path(), name, at + 1);
+    assert!(undone == original, "Ctrl+Z: the original picture");
+    keys(&x, &wid, &["ctrl+shift+z"]);
+    let (redone, _) = key_shot(&x, &wid, &mut view, dir.path(), name, at + 1);
+    assert!(redone == dragged, "Ctrl+Shift+Z: the dragged picture again");
     view.interrupt();
 }

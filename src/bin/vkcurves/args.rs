@@ -197,7 +197,8 @@ pub(crate) enum Command {
     View {
         /// Scene file (TOML)
         scene: PathBuf,
-        /// Start at frame T (0 to 1), as `render --at T`
+        /// Start at frame T (0 to 1), as `render --at T`; with --construction, --ghost or
+        /// --constant-speed and no --at, t starts at 1 (those draw a frame)
         #[arg(long, value_name = "T", value_parser = parse_at)]
         at: Option<f32>,
         #[command(flatten)]

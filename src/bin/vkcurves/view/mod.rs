@@ -125,6 +125,8 @@ pub(crate) fn view(options: &ContextOptions, args: ViewArgs) -> Result<i32> {
         options.device.as_deref(),
     )?;
     let ctx = gpu.context()?;
+    let f = args.frame;
+    let framed = f.construction || f.ghost || f.constant_speed;
     let renderer = Renderer::new(&ctx)?;
     let mut app = App {
         window: &window,
@@ -137,7 +139,9 @@ pub(crate) fn view(options: &ContextOptions, args: ViewArgs) -> Result<i32> {
         error: None,
         options: render,
         flags: args.frame,
-        t: args.at,
+        // The frame flags draw a frame (`render` asks for --at with them): t = 1 then, as
+        // their keys do.
+        t: args.at.or(framed.then_some(1.0)),
         playing: None,
         image: None,
         dirty: true,
