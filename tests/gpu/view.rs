@@ -714,3 +714,33 @@ fn view_undo_and_redo_a_drag() {
     assert!(redone == dragged, "Ctrl+Shift+Z: the dragged picture again");
     view.interrupt();
 }
+
+#[test]
+fn view_undo_survives_its_own_save() {
+    let x = Xvfb::start();
+    let (dir, scene, mut view, at) = start_with_shots(&x, "fig-4-16-spline", &[]);
+    let original_text = std::fs::read_to_string(&scene).unwrap();
+    let original = render(&scene, &[]);
+    let wid = window(&x);
+    drag(&x, &wid, WELD_D, (WELD_D.0 + 40, WELD_D.1 - 24));
+    let (_, at) = next_shot(&mut view, at + 1);
+    keys(&x, &wid, &["ctrl+s"]);
+    let at = view.wait_line("vkcurves: saved", at + 1);
+    let saved_text = std::fs::read_to_string(&scene).unwrap();
+    assert_ne!(saved_text, original_text);
+    // The watcher's reload of that write comes and goes (25 ms settle).
+    std::thread::sleep(Duration::from_millis(700));
+    keys(&x, &wid, &["ctrl+z"]);
+    let name = "fig-4-16-spline.png";
+    let (undone, at) = key_shot(&x, &wid, &mut view, dir.path(), name, at + 1);
+    assert!(
+        undone == original,
+        "Ctrl+Z after Ctrl+S: the original picture"
+    );
+    assert_eq!(std::fs::read_to_string(&scene).unwrap(), saved_text);
+    // Saving the undone scene writes the weld's numbers back as they were.
+    keys(&x, &wid, &["ctrl+s"]);
+    view.wait_line("vkcurves: saved", at + 1);
+    assert_eq!(std::fs::read_to_string(&scene).unwrap(), original_text);
+    view.interrupt();
+}

@@ -464,15 +464,18 @@ impl App<'_, '_> {
     fn reload(&mut self) {
         match Scene::load(&self.path) {
             Ok(scene) => {
-                let same = scene == self.base && self.error.is_none();
-                self.error = None;
-                if !same {
-                    self.base = scene.clone();
-                    self.scene = scene;
-                    self.undo.clear();
-                    self.redo.clear();
-                    self.drag = None;
+                // The file as last loaded (or as Ctrl+S wrote it): the picture, the user's
+                // moves and the undo history stay.
+                if scene == self.base && self.error.is_none() {
+                    self.update_title();
+                    return;
                 }
+                self.error = None;
+                self.base = scene.clone();
+                self.scene = scene;
+                self.undo.clear();
+                self.redo.clear();
+                self.drag = None;
                 self.changed();
             }
             Err(e) => {
@@ -480,6 +483,26 @@ impl App<'_, '_> {
                 self.error = Some(e.to_string());
                 self.update_title();
             }
+        }
+    }
+
+    /// After Ctrl+S: the file as written (the moved numbers to the digits the zoom needs) is
+    /// the new base and the scene shown, and the undo history stays; so the reload that the
+    /// watcher brings for this write finds nothing new and clears nothing.
+    fn saved(&mut self) {
+        match Scene::load(&self.path) {
+            Ok(s) if s.curves.len() == self.scene.curves.len() => {
+                let redraw = s != self.scene;
+                self.base = s.clone();
+                self.scene = s;
+                if redraw {
+                    self.changed();
+                } else {
+                    self.update_title();
+                }
+            }
+            // Changed by someone else meanwhile: the watcher's reload handles it.
+            _ => {}
         }
     }
 
@@ -571,11 +594,16 @@ impl App<'_, '_> {
                 // Digits for the current zoom.
                 let world_per_px = input::world_per_px(&self.view(), self.image_size()).0;
                 match save::save(&self.path, &self.base, &self.scene, world_per_px) {
-                    Ok(n) => eprintln!(
-                        "vkcurves: saved {} ({n} point{} moved)",
-                        self.path.display(),
-                        if n == 1 { "" } else { "s" }
-                    ),
+                    Ok(n) => {
+                        eprintln!(
+                            "vkcurves: saved {} ({n} point{} moved)",
+                            self.path.display(),
+                            if n == 1 { "" } else { "s" }
+                        );
+                        if n > 0 {
+                            self.saved();
+                        }
+                    }
                     Err(e) => eprintln!("vkcurves: error: saving: {e:#}"),
                 }
             }
