@@ -744,3 +744,53 @@ fn view_undo_survives_its_own_save() {
     assert_eq!(std::fs::read_to_string(&scene).unwrap(), original_text);
     view.interrupt();
 }
+
+#[test]
+fn view_ctrl_wheel_zooms_about_the_cursor() {
+    let x = Xvfb::start();
+    let (dir, scene, mut view, at) = start_with_shots(&x, "fig-4-16-spline", &[]);
+    let original = std::fs::read_to_string(&scene).unwrap();
+    let wid = window(&x);
+    let (px, py) = (160, 90);
+    x.xdotool(&[
+        "mousemove",
+        "--window",
+        &wid,
+        &px.to_string(),
+        &py.to_string(),
+    ]);
+    std::thread::sleep(Duration::from_millis(300));
+    keys(&x, &wid, &[]);
+    // Ctrl + wheel up. winit 0.30 on X11 reports the press and the release of XTEST's wheel
+    // button 4 each as a wheel step (a real wheel's scroll valuator gives one step a notch,
+    // its emulated button events skipped), so one `click 4` is two steps: 1.25 x 1.25.
+    x.xdotool(&["keydown", "ctrl"]);
+    x.xdotool(&["click", "4"]);
+    x.xdotool(&["keyup", "ctrl"]);
+    let (zoomed, at) = next_shot(&mut view, at + 1);
+
+    // Each step keeps the world point under the cursor: each edge cx + (edge - cx) / 1.25, in
+    // f64, rounded to f32.
+    let v = Scene::parse(&original, "s.toml").unwrap().canvas.view;
+    let step = |[l, r, b, t]: [f32; 4]| {
+        let [l, r, b, t] = [l, r, b, t].map(f64::from);
+        let cx = l + f64::from(px) / 640.0 * (r - l);
+        let cy = t - f64::from(py) / 360.0 * (t - b);
+        let k = 1.0 / 1.25;
+        let e = |edge: f64, c: f64| (c + (edge - c) * k) as f32;
+        [e(l, cx), e(r, cx), e(b, cy), e(t, cy)]
+    };
+    let [l, r, b, t] = step(step([v.left, v.right, v.bottom, v.top])).map(f64::from);
+    let line = "view = { left = 0.0, right = 11.0, bottom = 0.0, top = 6.1875 }";
+    let zoomed_line = format!("view = {{ left = {l}, right = {r}, bottom = {b}, top = {t} }}");
+    let file = dir.path().join("zoomed.toml");
+    std::fs::write(&file, original.replace(line, &zoomed_line)).unwrap();
+    assert!(
+        zoomed == render(&file, &[]),
+        "differs from `render` of {zoomed_line}"
+    );
+    keys(&x, &wid, &["0"]);
+    let (back, _) = next_shot(&mut view, at + 1);
+    assert!(back == render(&scene, &[]), "`0` restores the scene's view");
+    view.interrupt();
+}
