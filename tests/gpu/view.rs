@@ -790,7 +790,16 @@ fn view_ctrl_wheel_zooms_about_the_cursor() {
         "differs from `render` of {zoomed_line}"
     );
     keys(&x, &wid, &["0"]);
-    let (back, _) = next_shot(&mut view, at + 1);
-    assert!(back == render(&scene, &[]), "`0` restores the scene's view");
+    // A wheel event that X delivers late (winit counts XTEST's press and release, see above)
+    // can show one more zoomed picture before `0`'s: the scene's view must come within the
+    // next few pictures.
+    let want = render(&scene, &[]);
+    let mut at = at;
+    let restored = (0..3).any(|_| {
+        let (back, next) = next_shot(&mut view, at + 1);
+        at = next;
+        back == want
+    });
+    assert!(restored, "`0` restores the scene's view");
     view.interrupt();
 }
