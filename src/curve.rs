@@ -74,6 +74,20 @@ pub enum CurveError {
          infinity"
     )]
     WSign,
+    /// The points' |w| (of the Bezier form) differ by more than [`crate::limits::MAX_W_RATIO`]:
+    /// the projected curve would reach coordinates f32 cannot evaluate it at, e.g. a w of
+    /// 1e-30 beside ones of 1.
+    #[error(
+        "the points' w range from {lo:e} to {hi:e} in size; they must lie within a factor of \
+         {:e} of each other (a w near 0 puts the point near infinity)",
+        crate::limits::MAX_W_RATIO
+    )]
+    WRange {
+        /// The smallest |w|.
+        lo: f32,
+        /// The largest |w|.
+        hi: f32,
+    },
     /// A Catmull-Rom alpha outside [0, 1].
     #[error("alpha must be 0 to 1 (0 uniform, 0.5 centripetal, 1 chordal), got {0}")]
     Alpha(f32),
@@ -200,6 +214,12 @@ impl Curve {
         }
         if all().any(|p| p.w > 0.0) && all().any(|p| p.w < 0.0) {
             return Err(CurveError::WSign);
+        }
+        let (lo, hi) = all().fold((f32::INFINITY, 0f32), |(lo, hi), p| {
+            (lo.min(p.w.abs()), hi.max(p.w.abs()))
+        });
+        if hi > lo * crate::limits::MAX_W_RATIO {
+            return Err(CurveError::WRange { lo, hi });
         }
         Ok(())
     }
@@ -443,5 +463,42 @@ mod tests {
         assert_eq!(poly[1], (Vec4::new(1.0, 0.0, 0.0, 1.0), false));
         assert_eq!(poly[2], (Vec4::new(0.0, 0.0, 0.0, 1.0), false));
         assert!(poly[0].1 && poly[3].1);
+    }
+}
+
+#[cfg(test)]
+mod w_range_tests {
+    use super::*;
+
+    /// Issue 22 item 4: a w of 1e-30 beside ones of 1 made a "length" of 1.5e14 while the chord
+    /// alone is 1.4e30; such points are refused, naming w, and a Catmull-Rom spline with one
+    /// no longer blames its alpha.
+    #[test]
+    fn tiny_w_is_refused_naming_w() {
+        let p = |x: f32, y: f32, w: f32| Vec4::new(x * w, y * w, 0.0, w);
+        let tiny = vec![
+            p(1.0, 1.0, 1e-30),
+            p(2.0, 2.0, 1.0),
+            p(3.0, 1.0, 1.0),
+            p(4.0, 2.0, 1.0),
+        ];
+        let e = Curve::new(CurveKind::Cubic, tiny, vec![]).unwrap_err();
+        assert!(matches!(e, CurveError::WRange { .. }), "{e:?}");
+        assert!(e.to_string().contains("w range from"), "{e}");
+        // Within the ratio, rational curves stay (a circular arc's weights are 1 and 0.7).
+        let h = std::f32::consts::FRAC_1_SQRT_2;
+        let arc = vec![p(1.0, 0.0, 1.0), Vec4::new(h, h, 0.0, h), p(0.0, 1.0, 1.0)];
+        assert!(Curve::new(CurveKind::Quadratic, arc, vec![]).is_ok());
+        let edge = vec![
+            p(0.0, 0.0, 1.0),
+            p(1.0, 1.0, 1.0 / crate::limits::MAX_W_RATIO),
+        ];
+        assert!(Curve::new(CurveKind::Line, edge, vec![]).is_ok());
+        let text = "[[curve]]\nkind = \"catmull-rom\"\npoints = [[0, 0, 0, 1e-20], [1, 1], [2, 0], [3, 1]]\nalpha = 0.5\n";
+        let e = crate::Scene::parse(text, "c.toml").unwrap_err().to_string();
+        assert!(
+            e.contains("w range from") && !e.contains("alpha must be"),
+            "{e}"
+        );
     }
 }

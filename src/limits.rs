@@ -38,6 +38,9 @@ pub const MAX_FPS: u32 = 240;
 pub const MAX_GIF_FPS: u32 = 50;
 /// Most worker threads `vkcurves test --jobs` may ask for.
 pub const MAX_JOBS: usize = 64;
+/// The most the |w| of a curve's Bezier-form points may differ by, as a ratio: beyond it the
+/// projected curve (x/w, y/w) spans more than f32 can place (2^24 steps) between its parts.
+pub const MAX_W_RATIO: f32 = 1e6;
 
 /// Whether `n` samples of one curve are allowed (1 to [`MAX_SAMPLES`]): the one check the
 /// scene parser, `eval --samples`, the evaluator and the renderer share.
@@ -120,6 +123,10 @@ mod tests {
                 format!("GIF plays at most {MAX_GIF_FPS} fps"),
             ),
             ("MAX_JOBS", format!("`--jobs N` (1-{MAX_JOBS}")),
+            (
+                "MAX_W_RATIO",
+                format!("w within a factor of {MAX_W_RATIO:e} of each other"),
+            ),
         ];
         for (name, phrase) in phrases {
             assert!(

@@ -235,7 +235,12 @@ impl Scene {
             (None, _) => curve,
             (Some(a), Extra::Alpha) => {
                 let v = *a.get_ref();
-                curve.with_alpha(v as f32).map_err(|_| {
+                curve.with_alpha(v as f32).map_err(|e| {
+                    if !matches!(e, crate::CurveError::Alpha(_)) {
+                        // The spline's knots made from this alpha fail (e.g. a tiny w): that
+                        // error, not a wrong alpha.
+                        return src.err(Some(a.span()), here, e.to_string());
+                    }
                     src.err(
                         Some(a.span()),
                         here,
