@@ -322,6 +322,251 @@ pub fn nearest(curve: &Curve, query: DVec2) -> Nearest {
     best
 }
 
+/// A crossing or touching of two curves, or of a curve with itself ([`intersections`],
+/// [`self_intersections`]).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Intersection {
+    /// The global parameters on the first and the second curve (for a curve with itself,
+    /// the smaller first).
+    pub t: [f64; 2],
+    /// The point (x, y) on the projected curves.
+    pub point: [f64; 2],
+    /// The curves touch there (their tangents are parallel within 1e-6) rather than cross.
+    pub tangent: bool,
+}
+
+/// A piece of a segment: its homogeneous control points and its range of the segment's s.
+#[derive(Clone)]
+struct Piece {
+    points: Vec<DVec4>,
+    s: [f64; 2],
+}
+
+impl Piece {
+    /// The box of the projected control points, which contains the piece (all w share a sign:
+    /// `Curve::new` refuses others).
+    fn bbox(&self) -> [f64; 4] {
+        self.points.iter().fold(
+            [
+                f64::INFINITY,
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+                f64::NEG_INFINITY,
+            ],
+            |b, p| {
+                let (x, y) = (p.x / p.w, p.y / p.w);
+                [b[0].min(x), b[1].min(y), b[2].max(x), b[3].max(y)]
+            },
+        )
+    }
+
+    /// Its halves, by de Casteljau at 1/2 in homogeneous coordinates (exact for rational
+    /// curves).
+    fn halves(&self) -> (Piece, Piece) {
+        let n = self.points.len();
+        let mut q = self.points.clone();
+        let (mut left, mut right) = (vec![q[0]], vec![q[n - 1]]);
+        for m in (1..n).rev() {
+            for j in 0..m {
+                q[j] = (q[j] + q[j + 1]) * 0.5;
+            }
+            left.push(q[0]);
+            right.push(q[m - 1]);
+        }
+        right.reverse();
+        let mid = (self.s[0] + self.s[1]) / 2.0;
+        (
+            Piece {
+                points: left,
+                s: [self.s[0], mid],
+            },
+            Piece {
+                points: right,
+                s: [mid, self.s[1]],
+            },
+        )
+    }
+}
+
+/// The largest number of piece pairs one pair of segments may examine: coincident stretches
+/// (infinitely many common points) stop there instead of subdividing without end.
+const MAX_PAIRS: usize = 20_000;
+
+/// Candidate (s_a, s_b) pairs where pieces of `a` and `b` meet, by subdivision of the
+/// larger piece until both are smaller than `tol` or their boxes part.
+fn subdivide(a: Piece, b: Piece, tol: f64, budget: &mut usize, out: &mut Vec<[f64; 2]>) {
+    let mut stack = vec![(a, b)];
+    while let Some((a, b)) = stack.pop() {
+        if *budget == 0 {
+            return;
+        }
+        *budget -= 1;
+        let (ba, bb) = (a.bbox(), b.bbox());
+        if ba[2] < bb[0] - tol || bb[2] < ba[0] - tol || ba[3] < bb[1] - tol || bb[3] < ba[1] - tol
+        {
+            continue;
+        }
+        let size = |b: [f64; 4]| (b[2] - b[0]).max(b[3] - b[1]);
+        let (sa, sb) = (size(ba), size(bb));
+        if sa <= tol && sb <= tol {
+            out.push([(a.s[0] + a.s[1]) / 2.0, (b.s[0] + b.s[1]) / 2.0]);
+            continue;
+        }
+        if sa >= sb {
+            let (l, r) = a.halves();
+            stack.push((l, b.clone()));
+            stack.push((r, b));
+        } else {
+            let (l, r) = b.halves();
+            stack.push((a.clone(), l));
+            stack.push((a, r));
+        }
+    }
+}
+
+/// Newton on `A(s) = B(u)` from a candidate; None if it leaves the segments or does not
+/// converge.
+fn refine(
+    sa: &Segments,
+    ia: usize,
+    sb: &Segments,
+    ib: usize,
+    start: [f64; 2],
+    scale: f64,
+) -> Option<([f64; 2], bool)> {
+    let [mut s, mut u] = start;
+    for _ in 0..50 {
+        let (a, b) = (sa.at(ia, s), sb.at(ib, u));
+        let f = a[0].truncate() - b[0].truncate();
+        if f.length() <= 1e-13 * scale {
+            break;
+        }
+        // Derivatives in the segments' own s: the global ones over k.
+        let (da, db) = (a[1].truncate() / sa.k, b[1].truncate() / sb.k);
+        let det = da.x * (-db.y) - (-db.x) * da.y;
+        if det.abs() < 1e-300 {
+            break;
+        }
+        let ds = (f.x * (-db.y) - (-db.x) * f.y) / det;
+        let du = (da.x * f.y - da.y * f.x) / det;
+        s = (s - ds).clamp(0.0, 1.0);
+        u = (u - du).clamp(0.0, 1.0);
+    }
+    let (a, b) = (sa.at(ia, s), sb.at(ib, u));
+    if (a[0].truncate() - b[0].truncate()).length() > 1e-9 * scale {
+        return None;
+    }
+    let (ta, tb) = (
+        a[1].truncate().normalize_or_zero(),
+        b[1].truncate().normalize_or_zero(),
+    );
+    let tangent = (ta.x * tb.y - ta.y * tb.x).abs() < 1e-6;
+    Some(([s, u], tangent))
+}
+
+/// The scale of coordinates both curves share, for tolerances.
+fn extent(curves: &[&Segments]) -> f64 {
+    curves
+        .iter()
+        .flat_map(|s| s.segments.iter().flatten())
+        .map(|p| (p.x / p.w).abs().max((p.y / p.w).abs()))
+        .fold(1.0, f64::max)
+}
+
+fn meet(a: &Segments, b: &Segments, same: bool) -> Vec<Intersection> {
+    let scale = extent(&[a, b]);
+    let tol = 1e-10 * scale;
+    let mut found: Vec<Intersection> = Vec::new();
+    for ia in 0..a.segments.len() {
+        let first_b = if same { ia } else { 0 };
+        for ib in first_b..b.segments.len() {
+            let piece = |s: &Segments, i: usize| Piece {
+                points: s.segments[i].clone(),
+                s: [0.0, 1.0],
+            };
+            let mut candidates = Vec::new();
+            let mut budget = MAX_PAIRS;
+            if same && ia == ib {
+                // A segment with itself: its halves against each other, and each half with
+                // itself, a few levels down (a cubic has at most one loop).
+                let mut pieces = vec![(piece(a, ia), 0)];
+                while let Some((p, depth)) = pieces.pop() {
+                    let (l, r) = p.halves();
+                    subdivide(l.clone(), r.clone(), tol, &mut budget, &mut candidates);
+                    if depth < 4 {
+                        pieces.push((l, depth + 1));
+                        pieces.push((r, depth + 1));
+                    }
+                }
+            } else {
+                subdivide(
+                    piece(a, ia),
+                    piece(b, ib),
+                    tol,
+                    &mut budget,
+                    &mut candidates,
+                );
+            }
+            for c in candidates {
+                let Some(([s, u], tangent)) = refine(a, ia, b, ib, c, scale) else {
+                    continue;
+                };
+                let (ta, tb) = (a.global(ia, s), b.global(ib, u));
+                let (ta, tb) = if same && tb < ta { (tb, ta) } else { (ta, tb) };
+                // A curve meets itself wherever t = t: only distinct parameters count, and
+                // neighbouring segments sharing their weld do not cross there.
+                if same && (tb - ta).abs() < 1e-7 {
+                    continue;
+                }
+                // Newton converges slowly to a touching (a double root): its candidates
+                // land up to ~1e-7 apart, so one within 1e-5 in both t is the same point.
+                if let Some(f) = found
+                    .iter_mut()
+                    .find(|f| (f.t[0] - ta).abs() < 1e-5 && (f.t[1] - tb).abs() < 1e-5)
+                {
+                    f.tangent |= tangent;
+                    continue;
+                }
+                let q = a.at(ia, s)[0];
+                found.push(Intersection {
+                    t: [ta, tb],
+                    point: [q.x, q.y],
+                    tangent,
+                });
+            }
+        }
+    }
+    found.sort_by(|x, y| x.t[0].total_cmp(&y.t[0]).then(x.t[1].total_cmp(&y.t[1])));
+    found
+}
+
+/// Where two curves meet: every transversal crossing once, and touchings where found
+/// (`tangent`). Bezier subdivision with box tests down to 1e-10 of the curves' extent, then
+/// Newton; at most [`MAX_PAIRS`] piece pairs per pair of segments, so coincident stretches
+/// end instead of subdividing forever. Cost: segments(a) x segments(b) box tests, and about
+/// 2 x 35 more per crossing.
+///
+/// ```
+/// use glam::Vec4;
+/// let p = |x, y| Vec4::new(x, y, 0.0, 1.0);
+/// let a = vkcurves::Curve::new(vkcurves::CurveKind::Line, vec![p(0.0, 0.0), p(2.0, 2.0)], vec![])?;
+/// let b = vkcurves::Curve::new(vkcurves::CurveKind::Line, vec![p(0.0, 2.0), p(2.0, 0.0)], vec![])?;
+/// let x = vkcurves::analysis::intersections(&a, &b);
+/// assert_eq!(x.len(), 1);
+/// assert!((x[0].point[0] - 1.0).abs() < 1e-12 && (x[0].t[1] - 0.5).abs() < 1e-12);
+/// # Ok::<(), vkcurves::CurveError>(())
+/// ```
+pub fn intersections(a: &Curve, b: &Curve) -> Vec<Intersection> {
+    meet(&Segments::new(a), &Segments::new(b), false)
+}
+
+/// Where a curve meets itself (`t[0] < t[1]`): a loop, or segments of a spline that cross;
+/// neighbouring segments that only share their weld do not count.
+pub fn self_intersections(curve: &Curve) -> Vec<Intersection> {
+    let s = Segments::new(curve);
+    meet(&s, &s, true)
+}
+
 /// Parameters in (0, 1) where `f` changes sign, refined by bisection.
 pub(crate) fn sign_changes(f: impl Fn(f64) -> f64) -> Vec<f64> {
     const GRID: u32 = 128;
@@ -621,5 +866,133 @@ mod tests {
         assert_eq!((n.t, n.point), (0.0, [0.0, 0.0]));
         let n = nearest(&arch, DVec2::new(2.0, -5.0));
         assert!((n.distance - 29f64.sqrt()).abs() < 1e-12 && (n.t == 0.0 || n.t == 1.0));
+    }
+
+    /// The brute-force reference for crossings: dense polylines from the kinds' own
+    /// evaluation, every pair of their segments tested for a proper crossing.
+    fn polyline(c: &Curve, n: u32) -> Vec<DVec2> {
+        (0..=n)
+            .map(|i| point(c, f64::from(i) / f64::from(n)))
+            .collect()
+    }
+
+    fn crossings(a: &[DVec2], b: &[DVec2], same: bool) -> Vec<(usize, usize)> {
+        let cross = |o: DVec2, p: DVec2, q: DVec2| (p - o).perp_dot(q - o);
+        let mut out = Vec::new();
+        for i in 0..a.len() - 1 {
+            let lo = if same { i + 2 } else { 0 };
+            for j in lo..b.len() - 1 {
+                let (p, q, r, s) = (a[i], a[i + 1], b[j], b[j + 1]);
+                let (d1, d2) = (cross(r, s, p), cross(r, s, q));
+                let (d3, d4) = (cross(p, q, r), cross(p, q, s));
+                if (d1 > 0.0) != (d2 > 0.0) && (d3 > 0.0) != (d4 > 0.0) {
+                    out.push((i, j));
+                }
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn intersections_agree_with_dense_polylines() {
+        let mut rng = Rng::new(31);
+        let mut total = 0;
+        let mut pairs = 0;
+        for i in 0..60 {
+            let ka = CurveKind::ALL[i % CurveKind::COUNT];
+            let kb = CurveKind::ALL[(i / CurveKind::COUNT + i) % CurveKind::COUNT];
+            let a = random_curve(&mut rng, ka, 1 + i % 2);
+            let b = random_curve(&mut rng, kb, 1 + (i / 2) % 2);
+            let found = intersections(&a, &b);
+            let n = 1_500;
+            let want = crossings(&polyline(&a, n), &polyline(&b, n), false);
+            // Each found point lies on both curves (the independent evaluation).
+            for x in &found {
+                let (pa, pb) = (point(&a, x.t[0]), point(&b, x.t[1]));
+                assert!((pa - pb).length() < 1e-8, "{ka} x {kb}: {x:?}");
+                assert!((pa - DVec2::from(x.point)).length() < 1e-8);
+            }
+            let transversal = found.iter().filter(|x| !x.tangent).count();
+            assert_eq!(
+                transversal,
+                want.len(),
+                "{ka} x {kb}: {found:?} vs polyline {want:?}"
+            );
+            total += transversal;
+            pairs += 1;
+        }
+        assert!(
+            total > 30 && pairs == 60,
+            "{total} crossings in {pairs} pairs"
+        );
+        // Apart: none.
+        let p = |x, y| Vec4::new(x, y, 0.0, 1.0);
+        let a = curve(
+            CurveKind::Cubic,
+            &[p(0.0, 0.0), p(1.0, 2.0), p(3.0, 2.0), p(4.0, 0.0)],
+        );
+        let b = curve(
+            CurveKind::Cubic,
+            &[p(0.0, -1.0), p(1.0, 1.0), p(3.0, 1.0), p(4.0, -1.0)],
+        );
+        assert!(intersections(&a, &b).is_empty());
+    }
+
+    #[test]
+    fn self_intersections_of_a_loop_and_a_crossing_spline() {
+        let p = |x, y| Vec4::new(x, y, 0.0, 1.0);
+        let loop_cubic = curve(
+            CurveKind::Cubic,
+            &[p(0.0, 0.0), p(4.0, 4.0), p(-2.0, 4.0), p(2.0, 0.0)],
+        );
+        let found = self_intersections(&loop_cubic);
+        let dense = polyline(&loop_cubic, 4_000);
+        let want = crossings(&dense, &dense, true);
+        assert_eq!(found.len(), 1, "{found:?}");
+        assert_eq!(want.len(), 1, "{want:?}");
+        let x = found[0];
+        assert!((point(&loop_cubic, x.t[0]) - point(&loop_cubic, x.t[1])).length() < 1e-9);
+        // Symmetric about x = 1, so t and 1 - t meet on that axis: x(t) = 1 gives
+        // 10 t^2 - 10 t + 1 = 0, t = (5 - sqrt 15) / 10, where y = 1.2.
+        let t0 = (5.0 - 15f64.sqrt()) / 10.0;
+        assert!(
+            (x.t[0] - t0).abs() < 1e-12 && (x.t[1] - (1.0 - t0)).abs() < 1e-12,
+            "{x:?}"
+        );
+        assert!(
+            (DVec2::from(x.point) - DVec2::new(1.0, 1.2)).length() < 1e-12,
+            "{x:?}"
+        );
+        let (i, j) = want[0];
+        assert!(
+            (x.t[0] - i as f64 / 4000.0).abs() < 1e-3 && (x.t[1] - j as f64 / 4000.0).abs() < 1e-3
+        );
+        // A spline whose segments cross, and the book's spline, which does not.
+        let z = Curve::new(
+            CurveKind::CatmullRom,
+            vec![p(0.0, 0.0), p(3.0, 3.0), p(3.0, 0.0), p(0.0, 3.0)],
+            vec![],
+        )
+        .unwrap();
+        let found = self_intersections(&z);
+        let dense = polyline(&z, 4_000);
+        assert_eq!(
+            found.len(),
+            crossings(&dense, &dense, true).len(),
+            "{found:?}"
+        );
+        assert!(!found.is_empty());
+        let arch = curve(
+            CurveKind::Cubic,
+            &[p(0.0, 0.0), p(1.0, 2.0), p(3.0, 2.0), p(4.0, 0.0)],
+        );
+        assert!(self_intersections(&arch).is_empty());
+        // Touching: a circle-like arch and the tangent line at its top.
+        let top = curve(CurveKind::Line, &[p(0.0, 1.5), p(4.0, 1.5)]);
+        let touch = intersections(&arch, &top);
+        assert!(
+            touch.iter().all(|x| x.tangent) && touch.len() <= 1,
+            "{touch:?}"
+        );
     }
 }

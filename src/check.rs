@@ -217,8 +217,8 @@ pub fn check(index: usize, curve: &Curve) -> CurveReport {
     }
 }
 
-/// `check`'s text output: one block per curve.
-pub fn to_text(reports: &[CurveReport]) -> String {
+/// `check`'s text output: one block per curve, then the intersections.
+pub fn to_text(reports: &[CurveReport], intersections: &[SceneIntersection]) -> String {
     let mut out = String::new();
     for r in reports {
         out += &format!(
@@ -267,16 +267,69 @@ pub fn to_text(reports: &[CurveReport]) -> String {
             out += &format!("  largest |curvature| {:.6} at t = {:.7}\n", c.max_abs, c.t);
         }
     }
+    for x in intersections {
+        out += &format!(
+            "curves {} and {} meet at t = {:.7} and {:.7}, point ({:.6}, {:.6}){}\n",
+            x.curves[0],
+            x.curves[1],
+            x.t[0],
+            x.t[1],
+            x.point[0],
+            x.point[1],
+            if x.tangent { ", touching" } else { "" }
+        );
+    }
     out
 }
 
-/// `check --json`: `{"curves":[...]}`.
-pub fn to_json(reports: &[CurveReport]) -> String {
+/// Where two curves of a scene (or one with itself) meet.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SceneIntersection {
+    /// The curves' indices, `i <= j`.
+    pub curves: [usize; 2],
+    /// Their global parameters there (for `i = j`, the smaller first).
+    pub t: [f64; 2],
+    /// The point (x, y).
+    pub point: [f64; 2],
+    /// The curves touch rather than cross (present only then).
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub tangent: bool,
+}
+
+/// Every crossing between curves of a scene and of each curve with itself
+/// ([`crate::analysis::intersections`], [`crate::analysis::self_intersections`]).
+pub fn scene_intersections(curves: &[&Curve]) -> Vec<SceneIntersection> {
+    let mut out = Vec::new();
+    for (i, a) in curves.iter().enumerate() {
+        for (j, b) in curves.iter().enumerate().skip(i) {
+            let found = if i == j {
+                crate::analysis::self_intersections(a)
+            } else {
+                crate::analysis::intersections(a, b)
+            };
+            out.extend(found.into_iter().map(|x| SceneIntersection {
+                curves: [i, j],
+                t: x.t,
+                point: x.point,
+                tangent: x.tangent,
+            }));
+        }
+    }
+    out
+}
+
+/// `check --json`: `{"curves":[...],"intersections":[...]}`.
+pub fn to_json(reports: &[CurveReport], intersections: &[SceneIntersection]) -> String {
     #[derive(Serialize)]
     struct All<'a> {
         curves: &'a [CurveReport],
+        intersections: &'a [SceneIntersection],
     }
-    serde_json::to_string(&All { curves: reports }).expect("plain data")
+    serde_json::to_string(&All {
+        curves: reports,
+        intersections,
+    })
+    .expect("plain data")
 }
 
 /// Whether `kind` has welds (segments joined inside the curve).
@@ -431,7 +484,7 @@ mod tests {
 
     #[test]
     fn json_has_the_documented_shape() {
-        let j = to_json(&[check(0, &book_spline())]);
+        let j = to_json(&[check(0, &book_spline())], &[]);
         assert!(
             j.starts_with(
                 "{\"curves\":[{\"index\":0,\"kind\":\"bezier-spline\",\"segments\":3,\"length\":"

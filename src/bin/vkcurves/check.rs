@@ -13,10 +13,12 @@ pub(crate) fn check(path: &Path, json: bool) -> Result<()> {
         .enumerate()
         .map(|(i, c)| vkcurves::check::check(i, &c.curve))
         .collect();
+    let curves: Vec<&vkcurves::Curve> = scene.curves.iter().map(|c| &c.curve).collect();
+    let intersections = vkcurves::check::scene_intersections(&curves);
     let text = if json {
-        vkcurves::check::to_json(&reports)
+        vkcurves::check::to_json(&reports, &intersections)
     } else {
-        vkcurves::check::to_text(&reports)
+        vkcurves::check::to_text(&reports, &intersections)
     };
     say(format_args!("{}", text.trim_end()))
 }
