@@ -62,3 +62,6 @@ run "10. a point with w = 0" "$B eval w0.toml"
 run "10. VKCURVES_VALIDATION=yes (on)" "VKCURVES_VALIDATION=yes $B render $ok -o v.png"
 run "10. VKCURVES_VALIDATION=maybe" "VKCURVES_VALIDATION=maybe $B info"
 run "10. a usage error (unknown flag)" "$B render --nope"
+mkdir -p suite; cp $ok suite/a.toml
+run "11. test DIR > /dev/full" "$B test suite --out out > /dev/full"
+run "11. test DIR --bless > /dev/full" "$B test suite --bless --out out > /dev/full"

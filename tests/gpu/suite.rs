@@ -348,3 +348,29 @@ fn a_huge_reference_is_a_size_mismatch_without_decoding() {
     let (reference, _) = vkcurves::io::read_png(&dir.join("a.png")).unwrap();
     assert_eq!(reference.dimensions(), (16, 16));
 }
+
+/// `test` checks its writes to stdout like every command: a full disk is `writing to
+/// stdout: ...` on one line and exit 2, with and without `--bless` (whose references are
+/// still written: the run goes on, the error comes at the end).
+#[test]
+fn a_full_stdout_is_an_error() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cwd = tmp.path();
+    write(&cwd.join("s"), "a.toml", &scene("#000000"));
+    for args in [&["test", "s", "--bless"][..], &["test", "s"]] {
+        let o = Command::new(env!("CARGO_BIN_EXE_vkcurves"))
+            .args(args)
+            .current_dir(cwd)
+            .stdout(std::fs::File::create("/dev/full").unwrap())
+            .output()
+            .unwrap();
+        let err = text(&o.stderr);
+        assert_eq!(code(&o), 2, "{args:?}: {err}");
+        assert_eq!(err.lines().count(), 1, "{err}");
+        assert!(
+            err.starts_with("vkcurves: error: writing to stdout: No space left on device"),
+            "{err}"
+        );
+        assert!(cwd.join("s/a.png").is_file(), "{args:?}");
+    }
+}

@@ -1,6 +1,6 @@
 //! `vkcurves test`: golden-image suites.
 
-use crate::io::{close, resolved, say};
+use crate::io::{close, is_broken_pipe, resolved, say};
 use anyhow::{bail, Context as _, Result};
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -63,12 +63,19 @@ pub(crate) fn test(
         reports.push((flag, real, OutputFile::create(path)?));
     }
     let ctx = Context::new(options)?;
+    // stdout's first failure is kept and reported at the end (exit 2), after the run, its
+    // blessings and its reports; later lines are dropped. A closed pipe (`| head`) is not
+    // reported: the exit code carries the verdict.
+    let stdout_error = std::sync::Mutex::new(None::<anyhow::Error>);
+    let tell = |text: std::fmt::Arguments<'_>| {
+        let mut first = stdout_error.lock().unwrap_or_else(|e| e.into_inner());
+        if first.is_none() {
+            *first = say(text).err();
+        }
+    };
     let results = {
         let renderer = Renderer::new(&ctx)?;
-        let print = |r: &suite::CaseResult| {
-            // The exit code carries the verdict; a closed stdout does not change it.
-            let _ = say(format_args!("{}", r.line()));
-        };
+        let print = |r: &suite::CaseResult| tell(format_args!("{}", r.line()));
         suite::run(&ctx, &renderer, &suite, run_options, &print)
     };
     let summary = suite::Summary::of(&results);
@@ -84,16 +91,19 @@ pub(crate) fn test(
             .write_all(text.as_bytes())
             .with_context(|| format!("writing {shown}"))?;
         out.commit()?;
-        let _ = say(format_args!("wrote {shown}"));
+        tell(format_args!("wrote {shown}"));
     }
-    let _ = say(format_args!("{}: {summary}", dir.display()));
+    tell(format_args!("{}: {summary}", dir.display()));
     if !summary.success() && summary.failed > 0 {
-        let _ = say(format_args!(
+        tell(format_args!(
             "failure images are in {}; bless intended changes with `vkcurves test {} --bless`",
             run_options.out_dir.display(),
             dir.display()
         ));
     }
     close(ctx)?;
-    Ok(if summary.success() { 0 } else { 1 })
+    match stdout_error.into_inner().unwrap_or_else(|e| e.into_inner()) {
+        Some(e) if !is_broken_pipe(&e) => Err(e),
+        _ => Ok(if summary.success() { 0 } else { 1 }),
+    }
 }
