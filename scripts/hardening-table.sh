@@ -65,3 +65,6 @@ run "10. a usage error (unknown flag)" "$B render --nope"
 mkdir -p suite; cp $ok suite/a.toml
 run "11. test DIR > /dev/full" "$B test suite --out out > /dev/full"
 run "11. test DIR --bless > /dev/full" "$B test suite --bless --out out > /dev/full"
+run "11. test --html at a failure image under --out" "$B test suite --out out --html out/a-actual.png"
+mkdir -p -- "-s p;'q'"; cp $ok -- "-s p;'q'/a b.toml"
+run "11. the printed bless command of a case in DIR \"-s p;'q'\", pasted into sh" "cmd=\$($B test --out out -- \"-s p;'q'\" | grep -o '\`[^\`]*\`' | head -1 | tr -d '\`'); PATH=\$(dirname $B):\$PATH sh -c \"\$cmd\" >&2"

@@ -65,7 +65,7 @@ mod settings;
 
 pub use discover::{discover, filter_matches, Case, Suite};
 pub use result::{bless_command, CaseResult, Measure, Outcome, Picture, Pictures, Summary};
-pub use run::{run, RunOptions};
+pub use run::{clear_failure_images, run, RunOptions, FAILURE_KINDS};
 use settings::*;
 pub use settings::{Metric, Settings, DEFAULT_FLIP_THRESHOLD};
 

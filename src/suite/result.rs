@@ -196,11 +196,34 @@ pub(super) fn shell_word(s: &str) -> String {
     }
 }
 
-/// The command that blesses `case` of the suite in `dir`.
-pub fn bless_command(dir: &Path, case: &str) -> String {
-    format!(
-        "vkcurves test {} --bless --filter {}",
-        shell_word(&dir.display().to_string()),
-        shell_word(&format!("={case}"))
-    )
+/// The command that blesses the cases `filter` selects (all without one) of the suite in
+/// `dir`, quoted for a POSIX shell: a `dir` that starts with `-` gets `./`, the filter the
+/// `--filter=` form. `None` when no pasteable command exists: `dir` is not UTF-8, or it or the
+/// filter has control characters.
+pub fn bless_command(dir: &Path, filter: Option<&str>) -> Option<String> {
+    let pasteable = |s: &str| !s.chars().any(char::is_control);
+    let dir = dir.to_str().filter(|d| pasteable(d))?;
+    let dir = if dir.starts_with('-') {
+        format!("./{dir}")
+    } else {
+        dir.to_string()
+    };
+    let mut command = format!("vkcurves test {} --bless", shell_word(&dir));
+    if let Some(f) = filter {
+        if !pasteable(f) {
+            return None;
+        }
+        command += &format!(" --filter={}", shell_word(f));
+    }
+    Some(command)
+}
+
+impl Case {
+    /// The command that blesses this case alone (`--filter==NAME`) in the suite in `dir`; `None`
+    /// where [`bless_command`] has none or the case's path is not UTF-8 (its name is then
+    /// lossy, and a filter of it could select another case).
+    pub fn bless_command(&self, dir: &Path) -> Option<String> {
+        self.case_file.to_str()?;
+        bless_command(dir, Some(&format!("={}", self.name)))
+    }
 }

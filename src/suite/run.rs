@@ -12,7 +12,8 @@ pub struct RunOptions {
     pub bless: bool,
     /// Worker threads for comparison and PNG encoding (1..=[`MAX_JOBS`]).
     pub jobs: usize,
-    /// Where failure images go (`NAME-expected.png`, `-actual.png`, `-diff.png`).
+    /// Where failure images go (`NAME-expected.png`, `-actual.png`, `-diff.png`; see
+    /// [`Suite::failure_image`]). [`clear_failure_images`] removes an earlier run's.
     pub out_dir: PathBuf,
 }
 
@@ -153,11 +154,12 @@ pub(super) fn check(
         pictures: Pictures::default(),
         seconds: 0.0,
     };
-    let bless_hint = || {
-        format!(
-            "bless it with `{}` and review the new PNG",
-            bless_command(&suite.dir, &case.name)
-        )
+    let bless_hint = || match case.bless_command(&suite.dir) {
+        Some(command) => format!("bless it with `{command}` and review the new PNG"),
+        None => "bless it with `vkcurves test DIR --bless` and a --filter that selects it, then \
+                 review the new PNG (the runner cannot print a pasteable command: the name or \
+                 DIR has control characters or is not UTF-8)"
+            .into(),
     };
     // A missing reference fails; an unreadable one is an error; either may be blessed.
     // Only a regular file is read: a FIFO would block the run.
@@ -213,7 +215,7 @@ pub(super) fn check(
                 }
                 result.measure = Some(m);
                 result.pictures.diff = Some(Picture {
-                    path: failure_path(options, case, "diff"),
+                    path: suite.failure_image(case, &options.out_dir, "diff"),
                     png: png_bytes(&diff, &[], PngCompression::Fast),
                 });
                 Some(Outcome::Fail(line))
@@ -245,12 +247,12 @@ pub(super) fn check(
     // The images a reviewer needs, beside each other under the output directory.
     if let Ok((image, _)) = &expected {
         result.pictures.expected = Some(Picture {
-            path: failure_path(options, case, "expected"),
+            path: suite.failure_image(case, &options.out_dir, "expected"),
             png: png_bytes(image, &[], PngCompression::Fast),
         });
     }
     result.pictures.actual = Some(Picture {
-        path: failure_path(options, case, "actual"),
+        path: suite.failure_image(case, &options.out_dir, "actual"),
         png: png_bytes(&actual, &[(DRIVER_KEY, driver)], PngCompression::Fast),
     });
     let p = &result.pictures;
@@ -274,8 +276,48 @@ pub(super) fn size_changed(expected: (u32, u32), actual: (u32, u32)) -> String {
     format!("size changed: the reference is {expected:?}, the render {actual:?}")
 }
 
-pub(super) fn failure_path(options: &RunOptions, case: &Case, kind: &str) -> PathBuf {
-    options.out_dir.join(format!("{}-{kind}.png", case.name))
+/// The kinds of failure image, `NAME-KIND.png`.
+pub const FAILURE_KINDS: [&str; 3] = ["expected", "actual", "diff"];
+
+impl Suite {
+    /// Where `case`'s failure image of `kind` goes: `OUT/NAME-KIND.png`, with NAME the case
+    /// file's path under the suite without `.toml`, its bytes kept (two names that are not
+    /// UTF-8 never share an image, though their printed names may look alike).
+    pub fn failure_image(&self, case: &Case, out_dir: &Path, kind: &str) -> PathBuf {
+        let rel = case
+            .case_file
+            .strip_prefix(&self.dir)
+            .unwrap_or(Path::new(&case.name))
+            .with_extension("");
+        let mut name = rel.into_os_string();
+        name.push(format!("-{kind}.png"));
+        out_dir.join(name)
+    }
+
+    /// Every failure image the cases of this suite may write under `out_dir`.
+    pub fn failure_images(&self, out_dir: &Path) -> Vec<PathBuf> {
+        self.cases
+            .iter()
+            .flat_map(|c| FAILURE_KINDS.map(|k| self.failure_image(c, out_dir, k)))
+            .collect()
+    }
+}
+
+/// Removes the failure images of this suite's cases left in `out_dir` by an earlier run, so
+/// the images there are this run's only (a file or symlink; a directory is an error).
+pub fn clear_failure_images(suite: &Suite, out_dir: &Path) -> Result<(), SuiteError> {
+    for path in suite.failure_images(out_dir) {
+        match std::fs::remove_file(&path) {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                return Err(setup(
+                    &path,
+                    format!("cannot remove this stale failure image: {e}"),
+                ));
+            }
+            _ => {}
+        }
+    }
+    Ok(())
 }
 
 /// Applies the metric; also returns its picture of the differences.

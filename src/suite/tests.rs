@@ -127,14 +127,45 @@ fn filters_and_bless_commands() {
     assert!(!filter_matches("=q?z", "qXz"));
     assert!(filter_matches("*/a?c", "x/abc"));
     assert!(!filter_matches("*/a?c", "x/abcd"));
+    let case = |dir: &str, name: &str| Case {
+        name: name.into(),
+        case_file: Path::new(dir).join(format!("{name}.toml")),
+        scene_file: PathBuf::new(),
+        reference: PathBuf::new(),
+        settings: Settings::default(),
+        error: None,
+    };
+    let command = |dir: &str, name: &str| case(dir, name).bless_command(Path::new(dir));
     assert_eq!(
-        bless_command(Path::new("tests/golden"), "kind-line"),
-        "vkcurves test tests/golden --bless --filter =kind-line"
+        command("tests/golden", "kind-line").unwrap(),
+        "vkcurves test tests/golden --bless --filter==kind-line"
     );
     assert_eq!(
-        bless_command(Path::new("my suite"), "it's"),
-        r"vkcurves test 'my suite' --bless --filter '=it'\''s'"
+        command("my suite", "it's").unwrap(),
+        r"vkcurves test 'my suite' --bless --filter='=it'\''s'"
     );
+    // A leading `-` would be a flag: `./` keeps it DIR.
+    assert_eq!(
+        command("-s;x", "a").unwrap(),
+        "vkcurves test './-s;x' --bless --filter==a"
+    );
+    assert_eq!(
+        bless_command(Path::new("s"), Some("-a b")).unwrap(),
+        "vkcurves test s --bless --filter='-a b'"
+    );
+    assert_eq!(
+        bless_command(Path::new("s"), None).unwrap(),
+        "vkcurves test s --bless"
+    );
+    // No pasteable command: control characters, a name that is not UTF-8.
+    assert_eq!(command("s", "a\nb"), None);
+    assert_eq!(command("s\tt", "a"), None);
+    use std::os::unix::ffi::OsStrExt;
+    let lossy = Case {
+        case_file: Path::new(std::ffi::OsStr::from_bytes(b"s/a\xff.toml")).into(),
+        ..case("s", "a\u{fffd}")
+    };
+    assert_eq!(lossy.bless_command(Path::new("s")), None);
 }
 
 fn result(name: &str, outcome: Outcome, pictures: Pictures) -> CaseResult {
@@ -319,4 +350,35 @@ fn a_test_table_that_is_not_toml_is_the_cases_error() {
         assert!(e.starts_with(&format!("{x}:11:{col}: ")), "{bad}: {e}");
         assert!(!e.contains('\n'), "{e}");
     }
+}
+
+/// Failure images are named by the case file's bytes: two names that are not UTF-8 (and so
+/// print alike) never share one.
+#[test]
+fn failure_images_keep_the_names_bytes() {
+    use std::os::unix::ffi::OsStrExt;
+    let case = |bytes: &[u8]| Case {
+        name: String::from_utf8_lossy(bytes).into_owned(),
+        case_file: Path::new("s")
+            .join(std::ffi::OsStr::from_bytes(bytes))
+            .with_extension("toml"),
+        scene_file: PathBuf::new(),
+        reference: PathBuf::new(),
+        settings: Settings::default(),
+        error: None,
+    };
+    let suite = Suite {
+        dir: "s".into(),
+        cases: vec![case(b"sub/a\xff"), case(b"sub/a\xfe")],
+    };
+    let images = suite.failure_images(Path::new("out"));
+    assert_eq!(images.len(), 6);
+    assert_eq!(
+        images[1].as_os_str().as_bytes(),
+        b"out/sub/a\xff-actual.png"
+    );
+    assert_eq!(
+        images[4].as_os_str().as_bytes(),
+        b"out/sub/a\xfe-actual.png"
+    );
 }

@@ -2,7 +2,7 @@
 //! `[test]` table and `tests/golden/vkcurves-test.toml` holding the settings), run through
 //! the same runner as `vkcurves test tests/golden`, with the shared Context.
 //!
-//! * `cargo run --release -- test tests/golden --bless --filter =NAME` writes a missing or
+//! * `cargo run --release -- test tests/golden --bless --filter==NAME` writes a missing or
 //!   failing reference (and records the driver in its `vkcurves-driver` text chunk). Nothing
 //!   else ever writes them: a missing reference fails with that command.
 //! * On failure, `target/golden/NAME-{expected,actual,diff}.png` are written and their paths

@@ -80,7 +80,7 @@ fn suite_lifecycle() {
     assert_eq!(code(&o), 1, "{out}{}", text(&o.stderr));
     assert!(
         out.contains("missing reference")
-            && out.contains("`vkcurves test suite --bless --filter =sub/c`"),
+            && out.contains("`vkcurves test suite --bless --filter==sub/c`"),
         "{out}"
     );
     assert!(out.contains("0 passed, 3 failed, 0 errors"), "{out}");
@@ -373,4 +373,131 @@ fn a_full_stdout_is_an_error() {
         );
         assert!(cwd.join("s/a.png").is_file(), "{args:?}");
     }
+}
+
+/// The run's images under `--out` are its own: a `--junit`/`--html` path that is one of them
+/// is refused (exit 2, one line, the image kept), a run first removes the stale images of
+/// the cases it runs (others stay), and an `--out` above the suite where a case would write
+/// into it is refused.
+#[test]
+fn reports_and_stale_images_never_pose_as_failure_images() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cwd = tmp.path();
+    write(&cwd.join("s"), "a.toml", &scene("#000000"));
+    write(&cwd.join("s"), "b.toml", &scene("#ff0000"));
+    write(cwd, "out/a-actual.png", "an old failure");
+    for flag in ["--html", "--junit"] {
+        let o = vkcurves(
+            &["test", "s", "--out", "out", flag, "out/./a-actual.png"],
+            cwd,
+        );
+        let err = text(&o.stderr);
+        assert_eq!(code(&o), 2, "{err}{}", text(&o.stdout));
+        assert_eq!(err.lines().count(), 1, "{err}");
+        assert!(
+            err.contains(&format!(
+                "{flag} out/./a-actual.png: the run writes a failure image there"
+            )),
+            "{err}"
+        );
+    }
+    assert_eq!(
+        std::fs::read_to_string(cwd.join("out/a-actual.png")).unwrap(),
+        "an old failure"
+    );
+    let o = vkcurves(&["test", "s", "--bless", "--filter", "a"], cwd);
+    assert_eq!(code(&o), 0, "{}", text(&o.stdout));
+    for k in ["expected", "diff"] {
+        write(cwd, &format!("out/a-{k}.png"), "an old failure");
+    }
+    write(cwd, "out/b-diff.png", "not run");
+    write(cwd, "out/notes.png", "not a failure image");
+    let o = vkcurves(&["test", "s", "--out", "out", "--filter=a"], cwd);
+    assert_eq!(code(&o), 0, "{}", text(&o.stdout));
+    let mut left: Vec<String> = std::fs::read_dir(cwd.join("out"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    left.sort();
+    assert_eq!(left, ["b-diff.png", "notes.png"]);
+    // --out . above the suite s, whose case s/x would write s/x-actual.png into it.
+    write(&cwd.join("s"), "s/x.toml", &scene("#000000"));
+    let o = vkcurves(&["test", "s", "--out", "."], cwd);
+    let err = text(&o.stderr);
+    assert_eq!(code(&o), 2, "{err}");
+    assert!(
+        err.contains("the failure image") && err.contains("would be inside the suite s"),
+        "{err}"
+    );
+}
+
+/// The printed bless commands work when pasted into a POSIX shell (spaces, `;`, quotes, a
+/// DIR that starts with `-`): each blesses what it says and nothing else. Names that are not
+/// UTF-8 get no command (the runner says so) and never share a failure image.
+#[test]
+fn printed_bless_commands_run_in_a_shell() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cwd = tmp.path();
+    let dir = "-my suite; 'q' \"x\"";
+    write(&cwd.join(dir), "a b;c'd.toml", &scene("#000000"));
+    write(&cwd.join(dir), "a b.toml", &scene("#ff0000"));
+    let o = vkcurves(&["test", "--out", "out", "--", dir], cwd);
+    let out = text(&o.stdout);
+    assert_eq!(code(&o), 1, "{out}{}", text(&o.stderr));
+    let quoted = |line: &str| line.split('`').nth(1).unwrap().to_string();
+    let one = quoted(
+        out.lines()
+            .find(|l| l.contains("a b;c'd: missing"))
+            .unwrap(),
+    );
+    let all = quoted(out.lines().last().unwrap());
+    let bin = Path::new(env!("CARGO_BIN_EXE_vkcurves")).parent().unwrap();
+    let path = format!("{}:{}", bin.display(), std::env::var("PATH").unwrap());
+    let sh = |command: &str| {
+        let o = Command::new("sh")
+            .args(["-c", command])
+            .env("PATH", &path)
+            .env("VKCURVES_VALIDATION", "1")
+            .current_dir(cwd)
+            .output()
+            .unwrap();
+        assert_eq!(
+            code(&o),
+            0,
+            "{command}: {}{}",
+            text(&o.stdout),
+            text(&o.stderr)
+        );
+        text(&o.stdout)
+    };
+    let blessed = sh(&one);
+    assert_eq!(blessed.matches("BLESSED").count(), 1, "{one}: {blessed}");
+    assert!(cwd.join(dir).join("a b;c'd.png").is_file());
+    assert!(!cwd.join(dir).join("a b.png").exists(), "{one}");
+    let blessed = sh(&all);
+    assert_eq!(blessed.matches("BLESSED").count(), 1, "{all}: {blessed}");
+    assert!(cwd.join(dir).join("a b.png").is_file(), "{all}");
+
+    use std::os::unix::ffi::OsStrExt;
+    let u = cwd.join("u");
+    std::fs::create_dir(&u).unwrap();
+    for (byte, color) in [(0xff, "#000000"), (0xfe, "#ff0000")] {
+        let name = [b'a', byte, b'.', b't', b'o', b'm', b'l'];
+        std::fs::write(u.join(std::ffi::OsStr::from_bytes(&name)), scene(color)).unwrap();
+    }
+    let o = vkcurves(&["test", "u", "--out", "uout"], cwd);
+    let out = text(&o.stdout);
+    assert_eq!(code(&o), 1, "{out}{}", text(&o.stderr));
+    assert_eq!(
+        out.matches("the runner cannot print a pasteable command")
+            .count(),
+        2,
+        "{out}"
+    );
+    let mut images: Vec<Vec<u8>> = std::fs::read_dir(cwd.join("uout"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().as_bytes().to_vec())
+        .collect();
+    images.sort();
+    assert_eq!(images, [&b"a\xfe-actual.png"[..], b"a\xff-actual.png"]);
 }

@@ -309,7 +309,7 @@ scene = \"../x.toml\"      draw that scene (relative to this file) instead\n\n\
 Examples:\n  \
 vkcurves test tests/golden\n  \
 vkcurves test tests/golden --filter kind- --junit report.xml --html report.html\n  \
-vkcurves test my-plots --bless --filter =axes/log-scale    # write one missing/failing reference\n  \
+vkcurves test my-plots --bless --filter==axes/log-scale   # write one missing/failing reference\n  \
 vkcurves test my-plots --metric flip                       # references from another renderer\n\n\
 A case that reuses another scene, my-plots/spline-msaa4.toml:\n  \
 [test]\n  scene = \"spline.toml\"\n  msaa = 4\n  threshold = 4\n  reason = \"MSAA edges differ by a level across drivers\""

@@ -30,6 +30,20 @@ pub(crate) fn test(
             dir.display()
         );
     }
+    let images: Vec<PathBuf> = suite
+        .failure_images(&run_options.out_dir)
+        .iter()
+        .map(|p| resolved(p))
+        .collect();
+    // --out above the suite: a case in a folder named like it would write there.
+    if let Some(inside) = images.iter().find(|p| p.starts_with(&root)) {
+        bail!(
+            "--out {}: the failure image {} would be inside the suite {}; give another --out",
+            run_options.out_dir.display(),
+            inside.display(),
+            dir.display()
+        );
+    }
     let inputs: Vec<PathBuf> = suite
         .cases
         .iter()
@@ -56,12 +70,20 @@ pub(crate) fn test(
                 path.display()
             );
         }
+        if images.contains(&real) {
+            bail!(
+                "{flag} {}: the run writes a failure image there; give another path",
+                path.display()
+            );
+        }
         if reports.iter().any(|(_, p, _): &(_, PathBuf, _)| *p == real) {
             bail!("--junit and --html name the same file {}", path.display());
         }
         // Opened now, so a bad path fails before any rendering.
         reports.push((flag, real, OutputFile::create(path)?));
     }
+    // The images under --out are this run's only: an old failure never shows in CI.
+    suite::clear_failure_images(&suite, &run_options.out_dir)?;
     let ctx = Context::new(options)?;
     // stdout's first failure is kept and reported at the end (exit 2), after the run, its
     // blessings and its reports; later lines are dropped. A closed pipe (`| head`) is not
@@ -95,10 +117,17 @@ pub(crate) fn test(
     }
     tell(format_args!("{}: {summary}", dir.display()));
     if !summary.success() && summary.failed > 0 {
+        let bless = suite::bless_command(dir, filter).map_or_else(
+            || {
+                "vkcurves test DIR --bless (the runner cannot print a pasteable command: DIR or \
+                 the filter has control characters or is not UTF-8)"
+                    .to_string()
+            },
+            |c| format!("`{c}`"),
+        );
         tell(format_args!(
-            "failure images are in {}; bless intended changes with `vkcurves test {} --bless`",
-            run_options.out_dir.display(),
-            dir.display()
+            "failure images are in {}; bless intended changes with {bless}",
+            run_options.out_dir.display()
         ));
     }
     close(ctx)?;
