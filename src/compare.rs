@@ -76,7 +76,13 @@ impl Default for Threshold {
 #[derive(Debug, Error, PartialEq)]
 pub enum CompareError {
     /// They differ in size, so no pixel corresponds.
-    #[error("images differ in size: expected {expected:?}, actual {actual:?}")]
+    #[error(
+        "images differ in size: expected {}x{}, actual {}x{}",
+        expected.0,
+        expected.1,
+        actual.0,
+        actual.1
+    )]
     Size {
         /// The expected image's width and height.
         expected: (u32, u32),
@@ -176,8 +182,12 @@ fn channel_diff(e: &Rgba<u8>, a: &Rgba<u8>) -> u8 {
 
 /// A picture of the differences: the expected image faded to light gray, with pixels over the
 /// tolerance in red (brighter = larger difference) and pixels within it but not equal in blue.
+/// Images of different sizes give the picture of their overlap (the top-left corner both
+/// have).
 pub fn diff_image(expected: &RgbaImage, actual: &RgbaImage, tolerance: u8) -> RgbaImage {
-    RgbaImage::from_fn(expected.width(), expected.height(), |x, y| {
+    let width = expected.width().min(actual.width());
+    let height = expected.height().min(actual.height());
+    RgbaImage::from_fn(width, height, |x, y| {
         let (e, a) = (expected.get_pixel(x, y), actual.get_pixel(x, y));
         let d = channel_diff(e, a);
         if d > tolerance {

@@ -174,8 +174,11 @@ impl fmt::Display for Summary {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(
             f,
-            "{} passed, {} failed, {} errors",
-            self.passed, self.failed, self.errors
+            "{} passed, {} failed, {} error{}",
+            self.passed,
+            self.failed,
+            self.errors,
+            if self.errors == 1 { "" } else { "s" }
         )?;
         if self.blessed > 0 {
             write!(f, ", {} blessed", self.blessed)?;

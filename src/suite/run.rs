@@ -273,7 +273,10 @@ pub(super) fn check(
 }
 
 pub(super) fn size_changed(expected: (u32, u32), actual: (u32, u32)) -> String {
-    format!("size changed: the reference is {expected:?}, the render {actual:?}")
+    format!(
+        "size changed: the reference is {}x{}, the render {}x{}",
+        expected.0, expected.1, actual.0, actual.1
+    )
 }
 
 /// The kinds of failure image, `NAME-KIND.png`.

@@ -382,3 +382,16 @@ fn failure_images_keep_the_names_bytes() {
         b"out/sub/a\xfe-actual.png"
     );
 }
+
+#[test]
+fn summary_counts_in_words() {
+    let s = |errors| Summary {
+        passed: 1,
+        failed: 0,
+        errors,
+        blessed: 0,
+    };
+    assert_eq!(s(1).to_string(), "1 passed, 0 failed, 1 error");
+    assert_eq!(s(0).to_string(), "1 passed, 0 failed, 0 errors");
+    assert_eq!(s(2).to_string(), "1 passed, 0 failed, 2 errors");
+}

@@ -347,14 +347,32 @@ fn compare_exit_codes_and_diff() {
         "50%",
     ]);
     assert_eq!(code, Some(0));
-    // Errors: different sizes, unreadable file, bad budget.
+    // Different sizes: a mismatch (exit 1) naming both, as in `test`; --diff is the overlap.
     let big = golden.join("widths.png");
-    let (code, _, err) = run(&["compare", a.to_str().unwrap(), big.to_str().unwrap()]);
-    assert_eq!(code, Some(2));
-    assert!(err.contains("differ in size"), "{err}");
+    let (w, h) = image::image_dimensions(&big).unwrap();
+    let (code, out, err) = run(&[
+        "compare",
+        a.to_str().unwrap(),
+        big.to_str().unwrap(),
+        "--diff",
+        diff.to_str().unwrap(),
+    ]);
+    assert_eq!(code, Some(1), "{err}");
+    assert_eq!(
+        out,
+        format!("MISMATCH: images differ in size: expected 160x120, actual {w}x{h}\n")
+    );
+    assert_eq!(
+        image::image_dimensions(&diff).unwrap(),
+        (w.min(160), h.min(120))
+    );
+    // Errors: an unreadable file (its reason said once), a bad budget.
     let (code, _, err) = run(&["compare", a.to_str().unwrap(), "missing.png"]);
     assert_eq!(code, Some(2));
-    assert!(err.contains("missing.png"), "{err}");
+    assert_eq!(
+        err,
+        "vkcurves: error: missing.png: No such file or directory (os error 2)\n"
+    );
     let (code, _, _) = run(&[
         "compare",
         a.to_str().unwrap(),
@@ -900,4 +918,89 @@ fn gif_palette_overflow_is_reported() {
     ]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert!(o.stderr.is_empty(), "{}", stderr(&o));
+}
+
+/// `eval -o` picks the format from the name unless --format says otherwise (a name of the
+/// other format is an error, nothing written); `-o -` is stdout.
+#[test]
+fn eval_format_follows_the_output_name() {
+    let dir = tempfile::tempdir().unwrap();
+    let ex = "scenes/hermite.toml";
+    let at = |name: &str| dir.path().join(name).to_str().unwrap().to_string();
+    let npy_magic = b"\x93NUMPY";
+    for (name, format, npy) in [
+        ("a.npy", None, true),
+        ("b.NPY", None, true),
+        ("c.csv", None, false),
+        ("d.txt", None, false),
+        ("e.txt", Some("npy"), true),
+        ("f.npy", Some("npy"), true),
+    ] {
+        let path = at(name);
+        let mut args = vec!["eval", ex, "-o", &path];
+        if let Some(f) = format {
+            args.extend(["--format", f]);
+        }
+        let o = vkcurves(&args);
+        assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+        let bytes = std::fs::read(&path).unwrap();
+        assert_eq!(bytes.starts_with(npy_magic), npy, "{args:?}");
+        if !npy {
+            assert!(bytes.starts_with(b"curve,sample,t,"), "{args:?}");
+        }
+    }
+    for (name, format) in [("g.csv", "npy"), ("h.npy", "csv")] {
+        let path = at(name);
+        let o = vkcurves(&["eval", ex, "-o", &path, "--format", format]);
+        assert_eq!(o.status.code(), Some(1), "{name}");
+        let e = stderr(&o);
+        assert_eq!(e.lines().count(), 1, "{e}");
+        assert!(e.contains("but --format is"), "{e}");
+        assert!(!Path::new(&path).exists());
+    }
+    let o = vkcurves(&["eval", ex, "-o", "-"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).starts_with("curve,sample,t,"));
+    assert!(!Path::new(env!("CARGO_MANIFEST_DIR")).join("-").exists());
+    let o = vkcurves(&["eval", ex, "-o", "-", "--format", "npy"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(o.stdout.starts_with(npy_magic));
+}
+
+/// What a new user tries first: `render -o out.jpg` is refused in one line (only PNG is
+/// written), a missing --out-dir is made when its parent exists (else "does not exist"), and
+/// an error's reason is said once (`-o x.png/`, a missing compare input).
+#[test]
+fn first_use_guesses() {
+    let dir = tempfile::tempdir().unwrap();
+    let at = |name: &str| dir.path().join(name).to_str().unwrap().to_string();
+    let ex = "scenes/hermite.toml";
+    let one_line = |args: &[&str], want: &str| {
+        let o = vkcurves(args);
+        let e = stderr(&o);
+        assert_eq!(o.status.code(), Some(1), "{args:?}: {e}");
+        assert_eq!(e.lines().count(), 1, "{e}");
+        assert!(e.contains(want), "{args:?}: {e}");
+        e
+    };
+    one_line(
+        &["render", ex, "-o", &at("out.jpg")],
+        "render writes PNG only; give a name ending in .png",
+    );
+    assert!(!Path::new(&at("out.jpg")).exists());
+    let o = vkcurves(&["render", ex, "-o", &at("OUT.PNG")]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = vkcurves(&["render", ex, "scenes/bspline.toml", "--out-dir", &at("new")]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(Path::new(&at("new/hermite.png")).is_file());
+    one_line(
+        &["render", ex, "--out-dir", &at("no/such")],
+        &format!(
+            "--out-dir {}: does not exist, nor does its parent",
+            at("no/such")
+        ),
+    );
+    assert!(!Path::new(&at("no")).exists());
+    let e = one_line(&["render", ex, "-o", &at("x.png/")], "Not a directory");
+    assert_eq!(e.matches("Not a directory").count(), 1, "{e}");
 }

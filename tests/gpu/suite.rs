@@ -308,7 +308,7 @@ fn a_bad_test_table_is_the_cases_error() {
             "{args:?}: {out}"
         );
         assert!(out.contains("PASS    a: "), "{out}");
-        assert!(out.contains("1 passed, 0 failed, 1 errors"), "{out}");
+        assert!(out.contains("1 passed, 0 failed, 1 error"), "{out}");
     }
     // Without a reference, --bless still writes nothing for it.
     std::fs::remove_file(dir.join("x.png")).unwrap();
@@ -332,9 +332,7 @@ fn a_huge_reference_is_a_size_mismatch_without_decoding() {
     let (out, err) = (text(&o.stdout), text(&o.stderr));
     assert_eq!(code(&o), 1, "{out}{err}");
     assert!(
-        out.contains(
-            "FAIL    a: size changed: the reference is (16384, 16384), the render (16, 16)"
-        ),
+        out.contains("FAIL    a: size changed: the reference is 16384x16384, the render 16x16"),
         "{out}"
     );
     assert!(out.contains("if the change is intended, bless it"), "{out}");

@@ -121,12 +121,14 @@ pub(crate) enum Command {
         /// Also write first and second derivatives with respect to t
         #[arg(long)]
         derivatives: bool,
-        /// Write to FILE (atomically) instead of stdout; checked before any work
+        /// Write to FILE (atomically) instead of stdout (`-` is stdout); checked before any
+        /// work
         #[arg(short, long, value_name = "FILE")]
         output: Option<PathBuf>,
-        /// Output format
-        #[arg(long, value_enum, default_value = "csv")]
-        format: Format,
+        /// Output format [default: FILE's extension, .csv or .npy; else csv]. A FILE
+        /// ending in the other one is an error
+        #[arg(long, value_enum)]
+        format: Option<Format>,
         /// Where samples lie along each curve: uniform in t (t_i = i/(n-1)), or at equal
         /// steps of arc length (the t column then gives the parameter found there). Default:
         /// each curve's `param` (uniform unless the scene says "arclength")

@@ -1,7 +1,7 @@
 //! `vkcurves compare`.
 
 use crate::io::{is_broken_pipe, same_file, say};
-use anyhow::{bail, Context as _, Result};
+use anyhow::{bail, Result};
 use vkcurves::compare::{diff_image, Threshold};
 use vkcurves::io::{read_png, write_png_atomic, PngCompression};
 
@@ -24,8 +24,12 @@ pub(crate) fn compare(
     }
     let (e, _) = read_png(expected)?;
     let (a, _) = read_png(actual)?;
-    let c = vkcurves::compare::compare(&e, &a, threshold)
-        .with_context(|| format!("{} vs {}", expected.display(), actual.display()))?;
+    // Images of different sizes are a mismatch (exit 1), as in `test`; --diff shows the
+    // overlap.
+    let verdict = match vkcurves::compare::compare(&e, &a, threshold) {
+        Ok(c) => (c.matches(), c.to_string()),
+        Err(size) => (false, format!("MISMATCH: {size}")),
+    };
     if let Some(path) = diff {
         write_png_atomic(
             path,
@@ -34,8 +38,8 @@ pub(crate) fn compare(
             PngCompression::Fast,
         )?;
     }
-    let code = if c.matches() { 0 } else { 1 };
-    match say(format_args!("{c}")) {
+    let code = if verdict.0 { 0 } else { 1 };
+    match say(format_args!("{}", verdict.1)) {
         // The verdict is the exit code; a reader that left does not change it.
         Err(e) if is_broken_pipe(&e) => Ok(code),
         Err(e) => Err(e),

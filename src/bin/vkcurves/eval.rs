@@ -15,7 +15,8 @@ pub(crate) struct EvalRequest {
     pub(crate) samples: Option<u32>,
     pub(crate) backend: Backend,
     pub(crate) derivatives: bool,
-    pub(crate) format: Format,
+    /// As asked; `None` follows the output's extension.
+    pub(crate) format: Option<Format>,
     pub(crate) max_samples: u64,
     /// Overrides every curve's `param`.
     pub(crate) param: Option<Param>,
@@ -35,6 +36,8 @@ pub(crate) fn eval(
         max_samples,
         param,
     } = request;
+    let output = output.filter(|o| o.as_os_str() != "-");
+    let format = format_for(output, format)?;
     // A bad -o fails before any work.
     let mut file = output
         .map(|o| create_output(o, &[path.to_path_buf()]))
@@ -123,4 +126,31 @@ pub(crate) fn eval(
     }
     drop(result);
     ctx.map_or(Ok(()), close)
+}
+
+/// The format asked for, else the one `output`'s extension names (`.csv`, `.npy`, any case),
+/// else CSV; a name ending in the other format's extension is an error.
+fn format_for(output: Option<&Path>, asked: Option<Format>) -> Result<Format> {
+    let named = output
+        .and_then(|o| o.extension())
+        .and_then(|e| e.to_str())
+        .and_then(|e| match e.to_ascii_lowercase().as_str() {
+            "csv" => Some(Format::Csv),
+            "npy" => Some(Format::Npy),
+            _ => None,
+        });
+    let name = |f: Format| match f {
+        Format::Csv => "csv",
+        Format::Npy => "npy",
+    };
+    match (asked, named) {
+        (Some(a), Some(n)) if a != n => bail!(
+            "-o {} names a .{} file but --format is {}: make them agree",
+            output.map_or_else(String::new, |o| o.display().to_string()),
+            name(n),
+            name(a)
+        ),
+        (Some(f), _) | (None, Some(f)) => Ok(f),
+        (None, None) => Ok(Format::Csv),
+    }
 }

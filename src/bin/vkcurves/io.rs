@@ -89,6 +89,22 @@ pub(crate) fn close(ctx: Context) -> Result<()> {
     Ok(())
 }
 
+/// `e` and its causes on one line, `a: b: c`, each cause said once: a library error that
+/// already shows its source (`x.png: No such file or directory`) does not repeat it.
+pub(crate) fn one_line(e: &anyhow::Error) -> String {
+    let mut line = String::new();
+    for cause in e.chain() {
+        let text = cause.to_string();
+        if line.is_empty() {
+            line = text;
+        } else if !line.ends_with(&text) {
+            line += ": ";
+            line += &text;
+        }
+    }
+    line
+}
+
 /// What the command line adds to a library error: which command or flag helps.
 pub(crate) fn hint(e: &anyhow::Error) -> &'static str {
     match e

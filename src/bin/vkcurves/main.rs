@@ -51,7 +51,7 @@ fn main() {
         // other Unix tools.
         Err(e) if is_broken_pipe(&e) => std::process::exit(0),
         Err(e) => {
-            eprintln!("vkcurves: error: {e:#}{}", io::hint(&e));
+            eprintln!("vkcurves: error: {}{}", io::one_line(&e), io::hint(&e));
             std::process::exit(error_code);
         }
     }

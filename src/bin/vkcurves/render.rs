@@ -1,7 +1,7 @@
 //! `vkcurves render`.
 
 use crate::args::FrameFlags;
-use crate::io::{close, create_output, progress};
+use crate::io::{close, create_output, one_line, progress};
 use anyhow::{bail, Context as _, Result};
 use std::path::{Path, PathBuf};
 use vkcurves::io::OutputFile;
@@ -26,10 +26,18 @@ pub(crate) fn render(
             scenes.len()
         );
     }
-    if let Some(dir) = out_dir {
-        if !dir.is_dir() {
-            bail!("--out-dir {}: not a directory", dir.display());
+    if let Some(o) = output {
+        if o.extension()
+            .is_some_and(|e| !e.eq_ignore_ascii_case("png"))
+        {
+            bail!(
+                "-o {}: render writes PNG only; give a name ending in .png",
+                o.display()
+            );
         }
+    }
+    if let Some(dir) = out_dir {
+        prepare_out_dir(dir)?;
     }
     let target = |scene: &Path| -> PathBuf {
         match (output, out_dir) {
@@ -77,6 +85,30 @@ pub(crate) fn render(
         return Ok(1);
     }
     Ok(0)
+}
+
+/// Makes `--out-dir` a directory: a missing one is created when its parent exists.
+fn prepare_out_dir(dir: &Path) -> Result<()> {
+    match std::fs::metadata(dir) {
+        Ok(m) if m.is_dir() => return Ok(()),
+        Ok(_) => bail!("--out-dir {}: not a directory", dir.display()),
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+            bail!("--out-dir {}: {e}", dir.display())
+        }
+        Err(_) => {}
+    }
+    let parent = dir
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    if !parent.is_dir() {
+        bail!(
+            "--out-dir {}: does not exist, nor does its parent {}",
+            dir.display(),
+            parent.display()
+        );
+    }
+    std::fs::create_dir(dir).with_context(|| format!("--out-dir {}", dir.display()))
 }
 
 /// Renders each scene with one renderer; returns how many failed (each reported on stderr).
@@ -129,7 +161,7 @@ pub(crate) fn render_all(
             if scenes.len() == 1 {
                 return Err(e);
             }
-            bar.suspend(|| eprintln!("vkcurves: error: {e:#}"));
+            bar.suspend(|| eprintln!("vkcurves: error: {}", one_line(&e)));
             failed += 1;
         }
         bar.inc(1);

@@ -541,7 +541,7 @@ impl App<'_, '_> {
                         self.path.display(),
                         if n == 1 { "" } else { "s" }
                     ),
-                    Err(e) => eprintln!("vkcurves: error: saving: {e:#}"),
+                    Err(e) => eprintln!("vkcurves: error: saving: {}", crate::io::one_line(&e)),
                 }
             }
             Action::Quit => event_loop.exit(),
