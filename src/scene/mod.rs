@@ -33,6 +33,7 @@ use std::ops::Range;
 use std::path::Path;
 use thiserror::Error;
 
+mod css_colors;
 mod locate;
 mod schema;
 mod tables;
@@ -110,9 +111,25 @@ pub struct Animation {
     pub ghost: Option<bool>,
 }
 
-/// Parses `#rrggbb` or `#rrggbbaa`.
+/// Parses `#rrggbb`, `#rrggbbaa` or a CSS named color (`red`, `steelblue`; any case).
 pub fn parse_color(s: &str) -> Option<Color> {
-    let hex = s.strip_prefix('#')?;
+    let Some(hex) = s.strip_prefix('#') else {
+        // The longest name has 20 letters: a longer string is not lowercased.
+        if s.len() > 20 {
+            return None;
+        }
+        let name = s.to_ascii_lowercase();
+        let i = css_colors::CSS_NAMED_COLORS
+            .binary_search_by(|(n, _)| (*n).cmp(name.as_str()))
+            .ok()?;
+        let rgb = css_colors::CSS_NAMED_COLORS[i].1;
+        return Some([
+            f32::from((rgb >> 16) as u8) / 255.0,
+            f32::from((rgb >> 8) as u8) / 255.0,
+            f32::from(rgb as u8) / 255.0,
+            1.0,
+        ]);
+    };
     // Every character a hex digit: from_str_radix alone would take "+f" as 15.
     if !(hex.len() == 6 || hex.len() == 8) || !hex.bytes().all(|b| b.is_ascii_hexdigit()) {
         return None;

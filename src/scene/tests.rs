@@ -380,4 +380,37 @@ fn colors() {
     assert_eq!(parse_color("ff0000"), None);
     assert_eq!(parse_color("#ff00"), None);
     assert_eq!(parse_color("#gg0000"), None);
+    // CSS Color 4 names, any case; nothing else.
+    assert_eq!(parse_color("red"), Some([1.0, 0.0, 0.0, 1.0]));
+    assert_eq!(parse_color("SteelBlue"), parse_color("#4682b4"));
+    assert_eq!(parse_color("rebeccapurple"), parse_color("#663399"));
+    assert_eq!(parse_color("lightgoldenrodyellow"), parse_color("#fafad2"));
+    assert_eq!(parse_color("grey"), parse_color("gray"));
+    for bad in [
+        "",
+        "redd",
+        "re d",
+        "transparent",
+        "rgb(1,2,3)",
+        "steelblue ",
+    ] {
+        assert_eq!(parse_color(bad), None, "{bad:?}");
+    }
+    let s = Scene::parse(
+        "[canvas]\nbackground = \"navy\"\n[[curve]]\nkind = \"line\"\npoints = [[0, 0], [1, 1]]\ncolor = \"steelblue\"\n",
+        "a.toml",
+    )
+    .unwrap();
+    assert_eq!(Some(s.canvas.background), parse_color("#000080"));
+    assert_eq!(Some(s.curves[0].color), parse_color("#4682b4"));
+    let e = Scene::parse(
+        "[[curve]]\nkind = \"line\"\npoints = [[0, 0], [1, 1]]\ncolor = \"steelblu\"\n",
+        "a.toml",
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.contains("is not #rrggbb, #rrggbbaa or a CSS color name"),
+        "{e}"
+    );
 }

@@ -58,7 +58,7 @@ impl Scene {
                 src.err(
                     Some(s.span()),
                     None,
-                    format!("background {:?} is not #rrggbb or #rrggbbaa", s.get_ref()),
+                    format!("background {:?} is not #rrggbb, #rrggbbaa or a CSS color name like \"steelblue\"", s.get_ref()),
                 )
             })?,
         };
@@ -260,7 +260,7 @@ impl Scene {
                 src.err(
                     Some(s.span()),
                     here,
-                    format!("color {:?} is not #rrggbb or #rrggbbaa", s.get_ref()),
+                    format!("color {:?} is not #rrggbb, #rrggbbaa or a CSS color name like \"steelblue\"", s.get_ref()),
                 )
             })?,
         };
