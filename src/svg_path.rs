@@ -32,22 +32,36 @@ struct Lexer<'a> {
     chars: Vec<(usize, char)>,
     pos: usize,
     text: &'a str,
+    /// A comma may come next: SVG's grammar puts one only between two numbers.
+    comma_allowed: bool,
+    /// A comma was read and no number after it yet.
+    comma_pending: bool,
 }
 
 impl Lexer<'_> {
-    fn skip_separators(&mut self) {
+    fn skip_separators(&mut self) -> Result<(), PathError> {
         while let Some(&(_, c)) = self.chars.get(self.pos) {
-            if c.is_ascii_whitespace() || c == ',' {
-                self.pos += 1;
-            } else {
+            if c == ',' {
+                if !self.comma_allowed {
+                    return Err(self.err("unexpected ',': a comma goes only between two numbers"));
+                }
+                self.comma_allowed = false;
+                self.comma_pending = true;
+            } else if !c.is_ascii_whitespace() {
                 break;
             }
+            self.pos += 1;
         }
+        Ok(())
     }
 
-    fn peek(&mut self) -> Option<char> {
-        self.skip_separators();
-        self.chars.get(self.pos).map(|&(_, c)| c)
+    fn peek(&mut self) -> Result<Option<char>, PathError> {
+        self.skip_separators()?;
+        let c = self.chars.get(self.pos).map(|&(_, c)| c);
+        if self.comma_pending && !c.is_some_and(Self::starts_number) {
+            return Err(self.err("a comma must be followed by a number"));
+        }
+        Ok(c)
     }
 
     fn err(&self, message: impl Into<String>) -> PathError {
@@ -63,7 +77,7 @@ impl Lexer<'_> {
 
     /// One number of SVG's grammar: sign, digits, fraction, exponent.
     fn number(&mut self) -> Result<f64, PathError> {
-        self.skip_separators();
+        self.skip_separators()?;
         let start = self.pos;
         let at = |l: &Self, i: usize| l.chars.get(i).map(|&(_, c)| c);
         let mut i = start;
@@ -112,6 +126,8 @@ impl Lexer<'_> {
             )));
         }
         self.pos = i;
+        self.comma_allowed = true;
+        self.comma_pending = false;
         Ok(v)
     }
 
@@ -128,6 +144,8 @@ pub fn parse(d: &str, max_segments: usize) -> Result<PathData, PathError> {
         chars: d.char_indices().collect(),
         pos: 0,
         text: d,
+        comma_allowed: false,
+        comma_pending: false,
     };
     let mut out = PathData::default();
     let mut current = DVec2::ZERO;
@@ -152,9 +170,10 @@ pub fn parse(d: &str, max_segments: usize) -> Result<PathData, PathError> {
     let line = |a: DVec2, b: DVec2| [a, a + (b - a) / 3.0, a + (b - a) * (2.0 / 3.0), b];
     let quad =
         |a: DVec2, q: DVec2, b: DVec2| [a, a + (q - a) * (2.0 / 3.0), b + (q - b) * (2.0 / 3.0), b];
-    while let Some(c) = lx.peek() {
+    while let Some(c) = lx.peek()? {
         let cmd = if c.is_ascii_alphabetic() {
             lx.pos += 1;
+            lx.comma_allowed = false;
             c
         } else if Lexer::starts_number(c) {
             match command {
@@ -348,5 +367,24 @@ mod tests {
             .message
             .contains("more than 2"));
         assert_eq!(e("M 0 0 K 1 1").message, "unknown path command 'K'");
+    }
+
+    /// SVG's grammar: a comma only between two numbers (of one command's arguments).
+    #[test]
+    fn commas_only_between_numbers() {
+        let e = |d: &str| parse(d, 100).unwrap_err();
+        assert!(parse("M 0,0 L 2,2 3 , 3,4,4", 100).is_ok());
+        assert!(parse("M0,0L2,2", 100).is_ok());
+        for (d, at) in [
+            ("M 0 0 L 2,,2", 10),
+            (",M 0 0 L 2 2", 0),
+            ("M, 0 0 L 2 2", 1),
+            ("M 0 0 L 2 2,", 12),
+            ("M 0 0, L 2 2", 7),
+            ("M 0 0 L, 2 2", 7),
+        ] {
+            assert_eq!(e(d).at, at, "{d:?}: {}", e(d).message);
+            assert!(e(d).message.contains("comma"), "{d:?}: {}", e(d).message);
+        }
     }
 }
