@@ -76,3 +76,5 @@ cp $ROOT/tests/golden/widths.png other.png; run "12. compare images of different
 run "12. render -o x.png/" "$B render $ok -o x.png/"
 printf '[[curve]]\nkind = "line"\npoints = [[0,0],[1,1]]\ncolor = "steelblu"\n' > css.toml; run "12. color = \"steelblu\" (a CSS name misspelt)" "$B eval css.toml"
 printf '[[curve]]\nkind = "path"\nd = "M 0 0 L 2,,2"\n' > commas.toml; run "13. path d = \"M 0 0 L 2,,2\"" "$B eval commas.toml"
+run "13. test --out /dev/null" "$B test suite --out /dev/null"
+printf '\n[test]\nbudget = "1e-400%%"\n' >> suite/a.toml; run "13. budget = \"1e-400%\" in [test]" "$B test suite --out out"

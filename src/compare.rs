@@ -42,12 +42,17 @@ impl Budget {
     /// Parses `25` (pixels) or `0.1%` (of the image).
     pub fn parse(s: &str) -> Option<Budget> {
         match s.strip_suffix('%') {
-            Some(p) => p
-                .trim()
-                .parse::<f64>()
-                .ok()
-                .filter(|p| (0.0..=100.0).contains(p))
-                .map(Budget::Percent),
+            Some(p) => {
+                let p = p.trim();
+                // A nonzero number too small for f64 (1e-400) reads as 0: refused like one
+                // too large, not taken as a budget of 0.
+                let mantissa = p.split(['e', 'E']).next().unwrap_or(p);
+                let nonzero = mantissa.bytes().any(|b| (b'1'..=b'9').contains(&b));
+                p.parse::<f64>()
+                    .ok()
+                    .filter(|v| (0.0..=100.0).contains(v) && (*v != 0.0 || !nonzero))
+                    .map(Budget::Percent)
+            }
             None => s.trim().parse().ok().map(Budget::Pixels),
         }
     }
@@ -246,6 +251,12 @@ mod tests {
         assert_eq!(Budget::parse("0.5%"), Some(Budget::Percent(0.5)));
         assert_eq!(Budget::parse("101%"), None);
         assert_eq!(Budget::parse("x"), None);
+        // Out of f64's range either way: refused, not 0 or infinity.
+        assert_eq!(Budget::parse("1e400%"), None);
+        assert_eq!(Budget::parse("1e-400%"), None);
+        assert_eq!(Budget::parse("0e-400%"), Some(Budget::Percent(0.0)));
+        assert_eq!(Budget::parse("0.000%"), Some(Budget::Percent(0.0)));
+        assert_eq!(Budget::parse("1e-300%"), Some(Budget::Percent(1e-300)));
         assert_eq!(Budget::Percent(1.0).pixels(1000), 10);
     }
 }

@@ -211,6 +211,10 @@ fn suite_setup_errors() {
         "placeholder"
     );
     one_line(&["test", "s", "--out", "s/images"], "is inside the suite");
+    one_line(
+        &["test", "s", "--out", "/dev/null"],
+        "vkcurves: error: --out /dev/null: not a directory",
+    );
     // clap's usage error: its line and the --help hint.
     let o = vkcurves(&["test", "s", "--jobs", "0"], cwd);
     assert_eq!(code(&o), 2);

@@ -30,6 +30,13 @@ pub(crate) fn test(
             dir.display()
         );
     }
+    // A file there (`--out /dev/null`) would fail every failure image: a setup error.
+    if run_options.out_dir.exists() && !run_options.out_dir.is_dir() {
+        bail!(
+            "--out {}: not a directory (give the folder for failure images)",
+            run_options.out_dir.display()
+        );
+    }
     let images: Vec<PathBuf> = suite
         .failure_images(&run_options.out_dir)
         .iter()
