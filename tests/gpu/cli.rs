@@ -554,18 +554,22 @@ fn render_many_scenes_to_a_directory() {
 #[test]
 fn hardening_outputs_stdout_and_limits() {
     let dir = tempfile::tempdir().unwrap();
-    let scene = dir.path().join("s.toml");
-    std::fs::copy("scenes/hermite.toml", &scene).unwrap();
-    let before = std::fs::read(&scene).unwrap();
-    let o = vkcurves(&[
-        "render",
-        scene.to_str().unwrap(),
-        "-o",
-        scene.to_str().unwrap(),
-    ]);
-    assert_eq!(o.status.code(), Some(1));
-    assert!(stderr(&o).contains("is the input"), "{}", stderr(&o));
-    assert_eq!(std::fs::read(&scene).unwrap(), before);
+    // A scene may have any name; render writes only .png names, so one named .png shows
+    // that the input is kept.
+    for (name, why) in [("s.png", "is the input"), ("s.toml", "PNG only")] {
+        let scene = dir.path().join(name);
+        std::fs::copy("scenes/hermite.toml", &scene).unwrap();
+        let before = std::fs::read(&scene).unwrap();
+        let o = vkcurves(&[
+            "render",
+            scene.to_str().unwrap(),
+            "-o",
+            scene.to_str().unwrap(),
+        ]);
+        assert_eq!(o.status.code(), Some(1));
+        assert!(stderr(&o).contains(why), "{}", stderr(&o));
+        assert_eq!(std::fs::read(&scene).unwrap(), before);
+    }
     let png = "tests/golden/hermite.png";
     let o = vkcurves(&["compare", png, png, "--diff", png]);
     assert_eq!(o.status.code(), Some(2));
