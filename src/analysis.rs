@@ -308,7 +308,27 @@ pub fn nearest(curve: &Curve, query: DVec2) -> Nearest {
     for i in 0..s.segments.len() {
         let d2 = |u: f64| (s.at(i, u)[0].truncate() - query).length_squared();
         let ends = [(0.0, d2(0.0)), (1.0, d2(1.0))];
-        for (u, v) in minima(d2).into_iter().chain(ends) {
+        // Golden-section search places a minimum only to ~sqrt(eps) in u (the distance is
+        // flat there): a few Newton steps on (q - query) . q' = 0 finish it.
+        let polish = |(mut u, mut v): (f64, f64)| {
+            for _ in 0..8 {
+                let d = s.at(i, u);
+                let r = d[0].truncate() - query;
+                let (q1, q2) = (d[1].truncate() / s.k, d[2].truncate() / (s.k * s.k));
+                let slope = q1.length_squared() + r.dot(q2);
+                if slope <= 0.0 {
+                    break;
+                }
+                let next = (u - r.dot(q1) / slope).clamp(0.0, 1.0);
+                let w = d2(next);
+                if w > v {
+                    break;
+                }
+                (u, v) = (next, w);
+            }
+            (u, v)
+        };
+        for (u, v) in minima(d2).into_iter().map(polish).chain(ends) {
             if v < best.distance * best.distance || best.distance.is_infinite() {
                 let q = s.at(i, u)[0];
                 best = Nearest {

@@ -42,12 +42,17 @@ impl Budget {
     /// Parses `25` (pixels) or `0.1%` (of the image).
     pub fn parse(s: &str) -> Option<Budget> {
         match s.strip_suffix('%') {
-            Some(p) => p
-                .trim()
-                .parse::<f64>()
-                .ok()
-                .filter(|p| (0.0..=100.0).contains(p))
-                .map(Budget::Percent),
+            Some(p) => {
+                let p = p.trim();
+                // A nonzero number too small for f64 (1e-400) reads as 0: refused like one
+                // too large, not taken as a budget of 0.
+                let mantissa = p.split(['e', 'E']).next().unwrap_or(p);
+                let nonzero = mantissa.bytes().any(|b| (b'1'..=b'9').contains(&b));
+                p.parse::<f64>()
+                    .ok()
+                    .filter(|v| (0.0..=100.0).contains(v) && (*v != 0.0 || !nonzero))
+                    .map(Budget::Percent)
+            }
             None => s.trim().parse().ok().map(Budget::Pixels),
         }
     }
@@ -76,7 +81,13 @@ impl Default for Threshold {
 #[derive(Debug, Error, PartialEq)]
 pub enum CompareError {
     /// They differ in size, so no pixel corresponds.
-    #[error("images differ in size: expected {expected:?}, actual {actual:?}")]
+    #[error(
+        "images differ in size: expected {}x{}, actual {}x{}",
+        expected.0,
+        expected.1,
+        actual.0,
+        actual.1
+    )]
     Size {
         /// The expected image's width and height.
         expected: (u32, u32),
@@ -176,8 +187,12 @@ fn channel_diff(e: &Rgba<u8>, a: &Rgba<u8>) -> u8 {
 
 /// A picture of the differences: the expected image faded to light gray, with pixels over the
 /// tolerance in red (brighter = larger difference) and pixels within it but not equal in blue.
+/// Images of different sizes give the picture of their overlap (the top-left corner both
+/// have).
 pub fn diff_image(expected: &RgbaImage, actual: &RgbaImage, tolerance: u8) -> RgbaImage {
-    RgbaImage::from_fn(expected.width(), expected.height(), |x, y| {
+    let width = expected.width().min(actual.width());
+    let height = expected.height().min(actual.height());
+    RgbaImage::from_fn(width, height, |x, y| {
         let (e, a) = (expected.get_pixel(x, y), actual.get_pixel(x, y));
         let d = channel_diff(e, a);
         if d > tolerance {
@@ -236,6 +251,12 @@ mod tests {
         assert_eq!(Budget::parse("0.5%"), Some(Budget::Percent(0.5)));
         assert_eq!(Budget::parse("101%"), None);
         assert_eq!(Budget::parse("x"), None);
+        // Out of f64's range either way: refused, not 0 or infinity.
+        assert_eq!(Budget::parse("1e400%"), None);
+        assert_eq!(Budget::parse("1e-400%"), None);
+        assert_eq!(Budget::parse("0e-400%"), Some(Budget::Percent(0.0)));
+        assert_eq!(Budget::parse("0.000%"), Some(Budget::Percent(0.0)));
+        assert_eq!(Budget::parse("1e-300%"), Some(Budget::Percent(1e-300)));
         assert_eq!(Budget::Percent(1.0).pixels(1000), 10);
     }
 }

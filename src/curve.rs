@@ -218,7 +218,9 @@ impl Curve {
         let (lo, hi) = all().fold((f32::INFINITY, 0f32), |(lo, hi), p| {
             (lo.min(p.w.abs()), hi.max(p.w.abs()))
         });
-        if hi > lo * crate::limits::MAX_W_RATIO {
+        // (A w of exactly 0, a point at infinity, is the scene parser's to refuse, as
+        // before; the library leaves it to the caller.)
+        if lo > 0.0 && hi > lo * crate::limits::MAX_W_RATIO {
             return Err(CurveError::WRange { lo, hi });
         }
         Ok(())

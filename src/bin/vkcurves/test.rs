@@ -1,6 +1,6 @@
 //! `vkcurves test`: golden-image suites.
 
-use crate::io::{close, resolved, say};
+use crate::io::{close, is_broken_pipe, resolved, say};
 use anyhow::{bail, Context as _, Result};
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -30,6 +30,27 @@ pub(crate) fn test(
             dir.display()
         );
     }
+    // A file there (`--out /dev/null`) would fail every failure image: a setup error.
+    if run_options.out_dir.exists() && !run_options.out_dir.is_dir() {
+        bail!(
+            "--out {}: not a directory (give the folder for failure images)",
+            run_options.out_dir.display()
+        );
+    }
+    let images: Vec<PathBuf> = suite
+        .failure_images(&run_options.out_dir)
+        .iter()
+        .map(|p| resolved(p))
+        .collect();
+    // --out above the suite: a case in a folder named like it would write there.
+    if let Some(inside) = images.iter().find(|p| p.starts_with(&root)) {
+        bail!(
+            "--out {}: the failure image {} would be inside the suite {}; give another --out",
+            run_options.out_dir.display(),
+            inside.display(),
+            dir.display()
+        );
+    }
     let inputs: Vec<PathBuf> = suite
         .cases
         .iter()
@@ -56,19 +77,34 @@ pub(crate) fn test(
                 path.display()
             );
         }
+        if images.contains(&real) {
+            bail!(
+                "{flag} {}: the run writes a failure image there; give another path",
+                path.display()
+            );
+        }
         if reports.iter().any(|(_, p, _): &(_, PathBuf, _)| *p == real) {
             bail!("--junit and --html name the same file {}", path.display());
         }
         // Opened now, so a bad path fails before any rendering.
         reports.push((flag, real, OutputFile::create(path)?));
     }
+    // The images under --out are this run's only: an old failure never shows in CI.
+    suite::clear_failure_images(&suite, &run_options.out_dir)?;
     let ctx = Context::new(options)?;
+    // stdout's first failure is kept and reported at the end (exit 2), after the run, its
+    // blessings and its reports; later lines are dropped. A closed pipe (`| head`) is not
+    // reported: the exit code carries the verdict.
+    let stdout_error = std::sync::Mutex::new(None::<anyhow::Error>);
+    let tell = |text: std::fmt::Arguments<'_>| {
+        let mut first = stdout_error.lock().unwrap_or_else(|e| e.into_inner());
+        if first.is_none() {
+            *first = say(text).err();
+        }
+    };
     let results = {
         let renderer = Renderer::new(&ctx)?;
-        let print = |r: &suite::CaseResult| {
-            // The exit code carries the verdict; a closed stdout does not change it.
-            let _ = say(format_args!("{}", r.line()));
-        };
+        let print = |r: &suite::CaseResult| tell(format_args!("{}", r.line()));
         suite::run(&ctx, &renderer, &suite, run_options, &print)
     };
     let summary = suite::Summary::of(&results);
@@ -84,16 +120,26 @@ pub(crate) fn test(
             .write_all(text.as_bytes())
             .with_context(|| format!("writing {shown}"))?;
         out.commit()?;
-        let _ = say(format_args!("wrote {shown}"));
+        tell(format_args!("wrote {shown}"));
     }
-    let _ = say(format_args!("{}: {summary}", dir.display()));
+    tell(format_args!("{}: {summary}", dir.display()));
     if !summary.success() && summary.failed > 0 {
-        let _ = say(format_args!(
-            "failure images are in {}; bless intended changes with `vkcurves test {} --bless`",
-            run_options.out_dir.display(),
-            dir.display()
+        let bless = suite::bless_command(dir, filter).map_or_else(
+            || {
+                "vkcurves test DIR --bless (the runner cannot print a pasteable command: DIR or \
+                 the filter has control characters or is not UTF-8)"
+                    .to_string()
+            },
+            |c| format!("`{c}`"),
+        );
+        tell(format_args!(
+            "failure images are in {}; bless intended changes with {bless}",
+            run_options.out_dir.display()
         ));
     }
     close(ctx)?;
-    Ok(if summary.success() { 0 } else { 1 })
+    match stdout_error.into_inner().unwrap_or_else(|e| e.into_inner()) {
+        Some(e) if !is_broken_pipe(&e) => Err(e),
+        _ => Ok(if summary.success() { 0 } else { 1 }),
+    }
 }

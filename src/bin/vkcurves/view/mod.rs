@@ -604,7 +604,7 @@ impl App<'_, '_> {
                             self.saved();
                         }
                     }
-                    Err(e) => eprintln!("vkcurves: error: saving: {e:#}"),
+                    Err(e) => eprintln!("vkcurves: error: saving: {}", crate::io::one_line(&e)),
                 }
             }
             Action::ResetView => {
