@@ -562,7 +562,7 @@ fn meet(a: &Segments, b: &Segments, same: bool) -> Vec<Intersection> {
 
 /// Where two curves meet: every transversal crossing once, and touchings where found
 /// (`tangent`). Bezier subdivision with box tests down to 1e-10 of the curves' extent, then
-/// Newton; at most [`MAX_PAIRS`] piece pairs per pair of segments, so coincident stretches
+/// Newton; at most 20,000 piece pairs per pair of segments, so coincident stretches
 /// end instead of subdividing forever. Cost: segments(a) x segments(b) box tests, and about
 /// 2 x 35 more per crossing.
 ///
