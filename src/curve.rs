@@ -201,7 +201,7 @@ impl Curve {
     /// Bezier form is finite in f32, and its w keep one sign (so w(t), a convex combination of
     /// them, never crosses 0).
     fn prepare(&mut self) -> Result<(), CurveError> {
-        if self.kind == CurveKind::CatmullRom {
+        if self.kind.derives_inputs() {
             let (extended, knots) =
                 crate::cpu::catmull_rom::catmull_rom_inputs(&self.points, self.alpha);
             self.extended = extended;
@@ -255,16 +255,10 @@ impl Curve {
     /// extended welds) and the per-kind extra vectors (hermite: velocities; Catmull-Rom: one
     /// `(a, b, c, 0)` knot vec4 per segment; empty otherwise).
     pub fn shader_inputs(&self) -> (&[Vec4], &[Vec4]) {
-        match self.kind {
-            CurveKind::CatmullRom => (&self.extended, &self.knots),
-            CurveKind::Line
-            | CurveKind::Quadratic
-            | CurveKind::Cubic
-            | CurveKind::Quintic
-            | CurveKind::BezierSpline
-            | CurveKind::Hermite
-            | CurveKind::BSpline
-            | CurveKind::Path => (&self.points, &self.velocities),
+        if self.kind.derives_inputs() {
+            (&self.extended, &self.knots)
+        } else {
+            (&self.points, &self.velocities)
         }
     }
 

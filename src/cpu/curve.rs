@@ -151,18 +151,10 @@ impl CurveF64 {
     /// The curve's inputs in f64.
     pub fn new(curve: &(impl CurveInputs + ?Sized)) -> CurveF64 {
         let d = |s: &[Vec4]| s.iter().map(|p| p.as_dvec4()).collect::<Vec<_>>();
-        let (p, v) = match curve.kind() {
-            CurveKind::CatmullRom => {
-                catmull_rom_inputs_f64(&d(curve.points()), f64::from(curve.alpha()))
-            }
-            CurveKind::Line
-            | CurveKind::Quadratic
-            | CurveKind::Cubic
-            | CurveKind::Quintic
-            | CurveKind::BezierSpline
-            | CurveKind::Hermite
-            | CurveKind::BSpline
-            | CurveKind::Path => (d(curve.points()), d(curve.velocities())),
+        let (p, v) = if curve.kind().derives_inputs() {
+            catmull_rom_inputs_f64(&d(curve.points()), f64::from(curve.alpha()))
+        } else {
+            (d(curve.points()), d(curve.velocities()))
         };
         CurveF64 {
             kind: curve.kind(),

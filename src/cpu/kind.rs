@@ -238,6 +238,13 @@ impl CurveKind {
         self.facts().points.per_segment > 0
     }
 
+    /// Whether the shader reads inputs derived from the points rather than the points
+    /// themselves: the kind with a knot exponent (Catmull-Rom's extended welds and knot
+    /// intervals, from `alpha`).
+    pub(crate) fn derives_inputs(self) -> bool {
+        self.facts().extra == Extra::Alpha
+    }
+
     /// What a point count must be, in words, for error messages.
     pub fn expected_points(self) -> &'static str {
         self.facts().expected_points
