@@ -14,7 +14,8 @@
 layout(local_size_x_id = EVAL_SPEC_LOCAL_SIZE) in;
 layout(constant_id = EVAL_SPEC_KIND) const uint KIND = 0u;
 // What a sample writes: 0 its position; 1 position, first and second derivative; 2 for the
-// stroke renderer, (pixel x, pixel y, depth) as float bits and the curve index.
+// stroke renderer, (pixel x, pixel y, depth) as float bits and the curve index; 3 as 1, then
+// the projected curve's signed curvature (curvature.glsl).
 layout(constant_id = EVAL_SPEC_OUTPUT) const uint OUTPUT = 0u;
 // Samples per invocation: the curve's description and points are loaded once for all of
 // them (lavapipe gathers every load per invocation, and loads bound this shader), so long
@@ -25,6 +26,7 @@ layout(constant_id = EVAL_SPEC_PER_INVOCATION) const uint PER_INVOCATION = 1u;
 layout(constant_id = EVAL_SPEC_EXPLICIT_T) const bool EXPLICIT_T = false;
 const uint OUTPUT_DERIVATIVES = EVAL_SPEC_OUTPUT_DERIVATIVES;
 const uint OUTPUT_STROKE = EVAL_SPEC_OUTPUT_STROKE;
+const uint OUTPUT_CURVATURE = EVAL_SPEC_OUTPUT_CURVATURE;
 
 layout(set = 0, binding = 0) uniform samplerBuffer points;
 layout(set = 0, binding = 1) uniform usamplerBuffer curves;
@@ -42,6 +44,7 @@ vec4 curve_point(int index)
 #include "curve.glsl"
 #include "schedule.glsl"
 #include "stroke.glsl"
+#include "curvature.glsl"
 
 // clip_from_world and viewport (OUTPUT_STROKE only), tile_base: the schedule entry of this
 // dispatch's first workgroup.
@@ -72,6 +75,11 @@ void main()
             samples[3u * at] = floatBitsToUint(p);
             samples[3u * at + 1u] = floatBitsToUint(d1);
             samples[3u * at + 2u] = floatBitsToUint(d2);
+        } else if (OUTPUT == OUTPUT_CURVATURE) {
+            samples[4u * at] = floatBitsToUint(p);
+            samples[4u * at + 1u] = floatBitsToUint(d1);
+            samples[4u * at + 2u] = floatBitsToUint(d2);
+            samples[4u * at + 3u] = uvec4(floatBitsToUint(projected_curvature(p, d1, d2)), 0u, 0u, 0u);
         } else {
             samples[at] = floatBitsToUint(p);
         }

@@ -82,7 +82,7 @@ pub mod vk;
 
 pub use curve::{Curve, CurveError, CurveKind};
 pub use error::Error;
-pub use eval::{EvalError, EvalInputs, Evaluator, Readback, Samples};
+pub use eval::{EvalError, EvalInputs, EvalOutput, Evaluator, Readback, Samples};
 pub use projection::View;
 pub use render::{DrawInputs, EvalStage, Recorded, RenderError, RenderOptions, Renderer};
 pub use scene::{

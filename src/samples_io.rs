@@ -4,19 +4,33 @@
 //! `{}` prints them (plain decimal, never an exponent): [`write_f32`] produces those bytes from
 //! `ryu`'s shortest digits, several times faster than `fmt`.
 
-use crate::eval::Samples;
+use crate::eval::{EvalOutput, Samples};
 use std::io::{self, Write};
 
 /// Column names, shared by CSV and NPY.
 const POSITION_COLUMNS: [&str; 7] = ["curve", "sample", "t", "x", "y", "z", "w"];
 const DERIVATIVE_COLUMNS: [&str; 8] = ["dx", "dy", "dz", "dw", "ddx", "ddy", "ddz", "ddw"];
 
-fn columns(derivatives: bool) -> Vec<&'static str> {
+fn columns(output: EvalOutput) -> Vec<&'static str> {
     let mut c = POSITION_COLUMNS.to_vec();
-    if derivatives {
+    if output != EvalOutput::Positions {
         c.extend(DERIVATIVE_COLUMNS);
     }
+    if output == EvalOutput::Curvature {
+        c.push("kappa");
+    }
     c
+}
+
+/// The f32 values each sample takes in `Samples::values`, and how many of them are columns
+/// (curvature's vec4 holds kappa and three unused zeros).
+fn floats(output: EvalOutput) -> (usize, usize) {
+    let stride = output.stride() * 4;
+    let used = match output {
+        EvalOutput::Curvature => 13,
+        _ => stride,
+    };
+    (stride, used)
 }
 
 /// Where [`write_f32`] appends: a vector, or `Row`, a fixed buffer whose length stays in
@@ -240,12 +254,12 @@ fn write_rows(
     const CHUNK: usize = 1 << 20;
     let mut buf = Vec::with_capacity(CHUNK + 1024);
     buf.extend_from_slice(header);
-    let stride = if samples.has_derivatives() { 12 } else { 4 };
+    let (stride, used) = floats(samples.output());
     for c in 0..samples.curve_count() {
         let n = samples.sample_count(c);
         let values: &[f32] = bytemuck::cast_slice(samples.curve(c));
         for (i, v) in (0..n).zip(values.chunks_exact(stride)) {
-            row(&mut buf, c as u32, i, samples.param(c, i), v);
+            row(&mut buf, c as u32, i, samples.param(c, i), &v[..used]);
             if buf.len() >= CHUNK {
                 out.write_all(&buf)?;
                 buf.clear();
@@ -257,7 +271,7 @@ fn write_rows(
 
 /// Appends the CSV rows of samples `rows` of `curve`.
 fn csv_rows(buf: &mut Vec<u8>, samples: &Samples<'_>, curve: usize, rows: std::ops::Range<u32>) {
-    let stride = if samples.has_derivatives() { 12 } else { 4 };
+    let (stride, used) = floats(samples.output());
     let values: &[f32] = bytemuck::cast_slice(samples.curve(curve));
     let mut int = itoa::Buffer::new();
     let c = int.format(curve).as_bytes().to_vec();
@@ -273,7 +287,7 @@ fn csv_rows(buf: &mut Vec<u8>, samples: &Samples<'_>, curve: usize, rows: std::o
         row.push(b',');
         write_f32(&mut row, samples.param(curve, i));
         let at = i as usize * stride;
-        for &x in &values[at..at + stride] {
+        for &x in &values[at..at + used] {
             row.push(b',');
             write_f32(&mut row, x);
         }
@@ -282,11 +296,12 @@ fn csv_rows(buf: &mut Vec<u8>, samples: &Samples<'_>, curve: usize, rows: std::o
     }
 }
 
-/// Writes `curve,sample,t,x,y,z,w[,dx..ddw]` with one row per sample. Rows are formatted in
+/// Writes `curve,sample,t,x,y,z,w[,dx..ddw[,kappa]]` with one row per sample (an undefined
+/// curvature is written `NaN`). Rows are formatted in
 /// blocks on every core and written in order.
 pub fn write_csv(out: &mut impl Write, samples: &Samples<'_>) -> io::Result<()> {
     const BLOCK: u32 = 1 << 16;
-    let header = columns(samples.has_derivatives()).join(",") + "\n";
+    let header = columns(samples.output()).join(",") + "\n";
     out.write_all(header.as_bytes())?;
     // Blocks of about BLOCK rows: pieces of big curves, or runs of small ones.
     let mut blocks: Vec<Vec<(usize, std::ops::Range<u32>)>> = vec![Vec::new()];
@@ -331,8 +346,8 @@ pub fn write_csv(out: &mut impl Write, samples: &Samples<'_>) -> io::Result<()> 
 
 /// The `.npy` (format 1.0) header of a 1-D structured array of `rows` records with the
 /// CSV's columns: `curve` and `sample` as `<u4`, the rest `<f4`.
-fn npy_header(rows: u64, derivatives: bool) -> Vec<u8> {
-    let fields: Vec<String> = columns(derivatives)
+fn npy_header(rows: u64, output: EvalOutput) -> Vec<u8> {
+    let fields: Vec<String> = columns(output)
         .iter()
         .map(|&c| {
             let ty = if c == "curve" || c == "sample" {
@@ -363,7 +378,7 @@ pub fn write_npy(out: &mut impl Write, samples: &Samples<'_>) -> io::Result<()> 
     let rows: u64 = (0..samples.curve_count())
         .map(|c| u64::from(samples.sample_count(c)))
         .sum();
-    let header = npy_header(rows, samples.has_derivatives());
+    let header = npy_header(rows, samples.output());
     write_rows(out, samples, &header, |buf, c, i, t, values| {
         buf.extend_from_slice(&c.to_le_bytes());
         buf.extend_from_slice(&i.to_le_bytes());
@@ -439,7 +454,11 @@ mod tests {
             .collect();
         let mut batch: Vec<_> = curves.iter().map(|c| (c, 7)).collect();
         batch.push((&curves[0], 150_000));
-        for d in [false, true] {
+        for d in [
+            EvalOutput::Positions,
+            EvalOutput::Derivatives,
+            EvalOutput::Curvature,
+        ] {
             let s = crate::eval::evaluate_cpu(&batch, d).unwrap();
             let mut want = columns(d).join(",") + "\n";
             for c in 0..s.curve_count() {
@@ -447,24 +466,34 @@ mod tests {
                 for i in 0..n {
                     let e = s.get(c, i);
                     write!(want, "{c},{i},{}", crate::cpu::curve::sample_param(i, n)).unwrap();
-                    let vs = if d { vec![e.p, e.d1, e.d2] } else { vec![e.p] };
+                    let vs = match d {
+                        EvalOutput::Positions => vec![e.p],
+                        _ => vec![e.p, e.d1, e.d2],
+                    };
                     for v in vs {
                         for x in v.to_array() {
                             write!(want, ",{x}").unwrap();
                         }
+                    }
+                    if let Some(k) = s.curvature(c, i) {
+                        write!(want, ",{k}").unwrap();
                     }
                     want.push('\n');
                 }
             }
             let mut got = Vec::new();
             write_csv(&mut got, &s).unwrap();
-            assert!(got == want.as_bytes(), "derivatives {d}: CSV differs");
+            assert!(got == want.as_bytes(), "{d:?}: CSV differs");
         }
     }
 
     #[test]
     fn npy_header_is_aligned_and_names_columns() {
-        for d in [false, true] {
+        for d in [
+            EvalOutput::Positions,
+            EvalOutput::Derivatives,
+            EvalOutput::Curvature,
+        ] {
             let h = npy_header(12345, d);
             assert_eq!(h.len() % 64, 0);
             assert_eq!(&h[..8], b"\x93NUMPY\x01\x00");
@@ -472,7 +501,11 @@ mod tests {
             assert!(text.ends_with('\n'));
             assert!(text.contains("('curve', '<u4'), ('sample', '<u4'), ('t', '<f4')"));
             assert!(text.contains("'shape': (12345,)"));
-            assert_eq!(text.contains("('ddw', '<f4')"), d);
+            assert_eq!(text.contains("('ddw', '<f4')"), d != EvalOutput::Positions);
+            assert_eq!(
+                text.contains("('kappa', '<f4')"),
+                d == EvalOutput::Curvature
+            );
         }
     }
 }

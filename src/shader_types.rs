@@ -70,6 +70,9 @@ pub mod eval_spec {
     pub const OUTPUT_DERIVATIVES: u32 = 1;
     /// One uvec4 per sample for the renderer: pixel x, y, depth (float bits) and curve index.
     pub const OUTPUT_STROKE: u32 = 2;
+    /// Four vec4s per sample: position, first and second derivative, and `(kappa, 0, 0, 0)`,
+    /// the signed curvature of the projected curve (`glsl/curvature.glsl`).
+    pub const OUTPUT_CURVATURE: u32 = 3;
     /// Consecutive samples each invocation evaluates.
     pub const PER_INVOCATION: u32 = 3;
     /// Sample parameters are read from the points buffer (`CurveDesc::first_param`)

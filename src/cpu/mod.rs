@@ -7,12 +7,14 @@
 //!
 //! The stage code has mirrors too: [`schedule`] (`glsl/schedule.glsl`, which sample each
 //! `eval.comp` invocation evaluates) and [`stroke`] (`glsl/stroke.glsl`'s capsule expansion,
-//! the quad corners of `stroke.vert`), in `f32` only.
+//! the quad corners of `stroke.vert`) and [`curvature`] (`glsl/curvature.glsl`, `eval.comp`'s
+//! curvature output), in `f32` only.
 
 pub mod arclength;
 pub mod bezier;
 pub mod bspline;
 pub mod catmull_rom;
+pub mod curvature;
 pub mod curve;
 pub mod hermite;
 pub(crate) mod kind;

@@ -6,25 +6,25 @@ use super::*;
 /// lifetime is free so that it can stand where a GPU result does.)
 pub fn evaluate_cpu<'c>(
     curves: &[(&Curve, u32)],
-    derivatives: bool,
+    output: impl Into<EvalOutput>,
 ) -> Result<Samples<'c>, EvalError> {
-    evaluate_cpu_items(&uniform_items(curves), derivatives)
+    evaluate_cpu_items(&uniform_items(curves), output.into())
 }
 
 /// [`evaluate_cpu`] at the given parameters of each curve (as [`Evaluator::evaluate_at`]).
 pub fn evaluate_cpu_at<'c>(
     curves: &[(&Curve, &[f32])],
-    derivatives: bool,
+    output: EvalOutput,
 ) -> Result<Samples<'c>, EvalError> {
-    evaluate_cpu_items(&explicit_items(curves), derivatives)
+    evaluate_cpu_items(&explicit_items(curves), output)
 }
 
 pub(super) fn evaluate_cpu_items<'c>(
     items: &[Item<'_>],
-    derivatives: bool,
+    output: EvalOutput,
 ) -> Result<Samples<'c>, EvalError> {
-    check_batch(items, derivatives)?;
-    let stride = if derivatives { 3 } else { 1 };
+    check_batch(items, output)?;
+    let stride = output.stride();
     let total: usize = items.iter().map(|item| item.n as usize).sum();
     let mut data = Vec::new();
     data.try_reserve_exact(total * stride)
@@ -36,9 +36,13 @@ pub(super) fn evaluate_cpu_items<'c>(
         first.push(data.len());
         let mut push = |e: Eval<Vec4>| {
             data.push(e.p);
-            if derivatives {
+            if output != EvalOutput::Positions {
                 data.push(e.d1);
                 data.push(e.d2);
+            }
+            if output == EvalOutput::Curvature {
+                let kappa = crate::cpu::curvature::projected_curvature(e.p, e.d1, e.d2);
+                data.push(Vec4::new(kappa, 0.0, 0.0, 0.0));
             }
         };
         match item.params {

@@ -88,9 +88,9 @@ impl<'c> Evaluator<'c> {
     pub fn evaluate(
         &self,
         curves: &[(&Curve, u32)],
-        derivatives: bool,
+        output: impl Into<EvalOutput>,
     ) -> Result<Samples<'c>, EvalError> {
-        self.evaluate_items(&uniform_items(curves), derivatives)
+        self.evaluate_items(&uniform_items(curves), output.into())
     }
 
     /// Evaluates every curve at the parameters given for it (e.g. at equal arc-length
@@ -98,18 +98,18 @@ impl<'c> Evaluator<'c> {
     pub fn evaluate_at(
         &self,
         curves: &[(&Curve, &[f32])],
-        derivatives: bool,
+        output: impl Into<EvalOutput>,
     ) -> Result<Samples<'c>, EvalError> {
-        self.evaluate_items(&explicit_items(curves), derivatives)
+        self.evaluate_items(&explicit_items(curves), output.into())
     }
 
     fn evaluate_items(
         &self,
         curves: &[Item<'_>],
-        derivatives: bool,
+        output: EvalOutput,
     ) -> Result<Samples<'c>, EvalError> {
-        check_batch(curves, derivatives)?;
-        let stride = if derivatives { 3 } else { 1 };
+        check_batch(curves, output)?;
+        let stride = output.stride();
         let per_sample = stride as u64 * 16;
         let limit = self.max_chunk_bytes.min(u64::from(u32::MAX));
         let align = self
@@ -162,13 +162,8 @@ impl<'c> Evaluator<'c> {
                 MemoryLocation::GpuToCpu,
             )?,
         };
-        let output = if derivatives {
-            eval_spec::OUTPUT_DERIVATIVES
-        } else {
-            eval_spec::OUTPUT_POSITIONS
-        };
         for (range, offset, bytes) in chunks {
-            self.evaluate_chunk(&curves[range], output, &host, offset, bytes)?;
+            self.evaluate_chunk(&curves[range], output.spec(), &host, offset, bytes)?;
         }
         Ok(Samples {
             stride,
@@ -247,11 +242,12 @@ impl<'c> Evaluator<'c> {
     pub fn upload<'e>(
         &'e self,
         curves: &[(&Curve, u32)],
-        derivatives: bool,
+        output: impl Into<EvalOutput>,
     ) -> Result<EvalInputs<'e, 'c>, EvalError> {
+        let output = output.into();
         let items = uniform_items(curves);
-        check_batch(&items, derivatives)?;
-        let stride: u64 = if derivatives { 3 } else { 1 };
+        check_batch(&items, output)?;
+        let stride = output.stride() as u64;
         let limit = u64::from(self.ctx.limits().max_storage_buffer_range);
         let mut batch = GpuBatch::default();
         let mut first = Vec::with_capacity(curves.len());
@@ -272,11 +268,7 @@ impl<'c> Evaluator<'c> {
             evaluator: self,
             inputs: KernelInputs::new(self.ctx, &self.kernel, &batch)?,
             batch,
-            output: if derivatives {
-                eval_spec::OUTPUT_DERIVATIVES
-            } else {
-                eval_spec::OUTPUT_POSITIONS
-            },
+            output: output.spec(),
             first,
             bytes,
         })
@@ -305,8 +297,8 @@ pub struct EvalInputs<'e, 'c> {
 
 impl EvalInputs<'_, '_> {
     /// Bytes the results take: per sample a position (4 f32: x, y, z, w), followed, with
-    /// derivatives, by the first and the second derivative; curves one after another in
-    /// batch order.
+    /// derivatives, by the first and the second derivative, and with curvature by
+    /// `(kappa, 0, 0, 0)` ([`EvalOutput`]); curves one after another in batch order.
     pub fn output_bytes(&self) -> u64 {
         self.bytes
     }

@@ -22,8 +22,8 @@ pub(crate) struct PipelineKey {
 }
 
 impl PipelineKey {
-    /// Outputs `eval.comp` knows (positions, derivatives, stroke samples).
-    pub(super) const OUTPUTS: usize = 3;
+    /// Outputs `eval.comp` knows (positions, derivatives, stroke samples, curvature).
+    pub(super) const OUTPUTS: usize = 4;
     /// Every key there can be.
     pub(super) const COUNT: usize = KINDS * Self::OUTPUTS * 2 * 2;
 

@@ -117,7 +117,73 @@ fn explicit_items<'a>(curves: &[(&'a Curve, &'a [f32])]) -> Vec<Item<'a>> {
         .collect()
 }
 
-fn check_batch(items: &[Item<'_>], derivatives: bool) -> Result<(), EvalError> {
+/// What each sample of an evaluation holds. `true` and `false` convert to
+/// [`EvalOutput::Derivatives`] and [`EvalOutput::Positions`].
+///
+/// ```
+/// # let p = |x, y| glam::Vec4::new(x, y, 0.0, 1.0);
+/// # let arch = vkcurves::Curve::new(vkcurves::CurveKind::Quadratic, vec![p(-1.0, 0.0), p(0.0, 2.0), p(1.0, 0.0)], vec![])?;
+/// use vkcurves::{EvalOutput, Samples};
+/// let samples = Samples::cpu(&[(&arch, 3)], EvalOutput::Curvature)?;
+/// // y = 1 - x^2 at its top (t = 0.5): P' = (2, 0), P'' = (0, -4), turning clockwise.
+/// assert_eq!(samples.curvature(0, 1), Some(-2.0));
+/// # Ok::<(), vkcurves::Error>(())
+/// ```
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum EvalOutput {
+    /// The position `(x, y, z, w)`: one `Vec4` per sample.
+    #[default]
+    Positions,
+    /// The position and its first and second derivatives with respect to `t`: three.
+    Derivatives,
+    /// As [`EvalOutput::Derivatives`], then `(kappa, 0, 0, 0)`: four. `kappa` is the signed
+    /// curvature of the projected curve `(x, y) / w` (positive turning counter-clockwise, y
+    /// up; NaN where the projected velocity is zero), computed in `glsl/curvature.glsl` from
+    /// the derivatives in f32 ([`crate::cpu::curvature`] is its mirror).
+    Curvature,
+}
+
+impl EvalOutput {
+    /// `Vec4`s per sample.
+    pub fn stride(self) -> usize {
+        match self {
+            EvalOutput::Positions => 1,
+            EvalOutput::Derivatives => 3,
+            EvalOutput::Curvature => 4,
+        }
+    }
+
+    /// `eval.comp`'s `OUTPUT` specialization for it.
+    pub(crate) fn spec(self) -> u32 {
+        match self {
+            EvalOutput::Positions => eval_spec::OUTPUT_POSITIONS,
+            EvalOutput::Derivatives => eval_spec::OUTPUT_DERIVATIVES,
+            EvalOutput::Curvature => eval_spec::OUTPUT_CURVATURE,
+        }
+    }
+
+    /// The output of `stride` values per sample.
+    pub(crate) fn from_stride(stride: usize) -> Self {
+        match stride {
+            1 => EvalOutput::Positions,
+            3 => EvalOutput::Derivatives,
+            _ => EvalOutput::Curvature,
+        }
+    }
+}
+
+impl From<bool> for EvalOutput {
+    /// `true`: derivatives; `false`: positions only.
+    fn from(derivatives: bool) -> Self {
+        if derivatives {
+            EvalOutput::Derivatives
+        } else {
+            EvalOutput::Positions
+        }
+    }
+}
+
+fn check_batch(items: &[Item<'_>], output: EvalOutput) -> Result<(), EvalError> {
     if items.is_empty() {
         return Err(EvalError::Empty);
     }
@@ -130,7 +196,7 @@ fn check_batch(items: &[Item<'_>], derivatives: bool) -> Result<(), EvalError> {
         }
     }
     let samples: u64 = items.iter().map(|item| u64::from(item.n)).sum();
-    let bytes = samples * if derivatives { 48 } else { 16 };
+    let bytes = samples * output.stride() as u64 * 16;
     if bytes > MAX_BATCH_BYTES {
         return Err(EvalError::BatchTooLarge { samples, bytes });
     }

@@ -65,16 +65,19 @@ impl<'s> Samples<'s> {
     /// ```
     /// (The result borrows nothing; its lifetime is free so that it can stand where a GPU
     /// result does.)
-    pub fn cpu<'c>(curves: &[(&Curve, u32)], derivatives: bool) -> Result<Samples<'c>, EvalError> {
-        evaluate_cpu(curves, derivatives)
+    pub fn cpu<'c>(
+        curves: &[(&Curve, u32)],
+        output: impl Into<EvalOutput>,
+    ) -> Result<Samples<'c>, EvalError> {
+        evaluate_cpu(curves, output.into())
     }
 
     /// [`Samples::cpu`] at the given parameters of each curve (as [`Evaluator::evaluate_at`]).
     pub fn cpu_at<'c>(
         curves: &[(&Curve, &[f32])],
-        derivatives: bool,
+        output: impl Into<EvalOutput>,
     ) -> Result<Samples<'c>, EvalError> {
-        evaluate_cpu_at(curves, derivatives)
+        evaluate_cpu_at(curves, output.into())
     }
 
     /// Curves in the batch.
@@ -87,9 +90,20 @@ impl<'s> Samples<'s> {
         self.counts[curve]
     }
 
+    /// What each sample holds.
+    pub fn output(&self) -> EvalOutput {
+        EvalOutput::from_stride(self.stride)
+    }
+
     /// Whether each sample holds the first and second derivatives besides the position.
     pub fn has_derivatives(&self) -> bool {
-        self.stride == 3
+        self.stride >= 3
+    }
+
+    /// The signed curvature of the projected curve at sample `i` of `curve`, if the batch
+    /// was evaluated with [`EvalOutput::Curvature`] (NaN where it is undefined).
+    pub fn curvature(&self, curve: usize, i: u32) -> Option<f32> {
+        (self.stride == 4).then(|| self.curve(curve)[i as usize * 4 + 3].x)
     }
 
     /// The parameter `t` of sample `i` of `curve`: the given one, or `i / (n - 1)`.
@@ -101,7 +115,7 @@ impl<'s> Samples<'s> {
     }
 
     /// Every value, without a copy: per sample its position, then (with derivatives) the first
-    /// and second derivative. Curves follow each other in batch order, possibly with unused
+    /// and second derivative, then (with curvature) `(kappa, 0, 0, 0)`. Curves follow each other in batch order, possibly with unused
     /// values between them where a device aligns buffer ranges; [`Samples::curve`] gives one
     /// curve's values alone.
     pub fn values(&self) -> &[Vec4] {
@@ -117,7 +131,7 @@ impl<'s> Samples<'s> {
         }
     }
 
-    /// The values of `curve`: `sample_count * (1 or 3)` of them.
+    /// The values of `curve`: `sample_count * EvalOutput::stride()` of them.
     pub fn curve(&self, curve: usize) -> &[Vec4] {
         let at = self.first[curve];
         &self.values()[at..at + self.counts[curve] as usize * self.stride]
@@ -126,7 +140,7 @@ impl<'s> Samples<'s> {
     /// Sample `i` of `curve`; derivatives are zero unless the batch was evaluated with them.
     pub fn get(&self, curve: usize, i: u32) -> Eval<Vec4> {
         let v = &self.curve(curve)[i as usize * self.stride..];
-        if self.stride == 3 {
+        if self.stride >= 3 {
             Eval {
                 p: v[0],
                 d1: v[1],

@@ -153,6 +153,7 @@ fn pipeline_keys_have_slots_of_their_own() {
             eval_spec::OUTPUT_POSITIONS,
             eval_spec::OUTPUT_DERIVATIVES,
             eval_spec::OUTPUT_STROKE,
+            eval_spec::OUTPUT_CURVATURE,
         ] {
             for per_invocation in [1, PER_INVOCATION_LONG] {
                 for explicit_params in [false, true] {

@@ -1061,3 +1061,58 @@ fn first_use_guesses() {
     let e = one_line(&["render", ex, "-o", &at("x.png/")], "Not a directory");
     assert_eq!(e.matches("Not a directory").count(), 1, "{e}");
 }
+
+/// `eval --curvature`: a `kappa` column after the derivatives, the same bytes on both
+/// backends (lavapipe), within 2e-5 of the curvature's scale of the f64 value
+/// (`analysis::curvature`, the independent reference), and `NaN` at a cusp.
+#[test]
+fn eval_curvature_column() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let spline = format!("{root}/scenes/fig-4-16-spline.toml");
+    let gpu = vkcurves(&["eval", &spline, "--curvature", "--samples", "33"]);
+    assert!(gpu.status.success(), "{}", stderr(&gpu));
+    let cpu = vkcurves(&[
+        "eval",
+        &spline,
+        "--curvature",
+        "--samples",
+        "33",
+        "--backend",
+        "cpu",
+    ]);
+    assert_eq!(stdout(&gpu), stdout(&cpu));
+    let text = stdout(&gpu);
+    assert_eq!(
+        text.lines().next().unwrap(),
+        "curve,sample,t,x,y,z,w,dx,dy,dz,dw,ddx,ddy,ddz,ddw,kappa"
+    );
+    let scene = vkcurves::Scene::load(Path::new(&spline)).unwrap();
+    let curve = &scene.curves[0].curve;
+    for r in rows(&text) {
+        let (t, k) = (f64::from(r[2]), f64::from(r[15]));
+        let exact = vkcurves::analysis::curvature(curve, t);
+        let (d1, d2) = (glam::Vec2::new(r[7], r[8]), glam::Vec2::new(r[11], r[12]));
+        let scale = f64::from(d2.length() / d1.length_squared());
+        assert!((k - exact).abs() <= 2e-5 * scale, "t {t}: {k} vs {exact}");
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let cusp = dir.path().join("cusp.toml");
+    std::fs::write(
+        &cusp,
+        "[[curve]]\nkind = \"cubic\"\npoints = [[0,0],[1,1],[0,1],[1,0]]\n",
+    )
+    .unwrap();
+    let o = vkcurves(&[
+        "eval",
+        cusp.to_str().unwrap(),
+        "--curvature",
+        "--samples",
+        "3",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let middle = stdout(&o).lines().nth(2).unwrap().to_string();
+    assert!(
+        middle.starts_with("0,1,0.5,") && middle.ends_with(",NaN"),
+        "{middle}"
+    );
+}

@@ -278,3 +278,66 @@ fn explicit_parameters_match_the_cpu() {
     let wrong = g.eval.evaluate_at(&at_rev, true).unwrap();
     assert!(compare(&b, &wrong, &cpu_at).worst_ratio > 1.0);
 }
+
+/// `EvalOutput::Curvature`: the GPU's kappa equals the CPU mirror (`cpu::curvature`) bit for
+/// bit on lavapipe, NaN included at a cusp, and within 1e-4 of it relative to the
+/// curvature's scale elsewhere; positions and derivatives equal the derivative output's.
+/// Negative control: |q'|^3 rounded another way (`speed2 * sqrt(speed2)`) changes the bits of
+/// some samples, so the bitwise comparison is not vacuous.
+#[test]
+fn gpu_curvature_equals_cpu_mirror() {
+    use vkcurves::EvalOutput;
+    let g = gpu();
+    let mut owned = batch(5);
+    let p = |x: f32, y: f32| glam::Vec4::new(x, y, 0.0, 1.0);
+    // A cusp at t = 1/2, which sample 1 of 3 hits exactly.
+    let cusp = Curve::new(
+        CurveKind::Cubic,
+        vec![p(0.0, 0.0), p(1.0, 1.0), p(0.0, 1.0), p(1.0, 0.0)],
+        vec![],
+    )
+    .unwrap();
+    owned.push((cusp, 3));
+    let b = as_refs(&owned);
+    let gpu = g.eval.evaluate(&b, EvalOutput::Curvature).unwrap();
+    let cpu = vkcurves::Samples::cpu(&b, EvalOutput::Curvature).unwrap();
+    let derivs = g.eval.evaluate(&b, EvalOutput::Derivatives).unwrap();
+    assert_eq!(gpu.output(), EvalOutput::Curvature);
+    let lavapipe = g.ctx.info().is_lavapipe();
+    let (mut differing, mut other_rounding, mut total) = (0, 0, 0);
+    for (c, &(_, n)) in b.iter().enumerate() {
+        for i in 0..n {
+            let (kg, kc) = (gpu.curvature(c, i).unwrap(), cpu.curvature(c, i).unwrap());
+            assert_eq!(gpu.get(c, i), derivs.get(c, i), "curve {c} sample {i}");
+            total += 1;
+            differing += usize::from(kg.to_bits() != kc.to_bits());
+            let e = gpu.get(c, i);
+            if !lavapipe && kc.is_finite() {
+                let q1 = (e.d1.truncate() - e.p.truncate() / e.p.w * e.d1.w) / e.p.w;
+                let scale = e.d2.truncate().length() / e.p.w / q1.length_squared();
+                assert!(
+                    (kg - kc).abs() <= 1e-4 * scale,
+                    "curve {c} sample {i}: {kg} vs {kc}"
+                );
+            }
+            // The same formula with |q'|^3 rounded in one product instead of two quotients.
+            let (w, q) = (e.p.w, e.p.truncate() / e.p.w);
+            let q1 = (e.d1.truncate() - q * e.d1.w) / w;
+            let q2 = (e.d2.truncate() - 2.0 * e.d1.w * q1 - e.d2.w * q) / w;
+            let s2 = q1.x * q1.x + q1.y * q1.y;
+            let alt = (q1.x * q2.y - q1.y * q2.x) / (s2 * s2.sqrt());
+            other_rounding += usize::from(s2 > 0.0 && alt.to_bits() != kc.to_bits());
+        }
+    }
+    let cusp = b.len() - 1;
+    assert!(gpu.curvature(cusp, 1).unwrap().is_nan(), "the cusp's kappa");
+    assert!(cpu.curvature(cusp, 1).unwrap().is_nan());
+    println!("curvature: {differing} of {total} kappas differ from the mirror's bits; another rounding differs in {other_rounding}");
+    if lavapipe {
+        assert_eq!(differing, 0, "lavapipe should be bit-exact");
+    }
+    assert!(
+        other_rounding > 0,
+        "the bitwise comparison would not see a rounding change"
+    );
+}

@@ -107,8 +107,9 @@ pub(crate) enum Compression {
 pub(crate) enum Command {
     /// Evaluate every curve of a scene: one row per sample (CSV on stdout, or -o FILE).
     ///
-    /// Columns: curve,sample,t,x,y,z,w (plus dx..dw,ddx..ddw with --derivatives); `curve`
-    /// is the curve's index in file order, t_i = i/(n-1).
+    /// Columns: curve,sample,t,x,y,z,w (plus dx..dw,ddx..ddw with --derivatives, and kappa
+    /// after them with --curvature); `curve` is the curve's index in file order,
+    /// t_i = i/(n-1).
     Eval {
         /// Scene file (TOML)
         scene: PathBuf,
@@ -121,6 +122,12 @@ pub(crate) enum Command {
         /// Also write first and second derivatives with respect to t
         #[arg(long)]
         derivatives: bool,
+        /// Also write `kappa`, the signed curvature (x'y'' - y'x'')/|q'|^3 of the projected
+        /// curve q = (x/w, y/w): positive where it turns counter-clockwise (y up), 1/radius
+        /// of the osculating circle in world units, NaN where q' = 0 (a cusp). Implies
+        /// --derivatives; computed on the chosen --backend from the derivatives in f32
+        #[arg(long)]
+        curvature: bool,
         /// Write to FILE (atomically) instead of stdout (`-` is stdout); checked before any
         /// work
         #[arg(short, long, value_name = "FILE")]
@@ -135,7 +142,8 @@ pub(crate) enum Command {
         #[arg(long, value_enum)]
         param: Option<ParamArg>,
         /// Most samples in all curves together, checked before anything is allocated
-        /// (2^26 by default: 1 GiB of positions, 3 GiB with derivatives)
+        /// (2^26 by default: 1 GiB of positions, 3 GiB with derivatives, 4 GiB with
+        /// curvature)
         #[arg(long, value_name = "N", default_value_t = DEFAULT_MAX_SAMPLES)]
         max_samples: u64,
     },

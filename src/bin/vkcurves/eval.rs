@@ -14,7 +14,8 @@ use vkcurves::{Context, ContextOptions};
 pub(crate) struct EvalRequest {
     pub(crate) samples: Option<u32>,
     pub(crate) backend: Backend,
-    pub(crate) derivatives: bool,
+    /// Positions, with derivatives, or with curvature too.
+    pub(crate) output: vkcurves::EvalOutput,
     /// As asked; `None` follows the output's extension.
     pub(crate) format: Option<Format>,
     pub(crate) max_samples: u64,
@@ -31,7 +32,7 @@ pub(crate) fn eval(
     let EvalRequest {
         samples,
         backend,
-        derivatives,
+        output: what,
         format,
         max_samples,
         param,
@@ -63,16 +64,16 @@ pub(crate) fn eval(
     let mut ctx: Option<Context> = None;
     let result = match backend {
         Backend::Cpu => match &at {
-            Some(at) => vkcurves::Samples::cpu_at(at, derivatives)?,
-            None => vkcurves::Samples::cpu(&batch, derivatives)?,
+            Some(at) => vkcurves::Samples::cpu_at(at, what)?,
+            None => vkcurves::Samples::cpu(&batch, what)?,
         },
         Backend::Gpu => {
             let ctx = ctx.insert(Context::new(options)?);
             let evaluator = Evaluator::new(ctx)?;
             // Validation messages fail the job itself (VkError::Validation).
             match &at {
-                Some(at) => evaluator.evaluate_at(at, derivatives)?,
-                None => evaluator.evaluate(&batch, derivatives)?,
+                Some(at) => evaluator.evaluate_at(at, what)?,
+                None => evaluator.evaluate(&batch, what)?,
             }
         }
     };

@@ -66,6 +66,7 @@ fn run(cli: Cli) -> Result<i32> {
             samples,
             backend,
             derivatives,
+            curvature,
             output,
             format,
             max_samples,
@@ -76,7 +77,10 @@ fn run(cli: Cli) -> Result<i32> {
             EvalRequest {
                 samples,
                 backend,
-                derivatives,
+                output: match (curvature, derivatives) {
+                    (true, _) => vkcurves::EvalOutput::Curvature,
+                    (false, d) => d.into(),
+                },
                 format,
                 max_samples,
                 param: param.map(|p| match p {
