@@ -165,6 +165,97 @@ fn kappa(d: [DVec3; 3]) -> f64 {
     cross(&d) / (speed * speed * speed)
 }
 
+/// The projected curve's local frame at one parameter: point, unit tangent (the direction of
+/// travel), the left normal, and the signed curvature (so the centre of the osculating circle
+/// is `point + normal / curvature`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LocalFrame {
+    /// The global parameter.
+    pub t: f64,
+    /// The point `(x, y) / w`.
+    pub point: DVec2,
+    /// The unit tangent.
+    pub tangent: DVec2,
+    /// The tangent turned a quarter counter-clockwise.
+    pub normal: DVec2,
+    /// The signed curvature (positive turning towards `normal`).
+    pub curvature: f64,
+}
+
+impl LocalFrame {
+    fn from_derivatives(t: f64, d: [DVec3; 3]) -> Option<LocalFrame> {
+        let speed = d[1].truncate().length();
+        if !(speed > 0.0 && speed.is_finite()) {
+            return None;
+        }
+        let tangent = d[1].truncate() / speed;
+        Some(LocalFrame {
+            t,
+            point: d[0].truncate(),
+            tangent,
+            normal: tangent.perp(),
+            curvature: kappa(d),
+        })
+    }
+}
+
+/// The local frame at global `t`; None where the curve stands still (`q' = 0`, a cusp).
+///
+/// ```
+/// use glam::{DVec2, Vec4};
+/// let p = |x, y| Vec4::new(x, y, 0.0, 1.0);
+/// // y = 1 - x^2 over [-1, 1]: at its top the normal points up, the curve turns clockwise.
+/// let arch = vkcurves::Curve::new(vkcurves::CurveKind::Quadratic, vec![p(-1.0, 0.0), p(0.0, 2.0), p(1.0, 0.0)], vec![])?;
+/// let f = vkcurves::analysis::local_frame(&arch, 0.5).unwrap();
+/// assert_eq!((f.point, f.tangent, f.normal), (DVec2::new(0.0, 1.0), DVec2::X, DVec2::Y));
+/// assert!((f.curvature + 2.0).abs() < 1e-12); // radius 1/2, centre below
+/// # Ok::<(), vkcurves::CurveError>(())
+/// ```
+pub fn local_frame(curve: &Curve, t: f64) -> Option<LocalFrame> {
+    let s = Segments::new(curve);
+    let (i, u) = s.local(t);
+    LocalFrame::from_derivatives(t, s.at(i, u))
+}
+
+/// Per segment, the local frames at `per_segment` (at least 2) evenly spaced points from its
+/// start to its end: both sides of every weld, so a curvature jump there shows (None where
+/// the curve stands still).
+pub fn segment_frames(curve: &Curve, per_segment: usize) -> Vec<Vec<Option<LocalFrame>>> {
+    let s = Segments::new(curve);
+    let m = per_segment.max(2);
+    (0..s.segments.len())
+        .map(|i| {
+            (0..m)
+                .map(|j| {
+                    let u = j as f64 / (m - 1) as f64;
+                    LocalFrame::from_derivatives(s.global(i, u), s.at(i, u))
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// The tight bounding box `[x0, y0, x1, y1]` of the projected curve: its segments' ends and
+/// the points where `x'` or `y'` changes sign ([`extrema`]).
+pub fn bounding_box(curve: &Curve) -> [f64; 4] {
+    let s = Segments::new(curve);
+    let e = extrema(curve);
+    let ends = (0..s.segments.len()).flat_map(|i| [s.at(i, 0.0)[0], s.at(i, 1.0)[0]]);
+    let inner = e.x.iter().chain(&e.y).map(|&t| {
+        let (i, u) = s.local(t);
+        s.at(i, u)[0]
+    });
+    ends.chain(inner).fold(
+        [
+            f64::INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NEG_INFINITY,
+        ],
+        |b, q| [b[0].min(q.x), b[1].min(q.y), b[2].max(q.x), b[3].max(q.y)],
+    )
+}
+
 /// Where `dx/dt` and `dy/dt` change sign, sorted; a zero exactly at a weld or an end is not a
 /// sign change inside a segment and is left out.
 pub fn extrema(curve: &Curve) -> Extrema {

@@ -84,7 +84,9 @@ pub use curve::{Curve, CurveError, CurveKind};
 pub use error::Error;
 pub use eval::{EvalError, EvalInputs, EvalOutput, Evaluator, Readback, Samples};
 pub use projection::View;
-pub use render::{DrawInputs, EvalStage, Recorded, RenderError, RenderOptions, Renderer};
+pub use render::{
+    DrawInputs, EvalStage, Overlays, Recorded, RenderError, RenderOptions, Renderer, Show,
+};
 pub use scene::{
     Animation, Canvas, Color, EvalPlan, PlanError, PlanOptions, Scene, SceneCurve, SceneError,
 };

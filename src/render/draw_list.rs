@@ -6,6 +6,7 @@ use crate::cpu::arclength::ArcLength;
 use crate::curve::Curve;
 use crate::dash::dash_intervals;
 use crate::packing::GpuBatch;
+use crate::render::palette::Palette;
 use crate::render::MAX_DRAWN_CURVES;
 use crate::scene::{Color, Scene, SceneCurve};
 use crate::shader_types::{CurveDesc, FLAG_DISCS, KIND_POLYLINE};
@@ -20,6 +21,29 @@ pub(super) const HANDLE_COLOR: Color = [0.35, 0.35, 0.35, 1.0];
 pub(super) const HANDLE_RADIUS: f32 = 4.0;
 pub(super) const HANDLE_HOLE: f32 = 2.5;
 pub(super) const HOLE_COLOR: Color = [1.0, 1.0, 1.0, 1.0];
+
+/// The control polygon's colours for one drawing, apart from the scene's curves (picked
+/// only where a polygon is drawn, so a drawing without one keeps the palette's first picks
+/// for what it does draw).
+pub(super) struct ControlStyle {
+    polygon: Color,
+    handle: Color,
+    weld: Color,
+    hole: Color,
+}
+
+impl ControlStyle {
+    pub(super) fn pick(palette: &mut Palette, scene: &Scene, options: &RenderOptions) -> Self {
+        let drawn = options.control_polygon || scene.curves.iter().any(|c| c.show_control);
+        let mut pick = |c: Color| if drawn { palette.pick_gray(c) } else { c };
+        ControlStyle {
+            polygon: pick(POLYGON_COLOR),
+            handle: pick(HANDLE_COLOR),
+            weld: pick(WELD_COLOR),
+            hole: HOLE_COLOR,
+        }
+    }
+}
 
 /// What the vertex shader draws: points and descs in its buffers, and the quad count of each
 /// desc, in drawing order.
@@ -84,6 +108,8 @@ impl DrawList {
     pub fn for_scene(scene: &Scene, options: &RenderOptions) -> DrawList {
         let scale = options.scale;
         let mut list = DrawList::default();
+        let mut palette = Palette::for_scene(scene);
+        let style = ControlStyle::pick(&mut palette, scene, options);
         for c in &scene.curves {
             let overlay = options.control_polygon || c.show_control;
             // A path's subpaths are stroked apart (no stroke crosses a move-to's gap), each
@@ -91,7 +117,7 @@ impl DrawList {
             for part in c.curve.subpath_curves() {
                 let poly = part.control_polygon();
                 if overlay {
-                    list.overlay_polygon(&poly, scale);
+                    list.overlay_polygon(&poly, scale, &style);
                 }
                 let samples = c.samples.resolve(
                     &part,
@@ -100,28 +126,40 @@ impl DrawList {
                 );
                 list.stroke(scene, c, &part, samples, [0.0, 1.0], c.color, scale);
                 if overlay {
-                    list.overlay_points(&poly, scale);
+                    list.overlay_points(&poly, scale, &style);
                 }
             }
         }
+        let middles = vec![0.5; scene.curves.len()];
+        list.analysis_overlays(scene, &options.overlays, scale, &middles, &mut palette);
         list.set_depths();
         list
     }
 
     /// A curve's control polygon (drawn under it).
-    pub(super) fn overlay_polygon(&mut self, poly: &[(Vec4, bool)], scale: f32) {
+    pub(super) fn overlay_polygon(
+        &mut self,
+        poly: &[(Vec4, bool)],
+        scale: f32,
+        style: &ControlStyle,
+    ) {
         let all: Vec<Vec4> = poly.iter().map(|p| p.0).collect();
-        self.polyline(&all, POLYGON_COLOR, POLYGON_WIDTH * scale / 2.0, false);
+        self.polyline(&all, style.polygon, POLYGON_WIDTH * scale / 2.0, false);
     }
 
     /// A curve's control points (drawn over it): rings at interior points, dots on the curve.
-    pub(super) fn overlay_points(&mut self, poly: &[(Vec4, bool)], scale: f32) {
+    pub(super) fn overlay_points(
+        &mut self,
+        poly: &[(Vec4, bool)],
+        scale: f32,
+        style: &ControlStyle,
+    ) {
         let pick =
             |on: bool| -> Vec<Vec4> { poly.iter().filter(|p| p.1 == on).map(|p| p.0).collect() };
         let interior = pick(false);
-        self.polyline(&interior, HANDLE_COLOR, HANDLE_RADIUS * scale, true);
-        self.polyline(&interior, HOLE_COLOR, HANDLE_HOLE * scale, true);
-        self.polyline(&pick(true), WELD_COLOR, WELD_RADIUS * scale, true);
+        self.polyline(&interior, style.handle, HANDLE_RADIUS * scale, true);
+        self.polyline(&interior, style.hole, HANDLE_HOLE * scale, true);
+        self.polyline(&pick(true), style.weld, WELD_RADIUS * scale, true);
     }
 
     /// Strokes `range` of the parameter of `part` (a subpath of `c`, whose whole has

@@ -1,7 +1,8 @@
 //! What one frame of an animation draws ([`Frame`]): each curve traced from 0 to its t (the
 //! rest faint with `ghost`), the construction at t, and a marker at P(t).
 
-use super::draw_list::DrawList;
+use super::draw_list::{ControlStyle, DrawList};
+use super::palette::Palette;
 use super::RenderOptions;
 use crate::construction::{construction, Frame};
 use crate::cpu::spline::spline_segment;
@@ -10,7 +11,9 @@ use crate::scene::{Color, Scene};
 use glam::Vec4;
 
 /// Construction styles, in pixels at scale 1: level r of de Casteljau in `LEVEL_COLORS[r]`
-/// (level 0, the control polygon, gray; then the tab10 green, orange, cyan, pink).
+/// (level 0, the control polygon, gray; then the tab10 green, orange, cyan, pink), each
+/// replaced by another where a curve of the scene has (nearly) its colour
+/// ([`super::palette`]).
 pub const LEVEL_COLORS: [Color; 5] = [
     [0.498, 0.498, 0.498, 1.0],
     [0.173, 0.627, 0.173, 1.0],
@@ -63,6 +66,13 @@ impl DrawList {
     pub fn for_frame(scene: &Scene, options: &RenderOptions, frame: &Frame) -> DrawList {
         let scale = options.scale;
         let mut list = DrawList::default();
+        let mut palette = Palette::for_scene(scene);
+        // Construction levels apart from the curves and each other, the marker apart from all.
+        let levels = frame
+            .construction
+            .then(|| LEVEL_COLORS.map(|c| palette.pick(c)));
+        let style = ControlStyle::pick(&mut palette, scene, options);
+        let marker_color = palette.pick(MARKER_COLOR);
         let clip = crate::projection::ortho_vk(&scene.canvas.view);
         let viewport = scene.canvas.viewport(scale);
         for (c, &t) in scene.curves.iter().zip(&frame.t) {
@@ -71,7 +81,7 @@ impl DrawList {
             for (part, traced) in parts.iter().zip(part_fractions(&c.curve, t)) {
                 let poly = part.control_polygon();
                 if overlay {
-                    list.overlay_polygon(&poly, scale);
+                    list.overlay_polygon(&poly, scale, &style);
                 }
                 let n = c.samples.resolve(part, &clip, viewport);
                 if frame.ghost {
@@ -80,15 +90,15 @@ impl DrawList {
                 }
                 list.stroke(scene, c, part, n, [0.0, traced], c.color, scale);
                 if overlay {
-                    list.overlay_points(&poly, scale);
+                    list.overlay_points(&poly, scale, &style);
                 }
             }
         }
-        if frame.construction {
+        if let Some(levels) = levels {
             for (c, &t) in scene.curves.iter().zip(&frame.t) {
                 let k = construction(&c.curve, t);
                 for (r, level) in k.levels.iter().enumerate().filter(|(_, l)| l.len() > 1) {
-                    let color = LEVEL_COLORS[r % LEVEL_COLORS.len()];
+                    let color = levels[r % levels.len()];
                     list.polyline(level, color, LEVEL_WIDTH * scale / 2.0, false);
                     list.polyline(level, color, LEVEL_RADIUS * scale, true);
                 }
@@ -100,7 +110,8 @@ impl DrawList {
             .zip(&frame.t)
             .map(|(c, &t)| crate::cpu::curve::evaluate(&c.curve, t).p)
             .collect();
-        list.polyline(&markers, MARKER_COLOR, MARKER_RADIUS * scale, true);
+        list.analysis_overlays(scene, &options.overlays, scale, &frame.t, &mut palette);
+        list.polyline(&markers, marker_color, MARKER_RADIUS * scale, true);
         list.set_depths();
         list
     }

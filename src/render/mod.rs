@@ -33,12 +33,15 @@
 
 mod draw_list;
 mod frame_list;
+mod overlays;
+mod palette;
 mod quads;
 mod tile_raster;
 
 pub use draw_list::DrawList;
 #[cfg(any(test, feature = "testing"))]
 pub use frame_list::{LEVEL_COLORS, MARKER_COLOR};
+pub use overlays::{Overlays, Show};
 
 use crate::eval::EvalKernel;
 use crate::limits::{MAX_CANVAS, MAX_SAMPLES};
@@ -162,6 +165,8 @@ pub struct RenderOptions {
     pub control_polygon: bool,
     /// Where samples are evaluated.
     pub eval_stage: EvalStage,
+    /// Analysis overlays drawn over the curves (`--show`).
+    pub overlays: Overlays,
 }
 
 impl Default for RenderOptions {
@@ -171,6 +176,7 @@ impl Default for RenderOptions {
             scale: 1.0,
             control_polygon: false,
             eval_stage: EvalStage::Compute,
+            overlays: Overlays::NONE,
         }
     }
 }

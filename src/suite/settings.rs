@@ -37,6 +37,9 @@ pub struct Settings {
     pub ghost: bool,
     /// Frame fractions are fractions of arc length (with `at`).
     pub constant_speed: bool,
+    /// Analysis overlays (`show = "curvature,inflections"`, as `render --show`; and
+    /// `comb_scale`).
+    pub overlays: crate::Overlays,
     /// Why the threshold is what it is (shown with failures).
     pub reason: Option<String>,
 }
@@ -53,6 +56,7 @@ impl Default for Settings {
             construction: false,
             ghost: false,
             constant_speed: false,
+            overlays: crate::Overlays::NONE,
             reason: None,
         }
     }
@@ -65,6 +69,7 @@ impl Settings {
             msaa: self.msaa,
             scale: self.scale,
             control_polygon: self.control_polygon,
+            overlays: self.overlays,
             ..RenderOptions::default()
         }
     }
@@ -110,6 +115,8 @@ pub(super) struct RawSettings {
     pub(super) construction: Option<bool>,
     pub(super) ghost: Option<bool>,
     pub(super) constant_speed: Option<bool>,
+    pub(super) show: Option<Spanned<String>>,
+    pub(super) comb_scale: Option<Spanned<f64>>,
     pub(super) reason: Option<String>,
     pub(super) scene: Option<Spanned<String>>,
 }
@@ -201,6 +208,22 @@ impl RawSettings {
                 None,
                 "construction, ghost and constant_speed draw a frame: set at (0 to 1) too".into(),
             ));
+        }
+        if let Some(list) = &self.show {
+            let comb_scale = s.overlays.comb_scale;
+            s.overlays = crate::Overlays::parse(list.get_ref())
+                .map_err(|m| bad(list.span(), format!("show: {m}")))?;
+            s.overlays.comb_scale = comb_scale;
+        }
+        if let Some(k) = &self.comb_scale {
+            let v = *k.get_ref();
+            if !(v > 0.0 && v.is_finite()) {
+                return Err(bad(
+                    k.span(),
+                    format!("comb_scale must be above 0, got {v}"),
+                ));
+            }
+            s.overlays.comb_scale = Some(v);
         }
         if let Some(r) = &self.reason {
             s.reason = Some(r.clone());

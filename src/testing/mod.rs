@@ -16,6 +16,13 @@ pub use crate::projection::{ortho_gl, ortho_vk};
 pub use crate::render::{DrawList, LEVEL_COLORS, MARKER_COLOR};
 pub use crate::shaders::Variant;
 
+/// `overlays` with the curvature comb's teeth on the wrong side (towards the centre of
+/// curvature): the golden comb case's negative control.
+pub fn flip_comb(mut overlays: crate::Overlays) -> crate::Overlays {
+    overlays.flip_comb = true;
+    overlays
+}
+
 /// The engine's recording internals, for the `compile_fail` doctests that show their
 /// lifetimes at work (`Pipeline::bind`, the `command` module).
 pub mod vk {

@@ -1116,3 +1116,82 @@ fn eval_curvature_column() {
         "{middle}"
     );
 }
+
+/// `check --json` on the analysis scene lists the loop cubic's self-crossing (symmetric about
+/// x = 3.5, so t0 + t1 = 1 there: an independent check) and crossings between curves whose
+/// points lie on both curves (their distance to each, by `nearest`, under 1e-9); `render
+/// --show` refuses unknown overlays in one line and `--comb-scale` needs `--show`.
+#[test]
+fn check_intersections_and_show_flags() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let scene_path = format!("{root}/scenes/analysis.toml");
+    let o = vkcurves(&["check", &scene_path, "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let crossings = v["intersections"].as_array().unwrap();
+    let scene = vkcurves::Scene::load(Path::new(&scene_path)).unwrap();
+    let mut own = 0;
+    for x in crossings {
+        let ij: Vec<usize> = x["curves"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|i| i.as_u64().unwrap() as usize)
+            .collect();
+        let t: Vec<f64> = x["t"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|t| t.as_f64().unwrap())
+            .collect();
+        let p = glam::DVec2::new(
+            x["point"][0].as_f64().unwrap(),
+            x["point"][1].as_f64().unwrap(),
+        );
+        for &c in &ij {
+            let d = vkcurves::analysis::nearest(&scene.curves[c].curve, p).distance;
+            assert!(d < 1e-9, "{x}: {d:e} from curve {c}");
+        }
+        if ij == [0, 0] {
+            own += 1;
+            assert!(
+                (t[0] + t[1] - 1.0).abs() < 1e-9 && (p.x - 3.5).abs() < 1e-9,
+                "{x}"
+            );
+        }
+    }
+    assert_eq!(own, 1, "{crossings:?}");
+    assert!(crossings.len() >= 4, "{crossings:?}");
+
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("o.png");
+    let out = out.to_str().unwrap();
+    let o = vkcurves(&[
+        "render",
+        &scene_path,
+        "--show",
+        "curvature,teeth",
+        "-o",
+        out,
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = stderr(&o);
+    assert!(
+        err.contains("unknown overlay \"teeth\"") && err.contains("osculating"),
+        "{err}"
+    );
+    let o = vkcurves(&["render", &scene_path, "--comb-scale", "2", "-o", out]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let o = vkcurves(&[
+        "render",
+        &scene_path,
+        "--show",
+        "curvature",
+        "--comb-scale",
+        "0.5",
+        "-o",
+        out,
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(!Path::new(&format!("{out}.tmp")).exists());
+}

@@ -195,3 +195,36 @@ fn references_are_complete_and_small() {
         assert!(size < 32 * 1024, "{} is {size} bytes", path.display());
     }
 }
+
+/// The overlays' negative control: the curvature comb drawn on the wrong side (towards the
+/// centre of curvature) fails the `overlay-curvature` reference, while the right side passes.
+#[test]
+fn comb_on_the_wrong_side_fails_its_reference() {
+    let g = gpu();
+    let all = cases();
+    let c = all.iter().find(|c| c.name == "overlay-curvature").unwrap();
+    let scene = load_scene(c);
+    let expected = reference_for(c);
+    let right = c.settings.render_options();
+    assert!(!right.overlays.is_empty());
+    let r = compare(
+        &expected,
+        &render(&g.renderer, &scene, &right),
+        c.settings.threshold,
+    )
+    .unwrap();
+    assert!(r.matches(), "{r}");
+    let wrong = RenderOptions {
+        overlays: vkcurves::testing::flip_comb(right.overlays),
+        ..right
+    };
+    let r = compare(
+        &expected,
+        &render(&g.renderer, &scene, &wrong),
+        c.settings.threshold,
+    )
+    .unwrap();
+    let pct = 100.0 * r.differing as f64 / f64::from(r.width * r.height);
+    println!("flipped comb on overlay-curvature: {r} ({pct:.2}% differ)");
+    assert!(!r.matches(), "the flipped comb was not caught: {r}");
+}

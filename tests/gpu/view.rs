@@ -226,6 +226,20 @@ fn view_at_t_shows_what_render_at_draws() {
     assert!(shown == render(&scene, &["--at", "1", "--construction"]));
 }
 
+/// `view --show` draws the overlays `render --show` draws (and without them it differs).
+#[test]
+fn view_shows_the_analysis_overlays() {
+    let x = Xvfb::start();
+    let (_dir, scene) = scene_copy("fig-4-16-spline");
+    let args = ["--show", "curvature,inflections,bbox"];
+    let shown = screenshot(&x, &scene, &args);
+    assert!(
+        shown == render(&scene, &args),
+        "differs from `render --show`"
+    );
+    assert!(shown != render(&scene, &[]));
+}
+
 #[test]
 fn view_without_a_display_says_so() {
     let (_dir, scene) = scene_copy("fig-4-15-cubic");

@@ -194,6 +194,8 @@ pub(crate) enum Command {
         at: Option<f32>,
         #[command(flatten)]
         frame: FrameFlags,
+        #[command(flatten)]
+        show: ShowFlags,
     },
     #[cfg(feature = "view")]
     /// Open a live window on a scene: the pixels of `render`, reloaded when the file changes.
@@ -213,6 +215,8 @@ pub(crate) enum Command {
         at: Option<f32>,
         #[command(flatten)]
         frame: FrameFlags,
+        #[command(flatten)]
+        show: ShowFlags,
         /// Draw every curve's control polygon
         #[arg(long)]
         control_polygon: bool,
@@ -263,6 +267,8 @@ Frames are the same pixels as `vkcurves render SCENE --at t_j` with the same opt
         fps: Option<u32>,
         #[command(flatten)]
         frame: FrameFlags,
+        #[command(flatten)]
+        show: ShowFlags,
         /// Samples per pixel, as for render
         #[arg(long, default_value_t = 1)]
         msaa: u32,
@@ -425,6 +431,44 @@ impl FrameFlags {
             ghost: self.ghost || a.ghost.unwrap_or(false),
             constant_speed: self.constant_speed || a.constant_speed.unwrap_or(false),
         }
+    }
+}
+
+/// Analysis overlays drawn over the curves (`render`, `animate`, `view`).
+#[derive(clap::Args, Clone, Copy)]
+pub(crate) struct ShowFlags {
+    /// Draw analysis overlays over the curves, a comma-separated LIST of: curvature (the
+    /// curvature comb: teeth along the normal, |curvature| long, on the convex side, tips
+    /// joined, two teeth at each weld so a jump shows), normals, inflections, extrema (where
+    /// x' or y' changes sign), bbox (the tight box), intersections (rings at crossings),
+    /// osculating (the osculating circle at the frame's t, --at; at t = 0.5 in a still). In
+    /// colours apart from every curve's
+    #[arg(long, value_name = "LIST", value_parser = parse_show)]
+    pub(crate) show: Option<vkcurves::Overlays>,
+    /// The curvature comb's tooth length per unit of curvature, in world units squared (a
+    /// tooth is S x |curvature| long). Default: the 95th percentile of |curvature| gets 40 px;
+    /// no tooth exceeds 120 px either way
+    #[arg(long, value_name = "S", value_parser = parse_comb_scale, requires = "show")]
+    pub(crate) comb_scale: Option<f64>,
+}
+
+impl ShowFlags {
+    /// The overlays these flags ask for.
+    pub(crate) fn overlays(self) -> vkcurves::Overlays {
+        let mut o = self.show.unwrap_or_default();
+        o.comb_scale = self.comb_scale;
+        o
+    }
+}
+
+fn parse_show(s: &str) -> Result<vkcurves::Overlays, String> {
+    vkcurves::Overlays::parse(s)
+}
+
+fn parse_comb_scale(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(k) if k > 0.0 && k.is_finite() => Ok(k),
+        _ => Err(format!("{s:?} is not a positive number")),
     }
 }
 

@@ -101,6 +101,7 @@ fn run(cli: Cli) -> Result<i32> {
             control_polygon,
             at,
             frame,
+            show,
         } => {
             if at.is_none() && (frame.construction || frame.ghost || frame.constant_speed) {
                 // A usage error: clap's message format and exit code 2.
@@ -126,6 +127,7 @@ fn run(cli: Cli) -> Result<i32> {
                         Stage::Compute => EvalStage::Compute,
                         Stage::Vertex => EvalStage::Vertex,
                     },
+                    overlays: show.overlays(),
                 },
                 compression(png_compression),
             )
@@ -167,6 +169,7 @@ fn run(cli: Cli) -> Result<i32> {
             frames,
             fps,
             frame,
+            show,
             msaa,
             scale,
             control_polygon,
@@ -180,6 +183,7 @@ fn run(cli: Cli) -> Result<i32> {
                 msaa,
                 scale,
                 control_polygon,
+                overlays: show.overlays(),
                 ..RenderOptions::default()
             },
             compression(png_compression),
@@ -189,6 +193,7 @@ fn run(cli: Cli) -> Result<i32> {
             scene,
             at,
             frame,
+            show,
             control_polygon,
             msaa,
             eval_stage,
@@ -211,6 +216,7 @@ fn run(cli: Cli) -> Result<i32> {
                         Stage::Compute => EvalStage::Compute,
                         Stage::Vertex => EvalStage::Vertex,
                     },
+                    overlays: show.overlays(),
                 },
                 screenshot_dir,
                 screenshot_on_idle,
