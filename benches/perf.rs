@@ -16,8 +16,10 @@
 //!   renderer, APNG and GIF) vs 60 stills of the same scene rendered and PNG-encoded in one
 //!   process.
 //!
+//! * analysis: intersections of 1,000 random cubics, and `nearest` throughput (no anchor).
+//!
 //! `VKCURVES_BENCH_ROUNDS` sets the rounds (default 9); `VKCURVES_BENCH_ONLY=eval,csv,render,
-//! process,suite,animate` runs some sections only.
+//! process,suite,animate,analysis` runs some sections only.
 
 use glam::Vec4;
 use std::path::{Path, PathBuf};
@@ -681,6 +683,63 @@ fn suite_section(rounds: usize, dir: &Path) {
     );
 }
 
+/// `analysis`: every crossing among 1,000 seeded random cubics (control points uniform in a
+/// 100 x 100 square, so nearly every pair overlaps), the work of `check` on such a scene; and
+/// `nearest` on the book's spline (fig. 4.16) for 10,000 seeded query points. No anchor: no
+/// crate at hand does either for every kind; the times are the bound the README states.
+fn analysis_section(rounds: usize) {
+    let mut rng = Rng::new(1000);
+    let cubics: Vec<Curve> = (0..1000)
+        .map(|_| {
+            let p: Vec<Vec4> = (0..4)
+                .map(|_| {
+                    Vec4::new(
+                        rng.range(0.0, 100.0) as f32,
+                        rng.range(0.0, 100.0) as f32,
+                        0.0,
+                        1.0,
+                    )
+                })
+                .collect();
+            Curve::new(CurveKind::Cubic, p, vec![]).unwrap()
+        })
+        .collect();
+    let refs: Vec<&Curve> = cubics.iter().collect();
+    let mut found = 0;
+    let t = alternate(
+        rounds.min(3),
+        &mut [&mut || {
+            found = vkcurves::analysis::all_intersections(&refs).len();
+        }],
+    );
+    println!(
+        "analysis: intersections of 1,000 random cubics: {found} crossings in {:.0} ms ({:.2} us per crossing)",
+        ms(t[0]),
+        ms(t[0]) * 1e3 / found.max(1) as f64
+    );
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let spline = Scene::load(&root.join("scenes/fig-4-16-spline.toml")).unwrap();
+    let queries: Vec<glam::DVec2> = (0..10_000)
+        .map(|_| glam::DVec2::new(rng.range(-1.0, 12.0), rng.range(-1.0, 7.0)))
+        .collect();
+    let mut sum = 0.0;
+    let t = alternate(
+        rounds,
+        &mut [&mut || {
+            sum = queries
+                .iter()
+                .map(|&q| vkcurves::analysis::nearest(&spline.curves[0].curve, q).distance)
+                .sum::<f64>();
+        }],
+    );
+    println!(
+        "analysis: nearest on fig. 4.16 (3 segments), 10,000 queries: {:.0} ms, {:.0} queries/s (mean distance {:.3})",
+        ms(t[0]),
+        1e4 / t[0].as_secs_f64(),
+        sum / 1e4
+    );
+}
+
 fn main() {
     let rounds: usize = std::env::var("VKCURVES_BENCH_ROUNDS")
         .ok()
@@ -723,5 +782,8 @@ fn main() {
     }
     if run("animate") {
         animate_section(&ctx, rounds, &root.join("scenes/fig-4-15-cubic.toml"));
+    }
+    if run("analysis") {
+        analysis_section(rounds);
     }
 }

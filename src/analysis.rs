@@ -446,18 +446,32 @@ pub struct Intersection {
     pub tangent: bool,
 }
 
-/// A piece of a segment: its homogeneous control points and its range of the segment's s.
-#[derive(Clone)]
+/// Control points of the highest degree a segment has (the quintic's 6).
+const MAX_POINTS: usize = 6;
+
+/// A piece of a segment: its control points' `(x, y, w)` (z plays no part in the projected
+/// curve), its range of the segment's s, and the box of its projected control points, which
+/// contains it (all w share a sign: `Curve::new` refuses others). Fixed-size, so subdivision
+/// allocates nothing.
+#[derive(Clone, Copy)]
 struct Piece {
-    points: Vec<DVec4>,
+    points: [DVec3; MAX_POINTS],
+    n: usize,
     s: [f64; 2],
+    bbox: [f64; 4],
 }
 
 impl Piece {
-    /// The box of the projected control points, which contains the piece (all w share a sign:
-    /// `Curve::new` refuses others).
-    fn bbox(&self) -> [f64; 4] {
-        self.points.iter().fold(
+    fn of(points: &[DVec4]) -> Piece {
+        let mut p = [DVec3::ZERO; MAX_POINTS];
+        for (q, c) in p.iter_mut().zip(points) {
+            *q = DVec3::new(c.x, c.y, c.w);
+        }
+        Piece::new(p, points.len(), [0.0, 1.0])
+    }
+
+    fn new(points: [DVec3; MAX_POINTS], n: usize, s: [f64; 2]) -> Piece {
+        let bbox = points[..n].iter().fold(
             [
                 f64::INFINITY,
                 f64::INFINITY,
@@ -465,37 +479,58 @@ impl Piece {
                 f64::NEG_INFINITY,
             ],
             |b, p| {
-                let (x, y) = (p.x / p.w, p.y / p.w);
+                let (x, y) = (p.x / p.z, p.y / p.z);
                 [b[0].min(x), b[1].min(y), b[2].max(x), b[3].max(y)]
             },
-        )
+        );
+        Piece { points, n, s, bbox }
+    }
+
+    fn size(&self) -> f64 {
+        (self.bbox[2] - self.bbox[0]).max(self.bbox[3] - self.bbox[1])
+    }
+
+    fn projected(&self, i: usize) -> DVec2 {
+        let p = self.points[i];
+        DVec2::new(p.x / p.z, p.y / p.z)
+    }
+
+    /// Nearly a line: the projected control polygon is at most 1e-3 longer than its chord
+    /// (a bound on how far the piece strays from the chord, relative to the chord).
+    fn flat(&self) -> bool {
+        let chord = (self.projected(self.n - 1) - self.projected(0)).length();
+        let polygon: f64 = (1..self.n)
+            .map(|i| (self.projected(i) - self.projected(i - 1)).length())
+            .sum();
+        polygon <= chord * (1.0 + 1e-3)
     }
 
     /// Its halves, by de Casteljau at 1/2 in homogeneous coordinates (exact for rational
     /// curves).
     fn halves(&self) -> (Piece, Piece) {
-        let n = self.points.len();
-        let mut q = self.points.clone();
-        let (mut left, mut right) = (vec![q[0]], vec![q[n - 1]]);
+        let n = self.n;
+        let mut q = self.points;
+        let (mut left, mut right) = ([DVec3::ZERO; MAX_POINTS], [DVec3::ZERO; MAX_POINTS]);
+        left[0] = q[0];
+        right[n - 1] = q[n - 1];
         for m in (1..n).rev() {
             for j in 0..m {
                 q[j] = (q[j] + q[j + 1]) * 0.5;
             }
-            left.push(q[0]);
-            right.push(q[m - 1]);
+            left[n - m] = q[0];
+            right[m - 1] = q[m - 1];
         }
-        right.reverse();
         let mid = (self.s[0] + self.s[1]) / 2.0;
         (
-            Piece {
-                points: left,
-                s: [self.s[0], mid],
-            },
-            Piece {
-                points: right,
-                s: [mid, self.s[1]],
-            },
+            Piece::new(left, n, [self.s[0], mid]),
+            Piece::new(right, n, [mid, self.s[1]]),
         )
+    }
+
+    /// Whether the boxes of `self` and `other`, grown by `tol`, overlap.
+    fn near(&self, other: &Piece, tol: f64) -> bool {
+        let (a, b) = (self.bbox, other.bbox);
+        !(a[2] < b[0] - tol || b[2] < a[0] - tol || a[3] < b[1] - tol || b[3] < a[1] - tol)
     }
 }
 
@@ -503,34 +538,69 @@ impl Piece {
 /// (infinitely many common points) stop there instead of subdividing without end.
 const MAX_PAIRS: usize = 20_000;
 
+/// Pieces of this size relative to the extent, and flat, end subdivision early: Newton from
+/// their chords' crossing converges in a few steps (a transversal crossing is a simple root).
+const COARSE: f64 = 1e-4;
+
 /// Candidate (s_a, s_b) pairs where pieces of `a` and `b` meet, by subdivision of the
-/// larger piece until both are smaller than `tol` or their boxes part.
-fn subdivide(a: Piece, b: Piece, tol: f64, budget: &mut usize, out: &mut Vec<[f64; 2]>) {
+/// larger piece until their boxes part, or both are smaller than `coarse` and flat (the
+/// chords' crossing is the candidate), or smaller than `tol` (their middles are).
+fn subdivide(
+    a: Piece,
+    b: Piece,
+    tol: f64,
+    coarse: f64,
+    budget: &mut usize,
+    out: &mut Vec<[f64; 2]>,
+) {
+    if !a.near(&b, tol) {
+        return;
+    }
+    // Pairs whose boxes meet; children are tested before they are pushed.
     let mut stack = vec![(a, b)];
     while let Some((a, b)) = stack.pop() {
         if *budget == 0 {
             return;
         }
         *budget -= 1;
-        let (ba, bb) = (a.bbox(), b.bbox());
-        if ba[2] < bb[0] - tol || bb[2] < ba[0] - tol || ba[3] < bb[1] - tol || bb[3] < ba[1] - tol
-        {
+        let (sa, sb) = (a.size(), b.size());
+        let middle = |p: &Piece| (p.s[0] + p.s[1]) / 2.0;
+        if sa <= tol && sb <= tol {
+            out.push([middle(&a), middle(&b)]);
             continue;
         }
-        let size = |b: [f64; 4]| (b[2] - b[0]).max(b[3] - b[1]);
-        let (sa, sb) = (size(ba), size(bb));
-        if sa <= tol && sb <= tol {
-            out.push([(a.s[0] + a.s[1]) / 2.0, (b.s[0] + b.s[1]) / 2.0]);
+        if sa <= coarse && sb <= coarse && a.flat() && b.flat() {
+            // The chords' crossing, clamped to the pieces (parallel chords: the middles).
+            let (p, q) = (a.projected(0), a.projected(a.n - 1) - a.projected(0));
+            let (r, v) = (b.projected(0), b.projected(b.n - 1) - b.projected(0));
+            let det = q.perp_dot(v);
+            let (x, y) = if det.abs() > 1e-300 {
+                let w = r - p;
+                (
+                    (w.perp_dot(v) / det).clamp(0.0, 1.0),
+                    (w.perp_dot(q) / det).clamp(0.0, 1.0),
+                )
+            } else {
+                (0.5, 0.5)
+            };
+            let at = |p: &Piece, f: f64| p.s[0] + (p.s[1] - p.s[0]) * f;
+            out.push([at(&a, x), at(&b, y)]);
             continue;
         }
         if sa >= sb {
             let (l, r) = a.halves();
-            stack.push((l, b.clone()));
-            stack.push((r, b));
+            for c in [r, l] {
+                if c.near(&b, tol) {
+                    stack.push((c, b));
+                }
+            }
         } else {
             let (l, r) = b.halves();
-            stack.push((a.clone(), l));
-            stack.push((a, r));
+            for c in [r, l] {
+                if a.near(&c, tol) {
+                    stack.push((a, c));
+                }
+            }
         }
     }
 }
@@ -575,7 +645,7 @@ fn refine(
     Some(([s, u], tangent))
 }
 
-/// The scale of coordinates both curves share, for tolerances.
+/// The scale of coordinates the curves share, for tolerances.
 fn extent(curves: &[&Segments]) -> f64 {
     curves
         .iter()
@@ -584,17 +654,16 @@ fn extent(curves: &[&Segments]) -> f64 {
         .fold(1.0, f64::max)
 }
 
-fn meet(a: &Segments, b: &Segments, same: bool) -> Vec<Intersection> {
-    let scale = extent(&[a, b]);
+/// Where `a` and `b` (the same curve when `same`) meet, with tolerances for coordinates of
+/// size `scale`.
+fn meet(a: &Segments, b: &Segments, same: bool, scale: f64) -> Vec<Intersection> {
     let tol = 1e-10 * scale;
+    let coarse = COARSE * scale;
     let mut found: Vec<Intersection> = Vec::new();
+    let piece = |s: &Segments, i: usize| Piece::of(&s.segments[i]);
     for ia in 0..a.segments.len() {
         let first_b = if same { ia } else { 0 };
         for ib in first_b..b.segments.len() {
-            let piece = |s: &Segments, i: usize| Piece {
-                points: s.segments[i].clone(),
-                s: [0.0, 1.0],
-            };
             let mut candidates = Vec::new();
             let mut budget = MAX_PAIRS;
             if same && ia == ib {
@@ -603,20 +672,15 @@ fn meet(a: &Segments, b: &Segments, same: bool) -> Vec<Intersection> {
                 let mut pieces = vec![(piece(a, ia), 0)];
                 while let Some((p, depth)) = pieces.pop() {
                     let (l, r) = p.halves();
-                    subdivide(l.clone(), r.clone(), tol, &mut budget, &mut candidates);
+                    subdivide(l, r, tol, coarse, &mut budget, &mut candidates);
                     if depth < 4 {
                         pieces.push((l, depth + 1));
                         pieces.push((r, depth + 1));
                     }
                 }
             } else {
-                subdivide(
-                    piece(a, ia),
-                    piece(b, ib),
-                    tol,
-                    &mut budget,
-                    &mut candidates,
-                );
+                let (pa, pb) = (piece(a, ia), piece(b, ib));
+                subdivide(pa, pb, tol, coarse, &mut budget, &mut candidates);
             }
             for c in candidates {
                 let Some(([s, u], tangent)) = refine(a, ia, b, ib, c, scale) else {
@@ -652,10 +716,12 @@ fn meet(a: &Segments, b: &Segments, same: bool) -> Vec<Intersection> {
 }
 
 /// Where two curves meet: every transversal crossing once, and touchings where found
-/// (`tangent`). Bezier subdivision with box tests down to 1e-10 of the curves' extent, then
-/// Newton; at most 20,000 piece pairs per pair of segments, so coincident stretches
-/// end instead of subdividing forever. Cost: segments(a) x segments(b) box tests, and about
-/// 2 x 35 more per crossing.
+/// (`tangent`). Bezier subdivision with box tests (the projected control points' box holds
+/// a piece) until pieces part, or are flat and under 1e-4 of the curves' extent (then Newton
+/// from their chords' crossing), or under 1e-10 of it (Newton from their middles); Newton's
+/// result must put both curves within 1e-9 of the extent. At most 20,000 piece pairs per
+/// pair of segments, so coincident stretches end instead of subdividing forever. Cost:
+/// segments(a) x segments(b) box tests, and about 2 x 14 levels of halving per crossing.
 ///
 /// ```
 /// use glam::Vec4;
@@ -668,14 +734,117 @@ fn meet(a: &Segments, b: &Segments, same: bool) -> Vec<Intersection> {
 /// # Ok::<(), vkcurves::CurveError>(())
 /// ```
 pub fn intersections(a: &Curve, b: &Curve) -> Vec<Intersection> {
-    meet(&Segments::new(a), &Segments::new(b), false)
+    let (a, b) = (Segments::new(a), Segments::new(b));
+    let scale = extent(&[&a, &b]);
+    meet(&a, &b, false, scale)
 }
 
 /// Where a curve meets itself (`t[0] < t[1]`): a loop, or segments of a spline that cross;
 /// neighbouring segments that only share their weld do not count.
 pub fn self_intersections(curve: &Curve) -> Vec<Intersection> {
     let s = Segments::new(curve);
-    meet(&s, &s, true)
+    meet(&s, &s, true, extent(&[&s]))
+}
+
+/// Every crossing among `curves` and of each with itself, as `(i, j, crossing)` with
+/// `i <= j`, sorted by `i`, `j`, then t; tolerances relative to the extent of all of them.
+/// Pairs whose control-point boxes part are skipped (a sweep over x), and the rest are shared
+/// among the machine's cores.
+///
+/// ```
+/// use glam::Vec4;
+/// let p = |x, y| Vec4::new(x, y, 0.0, 1.0);
+/// let line = |a, b| vkcurves::Curve::new(vkcurves::CurveKind::Line, vec![a, b], vec![]);
+/// let (a, b, c) = (line(p(0.0, 0.0), p(2.0, 2.0))?, line(p(0.0, 2.0), p(2.0, 0.0))?, line(p(5.0, 0.0), p(6.0, 0.0))?);
+/// let all = vkcurves::analysis::all_intersections(&[&a, &b, &c]);
+/// assert_eq!(all.len(), 1);
+/// assert_eq!((all[0].0, all[0].1), (0, 1));
+/// # Ok::<(), vkcurves::CurveError>(())
+/// ```
+pub fn all_intersections(curves: &[&Curve]) -> Vec<(usize, usize, Intersection)> {
+    let segments: Vec<Segments> = curves.iter().map(|c| Segments::new(c)).collect();
+    let refs: Vec<&Segments> = segments.iter().collect();
+    let scale = extent(&refs);
+    let tol = 1e-10 * scale;
+    let boxes: Vec<[f64; 4]> = segments
+        .iter()
+        .map(|s| {
+            s.segments.iter().fold(
+                [
+                    f64::INFINITY,
+                    f64::INFINITY,
+                    f64::NEG_INFINITY,
+                    f64::NEG_INFINITY,
+                ],
+                |b, seg| {
+                    let p = Piece::of(seg).bbox;
+                    [
+                        b[0].min(p[0]),
+                        b[1].min(p[1]),
+                        b[2].max(p[2]),
+                        b[3].max(p[3]),
+                    ]
+                },
+            )
+        })
+        .collect();
+    // By left edge: a curve meets only those that start before its right edge.
+    let mut order: Vec<usize> = (0..curves.len()).collect();
+    order.sort_by(|&i, &j| boxes[i][0].total_cmp(&boxes[j][0]));
+    let work = |k: usize| -> Vec<(usize, usize, Intersection)> {
+        let i = order[k];
+        let mut out: Vec<(usize, usize, Intersection)> =
+            meet(&segments[i], &segments[i], true, scale)
+                .into_iter()
+                .map(|x| (i, i, x))
+                .collect();
+        for &j in &order[k + 1..] {
+            if boxes[j][0] > boxes[i][2] + tol {
+                break;
+            }
+            if boxes[j][1] > boxes[i][3] + tol || boxes[i][1] > boxes[j][3] + tol {
+                continue;
+            }
+            let (lo, hi) = (i.min(j), i.max(j));
+            out.extend(
+                meet(&segments[lo], &segments[hi], false, scale)
+                    .into_iter()
+                    .map(|x| (lo, hi, x)),
+            );
+        }
+        out
+    };
+    let threads = std::thread::available_parallelism()
+        .map_or(1, |n| n.get())
+        .min(16);
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let mut all: Vec<(usize, usize, Intersection)> = std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..threads)
+            .map(|_| {
+                scope.spawn(|| {
+                    let mut mine = Vec::new();
+                    loop {
+                        let k = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                        if k >= order.len() {
+                            return mine;
+                        }
+                        mine.extend(work(k));
+                    }
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .flat_map(|h| h.join().expect("intersection worker"))
+            .collect()
+    });
+    all.sort_by(|x, y| {
+        (x.0, x.1)
+            .cmp(&(y.0, y.1))
+            .then(x.2.t[0].total_cmp(&y.2.t[0]))
+            .then(x.2.t[1].total_cmp(&y.2.t[1]))
+    });
+    all
 }
 
 /// Parameters in (0, 1) where `f` changes sign, refined by bisection.
@@ -1047,6 +1216,93 @@ mod tests {
             &[p(0.0, -1.0), p(1.0, 1.0), p(3.0, 1.0), p(4.0, -1.0)],
         );
         assert!(intersections(&a, &b).is_empty());
+    }
+
+    /// The scene-wide search finds what the pairwise ones do (its box sweep drops no
+    /// crossing), on 40 random curves of every kind, many of which overlap; and against the
+    /// dense polylines, over the whole scene.
+    #[test]
+    fn all_intersections_equal_the_pairwise_ones() {
+        let mut rng = Rng::new(77);
+        let curves: Vec<Curve> = (0..40)
+            .map(|i| random_curve(&mut rng, CurveKind::ALL[i % CurveKind::COUNT], 1 + i % 3))
+            .collect();
+        let refs: Vec<&Curve> = curves.iter().collect();
+        let all = all_intersections(&refs);
+        let mut pairwise = 0;
+        let mut dense = 0;
+        for i in 0..curves.len() {
+            for j in i..curves.len() {
+                let found = if i == j {
+                    self_intersections(&curves[i])
+                } else {
+                    intersections(&curves[i], &curves[j])
+                };
+                let here: Vec<&Intersection> = all
+                    .iter()
+                    .filter(|x| (x.0, x.1) == (i, j))
+                    .map(|x| &x.2)
+                    .collect();
+                assert_eq!(here.len(), found.len(), "curves {i}, {j}");
+                for (a, b) in here.iter().zip(&found) {
+                    assert!((a.t[0] - b.t[0]).abs() < 1e-9 && (a.t[1] - b.t[1]).abs() < 1e-9);
+                }
+                pairwise += found.len();
+                if i != j {
+                    let (a, b) = (polyline(&curves[i], 600), polyline(&curves[j], 600));
+                    dense += crossings(&a, &b, false).len();
+                }
+            }
+        }
+        let between = all.iter().filter(|x| x.0 != x.1 && !x.2.tangent).count();
+        assert_eq!(all.len(), pairwise);
+        assert_eq!(
+            between, dense,
+            "the scene's crossings against dense polylines"
+        );
+        assert!(between > 100, "{between}");
+    }
+
+    /// The tight box holds every point of dense samples and each side touches one (within
+    /// what the samples resolve); a control-point box is looser (negative control).
+    #[test]
+    fn bounding_box_is_tight() {
+        let mut rng = Rng::new(5);
+        let mut looser = 0;
+        for kind in CurveKind::ALL {
+            let c = random_curve(&mut rng, kind, 2);
+            let b = bounding_box(&c);
+            let hull = Piece::of(&CurveF64::new(&c).bezier_segments()[0].1).bbox;
+            looser += usize::from(hull[0] < b[0] - 1e-3 || hull[2] > b[2] + 1e-3);
+            let pts = polyline(&c, 20_000);
+            let mut seen = [
+                f64::INFINITY,
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+                f64::NEG_INFINITY,
+            ];
+            for q in &pts {
+                assert!(
+                    q.x >= b[0] - 1e-9
+                        && q.x <= b[2] + 1e-9
+                        && q.y >= b[1] - 1e-9
+                        && q.y <= b[3] + 1e-9
+                );
+                seen = [
+                    seen[0].min(q.x),
+                    seen[1].min(q.y),
+                    seen[2].max(q.x),
+                    seen[3].max(q.y),
+                ];
+            }
+            for k in 0..4 {
+                assert!(
+                    (seen[k] - b[k]).abs() < 1e-6,
+                    "{kind}: side {k}: {seen:?} vs {b:?}"
+                );
+            }
+        }
+        assert!(looser > 3, "the control points' box would pass too ({looser})");
     }
 
     #[test]

@@ -297,25 +297,17 @@ pub struct SceneIntersection {
 }
 
 /// Every crossing between curves of a scene and of each curve with itself
-/// ([`crate::analysis::intersections`], [`crate::analysis::self_intersections`]).
+/// ([`crate::analysis::all_intersections`]).
 pub fn scene_intersections(curves: &[&Curve]) -> Vec<SceneIntersection> {
-    let mut out = Vec::new();
-    for (i, a) in curves.iter().enumerate() {
-        for (j, b) in curves.iter().enumerate().skip(i) {
-            let found = if i == j {
-                crate::analysis::self_intersections(a)
-            } else {
-                crate::analysis::intersections(a, b)
-            };
-            out.extend(found.into_iter().map(|x| SceneIntersection {
-                curves: [i, j],
-                t: x.t,
-                point: x.point,
-                tangent: x.tangent,
-            }));
-        }
-    }
-    out
+    crate::analysis::all_intersections(curves)
+        .into_iter()
+        .map(|(i, j, x)| SceneIntersection {
+            curves: [i, j],
+            t: x.t,
+            point: x.point,
+            tangent: x.tangent,
+        })
+        .collect()
 }
 
 /// `check --json`: `{"curves":[...],"intersections":[...]}`.

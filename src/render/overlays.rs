@@ -264,16 +264,10 @@ impl DrawList {
                 Show::Intersections => {
                     let curves: Vec<&crate::Curve> =
                         scene.curves.iter().map(|c| &c.curve).collect();
-                    let mut rings = Vec::new();
-                    for (i, a) in curves.iter().enumerate() {
-                        let own = analysis::self_intersections(a);
-                        let others = curves[i + 1..]
-                            .iter()
-                            .flat_map(|b| analysis::intersections(a, b));
-                        for x in own.into_iter().chain(others) {
-                            rings.push(space.point(DVec2::from(x.point)));
-                        }
-                    }
+                    let rings: Vec<Vec4> = analysis::all_intersections(&curves)
+                        .into_iter()
+                        .map(|(_, _, x)| space.point(DVec2::from(x.point)))
+                        .collect();
                     self.polyline(&rings, color, INTERSECTION_RADIUS * scale, true);
                     let hole = scene.canvas.background;
                     self.polyline(&rings, hole, INTERSECTION_HOLE * scale, true);
