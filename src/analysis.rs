@@ -1302,7 +1302,10 @@ mod tests {
                 );
             }
         }
-        assert!(looser > 3, "the control points' box would pass too ({looser})");
+        assert!(
+            looser > 3,
+            "the control points' box would pass too ({looser})"
+        );
     }
 
     #[test]

@@ -330,6 +330,71 @@ impl Curve {
                 .collect(),
         }
     }
+
+    /// The signed curvature of the projected curve at global `t` ([`crate::analysis::curvature`]).
+    ///
+    /// ```
+    /// # let p = |x, y| glam::Vec4::new(x, y, 0.0, 1.0);
+    /// // y = x^2 over [-1, 1]: curvature 2 at the vertex, turning counter-clockwise.
+    /// let parabola = vkcurves::Curve::new(vkcurves::CurveKind::Quadratic, vec![p(-1.0, 1.0), p(0.0, -1.0), p(1.0, 1.0)], vec![])?;
+    /// assert!((parabola.curvature(0.5) - 2.0).abs() < 1e-12);
+    /// # Ok::<(), vkcurves::CurveError>(())
+    /// ```
+    pub fn curvature(&self, t: f64) -> f64 {
+        crate::analysis::curvature(self, t)
+    }
+
+    /// Where the signed curvature changes sign ([`crate::analysis::inflections`]).
+    ///
+    /// ```
+    /// # let p = |x, y| glam::Vec4::new(x, y, 0.0, 1.0);
+    /// let s = vkcurves::Curve::new(vkcurves::CurveKind::Cubic, vec![p(0.0, 0.0), p(1.0, 1.0), p(2.0, -1.0), p(3.0, 0.0)], vec![])?;
+    /// assert_eq!(s.inflections().len(), 1); // at t = 0.5, by symmetry
+    /// # Ok::<(), vkcurves::CurveError>(())
+    /// ```
+    pub fn inflections(&self) -> Vec<f64> {
+        crate::analysis::inflections(self)
+    }
+
+    /// Where `x'` and `y'` change sign ([`crate::analysis::extrema`]).
+    ///
+    /// ```
+    /// # let p = |x, y| glam::Vec4::new(x, y, 0.0, 1.0);
+    /// let arch = vkcurves::Curve::new(vkcurves::CurveKind::Quadratic, vec![p(0.0, 0.0), p(1.0, 2.0), p(2.0, 0.0)], vec![])?;
+    /// let e = arch.extrema();
+    /// assert!(e.x.is_empty() && e.y == [0.5]);
+    /// # Ok::<(), vkcurves::CurveError>(())
+    /// ```
+    pub fn extrema(&self) -> crate::analysis::Extrema {
+        crate::analysis::extrema(self)
+    }
+
+    /// The point of the projected curve nearest to `point` ([`crate::analysis::nearest`]).
+    ///
+    /// ```
+    /// # let p = |x, y| glam::Vec4::new(x, y, 0.0, 1.0);
+    /// let line = vkcurves::Curve::new(vkcurves::CurveKind::Line, vec![p(0.0, 0.0), p(4.0, 0.0)], vec![])?;
+    /// let n = line.nearest(glam::DVec2::new(1.0, 2.0));
+    /// assert_eq!((n.t, n.distance), (0.25, 2.0));
+    /// # Ok::<(), vkcurves::CurveError>(())
+    /// ```
+    pub fn nearest(&self, point: glam::DVec2) -> crate::analysis::Nearest {
+        crate::analysis::nearest(self, point)
+    }
+
+    /// Where this curve and `other` meet ([`crate::analysis::intersections`]); with itself,
+    /// [`crate::analysis::self_intersections`].
+    ///
+    /// ```
+    /// # let p = |x, y| glam::Vec4::new(x, y, 0.0, 1.0);
+    /// let a = vkcurves::Curve::new(vkcurves::CurveKind::Line, vec![p(0.0, 0.0), p(2.0, 2.0)], vec![])?;
+    /// let b = vkcurves::Curve::new(vkcurves::CurveKind::Line, vec![p(0.0, 2.0), p(2.0, 0.0)], vec![])?;
+    /// assert_eq!(a.intersections(&b)[0].point, [1.0, 1.0]);
+    /// # Ok::<(), vkcurves::CurveError>(())
+    /// ```
+    pub fn intersections(&self, other: &Curve) -> Vec<crate::analysis::Intersection> {
+        crate::analysis::intersections(self, other)
+    }
 }
 
 impl CurveInputs for Curve {
