@@ -45,6 +45,19 @@ impl GpuBatch {
         })
     }
 
+    /// Appends another piece of the curve the last desc draws (a dash, a traced part): a
+    /// desc that shares that curve's points instead of copying them, with `samples` samples
+    /// and `t_range` [0, 1] (set it after), so pieces cost memory in their number, not in
+    /// pieces x the curve's points.
+    pub fn push_piece_of_last(&mut self, samples: u32) -> &mut CurveDesc {
+        let last = *self.descs.last().expect("a curve to take a piece of");
+        self.push_desc(CurveDesc {
+            sample_count: samples,
+            t_range: [0.0, 1.0],
+            ..last
+        })
+    }
+
     /// Appends the last curve's sample parameters (one per sample), four to a vec4, for a
     /// batch evaluated with explicit parameters.
     pub fn push_params(&mut self, params: &[f32]) {

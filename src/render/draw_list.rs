@@ -179,7 +179,9 @@ impl DrawList {
         scale: f32,
     ) {
         let half_width = c.width * scale / 2.0;
-        let piece = |list: &mut Self, r: [f32; 2], dot: bool| {
+        // The first piece brings the curve's points; later ones (dashes) share them.
+        let mut shared = false;
+        let mut piece = |list: &mut Self, r: [f32; 2], dot: bool| {
             let n = if r == [0.0, 1.0] {
                 samples
             } else if r[1] > r[0] {
@@ -190,7 +192,15 @@ impl DrawList {
             } else {
                 return;
             };
-            list.curve(part, n, color, half_width);
+            if shared {
+                let desc = list.batch.push_piece_of_last(n);
+                desc.color = color;
+                desc.half_width = half_width;
+                list.count_quads();
+            } else {
+                list.curve(part, n, color, half_width);
+                shared = true;
+            }
             list.batch.descs.last_mut().expect("just pushed").t_range = r;
         };
         if c.dash.is_empty() {
@@ -237,6 +247,24 @@ fn dashes(scene: &Scene, c: &SceneCurve, curve: &Curve, scale: f32) -> Vec<[f32;
 mod tests {
     use super::super::tests::{scene, CUBIC};
     use super::*;
+
+    /// A dashed curve's dashes share its points (one copy, not one per dash), so memory grows
+    /// with the dashes' count, not dashes x the curve's points (issue 23: 11,500 dashes of a
+    /// 2,000-point spiral took 1.5 GB).
+    #[test]
+    fn dashes_share_their_curves_points() {
+        let s = scene(
+            "[canvas]\nwidth = 100\nheight = 50\nview = { left = 0.0, right = 4.0, bottom = 0.0, top = 2.0 }\n\
+             [[curve]]\nkind = \"cubic\"\npoints = [[0,0],[1,1],[2,1],[3,0]]\ndash = [2, 2]\n",
+        );
+        let l = DrawList::for_scene(&s, &RenderOptions::default());
+        let descs = &l.batch.descs;
+        assert!(descs.len() > 10, "{} dashes", descs.len());
+        assert_eq!(l.batch.points.len(), s.curves[0].curve.points().len());
+        assert!(descs.iter().all(|d| d.first_point == 0));
+        // Each dash its own range, in order.
+        assert!(descs.windows(2).all(|w| w[0].t_range[1] <= w[1].t_range[0]));
+    }
 
     #[test]
     fn draw_list_without_and_with_overlay() {
