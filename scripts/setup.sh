@@ -9,11 +9,12 @@ cd "$(dirname "$0")/.."
 # Vulkan loader, lavapipe (Mesa's software driver), the Khronos validation layer, shaderc and
 # the static glslang/SPIRV-Tools archives that Debian's libshaderc.so needs at link time
 # (see build-support/shaderc-debian-link), vulkaninfo for diagnosis, and NumPy, with which a
-# test loads `eval --format npy` output, and the X server and input tool (Xvfb, xdotool) with
-# which the `vkcurves view` tests open windows and drag points.
+# test loads `eval --format npy` output, the X server and input tool (Xvfb, xdotool) with
+# which the `vkcurves view` tests open windows and drag points, and Chromium, in which a test
+# opens `vkcurves test --html`'s page headless (scripts/review-page.py).
 packages=(libvulkan1 mesa-vulkan-drivers vulkan-validationlayers vulkan-tools
           libshaderc-dev glslang-dev spirv-tools pkg-config gcc g++ python3-numpy
-          xvfb xdotool)
+          xvfb xdotool chromium)
 
 missing=()
 for p in "${packages[@]}"; do

@@ -41,6 +41,9 @@ pub const MAX_JOBS: usize = 64;
 /// The most the |w| of a curve's Bezier-form points may differ by, as a ratio: beyond it the
 /// projected curve (x/w, y/w) spans more than f32 can place (2^24 steps) between its parts.
 pub const MAX_W_RATIO: f32 = 1e6;
+/// Most `ignore` regions of one golden-suite case (`vkcurves test`): each is painted into the
+/// case's mask, so this bounds that work.
+pub const MAX_IGNORE_REGIONS: usize = 256;
 
 /// Whether `n` samples of one curve are allowed (1 to [`MAX_SAMPLES`]): the one check the
 /// scene parser, `eval --samples`, the evaluator and the renderer share.
@@ -126,6 +129,10 @@ mod tests {
             (
                 "MAX_W_RATIO",
                 format!("w within a factor of {MAX_W_RATIO:e} of each other"),
+            ),
+            (
+                "MAX_IGNORE_REGIONS",
+                format!("at most {MAX_IGNORE_REGIONS} ignore regions per case"),
             ),
         ];
         for (name, phrase) in phrases {

@@ -143,15 +143,25 @@ pub fn read_png(path: &Path) -> Result<(RgbaImage, Vec<(String, String)>), PngEr
     decode_png(&bytes, path)
 }
 
-/// A PNG's width and height, from its header alone: no pixel is decoded.
-pub(crate) fn png_size(bytes: &[u8], path: &Path) -> Result<(u32, u32), PngError> {
+/// A PNG's tEXt chunks, (keyword, text).
+pub(crate) type TextChunks = Vec<(String, String)>;
+
+/// A PNG's width and height and the tEXt chunks before its pixels, from its header alone:
+/// no pixel is decoded.
+pub(crate) fn png_header(bytes: &[u8], path: &Path) -> Result<((u32, u32), TextChunks), PngError> {
     let reader = png::Decoder::new(std::io::Cursor::new(bytes))
         .read_info()
         .map_err(|e| PngError::Decode {
             path: path.display().to_string(),
             message: e.to_string(),
         })?;
-    Ok(reader.info().size())
+    let text = reader
+        .info()
+        .uncompressed_latin1_text
+        .iter()
+        .map(|t| (t.keyword.clone(), t.text.clone()))
+        .collect();
+    Ok((reader.info().size(), text))
 }
 
 /// Decodes PNG bytes (read from `path`, which errors name) as RGBA8 and its tEXt chunks. The
@@ -249,7 +259,7 @@ mod tests {
         let path = Path::new("bomb.png");
         let bomb = zeros_png(16384, 16384);
         assert!(bomb.len() < 1 << 20, "{} bytes", bomb.len());
-        assert_eq!(png_size(&bomb, path).unwrap(), (16384, 16384));
+        assert_eq!(png_header(&bomb, path).unwrap().0, (16384, 16384));
         // (`err()`: a decoded bomb is not printed.)
         let e = decode_png(&bomb, path).err().map(|e| e.to_string());
         assert_eq!(

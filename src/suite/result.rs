@@ -6,8 +6,14 @@ use super::*;
 /// What the metric measured.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Measure {
-    /// What [`crate::compare`] found.
-    Tolerance(Comparison),
+    /// What [`crate::compare`] found, over the pixels outside the case's ignore regions:
+    /// `allowed` is the budget of the pixels counted.
+    Tolerance {
+        /// The comparison (ignored pixels made equal, so never differing).
+        comparison: Comparison,
+        /// Pixels inside ignore regions, left out.
+        ignored: u64,
+    },
     /// The mean FLIP error and the threshold it was held to.
     Flip {
         /// Mean FLIP error over the image.
@@ -21,7 +27,7 @@ impl Measure {
     /// Within the metric's threshold.
     pub fn matches(&self) -> bool {
         match self {
-            Measure::Tolerance(c) => c.matches(),
+            Measure::Tolerance { comparison, .. } => comparison.matches(),
             Measure::Flip { mean, threshold } => mean <= threshold,
         }
     }
@@ -30,13 +36,20 @@ impl Measure {
 impl fmt::Display for Measure {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Measure::Tolerance(c) => {
-                let total = u64::from(c.width) * u64::from(c.height);
+            Measure::Tolerance {
+                comparison: c,
+                ignored,
+            } => {
+                let total = u64::from(c.width) * u64::from(c.height) - ignored;
                 write!(
                     f,
                     "{} of {total} px differ by more than {} (allowed {}), max channel difference {}",
                     c.differing, c.threshold.tolerance, c.allowed, c.max_channel_diff
-                )
+                )?;
+                if *ignored > 0 {
+                    write!(f, "; {ignored} px ignored")?;
+                }
+                Ok(())
             }
             Measure::Flip { mean, threshold } => {
                 write!(f, "FLIP mean error {mean:.5} (allowed {threshold})")
@@ -58,29 +71,63 @@ pub enum Outcome {
     Blessed {
         /// Size of the reference written.
         bytes: u64,
-        /// What the reference was before: "was missing", "was unreadable" or "was failing".
+        /// What the reference was before: "was missing", "was unreadable", "was failing" or
+        /// "was passing" (`--bless all`).
         was: String,
+        /// The file written: `NAME.png` or `NAME@DRIVER.png`.
+        path: PathBuf,
     },
 }
 
-/// A PNG written for a failure: where, and its bytes (for the HTML page).
+/// A PNG of a case: where it is, its size, and its bytes (for the HTML page; empty when the
+/// run was not asked to keep them, [`RunOptions::keep_images`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Picture {
-    /// Where it was written.
+    /// Where it was written (a failure image) or read (a passing case's reference).
     pub path: PathBuf,
+    /// Width and height in pixels.
+    pub size: (u32, u32),
     /// Its bytes.
     pub png: Vec<u8>,
 }
 
-/// The pictures written for a failing case.
+/// The pictures of a case.
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct Pictures {
-    /// The reference as decoded.
+    /// The reference as decoded (a failure image).
     pub expected: Option<Picture>,
-    /// The render.
+    /// The render (a failure image: also for a case whose reference is unreadable).
     pub actual: Option<Picture>,
-    /// Where the two differ.
+    /// Where the two differ, ignore regions hatched.
     pub diff: Option<Picture>,
+    /// A passing case's reference file as read, for the page's thumbnail (kept only with
+    /// [`RunOptions::keep_images`]; never written).
+    pub reference: Option<Picture>,
+}
+
+impl Pictures {
+    /// The failure images written, as (kind, picture): expected, actual, diff.
+    pub fn written(&self) -> impl Iterator<Item = (&'static str, &Picture)> {
+        [
+            ("expected", &self.expected),
+            ("actual", &self.actual),
+            ("diff", &self.diff),
+        ]
+        .into_iter()
+        .filter_map(|(w, pic)| pic.as_ref().map(|pic| (w, pic)))
+    }
+}
+
+/// The reference a case was judged against.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ReferenceUsed {
+    /// `NAME@DRIVER.png` where it exists for this run's driver, else `NAME.png` (which may be
+    /// missing).
+    pub path: PathBuf,
+    /// Whether it is the per-driver one.
+    pub per_driver: bool,
+    /// Its [`DRIVER_KEY`] chunk, where it has one.
+    pub made_with: Option<String>,
 }
 
 /// One case's result.
@@ -92,10 +139,15 @@ pub struct CaseResult {
     pub outcome: Outcome,
     /// What the metric measured, where it ran.
     pub measure: Option<Measure>,
-    /// Failure pictures (none for a pass).
+    /// Failure pictures (and a passing case's thumbnail).
     pub pictures: Pictures,
-    /// Seconds taken to render and check it.
-    pub seconds: f64,
+    /// The reference it was judged against (`None` where it never got that far: a case or
+    /// scene that cannot be read, a failed render).
+    pub reference: Option<ReferenceUsed>,
+    /// Seconds taken to load and render its scene.
+    pub render_seconds: f64,
+    /// Seconds taken to read its reference, compare, and write images (on a worker).
+    pub check_seconds: f64,
 }
 
 impl CaseResult {
@@ -109,17 +161,37 @@ impl CaseResult {
         }
     }
 
-    /// One line: verdict, name, what the metric says (or why it could not).
+    /// Seconds taken to render and check it.
+    pub fn seconds(&self) -> f64 {
+        self.render_seconds + self.check_seconds
+    }
+
+    /// The message of a failure or error.
+    pub fn message(&self) -> Option<&str> {
+        match &self.outcome {
+            Outcome::Fail(m) | Outcome::Error(m) => Some(m),
+            _ => None,
+        }
+    }
+
+    /// One line: verdict, name, what the metric says (or why it could not), and the
+    /// reference used.
     pub fn line(&self) -> String {
-        let measure = self.measure.as_ref().map(|m| m.to_string());
         let detail = match &self.outcome {
-            Outcome::Pass => measure.unwrap_or_default(),
+            Outcome::Pass => {
+                let mut d = self
+                    .measure
+                    .as_ref()
+                    .map(|m| m.to_string())
+                    .unwrap_or_default();
+                if let Some(r) = &self.reference {
+                    d += &format!("; reference {}", r.path.display());
+                }
+                d
+            }
             Outcome::Fail(m) | Outcome::Error(m) => m.clone(),
-            Outcome::Blessed { bytes, was } => {
-                format!(
-                    "{was}: wrote {} ({bytes} bytes)",
-                    self.case.reference.display()
-                )
+            Outcome::Blessed { bytes, was, path } => {
+                format!("{was}: wrote {} ({bytes} bytes)", path.display())
             }
         };
         // Control characters (in a case's name, its paths) would forge or split lines.

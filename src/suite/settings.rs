@@ -1,6 +1,7 @@
 //! A case's settings: the suite's defaults with its `[test]` table applied.
 
 use super::*;
+use crate::limits::MAX_IGNORE_REGIONS;
 
 /// How a render is compared with its reference.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -39,6 +40,48 @@ pub struct Settings {
     pub constant_speed: bool,
     /// Why the threshold is what it is (shown with failures).
     pub reason: Option<String>,
+    /// Regions of the output image left out of the metric (`ignore = [[x, y, w, h], ...]`).
+    pub ignore: Vec<Region>,
+}
+
+/// A rectangle of the output image (pixels after `scale`) that the metric leaves out.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Region {
+    /// Left column.
+    pub x: u32,
+    /// Top row.
+    pub y: u32,
+    /// Width in pixels (at least 1).
+    pub width: u32,
+    /// Height in pixels (at least 1).
+    pub height: u32,
+    /// Where it was written, `file:line:col`, for the error when it leaves the image.
+    pub place: String,
+}
+
+impl Region {
+    /// Whether the region lies inside an image of `size`.
+    pub fn fits(&self, size: (u32, u32)) -> bool {
+        u64::from(self.x) + u64::from(self.width) <= u64::from(size.0)
+            && u64::from(self.y) + u64::from(self.height) <= u64::from(size.1)
+    }
+
+    /// The error when it does not fit an image of `size`.
+    pub fn outside(&self, size: (u32, u32)) -> String {
+        format!(
+            "{}: ignore region [{}, {}, {}, {}] reaches outside the {}x{} image (regions are \
+             pixels of the output image, after scale)",
+            self.place, self.x, self.y, self.width, self.height, size.0, size.1
+        )
+    }
+
+    /// Whether pixel (`x`, `y`) is inside.
+    pub fn contains(&self, x: u32, y: u32) -> bool {
+        x >= self.x
+            && y >= self.y
+            && u64::from(x) < u64::from(self.x) + u64::from(self.width)
+            && u64::from(y) < u64::from(self.y) + u64::from(self.height)
+    }
 }
 
 impl Default for Settings {
@@ -54,6 +97,7 @@ impl Default for Settings {
             ghost: false,
             constant_speed: false,
             reason: None,
+            ignore: Vec::new(),
         }
     }
 }
@@ -96,6 +140,9 @@ impl Settings {
     }
 }
 
+/// One `[x, y, w, h]` of `ignore`, each number with its place.
+pub(super) type RawRegion = Spanned<Vec<Spanned<i64>>>;
+
 /// The keys of a `[test]` table and of [`DEFAULTS_FILE`].
 #[derive(Deserialize, Default)]
 #[serde(deny_unknown_fields)]
@@ -112,6 +159,41 @@ pub(super) struct RawSettings {
     pub(super) constant_speed: Option<bool>,
     pub(super) reason: Option<String>,
     pub(super) scene: Option<Spanned<String>>,
+    pub(super) ignore: Option<Spanned<Vec<RawRegion>>>,
+}
+
+/// One `[x, y, w, h]` of `ignore`, checked; placed by `at`.
+fn region(r: &RawRegion, at: &Locator<'_>) -> Result<Region, SceneError> {
+    let v: Vec<i64> = r.get_ref().iter().map(|n| *n.get_ref()).collect();
+    let whole = |n: i64, min: i64| (min..=i64::from(u32::MAX)).contains(&n);
+    let ok = v.len() == 4 && whole(v[0], 0) && whole(v[1], 0) && whole(v[2], 1) && whole(v[3], 1);
+    let place = at.error(Some(r.span()), String::new());
+    if !ok {
+        let shown: Vec<String> = v.iter().map(i64::to_string).collect();
+        return Err(at.error(
+            Some(r.span()),
+            format!(
+                "an ignore region is [x, y, width, height]: 4 integers, x and y at least 0, \
+                 width and height at least 1; got [{}]",
+                shown.join(", ")
+            ),
+        ));
+    }
+    Ok(Region {
+        x: v[0] as u32,
+        y: v[1] as u32,
+        width: v[2] as u32,
+        height: v[3] as u32,
+        place: format!("{}{}", place.file, scene_location(place.line, place.column)),
+    })
+}
+
+fn scene_location(line: Option<usize>, column: Option<usize>) -> String {
+    match (line, column) {
+        (Some(l), Some(c)) => format!(":{l}:{c}"),
+        (Some(l), None) => format!(":{l}"),
+        _ => String::new(),
+    }
 }
 
 /// `budget = 25` (pixels) or `budget = "0.1%"`.
@@ -204,6 +286,22 @@ impl RawSettings {
         }
         if let Some(r) = &self.reason {
             s.reason = Some(r.clone());
+        }
+        if let Some(list) = &self.ignore {
+            if list.get_ref().len() > MAX_IGNORE_REGIONS {
+                return Err(bad(
+                    list.span(),
+                    format!(
+                        "ignore has {} regions, more than the limit of {MAX_IGNORE_REGIONS}",
+                        list.get_ref().len()
+                    ),
+                ));
+            }
+            s.ignore = list
+                .get_ref()
+                .iter()
+                .map(|r| region(r, at))
+                .collect::<Result<_, _>>()?;
         }
         Ok(s)
     }

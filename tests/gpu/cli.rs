@@ -1061,3 +1061,89 @@ fn first_use_guesses() {
     let e = one_line(&["render", ex, "-o", &at("x.png/")], "Not a directory");
     assert_eq!(e.matches("Not a directory").count(), 1, "{e}");
 }
+
+/// `render tests/golden/*.toml --out-dir D`: the case files that only name a scene
+/// (`[test] scene = ...`) render it with their own options, pixel for pixel their golden
+/// reference on lavapipe (a case with `msaa = 4` differs from the scene at the defaults: the
+/// options are really applied); the suite's defaults file is refused in one line saying
+/// what it is, and every other file is still written.
+#[test]
+fn render_draws_case_files_and_refuses_the_defaults_file() {
+    let lavapipe = crate::common::gpu().ctx.info().is_lavapipe();
+    let golden = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden");
+    let mut files: Vec<std::path::PathBuf> = std::fs::read_dir(&golden)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    files.sort();
+    let out = tempfile::tempdir().unwrap();
+    let mut args = vec!["render".to_string()];
+    args.extend(files.iter().map(|p| p.display().to_string()));
+    args.extend(["--out-dir".into(), out.path().display().to_string()]);
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let o = vkcurves(&args);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    let defaults = golden.join("vkcurves-test.toml");
+    assert_eq!(
+        err.lines().collect::<Vec<_>>(),
+        [
+            format!(
+                "vkcurves: error: {}: this is a suite's defaults file (vkcurves-test.toml: the \
+                 [test] settings of every case in its directory), not a scene; run `vkcurves \
+                 test DIR` on the suite",
+                defaults.display()
+            ),
+            format!(
+                "vkcurves: 1 of {} scenes failed; the others were written",
+                files.len()
+            )
+        ]
+    );
+    let mut pointers = 0;
+    for f in files.iter().filter(|f| **f != defaults) {
+        let png = out
+            .path()
+            .join(f.file_stem().unwrap())
+            .with_extension("png");
+        assert!(png.is_file(), "{}", png.display());
+        let text = std::fs::read_to_string(f).unwrap();
+        if text.contains("scene = ") && lavapipe {
+            pointers += 1;
+            let (rendered, _) = vkcurves::io::read_png(&png).unwrap();
+            let (reference, _) = vkcurves::io::read_png(&f.with_extension("png")).unwrap();
+            assert!(rendered == reference, "{}", f.display());
+        }
+    }
+    assert!(pointers >= 10 || !lavapipe, "{pointers}");
+    // The negative control: the MSAA 4 case drawn from its scene at the defaults differs.
+    let case = golden.join("fig-4-16-spline-half-msaa4.toml");
+    assert!(std::fs::read_to_string(&case).unwrap().contains("msaa = 4"));
+    let (via_case, _) =
+        vkcurves::io::read_png(&out.path().join("fig-4-16-spline-half-msaa4.png")).unwrap();
+    let plain = out.path().join("plain.png");
+    let o = vkcurves(&[
+        "render",
+        golden
+            .join("../../scenes/fig-4-16-spline.toml")
+            .to_str()
+            .unwrap(),
+        "-o",
+        plain.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (plain, _) = vkcurves::io::read_png(&plain).unwrap();
+    assert!(plain != via_case);
+    // One file alone: the same line, exit 1, nothing written.
+    let x = out.path().join("x.png");
+    let o = vkcurves(&[
+        "render",
+        defaults.to_str().unwrap(),
+        "-o",
+        x.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    assert_eq!(stderr(&o).lines().count(), 1, "{}", stderr(&o));
+    assert!(!x.exists());
+}

@@ -44,10 +44,9 @@ fn golden_images_match() {
     let suite = suite::discover(&dir, None).unwrap();
     assert!(suite.cases.len() >= 22, "{} cases", suite.cases.len());
     let options = suite::RunOptions {
-        metric: suite::Metric::Tolerance,
-        bless: false,
         jobs: 2,
         out_dir: root().join("target/golden"),
+        ..suite::RunOptions::default()
     };
     let results = suite::run(g.ctx, &g.renderer, &suite, &options, &|r| {
         println!("{}", r.line())

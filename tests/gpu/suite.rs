@@ -143,7 +143,11 @@ fn suite_lifecycle() {
     want[1].1 = "failure".into();
     assert_eq!(junit_cases(&cwd.join("r.xml")), want);
     let page = std::fs::read_to_string(cwd.join("r.html")).unwrap();
-    assert!(page.contains("<section id=\"b\">"), "{page}");
+    assert!(
+        page.contains("<span class=\"FAIL\">FAIL</span> b</h2>"),
+        "{page}"
+    );
+    // Each image once: b's expected, actual and diff, and the two passing thumbnails.
     assert_eq!(page.matches("data:image/png;base64,").count(), 5);
     for k in ["expected", "actual", "diff"] {
         assert!(cwd
@@ -223,13 +227,24 @@ fn suite_setup_errors() {
         &["test", "s", "--filter", "zzz"],
         "no case matches the filter \"zzz\"",
     );
-    write(
-        &dir,
-        "a.toml",
-        &format!("{}\n[test]\nbudget = -3\n", scene("#000000")),
+    write(&dir, "vkcurves-test.toml", "budget = -3\n");
+    one_line(&["test", "s"], "s/vkcurves-test.toml:1:10: budget must be");
+    std::fs::remove_file(dir.join("vkcurves-test.toml")).unwrap();
+    let o = vkcurves(&["test", "s", "--shard", "3/2"], cwd);
+    assert_eq!(code(&o), 2);
+    assert!(
+        text(&o.stderr).starts_with(
+            "error: invalid value '3/2' for '--shard <I/N>': a shard is I/N with 1 <= I <= N"
+        ),
+        "{}",
+        text(&o.stderr)
     );
-    one_line(&["test", "s"], "s/a.toml:12:10: budget must be");
+    one_line(
+        &["test", "s", "--json", "r.json", "--html", "./r.json"],
+        "--json and --html name the same file ./r.json",
+    );
     assert!(!cwd.join("target").exists());
+    assert!(!cwd.join("r.json").exists());
 }
 
 /// Hostile suites (found by testing the binary): a FIFO as a reference or defaults file is
@@ -502,4 +517,701 @@ fn printed_bless_commands_run_in_a_shell() {
         .collect();
     images.sort();
     assert_eq!(images, [&b"a\xfe-actual.png"[..], b"a\xff-actual.png"]);
+}
+
+/// This run's driver tag, as `NAME@DRIVER.png` spells it.
+fn driver_tag() -> String {
+    vkcurves::suite::driver_tag(&crate::common::gpu().ctx.info().driver_name)
+}
+
+/// The lines of `out` that start with `verdict`.
+fn lines_of<'a>(out: &'a str, verdict: &str) -> Vec<&'a str> {
+    out.lines().filter(|l| l.starts_with(verdict)).collect()
+}
+
+/// Rewrites the PNG at `path` with `edit` applied to its pixels and `driver` as its driver
+/// chunk (a reference "made" elsewhere).
+fn forge(path: &Path, driver: &str, edit: impl Fn(&mut image::RgbaImage)) {
+    let (mut img, _) = vkcurves::io::read_png(path).unwrap();
+    edit(&mut img);
+    vkcurves::io::write_png_atomic(
+        path,
+        &img,
+        &[("vkcurves-driver", driver)],
+        vkcurves::io::PngCompression::Fast,
+    )
+    .unwrap();
+}
+
+const RADV: &str = "AMD Radeon RX 7600 (RADV NAVI33), radv Mesa 24.2.0";
+
+/// A copy of tests/golden moved elsewhere: every `scene = "../../scenes/..."` pointer breaks.
+/// One run reports each as that case's ERROR at file:line:col (a tidy path, no `..`), runs
+/// the rest (which pass), exits 1 and still writes the JUnit, JSON and HTML reports.
+#[test]
+fn a_moved_copy_reports_every_broken_pointer() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cwd = tmp.path();
+    let copy = cwd.join("elsewhere/golden");
+    std::fs::create_dir_all(&copy).unwrap();
+    let golden = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden");
+    let mut broken = Vec::new();
+    for entry in std::fs::read_dir(&golden).unwrap() {
+        let path = entry.unwrap().path();
+        std::fs::copy(&path, copy.join(path.file_name().unwrap())).unwrap();
+        let text = std::fs::read_to_string(&path).unwrap_or_default();
+        if text.contains("scene = \"../../") {
+            broken.push(path.file_stem().unwrap().to_str().unwrap().to_string());
+        }
+    }
+    broken.sort();
+    assert!(broken.len() >= 10, "{broken:?}");
+    let o = vkcurves(
+        &[
+            "test",
+            "elsewhere/golden",
+            "--junit",
+            "r.xml",
+            "--json",
+            "r.json",
+            "--html",
+            "r.html",
+            "--out",
+            "out",
+        ],
+        cwd,
+    );
+    let out = text(&o.stdout);
+    assert_eq!(code(&o), 1, "{out}{}", text(&o.stderr));
+    let errors = lines_of(&out, "ERROR");
+    assert_eq!(errors.len(), broken.len(), "{out}");
+    for (line, name) in errors.iter().zip(&broken) {
+        let head = format!("ERROR   {name}: elsewhere/golden/{name}.toml:");
+        assert!(line.starts_with(&head), "{line}");
+        // The pointer's path tidied: elsewhere/golden/../../scenes/NAME.toml.
+        assert!(line.contains(": scene scenes/"), "{line}");
+        assert!(line.ends_with(".toml: no such file"), "{line}");
+    }
+    let cases = std::fs::read_dir(&golden)
+        .unwrap()
+        .filter(|e| {
+            let p = e.as_ref().unwrap().path();
+            p.extension().is_some_and(|x| x == "toml") && !p.ends_with("vkcurves-test.toml")
+        })
+        .count();
+    assert_eq!(lines_of(&out, "PASS").len(), cases - broken.len(), "{out}");
+    let junit = junit_cases(&cwd.join("r.xml"));
+    assert_eq!(junit.len(), cases);
+    assert_eq!(
+        junit.iter().filter(|(_, v)| v == "error").count(),
+        broken.len()
+    );
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(cwd.join("r.json")).unwrap()).unwrap();
+    assert_eq!(json["summary"]["errors"], broken.len());
+    let page = std::fs::read_to_string(cwd.join("r.html")).unwrap();
+    assert!(!page.contains("/../"), "paths on the page are tidy");
+    for name in &broken {
+        assert!(
+            page.contains(&format!("<span class=\"ERROR\">ERROR</span> {name}</h2>")),
+            "{name}"
+        );
+    }
+}
+
+/// Broken cases of every kind are that case's ERROR and the run goes on: a corrupt reference
+/// (whose render is shown, with the command that blesses it), a dangling symlink as a
+/// reference (said to be one, not "missing"), a pointer to a missing scene, a bad [test]
+/// value, a scene that does not load. The good case passes; every report is written.
+#[test]
+fn broken_cases_are_errors_and_the_run_goes_on() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cwd = tmp.path();
+    let dir = cwd.join("s");
+    for name in ["ok", "corrupt", "dangling"] {
+        write(&dir, &format!("{name}.toml"), &scene("#000000"));
+    }
+    let o = vkcurves(&["test", "s", "--bless"], cwd);
+    assert_eq!(code(&o), 0, "{}", text(&o.stdout));
+    std::fs::write(dir.join("corrupt.png"), b"\x89PNG\r\n\x1a\nnot really").unwrap();
+    std::fs::remove_file(dir.join("dangling.png")).unwrap();
+    std::os::unix::fs::symlink("nowhere.png", dir.join("dangling.png")).unwrap();
+    write(&dir, "pointer.toml", "[test]\nscene = \"gone.toml\"\n");
+    write(
+        &dir,
+        "value.toml",
+        &format!("{}\n[test]\nbudget = -3\n", scene("#000000")),
+    );
+    write(&dir, "unloadable.toml", "[[curve]]\nkind = \"spiral\"\n");
+    let args = [
+        "test", "s", "--out", "out", "--junit", "r.xml", "--json", "r.json", "--html", "r.html",
+    ];
+    let o = vkcurves(&args, cwd);
+    let out = text(&o.stdout);
+    assert_eq!(code(&o), 1, "{out}{}", text(&o.stderr));
+    assert!(out.contains("1 passed, 0 failed, 5 errors"), "{out}");
+    let line = |name: &str| {
+        out.lines()
+            .find(|l| l.starts_with(&format!("ERROR   {name}: ")))
+            .unwrap_or_else(|| panic!("{name}: {out}"))
+            .to_string()
+    };
+    let corrupt = line("corrupt");
+    assert!(
+        corrupt.contains("s/corrupt.png: not a readable PNG")
+            && corrupt.contains("see out/corrupt-actual.png")
+            && corrupt.contains("the render is fine: if it is right, bless it with `vkcurves test s --bless --filter==corrupt`"),
+        "{corrupt}"
+    );
+    assert!(cwd.join("out/corrupt-actual.png").is_file());
+    let dangling = line("dangling");
+    assert!(
+        dangling
+            .contains("s/dangling.png: a dangling symlink (to nowhere.png, which does not exist)")
+            && !dangling.contains("missing"),
+        "{dangling}"
+    );
+    assert!(
+        line("pointer").contains("s/pointer.toml:2:9: scene s/gone.toml: no such file"),
+        "{out}"
+    );
+    assert!(
+        line("value").contains("s/value.toml:12:10: budget must be"),
+        "{out}"
+    );
+    assert!(line("unloadable").contains("s/unloadable.toml:"), "{out}");
+    assert!(out.contains("PASS    ok: "), "{out}");
+    let junit = junit_cases(&cwd.join("r.xml"));
+    assert_eq!(junit.iter().filter(|(_, v)| v == "error").count(), 5);
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(cwd.join("r.json")).unwrap()).unwrap();
+    assert_eq!(json["summary"]["errors"], 5);
+    // The page shows the corrupt case's render and its bless command.
+    let page = std::fs::read_to_string(cwd.join("r.html")).unwrap();
+    let at = page
+        .find("<span class=\"ERROR\">ERROR</span> corrupt</h2>")
+        .unwrap();
+    let section = &page[at..at + page[at..].find("</section>").unwrap()];
+    assert!(
+        section.contains("data-img=")
+            && section.contains("actual: <code><span class=\"w\">out/corrupt-actual.png"),
+        "{section}"
+    );
+    assert!(section.contains("--filter==corrupt`"), "{section}");
+    // --bless: the corrupt reference is written; the dangling link is not replaced.
+    let o = vkcurves(&["test", "s", "--bless", "--out", "out"], cwd);
+    let out = text(&o.stdout);
+    assert_eq!(code(&o), 1, "{out}");
+    assert!(out.contains("BLESSED corrupt: was unreadable"), "{out}");
+    assert!(out.contains("ERROR   dangling: blessing failed: "), "{out}");
+    assert!(std::fs::symlink_metadata(dir.join("dangling.png"))
+        .unwrap()
+        .is_symlink());
+}
+
+/// `--bless missing` writes only missing references, `--bless` (changed) missing, failing
+/// and unreadable ones, `--bless all` every case's.
+#[test]
+fn bless_modes() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cwd = tmp.path();
+    let dir = cwd.join("s");
+    write(&dir, "b.toml", &scene("#000000"));
+    write(&dir, "c.toml", &scene("#000000"));
+    let o = vkcurves(&["test", "s", "--bless"], cwd);
+    assert_eq!(code(&o), 0, "{}", text(&o.stdout));
+    write(&dir, "a.toml", &scene("#000000"));
+    write(&dir, "b.toml", &scene("#ff0000"));
+    write(&dir, "d.toml", &scene("#000000"));
+    std::fs::write(dir.join("d.png"), "garbage").unwrap();
+    let b_before = std::fs::read(dir.join("b.png")).unwrap();
+
+    let o = vkcurves(&["test", "s", "--bless", "missing"], cwd);
+    let out = text(&o.stdout);
+    assert_eq!(code(&o), 1, "{out}");
+    let blessed = lines_of(&out, "BLESSED");
+    assert_eq!(blessed.len(), 1, "{out}");
+    assert!(
+        blessed[0].starts_with("BLESSED a: was missing: wrote s/a.png ("),
+        "{out}"
+    );
+    assert!(
+        out.contains("FAIL    b: ") && out.contains("ERROR   d: "),
+        "{out}"
+    );
+    assert_eq!(std::fs::read(dir.join("b.png")).unwrap(), b_before);
+    assert_eq!(std::fs::read(dir.join("d.png")).unwrap(), b"garbage");
+
+    let o = vkcurves(&["test", "s", "--bless"], cwd);
+    let out = text(&o.stdout);
+    assert_eq!(code(&o), 0, "{out}");
+    let blessed = lines_of(&out, "BLESSED");
+    assert_eq!(blessed.len(), 2, "{out}");
+    assert!(blessed[0].starts_with("BLESSED b: was failing"), "{out}");
+    assert!(blessed[1].starts_with("BLESSED d: was unreadable"), "{out}");
+    assert_eq!(lines_of(&out, "PASS").len(), 2, "{out}");
+
+    let o = vkcurves(&["test", "s", "--bless=all"], cwd);
+    let out = text(&o.stdout);
+    assert_eq!(code(&o), 0, "{out}");
+    let blessed = lines_of(&out, "BLESSED");
+    assert_eq!(blessed.len(), 4, "{out}");
+    assert!(
+        blessed
+            .iter()
+            .all(|l| l.contains(": was passing: wrote s/")),
+        "{out}"
+    );
+    // A mode that does not exist is a usage error.
+    let o = vkcurves(&["test", "s", "--bless", "some"], cwd);
+    assert_eq!(code(&o), 2);
+}
+
+/// Per-driver references: a `NAME.png` recorded with another driver (a forged chunk) makes
+/// `--bless` write `NAME@DRIVER.png` beside it, which later runs use (the line says so);
+/// `--bless-default` writes `NAME.png` instead; another driver's `NAME@radv.png` is not used
+/// here. With it, an ignore region: a change inside it passes, one outside fails, and a
+/// region outside the image is the case's ERROR at file:line:col, not blessed.
+#[test]
+fn per_driver_references_and_ignore_regions() {
+    let tag = driver_tag();
+    let tmp = tempfile::tempdir().unwrap();
+    let cwd = tmp.path();
+    let dir = cwd.join("s");
+    write(&dir, "a.toml", &scene("#000000"));
+    write(&dir, "b.toml", &scene("#000000"));
+    let ignore = |region: &str| {
+        format!(
+            "{}\n[test]\nthreshold = 0\nbudget = 0\nignore = [{region}]\n",
+            scene("#000000")
+        )
+    };
+    write(&dir, "c.toml", &ignore("[0, 0, 6, 16]"));
+    let o = vkcurves(&["test", "s", "--bless"], cwd);
+    assert_eq!(code(&o), 0, "{}", text(&o.stdout));
+    let smudge = |img: &mut image::RgbaImage| {
+        for y in 5..9 {
+            img.put_pixel(8, y, image::Rgba([0, 200, 0, 255]));
+        }
+    };
+    let per_driver = |name: &str| dir.join(format!("{name}@{tag}.png"));
+    // a.png and b.png "made" on RADV, and different.
+    forge(&dir.join("a.png"), RADV, smudge);
+    forge(&dir.join("b.png"), RADV, smudge);
+    let a_forged = std::fs::read(dir.join("a.png")).unwrap();
+    let o = vkcurves(&["test", "s", "--out", "out"], cwd);
+    let out = text(&o.stdout);
+    assert_eq!(code(&o), 1, "{out}");
+    assert!(
+        out.contains(&format!(
+            "; reference s/a.png; the reference was made with \"{RADV}\""
+        )),
+        "{out}"
+    );
+    let o = vkcurves(&["test", "s", "--bless", "--filter==a"], cwd);
+    let out = text(&o.stdout);
+    assert_eq!(code(&o), 0, "{out}");
+    assert!(
+        out.contains(&format!("BLESSED a: was failing: wrote s/a@{tag}.png")),
+        "{out}"
+    );
+    assert_eq!(std::fs::read(dir.join("a.png")).unwrap(), a_forged);
+    let o = vkcurves(
+        &["test", "s", "--bless", "--bless-default", "--filter==b"],
+        cwd,
+    );
+    let out = text(&o.stdout);
+    assert_eq!(code(&o), 0, "{out}");
+    assert!(
+        out.contains("BLESSED b: was failing: wrote s/b.png"),
+        "{out}"
+    );
+    assert!(!per_driver("b").exists());
+    // Another driver's reference is not this one's.
+    std::fs::write(dir.join("b@radv.png"), "not for this driver").unwrap();
+    let o = vkcurves(&["test", "s"], cwd);
+    let out = text(&o.stdout);
+    assert_eq!(code(&o), 0, "{out}");
+    assert!(
+        out.contains(&format!("PASS    a: 0 of 256 px differ by more than 2 (allowed 0), max channel difference 0; reference s/a@{tag}.png")),
+        "{out}"
+    );
+    assert!(
+        out.contains("PASS    b: ") && out.contains("; reference s/b.png"),
+        "{out}"
+    );
+    // A per-driver reference in use is the one blessed, even with --bless-default.
+    forge(&per_driver("a"), RADV, smudge);
+    let o = vkcurves(
+        &["test", "s", "--bless", "--bless-default", "--filter==a"],
+        cwd,
+    );
+    let out = text(&o.stdout);
+    assert!(out.contains(&format!("wrote s/a@{tag}.png")), "{out}");
+    assert_eq!(std::fs::read(dir.join("a.png")).unwrap(), a_forged);
+
+    // c: its reference this driver's, NAME.png another driver's; the column x < 6 ignored.
+    std::fs::rename(dir.join("c.png"), per_driver("c")).unwrap();
+    std::fs::copy(dir.join("a.png"), dir.join("c.png")).unwrap();
+    forge(&per_driver("c"), &format!("x, {tag} y"), |img| {
+        for y in 0..16 {
+            img.put_pixel(2, y, image::Rgba([0, 200, 0, 255]));
+        }
+    });
+    let o = vkcurves(&["test", "s", "--filter==c"], cwd);
+    let out = text(&o.stdout);
+    assert_eq!(code(&o), 0, "{out}");
+    assert!(
+        out.contains(&format!("PASS    c: 0 of 160 px differ by more than 0 (allowed 0), max channel difference 0; 96 px ignored; reference s/c@{tag}.png")),
+        "{out}"
+    );
+    // The negative control: the same change one column outside the region fails.
+    forge(&per_driver("c"), "x", |img| {
+        for y in 0..16 {
+            img.put_pixel(6, y, image::Rgba([0, 200, 0, 255]));
+        }
+    });
+    let o = vkcurves(&["test", "s", "--filter==c", "--out", "out"], cwd);
+    let out = text(&o.stdout);
+    assert_eq!(code(&o), 1, "{out}");
+    assert!(out.contains("FAIL    c: 16 of 160 px differ"), "{out}");
+    // The diff image has the region hatched.
+    let (diff, _) = vkcurves::io::read_png(&cwd.join("out/c-diff.png")).unwrap();
+    assert_eq!(diff.get_pixel(0, 0).0, [255, 0, 255, 255]);
+    assert_eq!(diff.get_pixel(6, 0).0[..3], [255, 0, 0]);
+    // A region that leaves the image: the case's ERROR at its place, not blessed.
+    write(&dir, "c.toml", &ignore("[0, 0, 6, 16], [10, 0, 8, 16]"));
+    let before = std::fs::read(per_driver("c")).unwrap();
+    for bless in [false, true] {
+        let mut args = vec!["test", "s", "--filter==c"];
+        if bless {
+            args.push("--bless");
+        }
+        let o = vkcurves(&args, cwd);
+        let out = text(&o.stdout);
+        assert_eq!(code(&o), 1, "{out}");
+        assert!(
+            out.contains("ERROR   c: s/c.toml:14:26: ignore region [10, 0, 8, 16] reaches outside the 16x16 image"),
+            "{out}"
+        );
+    }
+    assert_eq!(std::fs::read(per_driver("c")).unwrap(), before);
+}
+
+/// `--shard I/N`: the shards together run every case exactly once (their JUnit merged by
+/// scripts/merge-junit.py, as the README's CI example does), and a case keeps its shard
+/// when cases are added.
+#[test]
+fn shards_run_every_case_once() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cwd = tmp.path();
+    let dir = cwd.join("s");
+    let names: Vec<String> = (0..12).map(|i| format!("sub{}/case-{i}", i % 3)).collect();
+    for n in &names {
+        write(&dir, &format!("{n}.toml"), &scene("#000000"));
+    }
+    let o = vkcurves(&["test", "s", "--bless"], cwd);
+    assert_eq!(code(&o), 0, "{}", text(&o.stdout));
+    let shard = |i: u32, n: u32| {
+        let junit = format!("shard-{i}.xml");
+        let o = vkcurves(
+            &[
+                "test",
+                "s",
+                "--shard",
+                &format!("{i}/{n}"),
+                "--junit",
+                &junit,
+            ],
+            cwd,
+        );
+        let out = text(&o.stdout);
+        assert_eq!(code(&o), 0, "{out}{}", text(&o.stderr));
+        let ran: Vec<String> = junit_cases(&cwd.join(&junit))
+            .into_iter()
+            .map(|(name, _)| name)
+            .collect();
+        assert!(
+            out.starts_with(&format!("shard {i}/{n}: {} of the ", ran.len())),
+            "{out}"
+        );
+        ran
+    };
+    let (one, two) = (shard(1, 2), shard(2, 2));
+    assert!(!one.is_empty() && !two.is_empty(), "{one:?} {two:?}");
+    let mut all: Vec<String> = one.iter().chain(&two).cloned().collect();
+    all.sort();
+    let mut want = names.clone();
+    want.sort();
+    assert_eq!(all, want, "every case exactly once");
+    let merge = Command::new("python3")
+        .args(["scripts/merge-junit.py"])
+        .arg(cwd.join("merged.xml"))
+        .args([cwd.join("shard-1.xml"), cwd.join("shard-2.xml")])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("python3 (scripts/setup.sh installs it)");
+    assert!(merge.status.success(), "{}", text(&merge.stderr));
+    let mut merged: Vec<String> = junit_cases(&cwd.join("merged.xml"))
+        .into_iter()
+        .map(|(n, _)| n)
+        .collect();
+    merged.sort();
+    assert_eq!(merged, want);
+    let xml = std::fs::read_to_string(cwd.join("merged.xml")).unwrap();
+    assert!(xml.contains("tests=\"12\""), "{xml}");
+    // New cases elsewhere do not move the old ones.
+    for i in 12..20 {
+        write(&dir, &format!("new/case-{i}.toml"), &scene("#000000"));
+    }
+    let o = vkcurves(&["test", "s", "--bless", "missing"], cwd);
+    assert_eq!(code(&o), 0, "{}", text(&o.stdout));
+    let again = shard(1, 2);
+    let old: Vec<String> = again
+        .into_iter()
+        .filter(|n| !n.starts_with("new/"))
+        .collect();
+    assert_eq!(old, one);
+}
+
+/// `--json FILE`: read back, it agrees with the run: verdicts, the reference used and who
+/// made it, the metric and its threshold, ignored pixels, the images on disk, timings.
+#[test]
+fn json_report_reads_back() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cwd = tmp.path();
+    let dir = cwd.join("s");
+    write(
+        &dir,
+        "a.toml",
+        &format!(
+            "{}\n[test]\nignore = [[0, 0, 4, 2]]\nreason = \"r\"\n",
+            scene("#000000")
+        ),
+    );
+    write(&dir, "b.toml", &scene("#000000"));
+    write(&dir, "c.toml", &scene("#000000"));
+    let o = vkcurves(&["test", "s", "--bless"], cwd);
+    assert_eq!(code(&o), 0, "{}", text(&o.stdout));
+    write(&dir, "b.toml", &scene("#ff0000"));
+    std::fs::write(dir.join("c.png"), "garbage").unwrap();
+    let o = vkcurves(&["test", "s", "--json", "r.json", "--out", "out"], cwd);
+    let out = text(&o.stdout);
+    assert_eq!(code(&o), 1, "{out}");
+    assert!(out.contains("wrote r.json"), "{out}");
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(cwd.join("r.json")).unwrap()).unwrap();
+    assert_eq!(v["schema"], vkcurves::suite::report::JSON_SCHEMA);
+    assert_eq!(v["suite"], "s");
+    assert_eq!(v["driver_tag"], driver_tag());
+    assert_eq!(v["metric"], "tolerance");
+    assert_eq!(v["shard"], serde_json::Value::Null);
+    assert_eq!(
+        v["summary"],
+        serde_json::json!({"cases": 3, "passed": 1, "failed": 1, "errors": 1, "blessed": 0})
+    );
+    let cases = v["cases"].as_array().unwrap();
+    let (a, b, c) = (&cases[0], &cases[1], &cases[2]);
+    assert_eq!((&a["name"], &a["verdict"]), (&"a".into(), &"pass".into()));
+    assert_eq!(a["reference"]["path"], "s/a.png");
+    assert_eq!(a["reference"]["per_driver"], false);
+    let made_with = a["reference"]["made_with"].as_str().unwrap();
+    assert!(made_with.contains(&format!(
+        ", {} ",
+        crate::common::gpu().ctx.info().driver_name
+    )));
+    assert_eq!(a["metric"]["kind"], "tolerance");
+    assert_eq!(
+        (&a["metric"]["pixels"], &a["metric"]["ignored"]),
+        (&248.into(), &8.into())
+    );
+    assert_eq!(a["metric"]["differing"], 0);
+    assert_eq!(a["ignore"], serde_json::json!([[0, 0, 4, 2]]));
+    assert_eq!(a["threshold"]["reason"], "r");
+    assert_eq!(a["threshold"]["budget"]["percent"], 0.05);
+    assert!(a["seconds"]["render"].as_f64().unwrap() > 0.0);
+    assert_eq!(a["images"]["diff"], serde_json::Value::Null);
+    assert_eq!(b["verdict"], "fail");
+    let differing = b["metric"]["differing"].as_u64().unwrap();
+    assert!(differing > 0);
+    let line = out.lines().find(|l| l.starts_with("FAIL    b: ")).unwrap();
+    assert_eq!(b["message"].as_str().unwrap(), &line["FAIL    b: ".len()..]);
+    assert!(line.contains(&format!("{differing} of 256 px differ")));
+    for kind in ["expected", "actual", "diff"] {
+        let path = b["images"][kind].as_str().unwrap();
+        assert_eq!(path, format!("out/b-{kind}.png"));
+        assert!(cwd.join(path).is_file());
+    }
+    assert_eq!(c["verdict"], "error");
+    assert_eq!(c["metric"], serde_json::Value::Null);
+    assert_eq!(c["images"]["actual"], "out/c-actual.png");
+    assert_eq!(c["reference"]["path"], "s/c.png");
+}
+
+/// Runs scripts/review-page.py on `page`: its JSON (console errors, checks, screenshots).
+fn review_in_chromium(page: &Path, shots: &Path) -> serde_json::Value {
+    let o = Command::new("python3")
+        .arg("scripts/review-page.py")
+        .args([page, shots])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("python3 (scripts/setup.sh installs what the tests need)");
+    assert!(
+        o.status.success(),
+        "review-page.py (needs chromium: scripts/setup.sh installs it): {}",
+        text(&o.stderr)
+    );
+    serde_json::from_slice(&o.stdout).unwrap_or_else(|e| panic!("{e}: {}", text(&o.stdout)))
+}
+
+/// The review page in a real browser, headless Chromium driven over the DevTools protocol
+/// (scripts/review-page.py): no console error or exception (a page with one is caught: the
+/// negative control); every image decodes; each is inlined once; a 160x120 case first shows
+/// 320 px wide, pixelated; 4x makes it 640 px; the toggle's buttons and the image's labels
+/// say which image shows; the slider moves the split line; messages wrap at spaces; paths
+/// are tidy; an opened passing case shows its thumbnail. In the screenshot the split line
+/// is where the slider put it and the 4x zoom is nearest neighbour (4x4 blocks of one
+/// color). Screenshots are kept in target/suite-screenshots/.
+#[test]
+fn review_page_in_chromium() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cwd = tmp.path();
+    let dir = cwd.join("s");
+    let cubic = |color: &str, test: &str| {
+        format!(
+            "[canvas]\nwidth = 160\nheight = 120\n\n[[curve]]\nkind = \"cubic\"\n\
+             points = [[20, 20], [40, 110], [120, 10], [150, 100]]\ncolor = \"{color}\"\nwidth = 4\n{test}"
+        )
+    };
+    write(
+        &dir,
+        "a-failing.toml",
+        &cubic("#1f77b4", "\n[test]\nignore = [[0, 0, 30, 20]]\n"),
+    );
+    write(&dir, "b-passing.toml", &cubic("#000000", ""));
+    write(&dir, "c-unreadable.toml", &cubic("#000000", ""));
+    write(
+        &dir,
+        "d-pointer.toml",
+        "[test]\nscene = \"../../gone/x.toml\"\n",
+    );
+    let o = vkcurves(&["test", "s", "--bless"], cwd);
+    assert_eq!(code(&o), 1, "{}", text(&o.stdout));
+    write(
+        &dir,
+        "a-failing.toml",
+        &cubic("#d62728", "\n[test]\nignore = [[0, 0, 30, 20]]\n"),
+    );
+    std::fs::write(dir.join("c-unreadable.png"), "garbage").unwrap();
+    let o = vkcurves(&["test", "s", "--html", "r.html", "--out", "out"], cwd);
+    assert_eq!(code(&o), 1, "{}", text(&o.stdout));
+    let page = std::fs::read_to_string(cwd.join("r.html")).unwrap();
+    // Inlined once each: a's expected, actual and diff, c's actual, b's thumbnail.
+    assert_eq!(page.matches("data:image/png;base64,").count(), 5);
+    assert!(!page.contains("break-all"));
+
+    let shots = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/suite-screenshots");
+    let _ = std::fs::remove_dir_all(&shots);
+    let v = review_in_chromium(&cwd.join("r.html"), &shots);
+    assert_eq!(v["console"], serde_json::json!([]), "{v:#}");
+    let c = &v["checks"];
+    assert_eq!(
+        (&c["images"], &c["images_loaded"]),
+        (&7.into(), &7.into()),
+        "{c:#}"
+    );
+    assert_eq!(c["natural_width"], 160);
+    assert_eq!(c["first_width"], 320.0);
+    assert_eq!(c["image_rendering"], "pixelated");
+    assert_eq!(c["zoom4_width"], 640.0);
+    assert_eq!(c["zoom4_pressed"], "true");
+    assert_eq!(
+        c["split"]["tags"],
+        serde_json::json!(["actual", "expected"])
+    );
+    assert_eq!(c["split"]["line"], true);
+    assert_eq!(c["expected"]["showing"], "showing expected");
+    assert_eq!(c["expected"]["tags"], serde_json::json!(["expected", ""]));
+    assert_eq!(
+        (&c["expected"]["over"], &c["expected"]["pressed"]),
+        (&false.into(), &"true".into())
+    );
+    assert_eq!(c["actual"]["showing"], "showing actual");
+    assert_eq!(
+        (&c["actual"]["over"], &c["actual"]["clip"]),
+        (&true.into(), &"none".into())
+    );
+    assert_eq!(c["after_slider"]["line"], true);
+    let line_at = c["line_at"].as_f64().unwrap();
+    assert!((line_at - 0.35).abs() < 0.01, "{line_at}");
+    assert!(c["words"].as_u64().unwrap() > 50, "{c:#}");
+    assert_eq!(c["words_broken"], 0, "{c:#}");
+    assert_eq!(c["messages_overflowing"], 0, "{c:#}");
+    assert_eq!(c["dotdot_paths"], false);
+    assert_eq!(c["thumbnail"]["loaded"], true);
+    assert!(c["thumbnail"]["width"].as_f64().unwrap() >= 320.0);
+
+    // The screenshot of the failing case: the split line at 35% of the 640 px image, and
+    // 4x4 blocks of one color right of it (nearest neighbour; smoothing would blend them).
+    let shot = shots.join("failing-4x-split.png");
+    let img = image::open(&shot).unwrap().to_rgba8();
+    let s = &c["stage_in_clip"];
+    let (sx, sy) = (s["x"].as_f64().unwrap(), s["y"].as_f64().unwrap());
+    let line_x = (sx + 0.35 * 640.0).round() as u32;
+    let magenta = |x: u32| {
+        (sy as u32..sy as u32 + 480)
+            .filter(|&y| img.get_pixel(x, y).0[..3] == [255, 0, 200])
+            .count()
+    };
+    let best = (line_x - 1..=line_x + 1).map(magenta).max().unwrap();
+    assert!(
+        best >= 470,
+        "split line: {best} px at x {line_x} in {}",
+        shot.display()
+    );
+    // Nearest neighbour: along every row and column of the image right of the line, the
+    // color changes only every 4 px, at one phase (smoothing changes it at every pixel).
+    let (x0, y0) = (sx.round() as u32, sy.round() as u32);
+    let (mut phases, mut changes) = (std::collections::BTreeSet::new(), 0);
+    for y in y0 + 60..y0 + 470 {
+        for x in line_x + 6..x0 + 636 {
+            if img.get_pixel(x, y) != img.get_pixel(x - 1, y) {
+                phases.insert(("x", (x - x0) % 4));
+                changes += 1;
+            }
+        }
+    }
+    for x in line_x + 6..x0 + 636 {
+        for y in y0 + 60..y0 + 470 {
+            if img.get_pixel(x, y) != img.get_pixel(x, y - 1) {
+                phases.insert(("y", (y - y0) % 4));
+                changes += 1;
+            }
+        }
+    }
+    assert!(
+        changes > 200,
+        "{changes} changes: the curve is not in the screenshot?"
+    );
+    assert_eq!(
+        phases.len(),
+        2,
+        "color changes at phases {phases:?}: not 4x nearest neighbour"
+    );
+    for name in ["failing-4x-split.png", "passing-opened.png", "page-top.png"] {
+        assert!(shots.join(name).is_file(), "{name}");
+    }
+    // The negative control: an exception on a page is reported.
+    std::fs::write(
+        cwd.join("bad.html"),
+        "<!DOCTYPE html><html><body><script>nope()</script></body></html>",
+    )
+    .unwrap();
+    let v = review_in_chromium(&cwd.join("bad.html"), &cwd.join("bad-shots"));
+    let console = v["console"].as_array().unwrap();
+    assert_eq!(console.len(), 1, "{v:#}");
+    assert!(
+        console[0].as_str().unwrap().contains("nope is not defined"),
+        "{v:#}"
+    );
 }

@@ -6,6 +6,7 @@ use std::path::PathBuf;
 use vkcurves::animate::FrameStyle;
 use vkcurves::compare::{Budget, Threshold};
 use vkcurves::limits::DEFAULT_MAX_SAMPLES;
+use vkcurves::suite;
 use vkcurves::ContextOptions;
 use vkcurves::Scene;
 
@@ -288,15 +289,18 @@ Frames are the same pixels as `vkcurves render SCENE --at t_j` with the same opt
         diff: Option<PathBuf>,
     },
     /// Run a golden-image suite: render every DIR/**/NAME.toml in one process and compare it
-    /// with NAME.png beside it. Exit 0 all match, 1 any fails, 2 usage or setup error.
+    /// with NAME.png beside it (or NAME@DRIVER.png, where one exists for the driver this run
+    /// uses). Exit 0 all match, 1 any fails or cannot be read, 2 usage or setup error.
     ///
     /// A case's optional [test] table (ignored by `render`) and DIR/vkcurves-test.toml (the
-    /// suite's defaults, same keys at top level) set its threshold and render options (keys
-    /// below).
+    /// suite's defaults, same keys at top level) set its threshold, render options and
+    /// ignored regions (keys below). A case whose [test] table, scene pointer, scene or
+    /// reference cannot be read is that case's ERROR; the run goes on and writes every report.
     ///
-    /// A missing reference fails with the command that blesses it. --bless writes the
-    /// references of missing and failing cases (and nothing else ever writes one). Failure
-    /// images (NAME-expected/-actual/-diff.png) go to --out.
+    /// A missing reference fails with the command that blesses it. --bless writes references
+    /// (and nothing else ever writes one): NAME.png where it is missing, NAME@DRIVER.png
+    /// where NAME.png was recorded with another driver (its vkcurves-driver chunk says so)
+    /// unless --bless-default. Failure images (NAME-expected/-actual/-diff.png) go to --out.
     #[command(
         after_help = "Keys of [test] (and of DIR/vkcurves-test.toml, but scene):\n  \
 threshold = 2            per-channel tolerance 0-255 (default 2)\n  \
@@ -307,12 +311,16 @@ scale = 0.5\n  \
 control_polygon = true\n  \
 at = 0.3                 draw frame t = 0.3 of `animate` (as render --at), with\n  \
 construction = true      its overlays: construction, ghost, constant_speed\n  \
+ignore = [[0, 0, 40, 12]]   regions [x, y, width, height] (output pixels, after scale)\n  \
+                         left out of the metric, hatched in the diff\n  \
 reason = \"why\"           printed with failures\n  \
 scene = \"../x.toml\"      draw that scene (relative to this file) instead\n\n\
 Examples:\n  \
 vkcurves test tests/golden\n  \
 vkcurves test tests/golden --filter kind- --junit report.xml --html report.html\n  \
 vkcurves test my-plots --bless --filter==axes/log-scale   # write one missing/failing reference\n  \
+vkcurves test my-plots --bless missing                     # only the missing ones\n  \
+vkcurves test my-plots --shard 2/4 --junit shard-2.xml     # a quarter of the cases, by name\n  \
 vkcurves test my-plots --metric flip                       # references from another renderer\n\n\
 A case that reuses another scene, my-plots/spline-msaa4.toml:\n  \
 [test]\n  scene = \"spline.toml\"\n  msaa = 4\n  threshold = 4\n  reason = \"MSAA edges differ by a level across drivers\""
@@ -320,18 +328,32 @@ A case that reuses another scene, my-plots/spline-msaa4.toml:\n  \
     Test {
         /// The suite's directory
         dir: PathBuf,
-        /// Write the reference of every missing or failing case (review them before committing)
-        #[arg(long)]
-        bless: bool,
+        /// Write references: `missing` only the missing ones, `changed` (a bare --bless) the
+        /// missing, failing and unreadable ones, `all` every case's. Review them before
+        /// committing
+        #[arg(long, value_enum, value_name = "MODE", num_args = 0..=1, default_missing_value = "changed")]
+        bless: Option<BlessArg>,
+        /// With --bless: write NAME.png even where it was recorded with another driver
+        /// (instead of NAME@DRIVER.png beside it)
+        #[arg(long, requires = "bless")]
+        bless_default: bool,
         /// Only cases whose name (path under DIR without .toml) contains PATTERN; with * or ?,
         /// a glob on the whole name; =NAME for that one case
         #[arg(long, value_name = "PATTERN")]
         filter: Option<String>,
+        /// Run part I of N (1 <= I <= N) of the cases, chosen by a hash of each name: a case
+        /// stays in its shard as others are added, and the N shards together run every case once
+        #[arg(long, value_name = "I/N", value_parser = parse_shard)]
+        shard: Option<suite::Shard>,
         /// Write JUnit XML here (for CI)
         #[arg(long, value_name = "FILE.xml")]
         junit: Option<PathBuf>,
-        /// Write one self-contained HTML page here: failing cases with expected, actual and
-        /// diff side by side, passing ones collapsed
+        /// Write the results as JSON here: per case its verdict, reference, metric, threshold,
+        /// images and timings (schema in the README)
+        #[arg(long, value_name = "FILE.json")]
+        json: Option<PathBuf>,
+        /// Write one self-contained HTML page here: failing cases with a split/zoom viewer of
+        /// expected and actual and the diff, passing ones collapsed with a thumbnail
         #[arg(long, value_name = "FILE.html")]
         html: Option<PathBuf>,
         /// Threads that compare and encode PNGs while rendering goes on (default: CPUs, at most 8)
@@ -428,6 +450,20 @@ pub(crate) fn parse_at(s: &str) -> Result<f32, String> {
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub(crate) enum BlessArg {
+    /// Only missing references
+    Missing,
+    /// Missing, failing and unreadable ones
+    Changed,
+    /// Every case's
+    All,
+}
+
+fn parse_shard(s: &str) -> Result<suite::Shard, String> {
+    suite::Shard::parse(s)
+}
+
+#[derive(Clone, Copy, ValueEnum)]
 pub(crate) enum MetricArg {
     /// Pixels over the per-channel threshold, at most budget of them (as `compare`)
     Tolerance,

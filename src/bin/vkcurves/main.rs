@@ -14,7 +14,7 @@ mod test;
 mod view;
 
 use anyhow::Result;
-use args::{Cli, Command, Compression, MetricArg, ParamArg, Stage};
+use args::{BlessArg, Cli, Command, Compression, MetricArg, ParamArg, Stage};
 use clap::Parser;
 use eval::EvalRequest;
 use io::is_broken_pipe;
@@ -217,30 +217,43 @@ fn run(cli: Cli) -> Result<i32> {
         Command::Test {
             dir,
             bless,
+            bless_default,
             filter,
+            shard,
             junit,
+            json,
             html,
             jobs,
             metric,
             out,
         } => test::test(
             &options,
-            &dir,
-            filter.as_deref(),
+            &test::Request {
+                dir: &dir,
+                filter: filter.as_deref(),
+                shard,
+                junit: junit.as_deref(),
+                json: json.as_deref(),
+                html: html.as_deref(),
+            },
             &suite::RunOptions {
                 metric: match metric {
                     MetricArg::Tolerance => suite::Metric::Tolerance,
                     MetricArg::Flip => suite::Metric::Flip,
                 },
-                bless,
+                bless: bless.map(|b| match b {
+                    BlessArg::Missing => suite::BlessMode::Missing,
+                    BlessArg::Changed => suite::BlessMode::Changed,
+                    BlessArg::All => suite::BlessMode::All,
+                }),
+                bless_default,
                 jobs: jobs.map_or_else(
                     || std::thread::available_parallelism().map_or(1, |n| n.get().min(8)),
                     usize::from,
                 ),
                 out_dir: out,
+                keep_images: html.is_some(),
             },
-            junit.as_deref(),
-            html.as_deref(),
         ),
     }
 }

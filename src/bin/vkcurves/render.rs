@@ -137,6 +137,12 @@ pub(crate) fn render_all(
                 None => create_output(&target(scene_path), scenes)?,
             };
             let mut out = out;
+            // A suite's case file that names a scene draws it with the case's options.
+            if let Some(image) = crate::test::render_case_file(&renderer, scene_path)? {
+                let text = [("Software", "vkcurves"), ("vkcurves-driver", &driver)];
+                write_png(&mut out, &image, &text, compression)?;
+                return Ok(out.commit()?);
+            }
             let scene = Scene::load(scene_path)?;
             // Render errors (limits, the device) name the scene; load errors already do.
             let image = match at {

@@ -9,18 +9,31 @@ use vkcurves::suite;
 use vkcurves::Renderer;
 use vkcurves::{Context, ContextOptions};
 
+/// What to run and where the reports go.
+pub(crate) struct Request<'a> {
+    pub(crate) dir: &'a Path,
+    pub(crate) filter: Option<&'a str>,
+    pub(crate) shard: Option<suite::Shard>,
+    pub(crate) junit: Option<&'a Path>,
+    pub(crate) json: Option<&'a Path>,
+    pub(crate) html: Option<&'a Path>,
+}
+
 pub(crate) fn test(
     options: &ContextOptions,
-    dir: &Path,
-    filter: Option<&str>,
+    request: &Request<'_>,
     run_options: &suite::RunOptions,
-    junit: Option<&Path>,
-    html: Option<&Path>,
 ) -> Result<i32> {
+    let started = std::time::Instant::now();
+    let (dir, filter) = (request.dir, request.filter);
     if !suite::metric_available(run_options.metric) {
         bail!("--metric flip: this vkcurves was built without the `flip` feature (NVIDIA FLIP)");
     }
-    let suite = suite::discover(dir, filter)?;
+    let mut suite = suite::discover(dir, filter)?;
+    let all_cases = suite.cases.len();
+    if let Some(shard) = request.shard {
+        suite = suite.shard(shard);
+    }
     // Reports never replace a case, a scene or a reference; failure images stay out of DIR.
     let root = resolved(dir);
     if resolved(&run_options.out_dir).starts_with(&root) {
@@ -59,7 +72,11 @@ pub(crate) fn test(
         .chain([resolved(&dir.join(suite::DEFAULTS_FILE))])
         .collect();
     let mut reports = Vec::new();
-    for (flag, path) in [("--junit", junit), ("--html", html)] {
+    for (flag, path) in [
+        ("--junit", request.junit),
+        ("--json", request.json),
+        ("--html", request.html),
+    ] {
         let Some(path) = path else { continue };
         let real = resolved(path);
         if inputs.contains(&real) {
@@ -83,8 +100,11 @@ pub(crate) fn test(
                 path.display()
             );
         }
-        if reports.iter().any(|(_, p, _): &(_, PathBuf, _)| *p == real) {
-            bail!("--junit and --html name the same file {}", path.display());
+        if let Some((other, ..)) = reports
+            .iter()
+            .find(|(_, p, _): &&(_, PathBuf, _)| *p == real)
+        {
+            bail!("{other} and {flag} name the same file {}", path.display());
         }
         // Opened now, so a bad path fails before any rendering.
         reports.push((flag, real, OutputFile::create(path)?));
@@ -92,6 +112,7 @@ pub(crate) fn test(
     // The images under --out are this run's only: an old failure never shows in CI.
     suite::clear_failure_images(&suite, &run_options.out_dir)?;
     let ctx = Context::new(options)?;
+    let driver = suite::Driver::of(&ctx);
     // stdout's first failure is kept and reported at the end (exit 2), after the run, its
     // blessings and its reports; later lines are dropped. A closed pipe (`| head`) is not
     // reported: the exit code carries the verdict.
@@ -102,18 +123,31 @@ pub(crate) fn test(
             *first = say(text).err();
         }
     };
+    if let Some(shard) = request.shard {
+        tell(format_args!(
+            "shard {shard}: {} of the {all_cases} cases",
+            suite.cases.len()
+        ));
+    }
     let results = {
         let renderer = Renderer::new(&ctx)?;
         let print = |r: &suite::CaseResult| tell(format_args!("{}", r.line()));
         suite::run(&ctx, &renderer, &suite, run_options, &print)
     };
     let summary = suite::Summary::of(&results);
-    let name = dir.display().to_string();
+    let about = suite::report::About {
+        suite: dir.display().to_string(),
+        driver: driver.description.clone(),
+        driver_tag: driver.tag.clone(),
+        metric: run_options.metric,
+        shard: request.shard,
+        seconds: started.elapsed().as_secs_f64(),
+    };
     for (flag, _, mut out) in reports {
-        let text = if flag == "--junit" {
-            suite::report::junit(&name, &results)
-        } else {
-            suite::report::html(&name, &results)
+        let text = match flag {
+            "--junit" => suite::report::junit(&about.suite, &results),
+            "--json" => suite::report::json(&about, &results),
+            _ => suite::report::html(&about, &results),
         };
         let shown = out.path().display().to_string();
         out.file()
@@ -142,4 +176,25 @@ pub(crate) fn test(
         Some(e) if !is_broken_pipe(&e) => Err(e),
         _ => Ok(if summary.success() { 0 } else { 1 }),
     }
+}
+
+/// `render` of a case file: a file that holds only `[test]` with `scene = ...` draws that
+/// scene with the case's own options (`None` for any other file, drawn as a scene); the
+/// suite's defaults file is refused in one line.
+pub(crate) fn render_case_file(
+    renderer: &Renderer<'_>,
+    path: &Path,
+) -> Result<Option<image::RgbaImage>> {
+    let Some((scene_file, settings)) = suite::case_scene(path)? else {
+        return Ok(None);
+    };
+    let scene = vkcurves::Scene::load(&scene_file)?;
+    let image = settings.render(renderer, &scene).with_context(|| {
+        format!(
+            "{} (the case {} draws it)",
+            scene_file.display(),
+            path.display()
+        )
+    })?;
+    Ok(Some(image))
 }
