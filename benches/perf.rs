@@ -16,8 +16,11 @@
 //!   renderer, APNG and GIF) vs 60 stills of the same scene rendered and PNG-encoded in one
 //!   process.
 //!
+//! * suite scale: 250 vs 1,000 small cases in one `vkcurves test` process (marginal cost per
+//!   case, peak memory), and `--jobs 1` vs `--jobs 2` on 200 failing cases.
+//!
 //! `VKCURVES_BENCH_ROUNDS` sets the rounds (default 9); `VKCURVES_BENCH_ONLY=eval,csv,render,
-//! process,suite,animate` runs some sections only.
+//! process,suite,animate,suite-scale` runs some sections only.
 
 use glam::Vec4;
 use std::path::{Path, PathBuf};
@@ -412,6 +415,14 @@ fn animate_section(ctx: &Context, rounds: usize, scene: &Path) {
 /// as GNU time reports it (0 without /usr/bin/time). The child's own rusage would not do:
 /// Linux counts the benchmark's memory at fork, before the exec.
 fn run_measured(program: &Path, args: &[&std::ffi::OsStr]) -> (Duration, u64) {
+    let (elapsed, mem, code) = run_exit(program, args);
+    assert_eq!(code, 0, "{} {args:?} failed", program.display());
+    (elapsed, mem)
+}
+
+/// [`run_measured`] for a command that may exit nonzero (a suite whose cases fail): also
+/// its exit code.
+fn run_exit(program: &Path, args: &[&std::ffi::OsStr]) -> (Duration, u64, i32) {
     let gnu_time = Path::new("/usr/bin/time");
     let mem_file = std::env::temp_dir().join(format!("vkcurves-bench-{}.mem", std::process::id()));
     let mut cmd = if gnu_time.exists() {
@@ -425,12 +436,12 @@ fn run_measured(program: &Path, args: &[&std::ffi::OsStr]) -> (Duration, u64) {
     let start = Instant::now();
     let status = cmd.status().expect("spawn");
     let elapsed = start.elapsed();
-    assert!(status.success(), "{cmd:?} failed");
+    // (GNU time passes the command's exit code on.)
     let mem = std::fs::read_to_string(&mem_file)
         .ok()
-        .and_then(|s| s.trim().parse().ok())
+        .and_then(|s| s.lines().last().and_then(|l| l.trim().parse().ok()))
         .unwrap_or(0);
-    (elapsed, mem)
+    (elapsed, mem, status.code().unwrap_or(-1))
 }
 
 fn resvg_binary() -> Option<PathBuf> {
@@ -681,6 +692,156 @@ fn suite_section(rounds: usize, dir: &Path) {
     );
 }
 
+/// Writes a suite of `n` cases under `dir`, each a `width` x `height` canvas with one random
+/// cubic (seeded: the same `n` gives the same cases, the first of a larger suite included)
+/// drawn in `color`; `case-00000.toml`, ... in 10 subfolders.
+fn write_scale_suite(dir: &Path, n: usize, (width, height): (u32, u32), color: &str) {
+    let mut rng = Rng::new(21);
+    for i in 0..n {
+        let p: Vec<f64> = (0..8)
+            .map(|k| {
+                let side = if k % 2 == 0 { width } else { height };
+                (rng.range(0.0, f64::from(side)) * 4.0).round() / 4.0
+            })
+            .collect();
+        let sub = dir.join(format!("part-{}", i % 10));
+        std::fs::create_dir_all(&sub).unwrap();
+        std::fs::write(
+            sub.join(format!("case-{i:05}.toml")),
+            format!(
+                "[canvas]\nwidth = {width}\nheight = {height}\nbackground = \"#ffffff\"\n\
+                 view = {{ left = 0.0, right = {width}.0, bottom = 0.0, top = {height}.0 }}\n\n\
+                 [[curve]]\nkind = \"cubic\"\npoints = [[{}, {}], [{}, {}], [{}, {}], [{}, {}]]\n\
+                 color = \"{color}\"\nwidth = 2.0\n",
+                p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7]
+            ),
+        )
+        .unwrap();
+    }
+}
+
+/// A suite of many small cases in one process: 250 and 1,000 cases of 64x48 (the marginal
+/// cost per case, and peak memory of each: it must not grow with the cases beyond the
+/// results), and `--jobs 1` vs `--jobs 2` on work the worker threads do while rendering
+/// goes on (comparison, PNG encoding, writing).
+fn suite_scale_section(rounds: usize, dir: &Path) {
+    let bin = Path::new(env!("CARGO_BIN_EXE_vkcurves"));
+    let base = dir.join("suite-scale");
+    let _ = std::fs::remove_dir_all(&base);
+    let out = base.join("out");
+    let suite = |name: &str, n: usize, size: (u32, u32)| {
+        let d = base.join(name);
+        write_scale_suite(&d, n, size, "#1f77b4");
+        let args = ["test".as_ref(), d.as_os_str(), "--bless".as_ref()];
+        run_measured(bin, &args);
+        d
+    };
+    let (small, large) = (suite("n250", 250, (64, 48)), suite("n1000", 1000, (64, 48)));
+    let run = |d: &Path, jobs: &str| {
+        let args = [
+            "test".as_ref(),
+            d.as_os_str(),
+            "--out".as_ref(),
+            out.as_os_str(),
+            "--jobs".as_ref(),
+            jobs.as_ref(),
+        ];
+        run_exit(bin, &args)
+    };
+    let (mut t250, mut t1000, mut m250, mut m1000) = (vec![], vec![], 0, 0);
+    run(&small, "2");
+    for _ in 0..rounds.min(5) {
+        let (t, m, c) = run(&small, "2");
+        assert_eq!(c, 0);
+        t250.push(t);
+        m250 = m250.max(m);
+        let (t, m, c) = run(&large, "2");
+        assert_eq!(c, 0);
+        t1000.push(t);
+        m1000 = m1000.max(m);
+    }
+    let (a, b) = (median(t250), median(t1000));
+    println!("\n## suite scale: many small cases (64x48, one cubic each) in one `vkcurves test` process, --jobs 2");
+    println!("| cases | ms | peak MiB |\n|---|---|---|");
+    println!("| 250 | {:.0} | {:.0} |", ms(a), m250 as f64 / 1024.0);
+    println!("| 1000 | {:.0} | {:.0} |", ms(b), m1000 as f64 / 1024.0);
+    println!(
+        "marginal cost {:.2} ms per case (250 -> 1000); 1000 cases take {:.2}x the time of 250",
+        (ms(b) - ms(a)) / 750.0,
+        b.as_secs_f64() / a.as_secs_f64()
+    );
+    // --jobs on work that runs on the workers: failing cases (every reference differs, so
+    // each case compares and encodes and writes expected, actual and diff PNGs), the same
+    // with FLIP, and --bless all (each reference encoded at High compression and written).
+    let failing = base.join("failing");
+    write_scale_suite(&failing, 200, (256, 256), "#1f77b4");
+    run_measured(
+        bin,
+        &["test".as_ref(), failing.as_os_str(), "--bless".as_ref()],
+    );
+    write_scale_suite(&failing, 200, (256, 256), "#d62728");
+    let flip = base.join("flip");
+    write_scale_suite(&flip, 100, (256, 256), "#1f77b4");
+    run_measured(
+        bin,
+        &["test".as_ref(), flip.as_os_str(), "--bless".as_ref()],
+    );
+    write_scale_suite(&flip, 100, (256, 256), "#d62728");
+    let bless = base.join("bless");
+    write_scale_suite(&bless, 200, (256, 256), "#1f77b4");
+    let work: [(&str, &Path, &[&str], i32); 3] = [
+        (
+            "200 failing 256x256 cases (compare, 3 PNGs encoded and written each)",
+            &failing,
+            &[],
+            1,
+        ),
+        (
+            "100 failing 256x256 cases, --metric flip",
+            &flip,
+            &["--metric", "flip"],
+            1,
+        ),
+        (
+            "200 cases 256x256, --bless all (High compression, written)",
+            &bless,
+            &["--bless", "all"],
+            0,
+        ),
+    ];
+    println!("\n## suite --jobs: work on the worker threads (rendering stays serial)");
+    println!("| work | --jobs 1 ms | --jobs 2 ms | ratio |\n|---|---|---|---|");
+    for (what, d, extra, want) in work {
+        let go = |jobs: &str| {
+            let mut args: Vec<&std::ffi::OsStr> = vec![
+                "test".as_ref(),
+                d.as_os_str(),
+                "--out".as_ref(),
+                out.as_os_str(),
+                "--jobs".as_ref(),
+                jobs.as_ref(),
+            ];
+            args.extend(extra.iter().map(std::ffi::OsStr::new));
+            let (t, _, c) = run_exit(bin, &args);
+            assert_eq!(c, want, "{what}");
+            t
+        };
+        go("2");
+        let (mut one, mut two) = (Vec::new(), Vec::new());
+        for _ in 0..rounds.min(5) {
+            one.push(go("1"));
+            two.push(go("2"));
+        }
+        let (j1, j2) = (median(one), median(two));
+        println!(
+            "| {what} | {:.0} | {:.0} | {:.2}x the time |",
+            ms(j1),
+            ms(j2),
+            j2.as_secs_f64() / j1.as_secs_f64()
+        );
+    }
+}
+
 fn main() {
     let rounds: usize = std::env::var("VKCURVES_BENCH_ROUNDS")
         .ok()
@@ -723,5 +884,8 @@ fn main() {
     }
     if run("animate") {
         animate_section(&ctx, rounds, &root.join("scenes/fig-4-15-cubic.toml"));
+    }
+    if run("suite-scale") {
+        suite_scale_section(rounds, &dir);
     }
 }
