@@ -78,3 +78,6 @@ printf '[[curve]]\nkind = "line"\npoints = [[0,0],[1,1]]\ncolor = "steelblu"\n' 
 printf '[[curve]]\nkind = "path"\nd = "M 0 0 L 2,,2"\n' > commas.toml; run "13. path d = \"M 0 0 L 2,,2\"" "$B eval commas.toml"
 run "13. test --out /dev/null" "$B test suite --out /dev/null"
 printf '\n[test]\nbudget = "1e-400%%"\n' >> suite/a.toml; run "13. budget = \"1e-400%\" in [test]" "$B test suite --out out"
+mkdir -p s21; cp $ok s21/a.toml; ln -sf nowhere.png s21/a.png; printf '[test]\nscene = "../gone.toml"\n' > s21/b.toml
+run "13. a dangling-symlink reference and a scene pointer to a missing file (their ERROR lines)" "$B test s21 --out out | grep ERROR >&2; exit \${PIPESTATUS[0]}"
+run "13. render vkcurves-test.toml" "touch s21/vkcurves-test.toml; $B render s21/vkcurves-test.toml -o x.png"

@@ -330,7 +330,7 @@ A case that reuses another scene, my-plots/spline-msaa4.toml:\n  \
         dir: PathBuf,
         /// Write references: `missing` only the missing ones, `changed` (a bare --bless) the
         /// missing, failing and unreadable ones, `all` every case's. Review them before
-        /// committing
+        /// committing. (After DIR, or as --bless=MODE: `--bless DIR` reads DIR as the mode)
         #[arg(long, value_enum, value_name = "MODE", num_args = 0..=1, default_missing_value = "changed")]
         bless: Option<BlessArg>,
         /// With --bless: write NAME.png even where it was recorded with another driver
@@ -349,7 +349,7 @@ A case that reuses another scene, my-plots/spline-msaa4.toml:\n  \
         #[arg(long, value_name = "FILE.xml")]
         junit: Option<PathBuf>,
         /// Write the results as JSON here: per case its verdict, reference, metric, threshold,
-        /// images and timings (schema in the README)
+        /// images and timings (schema "vkcurves-test/1": README)
         #[arg(long, value_name = "FILE.json")]
         json: Option<PathBuf>,
         /// Write one self-contained HTML page here: failing cases with a split/zoom viewer of
