@@ -385,6 +385,10 @@ pub(super) fn check(
             String::new(),
             false,
         ),
+        // (--bless never replaces a symlink: no command for one.)
+        Judged::Unreadable(m) if std::fs::symlink_metadata(&path).is_ok_and(|m| m.is_symlink()) => {
+            (m, String::new(), true)
+        }
         Judged::Unreadable(m) => (
             m,
             format!("; the render is fine: if it is right, {}", bless_hint()),

@@ -668,7 +668,8 @@ fn broken_cases_are_errors_and_the_run_goes_on() {
     assert!(
         dangling
             .contains("s/dangling.png: a dangling symlink (to nowhere.png, which does not exist)")
-            && !dangling.contains("missing"),
+            && !dangling.contains("missing")
+            && !dangling.contains("bless it"),
         "{dangling}"
     );
     assert!(
