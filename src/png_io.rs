@@ -171,13 +171,7 @@ pub fn decode_png(
     bytes: &[u8],
     path: &Path,
 ) -> Result<(RgbaImage, Vec<(String, String)>), PngError> {
-    let decode = |m: String| PngError::Decode {
-        path: path.display().to_string(),
-        message: m,
-    };
-    let decoder = png::Decoder::new(std::io::Cursor::new(bytes));
-    let reader = decoder.read_info().map_err(|e| decode(e.to_string()))?;
-    let (width, height) = reader.info().size();
+    let ((width, height), text) = png_header(bytes, path)?;
     if u64::from(width) * u64::from(height) > MAX_PIXELS {
         return Err(PngError::TooLarge {
             path: path.display().to_string(),
@@ -185,12 +179,10 @@ pub fn decode_png(
             height,
         });
     }
-    let text = reader
-        .info()
-        .uncompressed_latin1_text
-        .iter()
-        .map(|t| (t.keyword.clone(), t.text.clone()))
-        .collect();
+    let decode = |m: String| PngError::Decode {
+        path: path.display().to_string(),
+        message: m,
+    };
     let image = image::load_from_memory_with_format(bytes, image::ImageFormat::Png)
         .map_err(|e| decode(e.to_string()))?
         .to_rgba8();
