@@ -634,6 +634,17 @@ fn suite_section(rounds: usize, dir: &Path) {
             if s.control_polygon {
                 args.push("--control-polygon".as_ref());
             }
+            let show: Vec<&str> = s.overlays.iter().map(|o| o.name()).collect();
+            let show = show.join(",");
+            let comb = s.overlays.comb_scale.map(|k| k.to_string());
+            if !show.is_empty() {
+                args.push("--show".as_ref());
+                args.push(show.as_ref());
+            }
+            if let Some(k) = &comb {
+                args.push("--comb-scale".as_ref());
+                args.push(k.as_ref());
+            }
             // Frame cases (`at`): the still of that frame, with its overlays.
             let at = s.at.map(|t| t.to_string());
             if let Some(t) = &at {

@@ -107,7 +107,8 @@ fn apng_frames(path: &Path) -> ((u32, u32), Vec<ApngFrame>) {
 }
 
 /// The APNG has N frames of delay 1/fps, loops forever, and frame j is `render --at t_j`
-/// with the same options, pixel for pixel; frame j + 1 is not (the comparison can fail).
+/// with the same options (overlays included: each frame's osculating circle at its t),
+/// pixel for pixel; frame j + 1 is not (the comparison can fail).
 #[test]
 fn apng_frames_equal_render_at() {
     let dir = tempfile::tempdir().unwrap();
@@ -125,6 +126,8 @@ fn apng_frames_equal_render_at() {
         "24",
         "--construction",
         "--ghost",
+        "--show",
+        "curvature,osculating",
     ]);
     let ((frames, plays), decoded) = apng_frames(&anim);
     assert_eq!((frames, plays), (n, 0));
@@ -143,6 +146,8 @@ fn apng_frames_equal_render_at() {
                 &t,
                 "--construction",
                 "--ghost",
+                "--show",
+                "curvature,osculating",
             ]);
             read_png(&still).unwrap().0
         })
