@@ -540,7 +540,7 @@ const MAX_PAIRS: usize = 20_000;
 
 /// Pieces of this size relative to the extent, and flat, end subdivision early: Newton from
 /// their chords' crossing converges in a few steps (a transversal crossing is a simple root).
-const COARSE: f64 = 1e-4;
+const COARSE: f64 = 1e-3;
 
 /// Candidate (s_a, s_b) pairs where pieces of `a` and `b` meet, by subdivision of the
 /// larger piece until their boxes part, or both are smaller than `coarse` and flat (the
@@ -717,11 +717,11 @@ fn meet(a: &Segments, b: &Segments, same: bool, scale: f64) -> Vec<Intersection>
 
 /// Where two curves meet: every transversal crossing once, and touchings where found
 /// (`tangent`). Bezier subdivision with box tests (the projected control points' box holds
-/// a piece) until pieces part, or are flat and under 1e-4 of the curves' extent (then Newton
+/// a piece) until pieces part, or are flat and under 1e-3 of the curves' extent (then Newton
 /// from their chords' crossing), or under 1e-10 of it (Newton from their middles); Newton's
 /// result must put both curves within 1e-9 of the extent. At most 20,000 piece pairs per
 /// pair of segments, so coincident stretches end instead of subdividing forever. Cost:
-/// segments(a) x segments(b) box tests, and about 2 x 14 levels of halving per crossing.
+/// segments(a) x segments(b) box tests, and about 2 x 10 levels of halving per crossing.
 ///
 /// ```
 /// use glam::Vec4;
