@@ -33,6 +33,7 @@
 //! * [`sampling`]: how many samples a curve gets and where (uniform t, equal arc length);
 //! * [`analysis`]: curvature, extrema, inflections, nearest point;
 //! * [`check`]: length, tight bounding box, continuity at welds, cusps, and the analysis;
+//! * [`split`]: a curve cut into pieces with exact control points ([`Curve::split_at`]);
 //! * [`animate`]: de Casteljau's construction and frame sequences (APNG, GIF);
 //! * [`suite`] and [`compare`]: golden-image suites and their metric;
 //! * [`io`]: PNG, CSV and NumPy outputs, written atomically;
@@ -72,6 +73,7 @@ pub mod sampling;
 mod scene;
 mod shader_types;
 mod shaders;
+pub mod split;
 pub mod suite;
 mod svg_path;
 #[cfg(any(test, feature = "testing"))]

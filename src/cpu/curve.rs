@@ -163,6 +163,22 @@ impl CurveF64 {
         }
     }
 
+    /// A curve of `kind` from its points and velocities in f64, for a kind whose shader
+    /// inputs are those (every kind but Catmull-Rom, which derives its knots): e.g. the
+    /// exact pieces of [`crate::Curve::split_at`], before they are rounded to f32.
+    ///
+    /// # Panics
+    /// For Catmull-Rom, or counts that do not fit the kind.
+    pub fn from_inputs(kind: CurveKind, p: Vec<DVec4>, v: Vec<DVec4>) -> CurveF64 {
+        assert!(!kind.derives_inputs(), "{kind} derives its shader inputs");
+        assert!(
+            kind.segments_for(p.len()).is_some(),
+            "{} {kind} points",
+            p.len()
+        );
+        CurveF64 { kind, p, v }
+    }
+
     /// Position and derivatives at `t`, in f64.
     pub fn evaluate(&self, t: f64) -> Eval<DVec4> {
         evaluate_generic(self.kind, &self.p, &self.v, t)

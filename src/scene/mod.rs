@@ -39,6 +39,7 @@ mod plan;
 mod schema;
 mod tables;
 mod validate;
+mod write;
 
 use locate::*;
 pub use locate::{read_text, table_headers, test_table, Locator, SceneError};
@@ -47,6 +48,7 @@ use schema::*;
 use tables::*;
 use toml::Spanned;
 use validate::*;
+pub(crate) use write::color_hex;
 
 /// RGBA color, straight alpha, components 0..1 (as written in the file, sRGB-encoded).
 ///

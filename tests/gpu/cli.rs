@@ -3,7 +3,7 @@
 use std::path::Path;
 use std::process::{Command, Output};
 
-fn vkcurves(args: &[&str]) -> Output {
+pub(crate) fn vkcurves(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_vkcurves"))
         .args(args)
         .env("VKCURVES_VALIDATION", "1")
@@ -12,11 +12,11 @@ fn vkcurves(args: &[&str]) -> Output {
         .expect("run vkcurves")
 }
 
-fn stdout(o: &Output) -> String {
+pub(crate) fn stdout(o: &Output) -> String {
     String::from_utf8(o.stdout.clone()).unwrap()
 }
 
-fn stderr(o: &Output) -> String {
+pub(crate) fn stderr(o: &Output) -> String {
     String::from_utf8(o.stderr.clone()).unwrap()
 }
 

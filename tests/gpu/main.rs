@@ -8,6 +8,7 @@ mod common;
 mod eval;
 mod examples;
 mod golden;
+mod making;
 mod render;
 mod stroke;
 mod suite;

@@ -389,6 +389,30 @@ A case that reuses another scene, my-plots/spline-msaa4.toml:\n  \
         #[arg(long)]
         json: bool,
     },
+    /// Cut a curve at global parameters into pieces with exact control points (de
+    /// Casteljau, f64; CPU only): the scene is written again with the pieces where the
+    /// curve stood, in order, the other curves and the canvas unchanged.
+    ///
+    /// Bezier kinds and bezier-spline stay their kind, path stays a path (its move-tos
+    /// kept); hermite stays hermite, its velocities rescaled to each piece's parameter,
+    /// where a piece is within one segment or cut at welds (else its exact bezier-spline);
+    /// catmull-rom and bspline become path data of cubics (bezier-spline if a point has z
+    /// or w).
+    ///
+    /// Example: vkcurves split scenes/fig-4-16-spline.toml --curve 0 --at 0.25,0.5 -o cut.toml
+    Split {
+        /// Scene file (TOML)
+        scene: PathBuf,
+        /// The curve to cut (its index in file order)
+        #[arg(long, value_name = "I", default_value_t = 0)]
+        curve: usize,
+        /// Where: global t values strictly between 0 and 1, rising, comma-separated
+        #[arg(long, value_name = "T1,T2,...", value_delimiter = ',', required = true)]
+        at: Vec<f64>,
+        /// Output scene (TOML), written atomically
+        #[arg(short, long, value_name = "OUT.toml")]
+        output: PathBuf,
+    },
     /// List Vulkan devices, drivers and API versions, and which device would be chosen.
     Info,
 }

@@ -122,3 +122,12 @@ pub(crate) fn hint(e: &anyhow::Error) -> &'static str {
         _ => "",
     }
 }
+
+/// Writes `scene` as a scene file to `out` (opened by [`create_output`] before the work) and
+/// puts it in place: complete or absent.
+pub(crate) fn commit_scene(mut out: OutputFile, scene: &vkcurves::Scene) -> Result<()> {
+    out.file()
+        .write_all(scene.to_toml().as_bytes())
+        .context("writing the scene")?;
+    Ok(out.commit()?)
+}

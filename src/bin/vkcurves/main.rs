@@ -9,6 +9,7 @@ mod eval;
 mod info;
 mod io;
 mod render;
+mod split;
 mod test;
 #[cfg(feature = "view")]
 mod view;
@@ -157,6 +158,12 @@ fn run(cli: Cli) -> Result<i32> {
             json,
         )),
         Command::Info => done(info::info(&options)),
+        Command::Split {
+            scene,
+            curve,
+            at,
+            output,
+        } => done(split::split(&scene, curve, &at, &output)),
         Command::Animate {
             scene,
             output,
