@@ -57,6 +57,7 @@ pub mod check;
 pub mod compare;
 mod construction;
 pub mod cpu;
+mod cubic_fit;
 mod curve;
 mod dash;
 mod error;
@@ -75,6 +76,7 @@ mod shader_types;
 mod shaders;
 pub mod split;
 pub mod suite;
+mod svg_export;
 mod svg_path;
 #[cfg(any(test, feature = "testing"))]
 pub mod testing;

@@ -12,14 +12,14 @@ use crate::shader_types::{CurveDesc, FLAG_DISCS, KIND_POLYLINE};
 use glam::Vec4;
 
 /// Overlay styles, in pixels at scale 1.
-pub(super) const POLYGON_COLOR: Color = [0.55, 0.55, 0.55, 1.0];
-pub(super) const POLYGON_WIDTH: f32 = 1.5;
-pub(super) const WELD_COLOR: Color = [0.1, 0.1, 0.1, 1.0];
-pub(super) const WELD_RADIUS: f32 = 4.5;
-pub(super) const HANDLE_COLOR: Color = [0.35, 0.35, 0.35, 1.0];
-pub(super) const HANDLE_RADIUS: f32 = 4.0;
-pub(super) const HANDLE_HOLE: f32 = 2.5;
-pub(super) const HOLE_COLOR: Color = [1.0, 1.0, 1.0, 1.0];
+pub(crate) const POLYGON_COLOR: Color = [0.55, 0.55, 0.55, 1.0];
+pub(crate) const POLYGON_WIDTH: f32 = 1.5;
+pub(crate) const WELD_COLOR: Color = [0.1, 0.1, 0.1, 1.0];
+pub(crate) const WELD_RADIUS: f32 = 4.5;
+pub(crate) const HANDLE_COLOR: Color = [0.35, 0.35, 0.35, 1.0];
+pub(crate) const HANDLE_RADIUS: f32 = 4.0;
+pub(crate) const HANDLE_HOLE: f32 = 2.5;
+pub(crate) const HOLE_COLOR: Color = [1.0, 1.0, 1.0, 1.0];
 
 /// What the vertex shader draws: points and descs in its buffers, and the quad count of each
 /// desc, in drawing order.

@@ -37,6 +37,11 @@ mod quads;
 mod tile_raster;
 
 pub use draw_list::DrawList;
+// The overlays' styles, which the SVG export draws too (src/svg_export.rs).
+pub(crate) use draw_list::{
+    HANDLE_COLOR, HANDLE_HOLE, HANDLE_RADIUS, HOLE_COLOR, POLYGON_COLOR, POLYGON_WIDTH, WELD_COLOR,
+    WELD_RADIUS,
+};
 #[cfg(any(test, feature = "testing"))]
 pub use frame_list::{LEVEL_COLORS, MARKER_COLOR};
 

@@ -556,7 +556,7 @@ fn hardening_outputs_stdout_and_limits() {
     let dir = tempfile::tempdir().unwrap();
     // A scene may have any name; render writes only .png names, so one named .png shows
     // that the input is kept.
-    for (name, why) in [("s.png", "is the input"), ("s.toml", "PNG only")] {
+    for (name, why) in [("s.png", "is the input"), ("s.toml", "PNG or SVG")] {
         let scene = dir.path().join(name);
         std::fs::copy("scenes/hermite.toml", &scene).unwrap();
         let before = std::fs::read(&scene).unwrap();
@@ -1042,7 +1042,7 @@ fn first_use_guesses() {
     };
     one_line(
         &["render", ex, "-o", &at("out.jpg")],
-        "render writes PNG only; give a name ending in .png",
+        "render writes PNG or SVG; give a name ending in .png or .svg",
     );
     assert!(!Path::new(&at("out.jpg")).exists());
     let o = vkcurves(&["render", ex, "-o", &at("OUT.PNG")]);

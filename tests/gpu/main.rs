@@ -12,5 +12,6 @@ mod making;
 mod render;
 mod stroke;
 mod suite;
+mod svg;
 mod teardown;
 mod view;

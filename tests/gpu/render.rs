@@ -13,7 +13,7 @@ fn scene(text: &str) -> Scene {
 }
 
 /// Pixels whose ink coverage (black on white: 1 - luma) exceeds `coverage`.
-fn inked(img: &RgbaImage, coverage: f32) -> Vec<bool> {
+pub(crate) fn inked(img: &RgbaImage, coverage: f32) -> Vec<bool> {
     img.pixels()
         .map(|p| {
             let [r, g, b, _] = p.0;
@@ -68,7 +68,7 @@ fn tiny_skia_reference(s: &Scene, width_delta: f32, shift: (f32, f32)) -> RgbaIm
 /// within 1 px (Chebyshev), and vice versa; and the count of `a`'s inked pixels. The two
 /// thresholds keep a stroke edge that falls exactly on a pixel boundary (50% coverage in two
 /// rows, which 4x MSAA and analytic coverage round differently) from counting as a miss.
-fn mismatches(a: &RgbaImage, b: &RgbaImage) -> (usize, usize, usize) {
+pub(crate) fn mismatches(a: &RgbaImage, b: &RgbaImage) -> (usize, usize, usize) {
     let (w, h) = (a.width() as i64, a.height() as i64);
     let (ia, ib) = (inked(a, 0.5), inked(b, 0.5));
     let (wa, wb) = (inked(a, 0.25), inked(b, 0.25));

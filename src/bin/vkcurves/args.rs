@@ -152,7 +152,10 @@ pub(crate) enum Command {
         /// Scene files (TOML)
         #[arg(required = true)]
         scenes: Vec<PathBuf>,
-        /// Output PNG (one scene)
+        /// Output PNG (one scene), or OUT.svg: the scene as SVG 1.1 path data (exact
+        /// Bezier segments, quintics and rational curves as cubics within 0.01 px; colors,
+        /// widths, round caps and joins, dashes, --control-polygon; --scale applies), written
+        /// on the CPU without a GPU
         #[arg(
             short,
             long,

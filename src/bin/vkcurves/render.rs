@@ -27,11 +27,20 @@ pub(crate) fn render(
         );
     }
     if let Some(o) = output {
+        if o.extension().is_some_and(|e| e.eq_ignore_ascii_case("svg")) {
+            if at.is_some() {
+                bail!(
+                    "-o {}: --at draws an animation frame, which only a PNG holds;                      an SVG is the still scene",
+                    o.display()
+                );
+            }
+            return write_svg(&scenes[0], o, render_options).map(|()| 0);
+        }
         if o.extension()
             .is_some_and(|e| !e.eq_ignore_ascii_case("png"))
         {
             bail!(
-                "-o {}: render writes PNG only; give a name ending in .png",
+                "-o {}: render writes PNG or SVG; give a name ending in .png or .svg",
                 o.display()
             );
         }
@@ -85,6 +94,15 @@ pub(crate) fn render(
         return Ok(1);
     }
     Ok(0)
+}
+
+/// `render -o OUT.svg`: the scene as SVG ([`Scene::to_svg`]), on the CPU, atomically.
+fn write_svg(scene: &Path, output: &Path, options: &RenderOptions) -> Result<()> {
+    let mut out = create_output(output, &[scene.to_path_buf()])?;
+    let svg = Scene::load(scene)?.to_svg(options);
+    std::io::Write::write_all(out.file(), svg.as_bytes())
+        .with_context(|| output.display().to_string())?;
+    Ok(out.commit()?)
 }
 
 /// Makes `--out-dir` a directory: a missing one is created when its parent exists.
