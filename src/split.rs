@@ -86,8 +86,8 @@ pub(crate) fn subsegment(p: &[DVec4], s0: f64, s1: f64) -> Vec<DVec4> {
 }
 
 impl Curve {
-    /// The curve cut at the global parameters `cuts` (rising, each strictly between 0 and
-    /// 1) into `cuts.len() + 1` pieces, in order. Each piece evaluated at its own parameter
+    /// The curve cut at the global parameters `cuts` (rising, each strictly inside 0..1)
+    /// into `cuts.len() + 1` pieces, in order. Each piece evaluated at its own parameter
     /// `u` is the original at [`Piece::original_t`]`(u)` (exactly, up to f64 rounding, in
     /// [`Piece::exact`]); what each kind becomes is in this module's documentation.
     ///

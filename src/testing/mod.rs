@@ -10,6 +10,7 @@
 
 pub mod book;
 pub mod fuzzing;
+pub mod geometry;
 pub mod probes;
 
 pub use crate::projection::{ortho_gl, ortho_vk};

@@ -159,3 +159,251 @@ fn split_writes_the_pieces_in_place() {
     ]);
     assert!(stderr(&o).contains("--curve 3"), "{}", stderr(&o));
 }
+
+/// `offset` of the book's cubic at 0.5 draws as a parallel curve: every point of the output
+/// is 0.5 from the cubic (its nearest point, `analysis::nearest`) within the tolerance (0.1
+/// px = 0.002 world units); the offset at 1.0 is not. All-kinds' offsets are valid scenes.
+#[test]
+fn offset_draws_a_parallel_curve() {
+    let out = tmp("offset-cubic.toml");
+    let said = run_ok(&[
+        "offset",
+        "scenes/fig-4-15-cubic.toml",
+        "--distance",
+        "0.5",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(said.starts_with("curve 0: "), "{said}");
+    let original = Scene::load(Path::new("scenes/fig-4-15-cubic.toml")).unwrap();
+    let offset = Scene::load(&out).unwrap();
+    assert_eq!(offset.canvas, original.canvas);
+    assert_eq!(offset.curves.len(), 1);
+    assert_eq!(offset.curves[0].curve.kind(), vkcurves::CurveKind::Path);
+    assert_eq!(offset.curves[0].color, original.curves[0].color);
+    let cubic = &original.curves[0].curve;
+    let distances = |scene: &Scene| -> (f64, f64) {
+        let c = CurveF64::new(&scene.curves[0].curve);
+        (0..=2000)
+            .map(|i| {
+                let p = c.evaluate(f64::from(i) / 2000.0).p;
+                vkcurves::analysis::nearest(cubic, glam::DVec2::new(p.x, p.y)).distance
+            })
+            .fold((f64::INFINITY, 0.0), |(lo, hi), d| (lo.min(d), hi.max(d)))
+    };
+    let (lo, hi) = distances(&offset);
+    println!("offset 0.5 of fig-4-15: distances {lo} to {hi}");
+    let tolerance = 0.1 * 8.0 / 400.0;
+    assert!(lo >= 0.5 - tolerance && hi <= 0.5 + tolerance, "{lo} {hi}");
+    assert_valid_input(&out);
+    let far = tmp("offset-far.toml");
+    run_ok(&[
+        "offset",
+        "scenes/fig-4-15-cubic.toml",
+        "--distance",
+        "1.0",
+        "-o",
+        far.to_str().unwrap(),
+    ]);
+    let (lo, _) = distances(&Scene::load(&far).unwrap());
+    assert!(
+        lo > 0.5 + tolerance,
+        "the offset at 1.0 is not at 0.5: {lo}"
+    );
+
+    let all = tmp("offset-all.toml");
+    let said = run_ok(&[
+        "offset",
+        "scenes/all-kinds.toml",
+        "--distance",
+        "-0.3",
+        "-o",
+        all.to_str().unwrap(),
+    ]);
+    assert_eq!(said.lines().count(), 6, "{said}");
+    assert_eq!(Scene::load(&all).unwrap().curves.len(), 6);
+    assert_valid_input(&all);
+    let one = tmp("offset-one.toml");
+    run_ok(&[
+        "offset",
+        "scenes/all-kinds.toml",
+        "--distance",
+        "0.3",
+        "--curve",
+        "4",
+        "-o",
+        one.to_str().unwrap(),
+    ]);
+    assert_eq!(Scene::load(&one).unwrap().curves.len(), 1);
+    let o = vkcurves(&[
+        "offset",
+        "scenes/all-kinds.toml",
+        "--distance",
+        "0.3",
+        "--tolerance",
+        "0",
+        "-o",
+        one.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("--tolerance above 0"), "{}", stderr(&o));
+}
+
+/// Noisy samples of the book's spline (fig. 4.16) as CSV: `fit` returns a scene that
+/// `render` draws through the points (each point's pixel inked), `check` reports G1 or
+/// better at every weld, and every point is within the tolerance of the curve (brute force).
+/// Catmull-Rom, closed and `--points-from` fits are valid scenes too.
+#[test]
+fn fit_goes_through_noisy_samples_of_the_books_spline() {
+    let book = Scene::load(Path::new("scenes/fig-4-16-spline.toml")).unwrap();
+    let c = CurveF64::new(&book.curves[0].curve);
+    let mut rng = vkcurves::cpu::testing::Rng::new(16);
+    let mut csv = String::from("x,y\n");
+    let mut points = Vec::new();
+    for i in 0..=600 {
+        let p = c.evaluate(f64::from(i) / 600.0).p;
+        // Noise up to 0.02 world units (the default tolerance is 0.5% of the diagonal, ~0.05).
+        let q = glam::DVec2::new(p.x + rng.range(-0.02, 0.02), p.y + rng.range(-0.02, 0.02));
+        csv += &format!("{},{}\n", q.x, q.y);
+        points.push(q);
+    }
+    let input = tmp("book-noisy.csv");
+    std::fs::write(&input, csv).unwrap();
+    let out = tmp("book-fit.toml");
+    let said = run_ok(&["fit", input.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+    println!("fit: {said}");
+    assert!(said.contains("601 points"), "{said}");
+    let fitted = Scene::load(&out).unwrap();
+    assert_eq!(fitted.curves.len(), 1);
+    assert_eq!(
+        fitted.curves[0].curve.kind(),
+        vkcurves::CurveKind::BezierSpline
+    );
+    // check: G1 or better at every weld.
+    let json: serde_json::Value =
+        serde_json::from_str(&run_ok(&["check", out.to_str().unwrap(), "--json"])).unwrap();
+    let welds = json["curves"][0]["welds"].as_array().unwrap();
+    assert!(!welds.is_empty());
+    for w in welds {
+        let c = w["continuity"].as_str().unwrap();
+        assert!(["G1", "C1", "G2", "C2"].contains(&c), "a weld is {c}: {w}");
+    }
+    // Every point within the tolerance, by dense sampling of the written curve.
+    let diag = {
+        let (lo, hi) = points.iter().fold(
+            (glam::DVec2::INFINITY, glam::DVec2::NEG_INFINITY),
+            |(lo, hi), &p| (lo.min(p), hi.max(p)),
+        );
+        (hi - lo).length()
+    };
+    let tolerance = 0.005 * diag;
+    let f = CurveF64::new(&fitted.curves[0].curve);
+    let dense: Vec<glam::DVec2> = (0..=200_000)
+        .map(|i| {
+            let p = f.evaluate(f64::from(i) / 200_000.0).p;
+            glam::DVec2::new(p.x, p.y)
+        })
+        .collect();
+    let far = vkcurves::testing::geometry::directed(&points, &dense, 2.0 * tolerance);
+    assert!(far <= tolerance * 1.01, "{far} > {tolerance}");
+    // render draws through the points: within the tolerance (in pixels) and a pixel of each
+    // point's pixel, the stroke is inked.
+    assert_valid_input(&out);
+    let png = image::open(out.with_extension("png")).unwrap().to_rgba8();
+    let v = &fitted.canvas.view;
+    let (w, h) = (fitted.canvas.width as f64, fitted.canvas.height as f64);
+    let px_per_unit = w / f64::from(v.right - v.left);
+    let reach = (tolerance * px_per_unit).ceil() as i64 + 1;
+    let mut missed = 0;
+    for p in &points {
+        let x = (p.x - f64::from(v.left)) * px_per_unit;
+        let y = (f64::from(v.top) - p.y) * px_per_unit;
+        let inked = (-reach..=reach).any(|dx| {
+            (-reach..=reach).any(|dy| {
+                let px = (x as i64 + dx).clamp(0, w as i64 - 1);
+                let py = (y as i64 + dy).clamp(0, h as i64 - 1);
+                png.get_pixel(px as u32, py as u32).0[0] < 128
+            })
+        });
+        missed += usize::from(!inked);
+    }
+    // The negative control: points moved by 3 tolerances are off the stroke.
+    let mut off = 0;
+    for p in &points {
+        let x = (p.x - f64::from(v.left)) * px_per_unit;
+        let y = (f64::from(v.top) - p.y - 3.0 * tolerance) * px_per_unit;
+        let inked = (-reach..=reach).any(|dx| {
+            (-reach..=reach).any(|dy| {
+                let px = (x as i64 + dx).clamp(0, w as i64 - 1);
+                let py = (y as i64 + dy).clamp(0, h as i64 - 1);
+                png.get_pixel(px as u32, py as u32).0[0] < 128
+            })
+        });
+        off += usize::from(!inked);
+    }
+    assert!(
+        off > 100,
+        "points 3 tolerances off still on the stroke: {off} missed"
+    );
+    assert_eq!(missed, 0, "points not on the drawn curve");
+
+    let cr = tmp("book-fit-cr.toml");
+    run_ok(&[
+        "fit",
+        input.to_str().unwrap(),
+        "--kind",
+        "catmull-rom",
+        "-o",
+        cr.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        Scene::load(&cr).unwrap().curves[0].curve.kind(),
+        vkcurves::CurveKind::CatmullRom
+    );
+    assert_valid_input(&cr);
+    let closed = tmp("book-fit-closed.toml");
+    run_ok(&[
+        "fit",
+        input.to_str().unwrap(),
+        "--closed",
+        "-o",
+        closed.to_str().unwrap(),
+    ]);
+    let pts = Scene::load(&closed).unwrap().curves[0]
+        .curve
+        .points()
+        .to_vec();
+    assert_eq!(pts[0], *pts.last().unwrap());
+    assert_valid_input(&closed);
+    let from = tmp("book-refit.toml");
+    let said = run_ok(&[
+        "fit",
+        "--points-from",
+        "scenes/fig-4-16-spline.toml",
+        "--tolerance",
+        "0.01",
+        "-o",
+        from.to_str().unwrap(),
+    ]);
+    println!("refit: {said}");
+    let refit = Scene::load(&from).unwrap();
+    assert_eq!(refit.canvas, book.canvas);
+    assert!(refit.curves[0].curve.segments() <= 6, "{said}");
+    assert_valid_input(&from);
+
+    let bad = tmp("bad.csv");
+    std::fs::write(&bad, "x,y\n1,2\n3,oops\n").unwrap();
+    let o = vkcurves(&[
+        "fit",
+        bad.to_str().unwrap(),
+        "-o",
+        tmp("bad-fit.toml").to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).contains("bad.csv:3: expected two numbers"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(!tmp("bad-fit.toml").exists());
+}

@@ -416,8 +416,87 @@ A case that reuses another scene, my-plots/spline-msaa4.toml:\n  \
         #[arg(short, long, value_name = "OUT.toml")]
         output: PathBuf,
     },
+    /// Offset every curve (or --curve I) by a signed distance: a scene of the offset
+    /// curves as SVG path data of cubics (CPU, f64), with the input's canvas, and each
+    /// offset in its curve's color and width, in order. Prints the cubics per curve.
+    ///
+    /// The offset q + D n (n the unit normal to the left of the direction of travel, world
+    /// y up) is within --tolerance of the cubics everywhere, both ways. Where D exceeds the
+    /// radius of curvature on the side the curve bends to, the offset has cusps: the output
+    /// keeps the swallowtail loop between them (as kurbo's CubicOffset does). At a corner
+    /// (a weld where the tangent turns) it follows the arc of radius |D| about it: a round
+    /// join outside, a small loop inside.
+    ///
+    /// Example: vkcurves offset scenes/fig-4-15-cubic.toml --distance 0.5 -o parallel.toml
+    Offset {
+        /// Scene file (TOML)
+        scene: PathBuf,
+        /// Signed distance in world units: positive to the left of the direction of travel
+        #[arg(long, value_name = "D", allow_negative_numbers = true)]
+        distance: f64,
+        /// Largest distance between the cubics and the true offset, in output pixels
+        /// (converted to world units through the view, the finer of x and y)
+        #[arg(long, value_name = "PX", default_value_t = 0.1)]
+        tolerance: f64,
+        /// Only curve I (its index in file order)
+        #[arg(long, value_name = "I")]
+        curve: Option<usize>,
+        /// Output scene (TOML), written atomically
+        #[arg(short, long, value_name = "OUT.toml")]
+        output: PathBuf,
+    },
+    /// Fit a curve through ordered, possibly noisy points: every point within --tolerance
+    /// of it (CPU, f64). Prints the segments, the largest distance found and the corners.
+    ///
+    /// bezier-spline: a G1 composite cubic by Schneider's least squares with Newton
+    /// reparametrisation (Graphics Gems, 1990), each piece the longest run of points one
+    /// cubic fits, corners (a turning angle above --corner-angle) kept as C0 welds.
+    /// catmull-rom: a centripetal Catmull-Rom spline whose welds are a subset of the points
+    /// (the worst point of each segment that misses becomes a weld).
+    ///
+    /// The scene holds that one curve on a canvas that frames the points (with
+    /// --points-from, the scene's canvas and the curve's color and width).
+    ///
+    /// Example: vkcurves fit samples.csv --tolerance 0.05 -o fitted.toml
+    Fit {
+        /// CSV of x,y rows in order along the curve (a header line is allowed)
+        #[arg(value_name = "POINTS.csv", required_unless_present = "points_from")]
+        points: Option<PathBuf>,
+        /// Refit a curve's own samples instead: curve --curve I of this scene, at the
+        /// sample count it is drawn with
+        #[arg(long, value_name = "SCENE", conflicts_with = "points")]
+        points_from: Option<PathBuf>,
+        /// The curve of --points-from
+        #[arg(long, value_name = "I", default_value_t = 0, requires = "points_from")]
+        curve: usize,
+        /// Largest distance from a point to the curve, in the points' units [default: 0.5%
+        /// of the diagonal of their bounding box]
+        #[arg(long, value_name = "T")]
+        tolerance: Option<f64>,
+        /// The kind of curve to fit
+        #[arg(long, value_enum, default_value = "bezier-spline")]
+        kind: FitKindArg,
+        /// The points go round: the curve ends where it starts (G1 there for bezier-spline
+        /// unless a corner; C0 for catmull-rom, whose ends are reflected)
+        #[arg(long)]
+        closed: bool,
+        /// A turning angle above this many degrees is a corner (bezier-spline: a C0 weld)
+        #[arg(long, value_name = "DEGREES", default_value_t = 60.0)]
+        corner_angle: f64,
+        /// Output scene (TOML), written atomically
+        #[arg(short, long, value_name = "OUT.toml")]
+        output: PathBuf,
+    },
     /// List Vulkan devices, drivers and API versions, and which device would be chosen.
     Info,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub(crate) enum FitKindArg {
+    /// A G1 composite cubic Bezier spline (C0 at corners)
+    BezierSpline,
+    /// A centripetal Catmull-Rom spline (alpha 0.5) through a subset of the points
+    CatmullRom,
 }
 
 /// What a frame of an animation draws besides the traced curves and markers.

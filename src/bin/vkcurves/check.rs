@@ -24,7 +24,7 @@ pub(crate) fn check(path: &Path, json: bool) -> Result<()> {
 }
 
 /// Reads `x,y` rows (a first line that is not two numbers is a header).
-fn read_points(path: &Path) -> Result<Vec<glam::DVec2>> {
+pub(crate) fn read_points(path: &Path) -> Result<Vec<glam::DVec2>> {
     let text = std::fs::read_to_string(path).with_context(|| path.display().to_string())?;
     let mut out = Vec::new();
     for (i, line) in text.lines().enumerate() {

@@ -6,8 +6,10 @@ mod args;
 mod check;
 mod compare;
 mod eval;
+mod fit;
 mod info;
 mod io;
+mod offset;
 mod render;
 mod split;
 mod test;
@@ -164,6 +166,41 @@ fn run(cli: Cli) -> Result<i32> {
             at,
             output,
         } => done(split::split(&scene, curve, &at, &output)),
+        Command::Offset {
+            scene,
+            distance,
+            tolerance,
+            curve,
+            output,
+        } => done(offset::offset(&scene, distance, tolerance, curve, &output)),
+        Command::Fit {
+            points,
+            points_from,
+            curve,
+            tolerance,
+            kind,
+            closed,
+            corner_angle,
+            output,
+        } => {
+            let source = match (points, points_from) {
+                (_, Some(scene)) => fit::Source::Scene { scene, curve },
+                (Some(p), None) => fit::Source::Csv(p),
+                (None, None) => unreachable!("clap requires POINTS.csv or --points-from"),
+            };
+            let kind = match kind {
+                args::FitKindArg::BezierSpline => vkcurves::fit::FitKind::BezierSpline,
+                args::FitKindArg::CatmullRom => vkcurves::fit::FitKind::CatmullRom,
+            };
+            done(fit::fit(
+                &source,
+                tolerance,
+                kind,
+                closed,
+                corner_angle,
+                &output,
+            ))
+        }
         Command::Animate {
             scene,
             output,
