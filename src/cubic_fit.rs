@@ -224,8 +224,8 @@ impl Unknowns {
 }
 
 /// The cubic between `ends`, fitted to `points` (whose initial parameters in [0, 1] are `u`,
-/// refined in place) in at most `rounds` rounds, stopping once within `tolerance` or when
-/// the rounds stall:
+/// refined in place) in at most `rounds` rounds, stopping once within `tolerance`, when the
+/// rounds stall, or when 8 rounds leave it 10 times the tolerance away:
 /// Schneider's least squares at the initial parameters, then each round the points' foot
 /// points (three Newton steps) and the free handle lengths or handles again by
 /// squared-distance minimisation (the normal term of Wang, Pottmann and Liu, "Fitting
@@ -269,8 +269,10 @@ pub(crate) fn fit_cubic(
             best = Some(Fitted { cubic, error });
         }
         history.push(best.map_or(error, |b| b.error));
-        // Within the tolerance, or stalled: less than 2% better over the last 8 rounds.
-        if error <= tolerance || (round >= 8 && history[round] > 0.98 * history[round - 8]) {
+        // Within the tolerance, stalled (less than 2% better over the last 8 rounds), or
+        // hopeless (still 10 times the tolerance after 8).
+        let stalled = round >= 8 && history[round] > 0.98 * history[round - 8];
+        if error <= tolerance || stalled || (round >= 8 && history[round] > 10.0 * tolerance) {
             break;
         }
         cubic = unknowns

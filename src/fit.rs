@@ -2,14 +2,15 @@
 //! `vkcurves fit` writes.
 //!
 //! **`bezier-spline`** is P. J. Schneider's algorithm ("An Algorithm for Automatically
-//! Fitting Digitized Curves", Graphics Gems, 1990; [`crate::cubic_fit`]) with two changes:
+//! Fitting Digitized Curves", Graphics Gems, 1990; `src/cubic_fit.rs`) with two changes:
 //!
 //! * **where pieces end**: instead of splitting a failed piece at its worst point, each piece
 //!   is the longest run of points from where the last one ended that one cubic fits within
-//!   the tolerance (found by doubling, then bisection, on the point count). With feasibility
-//!   monotone (a sub-run of a fitting run fits), this greedy reach gives the fewest pieces
-//!   of an interval cover; for exact samples of a k-segment cubic spline each segment's run
-//!   fits one cubic, so the count stays near k;
+//!   the tolerance (found by doubling, then bisection, on the point count; each try starts
+//!   from chord-length parameters, then, if that fails, from parameters uniform in the
+//!   points' index). With feasibility monotone (a sub-run of a fitting run fits), this
+//!   greedy reach gives the fewest pieces of an interval cover; exact samples of a
+//!   k-segment cubic spline take at most 2k (about 1.2k to 1.4k measured);
 //! * **tangents**: each piece after the first leaves along the direction the one before it
 //!   arrived in, so the spline is G1 at every weld but corners; the direction a piece
 //!   arrives in, and the first piece's start, are the fit's to choose (the least squares has
@@ -17,12 +18,14 @@
 //!   starts and ends along one tangent: a least-squares cubic's (in chord length) through
 //!   the points within `4 T` of its start, across the closure.
 //!
-//! Corners are kept: a point whose turning angle (between the chords to the points `2 T`
-//! back and ahead) exceeds the corner angle and is the largest within that reach ends the
-//! pieces on both sides with their own one-sided tangents (a C0 weld). Each piece's error
-//! is `|Q(u_i) - P_i|` at the points' Newton-refined parameters, at least each point's
+//! Corners are kept: a point whose turning angle between the chords to the first points `2 T`
+//! away (straight-line distance: noise inflates chord lengths) exceeds the corner angle, is
+//! not much less over `4 T` (a smooth bend turns more there), and is the largest within that
+//! reach ends the pieces on both sides (a C0 weld, each side's tangent free). Each piece's
+//! error is `|Q(u_i) - P_i|` at the points' Newton-refined parameters, at least each point's
 //! distance to the curve, so every point is within the tolerance of the result (after its
-//! rounding to f32, which keeps the handles at G1 welds collinear, [`round_g1`]).
+//! rounding to f32, which keeps the handles at G1 welds collinear: a sine below 1e-7 where
+//! handles are at least 0.5% of the coordinates' size, measured; `check`'s G1 test is 1e-6).
 //!
 //! **`catmull-rom`** (centripetal, alpha 0.5) places welds on a subset of the points: the
 //! ends and the corners, then, round by round, each segment whose points are not all within
@@ -175,7 +178,8 @@ impl Run {
                     (next as usize, 0.0)
                 };
                 let s = self.s[idx] + offset - self.s[i];
-                if s.abs() > reach && taken >= 2 {
+                // (Reach is a straight-line distance: noise inflates chord lengths.)
+                if self.p[idx].distance(self.p[i]) > reach && taken >= 2 {
                     break;
                 }
                 if s.abs() > 0.5 * total && wrap {
@@ -229,30 +233,34 @@ fn quadratic_slope(w: &[(f64, DVec2)]) -> Option<DVec2> {
     DVec2::new(sol[0][1], sol[1][1]).try_normalize()
 }
 
-/// The corners of a run: points whose turning angle over `reach` exceeds `angle` (radians),
-/// is not much less than over twice that reach, and is the largest within that reach.
-/// Closed runs are seen across their end.
+/// The corners of a run: points whose turning angle between the chords to the first points
+/// `reach` away (straight-line distance) exceeds `angle` (radians), is not much less than
+/// over twice that reach, and is the largest within that reach. Closed runs are seen across
+/// their end.
 fn corners(run: &Run, reach: f64, angle: f64, closed: bool) -> Vec<usize> {
     let n = run.p.len();
     let last = if closed { n - 1 } else { n };
-    let total = run.s[n - 1];
-    // The point `reach` along from i in direction dir, or None past an open end.
-    let along = |i: usize, dir: f64| -> Option<DVec2> {
-        let target = run.s[i] + dir;
-        if closed {
-            let t = target.rem_euclid(total);
-            let j = run.s.partition_point(|&s| s < t).min(n - 1);
-            return Some(run.p[j]);
+    // The first point at least `r` (straight-line distance: noise inflates chord lengths)
+    // from point i going forward (`r` > 0) or back, or None past an open end. A closed
+    // run's index n - 1 is point 0 again.
+    let along = |i: usize, r: f64| -> Option<DVec2> {
+        let step: i64 = if r > 0.0 { 1 } else { -1 };
+        let m = (n - 1) as i64;
+        let mut j = i as i64;
+        for _ in 0..n {
+            j += step;
+            let k = if closed {
+                j.rem_euclid(m) as usize
+            } else if j < 0 || j >= n as i64 {
+                return None;
+            } else {
+                j as usize
+            };
+            if run.p[k].distance(run.p[i]) >= r.abs() {
+                return Some(run.p[k]);
+            }
         }
-        if !(0.0..=total).contains(&target) {
-            return None;
-        }
-        let j = if dir > 0.0 {
-            run.s.partition_point(|&s| s < target).min(n - 1)
-        } else {
-            run.s.partition_point(|&s| s <= target).saturating_sub(1)
-        };
-        Some(run.p[j])
+        None
     };
     let turn_at = |i: usize, r: f64| match (along(i, -r), along(i, r)) {
         (Some(a), Some(b)) => {
@@ -288,10 +296,7 @@ fn corners(run: &Run, reach: f64, angle: f64, closed: bool) -> Vec<usize> {
             if j == i {
                 continue;
             }
-            let mut ds = (run.s[j] - run.s[i]).abs();
-            if closed {
-                ds = ds.min(total - ds);
-            }
+            let ds = run.p[j].distance(run.p[i]);
             if ds <= reach && (tj > turning[i] || (tj == turning[i] && j < i)) {
                 is_max = false;
                 break;
@@ -1021,6 +1026,38 @@ mod curve_tests {
         let open = fit(&circle, &FitOptions::for_points(&circle)).unwrap();
         let op = open.curve.points();
         assert_ne!(op[0], *op.last().unwrap());
+    }
+
+    /// 10,000 samples of the book's spline (fig. 4.16) 0.007 apart with noise of +-0.02
+    /// (chord lengths four times the arc length): no false corners, a handful of G1
+    /// segments, every point within the tolerance. (Chord-length reaches found corners at
+    /// most points; straight-line reaches find none.)
+    #[test]
+    fn dense_noise_has_no_false_corners() {
+        let scene = crate::Scene::load(std::path::Path::new(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/scenes/fig-4-16-spline.toml"
+        )))
+        .unwrap();
+        let c = CurveF64::new(&scene.curves[0].curve);
+        let mut rng = Rng::new(3);
+        let pts: Vec<DVec2> = (0..10_000)
+            .map(|i| {
+                let p = c.evaluate(f64::from(i) / 9999.0).p;
+                DVec2::new(p.x + rng.range(-0.02, 0.02), p.y + rng.range(-0.02, 0.02))
+            })
+            .collect();
+        let options = FitOptions::for_points(&pts);
+        let f = fit(&pts, &options).unwrap();
+        assert!(f.corners.is_empty(), "{} corners", f.corners.len());
+        assert!(f.curve.segments() <= 12, "{} segments", f.curve.segments());
+        assert!(farthest(&pts, &f.curve, options.tolerance) <= options.tolerance * 1.01);
+        let report = crate::check::check(0, &f.curve);
+        assert!(report
+            .welds
+            .iter()
+            .all(|w| w.continuity >= crate::check::Continuity::G1));
+        println!("10,000 noisy points: {} segments", f.curve.segments());
     }
 
     #[test]

@@ -13,7 +13,7 @@
 //!
 //! Each Bezier segment is cut where `|q'|^3 - D (q' x q'')` (the sign of `1 - D kappa`,
 //! free of the pole at `q' = 0`) changes sign, and at its own cusps (`q' = 0`). Each piece
-//! in between is smooth; [`crate::cubic_fit::approximate`] fits it with G1 cubics, bisecting
+//! in between is smooth; `src/cubic_fit.rs` fits it with G1 cubics, bisecting
 //! until each is within the tolerance of the true offset both ways. What the output does:
 //!
 //! * **at the offset's cusps** it keeps the swallowtail, as kurbo's `CubicOffset` does: the
@@ -514,6 +514,40 @@ mod tests {
             .segments();
         }
         assert!(tight > ours, "{tight} vs {ours}");
+    }
+
+    /// A rational quadratic's quarter circle (radius 10, counter-clockwise): its offset 1 to
+    /// the left is the concentric circle of radius 9, its offset to the right of radius 11
+    /// (the closed form; a distance 1.05 misses it).
+    #[test]
+    fn a_circles_offsets_are_circles() {
+        let h = std::f32::consts::FRAC_1_SQRT_2;
+        let arc = Curve::new(
+            CurveKind::Quadratic,
+            vec![
+                glam::Vec4::new(10.0, 0.0, 0.0, 1.0),
+                glam::Vec4::new(10.0 * h, 10.0 * h, 0.0, h),
+                glam::Vec4::new(0.0, 10.0, 0.0, 1.0),
+            ],
+            vec![],
+        )
+        .unwrap();
+        let tolerance = 1e-4;
+        for (d, radius) in [(1.0, 9.0), (-1.0, 11.0)] {
+            let out = sampled(&offset(&arc, d, tolerance).unwrap(), tolerance);
+            let worst = out
+                .iter()
+                .map(|p| (p.length() - radius).abs())
+                .fold(0.0, f64::max);
+            // (f32 points: the circle itself is exact to about 1e-6 of its radius.)
+            assert!(worst <= tolerance + 2e-5, "d {d}: {worst}");
+            let wrong = offset(&arc, 1.05 * d, tolerance).unwrap();
+            let off = sampled(&wrong, tolerance)
+                .iter()
+                .map(|p| (p.length() - radius).abs())
+                .fold(0.0, f64::max);
+            assert!(off > 10.0 * tolerance);
+        }
     }
 
     #[test]
