@@ -139,7 +139,7 @@ pub(crate) enum Command {
         #[arg(long, value_name = "N", default_value_t = DEFAULT_MAX_SAMPLES)]
         max_samples: u64,
     },
-    /// Draw scenes to PNGs: curves are evaluated on the GPU and stroked as capsules.
+    /// Draw scenes to PNGs (or one to -o OUT.svg): curves are evaluated on the GPU and stroked as capsules.
     ///
     /// Each curve gets `samples` samples, by default "auto": the fewest for which the
     /// polyline stays within `tolerance` (0.1) output pixels of the curve at this --scale.
