@@ -13,26 +13,32 @@ use crate::shader_types::{CurveDesc, FLAG_DISCS, KIND_POLYLINE};
 use glam::Vec4;
 
 /// Overlay styles, in pixels at scale 1.
-pub(super) const POLYGON_COLOR: Color = [0.55, 0.55, 0.55, 1.0];
-pub(super) const POLYGON_WIDTH: f32 = 1.5;
-pub(super) const WELD_COLOR: Color = [0.1, 0.1, 0.1, 1.0];
-pub(super) const WELD_RADIUS: f32 = 4.5;
-pub(super) const HANDLE_COLOR: Color = [0.35, 0.35, 0.35, 1.0];
-pub(super) const HANDLE_RADIUS: f32 = 4.0;
-pub(super) const HANDLE_HOLE: f32 = 2.5;
-pub(super) const HOLE_COLOR: Color = [1.0, 1.0, 1.0, 1.0];
+pub(crate) const POLYGON_COLOR: Color = [0.55, 0.55, 0.55, 1.0];
+pub(crate) const POLYGON_WIDTH: f32 = 1.5;
+pub(crate) const WELD_COLOR: Color = [0.1, 0.1, 0.1, 1.0];
+pub(crate) const WELD_RADIUS: f32 = 4.5;
+pub(crate) const HANDLE_COLOR: Color = [0.35, 0.35, 0.35, 1.0];
+pub(crate) const HANDLE_RADIUS: f32 = 4.0;
+pub(crate) const HANDLE_HOLE: f32 = 2.5;
+pub(crate) const HOLE_COLOR: Color = [1.0, 1.0, 1.0, 1.0];
 
 /// The control polygon's colours for one drawing, apart from the scene's curves (picked
 /// only where a polygon is drawn, so a drawing without one keeps the palette's first picks
 /// for what it does draw).
-pub(super) struct ControlStyle {
-    polygon: Color,
-    handle: Color,
-    weld: Color,
-    hole: Color,
+pub(crate) struct ControlStyle {
+    pub(crate) polygon: Color,
+    pub(crate) handle: Color,
+    pub(crate) weld: Color,
+    pub(crate) hole: Color,
 }
 
 impl ControlStyle {
+    /// The control polygon's colours in a still of `scene` (what [`DrawList::for_scene`]
+    /// picks; the SVG export uses them too).
+    pub(crate) fn for_still(scene: &Scene, options: &RenderOptions) -> Self {
+        Self::pick(&mut Palette::for_scene(scene), scene, options)
+    }
+
     pub(super) fn pick(palette: &mut Palette, scene: &Scene, options: &RenderOptions) -> Self {
         let drawn = options.control_polygon || scene.curves.iter().any(|c| c.show_control);
         let mut pick = |c: Color| if drawn { palette.pick_gray(c) } else { c };
