@@ -13,7 +13,13 @@
 //!   tangents; G2: G1 and equal curvature vectors). A path's move-to is a weld whose
 //!   continuity is "none";
 //! * **cusps**: parameters where `q' = 0` (local minima of `|q'|^2` refined by golden-section
-//!   search, kept where `|q'|` is below [`TOLERANCE`] of the segment's largest speed).
+//!   search, kept where `|q'|` is below [`TOLERANCE`] of the segment's largest speed);
+//! * **stationary stretches**: runs of whole segments along which the curve does not move
+//!   (all of a segment's Bezier points project to one point; a curve whose points are all
+//!   equal is one such stretch). `q' = 0` all along one, so it is reported once as its
+//!   `[t0, t1]`, its two ends are its cusps, and no extremum, inflection, curvature or
+//!   self-crossing is reported inside it: every kind and segment count gives the same
+//!   answer for a point (cusps at 0 and 1).
 //!
 //! The book claims its composite Bezier spline is C2 at its welds (erratum 4); this is how
 //! to see that it is C1 (Hermite, aligned handles) or only C0/G1 in general.
@@ -86,8 +92,11 @@ pub struct CurveReport {
     pub bbox: [f64; 4],
     /// Every interior weld, in order.
     pub welds: Vec<Weld>,
-    /// Parameters where the derivative vanishes.
+    /// Parameters where the derivative vanishes (a stationary stretch: its two ends).
     pub cusps: Vec<f64>,
+    /// `[t0, t1]` ranges of whole segments along which the curve stands still (a curve whose
+    /// points are all equal: `[[0, 1]]`).
+    pub stationary: Vec<[f64; 2]>,
     /// Parameters where the signed curvature changes sign ([`crate::analysis::inflections`]).
     pub inflections: Vec<f64>,
     /// Parameters where `dx/dt`, `dy/dt` change sign ([`crate::analysis::extrema`]).
@@ -135,16 +144,58 @@ fn continuity(l: [DVec3; 3], r: [DVec3; 3], size: f64, k: f64) -> Continuity {
     }
 }
 
+/// The coordinate scale of a curve's points.
+fn scale(curve: &Curve) -> f64 {
+    curve
+        .points()
+        .iter()
+        .map(|p| f64::from(p.abs().max_element()))
+        .fold(1e-30, f64::max)
+}
+
+/// Whether a segment's largest speed (global t) is nothing at the curve's scale: below
+/// 1e-12 of `size k`, the speed of a segment crossing the whole curve.
+fn stands_still(top_speed: f64, size: f64, k: f64) -> bool {
+    top_speed <= 1e-12 * size * k
+}
+
+/// The largest `|q'|^2` of a segment on a grid of 65 parameters.
+fn top_speed2(seg: &[glam::DVec4], k: f64) -> f64 {
+    (0..=64)
+        .map(|j| at(seg, f64::from(j) / 64.0, k)[1].length_squared())
+        .fold(0.0, f64::max)
+}
+
+/// The stationary stretches of a curve (see the module doc): runs of whole segments that do
+/// not move, as `[t0, t1]` in the global t, merged where they touch.
+pub fn stationary(curve: &Curve) -> Vec<[f64; 2]> {
+    let segments = CurveF64::new(curve).bezier_segments();
+    let k = segments.len() as f64;
+    let size = scale(curve);
+    let mut out: Vec<[f64; 2]> = Vec::new();
+    for (i, (_, seg)) in segments.iter().enumerate() {
+        if stands_still(top_speed2(seg, k).sqrt(), size, k) {
+            let (t0, t1) = (i as f64 / k, (i + 1) as f64 / k);
+            match out.last_mut() {
+                Some(last) if last[1] == t0 => last[1] = t1,
+                _ => out.push([t0, t1]),
+            }
+        }
+    }
+    out
+}
+
+/// Whether `t` lies in one of `stretches` (ends included).
+fn in_stretch(stretches: &[[f64; 2]], t: f64) -> bool {
+    stretches.iter().any(|r| (r[0]..=r[1]).contains(&t))
+}
+
 /// Checks one curve.
 pub fn check(index: usize, curve: &Curve) -> CurveReport {
     let c = CurveF64::new(curve);
     let segments = c.bezier_segments();
     let k = segments.len() as f64;
-    let size = curve
-        .points()
-        .iter()
-        .map(|p| f64::from(p.abs().max_element()))
-        .fold(1e-30, f64::max);
+    let size = scale(curve);
     let global = |i: usize, s: f64| (i as f64 + s) / k;
     let mut bbox = [
         f64::INFINITY,
@@ -159,18 +210,32 @@ pub fn check(index: usize, curve: &Curve) -> CurveReport {
         bbox[3] = bbox[3].max(q.y);
     };
     let mut cusps = Vec::new();
+    let push_cusp = |cusps: &mut Vec<f64>, t: f64| {
+        if cusps.last().map_or(true, |&l: &f64| (t - l).abs() > 1e-9) {
+            cusps.push(t);
+        }
+    };
+    let still = stationary(curve);
     for (i, (_, seg)) in segments.iter().enumerate() {
         grow(at(seg, 0.0, k)[0]);
         grow(at(seg, 1.0, k)[0]);
+        let top = top_speed2(seg, k);
+        if stands_still(top.sqrt(), size, k) {
+            // A stationary stretch: its ends are its cusps, nothing inside it.
+            if still.iter().any(|r| r[0] == global(i, 0.0)) {
+                push_cusp(&mut cusps, global(i, 0.0));
+            }
+            if still.iter().any(|r| r[1] == global(i, 1.0)) {
+                push_cusp(&mut cusps, global(i, 1.0));
+            }
+            continue;
+        }
         for axis in 0..2 {
             for s in sign_changes(|s| at(seg, s, k)[1][axis]) {
                 grow(at(seg, s, k)[0]);
             }
         }
         let speed2 = |s: f64| at(seg, s, k)[1].length_squared();
-        let top = (0..=64)
-            .map(|j| speed2(f64::from(j) / 64.0))
-            .fold(0.0, f64::max);
         for (s, v) in minima(speed2) {
             if v.sqrt() <= TOLERANCE * top.sqrt() {
                 // Ends of a segment count once, at exactly 0 or 1.
@@ -179,9 +244,7 @@ pub fn check(index: usize, curve: &Curve) -> CurveReport {
                     s if s > 1.0 - 1e-9 => global(i, 1.0),
                     s => global(i, s),
                 };
-                if cusps.last().map_or(true, |&l: &f64| (t - l).abs() > 1e-9) {
-                    cusps.push(t);
-                }
+                push_cusp(&mut cusps, t);
             }
         }
     }
@@ -203,6 +266,9 @@ pub fn check(index: usize, curve: &Curve) -> CurveReport {
             }
         })
         .collect();
+    let outside =
+        |ts: Vec<f64>| -> Vec<f64> { ts.into_iter().filter(|&t| !in_stretch(&still, t)).collect() };
+    let extrema = crate::analysis::extrema(curve);
     CurveReport {
         index,
         kind: curve.kind().name().to_string(),
@@ -211,9 +277,14 @@ pub fn check(index: usize, curve: &Curve) -> CurveReport {
         bbox,
         welds,
         cusps,
-        inflections: crate::analysis::inflections(curve),
-        extrema: crate::analysis::extrema(curve),
-        curvature: crate::analysis::max_curvature(curve),
+        inflections: outside(crate::analysis::inflections(curve)),
+        extrema: Extrema {
+            x: outside(extrema.x),
+            y: outside(extrema.y),
+        },
+        // A curve that never moves has no curvature anywhere.
+        curvature: crate::analysis::max_curvature(curve).filter(|c| !in_stretch(&still, c.t)),
+        stationary: still,
     }
 }
 
@@ -254,6 +325,14 @@ pub fn to_text(reports: &[CurveReport], intersections: &[SceneIntersection]) -> 
         };
         if !r.cusps.is_empty() {
             out += &format!("  cusps at t = {}\n", list(&r.cusps));
+        }
+        for s in &r.stationary {
+            let whole = if s[0] == 0.0 && s[1] == 1.0 {
+                " (the whole curve is one point)"
+            } else {
+                ""
+            };
+            out += &format!("  stands still for t = {:.7} .. {:.7}{whole}\n", s[0], s[1]);
         }
         if !r.inflections.is_empty() {
             out += &format!("  inflections at t = {}\n", list(&r.inflections));
@@ -303,7 +382,15 @@ pub fn scene_intersections(curves: &[&Curve]) -> Vec<SceneIntersection> {
     for (i, a) in curves.iter().enumerate() {
         for (j, b) in curves.iter().enumerate().skip(i) {
             let found = if i == j {
-                crate::analysis::self_intersections(a)
+                // A stationary stretch is not a curve meeting itself.
+                let still = stationary(a);
+                let mut found = crate::analysis::self_intersections(a);
+                found.retain(|x| {
+                    !still
+                        .iter()
+                        .any(|r| x.t.iter().all(|&t| (r[0]..=r[1]).contains(&t)))
+                });
+                found
             } else {
                 crate::analysis::intersections(a, b)
             };
@@ -480,6 +567,63 @@ mod tests {
         )
         .unwrap();
         assert!(check(0, &arch).cusps.is_empty());
+    }
+
+    /// A curve whose points are all equal stands still from 0 to 1 whatever its kind and
+    /// segment count: cusps at 0 and 1 exactly, and no extrema, inflections, curvature or
+    /// self-crossings (before, a line said cusp 1 only, a spline 0.5 and 1, and every grid
+    /// point was an extremum).
+    #[test]
+    fn a_point_reports_the_same_for_every_kind() {
+        for kind in CurveKind::ALL {
+            // Two segments where the kind has segments.
+            let rule = kind.facts().points;
+            let n = rule.per_segment * 2 + rule.extra;
+            let c = match kind.facts().extra {
+                crate::cpu::kind::Extra::PathData => {
+                    Curve::path(vec![v(2., 3.); n], vec![0]).unwrap()
+                }
+                crate::cpu::kind::Extra::Velocities => {
+                    Curve::new(kind, vec![v(2., 3.); n], vec![Vec4::ZERO; n]).unwrap()
+                }
+                _ => Curve::new(kind, vec![v(2., 3.); n], vec![]).unwrap(),
+            };
+            let r = check(0, &c);
+            assert_eq!(r.cusps, vec![0.0, 1.0], "{kind:?}");
+            assert_eq!(r.stationary, vec![[0.0, 1.0]], "{kind:?}");
+            assert!(
+                r.extrema.x.is_empty() && r.extrema.y.is_empty(),
+                "{kind:?} {r:?}"
+            );
+            assert!(
+                r.inflections.is_empty() && r.curvature.is_none(),
+                "{kind:?}"
+            );
+            assert!(scene_intersections(&[&c]).is_empty(), "{kind:?}");
+            assert!(to_text(&[r], &[]).contains("the whole curve is one point"));
+        }
+        // One stationary segment inside a moving spline: its ends are cusps, the rest moves.
+        let p = [
+            (0., 0.),
+            (1., 1.),
+            (2., 1.),
+            (3., 0.),
+            (3., 0.),
+            (3., 0.),
+            (3., 0.),
+        ];
+        let c = Curve::new(
+            CurveKind::BezierSpline,
+            p.iter().map(|&(x, y)| v(x, y)).collect(),
+            vec![],
+        )
+        .unwrap();
+        let r = check(0, &c);
+        assert_eq!(r.stationary, vec![[0.5, 1.0]]);
+        assert_eq!(r.cusps, vec![0.5, 1.0]);
+        assert_eq!(r.extrema.y.len(), 1, "{:?}", r.extrema);
+        // Negative control: a moving curve has no stationary stretch.
+        assert!(check(0, &book_spline()).stationary.is_empty());
     }
 
     #[test]

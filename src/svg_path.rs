@@ -2,7 +2,14 @@
 //!
 //! Supported: M L H V C S Q T Z, absolute and relative, implicit repeats (pairs after a
 //! move-to are line-tos), and SVG's run-together numbers (`10-5`, `.5.5`). Arcs (A) are
-//! refused. Lines and quadratics are raised to cubics exactly (degree elevation, in f64):
+//! refused.
+//!
+//! Degenerate subpaths follow SVG's stroking rules (SVG 1.1 section 11.4) for round caps,
+//! vkcurves' only caps: a zero-length subpath (`M 3 4 Z`, `M 3 4 L 3 4`) is stroked as a
+//! dot, so a close-path right after a move-to is one segment of zero length; a lone move-to
+//! (`M 3 4` with nothing after it) is not stroked and adds no segment. Data of lone
+//! move-tos only parses to no segments at all (the scene keeps such a curve but draws
+//! nothing). Lines and quadratics are raised to cubics exactly (degree elevation, in f64):
 //! a line `P0 P1` is `(P0, P0 + (P1 - P0)/3, P0 + 2(P1 - P0)/3, P1)`, a quadratic `P0 Q P2` is
 //! `(P0, P0 + 2/3 (Q - P0), P2 + 2/3 (Q - P2), P2)`.
 
@@ -14,8 +21,11 @@ use thiserror::Error;
 pub struct PathData {
     /// Every segment as a cubic Bezier curve (lines and quadratics raised), in drawing order.
     pub segments: Vec<[DVec2; 4]>,
-    /// Index of the first segment of each subpath, ascending, starting at 0.
+    /// Index of the first segment of each subpath, ascending, starting at 0 (empty when
+    /// there are no segments).
     pub subpaths: Vec<u32>,
+    /// The first move-to's point (where data of lone move-tos stands).
+    pub first_move: DVec2,
 }
 
 /// A syntax error at a character of the path data.
@@ -199,6 +209,9 @@ pub fn parse(d: &str, max_segments: usize) -> Result<PathData, PathError> {
         match cmd.to_ascii_uppercase() {
             'M' => {
                 current = base + lx.pair()?;
+                if command.is_none() {
+                    out.first_move = current;
+                }
                 start = current;
                 started = false;
             }
@@ -248,6 +261,9 @@ pub fn parse(d: &str, max_segments: usize) -> Result<PathData, PathError> {
             'Z' => {
                 if started && current != start {
                     push(&mut out, &mut started, line(current, start), &lx)?;
+                } else if !started && command.is_some_and(|c| c.eq_ignore_ascii_case(&'m')) {
+                    // `M p Z`: a zero-length subpath, which round caps stroke as a dot.
+                    push(&mut out, &mut started, [current; 4], &lx)?;
                 }
                 current = start;
                 // SVG: a drawing command after Z starts a new subpath at the same point.
@@ -267,12 +283,6 @@ pub fn parse(d: &str, max_segments: usize) -> Result<PathData, PathError> {
         last_cubic = next_cubic;
         last_quad = next_quad;
         command = Some(cmd);
-    }
-    if out.segments.is_empty() {
-        return Err(PathError {
-            at: 0,
-            message: "the path data draws no segment".into(),
-        });
     }
     Ok(out)
 }
@@ -360,13 +370,36 @@ mod tests {
         assert_eq!(e("L 1 1").at, 0);
         assert_eq!(e("M 0 0 L 1 x").at, 10);
         assert!(e("M 0 0 L 1").message.contains("end of the data"));
-        assert!(e("M 0 0").message.contains("no segment"));
         assert!(e("M 0 0 L 1e39 0").message.contains("f32"));
         assert!(parse("M0 0 L1 1 L2 2 L3 3", 2)
             .unwrap_err()
             .message
             .contains("more than 2"));
         assert_eq!(e("M 0 0 K 1 1").message, "unknown path command 'K'");
+    }
+
+    /// SVG's stroking of degenerate subpaths with round caps: `M p Z` is a zero-length
+    /// subpath (a dot: one segment of four equal points), a lone move-to adds nothing, and
+    /// data of move-tos only is no segment at all (not an error).
+    #[test]
+    fn degenerate_subpaths() {
+        let d = parse("M-65.4,9z", 10).unwrap();
+        assert_eq!(d.segments, vec![[p(-65.4, 9.); 4]]);
+        assert_eq!(d.subpaths, vec![0]);
+        // Between two drawn subpaths, and relative.
+        let d = parse("M 0 0 L 1 0 m 4 4 z M 9 9 L 9 8", 10).unwrap();
+        assert_eq!(d.subpaths, vec![0, 1, 2]);
+        assert_eq!(d.segments[1], [p(5., 4.); 4]);
+        // A lone move-to adds nothing; move-tos only are no segments, the first kept.
+        let d = parse("M 1 2 M 3 4", 10).unwrap();
+        assert!(d.segments.is_empty() && d.subpaths.is_empty());
+        assert_eq!(d.first_move, p(1., 2.));
+        assert_eq!(parse("M 0 0 M 1 1 L 2 2", 10).unwrap().segments.len(), 1);
+        // A second Z is no new dot, and a closed subpath adds no closing segment.
+        assert_eq!(
+            parse("M 0 0 L 1 0 L 0 0 Z Z", 10).unwrap().segments.len(),
+            2
+        );
     }
 
     /// SVG's grammar: a comma only between two numbers (of one command's arguments).

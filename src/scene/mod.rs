@@ -143,6 +143,10 @@ pub struct Scene {
     pub curves: Vec<SceneCurve>,
     /// The `[animation]` table: `vkcurves animate`'s defaults (the command line wins).
     pub animation: Animation,
+    /// What the scene draws otherwise than a reader may expect, one located line each
+    /// (`file:line:col: curve N: ...`), for a program to show (the CLI prints them on
+    /// stderr): a path that is only a dot or draws nothing.
+    pub notes: Vec<String>,
 }
 
 /// The `[animation]` table; unset keys are None.

@@ -100,11 +100,15 @@ impl Scene {
                         .map_err(|e| src.err(e.span(), Some(i), e.message().to_string()))?;
                     Self::curve(&src, i, Spanned::new(0..body.len(), raw), canvas.samples)
                 })
-                .collect::<Result<_, _>>()
-                .map(|curves| Scene {
-                    canvas,
-                    curves,
-                    animation,
+                .collect::<Result<Vec<_>, _>>()
+                .map(|curves| {
+                    let (curves, notes) = split_notes(curves);
+                    Scene {
+                        canvas,
+                        curves,
+                        animation,
+                        notes,
+                    }
                 })
         })())
     }
@@ -130,11 +134,26 @@ impl Scene {
             .into_iter()
             .enumerate()
             .map(|(i, c)| Self::curve(&src, i, c, canvas.samples))
-            .collect::<Result<_, _>>()?;
+            .collect::<Result<Vec<_>, _>>()?;
+        let (curves, notes) = split_notes(curves);
         Ok(Scene {
             canvas,
             curves,
             animation,
+            notes,
         })
     }
+}
+
+/// The curves and, in curve order, their notes.
+fn split_notes(curves: Vec<(SceneCurve, Option<String>)>) -> (Vec<SceneCurve>, Vec<String>) {
+    let mut notes = Vec::new();
+    let curves = curves
+        .into_iter()
+        .map(|(c, note)| {
+            notes.extend(note);
+            c
+        })
+        .collect();
+    (curves, notes)
 }

@@ -414,3 +414,36 @@ fn colors() {
         "{e}"
     );
 }
+
+/// A path of one zero-length subpath (`M-65.4,9z`, one of the Ghostscript tiger's 240 paths)
+/// and one of move-tos only no longer take the scene with them: the first is a dot (SVG's
+/// round-cap rule), the second stays in the scene transparent, and each leaves one located
+/// note; the other curves load as before.
+#[test]
+fn paths_without_length_keep_the_scene() {
+    let text = "[[curve]]\nkind = \"line\"\npoints = [[0, 0], [1, 1]]\n\
+                [[curve]]\nkind = \"path\"\nd = \"M-65.4,9z\"\n\
+                [[curve]]\nkind = \"path\"\nd = \"M 1 2 M 3 4\"\ncolor = \"red\"\n";
+    let s = Scene::parse(text, "t.toml").unwrap();
+    assert_eq!(s.curves.len(), 3);
+    let dot = &s.curves[1];
+    assert_eq!(dot.curve.points(), &[Vec4::new(-65.4, 9.0, 0.0, 1.0); 4]);
+    assert_eq!(dot.color[3], 1.0);
+    let nothing = &s.curves[2];
+    assert_eq!(nothing.curve.points(), &[Vec4::new(1.0, 2.0, 0.0, 1.0); 4]);
+    assert_eq!(nothing.color, [1.0, 0.0, 0.0, 0.0], "drawn transparent");
+    assert_eq!(s.notes.len(), 2, "{:?}", s.notes);
+    assert!(
+        s.notes[0].starts_with("t.toml:6:5: curve 1: the path data has no length"),
+        "{:?}",
+        s.notes
+    );
+    assert!(s.notes[1].starts_with("t.toml:9:5: curve 2: the path data is move-tos only"));
+    // Negative control: a path that draws has no note.
+    let plain = Scene::parse(
+        "[[curve]]\nkind = \"path\"\nd = \"M 0 0 L 1 1\"\n",
+        "t.toml",
+    )
+    .unwrap();
+    assert!(plain.notes.is_empty());
+}

@@ -144,9 +144,10 @@ impl Scene {
         index: usize,
         raw: Spanned<RawCurve>,
         default_samples: SampleCount,
-    ) -> Result<SceneCurve, SceneError> {
+    ) -> Result<(SceneCurve, Option<String>), SceneError> {
         let raw = raw.into_inner();
         let here = Some(index);
+        let mut note = None;
         let kind = CurveKind::from_name(raw.kind.get_ref()).ok_or_else(|| {
             let names: Vec<&str> = CurveKind::ALL.iter().map(|k| k.name()).collect();
             src.err(
@@ -203,7 +204,11 @@ impl Scene {
                     "a path needs `d`, SVG path data such as \"M 0 0 C 1 2, 3 2, 4 0\"".into(),
                 ))
             }
-            (true, None, Some(d)) => path_curve(src, here, d)?,
+            (true, None, Some(d)) => {
+                let (c, n) = path_curve(src, here, d)?;
+                note = n;
+                c
+            }
             (false, _, Some(d)) => {
                 return Err(src.err(
                     Some(d.span()),
@@ -259,7 +264,7 @@ impl Scene {
                 ))
             }
         };
-        let color = match &raw.color {
+        let mut color = match &raw.color {
             None => [0.0, 0.0, 0.0, 1.0],
             Some(s) => parse_color(s.get_ref()).ok_or_else(|| {
                 src.err(
@@ -304,7 +309,14 @@ impl Scene {
             },
             Some(s) => sample_count(src, s, here, tol)?,
         };
-        Ok(SceneCurve {
+        if note == Some(PathNote::Nothing) {
+            color[3] = 0.0;
+        }
+        let note = note.map(|n| {
+            let span = raw.d.as_ref().map(|d| d.span());
+            src.err(span, here, n.message().into()).to_string()
+        });
+        let curve = SceneCurve {
             curve,
             color,
             width,
@@ -345,7 +357,33 @@ impl Scene {
                     ))
                 }
             },
-        })
+        };
+        Ok((curve, note))
+    }
+}
+
+/// What a path that has no length draws (see [`crate::svg_path`]'s rules).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum PathNote {
+    /// Zero-length subpaths only: dots.
+    Dots,
+    /// Lone move-tos only: nothing (kept, transparent, so curve numbers match the file).
+    Nothing,
+}
+
+impl PathNote {
+    fn message(self) -> &'static str {
+        match self {
+            PathNote::Dots => {
+                "the path data has no length (zero-length subpaths only): drawn as a \
+                 dot, as SVG strokes a zero-length subpath with round caps"
+            }
+            PathNote::Nothing => {
+                "the path data is move-tos only, which SVG does not stroke: the curve \
+                 draws nothing (it stays in the scene, a transparent point at its first \
+                 move-to, so curve numbers match the file)"
+            }
+        }
     }
 }
 
@@ -354,7 +392,7 @@ pub(super) fn path_curve(
     src: &Source<'_>,
     curve: Option<usize>,
     d: &Spanned<String>,
-) -> Result<Curve, SceneError> {
+) -> Result<(Curve, Option<PathNote>), SceneError> {
     let data = crate::svg_path::parse(d.get_ref(), crate::limits::MAX_SEGMENTS).map_err(|e| {
         // The value's text in the file: the error's character is at the same place inside
         // the quotes when the string has no escapes (else point at the string).
@@ -377,8 +415,20 @@ pub(super) fn path_curve(
         src.err(Some(at..at + 1), curve, format!("path data: {}", e.message))
     })?;
     let v = |q: glam::DVec2| Vec4::new(q.x as f32, q.y as f32, 0.0, 1.0);
-    let points = data.segments.iter().flatten().map(|&q| v(q)).collect();
-    Curve::path(points, data.subpaths).map_err(|e| src.err(Some(d.span()), curve, e.to_string()))
+    let (points, subpaths, note) = if data.segments.is_empty() {
+        (
+            vec![v(data.first_move); 4],
+            vec![0],
+            Some(PathNote::Nothing),
+        )
+    } else {
+        let dots = data.segments.iter().all(|s| s.iter().all(|&q| q == s[0]));
+        let points = data.segments.iter().flatten().map(|&q| v(q)).collect();
+        (points, data.subpaths, dots.then_some(PathNote::Dots))
+    };
+    let c =
+        Curve::path(points, subpaths).map_err(|e| src.err(Some(d.span()), curve, e.to_string()))?;
+    Ok((c, note))
 }
 
 /// A dash pattern as SVG's `stroke-dasharray`: lengths in pixels, at least 0 and not all 0;

@@ -676,10 +676,20 @@ fn hardening_outputs_stdout_and_limits() {
     assert!(stderr(&o).contains("#+f+f+f"), "{}", stderr(&o));
 }
 
-/// SIGTERM while an output is being written: the process exits 130 and leaves neither the
-/// output nor its temporary file.
+/// SIGTERM while an output is being written: the process exits 143 (128 + 15, as a shell
+/// reports a process SIGTERM ended) and leaves neither the output nor its temporary file;
+/// SIGINT (Ctrl-C) exits 130 the same way.
 #[test]
 fn sigterm_leaves_no_temporary_file() {
+    signal_leaves_no_temporary_file("TERM", 143);
+}
+
+#[test]
+fn sigint_leaves_no_temporary_file() {
+    signal_leaves_no_temporary_file("INT", 130);
+}
+
+fn signal_leaves_no_temporary_file(signal: &str, code: i32) {
     let dir = tempfile::tempdir().unwrap();
     let big = dir.path().join("big.toml");
     let mut text = String::from("[canvas]\nwidth = 100\nheight = 100\n");
@@ -707,12 +717,12 @@ fn sigterm_leaves_no_temporary_file() {
         std::thread::sleep(std::time::Duration::from_millis(5));
     }
     let killed = Command::new("kill")
-        .args(["-TERM", &child.id().to_string()])
+        .args([&format!("-{signal}"), &child.id().to_string()])
         .status()
         .unwrap();
     assert!(killed.success());
     let status = child.wait().unwrap();
-    assert_eq!(status.code(), Some(130), "{status:?}");
+    assert_eq!(status.code(), Some(code), "{signal}: {status:?}");
     assert_eq!(temp(), None, "the temporary file was left behind");
     assert!(!out.exists());
 }
@@ -1060,4 +1070,53 @@ fn first_use_guesses() {
     assert!(!Path::new(&at("no")).exists());
     let e = one_line(&["render", ex, "-o", &at("x.png/")], "Not a directory");
     assert_eq!(e.matches("Not a directory").count(), 1, "{e}");
+}
+
+/// A path whose data draws no segment (`M-65.4,9z`, from the Ghostscript tiger) no longer
+/// fails the whole scene: `render` draws it as a dot (SVG's zero-length subpath with round
+/// caps), draws the other curves, and says so on stderr once; a lone move-to draws nothing.
+#[test]
+fn a_path_without_length_keeps_the_scene() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = |d: &str| {
+        let path = dir.path().join("s.toml");
+        std::fs::write(
+            &path,
+            format!(
+                "[canvas]\nwidth = 100\nheight = 100\nview = {{ left = -100, right = 100, bottom = -100, top = 100 }}\n\
+                 [[curve]]\nkind = \"path\"\nd = \"{d}\"\nwidth = 10\n\
+                 [[curve]]\nkind = \"line\"\npoints = [[0, 0], [50, 50]]\n"
+            ),
+        )
+        .unwrap();
+        path
+    };
+    let out = dir.path().join("o.png");
+    let render = |d: &str| {
+        let o = vkcurves(&[
+            "render",
+            scene(d).to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{d}: {}", stderr(&o));
+        let img = image::open(&out).unwrap().to_rgba8();
+        (stderr(&o), img)
+    };
+    // (-65.4, 9) is pixel (17.3, 45.5); the line passes (75, 25).
+    let (e, img) = render("M-65.4,9z");
+    assert_eq!(e.lines().count(), 1, "{e}");
+    assert!(
+        e.contains("s.toml:7:5: curve 0: the path data has no length"),
+        "{e}"
+    );
+    assert!(img.get_pixel(17, 45)[0] < 64, "the dot");
+    assert!(img.get_pixel(75, 25)[0] < 128, "the other curve");
+    let (e, img) = render("M-65.4,9");
+    assert_eq!(e.matches("move-tos only").count(), 1, "{e}");
+    assert_eq!(img.get_pixel(17, 45)[0], 255, "nothing drawn");
+    assert!(img.get_pixel(75, 25)[0] < 128);
+    // Negative control: a drawn path leaves no note.
+    let (e, _) = render("M-65.4,9 l 10 0");
+    assert!(e.is_empty(), "{e}");
 }

@@ -6,7 +6,6 @@ use anyhow::{bail, Context as _, Result};
 use std::path::Path;
 use vkcurves::animate::{AnimationOptions, Container};
 use vkcurves::io::PngCompression;
-use vkcurves::Scene;
 use vkcurves::{Context, ContextOptions};
 use vkcurves::{RenderOptions, Renderer};
 
@@ -26,7 +25,7 @@ pub(crate) fn animate(
         );
     };
     let mut out = create_output(output, &[scene_path.to_path_buf()])?;
-    let scene = Scene::load(scene_path)?;
+    let scene = crate::io::load_scene(scene_path)?;
     let settings = AnimationOptions {
         frames: frames
             .or(scene.animation.frames)

@@ -358,7 +358,7 @@ A case that reuses another scene, my-plots/spline-msaa4.toml:\n  \
         /// Scene file (TOML)
         scene: PathBuf,
         /// Print {"curves":[{"index","kind","segments","length","bbox","welds":[{"t",
-        /// "continuity","jump"}],"cusps","inflections","extrema":{"x","y"},"curvature":
+        /// "continuity","jump"}],"cusps","stationary","inflections","extrema":{"x","y"},"curvature":
         /// {"max_abs","t"}}]} instead of a table
         #[arg(long)]
         json: bool,

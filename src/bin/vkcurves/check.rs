@@ -3,10 +3,9 @@
 use crate::io::say;
 use anyhow::{bail, Context as _, Result};
 use std::path::Path;
-use vkcurves::Scene;
 
 pub(crate) fn check(path: &Path, json: bool) -> Result<()> {
-    let scene = Scene::load(path)?;
+    let scene = crate::io::load_scene(path)?;
     let reports: Vec<_> = scene
         .curves
         .iter()
@@ -57,7 +56,7 @@ pub(crate) fn nearest(
     only: Option<usize>,
     json: bool,
 ) -> Result<()> {
-    let scene = Scene::load(path)?;
+    let scene = crate::io::load_scene(path)?;
     let queries = match (point, points) {
         (_, Some(file)) => read_points(file)?,
         (Some((x, y)), None) if x.is_finite() && y.is_finite() => vec![glam::DVec2::new(x, y)],

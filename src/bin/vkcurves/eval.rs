@@ -7,7 +7,6 @@ use std::io::Write;
 use std::path::Path;
 use vkcurves::sampling::Param;
 use vkcurves::Evaluator;
-use vkcurves::Scene;
 use vkcurves::{Context, ContextOptions};
 
 /// What `vkcurves eval` was asked for.
@@ -42,7 +41,7 @@ pub(crate) fn eval(
     let mut file = output
         .map(|o| create_output(o, &[path.to_path_buf()]))
         .transpose()?;
-    let scene = Scene::load(path)?;
+    let scene = crate::io::load_scene(path)?;
     let plan = scene
         .eval_plan(&vkcurves::PlanOptions {
             samples,

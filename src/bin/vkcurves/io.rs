@@ -19,6 +19,16 @@ pub(crate) fn progress(len: u64, unit: &str) -> indicatif::ProgressBar {
         .progress_chars("=> ");
     indicatif::ProgressBar::new(len).with_style(style)
 }
+/// Loads a scene and prints its notes (a path that is only a dot or draws nothing) on
+/// stderr, once.
+pub(crate) fn load_scene(path: &Path) -> Result<vkcurves::Scene> {
+    let scene = vkcurves::Scene::load(path)?;
+    for note in &scene.notes {
+        eprintln!("vkcurves: note: {note}");
+    }
+    Ok(scene)
+}
+
 /// Whether `output` names the same existing file as `input` (an output would replace it).
 pub(crate) fn same_file(output: &Path, input: &Path) -> bool {
     match (std::fs::canonicalize(output), std::fs::canonicalize(input)) {

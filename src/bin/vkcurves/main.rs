@@ -26,18 +26,7 @@ use vkcurves::{EvalStage, RenderOptions};
 
 fn main() {
     let cli = Cli::parse();
-    // Ctrl-C or SIGTERM mid-write: remove the unfinished temporary files, exit 130. A
-    // viewer is closed by it (that is how it ends): it tears down and exits 0.
-    let view = cli.is_view();
-    let _ = ctrlc::set_handler(move || {
-        vkcurves::io::remove_unfinished();
-        #[cfg(feature = "view")]
-        if view {
-            return view::interrupt();
-        }
-        let _ = view;
-        std::process::exit(130);
-    });
+    on_signals(cli.is_view());
     // `compare` and `test` have their own exit codes: 1 is a mismatch, so their errors exit
     // with 2.
     let error_code = if matches!(cli.command, Command::Compare { .. } | Command::Test { .. }) {
@@ -55,6 +44,34 @@ fn main() {
             std::process::exit(error_code);
         }
     }
+}
+
+/// SIGINT (Ctrl-C), SIGTERM or SIGHUP mid-write: remove the unfinished temporary files and
+/// exit 128 + the signal's number (130, 143, 129), as a shell reports a process the signal
+/// killed. A viewer is closed by them (that is how it ends): it tears down and exits 0.
+fn on_signals(view: bool) {
+    let interrupted = move |code: i32| {
+        vkcurves::io::remove_unfinished();
+        #[cfg(feature = "view")]
+        if view {
+            return view::interrupt();
+        }
+        let _ = view;
+        std::process::exit(code);
+    };
+    #[cfg(unix)]
+    {
+        use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
+        if let Ok(mut signals) = signal_hook::iterator::Signals::new([SIGINT, SIGTERM, SIGHUP]) {
+            std::thread::spawn(move || {
+                for signal in signals.forever() {
+                    interrupted(128 + signal);
+                }
+            });
+        }
+    }
+    #[cfg(not(unix))]
+    let _ = ctrlc::set_handler(move || interrupted(130));
 }
 
 fn run(cli: Cli) -> Result<i32> {

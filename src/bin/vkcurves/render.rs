@@ -6,7 +6,6 @@ use anyhow::{bail, Context as _, Result};
 use std::path::{Path, PathBuf};
 use vkcurves::io::OutputFile;
 use vkcurves::io::{write_png, PngCompression};
-use vkcurves::Scene;
 use vkcurves::{Context, ContextOptions};
 use vkcurves::{RenderOptions, Renderer};
 
@@ -137,7 +136,7 @@ pub(crate) fn render_all(
                 None => create_output(&target(scene_path), scenes)?,
             };
             let mut out = out;
-            let scene = Scene::load(scene_path)?;
+            let scene = crate::io::load_scene(scene_path)?;
             // Render errors (limits, the device) name the scene; load errors already do.
             let image = match at {
                 None => renderer.render(&scene, render_options),

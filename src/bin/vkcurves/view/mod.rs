@@ -81,7 +81,7 @@ pub(crate) fn view(options: &ContextOptions, args: ViewArgs) -> Result<i32> {
     if !set("DISPLAY") && !set("WAYLAND_DISPLAY") {
         bail!("no display: neither DISPLAY nor WAYLAND_DISPLAY is set");
     }
-    let scene = Scene::load(&args.scene)?;
+    let scene = crate::io::load_scene(&args.scene)?;
     let event_loop = EventLoop::<Wake>::with_user_event()
         .build()
         .context("connecting to the display")?;
