@@ -344,6 +344,7 @@ fn animate_section(ctx: &Context, rounds: usize, scene: &Path) {
         },
         render: RenderOptions::default(),
         compression: PngCompression::Fast,
+        construction_of: None,
     };
     let (mut apng, mut gif) = (0, 0);
     let t = alternate(

@@ -102,6 +102,8 @@ pub struct AnimationOptions {
     pub render: RenderOptions,
     /// PNG compression of APNG frames.
     pub compression: PngCompression,
+    /// With `style.construction`, only this curve's construction (None: every curve's).
+    pub construction_of: Option<usize>,
 }
 
 /// The frames of `options` for `scene`: frame j at fraction `j / (frames - 1)`.
@@ -109,7 +111,11 @@ pub fn animation_frames(scene: &Scene, options: &AnimationOptions) -> Vec<Frame>
     let us: Vec<f32> = (0..options.frames)
         .map(|j| frame_fraction(j, options.frames))
         .collect();
-    frames(scene, &us, options.style)
+    let mut list = frames(scene, &us, options.style);
+    for f in &mut list {
+        f.construction_of = options.construction_of;
+    }
+    list
 }
 
 /// GIF delays in 1/100 s for `n` frames at `fps`: each the step of the rounded running total

@@ -190,13 +190,12 @@ fn in_stretch(stretches: &[[f64; 2]], t: f64) -> bool {
     stretches.iter().any(|r| (r[0]..=r[1]).contains(&t))
 }
 
-/// Checks one curve.
-pub fn check(index: usize, curve: &Curve) -> CurveReport {
-    let c = CurveF64::new(curve);
-    let segments = c.bezier_segments();
+/// `[x0, y0, x1, y1]` of the projected curve: the segment ends plus every zero of `x'` and
+/// `y'` inside a segment (see the module doc). A segment whose Bezier points all lie within
+/// the box of its two ends (the curve stays in its points' hull) needs no search.
+pub fn tight_bbox(curve: &Curve) -> [f64; 4] {
+    let segments = CurveF64::new(curve).bezier_segments();
     let k = segments.len() as f64;
-    let size = scale(curve);
-    let global = |i: usize, s: f64| (i as f64 + s) / k;
     let mut bbox = [
         f64::INFINITY,
         f64::INFINITY,
@@ -209,6 +208,34 @@ pub fn check(index: usize, curve: &Curve) -> CurveReport {
         bbox[2] = bbox[2].max(q.x);
         bbox[3] = bbox[3].max(q.y);
     };
+    for (_, seg) in &segments {
+        let (a, b) = (at(seg, 0.0, k)[0], at(seg, 1.0, k)[0]);
+        grow(a);
+        grow(b);
+        let (lo, hi) = (a.min(b), a.max(b));
+        let inside = seg.iter().all(|p| {
+            let q = p.truncate() / p.w;
+            q.x >= lo.x && q.x <= hi.x && q.y >= lo.y && q.y <= hi.y
+        });
+        if inside {
+            continue;
+        }
+        for axis in 0..2 {
+            for s in sign_changes(|s| at(seg, s, k)[1][axis]) {
+                grow(at(seg, s, k)[0]);
+            }
+        }
+    }
+    bbox
+}
+
+/// Checks one curve.
+pub fn check(index: usize, curve: &Curve) -> CurveReport {
+    let c = CurveF64::new(curve);
+    let segments = c.bezier_segments();
+    let k = segments.len() as f64;
+    let size = scale(curve);
+    let global = |i: usize, s: f64| (i as f64 + s) / k;
     let mut cusps = Vec::new();
     let push_cusp = |cusps: &mut Vec<f64>, t: f64| {
         if cusps.last().map_or(true, |&l: &f64| (t - l).abs() > 1e-9) {
@@ -217,8 +244,6 @@ pub fn check(index: usize, curve: &Curve) -> CurveReport {
     };
     let still = stationary(curve);
     for (i, (_, seg)) in segments.iter().enumerate() {
-        grow(at(seg, 0.0, k)[0]);
-        grow(at(seg, 1.0, k)[0]);
         let top = top_speed2(seg, k);
         if stands_still(top.sqrt(), size, k) {
             // A stationary stretch: its ends are its cusps, nothing inside it.
@@ -229,11 +254,6 @@ pub fn check(index: usize, curve: &Curve) -> CurveReport {
                 push_cusp(&mut cusps, global(i, 1.0));
             }
             continue;
-        }
-        for axis in 0..2 {
-            for s in sign_changes(|s| at(seg, s, k)[1][axis]) {
-                grow(at(seg, s, k)[0]);
-            }
         }
         let speed2 = |s: f64| at(seg, s, k)[1].length_squared();
         for (s, v) in minima(speed2) {
@@ -274,7 +294,7 @@ pub fn check(index: usize, curve: &Curve) -> CurveReport {
         kind: curve.kind().name().to_string(),
         segments: curve.segments(),
         length: ArcLength::new(curve).total(),
-        bbox,
+        bbox: tight_bbox(curve),
         welds,
         cusps,
         inflections: outside(crate::analysis::inflections(curve)),

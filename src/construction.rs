@@ -64,6 +64,9 @@ pub struct Frame {
     pub construction: bool,
     /// Draw the untraced rest `[t, 1]` faintly.
     pub ghost: bool,
+    /// With `construction`, only this curve's (an index into the scene's curves); None:
+    /// every curve's.
+    pub construction_of: Option<usize>,
 }
 
 /// How frames are made.
@@ -106,6 +109,7 @@ pub fn frames(scene: &Scene, us: &[f32], style: FrameStyle) -> Vec<Frame> {
             t,
             construction: style.construction,
             ghost: style.ghost,
+            construction_of: None,
         })
         .collect()
 }

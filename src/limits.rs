@@ -14,6 +14,18 @@ pub const MAX_PIXELS: u64 = 1 << 26;
 pub const MAX_SCALE: f32 = 16.0;
 /// Largest scene file read (a million curves take about 130 MiB).
 pub const MAX_SCENE_BYTES: u64 = 128 << 20;
+/// Most entries of one curve's `points` or `velocities` array: the most any kind takes (a
+/// bezier-spline of [`MAX_SEGMENTS`] segments). Checked while the file is read, before the
+/// array is kept (`scene/arrays.rs`).
+pub const MAX_CURVE_POINTS: usize = 3 * MAX_SEGMENTS + 1;
+/// Most entries of one `dash` pattern.
+pub const MAX_DASH_ENTRIES: usize = 65_536;
+/// Most entries of any other array in a scene file (none of the scene's keys takes more).
+pub const MAX_ARRAY_ENTRIES: usize = MAX_CURVE_POINTS;
+/// Largest scene file read whole rather than table by table (keys before the first table,
+/// inline tables for curves, other headers): the `toml` crate's tree of a whole file takes
+/// about 70 times its size.
+pub const MAX_UNSPLIT_SCENE_BYTES: u64 = 8 << 20;
 /// Most control points (velocities included) in one scene: 256 MiB of GPU input.
 pub const MAX_POINTS: usize = 1 << 24;
 /// Widest stroke, in pixels.
@@ -88,6 +100,25 @@ mod tests {
             (
                 "MAX_SEGMENTS",
                 format!("{MAX_SEGMENTS} segments per spline or path"),
+            ),
+            (
+                "MAX_CURVE_POINTS",
+                format!("{MAX_CURVE_POINTS} entries in one curve's points or velocities"),
+            ),
+            (
+                "MAX_DASH_ENTRIES",
+                format!("{MAX_DASH_ENTRIES} dash entries"),
+            ),
+            (
+                "MAX_ARRAY_ENTRIES",
+                format!("{MAX_ARRAY_ENTRIES} entries in any other array"),
+            ),
+            (
+                "MAX_UNSPLIT_SCENE_BYTES",
+                format!(
+                    "over {} MiB must be written as tables",
+                    MAX_UNSPLIT_SCENE_BYTES >> 20
+                ),
             ),
             (
                 "MAX_POINTS",

@@ -85,7 +85,10 @@ impl DrawList {
             }
         }
         if frame.construction {
-            for (c, &t) in scene.curves.iter().zip(&frame.t) {
+            for (i, (c, &t)) in scene.curves.iter().zip(&frame.t).enumerate() {
+                if frame.construction_of.is_some_and(|only| only != i) {
+                    continue;
+                }
                 let k = construction(&c.curve, t);
                 for (r, level) in k.levels.iter().enumerate().filter(|(_, l)| l.len() > 1) {
                     let color = LEVEL_COLORS[r % LEVEL_COLORS.len()];

@@ -106,7 +106,7 @@ impl Source<'_> {
         };
         // One line per error (toml's messages can span several), and a bounded one: a value
         // quoted in it may be megabytes long.
-        let mut message = message
+        let mut message = plain_words(&message)
             .lines()
             .map(str::trim)
             .filter(|l| !l.is_empty())
@@ -210,4 +210,24 @@ pub fn test_table<'a, T: serde::de::DeserializeOwned>(
         Ok(o) => Ok(o.test.map(|t| (t, at))),
         Err(e) => Err(at.error(e.span(), e.message().to_string())),
     }
+}
+
+/// serde's type errors in plain words where a user is likely to meet them: `width = 6.0`
+/// where a count of pixels is read says "invalid type: floating point `6.0`, expected i64".
+fn plain_words(message: &str) -> std::borrow::Cow<'_, str> {
+    let Some(rest) = message.strip_prefix("invalid type: ") else {
+        return message.into();
+    };
+    let Some(got) = rest.strip_suffix(", expected i64") else {
+        return message.into();
+    };
+    let hint = match got
+        .strip_prefix("floating point `")
+        .and_then(|v| v.strip_suffix('`'))
+        .and_then(|v| v.parse::<f64>().ok())
+    {
+        Some(v) if v.fract() == 0.0 && v.abs() < 1e15 => format!(" (write {v:.0}, not {v:?})"),
+        _ => String::new(),
+    };
+    format!("a whole number is needed here{hint}, got {got}").into()
 }

@@ -23,6 +23,7 @@ use crate::limits::MAX_SAMPLES;
 use crate::limits::MIN_TOLERANCE;
 use crate::limits::{
     MAX_CANVAS, MAX_FPS, MAX_FRAMES, MAX_POINTS, MAX_SCENE_BYTES, MAX_STROKE_WIDTH,
+    MAX_UNSPLIT_SCENE_BYTES,
 };
 pub use crate::projection::View;
 pub use crate::sampling::Param;
@@ -33,6 +34,7 @@ use std::ops::Range;
 use std::path::Path;
 use thiserror::Error;
 
+mod arrays;
 mod css_colors;
 mod locate;
 mod plan;
@@ -40,6 +42,7 @@ mod schema;
 mod tables;
 mod validate;
 
+use arrays::{parse_toml, Numbers, Rows};
 use locate::*;
 pub use locate::{read_text, table_headers, test_table, Locator, SceneError};
 pub use plan::{EvalPlan, PlanError, PlanOptions};
@@ -78,7 +81,8 @@ pub struct Canvas {
     pub height: u32,
     /// Background color (opaque white by default).
     pub background: Color,
-    /// The world rectangle the image shows (by default the canvas in pixels, y up).
+    /// The world rectangle the image shows (`view = "auto"` or none: the curves' tight box
+    /// with a margin, see the README).
     pub view: View,
     /// Default sample count of a curve (`auto` unless the file says otherwise).
     pub samples: SampleCount,
@@ -214,8 +218,31 @@ impl Scene {
     pub fn parse(text: &str, file: &str) -> Result<Scene, SceneError> {
         // Table by table when the file allows; any doubt or error goes to the whole-file
         // parse, whose result is the reference (and whose errors are the ones reported).
+        // The whole-file parse costs the `toml` crate's tree, about 70 times the text: past
+        // MAX_UNSPLIT_SCENE_BYTES a file must be in table form, and an error found table by
+        // table is reported as found.
+        let big = text.len() as u64 > MAX_UNSPLIT_SCENE_BYTES;
         let scene = match Self::parse_by_tables(text, file) {
             Some(Ok(scene)) => scene,
+            Some(Err(e)) if big => return Err(e),
+            None if big => {
+                return Err(Source {
+                    file,
+                    text,
+                    base: 0,
+                }
+                .err(
+                    None,
+                    None,
+                    format!(
+                        "a scene over {} MiB must be written as [canvas], [[curve]], \
+                         [animation] and [test] tables of key = value lines (this one has keys \
+                         before its first table, another header, or a table twice), so that it \
+                         is read table by table",
+                        MAX_UNSPLIT_SCENE_BYTES >> 20
+                    ),
+                ))
+            }
             _ => Self::parse_whole(text, file)?,
         };
         let points: usize = scene

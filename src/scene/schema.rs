@@ -30,7 +30,7 @@ pub(super) struct RawCanvas {
     pub(super) width: Option<Spanned<i64>>,
     pub(super) height: Option<Spanned<i64>>,
     pub(super) background: Option<Spanned<String>>,
-    pub(super) view: Option<Spanned<RawView>>,
+    pub(super) view: Option<Spanned<RawViewSpec>>,
     pub(super) samples: Option<Spanned<RawSamples>>,
     pub(super) tolerance: Option<Spanned<f64>>,
 }
@@ -41,6 +41,43 @@ pub(super) struct RawCanvas {
 pub(super) enum RawSamples {
     Count(i64),
     Word(String),
+}
+
+/// `view = "auto"` or `view = { left = .., right = .., bottom = .., top = .. }`.
+pub(super) enum RawViewSpec {
+    Auto,
+    Rect(RawView),
+}
+
+impl<'de> Deserialize<'de> for RawViewSpec {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        // A visitor rather than `untagged`, so a table keeps RawView's own errors (a missing
+        // `top`, an unknown key).
+        struct V;
+        impl<'de> serde::de::Visitor<'de> for V {
+            type Value = RawViewSpec;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("\"auto\" or a table { left, right, bottom, top }")
+            }
+            fn visit_str<E: serde::de::Error>(self, s: &str) -> Result<RawViewSpec, E> {
+                if s == "auto" {
+                    Ok(RawViewSpec::Auto)
+                } else {
+                    Err(E::custom(format!(
+                        "view must be \"auto\" or a table {{ left, right, bottom, top }}, got {s:?}"
+                    )))
+                }
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(
+                self,
+                m: A,
+            ) -> Result<RawViewSpec, A::Error> {
+                RawView::deserialize(serde::de::value::MapAccessDeserializer::new(m))
+                    .map(RawViewSpec::Rect)
+            }
+        }
+        d.deserialize_any(V)
+    }
 }
 
 #[derive(Deserialize)]
@@ -58,18 +95,18 @@ pub(super) struct RawView {
 #[serde(deny_unknown_fields)]
 pub(super) struct RawCurve {
     pub(super) kind: Spanned<String>,
-    pub(super) points: Option<Spanned<Vec<Vec<f64>>>>,
+    pub(super) points: Option<Spanned<Rows>>,
     /// catmull-rom: the knot exponent.
     pub(super) alpha: Option<Spanned<f64>>,
     /// path: SVG path data.
     pub(super) d: Option<Spanned<String>>,
-    pub(super) velocities: Option<Spanned<Vec<Vec<f64>>>>,
+    pub(super) velocities: Option<Spanned<Rows>>,
     pub(super) color: Option<Spanned<String>>,
     pub(super) width: Option<Spanned<f64>>,
     pub(super) samples: Option<Spanned<RawSamples>>,
     pub(super) tolerance: Option<Spanned<f64>>,
     pub(super) show_control: Option<bool>,
     pub(super) param: Option<Spanned<String>>,
-    pub(super) dash: Option<Spanned<Vec<f64>>>,
+    pub(super) dash: Option<Spanned<Numbers>>,
     pub(super) dash_offset: Option<Spanned<f64>>,
 }

@@ -58,7 +58,7 @@ impl Scene {
             (src, &text[start..end])
         };
         Some((|| {
-            let canvas = match canvas {
+            let (canvas, auto) = match canvas {
                 None => Self::canvas(
                     &Source {
                         file,
@@ -69,8 +69,8 @@ impl Scene {
                 )?,
                 Some(range) => {
                     let (src, body) = table(range);
-                    let raw: RawCanvas = toml::from_str(body)
-                        .map_err(|e| src.err(e.span(), None, e.message().to_string()))?;
+                    let raw: RawCanvas =
+                        parse_toml(body).map_err(|(span, m)| src.err(span, None, m))?;
                     Self::canvas(&src, Some(Spanned::new(0..body.len(), raw)))?
                 }
             };
@@ -78,8 +78,8 @@ impl Scene {
                 None => Animation::default(),
                 Some(range) => {
                     let (src, body) = table(range);
-                    let raw: RawAnimation = toml::from_str(body)
-                        .map_err(|e| src.err(e.span(), None, e.message().to_string()))?;
+                    let raw: RawAnimation =
+                        parse_toml(body).map_err(|(span, m)| src.err(span, None, m))?;
                     Self::animation(&src, raw)?
                 }
             };
@@ -96,19 +96,28 @@ impl Scene {
                 .enumerate()
                 .map(|(i, range)| {
                     let (src, body) = table(range);
-                    let raw: RawCurve = toml::from_str(body)
-                        .map_err(|e| src.err(e.span(), Some(i), e.message().to_string()))?;
+                    let raw: RawCurve =
+                        parse_toml(body).map_err(|(span, m)| src.err(span, Some(i), m))?;
                     Self::curve(&src, i, Spanned::new(0..body.len(), raw), canvas.samples)
                 })
                 .collect::<Result<Vec<_>, _>>()
-                .map(|curves| {
+                .and_then(|curves| {
                     let (curves, notes) = split_notes(curves);
-                    Scene {
+                    let mut scene = Scene {
                         canvas,
                         curves,
                         animation,
                         notes,
+                    };
+                    if auto {
+                        let whole = Source {
+                            file,
+                            text,
+                            base: 0,
+                        };
+                        Self::frame_curves(&whole, &mut scene)?;
                     }
+                    Ok(scene)
                 })
         })())
     }
@@ -119,9 +128,8 @@ impl Scene {
             text,
             base: 0,
         };
-        let raw: RawScene =
-            toml::from_str(text).map_err(|e| src.err(e.span(), None, e.message().to_string()))?;
-        let canvas = Self::canvas(&src, raw.canvas)?;
+        let raw: RawScene = parse_toml(text).map_err(|(span, m)| src.err(span, None, m))?;
+        let (canvas, auto) = Self::canvas(&src, raw.canvas)?;
         let animation = match raw.animation {
             None => Animation::default(),
             Some(a) => Self::animation(&src, a)?,
@@ -136,12 +144,16 @@ impl Scene {
             .map(|(i, c)| Self::curve(&src, i, c, canvas.samples))
             .collect::<Result<Vec<_>, _>>()?;
         let (curves, notes) = split_notes(curves);
-        Ok(Scene {
+        let mut scene = Scene {
             canvas,
             curves,
             animation,
             notes,
-        })
+        };
+        if auto {
+            Self::frame_curves(&src, &mut scene)?;
+        }
+        Ok(scene)
     }
 }
 

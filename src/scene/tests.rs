@@ -447,3 +447,156 @@ fn paths_without_length_keep_the_scene() {
     .unwrap();
     assert!(plain.notes.is_empty());
 }
+
+/// `view = "auto"` and a missing view frame the curves' tight box (the arch's top is at
+/// y = 2.25, not its control points' 3) with square pixels and a margin of 5% of the
+/// shorter side plus half the widest stroke; an explicit view is kept as written.
+#[test]
+fn auto_view_frames_the_tight_box() {
+    let curves =
+        "[[curve]]\nkind = \"cubic\"\npoints = [[0, 0], [1, 3], [3, 3], [4, 0]]\nwidth = 10\n\
+                  [[curve]]\nkind = \"line\"\npoints = [[0, -1], [4, -1]]\n";
+    let auto = Scene::parse(&format!("[canvas]\nview = \"auto\"\n{curves}"), "t.toml").unwrap();
+    let missing = Scene::parse(curves, "t.toml").unwrap();
+    assert_eq!(auto.canvas.view, missing.canvas.view);
+    let v = auto.canvas.view;
+    let (w, h) = (800.0f64, 600.0f64);
+    let px = |x: f64, y: f64| {
+        let (l, r, b, t) = (v.left as f64, v.right as f64, v.bottom as f64, v.top as f64);
+        ((x - l) / (r - l) * w, (t - y) / (t - b) * h)
+    };
+    // Box x 0..4, y -1..2.25 with a margin of 30 + 5 px: the height decides (3.25 / 530 >
+    // 4 / 730).
+    let (x0, y0) = px(0.0, -1.0);
+    let (x1, y1) = px(4.0, 2.25);
+    assert!(
+        (y1 - 35.0).abs() < 1e-3 && (y0 - 565.0).abs() < 1e-3,
+        "{y0} {y1}"
+    );
+    assert!((x0 + x1 - w).abs() < 1e-3, "centred across: {x0} {x1}");
+    let per_px_x = (v.right - v.left) as f64 / w;
+    let per_px_y = (v.top - v.bottom) as f64 / h;
+    assert!((per_px_x / per_px_y - 1.0).abs() < 1e-6, "square pixels");
+    // One point: a world unit across the shorter side less the margins (30 + 1 px).
+    let dot = Scene::parse(
+        "[[curve]]\nkind = \"line\"\npoints = [[5, 5], [5, 5]]\n",
+        "t.toml",
+    )
+    .unwrap()
+    .canvas
+    .view;
+    assert!(
+        ((dot.top - dot.bottom) as f64 - 600.0 / 538.0).abs() < 1e-5,
+        "{dot:?}"
+    );
+    assert_eq!((dot.left + dot.right) / 2.0, 5.0);
+    // Negative control: an explicit view is not reframed.
+    let explicit = Scene::parse(
+        &format!("[canvas]\nview = {{ left = 0, right = 8, bottom = 0, top = 6 }}\n{curves}"),
+        "t.toml",
+    )
+    .unwrap();
+    assert_eq!(
+        (explicit.canvas.view.left, explicit.canvas.view.right),
+        (0.0, 8.0)
+    );
+    // A word other than auto is one located line.
+    let e = Scene::parse(&format!("[canvas]\nview = \"fit\"\n{curves}"), "t.toml").unwrap_err();
+    assert!(
+        e.to_string()
+            .starts_with("t.toml:2:8: view must be \"auto\" or a table"),
+        "{e}"
+    );
+}
+
+/// Where a scene draws outside its view: each curve's tight box grown by half its stroke,
+/// and its control polygon's points grown by 4 px (their dots), in pixels of the canvas.
+fn drawn_outside(scene: &Scene) -> Vec<String> {
+    let v = scene.canvas.view;
+    let (w, h) = (
+        f64::from(scene.canvas.width),
+        f64::from(scene.canvas.height),
+    );
+    let px = |x: f64, y: f64| {
+        let (l, r, b, t) = (v.left as f64, v.right as f64, v.bottom as f64, v.top as f64);
+        ((x - l) / (r - l) * w, (t - y) / (t - b) * h)
+    };
+    let mut out = Vec::new();
+    let mut test = |i: usize, what: &str, x: f64, y: f64, r: f64| {
+        let (a, b) = px(x, y);
+        if a - r < 0.0 || a + r > w || b - r < 0.0 || b + r > h {
+            out.push(format!(
+                "curve {i}: {what} at ({x}, {y}) is outside the view"
+            ));
+        }
+    };
+    for (i, c) in scene.curves.iter().enumerate() {
+        let b = crate::check::tight_bbox(&c.curve);
+        let half = f64::from(c.width) / 2.0;
+        for (x, y) in [(b[0], b[1]), (b[2], b[3])] {
+            test(i, "the curve", x, y, half);
+        }
+        for (p, _) in c.curve.control_polygon() {
+            test(
+                i,
+                "a control point",
+                f64::from(p.x / p.w),
+                f64::from(p.y / p.w),
+                4.0,
+            );
+        }
+    }
+    out
+}
+
+/// scenes/all-kinds.toml shows every kind, its curves and control polygons inside the view;
+/// so does the README's scene example. Negative control: a curve past the view is caught.
+#[test]
+fn example_scenes_show_everything_inside_their_view() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let all = Scene::load(Path::new(&format!("{root}/scenes/all-kinds.toml"))).unwrap();
+    let kinds: Vec<CurveKind> = all.curves.iter().map(|c| c.curve.kind()).collect();
+    assert_eq!(
+        kinds,
+        CurveKind::ALL.to_vec(),
+        "all nine kinds, in the table's order"
+    );
+    assert_eq!(drawn_outside(&all), Vec::<String>::new());
+    let readme = std::fs::read_to_string(format!("{root}/README.md")).unwrap();
+    let section = &readme[readme.find("## Scene files").unwrap()..];
+    let block = &section[section.find("```toml\n").unwrap() + 8..];
+    let block = &block[..block.find("```").unwrap()];
+    let example = Scene::parse(block, "README.md").unwrap();
+    assert!(example.curves.len() >= 3);
+    assert_eq!(drawn_outside(&example), Vec::<String>::new());
+    let past = Scene::parse(
+        "[canvas]\nview = { left = 0, right = 8, bottom = 0, top = 6 }\n\
+         [[curve]]\nkind = \"line\"\npoints = [[1, 1], [9, 1]]\n",
+        "t.toml",
+    )
+    .unwrap();
+    assert_eq!(drawn_outside(&past).len(), 2, "{:?}", drawn_outside(&past));
+}
+
+/// `width = 6.0` for a pixel count says in plain words that a whole number is needed (it
+/// was serde's "invalid type: floating point `6.0`, expected i64"); other errors keep theirs.
+#[test]
+fn integers_are_asked_for_in_plain_words() {
+    let e = error("[canvas]\nwidth = 6.0\n[[curve]]\nkind = \"line\"\npoints = [[0, 0], [1, 1]]\n");
+    assert_eq!(
+        e,
+        "s.toml:2:9: a whole number is needed here (write 6, not 6.0), got floating point `6.0`"
+    );
+    let e =
+        error("[animation]\nfps = 2.5\n[[curve]]\nkind = \"line\"\npoints = [[0, 0], [1, 1]]\n");
+    assert!(
+        e.ends_with("a whole number is needed here, got floating point `2.5`"),
+        "{e}"
+    );
+    let e =
+        error("[canvas]\nwidth = \"x\"\n[[curve]]\nkind = \"line\"\npoints = [[0, 0], [1, 1]]\n");
+    assert!(
+        e.contains("a whole number is needed here, got string \"x\""),
+        "{e}"
+    );
+}

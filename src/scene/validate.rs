@@ -3,6 +3,10 @@
 
 use super::*;
 
+/// The free margin of `view = "auto"` at each side, as a fraction of the canvas's shorter
+/// side (half the widest stroke is added to it).
+pub(super) const AUTO_VIEW_MARGIN: f64 = 0.05;
+
 pub(super) fn to_vec4(c: &[f64], w: f32) -> Option<Vec4> {
     match c {
         [x, y] => Some(Vec4::new(*x as f32, *y as f32, 0.0, w)),
@@ -32,10 +36,12 @@ impl Scene {
         })
     }
 
+    /// The canvas, and whether its view is `"auto"` (or missing): then its view is set by
+    /// [`Scene::frame_curves`] once the curves are read.
     pub(super) fn canvas(
         src: &Source<'_>,
         raw: Option<Spanned<RawCanvas>>,
-    ) -> Result<Canvas, SceneError> {
+    ) -> Result<(Canvas, bool), SceneError> {
         // No [canvas] table is an empty one: every default is written once, below.
         let raw = raw.map(Spanned::into_inner).unwrap_or_default();
         let side = |v: Option<Spanned<i64>>, name: &str, default: u32| match v {
@@ -62,18 +68,20 @@ impl Scene {
                 )
             })?,
         };
-        let view = match raw.view {
-            None => View {
-                left: 0.0,
-                right: width as f32,
-                bottom: 0.0,
-                top: height as f32,
-                near: -1.0,
-                far: 1.0,
-            },
-            Some(s) => {
-                let span = s.span();
-                let v = s.into_inner();
+        let (view, auto) = match raw.view.map(|s| (s.span(), s.into_inner())) {
+            None | Some((_, RawViewSpec::Auto)) => (
+                // A placeholder until the curves are read.
+                View {
+                    left: 0.0,
+                    right: width as f32,
+                    bottom: 0.0,
+                    top: height as f32,
+                    near: -1.0,
+                    far: 1.0,
+                },
+                true,
+            ),
+            Some((span, RawViewSpec::Rect(v))) => {
                 let view = View {
                     left: v.left,
                     right: v.right,
@@ -119,7 +127,7 @@ impl Scene {
                         ),
                     ));
                 }
-                view
+                (view, false)
             }
         };
         let tolerance = match &raw.tolerance {
@@ -130,13 +138,85 @@ impl Scene {
             None => SampleCount::Auto { tolerance },
             Some(s) => sample_count(src, &s, None, tolerance)?,
         };
-        Ok(Canvas {
-            width,
-            height,
-            background,
-            view,
-            samples,
-        })
+        Ok((
+            Canvas {
+                width,
+                height,
+                background,
+                view,
+                samples,
+            },
+            auto,
+        ))
+    }
+
+    /// `view = "auto"` (or no view): the curves' tight box ([`crate::check::tight_bbox`]; a
+    /// curve that shows its control polygon adds its points), centred with square pixels
+    /// and a margin of [`AUTO_VIEW_MARGIN`] of the shorter side plus half the widest stroke.
+    /// A box of one point gets one world unit across the shorter side; near/far stay -1, 1.
+    pub(super) fn frame_curves(src: &Source<'_>, scene: &mut Scene) -> Result<(), SceneError> {
+        let mut b = [
+            f64::INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NEG_INFINITY,
+        ];
+        let mut widest = 0.0f32;
+        for c in &scene.curves {
+            let t = crate::check::tight_bbox(&c.curve);
+            b = [
+                b[0].min(t[0]),
+                b[1].min(t[1]),
+                b[2].max(t[2]),
+                b[3].max(t[3]),
+            ];
+            if c.show_control {
+                for p in c.curve.points() {
+                    let (x, y) = (f64::from(p.x / p.w), f64::from(p.y / p.w));
+                    b = [b[0].min(x), b[1].min(y), b[2].max(x), b[3].max(y)];
+                }
+            }
+            if c.color[3] > 0.0 {
+                widest = widest.max(c.width);
+            }
+        }
+        let canvas = &mut scene.canvas;
+        let (w, h) = (f64::from(canvas.width), f64::from(canvas.height));
+        let short = w.min(h);
+        // Pixels kept free at each side; never more than a quarter of the shorter side.
+        let margin = (AUTO_VIEW_MARGIN * short + f64::from(widest) / 2.0).min(short / 4.0);
+        let per_px = ((b[2] - b[0]) / (w - 2.0 * margin)).max((b[3] - b[1]) / (h - 2.0 * margin));
+        let per_px = if per_px > 0.0 {
+            per_px
+        } else {
+            1.0 / (short - 2.0 * margin)
+        };
+        let (cx, cy) = ((b[0] + b[2]) / 2.0, (b[1] + b[3]) / 2.0);
+        let view = View {
+            left: (cx - per_px * w / 2.0) as f32,
+            right: (cx + per_px * w / 2.0) as f32,
+            bottom: (cy - per_px * h / 2.0) as f32,
+            top: (cy + per_px * h / 2.0) as f32,
+            near: -1.0,
+            far: 1.0,
+        };
+        let extents = [view.right - view.left, view.top - view.bottom];
+        if extents
+            .iter()
+            .any(|e| *e <= 0.0 || !e.is_finite() || !(1.0 / e).is_finite())
+        {
+            return Err(src.err(
+                None,
+                None,
+                format!(
+                    "view = \"auto\": the curves' box x {} .. {}, y {} .. {} is too large \
+                     (or small) for f32: give the view",
+                    b[0], b[2], b[1], b[3]
+                ),
+            ));
+        }
+        canvas.view = view;
+        Ok(())
     }
 
     pub(super) fn curve(
@@ -160,7 +240,7 @@ impl Scene {
                 ),
             )
         })?;
-        let vectors = |list: &Spanned<Vec<Vec<f64>>>, what: &str, w: f32| {
+        let vectors = |list: &Spanned<Rows>, what: &str, w: f32| {
             list.get_ref()
                 .iter()
                 .enumerate()

@@ -1120,3 +1120,202 @@ fn a_path_without_length_keeps_the_scene() {
     let (e, _) = render("M-65.4,9 l 10 0");
     assert!(e.is_empty(), "{e}");
 }
+
+/// `--construction --curve I` draws only curve I's construction, in `render --at` and in
+/// `animate`; an I past the scene's curves, or `--curve` without a construction, is one line.
+#[test]
+fn construction_of_one_curve() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("two.toml");
+    std::fs::write(
+        &scene,
+        "[canvas]\nwidth = 200\nheight = 100\nview = { left = 0, right = 20, bottom = 0, top = 10 }\n\
+         [[curve]]\nkind = \"cubic\"\npoints = [[1, 1], [2, 9], [8, 9], [9, 1]]\n\
+         [[curve]]\nkind = \"cubic\"\npoints = [[11, 1], [12, 9], [18, 9], [19, 1]]\n",
+    )
+    .unwrap();
+    let s = scene.to_str().unwrap();
+    let out = dir.path().join("o.png");
+    let o = out.to_str().unwrap();
+    // Pixel (50, 10) is on curve 0's control polygon (y = 9) only, (150, 10) on curve 1's.
+    let polygons = |args: &[&str]| {
+        let r = vkcurves(args);
+        assert!(r.status.success(), "{args:?}: {}", stderr(&r));
+        let img = image::open(&out).unwrap().to_rgba8();
+        let drawn = |x, y| img.get_pixel(x, y).0[..3] != [255, 255, 255];
+        (drawn(50, 10), drawn(150, 10))
+    };
+    let render = ["render", s, "--at", "0.5", "--construction", "-o", o];
+    assert_eq!(polygons(&render), (true, true), "both without --curve");
+    let one: Vec<&str> = render.iter().copied().chain(["--curve", "1"]).collect();
+    assert_eq!(polygons(&one), (false, true));
+    let animate = ["animate", s, "--frames", "2", "--construction", "-o", o];
+    assert_eq!(polygons(&animate), (true, true));
+    let one: Vec<&str> = animate.iter().copied().chain(["--curve", "0"]).collect();
+    assert_eq!(polygons(&one), (true, false));
+    for (args, want) in [
+        (
+            vec![
+                "render",
+                s,
+                "--at",
+                "0.5",
+                "--construction",
+                "--curve",
+                "2",
+                "-o",
+                o,
+            ],
+            "--curve 2: the scene has 2 curves, numbered 0 to 1",
+        ),
+        (
+            vec!["render", s, "--at", "0.5", "--curve", "1", "-o", o],
+            "give --construction too",
+        ),
+    ] {
+        let r = vkcurves(&args);
+        assert_eq!(r.status.code(), Some(1), "{args:?}");
+        assert_eq!(stderr(&r).lines().count(), 1, "{}", stderr(&r));
+        assert!(stderr(&r).contains(want), "{}", stderr(&r));
+    }
+}
+
+/// On a terminal (`script` gives the command a pseudo-terminal), `render` and `animate` say
+/// which file they wrote; in a pipe they are quiet (negative control).
+#[test]
+fn the_written_path_is_said_on_a_terminal() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("o.png");
+    let o = out.to_str().unwrap();
+    let bin = env!("CARGO_BIN_EXE_vkcurves");
+    for args in [
+        vec!["render", "scenes/hermite.toml", "-o", o],
+        vec!["animate", "scenes/hermite.toml", "--frames", "2", "-o", o],
+    ] {
+        let line = std::iter::once(bin)
+            .chain(args.iter().copied())
+            .map(|a| format!("'{a}'"))
+            .collect::<Vec<_>>()
+            .join(" ");
+        let tty = Command::new("script")
+            .args(["-qec", &line, "/dev/null"])
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .env("VKCURVES_VALIDATION", "1")
+            .output()
+            .unwrap();
+        assert!(tty.status.success(), "{args:?}: {}", stdout(&tty));
+        assert!(
+            stdout(&tty).contains(&format!("vkcurves: wrote {o}")),
+            "{args:?}: {:?}",
+            stdout(&tty)
+        );
+        let piped = vkcurves(&args);
+        assert!(piped.status.success());
+        assert!(stderr(&piped).is_empty(), "{}", stderr(&piped));
+    }
+}
+
+/// Scene memory is bounded for every shape of file, under a 1 GiB address-space cap: a
+/// 100 MB `dash` of 50 million entries and a 54 MB `points` array are refused in one line at
+/// their place (they took 9 GB and aborted before), a valid 60 MB file of the longest
+/// `points` arrays loads, and so does an 8 MiB file written as inline tables (read whole);
+/// past 8 MiB that form is refused in one line.
+#[test]
+fn scene_memory_is_bounded_under_a_cap() {
+    use std::io::Write as _;
+    let dir = tempfile::tempdir().unwrap();
+    let write = |name: &str, head: &str, body: &dyn Fn(&mut dyn std::io::Write), tail: &str| {
+        let path = dir.path().join(name);
+        let mut f = std::io::BufWriter::new(std::fs::File::create(&path).unwrap());
+        f.write_all(head.as_bytes()).unwrap();
+        body(&mut f);
+        f.write_all(tail.as_bytes()).unwrap();
+        f.flush().unwrap();
+        path
+    };
+    let capped = |scene: &Path| {
+        let out = dir.path().join("out.csv");
+        Command::new("sh")
+            .arg("-c")
+            .arg("ulimit -v 1048576; exec \"$0\" eval \"$1\" --backend cpu --samples 2 -o \"$2\"")
+            .arg(env!("CARGO_BIN_EXE_vkcurves"))
+            .arg(scene)
+            .arg(&out)
+            .output()
+            .unwrap()
+    };
+    let refused = |scene: &Path, want: &str| {
+        let o = capped(scene);
+        let e = stderr(&o);
+        assert_eq!(o.status.code(), Some(1), "{e}");
+        assert_eq!(e.lines().count(), 1, "{e}");
+        assert!(e.contains(want), "{e}");
+    };
+    let dash = write(
+        "dash.toml",
+        "[[curve]]\nkind = \"line\"\npoints = [[0, 0], [1, 1]]\ndash = [",
+        &|f| {
+            for _ in 0..50_000_000 / 1000 {
+                f.write_all("1,".repeat(1000).as_bytes()).unwrap();
+            }
+        },
+        "1]\n",
+    );
+    assert!(std::fs::metadata(&dash).unwrap().len() > 100_000_000);
+    refused(
+        &dash,
+        "dash.toml:4:8: curve 0: `dash` has more than 65536 entries: the limit is 65536",
+    );
+    let points = write(
+        "points.toml",
+        "[[curve]]\nkind = \"bezier-spline\"\npoints = [",
+        &|f| {
+            for _ in 0..4_200 {
+                f.write_all("[1.25, 2.5], ".repeat(1000).as_bytes())
+                    .unwrap();
+            }
+        },
+        "[1, 1]]\n",
+    );
+    refused(
+        &points,
+        "points.toml:3:10: curve 0: `points` has more than 196609 entries: the limit is 196609",
+    );
+    // Valid: 25 curves of the longest points array a kind takes (196609), about 60 MB.
+    let longest = write(
+        "longest.toml",
+        "",
+        &|f| {
+            for _ in 0..25 {
+                f.write_all(b"[[curve]]\nkind = \"bezier-spline\"\npoints = [")
+                    .unwrap();
+                f.write_all("[1.5, 2.5], ".repeat(196_608).as_bytes())
+                    .unwrap();
+                f.write_all(b"[1, 1]]\n").unwrap();
+            }
+        },
+        "",
+    );
+    let o = capped(&longest);
+    assert!(o.status.success(), "{}", stderr(&o));
+    // Inline tables (read whole): up to 8 MiB, then refused.
+    let el = "{kind = \"line\", points = [[0, 0], [1, 1]], samples = 2}, ";
+    let inline = |name: &str, bytes: usize| {
+        write(
+            name,
+            "curve = [",
+            &|f| {
+                for _ in 0..bytes / el.len() {
+                    f.write_all(el.as_bytes()).unwrap();
+                }
+            },
+            "]\n",
+        )
+    };
+    let o = capped(&inline("inline.toml", (8 << 20) - 1000));
+    assert!(o.status.success(), "{}", stderr(&o));
+    refused(
+        &inline("big-inline.toml", 9 << 20),
+        "a scene over 8 MiB must be written as [canvas], [[curve]], [animation] and [test] tables",
+    );
+}

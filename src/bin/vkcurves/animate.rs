@@ -36,6 +36,7 @@ pub(crate) fn animate(
         style: flags.style(&scene),
         render: render_options,
         compression,
+        construction_of: flags.construction_of(&scene)?,
     };
     if container == Container::Gif {
         let lost = vkcurves::animate::gif_colors_lost(&scene, &settings);
@@ -63,6 +64,8 @@ pub(crate) fn animate(
         .with_context(|| format!("{}: {shown}", scene_path.display()))?;
         bar.finish_and_clear();
     }
+    let written = out.path().to_path_buf();
     out.commit()?;
+    crate::io::say_wrote(&written, &indicatif::ProgressBar::hidden());
     close(ctx)
 }

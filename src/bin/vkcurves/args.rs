@@ -23,6 +23,7 @@ vertex shader of the stroke renderer (`render --eval-stage vertex`).\n\n\
 Scenes are TOML files (scenes/*.toml; README):\n\n  \
 [canvas]\n  width = 800\n  height = 600\n  background = \"#ffffff\"\n  \
 view = { left = 0.0, right = 8.0, bottom = 0.0, top = 6.0 }   # the book's ortho(); +y up\n  \
+#   (or \"auto\", the default: the curves' tight box with a margin)\n  \
 samples = \"auto\"        # or a count; auto keeps the polyline within tolerance\n  tolerance = 0.1       # output pixels\n\n  [[curve]]\n  \
 kind = \"cubic\"     # line | quadratic | cubic | quintic (quartic) | bezier-spline | hermite\n  \
 #                  | catmull-rom | bspline | path\n  \
@@ -406,6 +407,10 @@ pub(crate) struct FrameFlags {
     /// Move at equal arc-length steps: t is the fraction of each curve's length
     #[arg(long)]
     pub(crate) constant_speed: bool,
+    /// With --construction: draw only curve I's construction (0-based, in the scene's
+    /// order, as `check` numbers them), not every curve's
+    #[arg(long, value_name = "I")]
+    pub(crate) curve: Option<usize>,
 }
 
 impl FrameFlags {
@@ -417,6 +422,28 @@ impl FrameFlags {
             ghost: self.ghost || a.ghost.unwrap_or(false),
             constant_speed: self.constant_speed || a.constant_speed.unwrap_or(false),
         }
+    }
+
+    /// `--curve I`, checked against the scene: it needs the construction on and a curve I.
+    pub(crate) fn construction_of(self, scene: &Scene) -> anyhow::Result<Option<usize>> {
+        let Some(i) = self.curve else {
+            return Ok(None);
+        };
+        if !self.style(scene).construction {
+            anyhow::bail!(
+                "--curve {i} picks whose construction is drawn: give --construction too (or \
+                 construction = true in the scene's [animation])"
+            );
+        }
+        let n = scene.curves.len();
+        if i >= n {
+            anyhow::bail!(
+                "--curve {i}: the scene has {n} curve{}, numbered 0 to {}",
+                if n == 1 { "" } else { "s" },
+                n - 1
+            );
+        }
+        Ok(Some(i))
     }
 }
 

@@ -13,20 +13,53 @@ pub(crate) fn progress(len: u64, unit: &str) -> indicatif::ProgressBar {
     if !std::io::stderr().is_terminal() {
         return indicatif::ProgressBar::hidden();
     }
-    let template = format!("{{bar:32}} {{pos}}/{{len}} {unit}, {{per_sec}}, ETA {{eta}}");
+    let template = format!("{{bar:32}} {{pos}}/{{len}} {unit}, {{rate}}, ETA {{eta}}");
     let style = indicatif::ProgressStyle::with_template(&template)
         .expect("a valid template")
+        // indicatif's {per_sec} prints four decimals (29.0423/s).
+        .with_key(
+            "rate",
+            |s: &indicatif::ProgressState, w: &mut dyn std::fmt::Write| {
+                let _ = write!(w, "{}", rate(s.per_sec()));
+            },
+        )
         .progress_chars("=> ");
     indicatif::ProgressBar::new(len).with_style(style)
 }
+/// On a terminal, says on stderr which file a command wrote (quiet in pipes and CI logs, as
+/// the progress bars are). `bar` is suspended around it.
+pub(crate) fn say_wrote(path: &Path, bar: &indicatif::ProgressBar) {
+    if std::io::stderr().is_terminal() {
+        bar.suspend(|| eprintln!("vkcurves: wrote {}", path.display()));
+    }
+}
+
 /// Loads a scene and prints its notes (a path that is only a dot or draws nothing) on
 /// stderr, once.
 pub(crate) fn load_scene(path: &Path) -> Result<vkcurves::Scene> {
+    load_scene_beside(path, &indicatif::ProgressBar::hidden())
+}
+
+/// [`load_scene`] with a progress bar on the terminal, suspended around the notes.
+pub(crate) fn load_scene_beside(
+    path: &Path,
+    bar: &indicatif::ProgressBar,
+) -> Result<vkcurves::Scene> {
     let scene = vkcurves::Scene::load(path)?;
     for note in &scene.notes {
-        eprintln!("vkcurves: note: {note}");
+        bar.suspend(|| eprintln!("vkcurves: note: {note}"));
     }
     Ok(scene)
+}
+
+/// A progress rate for people: `29.0/s`, `0.43/s`, `1234/s`.
+pub(crate) fn rate(per_sec: f64) -> String {
+    match per_sec {
+        r if !r.is_finite() => "-/s".into(),
+        r if r >= 100.0 => format!("{r:.0}/s"),
+        r if r >= 1.0 => format!("{r:.1}/s"),
+        r => format!("{r:.2}/s"),
+    }
 }
 
 /// Whether `output` names the same existing file as `input` (an output would replace it).
@@ -130,5 +163,17 @@ pub(crate) fn hint(e: &anyhow::Error) -> &'static str {
         }
         Some(vkcurves::VkError::Validation(_)) => "; nothing written",
         _ => "",
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    /// Rates are rounded to what a person reads (indicatif's own has four decimals).
+    #[test]
+    fn rates_are_rounded() {
+        assert_eq!(super::rate(29.0423), "29.0/s");
+        assert_eq!(super::rate(0.4321), "0.43/s");
+        assert_eq!(super::rate(1234.4), "1234/s");
+        assert_eq!(super::rate(f64::INFINITY), "-/s");
     }
 }

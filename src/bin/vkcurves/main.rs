@@ -115,13 +115,18 @@ fn run(cli: Cli) -> Result<i32> {
             at,
             frame,
         } => {
-            if at.is_none() && (frame.construction || frame.ghost || frame.constant_speed) {
+            if at.is_none()
+                && (frame.construction
+                    || frame.ghost
+                    || frame.constant_speed
+                    || frame.curve.is_some())
+            {
                 // A usage error: clap's message format and exit code 2.
                 use clap::CommandFactory;
                 Cli::command()
                     .error(
                         clap::error::ErrorKind::MissingRequiredArgument,
-                        "--construction, --ghost and --constant-speed draw a frame: give --at T",
+                        "--construction, --ghost, --constant-speed and --curve draw a frame: give --at T",
                     )
                     .exit();
             }

@@ -136,12 +136,13 @@ pub(crate) fn render_all(
                 None => create_output(&target(scene_path), scenes)?,
             };
             let mut out = out;
-            let scene = crate::io::load_scene(scene_path)?;
+            let scene = crate::io::load_scene_beside(scene_path, &bar)?;
             // Render errors (limits, the device) name the scene; load errors already do.
             let image = match at {
                 None => renderer.render(&scene, render_options),
                 Some((t, flags)) => {
-                    let frame = vkcurves::animate::frame_at(&scene, t, flags.style(&scene));
+                    let mut frame = vkcurves::animate::frame_at(&scene, t, flags.style(&scene));
+                    frame.construction_of = flags.construction_of(&scene)?;
                     renderer.render_frame(&scene, render_options, &frame)
                 }
             }
@@ -153,7 +154,9 @@ pub(crate) fn render_all(
                 &[("Software", "vkcurves"), ("vkcurves-driver", &driver)],
                 compression,
             )?;
+            let written = out.path().to_path_buf();
             out.commit()?;
+            crate::io::say_wrote(&written, &bar);
             Ok(())
         };
         if let Err(e) = one() {

@@ -82,6 +82,9 @@ pub(crate) fn view(options: &ContextOptions, args: ViewArgs) -> Result<i32> {
         bail!("no display: neither DISPLAY nor WAYLAND_DISPLAY is set");
     }
     let scene = crate::io::load_scene(&args.scene)?;
+    if args.at.is_some() {
+        args.frame.construction_of(&scene)?;
+    }
     let event_loop = EventLoop::<Wake>::with_user_event()
         .build()
         .context("connecting to the display")?;
@@ -357,8 +360,10 @@ impl App<'_, '_> {
         match self.t {
             None => self.renderer.render(&self.scene, &self.options),
             Some(t) => {
-                let frame =
+                let mut frame =
                     vkcurves::animate::frame_at(&self.scene, t, self.flags.style(&self.scene));
+                // (Checked at the start; a reloaded scene with fewer curves draws them all.)
+                frame.construction_of = self.flags.curve.filter(|&i| i < self.scene.curves.len());
                 self.renderer
                     .render_frame(&self.scene, &self.options, &frame)
             }
