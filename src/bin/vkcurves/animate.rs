@@ -6,7 +6,6 @@ use anyhow::{bail, Context as _, Result};
 use std::path::Path;
 use vkcurves::animate::{AnimationOptions, Container};
 use vkcurves::io::PngCompression;
-use vkcurves::Scene;
 use vkcurves::{Context, ContextOptions};
 use vkcurves::{RenderOptions, Renderer};
 
@@ -26,7 +25,7 @@ pub(crate) fn animate(
         );
     };
     let mut out = create_output(output, &[scene_path.to_path_buf()])?;
-    let scene = Scene::load(scene_path)?;
+    let scene = crate::io::load_scene(scene_path)?;
     let settings = AnimationOptions {
         frames: frames
             .or(scene.animation.frames)
@@ -37,6 +36,7 @@ pub(crate) fn animate(
         style: flags.style(&scene),
         render: render_options,
         compression,
+        construction_of: flags.construction_of(&scene)?,
     };
     if container == Container::Gif {
         let lost = vkcurves::animate::gif_colors_lost(&scene, &settings);
@@ -64,6 +64,8 @@ pub(crate) fn animate(
         .with_context(|| format!("{}: {shown}", scene_path.display()))?;
         bar.finish_and_clear();
     }
+    let written = out.path().to_path_buf();
     out.commit()?;
+    crate::io::say_wrote(&written, &indicatif::ProgressBar::hidden());
     close(ctx)
 }

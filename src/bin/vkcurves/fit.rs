@@ -116,6 +116,7 @@ pub(crate) fn fit(
             dash_offset: 0.0,
         }],
         animation: Default::default(),
+        notes: Vec::new(),
     };
     commit_scene(out, &scene)?;
     say(format_args!(

@@ -59,6 +59,7 @@ pub(crate) fn offset(
         canvas: scene.canvas.clone(),
         curves,
         animation: Default::default(),
+        notes: Vec::new(),
     };
     commit_scene(out, &written)?;
     say(format_args!("{}", report.trim_end()))

@@ -6,7 +6,6 @@ use anyhow::{bail, Context as _, Result};
 use std::path::{Path, PathBuf};
 use vkcurves::io::OutputFile;
 use vkcurves::io::{write_png, PngCompression};
-use vkcurves::Scene;
 use vkcurves::{Context, ContextOptions};
 use vkcurves::{RenderOptions, Renderer};
 
@@ -107,7 +106,7 @@ pub(crate) fn render(
 /// `render -o OUT.svg`: the scene as SVG ([`Scene::to_svg`]), on the CPU, atomically.
 fn write_svg(scene: &Path, output: &Path, options: &RenderOptions) -> Result<()> {
     let mut out = create_output(output, &[scene.to_path_buf()])?;
-    let svg = Scene::load(scene)?.to_svg(options);
+    let svg = vkcurves::Scene::load(scene)?.to_svg(options);
     std::io::Write::write_all(out.file(), svg.as_bytes())
         .with_context(|| output.display().to_string())?;
     Ok(out.commit()?)
@@ -169,12 +168,13 @@ pub(crate) fn render_all(
                 write_png(&mut out, &image, &text, compression)?;
                 return Ok(out.commit()?);
             }
-            let scene = Scene::load(scene_path)?;
+            let scene = crate::io::load_scene_beside(scene_path, &bar)?;
             // Render errors (limits, the device) name the scene; load errors already do.
             let image = match at {
                 None => renderer.render(&scene, render_options),
                 Some((t, flags)) => {
-                    let frame = vkcurves::animate::frame_at(&scene, t, flags.style(&scene));
+                    let mut frame = vkcurves::animate::frame_at(&scene, t, flags.style(&scene));
+                    frame.construction_of = flags.construction_of(&scene)?;
                     renderer.render_frame(&scene, render_options, &frame)
                 }
             }
@@ -186,7 +186,9 @@ pub(crate) fn render_all(
                 &[("Software", "vkcurves"), ("vkcurves-driver", &driver)],
                 compression,
             )?;
+            let written = out.path().to_path_buf();
             out.commit()?;
+            crate::io::say_wrote(&written, &bar);
             Ok(())
         };
         if let Err(e) = one() {
