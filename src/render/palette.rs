@@ -58,8 +58,9 @@ impl Palette {
         }
     }
 
-    /// `preferred` if it is free, else the first free candidate (else the candidate farthest
-    /// from every taken colour); its alpha is `preferred`'s. The result is taken from then on.
+    /// `preferred` if it is free, else the first free candidate (else, once a scene of many
+    /// colours has taken them all, the colour of a 6-level RGB grid farthest from every taken
+    /// one); its alpha is `preferred`'s. The result is taken from then on.
     pub(crate) fn pick(&mut self, preferred: Color) -> Color {
         self.pick_from(preferred, &[], false)
     }
@@ -100,11 +101,12 @@ impl Palette {
                 .copied()
                 .find(|&c| gap(c) >= MIN_DISTANCE)
                 .unwrap_or_else(|| {
-                    CANDIDATES
-                        .iter()
-                        .copied()
+                    // All taken: the colour of a 6-level RGB grid farthest from every taken one.
+                    let level = |i: u32| i as f32 / 5.0;
+                    (0..216u32)
+                        .map(|i| [level(i / 36), level(i / 6 % 6), level(i % 6), 1.0])
                         .max_by(|&a, &b| gap(a).total_cmp(&gap(b)))
-                        .expect("candidates")
+                        .expect("a grid")
                 })
         };
         let chosen = [chosen[0], chosen[1], chosen[2], preferred[3]];
@@ -117,8 +119,10 @@ impl Palette {
 mod tests {
     use super::*;
 
-    /// The example scene's curves use tab10's green and orange, the construction's preferred
-    /// level colours: every picked colour stays apart from all curves and from each other.
+    /// The example scene's nine curves use tab10's colours, among them the construction's
+    /// preferred level colours: twelve colours picked at once (more than the seven overlays)
+    /// stay apart from all curves and from each other, the last ones from the RGB grid once
+    /// the candidates are taken.
     #[test]
     fn picks_stay_apart_from_curves_and_each_other() {
         let scene = crate::Scene::load(std::path::Path::new(concat!(
