@@ -117,8 +117,10 @@ fn split_writes_the_pieces_in_place() {
     ]);
     let original = Scene::load(Path::new("scenes/all-kinds.toml")).unwrap();
     let cut = Scene::load(&out).unwrap();
-    assert_eq!(cut.curves.len(), 7);
+    // The pieces stand where the Hermite stood; the other curves are copied around them.
+    assert_eq!(cut.curves.len(), original.curves.len() + 1);
     assert_eq!(&cut.curves[..5], &original.curves[..5]);
+    assert_eq!(&cut.curves[7..], &original.curves[6..]);
     assert_eq!(cut.curves[5].curve.kind(), vkcurves::CurveKind::Hermite);
     assert_eq!(
         cut.curves[6].curve.kind(),
@@ -220,8 +222,12 @@ fn offset_draws_a_parallel_curve() {
         "-o",
         all.to_str().unwrap(),
     ]);
-    assert_eq!(said.lines().count(), 6, "{said}");
-    assert_eq!(Scene::load(&all).unwrap().curves.len(), 6);
+    let kinds = Scene::load(Path::new("scenes/all-kinds.toml"))
+        .unwrap()
+        .curves
+        .len();
+    assert_eq!(said.lines().count(), kinds, "{said}");
+    assert_eq!(Scene::load(&all).unwrap().curves.len(), kinds);
     assert_valid_input(&all);
     let one = tmp("offset-one.toml");
     run_ok(&[

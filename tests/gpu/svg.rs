@@ -197,9 +197,14 @@ fn render_writes_svg() {
     let text = std::fs::read_to_string(&out).unwrap();
     let doc = roxmltree::Document::parse(&text).unwrap();
     assert_eq!(doc.root_element().tag_name().name(), "svg");
+    // One path per subpath (the path kind's two make two).
     assert_eq!(
         doc.descendants().filter(|n| n.has_tag_name("path")).count(),
-        scene.curves.len()
+        scene
+            .curves
+            .iter()
+            .map(|c| c.curve.subpath_curves().len())
+            .sum::<usize>()
     );
     let bad = dir.path().join("frame.svg");
     let o = vkcurves(&[
