@@ -177,9 +177,13 @@ fn last_key(before: &str) -> &str {
             }
         }
         _ => {
+            // After the last character that cannot be in a bare key (a whole character: it
+            // may be several bytes).
             let start = s
-                .rfind(|c: char| !(c.is_ascii_alphanumeric() || c == '_' || c == '-'))
-                .map_or(0, |p| p + 1);
+                .char_indices()
+                .rev()
+                .find(|&(_, c)| !(c.is_ascii_alphanumeric() || c == '_' || c == '-'))
+                .map_or(0, |(p, c)| p + c.len_utf8());
             &s[start..]
         }
     }
@@ -669,6 +673,12 @@ mod tests {
         let mixed = format!("dash = [{}, \"x\"]\n", dash.join(", "));
         assert!(extract(&mixed).unwrap().1.is_empty());
         assert!(parse_toml::<T>(&mixed).is_err());
+        // Found by the scene fuzz target: a multi-byte character right before a `=` (the
+        // key's start was taken one byte after it, inside the character).
+        assert_eq!(last_key("h\u{350}"), "");
+        assert_eq!(last_key("x.\u{350}dash "), "dash");
+        assert!(extract("h\u{350}= [1]\n").is_ok());
+        assert!(Scene::parse("h\u{350}= [1]\n[[curve]]\nkind = \"line\"\n", "t.toml").is_err());
         // A key inside a string or a comment is not a key.
         let quoted = format!(
             "s = \"dash = [{}]\"\n# dash = [{}]\n",
