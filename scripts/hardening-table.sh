@@ -1,10 +1,10 @@
 #!/bin/bash
 # Runs the bad and extreme inputs of the hardening issue against the release binary and
 # prints a table: input, exit code, first line of stderr. Usage (after cargo build --release):
-#   bash scripts/hardening-table.sh
+#   bash scripts/hardening-table.sh     (VKCURVES_BIN=path picks another binary)
 # Works in a fresh temporary directory; needs python3 and mkfifo.
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
-B=$ROOT/target/release/vkcurves
+B=${VKCURVES_BIN:-$ROOT/target/release/vkcurves}
 export VK_DRIVER_FILES=${VK_DRIVER_FILES:-/usr/share/vulkan/icd.d/lvp_icd.x86_64.json}
 ok=$ROOT/scenes/hermite.toml
 cd "$(mktemp -d)" || exit 1
@@ -78,3 +78,38 @@ printf '[[curve]]\nkind = "line"\npoints = [[0,0],[1,1]]\ncolor = "steelblu"\n' 
 printf '[[curve]]\nkind = "path"\nd = "M 0 0 L 2,,2"\n' > commas.toml; run "13. path d = \"M 0 0 L 2,,2\"" "$B eval commas.toml"
 run "13. test --out /dev/null" "$B test suite --out /dev/null"
 printf '\n[test]\nbudget = "1e-400%%"\n' >> suite/a.toml; run "13. budget = \"1e-400%\" in [test]" "$B test suite --out out"
+python3 -c "
+print('[[curve]]\nkind=\"cubic\"\npoints=[[0,0],[1,3],[2,-3],[3,0]]\nsamples=1048576\n' * 64)" > slow.toml
+run "14. SIGTERM during eval -o (exit 143, no temporary left)" "$B eval slow.toml --backend cpu -o sig.csv & p=\$!; sleep 0.5; kill -TERM \$p; wait \$p; rc=\$?; ls -a | grep -q '^\.sig' && echo TEMP-LEFT >&2; exit \$rc"
+run "14. SIGINT during eval -o (exit 130)" "$B eval slow.toml --backend cpu -o sig.csv & p=\$!; sleep 0.5; kill -INT \$p; wait \$p"
+printf '[[curve]]\nkind = "bezier-spline"\npoints = [[2,3],[2,3],[2,3],[2,3],[2,3],[2,3],[2,3]]\n' > point.toml
+run "14. check of a spline whose points are all equal (its cusps)" "$B check point.toml | grep -E 'cusps|still' | tr '\n' ';' >&2"
+printf '[[curve]]\nkind = "path"\nd = "M-65.4,9z"\n[[curve]]\nkind = "line"\npoints = [[0,0],[1,1]]\n' > dot.toml
+run "14. render a path d = \"M-65.4,9z\" beside a line" "$B render dot.toml -o dot.png"
+printf '[[curve]]\nkind = "path"\nd = "M 1 2"\n[[curve]]\nkind = "line"\npoints = [[0,0],[1,1]]\n' > lone.toml
+run "14. render a path d = \"M 1 2\" (a lone move-to)" "$B render lone.toml -o lone.png"
+printf '[[curve]]\nkind = "line"\npoints = [[0,0],[1,1]]\nwidth = 4\n' > noview.toml
+{ printf '[canvas]\nview = "auto"\n'; cat noview.toml; } > autoview.toml
+{ printf '[canvas]\nview = { left = 0, right = 800, bottom = 0, top = 600 }\n'; cat noview.toml; } > pixelview.toml
+run "14. no view vs view = \"auto\" (compare: same)" "$B render noview.toml -o nv.png && $B render autoview.toml -o av.png && $B compare nv.png av.png >&2"
+run "14. no view vs the old 800x600 pixel view (compare: differ)" "$B render pixelview.toml -o pv.png && $B compare nv.png pv.png >&2"
+printf '[[curve]]\nkind = "cubic"\npoints = [[0,0],[1,3],[3,3],[4,0]]\n[[curve]]\nkind = "line"\npoints = [[0,0],[4,0]]\n' > two.toml
+run "14. render --at 0.5 --construction --curve 5 (2 curves)" "$B render two.toml --at 0.5 --construction --curve 5 -o two.png"
+run "14. render --at 0.5 --curve 1 (no --construction)" "$B render two.toml --at 0.5 --curve 1 -o two.png"
+run "14. render on a terminal (script gives a pty)" "script -qec '$B render $ok -o tty.png' /dev/null | tr -d '\r' >&2"
+run "14. render in a pipe (quiet)" "$B render $ok -o pipe.png 2>&1 | cat >&2"
+python3 -c "
+import sys
+sys.stdout.write('[[curve]]\nkind = \"line\"\npoints = [[0, 0], [1, 1]]\ndash = [' + '1,' * 59_999_999 + '1]\n')" > dash.toml
+run "15. a 120 MB scene: one dash of 60 M entries, check under ulimit -v 3 GB" "ulimit -v 3000000; $B check dash.toml"
+python3 -c "
+import sys
+sys.stdout.write('[[curve]]\nkind = \"bezier-spline\"\npoints = [' + '[1.25, 2.5], ' * 4_200_000 + '[1, 1]]\n')" > points.toml
+run "15. a 54 MB points array, check under ulimit -v 3 GB" "ulimit -v 3000000; $B check points.toml"
+python3 -c "
+import sys
+el = '{kind = \"line\", points = [[0, 0], [1, 1]]}, '
+sys.stdout.write('curve = [' + el * ((9 << 20) // len(el)) + ']\n')" > inline.toml
+run "15. a 9 MiB scene of inline tables (read whole)" "$B check inline.toml"
+printf '[canvas]\nwidth = 6.0\n[[curve]]\nkind = "line"\npoints = [[0,0],[1,1]]\n' > w6.toml
+run "15. canvas width = 6.0" "$B eval w6.toml"

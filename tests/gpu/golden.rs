@@ -191,7 +191,8 @@ fn references_are_complete_and_small() {
     for path in want {
         let size = std::fs::metadata(&path).unwrap().len();
         // Analytic anti-aliasing has 256 levels per edge, so references are larger than
-        // MSAA 4 ones (5 levels); 32 KiB still keeps the suite small.
-        assert!(size < 32 * 1024, "{} is {size} bytes", path.display());
+        // MSAA 4 ones (5 levels); 40 KiB still keeps the suite small (the largest, all-kinds
+        // at 800x600 with its nine curves, is 36 KB).
+        assert!(size < 40 * 1024, "{} is {size} bytes", path.display());
     }
 }
