@@ -488,7 +488,14 @@ mod tests {
             assert!(list.batch.descs.len() > plain, "{show} drew nothing");
             for d in &list.batch.descs[plain..] {
                 if d.color != s.canvas.background {
-                    assert_ne!(d.color, s.curves[0].color, "{show}");
+                    // Apart, not merely unequal: the comb's preferred purple is within
+                    // rounding of this curve's #9467bd.
+                    let c = s.curves[0].color;
+                    let gap = (0..3)
+                        .map(|k| (d.color[k] - c[k]).powi(2))
+                        .sum::<f32>()
+                        .sqrt();
+                    assert!(gap >= super::super::palette::MIN_DISTANCE, "{show}: {gap}");
                 }
             }
         }

@@ -102,22 +102,12 @@ impl Scene {
                 })
                 .collect::<Result<Vec<_>, _>>()
                 .and_then(|curves| {
-                    let (curves, notes) = split_notes(curves);
-                    let mut scene = Scene {
-                        canvas,
-                        curves,
-                        animation,
-                        notes,
+                    let whole = Source {
+                        file,
+                        text,
+                        base: 0,
                     };
-                    if auto {
-                        let whole = Source {
-                            file,
-                            text,
-                            base: 0,
-                        };
-                        Self::frame_curves(&whole, &mut scene)?;
-                    }
-                    Ok(scene)
+                    assemble(&whole, canvas, auto, animation, curves)
                 })
         })())
     }
@@ -143,18 +133,29 @@ impl Scene {
             .enumerate()
             .map(|(i, c)| Self::curve(&src, i, c, canvas.samples))
             .collect::<Result<Vec<_>, _>>()?;
-        let (curves, notes) = split_notes(curves);
-        let mut scene = Scene {
-            canvas,
-            curves,
-            animation,
-            notes,
-        };
-        if auto {
-            Self::frame_curves(&src, &mut scene)?;
-        }
-        Ok(scene)
+        assemble(&src, canvas, auto, animation, curves)
     }
+}
+
+/// The scene of validated curves (their notes set apart), framed when the view is "auto".
+fn assemble(
+    src: &Source<'_>,
+    canvas: Canvas,
+    auto: bool,
+    animation: Animation,
+    curves: Vec<(SceneCurve, Option<String>)>,
+) -> Result<Scene, SceneError> {
+    let (curves, notes) = split_notes(curves);
+    let mut scene = Scene {
+        canvas,
+        curves,
+        animation,
+        notes,
+    };
+    if auto {
+        Scene::frame_curves(src, &mut scene)?;
+    }
+    Ok(scene)
 }
 
 /// The curves and, in curve order, their notes.
