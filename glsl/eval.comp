@@ -47,7 +47,7 @@ vec4 curve_point(int index)
 #include "curvature.glsl"
 
 // clip_from_world and viewport (OUTPUT_STROKE only), tile_base: the schedule entry of this
-// dispatch's first workgroup.
+// dispatch's first workgroup; sample_base: the sample the bound output range starts at.
 layout(push_constant) uniform EvalPush { EVAL_PUSH_MEMBERS } pc;
 
 void main()
@@ -67,7 +67,8 @@ void main()
         }
         vec4 p, d1, d2;
         evaluate_curve(KIND, c, i, t, p, d1, d2);
-        uint at = c.first_sample + i;
+        // The bound output range starts at sample_base (a chunk of whole curves).
+        uint at = c.first_sample + i - pc.sample_base;
         if (OUTPUT == OUTPUT_STROKE) {
             vec3 px = pixel_from_world(pc.clip_from_world, pc.viewport, p);
             samples[at] = uvec4(floatBitsToUint(px), entry.y);

@@ -34,12 +34,16 @@ const uint DISC = 0x80000000u;
 
 void main()
 {
-    uint row = gl_WorkGroupID.y * TILE + gl_LocalInvocationID.x;
+    // A dispatch covers a band of tile rows from row_base; its entries view and image range
+    // start at entry_base and pixel_base (src/render/tile_raster.rs: bands keep each binding
+    // within the device's limits).
+    uint tile_y = pc.row_base + gl_WorkGroupID.y;
+    uint row = tile_y * TILE + gl_LocalInvocationID.x;
     uint x0 = gl_WorkGroupID.x * TILE;
     float py = float(row) + 0.5;
-    uint tile = gl_WorkGroupID.y * pc.tiles_x + gl_WorkGroupID.x;
-    uint begin = texelFetch(tile_start, int(tile)).x;
-    uint end = texelFetch(tile_start, int(tile + 1u)).x;
+    uint tile = tile_y * pc.tiles_x + gl_WorkGroupID.x;
+    uint begin = texelFetch(tile_start, int(tile)).x - pc.entry_base;
+    uint end = texelFetch(tile_start, int(tile + 1u)).x - pc.entry_base;
     vec4 dst[TILE];
     float coverage[TILE];
     for (uint j = 0u; j < TILE; j++) {
@@ -82,7 +86,7 @@ void main()
         vec4 c = color * coverage[j] + dst[j] * (1.0 - color.a * coverage[j]);
         uint x = x0 + j;
         if (x < pc.width && row < pc.height) {
-            pixels[row * pc.width + x] = packUnorm4x8(c);
+            pixels[row * pc.width + x - pc.pixel_base] = packUnorm4x8(c);
         }
     }
 }

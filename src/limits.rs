@@ -37,9 +37,10 @@ pub const DEFAULT_MAX_SAMPLES: u64 = 1 << 26;
 /// Most bytes of results one batch may have (positions: 16 bytes a sample; with
 /// derivatives 48), whichever backend: past it a batch is refused before any allocation.
 pub const MAX_BATCH_BYTES: u64 = 1 << 32;
-/// Most pieces one image draws (curves, dashes, subpaths, overlays): each gets its own depth
-/// in 16-bit steps of the depth range (`glsl/stroke.frag`), exact in D32.
-pub const MAX_DRAWN_CURVES: usize = (1 << 16) - 2;
+/// Most pieces one image draws (curves, dashes, subpaths, overlays): 1 GiB of their
+/// descriptions. The quad path draws them in depth passes of 65,534
+/// (`render::draw_list::DEPTH_PASS`).
+pub const MAX_DRAWN_CURVES: usize = 1 << 24;
 /// Smallest `tolerance` of `samples = "auto"`, output pixels.
 pub const MIN_TOLERANCE: f32 = 1e-3;
 /// Most frames of one animation.

@@ -98,8 +98,12 @@ pub struct EvalPush {
     pub viewport: [f32; 2],
     /// Schedule entry (tile) of this dispatch's first workgroup.
     pub tile_base: u32,
+    /// The sample index at the start of the bound output range: a sample's global index
+    /// (`CurveDesc::first_sample` + i) minus it is where it is written, so a batch larger than
+    /// one storage-buffer range is evaluated in chunks of whole curves into one buffer.
+    pub sample_base: u32,
     /// Pads the block to a multiple of 16 bytes.
-    pub pad: [u32; 5],
+    pub pad: [u32; 4],
 }
 
 /// Push constants of `glsl/raster.comp`.
@@ -114,8 +118,15 @@ pub struct RasterPush {
     pub height: u32,
     /// Tiles per row.
     pub tiles_x: u32,
+    /// The first tile row of this dispatch (a band of rows: workgroup y counts from it).
+    pub row_base: u32,
+    /// The entry index at the start of the bound `entries` view (the band's view starts
+    /// there, aligned down): a tile's entries are `tile_start[t] - entry_base ..`.
+    pub entry_base: u32,
+    /// The pixel index at the start of the bound image range (the band's, aligned down).
+    pub pixel_base: u32,
     /// Pads the block to a multiple of 16 bytes.
-    pub pad: u32,
+    pub pad: [u32; 2],
 }
 
 /// Push constants of `glsl/stroke.vert` and `glsl/stroke.frag`.

@@ -43,6 +43,7 @@ pub struct Bins {
 
 impl Bins {
     /// Entries over all tiles.
+    #[cfg(test)]
     pub fn len(&self) -> usize {
         self.runs.iter().map(|r| r.entries.len()).sum()
     }
@@ -67,10 +68,16 @@ impl Bins {
 
     /// Writes every tile's entries, tile after tile, runs in order within a tile, into
     /// `out` (of [`Bins::len`] entries).
+    #[cfg(test)]
     pub fn write_entries(&self, out: &mut [u32]) {
-        let tiles = (self.tiles_x * self.tiles_y) as usize;
+        self.write_entries_of(0..(self.tiles_x * self.tiles_y) as usize, out);
+    }
+
+    /// [`Bins::write_entries`] for the tiles in `tiles` only (a band of rows), into `out` of
+    /// their entries' count.
+    pub fn write_entries_of(&self, tiles: std::ops::Range<usize>, out: &mut [u32]) {
         let mut at = 0;
-        for t in 0..tiles {
+        for t in tiles {
             for r in &self.runs {
                 let list = &r.entries[r.start[t] as usize..r.start[t + 1] as usize];
                 out[at..at + list.len()].copy_from_slice(list);

@@ -57,6 +57,8 @@ pub(crate) struct KernelInputs<'c> {
     pub(super) points: Buffer<'c>,
     pub(super) curves: Buffer<'c>,
     pub(super) schedule: Buffer<'c>,
+    /// The schedule's entries, kept to find a run of curves' tiles ([`EvalKernel::record_curves`]).
+    pub(super) entries: Vec<ScheduleEntry>,
     pub(super) tiles: usize,
     pub(super) groups: Vec<KindGroup>,
     pub(super) per_invocation: u32,
@@ -91,6 +93,7 @@ impl<'c> KernelInputs<'c> {
             curves: Buffer::with_data(ctx, "eval curves", usage, descs)?,
             schedule: Buffer::with_data(ctx, "eval schedule", usage, &schedule.entries)?,
             tiles: schedule.entries.len(),
+            entries: schedule.entries,
             groups: schedule.groups,
             per_invocation,
             explicit_params: batch.explicit_params,
@@ -226,15 +229,36 @@ impl<'c> EvalKernel<'c> {
         output: u32,
         push: EvalPush,
     ) {
+        self.record_curves(rec, set, inputs, output, push, 0..u32::MAX);
+    }
+
+    /// [`EvalKernel::record`] for the curves in `curves` only (indices into the batch): a
+    /// chunk of a batch whose output is bound from `push.sample_base`. Within a kind group the
+    /// schedule lists curves in order, so a run of curves is a run of its tiles.
+    pub(crate) fn record_curves<'a>(
+        &'a self,
+        rec: &Recorder<'a>,
+        set: &'a DescriptorSet<'_>,
+        inputs: &KernelInputs<'_>,
+        output: u32,
+        push: EvalPush,
+        curves: std::ops::Range<u32>,
+    ) {
         let mut first = true;
         for g in &inputs.groups {
+            let tiles = &inputs.entries[g.first as usize..(g.first + g.tiles) as usize];
+            let lo = tiles.partition_point(|e| e.curve < curves.start) as u32;
+            let hi = tiles.partition_point(|e| e.curve < curves.end) as u32;
+            if lo == hi {
+                continue;
+            }
             let pipeline = self
                 .pipeline(g.kind, output, inputs)
                 .expect("EvalKernel::bind made it");
             rec.bind(pipeline, set);
-            let mut done = 0;
-            while done < g.tiles {
-                let n = self.max_groups.min(g.tiles - done);
+            let mut done = lo;
+            while done < hi {
+                let n = self.max_groups.min(hi - done);
                 if !first {
                     // Dispatches write disjoint ranges, but validation tracks whole bindings.
                     rec.barrier(SHADER_WRITE, SHADER_WRITE);

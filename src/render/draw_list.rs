@@ -8,6 +8,10 @@ use crate::dash::dash_intervals;
 use crate::packing::GpuBatch;
 use crate::render::palette::Palette;
 use crate::render::MAX_DRAWN_CURVES;
+
+/// Curves one depth pass of the quad path draws: each gets its own depth in 2^-16 steps of
+/// the depth range, exact in D32, with room above and below (`glsl/stroke.frag`).
+pub(crate) const DEPTH_PASS: usize = (1 << 16) - 2;
 use crate::scene::{Color, Scene, SceneCurve};
 use crate::shader_types::{CurveDesc, FLAG_DISCS, KIND_POLYLINE};
 use glam::Vec4;
@@ -101,10 +105,11 @@ impl DrawList {
     }
 
     /// Later curves nearer, 2^-16 apart: the quad path's depth test lets each curve blend into
-    /// a pixel once ([`crate::render`], "Each curve once per pixel").
+    /// a pixel once ([`crate::render`], "Each curve once per pixel"). The steps restart every
+    /// [`DEPTH_PASS`] curves, where the quad path clears depth between passes.
     pub(super) fn set_depths(&mut self) {
         for (i, d) in self.batch.descs.iter_mut().enumerate() {
-            d.depth = 1.0 - (i + 1) as f32 * (1.0 / 65536.0);
+            d.depth = 1.0 - (i % DEPTH_PASS + 1) as f32 * (1.0 / 65536.0);
         }
     }
 

@@ -31,11 +31,13 @@
 //!   the quad path draws scenes with translucent strokes with 4x MSAA, whose per-sample
 //!   coverage needs no second blend ([`Renderer::render`]).
 
+mod chunks;
 mod draw_list;
 mod frame_list;
 mod overlays;
 mod palette;
 mod quads;
+mod stroke_eval;
 mod tile_raster;
 
 pub use draw_list::DrawList;
@@ -100,7 +102,8 @@ pub enum RenderError {
         /// The counts the device offers for color and depth.
         supported: Vec<u32>,
     },
-    /// The samples (with overlays) exceed one buffer binding or texel buffer here.
+    /// The samples (with overlays) exceed one buffer (`maxMemoryAllocationSize` / 16) or one
+    /// texel buffer (`maxTexelBufferElements`) here: 2^27 on lavapipe.
     #[error(
         "the scene needs {samples} samples (with overlays), more than this device's {limit} \
          for one image: use fewer samples or a larger tolerance"
@@ -108,7 +111,7 @@ pub enum RenderError {
     TooManySamples {
         /// Samples the image needs.
         samples: u64,
-        /// The most this device binds at once.
+        /// The most one image's samples buffer holds here.
         limit: u64,
     },
     /// More drawn curves (with overlays) than [`MAX_DRAWN_CURVES`].
@@ -228,6 +231,12 @@ pub struct Renderer<'c> {
     variant: Variant,
     kernel: EvalKernel<'c>,
     raster: std::sync::OnceLock<Pipeline<'c>>,
+    /// Most samples one `eval.comp` binding writes ([`Renderer::set_chunk_limits`]).
+    chunk_samples: u64,
+    /// Most tile-list entries one raster band binds.
+    band_entries: u64,
+    /// Most image bytes one raster band binds.
+    band_bytes: u64,
 }
 
 impl<'c> Renderer<'c> {
@@ -265,7 +274,39 @@ impl<'c> Renderer<'c> {
             variant,
             kernel: EvalKernel::new(ctx, variant),
             raster: std::sync::OnceLock::new(),
+            chunk_samples: Self::device_chunk_limits(ctx)[0],
+            band_entries: Self::device_chunk_limits(ctx)[1],
+            band_bytes: Self::device_chunk_limits(ctx)[2],
         })
+    }
+
+    /// What one binding holds here: samples an `eval.comp` dispatch writes (one
+    /// storage-buffer range), tile-list entries a raster band reads (one texel buffer) and
+    /// image bytes it writes (one storage-buffer range).
+    fn device_chunk_limits(ctx: &Context) -> [u64; 3] {
+        let l = ctx.limits();
+        let storage = u64::from(l.max_storage_buffer_range);
+        [
+            storage / 16,
+            u64::from(l.max_texel_buffer_elements),
+            storage,
+        ]
+    }
+
+    /// Caps what one binding of a render holds below the device's limits: `samples` written
+    /// by one evaluation dispatch, tile-list `entries` and image `bytes` of one raster band.
+    /// A scene beyond a limit is evaluated and rasterized in chunks (runs of whole curves,
+    /// bands of tile rows) whose output equals the unchunked render bit for bit; tests force
+    /// small limits to show it without huge scenes. Values are clamped to the device's limits
+    /// and to what keeps one curve or one tile row drawable.
+    pub fn set_chunk_limits(&mut self, samples: u64, entries: u64, bytes: u64) {
+        let [s, e, b] = Self::device_chunk_limits(self.ctx);
+        let align = u64::from(self.ctx.limits().min_storage_buffer_offset_alignment.max(4));
+        self.chunk_samples = samples.clamp(1, s);
+        self.band_entries = entries.clamp(1, e);
+        // One tile row of the widest image, with the alignment's slack.
+        let row = u64::from(crate::tiles::TILE) * u64::from(MAX_CANVAS) * 4 + align;
+        self.band_bytes = bytes.clamp(row.min(b), b);
     }
 
     /// Sample counts usable for both color and depth; 1 is analytic coverage.
@@ -346,7 +387,9 @@ impl<'c> Renderer<'c> {
                 got: d.sample_count,
             });
         }
-        let limit = u64::from(self.ctx.limits().max_storage_buffer_range / 16)
+        // Samples are evaluated in chunks (`chunks.rs`), but all of them sit in one buffer
+        // that the rasterizers read through one texel view.
+        let limit = (self.ctx.info().max_allocation_bytes / 16)
             .min(u64::from(self.ctx.limits().max_texel_buffer_elements));
         if list.batch.total_samples > limit {
             return Err(RenderError::TooManySamples {

@@ -3,6 +3,8 @@
 //! analytically or per MSAA sample, through dynamic rendering; all curves go in one indexed
 //! draw. Each curve covers a pixel once by depth: see [`super`], "Each curve once per pixel".
 
+use super::draw_list::DEPTH_PASS;
+use super::stroke_eval::StrokeEval;
 use super::{
     premultiplied, straight_image, DrawList, EvalStage, RenderError, RenderOptions, Renderer,
     COLOR_FORMAT,
@@ -10,7 +12,7 @@ use super::{
 use crate::eval::{texel_views, KernelInputs};
 use crate::projection::ortho_vk;
 use crate::scene::Scene;
-use crate::shader_types::{eval_spec, stroke_spec, EvalPush, StrokePush};
+use crate::shader_types::{stroke_spec, EvalPush, StrokePush};
 use crate::shaders::{self, Variant};
 use crate::vk::command::scopes::{
     COLOR_ATTACHMENT_WRITE, COPY_READ, DEPTH_ATTACHMENT, NONE, SHADER_WRITE, VERTEX_SAMPLED_READ,
@@ -205,12 +207,7 @@ impl<'c> Renderer<'c> {
     pub(super) fn bind_quads<'i>(&'i self, q: &'i QuadInputs<'_>) -> Result<QuadSets<'i>, VkError> {
         let batch = &q.list.batch;
         let eval = if q.compute {
-            Some(self.kernel.bind(
-                texel_views(&q.inputs, batch)?,
-                &q.inputs,
-                eval_spec::OUTPUT_STROKE,
-                Resource::WholeStorage(&q.sample_buffer),
-            )?)
+            Some(self.bind_stroke_eval(&q.inputs, batch, &q.sample_buffer)?)
         } else {
             None
         };
@@ -235,15 +232,13 @@ impl<'c> Renderer<'c> {
         sets: &'a QuadSets<'_>,
         resolved: Attachment<'a>,
     ) {
-        let kernel = &self.kernel;
         let batch = &q.list.batch;
         let pipeline: &'a Pipeline<'_> = &q.pipeline;
-        if let Some(eval_set) = &sets.eval {
-            kernel.record(
+        if let Some(eval) = &sets.eval {
+            self.record_stroke_eval(
                 rec,
-                eval_set,
+                eval,
                 &q.inputs,
-                eval_spec::OUTPUT_STROKE,
                 EvalPush {
                     clip_from_world: q.push.clip_from_world,
                     viewport: q.push.viewport,
@@ -279,28 +274,39 @@ impl<'c> Renderer<'c> {
         });
         rec.bind(pipeline, &sets.draw);
         rec.bind_index_buffer(self.quad_indices.get().expect("made by upload_quads"));
-        let draw_quads = |quads: u32| {
-            let mut done = 0;
-            while done < quads {
-                let n = QUADS_PER_DRAW.min(quads - done);
+        // Quads from..to, as indexed draws of at most QUADS_PER_DRAW.
+        let draw_quads = |from: u32, to: u32| {
+            let mut done = from;
+            while done < to {
+                let n = QUADS_PER_DRAW.min(to - done);
                 rec.draw_indexed(6 * n, (4 * done) as i32);
                 done += n;
             }
         };
-        if q.compute {
-            // Every curve at once: a quad per sample (none after a curve's last).
-            rec.push_constants(pipeline, &q.push);
-            draw_quads(batch.total_samples as u32);
-        } else {
-            for (i, &quads) in q.list.quads.iter().enumerate() {
-                rec.push_constants(
-                    pipeline,
-                    &StrokePush {
-                        curve: i as u32,
-                        ..q.push
-                    },
-                );
-                draw_quads(quads);
+        // Depth passes of DEPTH_PASS curves (DrawList::set_depths restarts its steps there),
+        // with depth cleared between them: a later pass's curves draw over the earlier ones.
+        let descs = &batch.descs;
+        for (p, first) in (0..descs.len()).step_by(DEPTH_PASS).enumerate() {
+            let last = (first + DEPTH_PASS).min(descs.len());
+            if p > 0 {
+                rec.clear_depth(q.extent);
+            }
+            if q.compute {
+                // The pass's curves at once: a quad per sample (none after a curve's last).
+                rec.push_constants(pipeline, &q.push);
+                let end = descs[last - 1].first_sample + descs[last - 1].sample_count;
+                draw_quads(descs[first].first_sample, end);
+            } else {
+                for (i, &quads) in q.list.quads.iter().enumerate().take(last).skip(first) {
+                    rec.push_constants(
+                        pipeline,
+                        &StrokePush {
+                            curve: i as u32,
+                            ..q.push
+                        },
+                    );
+                    draw_quads(0, quads);
+                }
             }
         }
         rec.end_rendering();
@@ -368,12 +374,14 @@ pub(crate) struct QuadInputs<'c> {
 
 /// The descriptor sets of a quad draw, borrowing its [`QuadInputs`].
 pub(crate) struct QuadSets<'i> {
-    eval: Option<DescriptorSet<'i>>,
+    eval: Option<StrokeEval<'i>>,
     draw: DescriptorSet<'i>,
 }
 
 impl<'i> QuadSets<'i> {
     pub(super) fn into_vec(self) -> Vec<DescriptorSet<'i>> {
-        self.eval.into_iter().chain([self.draw]).collect()
+        let mut sets = self.eval.map_or_else(Vec::new, StrokeEval::into_sets);
+        sets.push(self.draw);
+        sets
     }
 }

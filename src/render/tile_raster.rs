@@ -3,11 +3,12 @@
 //! pixel on the compute cores, compositing each curve once ([`super`], "Each curve once per
 //! pixel").
 
+use super::chunks::{self, BandLimits, Grid};
 use super::{premultiplied, straight_image, DrawList, RenderError, Renderer};
-use crate::eval::{texel_views, KernelInputs};
+use crate::eval::KernelInputs;
 use crate::projection::ortho_vk;
 use crate::scene::Scene;
-use crate::shader_types::{eval_spec, EvalPush, RasterPush};
+use crate::shader_types::{EvalPush, RasterPush};
 use crate::shaders::{self, Variant};
 use crate::tiles::{self, CurveSpan};
 use crate::vk::command::scopes::{HOST_AND_COMPUTE_READ, HOST_READ, SHADER_WRITE};
@@ -19,9 +20,10 @@ use glam::Vec4;
 use gpu_allocator::MemoryLocation;
 use image::RgbaImage;
 
-/// Most tile-list entries the tile rasterizer accepts (256 MiB of lists); beyond it (very wide
-/// strokes over many samples) the renderer draws quads instead.
-const MAX_TILE_ENTRIES: usize = 1 << 26;
+/// Most tile-list entries the tile rasterizer keeps (1 GiB of lists, on the host while they
+/// are binned and again in the bands' buffers); beyond it (very wide strokes over many
+/// samples) the renderer draws quads instead.
+const MAX_TILE_ENTRIES: usize = 1 << 28;
 
 impl<'c> Renderer<'c> {
     fn raster_pipeline(&self) -> Result<&Pipeline<'c>, VkError> {
@@ -49,9 +51,10 @@ impl<'c> Renderer<'c> {
     }
 
     /// The tile rasterizer (`glsl/raster.comp`): samples from eval.comp into host-visible
-    /// memory, binned into tiles on the CPU (`crate::tiles`), then one compute pass that
-    /// strokes every pixel. None when the image or the tile lists are larger than one buffer
-    /// binding or texel buffer allows here (the quad path draws those).
+    /// memory (in chunks of whole curves, [`super::chunks`]), binned into tiles on the CPU
+    /// (`crate::tiles`), then one compute pass that strokes every pixel, by bands of tile
+    /// rows that each fit the device's bindings. None when one tile row's lists alone exceed
+    /// a texel buffer or all lists [`MAX_TILE_ENTRIES`] (the quad path draws those).
     pub(super) fn draw_tiles(
         &self,
         scene: &Scene,
@@ -63,13 +66,12 @@ impl<'c> Renderer<'c> {
         let limits = ctx.limits();
         let bytes = u64::from(width) * u64::from(height) * 4;
         // A scene without curves leaves the quad path to draw its background.
-        if list.batch.descs.is_empty() || bytes > u64::from(limits.max_storage_buffer_range) {
+        if list.batch.descs.is_empty() {
             return Ok(None);
         }
         let batch = &list.batch;
         let kernel = &self.kernel;
         let inputs = KernelInputs::new(ctx, kernel, batch)?;
-        let views = texel_views(&inputs, batch)?;
         let total = batch.total_samples as usize;
         let samples = Buffer::new(
             ctx,
@@ -78,19 +80,13 @@ impl<'c> Renderer<'c> {
             vk::BufferUsageFlags::STORAGE_BUFFER | vk::BufferUsageFlags::UNIFORM_TEXEL_BUFFER,
             MemoryLocation::GpuToCpu,
         )?;
-        let eval_set = kernel.bind(
-            views,
-            &inputs,
-            eval_spec::OUTPUT_STROKE,
-            Resource::WholeStorage(&samples),
-        )?;
+        let eval = self.bind_stroke_eval(&inputs, batch, &samples)?;
         let viewport = [width as f32, height as f32];
         submit_and_wait(ctx, |rec| {
-            kernel.record(
+            self.record_stroke_eval(
                 rec,
-                &eval_set,
+                &eval,
                 &inputs,
-                eval_spec::OUTPUT_STROKE,
                 EvalPush {
                     clip_from_world: ortho_vk(&scene.canvas.view).to_cols_array_2d(),
                     viewport,
@@ -100,6 +96,8 @@ impl<'c> Renderer<'c> {
             // The CPU bins the samples, and the next submission's raster.comp reads them.
             rec.barrier(SHADER_WRITE, HOST_AND_COMPUTE_READ);
         })?;
+        drop(eval);
+        drop(inputs);
         let spans: Vec<CurveSpan> = batch
             .descs
             .iter()
@@ -111,8 +109,26 @@ impl<'c> Renderer<'c> {
             })
             .collect();
         let positions = &samples.mapped_as::<Vec4>()[..total];
-        let max_entries = MAX_TILE_ENTRIES.min(limits.max_texel_buffer_elements as usize);
-        let Some(bins) = tiles::bin(positions, &spans, width, height, max_entries) else {
+        let Some(bins) = tiles::bin(positions, &spans, width, height, MAX_TILE_ENTRIES) else {
+            return Ok(None);
+        };
+        drop(spans);
+        let starts = bins.starts();
+        let (tiles_x, tiles_y) = (bins.tiles_x, bins.tiles_y);
+        let storage_align = limits.min_storage_buffer_offset_alignment.max(4);
+        let band_limits = BandLimits {
+            entries: self.band_entries,
+            // Room for the alignment's slack below a band's first pixel.
+            pixels: (self.band_bytes - storage_align) / 4,
+            pixel_align: storage_align / 4,
+        };
+        let grid = Grid {
+            tiles_x,
+            tiles_y,
+            width,
+            height,
+        };
+        let Some(bands) = chunks::bands(&starts, grid, band_limits) else {
             return Ok(None);
         };
         // Scene colors are 8 bits a channel, so RGBA8 loses nothing.
@@ -128,20 +144,26 @@ impl<'c> Renderer<'c> {
             })
             .collect();
         let texel = vk::BufferUsageFlags::UNIFORM_TEXEL_BUFFER;
-        let starts = bins.starts();
-        let (tiles_x, tiles_y) = (bins.tiles_x, bins.tiles_y);
         let styles_buf = Buffer::with_data(ctx, "raster styles", texel, &styles)?;
         let start_buf = Buffer::with_data(ctx, "raster tile starts", texel, &starts)?;
-        // The lists go straight into the buffer the shader reads (one texel at least).
-        let entry_count = bins.len().max(1);
-        let mut entries_buf = Buffer::new(
-            ctx,
-            "raster entries",
-            entry_count as u64 * 4,
-            texel,
-            MemoryLocation::CpuToGpu,
-        )?;
-        bins.write_entries(&mut bytemuck::cast_slice_mut(entries_buf.mapped_mut())[..bins.len()]);
+        // Each band's lists go straight into a buffer of its own (one texel at least), which
+        // the shader reads from the band's first entry (`entry_base`).
+        let band_entries = bands
+            .iter()
+            .map(|b| {
+                let n = (b.entries.end - b.entries.start) as usize;
+                let mut buf = Buffer::new(
+                    ctx,
+                    "raster entries",
+                    n.max(1) as u64 * 4,
+                    texel,
+                    MemoryLocation::CpuToGpu,
+                )?;
+                let tiles = (b.rows.start * tiles_x) as usize..(b.rows.end * tiles_x) as usize;
+                bins.write_entries_of(tiles, &mut bytemuck::cast_slice_mut(buf.mapped_mut())[..n]);
+                Ok((buf, n.max(1) as u64))
+            })
+            .collect::<Result<Vec<_>, VkError>>()?;
         drop(bins);
         let image = Buffer::new(
             ctx,
@@ -150,34 +172,54 @@ impl<'c> Renderer<'c> {
             vk::BufferUsageFlags::STORAGE_BUFFER,
             MemoryLocation::GpuToCpu,
         )?;
-        let views = [
-            samples.texel_view(vk::Format::R32G32B32A32_UINT, 0, total as u64 * 16)?,
-            styles_buf.texel_view(vk::Format::R32G32_UINT, 0, styles.len() as u64 * 8)?,
-            start_buf.texel_view(vk::Format::R32_UINT, 0, starts.len() as u64 * 4)?,
-            entries_buf.texel_view(vk::Format::R32_UINT, 0, entry_count as u64 * 4)?,
-        ];
         let pipeline = self.raster_pipeline()?;
-        let [samples_view, styles_view, starts_view, entries_view] = views;
-        let set = pipeline.bind(vec![
-            Resource::Texel(samples_view),
-            Resource::Texel(styles_view),
-            Resource::Texel(starts_view),
-            Resource::Texel(entries_view),
-            Resource::WholeStorage(&image),
-        ])?;
+        let sets = bands
+            .iter()
+            .zip(&band_entries)
+            .map(|(band, (entries, n))| {
+                pipeline.bind(vec![
+                    Resource::Texel(samples.texel_view(
+                        vk::Format::R32G32B32A32_UINT,
+                        0,
+                        total as u64 * 16,
+                    )?),
+                    Resource::Texel(styles_buf.texel_view(
+                        vk::Format::R32G32_UINT,
+                        0,
+                        styles.len() as u64 * 8,
+                    )?),
+                    Resource::Texel(start_buf.texel_view(
+                        vk::Format::R32_UINT,
+                        0,
+                        starts.len() as u64 * 4,
+                    )?),
+                    Resource::Texel(entries.texel_view(vk::Format::R32_UINT, 0, n * 4)?),
+                    Resource::Storage {
+                        buffer: &image,
+                        offset: band.pixel_base * 4,
+                        range: (band.pixel_end - band.pixel_base) * 4,
+                    },
+                ])
+            })
+            .collect::<Result<Vec<_>, VkError>>()?;
         submit_and_wait(ctx, |rec| {
-            rec.bind(pipeline, &set);
-            rec.push_constants(
-                pipeline,
-                &RasterPush {
-                    background: premultiplied(scene.canvas.background),
-                    width,
-                    height,
-                    tiles_x,
-                    pad: 0,
-                },
-            );
-            rec.dispatch(tiles_x, tiles_y);
+            for (band, set) in bands.iter().zip(&sets) {
+                rec.bind(pipeline, set);
+                rec.push_constants(
+                    pipeline,
+                    &RasterPush {
+                        background: premultiplied(scene.canvas.background),
+                        width,
+                        height,
+                        tiles_x,
+                        row_base: band.rows.start,
+                        entry_base: band.entries.start,
+                        pixel_base: band.pixel_base as u32,
+                        pad: [0; 2],
+                    },
+                );
+                rec.dispatch(tiles_x, band.rows.end - band.rows.start);
+            }
             rec.barrier(SHADER_WRITE, HOST_READ);
         })?;
         Ok(Some(straight_image(&image, width, height)))

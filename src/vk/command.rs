@@ -445,6 +445,35 @@ impl<'a> Recorder<'a> {
         };
     }
 
+    /// Clears the current rendering's depth attachment to 1.0 (far) over `extent`: the quad
+    /// path's next pass of curves reuses the depth steps of the one before.
+    pub fn clear_depth(&self, extent: vk::Extent2D) {
+        let attachment = vk::ClearAttachment {
+            aspect_mask: vk::ImageAspectFlags::DEPTH,
+            color_attachment: 0,
+            clear_value: vk::ClearValue {
+                depth_stencil: vk::ClearDepthStencilValue {
+                    depth: 1.0,
+                    stencil: 0,
+                },
+            },
+        };
+        let rect = vk::ClearRect {
+            rect: vk::Rect2D {
+                offset: vk::Offset2D::default(),
+                extent,
+            },
+            base_array_layer: 0,
+            layer_count: 1,
+        };
+        // SAFETY: `cmd` is recording inside a rendering with a depth attachment (callers
+        // record this between begin_rendering and end_rendering).
+        unsafe {
+            self.device
+                .cmd_clear_attachments(self.cmd, &[attachment], &[rect])
+        };
+    }
+
     /// Draws `count` indices from the start of the bound index buffer, each offset by
     /// `vertex_offset`, one instance, without vertex buffers.
     pub fn draw_indexed(&self, count: u32, vertex_offset: i32) {

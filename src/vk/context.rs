@@ -82,6 +82,9 @@ pub struct DeviceInfo {
     pub unusable_because: String,
     /// The limits the engine checks against (image size, buffer ranges, sample counts).
     pub limits: vk::PhysicalDeviceLimits,
+    /// The largest single allocation (`maxMemoryAllocationSize`, Vulkan 1.1): it bounds one
+    /// buffer, such as a render's samples.
+    pub max_allocation_bytes: u64,
 }
 
 impl DeviceInfo {
@@ -236,7 +239,10 @@ fn create_instance(
 
 fn describe(instance: &ash::Instance, index: usize, pd: vk::PhysicalDevice) -> DeviceInfo {
     let mut driver = vk::PhysicalDeviceDriverProperties::default();
-    let mut props2 = vk::PhysicalDeviceProperties2::default().push_next(&mut driver);
+    let mut maintenance3 = vk::PhysicalDeviceMaintenance3Properties::default();
+    let mut props2 = vk::PhysicalDeviceProperties2::default()
+        .push_next(&mut driver)
+        .push_next(&mut maintenance3);
     // SAFETY: `pd` came from this instance; the chain is valid for Vulkan 1.1+.
     let queues = unsafe {
         instance.get_physical_device_properties2(pd, &mut props2);
@@ -265,6 +271,7 @@ fn describe(instance: &ash::Instance, index: usize, pd: vk::PhysicalDevice) -> D
         usable,
         unusable_because: why.join(", "),
         limits: props.limits,
+        max_allocation_bytes: maintenance3.max_memory_allocation_size,
     }
 }
 
@@ -760,6 +767,7 @@ mod tests {
                 "Vulkan 1.2 (needs 1.3)".into()
             },
             limits: vk::PhysicalDeviceLimits::default(),
+            max_allocation_bytes: 1 << 30,
         }
     }
 

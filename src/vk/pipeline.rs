@@ -58,7 +58,8 @@ pub enum Resource<'a> {
         /// Bytes in the range.
         range: u64,
     },
-    /// A whole storage buffer.
+    /// A whole storage buffer (the stage-code probes bind these).
+    #[cfg_attr(not(feature = "testing"), allow(dead_code))]
     WholeStorage(&'a Buffer<'a>),
     /// A texel-buffer view (`samplerBuffer` / `usamplerBuffer`), kept by the set.
     Texel(TexelView<'a>),

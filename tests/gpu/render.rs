@@ -528,3 +528,96 @@ fn dashes_match_tiny_skia() {
         "a pattern shifted by 5 px must not match: {m:?}"
     );
 }
+
+/// A scene that overflows every chunk limit forced below: curves of many sample counts,
+/// translucent and opaque, dashed, with a control polygon, over a canvas of several bands.
+const CHUNKY: &str = r##"
+[canvas]
+width = 300
+height = 200
+view = { left = 0.0, right = 30.0, bottom = 0.0, top = 20.0 }
+samples = 300
+
+[[curve]]
+kind = "cubic"
+points = [[1, 2], [34, 22], [-4, 22], [29, 2]]
+color = "#ff000080"
+width = 9.0
+
+[[curve]]
+kind = "catmull-rom"
+points = [[2, 10], [8, 18], [14, 3], [20, 17], [27, 6]]
+color = "#0040ffc0"
+width = 3.0
+dash = [4, 2]
+show_control = true
+
+[[curve]]
+kind = "bezier-spline"
+points = [[1, 18], [10, 1], [20, 19], [29, 1], [20, 10], [10, 10], [3, 3]]
+color = "#10a010"
+width = 1.5
+samples = 2000
+"##;
+
+/// Chunked renders equal the unchunked one bit for bit: evaluation in runs of whole curves
+/// through their own binding ranges, rasterization in bands of tile rows (tiles), and
+/// depth-tested quads (MSAA 4, and the vertex stage) with the evaluation chunked. Negative
+/// control: the chunked tiles render differs from one of a slightly shifted scene, so the
+/// equality is not vacuous.
+#[test]
+fn chunked_renders_equal_unchunked() {
+    let g = gpu();
+    let s = scene(CHUNKY);
+    let mut chunked = vkcurves::Renderer::new(g.ctx).unwrap();
+    // 100 samples an evaluation range, 700 entries and 2 tile rows of pixels a band.
+    chunked.set_chunk_limits(100, 700, 2 * 8 * 300 * 4);
+    for (msaa, eval_stage) in [
+        (1, EvalStage::Compute),
+        (4, EvalStage::Compute),
+        (4, EvalStage::Vertex),
+    ] {
+        let o = RenderOptions {
+            msaa,
+            eval_stage,
+            ..RenderOptions::default()
+        };
+        let whole = g.renderer.render(&s, &o).unwrap();
+        let parts = chunked.render(&s, &o).unwrap();
+        assert!(
+            whole == parts,
+            "msaa {msaa} {eval_stage:?}: chunked differs"
+        );
+    }
+    let shifted = scene(&CHUNKY.replace("[1, 2], [34, 22]", "[1, 2.1], [34, 22]"));
+    let o = RenderOptions::default();
+    assert!(chunked.render(&shifted, &o).unwrap() != g.renderer.render(&s, &o).unwrap());
+}
+
+/// More pieces than one depth pass holds (65,534): the quad path clears depth between
+/// passes, so piece 65,534 (the second pass's first, at the same depth as piece 0) still
+/// draws over piece 65,533 (the first pass's nearest); without the clear its depth test
+/// would fail there. The tile rasterizer draws the same order.
+#[test]
+fn pieces_beyond_one_depth_pass_keep_their_order() {
+    let g = gpu();
+    let mut text = String::from("[canvas]\nwidth = 64\nheight = 64\nview = { left = 0.0, right = 64.0, bottom = 0.0, top = 64.0 }\nsamples = 2\n");
+    let n = 65_540;
+    for i in 0..n {
+        let (color, y) = match i {
+            65_533 => ("#ff0000", 32.0),
+            65_534 => ("#00ff00", 32.0),
+            _ => ("#0000ff", 2.0 + (i % 10) as f32),
+        };
+        text += &format!("[[curve]]\nkind = \"line\"\npoints = [[8, {y}], [56, {y}]]\ncolor = \"{color}\"\nwidth = 4\n");
+    }
+    let s = scene(&text);
+    for msaa in [1, 4] {
+        let o = RenderOptions {
+            msaa,
+            ..RenderOptions::default()
+        };
+        let img = g.renderer.render(&s, &o).unwrap();
+        assert_eq!(img.get_pixel(32, 31).0, [0, 255, 0, 255], "msaa {msaa}");
+    }
+}
