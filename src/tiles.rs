@@ -23,79 +23,122 @@ pub struct CurveSpan {
     pub flags: u32,
 }
 
-/// The tile lists of one run of curves: `entries[start[t]..start[t + 1]]` for tile t.
-#[derive(Clone, Debug, Default, PartialEq)]
-struct Run {
-    start: Vec<u32>,
-    entries: Vec<u32>,
-}
-
-/// The tile lists (row-major tiles), kept as the lists of consecutive runs of curves so that
-/// joining them can write straight into the GPU's buffer ([`Bins::write_entries`]).
+/// The tile lists (row-major tiles), binned in two steps so that no step scatters writes over
+/// the whole image: every segment is first listed in each tile row its capsule can reach
+/// (per run of curves, one per thread, in draw order), then each row's tiles are counted and
+/// filled from that row's list alone, rows in parallel. The fill writes straight into the
+/// caller's buffer ([`Bins::write_rows`]), so the lists are never held twice.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Bins {
     /// Tiles per row.
     pub tiles_x: u32,
     /// Tile rows.
     pub tiles_y: u32,
-    runs: Vec<Run>,
+    /// Per run of curves, per tile row: the entries (segments and discs) reaching the row.
+    rows: Vec<Vec<Vec<u32>>>,
+    /// `starts[t]..starts[t + 1]` index tile t's entries.
+    starts: Vec<u32>,
+    /// The curves' half widths, by the index each sample carries in w.
+    radii: Vec<f32>,
 }
 
 impl Bins {
     /// Entries over all tiles.
-    #[cfg(test)]
     pub fn len(&self) -> usize {
-        self.runs.iter().map(|r| r.entries.len()).sum()
+        *self.starts.last().unwrap_or(&0) as usize
     }
 
-    /// `starts()[t]..starts()[t + 1]` indexes tile t's entries in [`Bins::write_entries`]'s
+    /// `starts()[t]..starts()[t + 1]` indexes tile t's entries in [`Bins::write_rows`]'s
     /// output.
-    pub fn starts(&self) -> Vec<u32> {
-        let tiles = (self.tiles_x * self.tiles_y) as usize;
-        let mut start = Vec::with_capacity(tiles + 1);
-        let mut at = 0;
-        for t in 0..tiles {
-            start.push(at);
-            at += self
-                .runs
-                .iter()
-                .map(|r| r.start[t + 1] - r.start[t])
-                .sum::<u32>();
+    pub fn starts(&self) -> &[u32] {
+        &self.starts
+    }
+
+    /// Writes the entries of the tile rows in `rows`, tile after tile, into `out` (of their
+    /// count: `starts[rows.end * tiles_x] - starts[rows.start * tiles_x]`), rows spread over
+    /// the cores.
+    pub fn write_rows(&self, samples: &[Vec4], rows: std::ops::Range<u32>, out: &mut [u32]) {
+        let tx = self.tiles_x as usize;
+        // Split `out` into each row's part, then hand rows to threads in runs.
+        let mut parts = Vec::with_capacity(rows.len());
+        let mut rest = out;
+        for r in rows.clone() {
+            let n = (self.starts[(r as usize + 1) * tx] - self.starts[r as usize * tx]) as usize;
+            let (part, tail) = rest.split_at_mut(n);
+            parts.push((r, part));
+            rest = tail;
         }
-        start.push(at);
-        start
+        debug_assert!(rest.is_empty());
+        let threads = worker_threads(self.len() as u64);
+        let per = parts.len().div_ceil(threads).max(1);
+        std::thread::scope(|scope| {
+            for group in parts.chunks_mut(per) {
+                scope.spawn(move || {
+                    for (r, part) in group.iter_mut() {
+                        self.fill_row(samples, *r, part);
+                    }
+                });
+            }
+        });
     }
 
-    /// Writes every tile's entries, tile after tile, runs in order within a tile, into
-    /// `out` (of [`Bins::len`] entries).
-    #[cfg(test)]
-    pub fn write_entries(&self, out: &mut [u32]) {
-        self.write_entries_of(0..(self.tiles_x * self.tiles_y) as usize, out);
+    /// Fills row `r`'s tiles' entries into `out` (the row's part of the lists).
+    fn fill_row(&self, samples: &[Vec4], r: u32, out: &mut [u32]) {
+        let tx = self.tiles_x as usize;
+        let row0 = r as usize * tx;
+        let base = self.starts[row0];
+        let mut next: Vec<u32> = self.starts[row0..row0 + tx]
+            .iter()
+            .map(|s| s - base)
+            .collect();
+        self.each_in_row(samples, r, &mut |e, x| {
+            let at = &mut next[x as usize];
+            out[*at as usize] = e;
+            *at += 1;
+        });
     }
 
-    /// [`Bins::write_entries`] for the tiles in `tiles` only (a band of rows), into `out` of
-    /// their entries' count.
-    pub fn write_entries_of(&self, tiles: std::ops::Range<usize>, out: &mut [u32]) {
-        let mut at = 0;
-        for t in tiles {
-            for r in &self.runs {
-                let list = &r.entries[r.start[t] as usize..r.start[t + 1] as usize];
-                out[at..at + list.len()].copy_from_slice(list);
-                at += list.len();
+    /// Calls `f(entry, tile x)` for every tile of row `r` each of its listed entries reaches,
+    /// in draw order.
+    fn each_in_row(&self, samples: &[Vec4], r: u32, f: &mut dyn FnMut(u32, u32)) {
+        for run in &self.rows {
+            for &e in &run[r as usize] {
+                let g = (e & !DISC) as usize;
+                let a = samples[g];
+                let b = if e & DISC != 0 { a } else { samples[g + 1] };
+                let radius = self.radii[a.w.to_bits() as usize];
+                let [x0, x1, y0, y1] = reach(a, b, radius, self.tiles_x, self.tiles_y)
+                    .expect("listed entries reach the image");
+                let (a2, b2) = (a.truncate().truncate(), b.truncate().truncate());
+                // A capsule within 2x2 tiles reaches them all (no test needed).
+                let small = x1 - x0 <= 1 && y1 - y0 <= 1;
+                for x in x0..=x1 {
+                    if small || touches(a2, b2, radius + 0.5, x, r) {
+                        f(e, x);
+                    }
+                }
             }
         }
     }
 
     #[cfg(test)]
     /// Tile `t`'s entries (for tests).
-    pub fn tile(&self, t: usize) -> Vec<u32> {
-        self.runs
-            .iter()
-            .flat_map(|r| r.entries[r.start[t] as usize..r.start[t + 1] as usize].to_vec())
-            .collect()
+    pub fn tile(&self, samples: &[Vec4], t: usize) -> Vec<u32> {
+        let mut all = vec![0; self.len()];
+        self.write_rows(samples, 0..self.tiles_y, &mut all);
+        all[self.starts[t] as usize..self.starts[t + 1] as usize].to_vec()
     }
 }
 
+/// Threads for binning `work` items: one below 65,536 (threads would cost more than they
+/// save), else every core up to 8.
+fn worker_threads(work: u64) -> usize {
+    if work < 65_536 {
+        1
+    } else {
+        std::thread::available_parallelism().map_or(1, |n| n.get().min(8))
+    }
+}
 /// Tile ranges (x0..=x1, y0..=y1) a capsule from `a` to `b` of radius `r` can touch, or
 /// None when it lies wholly outside the image or has an end outside the depth range [0, 1]
 /// (the whole segment is dropped; the quad path clips it part-way instead, so 3D curves
@@ -134,10 +177,10 @@ fn touches(a: glam::Vec2, b: glam::Vec2, pad: f32, x: u32, y: u32) -> bool {
 }
 
 /// Bins every segment and disc of `curves` (in order) for a `width` x `height` image.
-/// `samples` holds (pixel x, pixel y, depth, -) per sample. Returns None if the lists would
-/// exceed `max_entries` in all (very wide strokes over many samples), found by counting
-/// before anything is allocated, so the caller can draw another way. Runs on every core:
-/// each bins a run of curves, and the runs' lists are joined tile by tile, in order.
+/// `samples` holds (pixel x, pixel y, depth, curve index as bits) per sample, the index into
+/// `curves`. Returns None if the lists would exceed `max_entries` in all (very wide strokes
+/// over many samples), found by counting before the lists are written, so the caller can
+/// draw another way. Runs on every core.
 pub fn bin(
     samples: &[Vec4],
     curves: &[CurveSpan],
@@ -145,13 +188,18 @@ pub fn bin(
     height: u32,
     max_entries: usize,
 ) -> Option<Bins> {
-    let threads = std::thread::available_parallelism().map_or(1, |n| n.get().min(8));
     let total: u64 = curves.iter().map(|c| u64::from(c.sample_count)).sum();
-    let threads = if total < 65_536 { 1 } else { threads };
-    bin_with_threads(samples, curves, width, height, max_entries, threads)
+    bin_with_threads(
+        samples,
+        curves,
+        width,
+        height,
+        max_entries,
+        worker_threads(total),
+    )
 }
 
-/// [`bin`] on `threads` runs of curves with about equal sample counts.
+/// [`bin`] with the rows listed by `threads` runs of curves with about equal sample counts.
 fn bin_with_threads(
     samples: &[Vec4],
     curves: &[CurveSpan],
@@ -160,10 +208,7 @@ fn bin_with_threads(
     max_entries: usize,
     threads: usize,
 ) -> Option<Bins> {
-    let grid = Grid {
-        tiles_x: width.div_ceil(TILE),
-        tiles_y: height.div_ceil(TILE),
-    };
+    let (tiles_x, tiles_y) = (width.div_ceil(TILE), height.div_ceil(TILE));
     let total: u64 = curves.iter().map(|c| u64::from(c.sample_count)).sum();
     let mut runs = Vec::new();
     let mut start = 0;
@@ -178,140 +223,124 @@ fn bin_with_threads(
     if start < curves.len() || runs.is_empty() {
         runs.push(&curves[start..]);
     }
-    let in_parallel = |f: &(dyn Fn(&[CurveSpan]) -> Run + Sync)| -> Vec<Run> {
-        if runs.len() == 1 {
-            return vec![f(runs[0])];
-        }
-        std::thread::scope(|scope| {
-            let handles: Vec<_> = runs.iter().map(|run| scope.spawn(|| f(run))).collect();
-            handles
-                .into_iter()
-                .map(|h| h.join().expect("binning thread"))
-                .collect()
-        })
-    };
-    // Count first, so that an oversized result is refused before it is allocated.
-    let counted = in_parallel(&|run| grid.count(samples, run));
-    let entries: usize = counted.iter().map(|r| r.entries.capacity()).sum();
-    if entries > max_entries {
-        return None;
-    }
-    let mut filled = Vec::with_capacity(runs.len());
-    std::thread::scope(|scope| {
+    // Step 1: each run lists its entries in the rows they reach.
+    let listed: Vec<Option<Vec<Vec<u32>>>> = std::thread::scope(|scope| {
         let handles: Vec<_> = runs
             .iter()
-            .zip(counted)
-            .map(|(run, counted)| scope.spawn(|| grid.fill(samples, run, counted)))
+            .map(|run| scope.spawn(move || list_rows(samples, run, tiles_x, tiles_y, max_entries)))
             .collect();
-        filled.extend(
-            handles
-                .into_iter()
-                .map(|h| h.join().expect("binning thread")),
-        );
+        handles
+            .into_iter()
+            .map(|h| h.join().expect("binning thread"))
+            .collect()
     });
-    Some(Bins {
-        tiles_x: grid.tiles_x,
-        tiles_y: grid.tiles_y,
-        runs: filled,
-    })
+    let rows: Vec<Vec<Vec<u32>>> = listed.into_iter().collect::<Option<_>>()?;
+    let listed_total: usize = rows.iter().flatten().map(Vec::len).sum();
+    let mut bins = Bins {
+        tiles_x,
+        tiles_y,
+        rows,
+        starts: Vec::new(),
+        radii: curves.iter().map(|c| c.half_width).collect(),
+    };
+    // Step 2: count each tile's entries, rows in parallel, before anything is written.
+    let tx = tiles_x as usize;
+    let mut counts = vec![0u32; tx * tiles_y as usize];
+    let per = (tiles_y as usize)
+        .div_ceil(worker_threads(listed_total as u64))
+        .max(1);
+    std::thread::scope(|scope| {
+        for (k, group) in counts.chunks_mut(per * tx).enumerate() {
+            let bins = &bins;
+            scope.spawn(move || {
+                for (j, row) in group.chunks_mut(tx).enumerate() {
+                    let r = (k * per + j) as u32;
+                    bins.each_in_row(samples, r, &mut |_, x| row[x as usize] += 1);
+                }
+            });
+        }
+    });
+    let mut starts = Vec::with_capacity(counts.len() + 1);
+    let mut at = 0u64;
+    starts.push(0);
+    for c in counts {
+        at += u64::from(c);
+        if at > max_entries as u64 || at > u64::from(u32::MAX) {
+            return None;
+        }
+        starts.push(at as u32);
+    }
+    bins.starts = starts;
+    Some(bins)
 }
 
-/// The tile grid of an image.
-#[derive(Clone, Copy)]
-struct Grid {
+/// Step 1 of binning for one run of curves: per tile row, the entries (a segment's first
+/// sample, or a disc's sample with [`DISC`]) whose capsule's box reaches it. None past
+/// `max_entries` listings.
+fn list_rows(
+    samples: &[Vec4],
+    curves: &[CurveSpan],
     tiles_x: u32,
     tiles_y: u32,
-}
-
-impl Grid {
-    /// Calls `f(entry, tile)` for every tile each segment or disc of `curves` reaches.
-    fn each(&self, samples: &[Vec4], curves: &[CurveSpan], f: &mut dyn FnMut(u32, u32)) {
-        let (tiles_x, tiles_y) = (self.tiles_x, self.tiles_y);
-        let mut visit = |e: u32, a: Vec4, b: Vec4, r: f32| {
-            if let Some([x0, x1, y0, y1]) = reach(a, b, r, tiles_x, tiles_y) {
-                let (a2, b2) = (a.truncate().truncate(), b.truncate().truncate());
-                let small = x1 - x0 <= 1 && y1 - y0 <= 1;
-                for y in y0..=y1 {
-                    for x in x0..=x1 {
-                        if small || touches(a2, b2, r + 0.5, x, y) {
-                            f(e, y * tiles_x + x);
-                        }
-                    }
+    max_entries: usize,
+) -> Option<Vec<Vec<u32>>> {
+    let mut rows = vec![Vec::new(); tiles_y as usize];
+    let mut listed = 0usize;
+    let mut visit = |e: u32, a: Vec4, b: Vec4, r: f32| -> bool {
+        if let Some([_, _, y0, y1]) = reach(a, b, r, tiles_x, tiles_y) {
+            for row in &mut rows[y0 as usize..=y1 as usize] {
+                row.push(e);
+            }
+            listed += (y1 - y0 + 1) as usize;
+        }
+        listed <= max_entries
+    };
+    for c in curves {
+        let first = c.first_sample;
+        let n = c.sample_count;
+        if c.flags & FLAG_DISCS != 0 || n <= 1 {
+            for g in first..first + n {
+                let s = samples[g as usize];
+                if !visit(g | DISC, s, s, c.half_width) {
+                    return None;
                 }
             }
-        };
-        for c in curves {
-            let first = c.first_sample;
-            let n = c.sample_count;
-            if c.flags & FLAG_DISCS != 0 || n <= 1 {
-                for g in first..first + n {
-                    let s = samples[g as usize];
-                    visit(g | DISC, s, s, c.half_width);
-                }
-            } else {
-                for g in first..first + n - 1 {
-                    visit(
-                        g,
-                        samples[g as usize],
-                        samples[g as usize + 1],
-                        c.half_width,
-                    );
+        } else {
+            for g in first..first + n - 1 {
+                let (a, b) = (samples[g as usize], samples[g as usize + 1]);
+                if !visit(g, a, b, c.half_width) {
+                    return None;
                 }
             }
         }
     }
-
-    /// A run with its per-tile starts and room (capacity) for its entries, none written yet.
-    fn count(&self, samples: &[Vec4], curves: &[CurveSpan]) -> Run {
-        let tiles = (self.tiles_x * self.tiles_y) as usize;
-        let mut start = vec![0u32; tiles + 1];
-        let mut total = 0usize;
-        self.each(samples, curves, &mut |_, t| {
-            start[t as usize + 1] += 1;
-            total += 1;
-        });
-        for t in 0..tiles {
-            start[t + 1] += start[t];
-        }
-        Run {
-            start,
-            entries: Vec::with_capacity(total),
-        }
-    }
-
-    /// Writes the entries of a run that [`Grid::count`] sized.
-    fn fill(&self, samples: &[Vec4], curves: &[CurveSpan], counted: Run) -> Run {
-        let Run { start, mut entries } = counted;
-        entries.resize(*start.last().unwrap() as usize, 0);
-        let mut next = start.clone();
-        self.each(samples, curves, &mut |e, t| {
-            let t = t as usize;
-            entries[next[t] as usize] = e;
-            next[t] += 1;
-        });
-        Run { start, entries }
-    }
+    Some(rows)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
+    /// A sample of curve `c` at pixel (x, y), depth z: the curve index rides in w's bits as
+    /// eval.comp writes it.
+    fn at(x: f32, y: f32, z: f32, c: u32) -> Vec4 {
+        Vec4::new(x, y, z, f32::from_bits(c))
+    }
+
     #[test]
     fn bins_segments_in_order_and_skips_what_cannot_show() {
-        let s = |x: f32, y: f32| Vec4::new(x, y, 0.5, 0.0);
         // Curve 0: a segment inside tile (0, 0); curve 1: one from tile (0,0) to (2,0);
         // curve 2: a disc in tile (1, 1); curve 3: outside the image; curve 4: beyond far.
         let samples = [
-            s(2.0, 2.0),
-            s(4.0, 4.0),
-            s(3.0, 3.0),
-            s(20.0, 3.0),
-            s(12.0, 12.0),
-            s(-50.0, 3.0),
-            s(-40.0, 3.0),
-            Vec4::new(3.0, 3.0, 1.5, 0.0),
-            Vec4::new(4.0, 3.0, 1.5, 0.0),
+            at(2.0, 2.0, 0.5, 0),
+            at(4.0, 4.0, 0.5, 0),
+            at(3.0, 3.0, 0.5, 1),
+            at(20.0, 3.0, 0.5, 1),
+            at(12.0, 12.0, 0.5, 2),
+            at(-50.0, 3.0, 0.5, 3),
+            at(-40.0, 3.0, 0.5, 3),
+            at(3.0, 3.0, 1.5, 4),
+            at(4.0, 3.0, 1.5, 4),
         ];
         let span = |first_sample, sample_count, flags| CurveSpan {
             first_sample,
@@ -328,7 +357,7 @@ mod tests {
         ];
         let b = bin(&samples, &curves, 24, 16, 1000).unwrap();
         assert_eq!((b.tiles_x, b.tiles_y), (3, 2));
-        let tile = |x: u32, y: u32| b.tile((y * b.tiles_x + x) as usize);
+        let tile = |x: u32, y: u32| b.tile(&samples, (y * b.tiles_x + x) as usize);
         assert_eq!(tile(0, 0), [0, 2]);
         assert_eq!(tile(1, 0), [2]);
         assert_eq!(tile(2, 0), [2]);
@@ -339,13 +368,15 @@ mod tests {
         assert!(bin(&samples, &curves, 24, 16, 4).is_none());
     }
 
-    /// The parallel binner gives the serial one's lists exactly.
+    /// Random curves: the lists equal a brute-force binning (every entry tested against every
+    /// tile with the same reach and touch rules, in draw order), with one thread and with
+    /// four, whole and written by bands of rows.
     #[test]
-    fn parallel_equals_serial() {
+    fn lists_equal_brute_force_on_any_thread_count() {
         let mut rng = crate::cpu::testing::Rng::new(9);
         let mut samples = Vec::new();
         let mut curves = Vec::new();
-        for i in 0..700 {
+        for i in 0..700u32 {
             let n = 1 + (i % 5) * 60;
             curves.push(CurveSpan {
                 first_sample: samples.len() as u32,
@@ -356,21 +387,68 @@ mod tests {
             let mut p = glam::Vec2::new(rng.range(0.0, 300.0) as f32, rng.range(0.0, 200.0) as f32);
             for _ in 0..n {
                 p += glam::Vec2::new(rng.range(-4.0, 4.0) as f32, rng.range(-4.0, 4.0) as f32);
-                samples.push(Vec4::new(p.x, p.y, 0.5, 0.0));
+                samples.push(at(p.x, p.y, 0.5, i));
             }
         }
-        let serial = bin_with_threads(&samples, &curves, 300, 200, usize::MAX, 1).unwrap();
-        let parallel = bin_with_threads(&samples, &curves, 300, 200, usize::MAX, 4).unwrap();
-        assert!(serial.len() > 100_000);
-        assert_eq!(parallel.runs.len(), 4);
-        // The limit counts all runs together.
-        assert!(bin_with_threads(&samples, &curves, 300, 200, serial.len() - 1, 4).is_none());
-        assert_eq!(parallel.starts(), serial.starts());
-        let written = |b: &Bins| {
-            let mut out = vec![0; b.len()];
-            b.write_entries(&mut out);
-            out
-        };
-        assert_eq!(written(&parallel), written(&serial));
+        let (w, h) = (300u32, 200u32);
+        let (tx, ty) = (w.div_ceil(TILE), h.div_ceil(TILE));
+        let mut brute = vec![Vec::new(); (tx * ty) as usize];
+        for c in &curves {
+            let r = c.half_width;
+            let entries: Vec<(u32, Vec4, Vec4)> =
+                if c.flags & FLAG_DISCS != 0 || c.sample_count <= 1 {
+                    (c.first_sample..c.first_sample + c.sample_count)
+                        .map(|g| (g | DISC, samples[g as usize], samples[g as usize]))
+                        .collect()
+                } else {
+                    (c.first_sample..c.first_sample + c.sample_count - 1)
+                        .map(|g| (g, samples[g as usize], samples[g as usize + 1]))
+                        .collect()
+                };
+            for (e, a, b) in entries {
+                let Some([x0, x1, y0, y1]) = reach(a, b, r, tx, ty) else {
+                    continue;
+                };
+                let small = x1 - x0 <= 1 && y1 - y0 <= 1;
+                for y in y0..=y1 {
+                    for x in x0..=x1 {
+                        if small
+                            || touches(
+                                a.truncate().truncate(),
+                                b.truncate().truncate(),
+                                r + 0.5,
+                                x,
+                                y,
+                            )
+                        {
+                            brute[(y * tx + x) as usize].push(e);
+                        }
+                    }
+                }
+            }
+        }
+        let expected: Vec<u32> = brute.concat();
+        assert!(expected.len() > 100_000);
+        for threads in [1, 4] {
+            let b = bin_with_threads(&samples, &curves, w, h, usize::MAX, threads).unwrap();
+            assert_eq!(b.len(), expected.len());
+            let mut whole = vec![0; b.len()];
+            b.write_rows(&samples, 0..ty, &mut whole);
+            assert!(whole == expected, "{threads} threads");
+            // Bands of rows write the same lists.
+            let mut banded = Vec::new();
+            for rows in [0..7, 7..8, 8..ty] {
+                let tiles =
+                    b.starts()[(rows.start * tx) as usize]..b.starts()[(rows.end * tx) as usize];
+                let mut part = vec![0; tiles.len()];
+                b.write_rows(&samples, rows, &mut part);
+                banded.extend(part);
+            }
+            assert!(banded == expected);
+            // The limit counts all runs together.
+            assert!(
+                bin_with_threads(&samples, &curves, w, h, expected.len() - 1, threads).is_none()
+            );
+        }
     }
 }

@@ -128,7 +128,7 @@ impl<'c> Renderer<'c> {
             width,
             height,
         };
-        let Some(bands) = chunks::bands(&starts, grid, band_limits) else {
+        let Some(bands) = chunks::bands(starts, grid, band_limits) else {
             return Ok(None);
         };
         // Scene colors are 8 bits a channel, so RGBA8 loses nothing.
@@ -145,7 +145,7 @@ impl<'c> Renderer<'c> {
             .collect();
         let texel = vk::BufferUsageFlags::UNIFORM_TEXEL_BUFFER;
         let styles_buf = Buffer::with_data(ctx, "raster styles", texel, &styles)?;
-        let start_buf = Buffer::with_data(ctx, "raster tile starts", texel, &starts)?;
+        let start_buf = Buffer::with_data(ctx, "raster tile starts", texel, starts)?;
         // Each band's lists go straight into a buffer of its own (one texel at least), which
         // the shader reads from the band's first entry (`entry_base`).
         let band_entries = bands
@@ -159,11 +159,15 @@ impl<'c> Renderer<'c> {
                     texel,
                     MemoryLocation::CpuToGpu,
                 )?;
-                let tiles = (b.rows.start * tiles_x) as usize..(b.rows.end * tiles_x) as usize;
-                bins.write_entries_of(tiles, &mut bytemuck::cast_slice_mut(buf.mapped_mut())[..n]);
+                bins.write_rows(
+                    positions,
+                    b.rows.clone(),
+                    &mut bytemuck::cast_slice_mut(buf.mapped_mut())[..n],
+                );
                 Ok((buf, n.max(1) as u64))
             })
             .collect::<Result<Vec<_>, VkError>>()?;
+        let start_count = starts.len() as u64;
         drop(bins);
         let image = Buffer::new(
             ctx,
@@ -191,7 +195,7 @@ impl<'c> Renderer<'c> {
                     Resource::Texel(start_buf.texel_view(
                         vk::Format::R32_UINT,
                         0,
-                        starts.len() as u64 * 4,
+                        start_count * 4,
                     )?),
                     Resource::Texel(entries.texel_view(vk::Format::R32_UINT, 0, n * 4)?),
                     Resource::Storage {
