@@ -23,27 +23,37 @@ pub struct CurveSpan {
     pub flags: u32,
 }
 
-/// The tile lists (row-major tiles), binned in two steps so that no step scatters writes over
-/// the whole image: every segment is first listed in each tile row its capsule can reach
-/// (per run of curves, one per thread, in draw order), then each row's tiles are counted and
-/// filled from that row's list alone, rows in parallel. The fill writes straight into the
-/// caller's buffer ([`Bins::write_rows`]), so the lists are never held twice.
+/// A segment's or disc's entry in one tile row: the run of tiles `x0..=x1` of the row its
+/// capsule reaches (a run, since the tiles whose centers lie within a distance of a segment
+/// are those inside a convex region, and a row of centers meets it in one interval).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Listing {
+    entry: u32,
+    x0: u16,
+    x1: u16,
+}
+
+/// The tile lists (row-major tiles), binned in two steps so that neither scatters memory
+/// accesses over the whole image: every segment is first listed, with its run of tiles, in
+/// each tile row it reaches (per run of curves, one per thread, in draw order; the tiles are
+/// counted at the same time), then each row's tiles are filled from that row's listings alone,
+/// rows in parallel, straight into the caller's buffer ([`Bins::write_rows`]), so the lists
+/// are never held twice.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Bins {
     /// Tiles per row.
     pub tiles_x: u32,
     /// Tile rows.
     pub tiles_y: u32,
-    /// Per run of curves, per tile row: the entries (segments and discs) reaching the row.
-    rows: Vec<Vec<Vec<u32>>>,
+    /// Per run of curves, per tile row: the listings reaching the row.
+    rows: Vec<Vec<Vec<Listing>>>,
     /// `starts[t]..starts[t + 1]` index tile t's entries.
     starts: Vec<u32>,
-    /// The curves' half widths, by the index each sample carries in w.
-    radii: Vec<f32>,
 }
 
 impl Bins {
     /// Entries over all tiles.
+    #[cfg(test)]
     pub fn len(&self) -> usize {
         *self.starts.last().unwrap_or(&0) as usize
     }
@@ -57,25 +67,25 @@ impl Bins {
     /// Writes the entries of the tile rows in `rows`, tile after tile, into `out` (of their
     /// count: `starts[rows.end * tiles_x] - starts[rows.start * tiles_x]`), rows spread over
     /// the cores.
-    pub fn write_rows(&self, samples: &[Vec4], rows: std::ops::Range<u32>, out: &mut [u32]) {
+    pub fn write_rows(&self, rows: std::ops::Range<u32>, out: &mut [u32]) {
         let tx = self.tiles_x as usize;
-        // Split `out` into each row's part, then hand rows to threads in runs.
+        // Split `out` into each row's part, then hand runs of rows to threads.
         let mut parts = Vec::with_capacity(rows.len());
         let mut rest = out;
-        for r in rows.clone() {
+        for r in rows {
             let n = (self.starts[(r as usize + 1) * tx] - self.starts[r as usize * tx]) as usize;
             let (part, tail) = rest.split_at_mut(n);
             parts.push((r, part));
             rest = tail;
         }
         debug_assert!(rest.is_empty());
-        let threads = worker_threads(self.len() as u64);
-        let per = parts.len().div_ceil(threads).max(1);
+        let work: usize = parts.iter().map(|(_, p)| p.len()).sum();
+        let per = parts.len().div_ceil(worker_threads(work as u64)).max(1);
         std::thread::scope(|scope| {
             for group in parts.chunks_mut(per) {
                 scope.spawn(move || {
                     for (r, part) in group.iter_mut() {
-                        self.fill_row(samples, *r, part);
+                        self.fill_row(*r, part);
                     }
                 });
             }
@@ -83,7 +93,7 @@ impl Bins {
     }
 
     /// Fills row `r`'s tiles' entries into `out` (the row's part of the lists).
-    fn fill_row(&self, samples: &[Vec4], r: u32, out: &mut [u32]) {
+    fn fill_row(&self, r: u32, out: &mut [u32]) {
         let tx = self.tiles_x as usize;
         let row0 = r as usize * tx;
         let base = self.starts[row0];
@@ -91,31 +101,11 @@ impl Bins {
             .iter()
             .map(|s| s - base)
             .collect();
-        self.each_in_row(samples, r, &mut |e, x| {
-            let at = &mut next[x as usize];
-            out[*at as usize] = e;
-            *at += 1;
-        });
-    }
-
-    /// Calls `f(entry, tile x)` for every tile of row `r` each of its listed entries reaches,
-    /// in draw order.
-    fn each_in_row(&self, samples: &[Vec4], r: u32, f: &mut dyn FnMut(u32, u32)) {
         for run in &self.rows {
-            for &e in &run[r as usize] {
-                let g = (e & !DISC) as usize;
-                let a = samples[g];
-                let b = if e & DISC != 0 { a } else { samples[g + 1] };
-                let radius = self.radii[a.w.to_bits() as usize];
-                let [x0, x1, y0, y1] = reach(a, b, radius, self.tiles_x, self.tiles_y)
-                    .expect("listed entries reach the image");
-                let (a2, b2) = (a.truncate().truncate(), b.truncate().truncate());
-                // A capsule within 2x2 tiles reaches them all (no test needed).
-                let small = x1 - x0 <= 1 && y1 - y0 <= 1;
-                for x in x0..=x1 {
-                    if small || touches(a2, b2, radius + 0.5, x, r) {
-                        f(e, x);
-                    }
+            for l in &run[r as usize] {
+                for at in &mut next[usize::from(l.x0)..=usize::from(l.x1)] {
+                    out[*at as usize] = l.entry;
+                    *at += 1;
                 }
             }
         }
@@ -123,9 +113,9 @@ impl Bins {
 
     #[cfg(test)]
     /// Tile `t`'s entries (for tests).
-    pub fn tile(&self, samples: &[Vec4], t: usize) -> Vec<u32> {
+    pub fn tile(&self, t: usize) -> Vec<u32> {
         let mut all = vec![0; self.len()];
-        self.write_rows(samples, 0..self.tiles_y, &mut all);
+        self.write_rows(0..self.tiles_y, &mut all);
         all[self.starts[t] as usize..self.starts[t + 1] as usize].to_vec()
     }
 }
@@ -209,6 +199,8 @@ fn bin_with_threads(
     threads: usize,
 ) -> Option<Bins> {
     let (tiles_x, tiles_y) = (width.div_ceil(TILE), height.div_ceil(TILE));
+    // Listings keep tile columns in 16 bits (MAX_CANVAS / TILE = 2048).
+    assert!(tiles_x <= u32::from(u16::MAX), "image too wide to bin");
     let total: u64 = curves.iter().map(|c| u64::from(c.sample_count)).sum();
     let mut runs = Vec::new();
     let mut start = 0;
@@ -223,8 +215,8 @@ fn bin_with_threads(
     if start < curves.len() || runs.is_empty() {
         runs.push(&curves[start..]);
     }
-    // Step 1: each run lists its entries in the rows they reach.
-    let listed: Vec<Option<Vec<Vec<u32>>>> = std::thread::scope(|scope| {
+    // Step 1: each run lists its entries in the rows they reach, and counts its tiles'.
+    let listed: Vec<Option<(Vec<Vec<Listing>>, Vec<u32>)>> = std::thread::scope(|scope| {
         let handles: Vec<_> = runs
             .iter()
             .map(|run| scope.spawn(move || list_rows(samples, run, tiles_x, tiles_y, max_entries)))
@@ -234,66 +226,65 @@ fn bin_with_threads(
             .map(|h| h.join().expect("binning thread"))
             .collect()
     });
-    let rows: Vec<Vec<Vec<u32>>> = listed.into_iter().collect::<Option<_>>()?;
-    let listed_total: usize = rows.iter().flatten().map(Vec::len).sum();
-    let mut bins = Bins {
-        tiles_x,
-        tiles_y,
-        rows,
-        starts: Vec::new(),
-        radii: curves.iter().map(|c| c.half_width).collect(),
-    };
-    // Step 2: count each tile's entries, rows in parallel, before anything is written.
-    let tx = tiles_x as usize;
-    let mut counts = vec![0u32; tx * tiles_y as usize];
-    let per = (tiles_y as usize)
-        .div_ceil(worker_threads(listed_total as u64))
-        .max(1);
-    std::thread::scope(|scope| {
-        for (k, group) in counts.chunks_mut(per * tx).enumerate() {
-            let bins = &bins;
-            scope.spawn(move || {
-                for (j, row) in group.chunks_mut(tx).enumerate() {
-                    let r = (k * per + j) as u32;
-                    bins.each_in_row(samples, r, &mut |_, x| row[x as usize] += 1);
-                }
-            });
-        }
-    });
-    let mut starts = Vec::with_capacity(counts.len() + 1);
+    let listed: Vec<_> = listed.into_iter().collect::<Option<_>>()?;
+    let tiles = (tiles_x * tiles_y) as usize;
+    let mut starts = Vec::with_capacity(tiles + 1);
     let mut at = 0u64;
     starts.push(0);
-    for c in counts {
-        at += u64::from(c);
+    for t in 0..tiles {
+        at += listed.iter().map(|(_, c)| u64::from(c[t])).sum::<u64>();
         if at > max_entries as u64 || at > u64::from(u32::MAX) {
             return None;
         }
         starts.push(at as u32);
     }
-    bins.starts = starts;
-    Some(bins)
+    Some(Bins {
+        tiles_x,
+        tiles_y,
+        rows: listed.into_iter().map(|(rows, _)| rows).collect(),
+        starts,
+    })
 }
 
-/// Step 1 of binning for one run of curves: per tile row, the entries (a segment's first
-/// sample, or a disc's sample with [`DISC`]) whose capsule's box reaches it. None past
-/// `max_entries` listings.
+/// Step 1 of binning for one run of curves: per tile row, the listings of the entries (a
+/// segment's first sample, or a disc's sample with [`DISC`]) reaching it, and the run's entry
+/// count per tile. None past `max_entries` entries.
+#[allow(clippy::type_complexity)]
 fn list_rows(
     samples: &[Vec4],
     curves: &[CurveSpan],
     tiles_x: u32,
     tiles_y: u32,
     max_entries: usize,
-) -> Option<Vec<Vec<u32>>> {
+) -> Option<(Vec<Vec<Listing>>, Vec<u32>)> {
     let mut rows = vec![Vec::new(); tiles_y as usize];
-    let mut listed = 0usize;
+    let mut counts = vec![0u32; (tiles_x * tiles_y) as usize];
+    let mut entries = 0usize;
     let mut visit = |e: u32, a: Vec4, b: Vec4, r: f32| -> bool {
-        if let Some([_, _, y0, y1]) = reach(a, b, r, tiles_x, tiles_y) {
-            for row in &mut rows[y0 as usize..=y1 as usize] {
-                row.push(e);
+        let Some([x0, x1, y0, y1]) = reach(a, b, r, tiles_x, tiles_y) else {
+            return true;
+        };
+        let (a2, b2) = (a.truncate().truncate(), b.truncate().truncate());
+        // A capsule within 2x2 tiles reaches them all (no test needed).
+        let small = x1 - x0 <= 1 && y1 - y0 <= 1;
+        for y in y0..=y1 {
+            let hit = |x: u32| small || touches(a2, b2, r + 0.5, x, y);
+            let Some(first) = (x0..=x1).find(|&x| hit(x)) else {
+                continue;
+            };
+            let last = (first..=x1).rev().find(|&x| hit(x)).unwrap_or(first);
+            rows[y as usize].push(Listing {
+                entry: e,
+                x0: first as u16,
+                x1: last as u16,
+            });
+            let row = (y * tiles_x) as usize;
+            for c in &mut counts[row + first as usize..=row + last as usize] {
+                *c += 1;
             }
-            listed += (y1 - y0 + 1) as usize;
+            entries += (last - first + 1) as usize;
         }
-        listed <= max_entries
+        entries <= max_entries
     };
     for c in curves {
         let first = c.first_sample;
@@ -314,7 +305,7 @@ fn list_rows(
             }
         }
     }
-    Some(rows)
+    Some((rows, counts))
 }
 
 #[cfg(test)]
@@ -357,7 +348,7 @@ mod tests {
         ];
         let b = bin(&samples, &curves, 24, 16, 1000).unwrap();
         assert_eq!((b.tiles_x, b.tiles_y), (3, 2));
-        let tile = |x: u32, y: u32| b.tile(&samples, (y * b.tiles_x + x) as usize);
+        let tile = |x: u32, y: u32| b.tile((y * b.tiles_x + x) as usize);
         assert_eq!(tile(0, 0), [0, 2]);
         assert_eq!(tile(1, 0), [2]);
         assert_eq!(tile(2, 0), [2]);
@@ -433,7 +424,7 @@ mod tests {
             let b = bin_with_threads(&samples, &curves, w, h, usize::MAX, threads).unwrap();
             assert_eq!(b.len(), expected.len());
             let mut whole = vec![0; b.len()];
-            b.write_rows(&samples, 0..ty, &mut whole);
+            b.write_rows(0..ty, &mut whole);
             assert!(whole == expected, "{threads} threads");
             // Bands of rows write the same lists.
             let mut banded = Vec::new();
@@ -441,7 +432,7 @@ mod tests {
                 let tiles =
                     b.starts()[(rows.start * tx) as usize]..b.starts()[(rows.end * tx) as usize];
                 let mut part = vec![0; tiles.len()];
-                b.write_rows(&samples, rows, &mut part);
+                b.write_rows(rows, &mut part);
                 banded.extend(part);
             }
             assert!(banded == expected);

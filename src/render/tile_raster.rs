@@ -160,7 +160,6 @@ impl<'c> Renderer<'c> {
                     MemoryLocation::CpuToGpu,
                 )?;
                 bins.write_rows(
-                    positions,
                     b.rows.clone(),
                     &mut bytemuck::cast_slice_mut(buf.mapped_mut())[..n],
                 );
