@@ -48,45 +48,59 @@ void main()
     float coverage[TILE];
     for (uint j = 0u; j < TILE; j++) {
         dst[j] = pc.background;
-        coverage[j] = 0.0;
     }
-    uint current = 0xffffffffu;
-    vec4 color = vec4(0.0);
-    float radius = 0.0;
-    for (uint k = begin; k < end; k++) {
-        uint e = texelFetch(entries, int(k)).x;
-        uint g = e & ~DISC;
-        uvec4 sa = texelFetch(samples, int(g));
+    // Runs of one curve's entries: the inner loop keeps the largest coverage over a run, the
+    // outer composites each run once. Every invocation of the tile walks the same entries,
+    // so both loops' conditions are uniform, and the composite runs once a run rather than
+    // (as a branch on lavapipe, which executes both sides) once an entry.
+    uint k = begin;
+    uint e = 0u;
+    uvec4 sa = uvec4(0u);
+    if (k < end) {
+        e = texelFetch(entries, int(k)).x;
+        sa = texelFetch(samples, int(e & ~DISC));
+    }
+    while (k < end) {
         uint id = sa.w;
-        vec2 a = uintBitsToFloat(sa.xy);
-        vec2 b = (e & DISC) != 0u ? a : uintBitsToFloat(texelFetch(samples, int(g + 1u)).xy);
-        if (id != current) {
-            for (uint j = 0u; j < TILE; j++) {
-                dst[j] = color * coverage[j] + dst[j] * (1.0 - color.a * coverage[j]);
-                coverage[j] = 0.0;
-            }
-            current = id;
-            uvec2 style = texelFetch(styles, int(id)).xy;
-            vec4 straight = unpackUnorm4x8(style.x);
-            color = vec4(straight.rgb * straight.a, straight.a);
-            radius = uintBitsToFloat(style.y);
-        }
-        vec2 ba = b - a;
-        float inv = 1.0 / max(dot(ba, ba), 1e-12);
+        uvec2 style = texelFetch(styles, int(id)).xy;
+        vec4 straight = unpackUnorm4x8(style.x);
+        vec4 color = vec4(straight.rgb * straight.a, straight.a);
+        float radius = uintBitsToFloat(style.y);
         for (uint j = 0u; j < TILE; j++) {
-            vec2 pa = vec2(float(x0 + j) + 0.5, py) - a;
-            float h = clamp(dot(pa, ba) * inv, 0.0, 1.0);
-            float d = length(pa - ba * h);
-            // The share of a one-pixel box across the edge that the band of half-width r at
-            // distance d covers (as stroke.frag's analytic coverage).
-            coverage[j] = max(coverage[j], clamp(min(d + radius, 0.5) - max(d - radius, -0.5), 0.0, 1.0));
+            coverage[j] = 0.0;
+        }
+        while (true) {
+            vec2 a = uintBitsToFloat(sa.xy);
+            vec2 b = (e & DISC) != 0u ? a : uintBitsToFloat(texelFetch(samples, int((e & ~DISC) + 1u)).xy);
+            vec2 ba = b - a;
+            float inv = 1.0 / max(dot(ba, ba), 1e-12);
+            for (uint j = 0u; j < TILE; j++) {
+                vec2 pa = vec2(float(x0 + j) + 0.5, py) - a;
+                float h = clamp(dot(pa, ba) * inv, 0.0, 1.0);
+                float d = length(pa - ba * h);
+                // The share of a one-pixel box across the edge that the band of half-width r
+                // at distance d covers (as stroke.frag's analytic coverage).
+                coverage[j] = max(coverage[j], clamp(min(d + radius, 0.5) - max(d - radius, -0.5), 0.0, 1.0));
+            }
+            k++;
+            if (k >= end) {
+                break;
+            }
+            e = texelFetch(entries, int(k)).x;
+            sa = texelFetch(samples, int(e & ~DISC));
+            if (sa.w != id) {
+                break;
+            }
+        }
+        // The curve composited once, premultiplied "over".
+        for (uint j = 0u; j < TILE; j++) {
+            dst[j] = color * coverage[j] + dst[j] * (1.0 - color.a * coverage[j]);
         }
     }
     for (uint j = 0u; j < TILE; j++) {
-        vec4 c = color * coverage[j] + dst[j] * (1.0 - color.a * coverage[j]);
         uint x = x0 + j;
         if (x < pc.width && row < pc.height) {
-            pixels[row * pc.width + x - pc.pixel_base] = packUnorm4x8(c);
+            pixels[row * pc.width + x - pc.pixel_base] = packUnorm4x8(dst[j]);
         }
     }
 }
