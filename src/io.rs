@@ -5,5 +5,6 @@
 pub use crate::output_file::{remove_unfinished, OutputError, OutputFile};
 pub use crate::png_io::{
     decode_png, encode_png, read_png, write_png, write_png_atomic, PngCompression, PngError,
+    PngRows,
 };
 pub use crate::samples_io::{write_csv, write_npy};

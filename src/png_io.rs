@@ -3,8 +3,9 @@
 
 use crate::limits::MAX_PIXELS;
 use crate::output_file::{OutputError, OutputFile};
-use image::RgbaImage;
-use std::io::{BufWriter, Write};
+use image::{ImageBuffer, Rgba, RgbaImage};
+use std::io::Write;
+use std::ops::Deref;
 use std::path::Path;
 use thiserror::Error;
 
@@ -84,9 +85,9 @@ impl PngCompression {
 
 /// Writes `image` to `path` atomically ([`OutputFile`]): on failure `path` is untouched and
 /// no temporary file remains. `text` becomes tEXt chunks (keyword, value).
-pub fn write_png_atomic(
+pub fn write_png_atomic<C: Deref<Target = [u8]>>(
     path: &Path,
-    image: &RgbaImage,
+    image: &ImageBuffer<Rgba<u8>, C>,
     text: &[(&str, &str)],
     compression: PngCompression,
 ) -> Result<(), PngError> {
@@ -97,30 +98,45 @@ pub fn write_png_atomic(
 }
 
 /// Writes `image` into an [`OutputFile`] opened before the work that made it.
-pub fn write_png(
+pub fn write_png<C: Deref<Target = [u8]>>(
     out: &mut OutputFile,
-    image: &RgbaImage,
+    image: &ImageBuffer<Rgba<u8>, C>,
     text: &[(&str, &str)],
     compression: PngCompression,
 ) -> Result<(), PngError> {
-    let path = out.path().display().to_string();
-    let mut w = BufWriter::new(out.file());
-    encode_png(&mut w, image, text, compression).map_err(|e| PngError::Encode {
-        path: path.clone(),
-        message: e.to_string(),
-    })?;
-    w.flush().map_err(|source| PngError::Io { path, source })?;
-    Ok(())
+    let mut rows = PngRows::new(out, image.width(), image.height(), text, compression)?;
+    rows.write(image.as_raw())?;
+    rows.finish()
 }
 
-/// Encodes `image` as PNG into `out`.
-pub fn encode_png(
+/// Encodes `image` as PNG into `out`, streamed a few rows at a time (no filtered or
+/// compressed copy of the whole image is held).
+pub fn encode_png<C: Deref<Target = [u8]>>(
     out: impl Write,
-    image: &RgbaImage,
+    image: &ImageBuffer<Rgba<u8>, C>,
     text: &[(&str, &str)],
     compression: PngCompression,
 ) -> Result<(), png::EncodingError> {
-    let mut enc = png::Encoder::new(out, image.width(), image.height());
+    let mut writer =
+        png_encoder(out, image.width(), image.height(), text, compression)?.write_header()?;
+    let mut stream = writer.stream_writer_with_size(STREAM_BYTES)?;
+    stream.write_all(image.as_raw())?;
+    stream.finish()?;
+    writer.finish()
+}
+
+/// Bytes the PNG stream buffers before it compresses and writes a chunk.
+const STREAM_BYTES: usize = 1 << 20;
+
+/// A PNG encoder of straight RGBA8 into `out`, with its text chunks.
+fn png_encoder<W: Write>(
+    out: W,
+    width: u32,
+    height: u32,
+    text: &[(&str, &str)],
+    compression: PngCompression,
+) -> Result<png::Encoder<'static, W>, png::EncodingError> {
+    let mut enc = png::Encoder::new(out, width, height);
     enc.set_color(png::ColorType::Rgba);
     enc.set_depth(png::BitDepth::Eight);
     enc.set_compression(compression.to_png());
@@ -132,9 +148,59 @@ pub fn encode_png(
     for (k, v) in text {
         enc.add_text_chunk(k.to_string(), v.to_string())?;
     }
-    let mut writer = enc.write_header()?;
-    writer.write_image_data(image.as_raw())?;
-    writer.finish()
+    Ok(enc)
+}
+
+/// A PNG written into an [`OutputFile`] a band of rows at a time, as a renderer finishes them
+/// ([`crate::Renderer::render_png`]): only the stream's buffer is held, never the image.
+pub struct PngRows {
+    stream: png::StreamWriter<'static, std::fs::File>,
+    path: String,
+}
+
+impl PngRows {
+    /// Starts a `width` x `height` PNG in `out` (commit `out` after [`PngRows::finish`]).
+    pub fn new(
+        out: &mut OutputFile,
+        width: u32,
+        height: u32,
+        text: &[(&str, &str)],
+        compression: PngCompression,
+    ) -> Result<Self, PngError> {
+        let path = out.path().display().to_string();
+        let io = |source| PngError::Io {
+            path: path.clone(),
+            source,
+        };
+        // A handle of its own on the same file; the stream buffers STREAM_BYTES itself, so
+        // the file needs no BufWriter (whose drop would lose a write error).
+        let file = out.file().try_clone().map_err(io)?;
+        let stream = png_encoder(file, width, height, text, compression)
+            .and_then(|e| e.write_header()?.into_stream_writer_with_size(STREAM_BYTES))
+            .map_err(|e| encode_error(&path, e))?;
+        Ok(PngRows { stream, path })
+    }
+
+    /// Appends whole rows (straight RGBA8, top to bottom).
+    pub fn write(&mut self, rows: &[u8]) -> Result<(), PngError> {
+        self.stream.write_all(rows).map_err(|source| PngError::Io {
+            path: self.path.clone(),
+            source,
+        })
+    }
+
+    /// Ends the image (an error if rows are missing).
+    pub fn finish(self) -> Result<(), PngError> {
+        let path = self.path;
+        self.stream.finish().map_err(|e| encode_error(&path, e))
+    }
+}
+
+fn encode_error(path: &str, e: png::EncodingError) -> PngError {
+    PngError::Encode {
+        path: path.to_string(),
+        message: e.to_string(),
+    }
 }
 
 /// Reads a PNG as RGBA8 and its tEXt chunks.

@@ -177,8 +177,10 @@ mod tests {
         assert_eq!(size_of::<EvalPush>(), 96);
         assert_eq!(offset_of!(EvalPush, viewport), 64);
         assert_eq!(offset_of!(EvalPush, tile_base), 72);
-        assert_eq!(size_of::<RasterPush>(), 32);
+        assert_eq!(offset_of!(EvalPush, sample_base), 76);
+        assert_eq!(size_of::<RasterPush>(), 48);
         assert_eq!(offset_of!(RasterPush, tiles_x), 24);
+        assert_eq!(offset_of!(RasterPush, pixel_base), 36);
         assert_eq!(size_of::<StrokePush>(), 80);
         assert_eq!(offset_of!(StrokePush, viewport), 64);
         assert_eq!(offset_of!(StrokePush, curve), 72);
@@ -274,6 +276,7 @@ mod spirv_reflection {
                 ("clip_from_world", offset_of!(EvalPush, clip_from_world)),
                 ("viewport", offset_of!(EvalPush, viewport)),
                 ("tile_base", offset_of!(EvalPush, tile_base)),
+                ("sample_base", offset_of!(EvalPush, sample_base)),
             ])
         );
         assert_eq!(
@@ -283,6 +286,9 @@ mod spirv_reflection {
                 ("width", offset_of!(RasterPush, width)),
                 ("height", offset_of!(RasterPush, height)),
                 ("tiles_x", offset_of!(RasterPush, tiles_x)),
+                ("row_base", offset_of!(RasterPush, row_base)),
+                ("entry_base", offset_of!(RasterPush, entry_base)),
+                ("pixel_base", offset_of!(RasterPush, pixel_base)),
             ])
         );
         assert_eq!(

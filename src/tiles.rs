@@ -45,7 +45,7 @@ pub struct Bins {
     pub tiles_x: u32,
     /// Tile rows.
     pub tiles_y: u32,
-    /// Per run of curves, per tile row: the listings reaching the row.
+    /// Per tile row, per run of curves: the listings reaching the row (taken when written).
     rows: Vec<Vec<Vec<Listing>>>,
     /// `starts[t]..starts[t + 1]` index tile t's entries.
     starts: Vec<u32>,
@@ -66,57 +66,59 @@ impl Bins {
 
     /// Writes the entries of the tile rows in `rows`, tile after tile, into `out` (of their
     /// count: `starts[rows.end * tiles_x] - starts[rows.start * tiles_x]`), rows spread over
-    /// the cores.
-    pub fn write_rows(&self, rows: std::ops::Range<u32>, out: &mut [u32]) {
+    /// the cores. Each row's listings are freed once written, so the lists' memory moves
+    /// into `out` instead of being held twice; each row can be written once.
+    pub fn write_rows(&mut self, rows: std::ops::Range<u32>, out: &mut [u32]) {
         let tx = self.tiles_x as usize;
+        let starts = &self.starts;
         // Split `out` into each row's part, then hand runs of rows to threads.
         let mut parts = Vec::with_capacity(rows.len());
         let mut rest = out;
-        for r in rows {
-            let n = (self.starts[(r as usize + 1) * tx] - self.starts[r as usize * tx]) as usize;
+        let listed = &mut self.rows[rows.start as usize..rows.end as usize];
+        for (r, listings) in rows.zip(listed) {
+            let row0 = r as usize * tx;
+            let n = (starts[row0 + tx] - starts[row0]) as usize;
             let (part, tail) = rest.split_at_mut(n);
-            parts.push((r, part));
+            parts.push((&starts[row0..row0 + tx], std::mem::take(listings), part));
             rest = tail;
         }
         debug_assert!(rest.is_empty());
-        let work: usize = parts.iter().map(|(_, p)| p.len()).sum();
+        let work: usize = parts.iter().map(|(_, _, p)| p.len()).sum();
         let per = parts.len().div_ceil(worker_threads(work as u64)).max(1);
         std::thread::scope(|scope| {
             for group in parts.chunks_mut(per) {
                 scope.spawn(move || {
-                    for (r, part) in group.iter_mut() {
-                        self.fill_row(*r, part);
+                    for (starts, listings, part) in group.iter_mut() {
+                        fill_row(starts, std::mem::take(listings), part);
                     }
                 });
             }
         });
     }
 
-    /// Fills row `r`'s tiles' entries into `out` (the row's part of the lists).
-    fn fill_row(&self, r: u32, out: &mut [u32]) {
-        let tx = self.tiles_x as usize;
-        let row0 = r as usize * tx;
-        let base = self.starts[row0];
-        let mut next: Vec<u32> = self.starts[row0..row0 + tx]
-            .iter()
-            .map(|s| s - base)
-            .collect();
-        for run in &self.rows {
-            for l in &run[r as usize] {
-                for at in &mut next[usize::from(l.x0)..=usize::from(l.x1)] {
-                    out[*at as usize] = l.entry;
-                    *at += 1;
-                }
-            }
-        }
-    }
-
     #[cfg(test)]
-    /// Tile `t`'s entries (for tests).
-    pub fn tile(&self, t: usize) -> Vec<u32> {
+    /// Every tile's entries (for tests).
+    pub fn tiles(mut self) -> Vec<Vec<u32>> {
         let mut all = vec![0; self.len()];
         self.write_rows(0..self.tiles_y, &mut all);
-        all[self.starts[t] as usize..self.starts[t + 1] as usize].to_vec()
+        (0..self.starts.len() - 1)
+            .map(|t| all[self.starts[t] as usize..self.starts[t + 1] as usize].to_vec())
+            .collect()
+    }
+}
+
+/// Fills one row's tiles' entries into `out` (the row's part of the lists) from its
+/// listings (per run of curves, in draw order); `starts` are the row's tiles' starts.
+fn fill_row(starts: &[u32], listings: Vec<Vec<Listing>>, out: &mut [u32]) {
+    let base = starts[0];
+    let mut next: Vec<u32> = starts.iter().map(|s| s - base).collect();
+    for run in listings {
+        for l in run {
+            for at in &mut next[usize::from(l.x0)..=usize::from(l.x1)] {
+                out[*at as usize] = l.entry;
+                *at += 1;
+            }
+        }
     }
 }
 
@@ -238,10 +240,17 @@ fn bin_with_threads(
         }
         starts.push(at as u32);
     }
+    // Rows by run to runs by row, so that each row's listings go (and are freed) together.
+    let mut rows: Vec<Vec<Vec<Listing>>> = (0..tiles_y).map(|_| Vec::new()).collect();
+    for (run_rows, _) in listed {
+        for (row, l) in rows.iter_mut().zip(run_rows) {
+            row.push(l);
+        }
+    }
     Some(Bins {
         tiles_x,
         tiles_y,
-        rows: listed.into_iter().map(|(rows, _)| rows).collect(),
+        rows,
         starts,
     })
 }
@@ -348,14 +357,15 @@ mod tests {
         ];
         let b = bin(&samples, &curves, 24, 16, 1000).unwrap();
         assert_eq!((b.tiles_x, b.tiles_y), (3, 2));
-        let tile = |x: u32, y: u32| b.tile((y * b.tiles_x + x) as usize);
+        assert_eq!(b.starts(), [0, 2, 3, 4, 4, 5, 5]);
+        let tiles = b.tiles();
+        let tile = |x: u32, y: u32| tiles[(y * 3 + x) as usize].clone();
         assert_eq!(tile(0, 0), [0, 2]);
         assert_eq!(tile(1, 0), [2]);
         assert_eq!(tile(2, 0), [2]);
         // The disc at (12, 12) with radius 1.5 reaches x 10.5..13.5: tile (1, 1) only.
         assert_eq!(tile(1, 1), [4 | DISC]);
         assert_eq!(tile(0, 1), Vec::<u32>::new());
-        assert_eq!(b.starts(), [0, 2, 3, 4, 4, 5, 5]);
         assert!(bin(&samples, &curves, 24, 16, 4).is_none());
     }
 
@@ -421,10 +431,10 @@ mod tests {
         let expected: Vec<u32> = brute.concat();
         assert!(expected.len() > 100_000);
         for threads in [1, 4] {
-            let b = bin_with_threads(&samples, &curves, w, h, usize::MAX, threads).unwrap();
+            let mut b = bin_with_threads(&samples, &curves, w, h, usize::MAX, threads).unwrap();
             assert_eq!(b.len(), expected.len());
             let mut whole = vec![0; b.len()];
-            b.write_rows(0..ty, &mut whole);
+            b.clone().write_rows(0..ty, &mut whole);
             assert!(whole == expected, "{threads} threads");
             // Bands of rows write the same lists.
             let mut banded = Vec::new();

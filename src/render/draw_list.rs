@@ -63,6 +63,9 @@ pub struct DrawList {
     pub batch: GpuBatch,
     /// Per desc, the quads the vertex stage draws (one per segment, or per sample for discs).
     pub quads: Vec<u32>,
+    /// A curve had more dashes than [`MAX_DRAWN_CURVES`]: none of them was added (the
+    /// renderer refuses the list before its pieces take memory and time).
+    pub too_many: bool,
 }
 
 impl DrawList {
@@ -218,7 +221,11 @@ impl DrawList {
             piece(self, range, false);
             return;
         }
-        for [a, b] in dashes(scene, c, part, scale) {
+        let Some(dashes) = dashes(scene, c, part, scale) else {
+            self.too_many = true;
+            return;
+        };
+        for [a, b] in dashes {
             let (a0, b0) = (a.max(range[0]), b.min(range[1]));
             if a == b && a >= range[0] && a <= range[1] {
                 piece(self, [a, a], true);
@@ -230,9 +237,9 @@ impl DrawList {
 }
 
 /// The parameter ranges of `curve`'s dashes (a part of `c`), laid along its arc length in
-/// output pixels at `scale`. At most [`MAX_DRAWN_CURVES`] + 1 of them: the renderer refuses
-/// more than it can draw.
-fn dashes(scene: &Scene, c: &SceneCurve, curve: &Curve, scale: f32) -> Vec<[f32; 2]> {
+/// output pixels at `scale`; None past [`MAX_DRAWN_CURVES`] of them (found before any is
+/// mapped to parameters, which costs a root-find each).
+fn dashes(scene: &Scene, c: &SceneCurve, curve: &Curve, scale: f32) -> Option<Vec<[f32; 2]>> {
     let v = &scene.canvas.view;
     let px = scene.canvas.viewport(scale);
     let metric = glam::DVec3::new(
@@ -243,15 +250,21 @@ fn dashes(scene: &Scene, c: &SceneCurve, curve: &Curve, scale: f32) -> Vec<[f32;
     .abs();
     let arc = ArcLength::in_space(curve, metric);
     let pattern: Vec<f32> = c.dash.iter().map(|d| d * scale).collect();
-    dash_intervals(
+    let intervals = dash_intervals(
         arc.total(),
         &pattern,
         c.dash_offset * scale,
         MAX_DRAWN_CURVES + 1,
+    );
+    if intervals.len() > MAX_DRAWN_CURVES {
+        return None;
+    }
+    Some(
+        intervals
+            .into_iter()
+            .map(|[a, b]| [arc.param_at(a) as f32, arc.param_at(b) as f32])
+            .collect(),
     )
-    .into_iter()
-    .map(|[a, b]| [arc.param_at(a) as f32, arc.param_at(b) as f32])
-    .collect()
 }
 
 #[cfg(test)]

@@ -317,7 +317,7 @@ impl<'c> Renderer<'c> {
 
     /// Renders `scene` to an image of the canvas size times `options.scale`.
     pub fn render(&self, scene: &Scene, options: &RenderOptions) -> Result<RgbaImage, RenderError> {
-        self.render_list(scene, options, &|| DrawList::for_scene(scene, options))
+        self.collect(scene, options, &|| DrawList::for_scene(scene, options))
     }
 
     /// Renders one frame of an animation of `scene` (`DrawList::for_frame`).
@@ -327,9 +327,77 @@ impl<'c> Renderer<'c> {
         options: &RenderOptions,
         frame: &crate::construction::Frame,
     ) -> Result<RgbaImage, RenderError> {
-        self.render_list(scene, options, &|| {
+        self.collect(scene, options, &|| {
             DrawList::for_frame(scene, options, frame)
         })
+    }
+
+    /// Renders `scene` (or, given `frame`, one frame of its animation) as a PNG into `out`,
+    /// encoded band by band as the rasterizer finishes them: the image is never held whole,
+    /// on the GPU side or the host's, so memory stays near the lists and samples.
+    ///
+    /// ```
+    /// # let ctx = vkcurves::Context::new(&vkcurves::ContextOptions::from_env()?)?;
+    /// # let scene = vkcurves::Scene::parse(
+    /// #     "[canvas]\nwidth = 40\nheight = 30\nview = { left = 0.0, right = 4.0, bottom = 0.0, top = 3.0 }\n[[curve]]\nkind = \"line\"\npoints = [[0, 0], [4, 3]]\n",
+    /// #     "s.toml",
+    /// # )?;
+    /// let renderer = vkcurves::Renderer::new(&ctx)?;
+    /// let path = std::env::temp_dir().join("line-streamed.png");
+    /// let mut out = vkcurves::io::OutputFile::create(&path)?;
+    /// let options = vkcurves::RenderOptions::default();
+    /// renderer.render_png(&scene, &options, None, &mut out, &[], vkcurves::io::PngCompression::Fast)?;
+    /// out.commit()?;
+    /// assert!(vkcurves::io::read_png(&path)?.0 == renderer.render(&scene, &options)?);
+    /// # Ok::<(), vkcurves::Error>(())
+    /// ```
+    pub fn render_png(
+        &self,
+        scene: &Scene,
+        options: &RenderOptions,
+        frame: Option<&crate::construction::Frame>,
+        out: &mut crate::io::OutputFile,
+        text: &[(&str, &str)],
+        compression: crate::io::PngCompression,
+    ) -> Result<(), crate::Error> {
+        let list = || match frame {
+            None => DrawList::for_scene(scene, options),
+            Some(f) => DrawList::for_frame(scene, options, f),
+        };
+        let mut png: Option<crate::io::PngRows> = None;
+        let mut failed = None;
+        let mut sink = |height: u32, rows: ImageView<'_>| {
+            let written = match &mut png {
+                Some(p) => p.write(rows.as_raw()),
+                None => crate::io::PngRows::new(out, rows.width(), height, text, compression)
+                    .and_then(|p| png.insert(p).write(rows.as_raw())),
+            };
+            written.map_err(|e| failed = Some(e)).is_ok()
+        };
+        self.render_list(scene, options, &list, &mut sink)?;
+        if let Some(e) = failed {
+            return Err(e.into());
+        }
+        Ok(png.expect("a render draws at least one row").finish()?)
+    }
+
+    /// Renders what `list` builds into an owned image.
+    fn collect(
+        &self,
+        scene: &Scene,
+        options: &RenderOptions,
+        list: &dyn Fn() -> DrawList,
+    ) -> Result<RgbaImage, RenderError> {
+        let mut pixels = Vec::new();
+        let mut width = 0;
+        self.render_list(scene, options, list, &mut |height, rows| {
+            width = rows.width();
+            pixels.reserve_exact(width as usize * height as usize * 4 - pixels.len());
+            pixels.extend_from_slice(rows.as_raw());
+            true
+        })?;
+        let height = (pixels.len() / 4 / width.max(1) as usize) as u32;
+        Ok(RgbaImage::from_raw(width, height, pixels).expect("whole rows"))
     }
 
     /// Renders what `list` builds (after the options are checked) over `scene`'s canvas.
@@ -338,17 +406,19 @@ impl<'c> Renderer<'c> {
         scene: &Scene,
         options: &RenderOptions,
         list: &dyn Fn() -> DrawList,
-    ) -> Result<RgbaImage, RenderError> {
+        sink: RowSink<'_>,
+    ) -> Result<(), RenderError> {
         let (list, width, height) = self.checked_list(scene, options, list)?;
         // Analytic coverage with samples from the compute pass: the tile rasterizer, exact
         // for translucent strokes too (unless its lists would be too large).
-        if options.msaa == 1 && options.eval_stage == EvalStage::Compute {
-            if let Some(image) = self.draw_tiles(scene, &list, width, height)? {
-                return Ok(image);
-            }
+        if options.msaa == 1
+            && options.eval_stage == EvalStage::Compute
+            && self.draw_tiles(scene, &list, width, height, sink)?
+        {
+            return Ok(());
         }
         let quads = self.upload_quad_list(scene, options, list, width, height)?;
-        self.draw(&quads)
+        self.draw(&quads, sink)
     }
 
     /// Checks the options, the image size and the draw list against the limits.
@@ -371,8 +441,9 @@ impl<'c> Renderer<'c> {
             self.ctx.limits().max_image_dimension2_d,
         )?;
         let list = list();
-        if list.batch.descs.len() > MAX_DRAWN_CURVES {
-            return Err(RenderError::TooManyCurves(list.batch.descs.len()));
+        if list.too_many || list.batch.descs.len() > MAX_DRAWN_CURVES {
+            let pieces = list.batch.descs.len().max(MAX_DRAWN_CURVES + 1);
+            return Err(RenderError::TooManyCurves(pieces));
         }
         // Scenes from files are checked when parsed; ones built in code may not be.
         if let Some((curve, d)) = list
@@ -540,13 +611,12 @@ fn premultiplied(c: Color) -> [f32; 4] {
     [c[0] * c[3], c[1] * c[3], c[2] * c[3], c[3]]
 }
 
-/// The image in a host-visible buffer of premultiplied RGBA8, with straight alpha for PNG.
-fn straight_image(buffer: &Buffer<'_>, width: u32, height: u32) -> RgbaImage {
-    let bytes = width as usize * height as usize * 4;
-    let mut rgba = buffer.mapped()[..bytes].to_vec();
-    unpremultiply(&mut rgba);
-    RgbaImage::from_raw(width, height, rgba).expect("buffer holds the whole image")
-}
+/// An RGBA8 image borrowing its pixels: a band of a render's rows.
+pub(crate) type ImageView<'a> = image::ImageBuffer<image::Rgba<u8>, &'a [u8]>;
+
+/// Where a render's image goes, a band of whole rows at a time, top to bottom: called with
+/// the whole image's height and the band (straight alpha); false stops the render.
+pub(crate) type RowSink<'s> = &'s mut dyn FnMut(u32, ImageView<'_>) -> bool;
 
 /// Straight alpha for PNG from the premultiplied pixels the renderer blends in.
 fn unpremultiply(rgba: &mut [u8]) {

@@ -6,8 +6,8 @@
 use super::draw_list::DEPTH_PASS;
 use super::stroke_eval::StrokeEval;
 use super::{
-    premultiplied, straight_image, DrawList, EvalStage, RenderError, RenderOptions, Renderer,
-    COLOR_FORMAT,
+    premultiplied, unpremultiply, DrawList, EvalStage, ImageView, RenderError, RenderOptions,
+    Renderer, RowSink, COLOR_FORMAT,
 };
 use crate::eval::{texel_views, KernelInputs};
 use crate::projection::ortho_vk;
@@ -24,7 +24,6 @@ use crate::vk::pipeline::{
 use crate::vk::{conv, Buffer, Image, VkError};
 use ash::vk;
 use gpu_allocator::MemoryLocation;
-use image::RgbaImage;
 use std::sync::Arc;
 
 /// Quads one indexed draw covers: the index buffer holds `6 * QUADS_PER_DRAW` indices
@@ -312,8 +311,8 @@ impl<'c> Renderer<'c> {
         rec.end_rendering();
     }
 
-    /// Draws `list` with quads into an image of ours and reads it back.
-    pub(super) fn draw(&self, q: &QuadInputs<'_>) -> Result<RgbaImage, RenderError> {
+    /// Draws `list` with quads into an image of ours, reads it back and hands it to `sink`.
+    pub(super) fn draw(&self, q: &QuadInputs<'_>, sink: RowSink<'_>) -> Result<(), RenderError> {
         let ctx = self.ctx;
         let extent = q.extent;
         let sets = self.bind_quads(q)?;
@@ -353,7 +352,12 @@ impl<'c> Renderer<'c> {
             rec.copy_image_to_buffer(&resolved, &readback, extent);
             rec.transfer_to_host();
         })?;
-        Ok(straight_image(&readback, extent.width, extent.height))
+        let mut readback = readback;
+        let pixels = &mut readback.mapped_mut()[..bytes as usize];
+        unpremultiply(pixels);
+        let view = ImageView::from_raw(extent.width, extent.height, &*pixels).expect("whole image");
+        sink(extent.height, view);
+        Ok(())
     }
 }
 

@@ -4,7 +4,7 @@
 //! pixel").
 
 use super::chunks::{self, BandLimits, Grid};
-use super::{premultiplied, straight_image, DrawList, RenderError, Renderer};
+use super::{premultiplied, unpremultiply, DrawList, ImageView, RenderError, Renderer, RowSink};
 use crate::eval::KernelInputs;
 use crate::projection::ortho_vk;
 use crate::scene::Scene;
@@ -18,12 +18,15 @@ use crate::vk::{Buffer, VkError};
 use ash::vk;
 use glam::Vec4;
 use gpu_allocator::MemoryLocation;
-use image::RgbaImage;
 
 /// Most tile-list entries the tile rasterizer keeps (1 GiB of lists, on the host while they
 /// are binned and again in the bands' buffers); beyond it (very wide strokes over many
 /// samples) the renderer draws quads instead.
 const MAX_TILE_ENTRIES: usize = 1 << 28;
+
+/// Most pixels of one band of the image (4 MiB of RGBA8): the image is rasterized and handed
+/// on band by band, so a large one is never held whole on the GPU side.
+const STREAM_PIXELS: u64 = 1 << 20;
 
 impl<'c> Renderer<'c> {
     fn raster_pipeline(&self) -> Result<&Pipeline<'c>, VkError> {
@@ -52,22 +55,23 @@ impl<'c> Renderer<'c> {
 
     /// The tile rasterizer (`glsl/raster.comp`): samples from eval.comp into host-visible
     /// memory (in chunks of whole curves, [`super::chunks`]), binned into tiles on the CPU
-    /// (`crate::tiles`), then one compute pass that strokes every pixel, by bands of tile
-    /// rows that each fit the device's bindings. None when one tile row's lists alone exceed
-    /// a texel buffer or all lists [`MAX_TILE_ENTRIES`] (the quad path draws those).
+    /// (`crate::tiles`), then a compute pass that strokes every pixel, band of tile rows by
+    /// band (each within the device's bindings and [`STREAM_PIXELS`]), each band handed to
+    /// `sink` as it is done. False, before `sink` sees anything, when one tile row's lists
+    /// alone exceed a texel buffer or all lists [`MAX_TILE_ENTRIES`] (the quad path draws
+    /// those).
     pub(super) fn draw_tiles(
         &self,
         scene: &Scene,
         list: &DrawList,
         width: u32,
         height: u32,
-    ) -> Result<Option<RgbaImage>, RenderError> {
+        sink: RowSink<'_>,
+    ) -> Result<bool, RenderError> {
         let ctx = self.ctx;
-        let limits = ctx.limits();
-        let bytes = u64::from(width) * u64::from(height) * 4;
         // A scene without curves leaves the quad path to draw its background.
         if list.batch.descs.is_empty() {
-            return Ok(None);
+            return Ok(false);
         }
         let batch = &list.batch;
         let kernel = &self.kernel;
@@ -109,18 +113,18 @@ impl<'c> Renderer<'c> {
             })
             .collect();
         let positions = &samples.mapped_as::<Vec4>()[..total];
-        let Some(bins) = tiles::bin(positions, &spans, width, height, MAX_TILE_ENTRIES) else {
-            return Ok(None);
+        let Some(mut bins) = tiles::bin(positions, &spans, width, height, MAX_TILE_ENTRIES) else {
+            return Ok(false);
         };
         drop(spans);
-        let starts = bins.starts();
+        let starts = bins.starts().to_vec();
         let (tiles_x, tiles_y) = (bins.tiles_x, bins.tiles_y);
-        let storage_align = limits.min_storage_buffer_offset_alignment.max(4);
         let band_limits = BandLimits {
             entries: self.band_entries,
-            // Room for the alignment's slack below a band's first pixel.
-            pixels: (self.band_bytes - storage_align) / 4,
-            pixel_align: storage_align / 4,
+            // Bands are also what is streamed to the caller: a few MiB of image at a time.
+            pixels: (self.band_bytes / 4).min(STREAM_PIXELS),
+            // Each band's image is a buffer of its own, bound from its start.
+            pixel_align: 1,
         };
         let grid = Grid {
             tiles_x,
@@ -128,8 +132,8 @@ impl<'c> Renderer<'c> {
             width,
             height,
         };
-        let Some(bands) = chunks::bands(starts, grid, band_limits) else {
-            return Ok(None);
+        let Some(bands) = chunks::bands(&starts, grid, band_limits) else {
+            return Ok(false);
         };
         // Scene colors are 8 bits a channel, so RGBA8 loses nothing.
         let styles: Vec<[u32; 2]> = batch
@@ -145,73 +149,71 @@ impl<'c> Renderer<'c> {
             .collect();
         let texel = vk::BufferUsageFlags::UNIFORM_TEXEL_BUFFER;
         let styles_buf = Buffer::with_data(ctx, "raster styles", texel, &styles)?;
-        let start_buf = Buffer::with_data(ctx, "raster tile starts", texel, starts)?;
-        // Each band's lists go straight into a buffer of its own (one texel at least), which
-        // the shader reads from the band's first entry (`entry_base`).
-        let band_entries = bands
+        let start_buf = Buffer::with_data(ctx, "raster tile starts", texel, &starts)?;
+        let most_pixels = bands
             .iter()
-            .map(|b| {
-                let n = (b.entries.end - b.entries.start) as usize;
-                let mut buf = Buffer::new(
-                    ctx,
-                    "raster entries",
-                    n.max(1) as u64 * 4,
-                    texel,
-                    MemoryLocation::CpuToGpu,
-                )?;
-                bins.write_rows(
-                    b.rows.clone(),
-                    &mut bytemuck::cast_slice_mut(buf.mapped_mut())[..n],
-                );
-                Ok((buf, n.max(1) as u64))
-            })
-            .collect::<Result<Vec<_>, VkError>>()?;
-        let start_count = starts.len() as u64;
-        drop(bins);
-        let image = Buffer::new(
+            .map(|b| b.pixel_end - b.pixel_base)
+            .max()
+            .unwrap_or(1);
+        let mut image = Buffer::new(
             ctx,
-            "raster image",
-            bytes,
+            "raster band image",
+            most_pixels * 4,
             vk::BufferUsageFlags::STORAGE_BUFFER,
             MemoryLocation::GpuToCpu,
         )?;
         let pipeline = self.raster_pipeline()?;
-        let sets = bands
-            .iter()
-            .zip(&band_entries)
-            .map(|(band, (entries, n))| {
-                pipeline.bind(vec![
-                    Resource::Texel(samples.texel_view(
-                        vk::Format::R32G32B32A32_UINT,
-                        0,
-                        total as u64 * 16,
-                    )?),
-                    Resource::Texel(styles_buf.texel_view(
-                        vk::Format::R32G32_UINT,
-                        0,
-                        styles.len() as u64 * 8,
-                    )?),
-                    Resource::Texel(start_buf.texel_view(
-                        vk::Format::R32_UINT,
-                        0,
-                        start_count * 4,
-                    )?),
-                    Resource::Texel(entries.texel_view(vk::Format::R32_UINT, 0, n * 4)?),
-                    Resource::Storage {
-                        buffer: &image,
-                        offset: band.pixel_base * 4,
-                        range: (band.pixel_end - band.pixel_base) * 4,
-                    },
-                ])
-            })
-            .collect::<Result<Vec<_>, VkError>>()?;
-        submit_and_wait(ctx, |rec| {
-            for (band, set) in bands.iter().zip(&sets) {
-                rec.bind(pipeline, set);
+        let background = premultiplied(scene.canvas.background);
+        // Band by band, top to bottom: its lists written (and their listings freed) straight
+        // into a buffer of its own (one texel at least, read from the band's first entry,
+        // `entry_base`), rasterized into the band image, handed to `sink`.
+        for band in &bands {
+            let n = (band.entries.end - band.entries.start) as usize;
+            let mut entries = Buffer::new(
+                ctx,
+                "raster entries",
+                n.max(1) as u64 * 4,
+                texel,
+                MemoryLocation::CpuToGpu,
+            )?;
+            bins.write_rows(
+                band.rows.clone(),
+                &mut bytemuck::cast_slice_mut(entries.mapped_mut())[..n],
+            );
+            let pixels = band.pixel_end - band.pixel_base;
+            let set = pipeline.bind(vec![
+                Resource::Texel(samples.texel_view(
+                    vk::Format::R32G32B32A32_UINT,
+                    0,
+                    total as u64 * 16,
+                )?),
+                Resource::Texel(styles_buf.texel_view(
+                    vk::Format::R32G32_UINT,
+                    0,
+                    styles.len() as u64 * 8,
+                )?),
+                Resource::Texel(start_buf.texel_view(
+                    vk::Format::R32_UINT,
+                    0,
+                    starts.len() as u64 * 4,
+                )?),
+                Resource::Texel(entries.texel_view(
+                    vk::Format::R32_UINT,
+                    0,
+                    n.max(1) as u64 * 4,
+                )?),
+                Resource::Storage {
+                    buffer: &image,
+                    offset: 0,
+                    range: pixels * 4,
+                },
+            ])?;
+            submit_and_wait(ctx, |rec| {
+                rec.bind(pipeline, &set);
                 rec.push_constants(
                     pipeline,
                     &RasterPush {
-                        background: premultiplied(scene.canvas.background),
+                        background,
                         width,
                         height,
                         tiles_x,
@@ -222,9 +224,17 @@ impl<'c> Renderer<'c> {
                     },
                 );
                 rec.dispatch(tiles_x, band.rows.end - band.rows.start);
+                rec.barrier(SHADER_WRITE, HOST_READ);
+            })?;
+            drop(set);
+            let rows = (pixels / u64::from(width)) as u32;
+            let bytes = &mut image.mapped_mut()[..pixels as usize * 4];
+            unpremultiply(bytes);
+            let view = ImageView::from_raw(width, rows, &*bytes).expect("whole rows");
+            if !sink(height, view) {
+                break;
             }
-            rec.barrier(SHADER_WRITE, HOST_READ);
-        })?;
-        Ok(Some(straight_image(&image, width, height)))
+        }
+        Ok(true)
     }
 }

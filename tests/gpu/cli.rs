@@ -727,8 +727,9 @@ fn signal_leaves_no_temporary_file(signal: &str, code: i32) {
     assert!(!out.exists());
 }
 
-/// An 8192x8192 render under an address-space cap: 2 GiB succeeds, 1 GiB fails with one
-/// line; neither aborts (exit 134) or panics.
+/// An 8192x8192 render under an address-space cap: 1 GiB succeeds (the image is streamed to
+/// the PNG band by band: a whole one is 256 MiB, and lavapipe maps much more address space
+/// than it uses), 512 MiB fails with one line; neither aborts (exit 134) or panics.
 #[test]
 fn big_render_under_a_memory_cap() {
     let dir = tempfile::tempdir().unwrap();
@@ -754,13 +755,13 @@ fn big_render_under_a_memory_cap() {
             .output()
             .unwrap()
     };
-    let o = run(2 << 20);
-    assert_eq!(o.status.code(), Some(0), "2 GiB: {}", stderr(&o));
+    let o = run(1 << 20);
+    assert_eq!(o.status.code(), Some(0), "1 GiB: {}", stderr(&o));
     assert!(out.exists());
     std::fs::remove_file(&out).unwrap();
-    let o = run(1 << 20);
+    let o = run(512 << 10);
     let e = stderr(&o);
-    assert_eq!(o.status.code(), Some(1), "1 GiB: {e}");
+    assert_eq!(o.status.code(), Some(1), "512 MiB: {e}");
     assert!(
         e.starts_with("vkcurves: error: ") && e.lines().count() == 1,
         "{e}"
@@ -854,7 +855,7 @@ fn too_many_dashes_are_refused() {
     let scene = dir.path().join("d.toml");
     std::fs::write(
         &scene,
-        "[[curve]]\nkind = \"cubic\"\npoints = [[0, 0], [200, 600], [600, 600], [800, 0]]\ndash = [0.001, 0.001]\n",
+        "[[curve]]\nkind = \"cubic\"\npoints = [[0, 0], [200, 600], [600, 600], [800, 0]]\ndash = [0.00001, 0.00001]\n",
     )
     .unwrap();
     let out = dir.path().join("d.png");
@@ -867,7 +868,7 @@ fn too_many_dashes_are_refused() {
     assert_eq!(o.status.code(), Some(1));
     let e = stderr(&o);
     assert!(
-        e.contains("the limit is 65534") && e.contains("longer dashes"),
+        e.contains("the limit is 16777216") && e.contains("longer dashes"),
         "{e}"
     );
     assert_eq!(e.lines().count(), 1, "{e}");

@@ -169,23 +169,28 @@ pub(crate) fn render_all(
                 return Ok(out.commit()?);
             }
             let scene = crate::io::load_scene_beside(scene_path, &bar)?;
-            // Render errors (limits, the device) name the scene; load errors already do.
-            let image = match at {
-                None => renderer.render(&scene, render_options),
+            let text = [("Software", "vkcurves"), ("vkcurves-driver", &driver)];
+            let frame = match at {
+                None => None,
                 Some((t, flags)) => {
                     let mut frame = vkcurves::animate::frame_at(&scene, t, flags.style(&scene));
                     frame.construction_of = flags.construction_of(&scene)?;
-                    renderer.render_frame(&scene, render_options, &frame)
+                    Some(frame)
                 }
-            }
-            // (A validation message fails the render itself: nothing is written.)
-            .with_context(|| scene_path.display().to_string())?;
-            write_png(
-                &mut out,
-                &image,
-                &[("Software", "vkcurves"), ("vkcurves-driver", &driver)],
-                compression,
-            )?;
+            };
+            // Encoded band by band as the rasterizer finishes them: a large image is never
+            // held whole. Render errors (limits, the device; a validation message fails the
+            // render itself) name the scene; load errors already do.
+            renderer
+                .render_png(
+                    &scene,
+                    render_options,
+                    frame.as_ref(),
+                    &mut out,
+                    &text,
+                    compression,
+                )
+                .with_context(|| scene_path.display().to_string())?;
             let written = out.path().to_path_buf();
             out.commit()?;
             crate::io::say_wrote(&written, &bar);
