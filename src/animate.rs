@@ -156,7 +156,8 @@ pub fn animate(
     out: impl Write + Send,
     on_frame: &(dyn Fn() + Sync),
 ) -> Result<(), AnimateError> {
-    let list = animation_frames(scene, options);
+    let timings = renderer.timings();
+    let list = crate::timings::time(timings, "sampling", || animation_frames(scene, options));
     let (width, height) = crate::render::output_size(scene, options.render.scale, u32::MAX)
         .map_err(|source| AnimateError::Render { frame: 0, source })?;
     let gif = match container {
@@ -177,8 +178,15 @@ pub fn animate(
     std::thread::scope(|scope| {
         let encoder = scope.spawn(move || -> Result<(), AnimateError> {
             match gif {
-                None => write_apng(out, width, height, options, receive, on_frame),
-                Some(p) => write_gif(out, width, height, options, &p, receive, on_frame),
+                None => write_apng(out, (width, height), options, receive, on_frame, timings),
+                Some(p) => write_gif(
+                    out,
+                    (width, height),
+                    options,
+                    &p,
+                    receive,
+                    (on_frame, timings),
+                ),
             }
         });
         let rendered = (|| {
@@ -210,11 +218,11 @@ fn encode_error(what: &'static str) -> impl Fn(String) -> AnimateError {
 
 fn write_apng(
     out: impl Write,
-    width: u32,
-    height: u32,
+    (width, height): (u32, u32),
     options: &AnimationOptions,
     frames: std::sync::mpsc::Receiver<RgbaImage>,
     on_frame: &(dyn Fn() + Sync),
+    timings: Option<&crate::Timings>,
 ) -> Result<(), AnimateError> {
     let fail = encode_error("APNG");
     let e = |e: png::EncodingError| fail(e.to_string());
@@ -237,7 +245,10 @@ fn write_apng(
     let mut writer = enc.write_header().map_err(e)?;
     let mut written = 0;
     for image in frames {
-        writer.write_image_data(image.as_raw()).map_err(e)?;
+        crate::timings::time(timings, "encode", || {
+            writer.write_image_data(image.as_raw())
+        })
+        .map_err(e)?;
         written += 1;
         on_frame();
     }
@@ -247,15 +258,13 @@ fn write_apng(
     writer.finish().map_err(e)
 }
 
-#[allow(clippy::too_many_arguments)]
 fn write_gif(
     out: impl Write,
-    width: u32,
-    height: u32,
+    (width, height): (u32, u32),
     options: &AnimationOptions,
     palette: &Palette,
     frames: std::sync::mpsc::Receiver<RgbaImage>,
-    on_frame: &(dyn Fn() + Sync),
+    (on_frame, timings): (&(dyn Fn() + Sync), Option<&crate::Timings>),
 ) -> Result<(), AnimateError> {
     let fail = encode_error("GIF");
     let e = |e: gif::EncodingError| fail(e.to_string());
@@ -271,6 +280,7 @@ fn write_gif(
     let mut cache = HashMap::new();
     let mut written = 0;
     for (image, delay) in frames.into_iter().zip(delays) {
+        let encoding = crate::timings::stage(timings, "encode");
         // Runs of one color (the background, mostly) skip the lookup.
         let mut last = None;
         let indices: Vec<u8> = image
@@ -299,6 +309,7 @@ fn write_gif(
             ..gif::Frame::default()
         })
         .map_err(e)?;
+        drop(encoding);
         written += 1;
         on_frame();
     }

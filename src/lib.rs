@@ -40,6 +40,7 @@
 //! * [`suite`] and [`compare`]: golden-image suites and their metric;
 //! * [`io`]: PNG, CSV and NumPy outputs, written atomically;
 //! * [`limits`]: every limit the library enforces;
+//! * [`timings`]: where a render's or evaluation's time goes, stage by stage ([`Timings`]);
 //! * [`vk`]: the Vulkan objects the engine is built from, for recording into your own
 //!   command buffers.
 //!
@@ -85,6 +86,7 @@ mod svg_path;
 #[cfg(any(test, feature = "testing"))]
 pub mod testing;
 mod tiles;
+pub mod timings;
 #[allow(unsafe_code)]
 pub mod vk;
 
@@ -98,5 +100,6 @@ pub use render::{
 pub use scene::{
     Animation, Canvas, Color, EvalPlan, PlanError, PlanOptions, Scene, SceneCurve, SceneError,
 };
+pub use timings::Timings;
 pub use vk::context::{Context, ContextOptions, DeviceInfo, Probe, RawDevice};
 pub use vk::VkError;

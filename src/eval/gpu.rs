@@ -11,6 +11,7 @@ pub struct Evaluator<'c> {
     pub(super) spare: Spare<'c>,
     pub(super) max_chunk_bytes: u64,
     pub(super) readback: Readback,
+    pub(super) timings: Option<Arc<crate::Timings>>,
 }
 
 impl<'c> Evaluator<'c> {
@@ -50,6 +51,7 @@ impl<'c> Evaluator<'c> {
             } else {
                 Readback::Copy
             },
+            timings: None,
         })
     }
 
@@ -64,6 +66,25 @@ impl<'c> Evaluator<'c> {
     /// of a batch over several dispatches without huge buffers.
     pub fn set_max_groups_per_dispatch(&mut self, groups: u32) {
         self.kernel.max_groups = groups.clamp(1, self.ctx.limits().max_compute_work_group_count[0]);
+    }
+
+    /// Records this evaluator's stages into `timings` from now on (`upload`, `pipelines`,
+    /// `eval`, with GPU times where the device has timestamps; see [`crate::timings`]);
+    /// `None` stops.
+    ///
+    /// ```
+    /// # let ctx = vkcurves::Context::new(&vkcurves::ContextOptions::from_env()?)?;
+    /// # let line = vkcurves::Curve::new(vkcurves::CurveKind::Line, vec![glam::Vec4::W; 2], vec![])?;
+    /// let timings = std::sync::Arc::new(vkcurves::Timings::new());
+    /// let mut evaluator = vkcurves::Evaluator::new(&ctx)?;
+    /// evaluator.set_timings(Some(timings.clone()));
+    /// evaluator.evaluate(&[(&line, 100)], false)?;
+    /// assert!(timings.stages().iter().any(|s| s.name == "eval"));
+    /// # Ok::<(), vkcurves::Error>(())
+    /// ```
+    pub fn set_timings(&mut self, timings: Option<Arc<crate::Timings>>) {
+        self.kernel.timings.clone_from(&timings);
+        self.timings = timings;
     }
 
     /// How results reach the host.
@@ -109,6 +130,7 @@ impl<'c> Evaluator<'c> {
         output: EvalOutput,
     ) -> Result<Samples<'c>, EvalError> {
         check_batch(curves, output)?;
+        let _t = crate::timings::stage(self.timings.as_deref(), "upload");
         let stride = output.stride();
         let per_sample = stride as u64 * 16;
         let limit = self.max_chunk_bytes.min(u64::from(u32::MAX));
@@ -220,12 +242,13 @@ impl<'c> Evaluator<'c> {
             },
         };
         let set = self.kernel.bind(views, &inputs, output, target)?;
-        submit_and_wait(ctx, |rec| {
+        crate::timings::submit(ctx, self.timings.as_deref(), ("eval", "eval"), |rec| {
             self.kernel
                 .record(rec, &set, &inputs, output, EvalPush::default());
             match &device_side {
                 Some(b) => {
                     rec.barrier(SHADER_WRITE, COPY_READ);
+                    rec.span("readback");
                     rec.copy_buffer(b, host, offset, bytes);
                     rec.transfer_to_host();
                 }

@@ -45,6 +45,8 @@ pub(crate) struct EvalKernel<'c> {
     pub(super) max_groups: u32,
     /// Per kind, output, samples per invocation (1 or 4) and explicit parameters.
     pub(super) pipelines: [OnceLock<Pipeline<'c>>; PipelineKey::COUNT],
+    /// Where pipeline compilation is timed (the renderer's or evaluator's timings).
+    pub(crate) timings: Option<std::sync::Arc<crate::Timings>>,
 }
 
 /// Samples per invocation of `eval.comp` for batches whose curves average at least
@@ -131,6 +133,7 @@ impl<'c> EvalKernel<'c> {
                 .min(l.max_compute_work_group_invocations),
             max_groups: l.max_compute_work_group_count[0],
             pipelines: std::array::from_fn(|_| OnceLock::new()),
+            timings: None,
         }
     }
 
@@ -167,6 +170,7 @@ impl<'c> EvalKernel<'c> {
         if let Some(p) = cell.get() {
             return Ok(p);
         }
+        let _t = crate::timings::stage(self.timings.as_deref(), "pipelines");
         let p = Pipeline::compute(
             self.ctx,
             shaders::spirv_for_kind("eval.comp", self.variant, kind),

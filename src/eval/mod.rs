@@ -9,7 +9,7 @@ use crate::packing::{GpuBatch, KindGroup, KINDS};
 use crate::shader_types::{eval_spec, CurveDesc, EvalPush, ScheduleEntry, KIND_POLYLINE};
 use crate::shaders::{self, Variant};
 use crate::vk::command::scopes::{COPY_READ, HOST_READ, SHADER_WRITE};
-use crate::vk::command::{submit_and_wait, Recorder};
+use crate::vk::command::Recorder;
 use crate::vk::pipeline::{BindingKind, DescriptorSet, Pipeline, PipelineLayoutDesc, Resource};
 use crate::vk::{Buffer, Context, VkError};
 use ash::vk;

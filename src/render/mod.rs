@@ -228,6 +228,7 @@ pub struct Renderer<'c> {
     variant: Variant,
     kernel: EvalKernel<'c>,
     raster: std::sync::OnceLock<Pipeline<'c>>,
+    timings: Option<Arc<crate::Timings>>,
 }
 
 impl<'c> Renderer<'c> {
@@ -265,7 +266,37 @@ impl<'c> Renderer<'c> {
             variant,
             kernel: EvalKernel::new(ctx, variant),
             raster: std::sync::OnceLock::new(),
+            timings: None,
         })
+    }
+
+    /// Records this renderer's stages into `timings` from now on (`sampling`, `pipelines`,
+    /// `upload`, `eval`, `binning`, `raster`, `readback`, with GPU times where the device has
+    /// timestamps; see [`crate::timings`]); `None` stops.
+    ///
+    /// ```
+    /// # let ctx = vkcurves::Context::new(&vkcurves::ContextOptions::from_env()?)?;
+    /// # let scene = vkcurves::Scene::parse(
+    /// #     "[canvas]\nwidth = 40\nheight = 30\nview = { left = 0.0, right = 4.0, bottom = 0.0, top = 3.0 }\n[[curve]]\nkind = \"line\"\npoints = [[0, 0], [4, 3]]\n",
+    /// #     "s.toml",
+    /// # )?;
+    /// let timings = std::sync::Arc::new(vkcurves::Timings::new());
+    /// let mut renderer = vkcurves::Renderer::new(&ctx)?;
+    /// renderer.set_timings(Some(timings.clone()));
+    /// renderer.render(&scene, &vkcurves::RenderOptions::default())?;
+    /// let names: Vec<_> = timings.stages().iter().map(|s| s.name).collect();
+    /// assert!(names.contains(&"binning") && names.contains(&"raster"), "{names:?}");
+    /// eprint!("{}", timings.report());
+    /// # Ok::<(), vkcurves::Error>(())
+    /// ```
+    pub fn set_timings(&mut self, timings: Option<Arc<crate::Timings>>) {
+        self.kernel.timings.clone_from(&timings);
+        self.timings = timings;
+    }
+
+    /// The timings this renderer records into ([`Renderer::set_timings`]).
+    pub fn timings(&self) -> Option<&crate::Timings> {
+        self.timings.as_deref()
     }
 
     /// Sample counts usable for both color and depth; 1 is analytic coverage.
@@ -329,7 +360,7 @@ impl<'c> Renderer<'c> {
             options.scale,
             self.ctx.limits().max_image_dimension2_d,
         )?;
-        let list = list();
+        let list = crate::timings::time(self.timings(), "sampling", list);
         if list.batch.descs.len() > MAX_DRAWN_CURVES {
             return Err(RenderError::TooManyCurves(list.batch.descs.len()));
         }

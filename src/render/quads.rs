@@ -15,7 +15,7 @@ use crate::shaders::{self, Variant};
 use crate::vk::command::scopes::{
     COLOR_ATTACHMENT_WRITE, COPY_READ, DEPTH_ATTACHMENT, NONE, SHADER_WRITE, VERTEX_SAMPLED_READ,
 };
-use crate::vk::command::{submit_and_wait, Attachment, Recorder, Target, Transition};
+use crate::vk::command::{Attachment, Recorder, Target, Transition};
 use crate::vk::pipeline::{
     BindingKind, DescriptorSet, GraphicsDesc, Pipeline, PipelineLayoutDesc, Resource,
 };
@@ -79,6 +79,7 @@ impl<'c> Renderer<'c> {
         variant: Variant,
         stage: EvalStage,
     ) -> Result<Pipeline<'c>, VkError> {
+        let _t = crate::timings::stage(self.timings(), "pipelines");
         Pipeline::graphics(
             self.ctx,
             &GraphicsDesc {
@@ -134,6 +135,7 @@ impl<'c> Renderer<'c> {
         extent: vk::Extent2D,
         options: &RenderOptions,
     ) -> Result<QuadInputs<'c>, RenderError> {
+        let _t = crate::timings::stage(self.timings(), "upload");
         let ctx = self.ctx;
         let msaa = options.msaa;
         let samples = conv::sample_count_flags(msaa).unwrap();
@@ -252,6 +254,7 @@ impl<'c> Renderer<'c> {
             );
             rec.barrier(SHADER_WRITE, VERTEX_SAMPLED_READ);
         }
+        rec.span("raster");
         let mut transitions = Vec::new();
         if let Some(ms) = &q.multisampled {
             transitions.push(Transition {
@@ -328,7 +331,9 @@ impl<'c> Renderer<'c> {
             vk::BufferUsageFlags::TRANSFER_DST,
             MemoryLocation::GpuToCpu,
         )?;
-        submit_and_wait(ctx, |rec| {
+        // One submission: eval.comp (or the vertex stage), the draw and the copy, each a GPU span.
+        let first = if q.compute { "eval" } else { "raster" };
+        crate::timings::submit(ctx, self.timings(), ("raster", first), |rec| {
             rec.transitions(&[Transition {
                 image: &resolved,
                 old: vk::ImageLayout::UNDEFINED,
@@ -344,10 +349,12 @@ impl<'c> Renderer<'c> {
                 src: COLOR_ATTACHMENT_WRITE,
                 dst: COPY_READ,
             }]);
+            rec.span("readback");
             rec.copy_image_to_buffer(&resolved, &readback, extent);
             rec.transfer_to_host();
         })?;
-        Ok(straight_image(&readback, extent.width, extent.height))
+        let readback = || straight_image(&readback, extent.width, extent.height);
+        Ok(crate::timings::time(self.timings(), "readback", readback))
     }
 }
 

@@ -11,7 +11,6 @@ use crate::shader_types::{eval_spec, EvalPush, RasterPush};
 use crate::shaders::{self, Variant};
 use crate::tiles::{self, CurveSpan};
 use crate::vk::command::scopes::{HOST_AND_COMPUTE_READ, HOST_READ, SHADER_WRITE};
-use crate::vk::command::submit_and_wait;
 use crate::vk::pipeline::{BindingKind, Pipeline, PipelineLayoutDesc, Resource};
 use crate::vk::{Buffer, VkError};
 use ash::vk;
@@ -28,6 +27,7 @@ impl<'c> Renderer<'c> {
         if let Some(p) = self.raster.get() {
             return Ok(p);
         }
+        let _t = crate::timings::stage(self.timings(), "pipelines");
         let p = Pipeline::compute(
             self.ctx,
             shaders::spirv("raster.comp", Variant::Fixed),
@@ -66,6 +66,7 @@ impl<'c> Renderer<'c> {
         if list.batch.descs.is_empty() || bytes > u64::from(limits.max_storage_buffer_range) {
             return Ok(None);
         }
+        let _t = crate::timings::stage(self.timings(), "upload");
         let batch = &list.batch;
         let kernel = &self.kernel;
         let inputs = KernelInputs::new(ctx, kernel, batch)?;
@@ -85,7 +86,7 @@ impl<'c> Renderer<'c> {
             Resource::WholeStorage(&samples),
         )?;
         let viewport = [width as f32, height as f32];
-        submit_and_wait(ctx, |rec| {
+        crate::timings::submit(ctx, self.timings(), ("eval", "eval"), |rec| {
             kernel.record(
                 rec,
                 &eval_set,
@@ -112,7 +113,8 @@ impl<'c> Renderer<'c> {
             .collect();
         let positions = &samples.mapped_as::<Vec4>()[..total];
         let max_entries = MAX_TILE_ENTRIES.min(limits.max_texel_buffer_elements as usize);
-        let Some(bins) = tiles::bin(positions, &spans, width, height, max_entries) else {
+        let binning = || tiles::bin(positions, &spans, width, height, max_entries);
+        let Some(bins) = crate::timings::time(self.timings(), "binning", binning) else {
             return Ok(None);
         };
         // Scene colors are 8 bits a channel, so RGBA8 loses nothing.
@@ -141,7 +143,11 @@ impl<'c> Renderer<'c> {
             texel,
             MemoryLocation::CpuToGpu,
         )?;
-        bins.write_entries(&mut bytemuck::cast_slice_mut(entries_buf.mapped_mut())[..bins.len()]);
+        crate::timings::time(self.timings(), "binning", || {
+            bins.write_entries(
+                &mut bytemuck::cast_slice_mut(entries_buf.mapped_mut())[..bins.len()],
+            )
+        });
         drop(bins);
         let image = Buffer::new(
             ctx,
@@ -165,7 +171,7 @@ impl<'c> Renderer<'c> {
             Resource::Texel(entries_view),
             Resource::WholeStorage(&image),
         ])?;
-        submit_and_wait(ctx, |rec| {
+        crate::timings::submit(ctx, self.timings(), ("raster", "raster"), |rec| {
             rec.bind(pipeline, &set);
             rec.push_constants(
                 pipeline,
@@ -180,6 +186,8 @@ impl<'c> Renderer<'c> {
             rec.dispatch(tiles_x, tiles_y);
             rec.barrier(SHADER_WRITE, HOST_READ);
         })?;
-        Ok(Some(straight_image(&image, width, height)))
+        let readback = || straight_image(&image, width, height);
+        let image = crate::timings::time(self.timings(), "readback", readback);
+        Ok(Some(image))
     }
 }

@@ -104,7 +104,8 @@ fn run_as(
                 let Ok(r) = next else { break };
                 let case = &suite.cases[r.index];
                 let started = Instant::now();
-                let mut result = check(suite, case, r.image, options, driver);
+                let judge = || check(suite, case, r.image, options, driver);
+                let mut result = crate::timings::time(renderer.timings(), "compare", judge);
                 result.render_seconds = r.render_seconds;
                 result.check_seconds = started.elapsed().as_secs_f64();
                 deliver(r.index, result);
@@ -153,7 +154,9 @@ fn render_case(ctx: &Context, renderer: &Renderer<'_>, case: &Case) -> Result<Rg
             return Err(e.clone());
         }
     }
-    let scene = Scene::load(&case.scene_file).map_err(|e| e.to_string())?;
+    let load = || Scene::load(&case.scene_file);
+    let scene =
+        crate::timings::time(renderer.timings(), "parse", load).map_err(|e| e.to_string())?;
     if let Some(e) = &case.error {
         return Err(e.clone());
     }

@@ -25,6 +25,7 @@
 use super::pipeline::{DescriptorSet, Pipeline};
 use super::{Buffer, Check, Context, Image, VkError};
 use ash::vk;
+use std::cell::RefCell;
 use std::marker::PhantomData;
 
 /// Records commands with `record`, submits them on the context's queue and waits. With
@@ -34,6 +35,74 @@ pub fn submit_and_wait<'a>(
     ctx: &'a Context,
     record: impl FnOnce(&Recorder<'a>),
 ) -> Result<(), VkError> {
+    submit(ctx, None, "", record).map(drop)
+}
+
+/// What [`submit_and_wait_timed`] measured.
+pub(crate) enum GpuSpans {
+    /// Each span's GPU time, in recording order (a name marked twice appears twice), and
+    /// where the times come from.
+    Timed {
+        spans: Vec<(&'static str, std::time::Duration)>,
+        clock: String,
+    },
+    /// The queue has no timestamps: why.
+    Unsupported(String),
+}
+
+/// [`submit_and_wait`] with the GPU time of spans of the recording: the first, `first`,
+/// starts with the command buffer, and each [`Recorder::span`] ends the one before it and
+/// starts another; the last ends with the command buffer. Timestamp queries measure them,
+/// where the queue family has them (`timestampValidBits > 0`).
+pub(crate) fn submit_and_wait_timed<'a>(
+    ctx: &'a Context,
+    first: &'static str,
+    record: impl FnOnce(&Recorder<'a>),
+) -> Result<GpuSpans, VkError> {
+    let (bits, period) = super::timestamps::clock(ctx);
+    if bits == 0 {
+        // Not an error: the work still runs, timed on the CPU only.
+        submit(ctx, None, first, record)?;
+        return Ok(GpuSpans::Unsupported(format!(
+            "this device's queue family {} has no timestamps (timestampValidBits = 0)",
+            ctx.queue_family()
+        )));
+    }
+    let pool = super::timestamps::QueryPool::new(ctx, "submission timestamps", MAX_SPANS + 1)?;
+    let names = submit(ctx, Some(&pool), first, record)?.unwrap_or_default();
+    let ticks = pool.read(names.len() as u32 + 1)?;
+    let mask = if bits >= 64 {
+        u64::MAX
+    } else {
+        (1u64 << bits) - 1
+    };
+    let spans = names
+        .into_iter()
+        .zip(ticks.windows(2))
+        .map(|(name, w)| {
+            let ns = (w[1].wrapping_sub(w[0]) & mask) as f64 * f64::from(period);
+            (name, std::time::Duration::from_nanos(ns.round() as u64))
+        })
+        .collect();
+    Ok(GpuSpans::Timed {
+        spans,
+        clock: format!(
+            "GPU times from timestamp queries (timestampPeriod {period} ns, \
+             timestampValidBits {bits})"
+        ),
+    })
+}
+
+/// Most spans one timed submission measures; later marks extend the last span.
+const MAX_SPANS: u32 = 8;
+
+/// Records, submits and waits; with `timestamps`, marks the spans and returns their names.
+fn submit<'a>(
+    ctx: &'a Context,
+    timestamps: Option<&super::timestamps::QueryPool<'_>>,
+    first: &'static str,
+    record: impl FnOnce(&Recorder<'a>),
+) -> Result<Option<Vec<&'static str>>, VkError> {
     let device = ctx.device();
     let pool_info = vk::CommandPoolCreateInfo::default()
         .flags(vk::CommandPoolCreateFlags::TRANSIENT)
@@ -53,10 +122,30 @@ pub fn submit_and_wait<'a>(
         vk::CommandBufferBeginInfo::default().flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
     // SAFETY: a fresh command buffer of our pool.
     unsafe { device.begin_command_buffer(cmd, &begin) }.check("vkBeginCommandBuffer")?;
-    record(&Recorder {
+    let rec = Recorder {
         device,
         cmd,
+        timestamps: timestamps.map(|pool| Marks {
+            pool: pool.raw(),
+            capacity: pool.count(),
+            names: RefCell::new(Vec::new()),
+        }),
         _invariant: PhantomData,
+    };
+    if let Some(pool) = timestamps {
+        // SAFETY: recording, outside a render pass; the pool outlives the submission.
+        unsafe { device.cmd_reset_query_pool(cmd, pool.raw(), 0, pool.count()) };
+        rec.span(first);
+    }
+    record(&rec);
+    let names = rec.timestamps.map(|m| {
+        // The end of the last span (the pool has room for it: see Marks::capacity).
+        let end = m.names.borrow().len() as u32;
+        // SAFETY: recording; `end` is below the pool's count.
+        unsafe {
+            device.cmd_write_timestamp2(cmd, vk::PipelineStageFlags2::ALL_COMMANDS, m.pool, end)
+        };
+        m.names.into_inner()
     });
     // SAFETY: the command buffer is recording; the closure has returned.
     unsafe { device.end_command_buffer(cmd) }.check("vkEndCommandBuffer")?;
@@ -89,7 +178,7 @@ pub fn submit_and_wait<'a>(
     if !messages.is_empty() {
         return Err(VkError::Validation(messages));
     }
-    Ok(())
+    Ok(names)
 }
 
 struct PoolGuard<'a> {
@@ -207,7 +296,19 @@ pub struct Target<'a> {
 pub struct Recorder<'a> {
     device: &'a ash::Device,
     cmd: vk::CommandBuffer,
+    /// A timed submission's query pool and the spans marked so far.
+    timestamps: Option<Marks>,
     _invariant: PhantomData<fn(&'a ()) -> &'a ()>,
+}
+
+/// The spans of a timed submission ([`submit_and_wait_timed`]): timestamp `i` of `pool`
+/// starts span `i`, and the one after the last ends it.
+struct Marks {
+    /// Owned by `submit_and_wait_timed`, which outlives the recorder and the submission.
+    pool: vk::QueryPool,
+    /// Timestamps in the pool: at most `capacity - 1` spans, so the end has a slot.
+    capacity: u32,
+    names: RefCell<Vec<&'static str>>,
 }
 
 impl<'a> Recorder<'a> {
@@ -223,8 +324,31 @@ impl<'a> Recorder<'a> {
         Recorder {
             device: ctx.device(),
             cmd,
+            timestamps: None,
             _invariant: PhantomData,
         }
+    }
+
+    /// In a timed submission ([`submit_and_wait_timed`]), ends the current span when the
+    /// commands recorded so far have completed, and starts span `name`; elsewhere it does
+    /// nothing. Past the pool's room the last span goes on.
+    pub fn span(&self, name: &'static str) {
+        let Some(m) = &self.timestamps else { return };
+        let mut names = m.names.borrow_mut();
+        if names.len() as u32 + 1 >= m.capacity {
+            return;
+        }
+        // SAFETY: recording; the index is below the pool's count, reset at the start of
+        // this command buffer and not written before in it.
+        unsafe {
+            self.device.cmd_write_timestamp2(
+                self.cmd,
+                vk::PipelineStageFlags2::ALL_COMMANDS,
+                m.pool,
+                names.len() as u32,
+            )
+        };
+        names.push(name);
     }
 }
 

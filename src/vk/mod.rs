@@ -4,7 +4,8 @@
 //! the [`Context`] they were made from (so they cannot outlive it) and free themselves in Drop.
 //! One file per object family: `context` (instance, device, queue, allocator), `debug`
 //! (validation messenger), [`buffer`], [`image`], `command` (one-shot submissions),
-//! `pipeline` (shader modules, layouts, pipelines), and [`conv`] (pure conversions).
+//! `pipeline` (shader modules, layouts, pipelines), `timestamps` (GPU timestamp queries), and
+//! [`conv`] (pure conversions).
 
 pub mod buffer;
 pub(crate) mod command;
@@ -13,6 +14,7 @@ pub mod conv;
 pub(crate) mod debug;
 pub mod image;
 pub(crate) mod pipeline;
+pub(crate) mod timestamps;
 
 pub use buffer::Buffer;
 pub(crate) use context::Context;

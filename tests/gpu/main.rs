@@ -14,4 +14,5 @@ mod stroke;
 mod suite;
 mod svg;
 mod teardown;
+mod timings;
 mod view;

@@ -6,7 +6,7 @@ use anyhow::{bail, Context as _, Result};
 use std::path::Path;
 use vkcurves::animate::{AnimationOptions, Container};
 use vkcurves::io::PngCompression;
-use vkcurves::{Context, ContextOptions};
+use vkcurves::ContextOptions;
 use vkcurves::{RenderOptions, Renderer};
 
 /// `vkcurves animate`: one context and renderer for every frame.
@@ -47,9 +47,10 @@ pub(crate) fn animate(
             );
         }
     }
-    let ctx = Context::new(options)?;
+    let ctx = crate::io::context(options)?;
     {
-        let renderer = Renderer::new(&ctx)?;
+        let mut renderer = Renderer::new(&ctx)?;
+        renderer.set_timings(crate::io::timings());
         let bar = progress(u64::from(settings.frames), "frames");
         let shown = out.path().display().to_string();
         vkcurves::animate::animate(
@@ -65,7 +66,7 @@ pub(crate) fn animate(
         bar.finish_and_clear();
     }
     let written = out.path().to_path_buf();
-    out.commit()?;
+    crate::io::commit(out)?;
     crate::io::say_wrote(&written, &indicatif::ProgressBar::hidden());
     close(ctx)
 }

@@ -148,6 +148,11 @@ pub(crate) enum Command {
         /// curvature)
         #[arg(long, value_name = "N", default_value_t = DEFAULT_MAX_SAMPLES)]
         max_samples: u64,
+        /// Print where the time went on stderr: one line per stage (parse, sampling,
+        /// pipelines, upload, eval, binning, raster, readback, encode, write, ...) with its
+        /// wall time, and its GPU time from timestamp queries where the device has them
+        #[arg(long)]
+        timings: bool,
     },
     /// Draw scenes to PNGs (or one to -o OUT.svg): curves are evaluated on the GPU and stroked as capsules.
     ///
@@ -201,6 +206,11 @@ pub(crate) enum Command {
         frame: FrameFlags,
         #[command(flatten)]
         show: ShowFlags,
+        /// Print where the time went on stderr: one line per stage (parse, sampling,
+        /// pipelines, upload, eval, binning, raster, readback, encode, write, ...) with its
+        /// wall time, and its GPU time from timestamp queries where the device has them
+        #[arg(long)]
+        timings: bool,
     },
     #[cfg(feature = "view")]
     /// Open a live window on a scene: the pixels of `render`, reloaded when the file changes.
@@ -286,6 +296,11 @@ Frames are the same pixels as `vkcurves render SCENE --at t_j` with the same opt
         /// APNG compression
         #[arg(long, value_enum, default_value = "fast")]
         png_compression: Compression,
+        /// Print where the time went on stderr: one line per stage (parse, sampling,
+        /// pipelines, upload, eval, binning, raster, readback, encode, write, ...) with its
+        /// wall time, and its GPU time from timestamp queries where the device has them
+        #[arg(long)]
+        timings: bool,
     },
     /// Compare two PNGs with the golden-test metric: exit 0 on match, 1 on mismatch, 2 on error.
     ///
@@ -383,6 +398,11 @@ A case that reuses another scene, my-plots/spline-msaa4.toml:\n  \
         /// Where failure images go (not inside DIR)
         #[arg(long, value_name = "DIR", default_value = "target/vkcurves-test")]
         out: PathBuf,
+        /// Print where the time went on stderr: one line per stage (parse, sampling,
+        /// pipelines, upload, eval, binning, raster, readback, encode, write, ...) with its
+        /// wall time, and its GPU time from timestamp queries where the device has them
+        #[arg(long)]
+        timings: bool,
     },
     /// Report what each curve of a scene is: kind, segments, arc length, tight bounding box,
     /// the continuity at every weld, and cusps (CPU, f64; no GPU needed).
@@ -676,6 +696,17 @@ impl Cli {
         return matches!(self.command, Command::View { .. });
         #[cfg(not(feature = "view"))]
         false
+    }
+
+    /// Whether `--timings` was given.
+    pub(crate) fn timings(&self) -> bool {
+        match self.command {
+            Command::Eval { timings, .. }
+            | Command::Render { timings, .. }
+            | Command::Animate { timings, .. }
+            | Command::Test { timings, .. } => timings,
+            _ => false,
+        }
     }
 }
 

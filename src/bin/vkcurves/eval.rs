@@ -43,6 +43,7 @@ pub(crate) fn eval(
         .map(|o| create_output(o, &[path.to_path_buf()]))
         .transpose()?;
     let scene = crate::io::load_scene(path)?;
+    let sampling = crate::io::stage("sampling");
     let plan = scene
         .eval_plan(&vkcurves::PlanOptions {
             samples,
@@ -58,17 +59,18 @@ pub(crate) fn eval(
                 "{e}: raise it with --max-samples, or ask for fewer curves or samples"
             ),
         })?;
-    let batch = plan.batch(&scene);
-    let at = plan.at(&scene);
+    let (batch, at) = (plan.batch(&scene), plan.at(&scene));
+    drop(sampling);
     let mut ctx: Option<Context> = None;
     let result = match backend {
-        Backend::Cpu => match &at {
-            Some(at) => vkcurves::Samples::cpu_at(at, what)?,
-            None => vkcurves::Samples::cpu(&batch, what)?,
-        },
+        Backend::Cpu => crate::io::timed("eval", || match &at {
+            Some(at) => vkcurves::Samples::cpu_at(at, what),
+            None => vkcurves::Samples::cpu(&batch, what),
+        })?,
         Backend::Gpu => {
-            let ctx = ctx.insert(Context::new(options)?);
-            let evaluator = Evaluator::new(ctx)?;
+            let ctx = ctx.insert(crate::io::context(options)?);
+            let mut evaluator = Evaluator::new(ctx)?;
+            evaluator.set_timings(crate::io::timings());
             // Validation messages fail the job itself (VkError::Validation).
             match &at {
                 Some(at) => evaluator.evaluate_at(at, what)?,
@@ -84,6 +86,7 @@ pub(crate) fn eval(
         }?;
         out.flush()
     };
+    let encoding = crate::io::stage("encode");
     match &mut file {
         Some(f) => {
             let shown = f.path().display().to_string();
@@ -91,8 +94,9 @@ pub(crate) fn eval(
         }
         None => write(&mut std::io::stdout().lock()).context("writing to stdout")?,
     }
+    drop(encoding);
     if let Some(f) = file {
-        f.commit()?;
+        crate::io::commit(f)?;
     }
     drop(result);
     ctx.map_or(Ok(()), close)

@@ -7,6 +7,37 @@ use std::path::{Path, PathBuf};
 use vkcurves::io::OutputFile;
 use vkcurves::Context;
 
+/// `--timings`: the command's stages, when asked for ([`start_timings`]).
+static TIMINGS: std::sync::OnceLock<std::sync::Arc<vkcurves::Timings>> = std::sync::OnceLock::new();
+
+/// Starts the clock of `--timings`: the command's stages are recorded from here on.
+pub(crate) fn start_timings() {
+    let _ = TIMINGS.set(std::sync::Arc::new(vkcurves::Timings::new()));
+}
+
+/// The command's timings, when `--timings` was given (for `Renderer::set_timings`).
+pub(crate) fn timings() -> Option<std::sync::Arc<vkcurves::Timings>> {
+    TIMINGS.get().cloned()
+}
+
+/// Times stage `name` of the command until the guard drops, with `--timings`.
+pub(crate) fn stage(name: &'static str) -> Option<vkcurves::timings::StageGuard<'static>> {
+    TIMINGS.get().map(|t| t.stage(name))
+}
+
+/// Runs `f` as stage `name` of the command ([`stage`]).
+pub(crate) fn timed<T>(name: &'static str, f: impl FnOnce() -> T) -> T {
+    let _stage = stage(name);
+    f()
+}
+
+/// Prints the `--timings` report on stderr (nothing without `--timings`).
+pub(crate) fn print_timings() {
+    if let Some(t) = TIMINGS.get() {
+        eprint!("{}", t.report());
+    }
+}
+
 /// A progress bar on stderr with rate and ETA, only when stderr is a terminal: nothing on a
 /// pipe or in CI logs.
 pub(crate) fn progress(len: u64, unit: &str) -> indicatif::ProgressBar {
@@ -45,7 +76,7 @@ pub(crate) fn load_scene_beside(
     path: &Path,
     bar: &indicatif::ProgressBar,
 ) -> Result<vkcurves::Scene> {
-    let scene = vkcurves::Scene::load(path)?;
+    let scene = timed("parse", || vkcurves::Scene::load(path))?;
     for note in &scene.notes {
         bar.suspend(|| eprintln!("vkcurves: note: {note}"));
     }
@@ -68,6 +99,17 @@ pub(crate) fn same_file(output: &Path, input: &Path) -> bool {
         (Ok(a), Ok(b)) => a == b,
         _ => false,
     }
+}
+
+/// Makes the Vulkan context, timed as stage `context`.
+pub(crate) fn context(options: &vkcurves::ContextOptions) -> Result<Context> {
+    Ok(timed("context", || Context::new(options))?)
+}
+
+/// Puts an output in place ([`OutputFile::commit`]: flush, sync, rename), timed as stage
+/// `write`.
+pub(crate) fn commit(out: OutputFile) -> Result<()> {
+    Ok(timed("write", || out.commit())?)
 }
 
 /// Opens an output (see [`OutputFile`]) unless it would replace one of `inputs`.
@@ -122,7 +164,7 @@ pub(crate) fn resolved(path: &Path) -> PathBuf {
 
 /// Destroys the context; with validation on, objects still alive are an error.
 pub(crate) fn close(ctx: Context) -> Result<()> {
-    let leaks = ctx.close();
+    let leaks = timed("teardown", || ctx.close());
     if !leaks.is_empty() {
         bail!(
             "{} Vulkan object(s) outlived the device (validation, see above)",

@@ -29,6 +29,9 @@ use vkcurves::{EvalStage, RenderOptions};
 
 fn main() {
     let cli = Cli::parse();
+    if cli.timings() {
+        io::start_timings();
+    }
     on_signals(cli.is_view());
     // `compare` and `test` have their own exit codes: 1 is a mismatch, so their errors exit
     // with 2.
@@ -37,7 +40,9 @@ fn main() {
     } else {
         1
     };
-    match run(cli) {
+    let result = run(cli);
+    io::print_timings();
+    match result {
         Ok(code) => std::process::exit(code),
         // The reader went away (`vkcurves eval ... | head`): nothing more to say, as for
         // other Unix tools.
@@ -91,6 +96,7 @@ fn run(cli: Cli) -> Result<i32> {
             format,
             max_samples,
             param,
+            timings: _,
         } => done(eval::eval(
             &options,
             &scene,
@@ -122,6 +128,7 @@ fn run(cli: Cli) -> Result<i32> {
             at,
             frame,
             show,
+            timings: _,
         } => {
             if at.is_none()
                 && (frame.construction
@@ -240,6 +247,7 @@ fn run(cli: Cli) -> Result<i32> {
             scale,
             control_polygon,
             png_compression,
+            timings: _,
         } => done(animate::animate(
             &options,
             &scene,
@@ -302,6 +310,7 @@ fn run(cli: Cli) -> Result<i32> {
             jobs,
             metric,
             out,
+            timings: _,
         } => test::test(
             &options,
             &test::Request {

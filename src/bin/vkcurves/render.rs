@@ -82,7 +82,7 @@ pub(crate) fn render(
     } else {
         None
     };
-    let ctx = Context::new(options)?;
+    let ctx = crate::io::context(options)?;
     let failed = render_all(
         &ctx,
         scenes,
@@ -106,10 +106,13 @@ pub(crate) fn render(
 /// `render -o OUT.svg`: the scene as SVG ([`Scene::to_svg`]), on the CPU, atomically.
 fn write_svg(scene: &Path, output: &Path, options: &RenderOptions) -> Result<()> {
     let mut out = create_output(output, &[scene.to_path_buf()])?;
-    let svg = vkcurves::Scene::load(scene)?.to_svg(options);
-    std::io::Write::write_all(out.file(), svg.as_bytes())
-        .with_context(|| output.display().to_string())?;
-    Ok(out.commit()?)
+    let scene = crate::io::timed("parse", || vkcurves::Scene::load(scene))?;
+    let svg = crate::io::timed("encode", || scene.to_svg(options));
+    crate::io::timed("write", || {
+        std::io::Write::write_all(out.file(), svg.as_bytes())
+    })
+    .with_context(|| output.display().to_string())?;
+    crate::io::commit(out)
 }
 
 /// Makes `--out-dir` a directory: a missing one is created when its parent exists.
@@ -146,7 +149,8 @@ pub(crate) fn render_all(
     render_options: &RenderOptions,
     compression: PngCompression,
 ) -> Result<usize> {
-    let renderer = Renderer::new(ctx)?;
+    let mut renderer = Renderer::new(ctx)?;
+    renderer.set_timings(crate::io::timings());
     let driver = ctx.info().driver_description();
     let mut failed = 0;
     // Many scenes: a progress bar (on a terminal only).
@@ -165,8 +169,8 @@ pub(crate) fn render_all(
             // A suite's case file that names a scene draws it with the case's options.
             if let Some(image) = crate::test::render_case_file(&renderer, scene_path)? {
                 let text = [("Software", "vkcurves"), ("vkcurves-driver", &driver)];
-                write_png(&mut out, &image, &text, compression)?;
-                return Ok(out.commit()?);
+                crate::io::timed("encode", || write_png(&mut out, &image, &text, compression))?;
+                return crate::io::commit(out);
             }
             let scene = crate::io::load_scene_beside(scene_path, &bar)?;
             // Render errors (limits, the device) name the scene; load errors already do.
@@ -180,14 +184,10 @@ pub(crate) fn render_all(
             }
             // (A validation message fails the render itself: nothing is written.)
             .with_context(|| scene_path.display().to_string())?;
-            write_png(
-                &mut out,
-                &image,
-                &[("Software", "vkcurves"), ("vkcurves-driver", &driver)],
-                compression,
-            )?;
+            let text = [("Software", "vkcurves"), ("vkcurves-driver", &driver)];
+            crate::io::timed("encode", || write_png(&mut out, &image, &text, compression))?;
             let written = out.path().to_path_buf();
-            out.commit()?;
+            crate::io::commit(out)?;
             crate::io::say_wrote(&written, &bar);
             Ok(())
         };

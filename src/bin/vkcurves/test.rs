@@ -6,8 +6,8 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use vkcurves::io::OutputFile;
 use vkcurves::suite;
+use vkcurves::ContextOptions;
 use vkcurves::Renderer;
-use vkcurves::{Context, ContextOptions};
 
 /// What to run and where the reports go.
 pub(crate) struct Request<'a> {
@@ -29,7 +29,7 @@ pub(crate) fn test(
     if !suite::metric_available(run_options.metric) {
         bail!("--metric flip: this vkcurves was built without the `flip` feature (NVIDIA FLIP)");
     }
-    let mut suite = suite::discover(dir, filter)?;
+    let mut suite = crate::io::timed("discover", || suite::discover(dir, filter))?;
     let all_cases = suite.cases.len();
     if let Some(shard) = request.shard {
         suite = suite.shard(shard);
@@ -111,7 +111,7 @@ pub(crate) fn test(
     }
     // The images under --out are this run's only: an old failure never shows in CI.
     suite::clear_failure_images(&suite, &run_options.out_dir)?;
-    let ctx = Context::new(options)?;
+    let ctx = crate::io::context(options)?;
     let driver = suite::Driver::of(&ctx);
     // stdout's first failure is kept and reported at the end (exit 2), after the run, its
     // blessings and its reports; later lines are dropped. A closed pipe (`| head`) is not
@@ -130,7 +130,8 @@ pub(crate) fn test(
         ));
     }
     let results = {
-        let renderer = Renderer::new(&ctx)?;
+        let mut renderer = Renderer::new(&ctx)?;
+        renderer.set_timings(crate::io::timings());
         let print = |r: &suite::CaseResult| tell(format_args!("{}", r.line()));
         suite::run(&ctx, &renderer, &suite, run_options, &print)
     };
@@ -150,10 +151,9 @@ pub(crate) fn test(
             _ => suite::report::html(&about, &results),
         };
         let shown = out.path().display().to_string();
-        out.file()
-            .write_all(text.as_bytes())
+        crate::io::timed("write", || out.file().write_all(text.as_bytes()))
             .with_context(|| format!("writing {shown}"))?;
-        out.commit()?;
+        crate::io::commit(out)?;
         tell(format_args!("wrote {shown}"));
     }
     tell(format_args!("{}: {summary}", dir.display()));
@@ -188,7 +188,7 @@ pub(crate) fn render_case_file(
     let Some((scene_file, settings)) = suite::case_scene(path)? else {
         return Ok(None);
     };
-    let scene = vkcurves::Scene::load(&scene_file)?;
+    let scene = crate::io::timed("parse", || vkcurves::Scene::load(&scene_file))?;
     let image = settings.render(renderer, &scene).with_context(|| {
         format!(
             "{} (the case {} draws it)",
