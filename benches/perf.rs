@@ -5,10 +5,12 @@
 //! * eval: GPU (`Evaluator`, end to end into host memory) vs the CPU reference vs a memcpy
 //!   of the same bytes, on mixed-kind batches of 2^20 and 2^22 samples.
 //! * render: `Renderer::render` + PNG encoding vs tiny-skia stroking the same flattened
-//!   curves (same samples, round caps and joins, anti-aliased) + the same PNG encoding.
+//!   curves (same samples, round caps and joins, anti-aliased) and vello_cpu stroking the
+//!   cubics themselves (2 worker threads), each + the same PNG encoding.
 //! * whole process: `vkcurves render` vs `resvg` (if on PATH or in ~/.cargo/bin) on the same
-//!   curves as SVG, with peak memory; one curve at 2^20 samples; the marginal time per small
-//!   scene when many render in one process.
+//!   curves as SVG and vs vello_cpu (this binary run as `--vello-anchor`, 2 worker threads),
+//!   with peak memory; one curve at 2^20 samples; the marginal time per small scene when many
+//!   render in one process.
 //! * suite: `vkcurves test tests/golden` (one process) vs a `vkcurves render` and a
 //!   `vkcurves compare` process per case, with the same settings.
 //!
@@ -20,8 +22,13 @@
 //! * suite scale: 250 vs 1,000 small cases in one `vkcurves test` process (marginal cost per
 //!   case, peak memory), and `--jobs 1` vs `--jobs 2` on 200 failing cases.
 //!
-//! `VKCURVES_BENCH_ROUNDS` sets the rounds (default 9); `VKCURVES_BENCH_ONLY=eval,csv,render,
-//! process,suite,animate,analysis,suite-scale` runs some sections only.
+//! * scaling (only with `VKCURVES_BENCH_ONLY=scaling`, minutes): whole-process time and peak
+//!   memory against curve count, canvas side, dash count and samples per curve, each beside
+//!   resvg on the same input, with the fitted log-log slopes (issue 23 item 6).
+//!
+//! `VKCURVES_BENCH_ROUNDS` sets the rounds (default 9; `VKCURVES_BENCH_SCALING_ROUNDS` those
+//! of the scaling rows, default 1); `VKCURVES_BENCH_ONLY=eval,csv,render,process,suite,
+//! animate,analysis,suite-scale,scaling` runs some sections only.
 
 use glam::Vec4;
 use std::path::{Path, PathBuf};
@@ -232,44 +239,73 @@ fn tiny_skia_render(scene: &Scene, options: &RenderOptions) -> tiny_skia::Pixmap
     pixmap
 }
 
-/// The 5,000-cubic scene: fixed seed, control points anywhere on a 2048x2048 canvas, 2 px
-/// strokes, `samples = "auto"` (the default); written as TOML for vkcurves and as SVG for
-/// resvg.
-fn write_cubics(dir: &Path) -> (PathBuf, PathBuf) {
-    let mut rng = Rng::new(5000);
-    let mut toml = String::from(
-        "[canvas]\nwidth = 2048\nheight = 2048\nbackground = \"#ffffff\"\n\
-         view = { left = 0.0, right = 2048.0, bottom = 0.0, top = 2048.0 }\n\n",
+/// One random cubic of a benchmark scene, in pixels with +y up (the scene's view is the
+/// canvas), and its color.
+#[derive(Clone)]
+struct Cubic {
+    p: [(f64, f64); 4],
+    color: [u8; 3],
+}
+
+/// `n` seeded cubics with control points anywhere on a `side` x `side` canvas (on a grid of
+/// quarter pixels). Seed 5000, n 5,000, side 2048 is the benchmark scene.
+fn random_cubics(seed: u64, n: usize, side: f64) -> Vec<Cubic> {
+    let mut rng = Rng::new(seed);
+    (0..n)
+        .map(|_| {
+            let mut p = [(0.0, 0.0); 4];
+            for q in &mut p {
+                *q = (
+                    (rng.range(0.0, side) * 4.0).round() / 4.0,
+                    (rng.range(0.0, side) * 4.0).round() / 4.0,
+                );
+            }
+            let color = [0; 3].map(|_| (rng.next_u64() % 200) as u8);
+            Cubic { p, color }
+        })
+        .collect()
+}
+
+/// `cubics` as a scene on a `side` x `side` white canvas, 2 px strokes, `samples` per curve
+/// (`None`: "auto", the default); written as `dir/STEM.toml` for vkcurves and `STEM.svg`
+/// for resvg.
+fn write_cubic_scene(
+    dir: &Path,
+    stem: &str,
+    cubics: &[Cubic],
+    side: u32,
+    samples: Option<u32>,
+) -> (PathBuf, PathBuf) {
+    use std::fmt::Write as _;
+    let mut toml = format!(
+        "[canvas]\nwidth = {side}\nheight = {side}\nbackground = \"#ffffff\"\n\
+         view = {{ left = 0.0, right = {side}.0, bottom = 0.0, top = {side}.0 }}\n"
     );
-    let mut svg = String::from(
-        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"2048\" height=\"2048\" \
-         viewBox=\"0 0 2048 2048\">\n<rect width=\"2048\" height=\"2048\" fill=\"#ffffff\"/>\n",
+    if let Some(n) = samples {
+        let _ = writeln!(toml, "samples = {n}");
+    }
+    toml.push('\n');
+    let mut svg = format!(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{side}\" height=\"{side}\" \
+         viewBox=\"0 0 {side} {side}\">\n<rect width=\"{side}\" height=\"{side}\" fill=\"#ffffff\"/>\n"
     );
-    for _ in 0..5000 {
-        let p: Vec<(f64, f64)> = (0..4)
-            .map(|_| {
-                (
-                    (rng.range(0.0, 2048.0) * 4.0).round() / 4.0,
-                    (rng.range(0.0, 2048.0) * 4.0).round() / 4.0,
-                )
-            })
-            .collect();
-        let color = format!(
-            "#{:02x}{:02x}{:02x}",
-            rng.next_u64() % 200,
-            rng.next_u64() % 200,
-            rng.next_u64() % 200
-        );
-        toml += &format!(
+    let side_f = f64::from(side);
+    for c in cubics {
+        let [r, g, b] = c.color;
+        let color = format!("#{r:02x}{g:02x}{b:02x}");
+        let p = c.p;
+        let _ = write!(
+            toml,
             "[[curve]]\nkind = \"cubic\"\npoints = [[{}, {}], [{}, {}], [{}, {}], [{}, {}]]\n\
              color = \"{color}\"\nwidth = 2.0\n\n",
             p[0].0, p[0].1, p[1].0, p[1].1, p[2].0, p[2].1, p[3].0, p[3].1
         );
         // SVG y runs down; the scene's view has +y up.
-        let y = |v: f64| 2048.0 - v;
-        svg += &format!(
+        let y = |v: f64| side_f - v;
+        let _ = writeln!(
+            svg,
             "<path d=\"M{} {} C{} {} {} {} {} {}\" fill=\"none\" stroke=\"{color}\" \
-             stroke-width=\"2\" stroke-linecap=\"round\" stroke-linejoin=\"round\"/>\n",
+             stroke-width=\"2\" stroke-linecap=\"round\" stroke-linejoin=\"round\"/>",
             p[0].0,
             y(p[0].1),
             p[1].0,
@@ -281,22 +317,125 @@ fn write_cubics(dir: &Path) -> (PathBuf, PathBuf) {
         );
     }
     svg += "</svg>\n";
-    let t = dir.join("cubics-5000.toml");
-    let s = dir.join("cubics-5000.svg");
+    let t = dir.join(format!("{stem}.toml"));
+    let s = dir.join(format!("{stem}.svg"));
     std::fs::write(&t, toml).unwrap();
     std::fs::write(&s, svg).unwrap();
     (t, s)
 }
 
-fn render_section(ctx: &Context, rounds: usize, scenes: &[(&str, PathBuf)]) {
+/// The 5,000-cubic scene: fixed seed, control points anywhere on a 2048x2048 canvas, 2 px
+/// strokes, `samples = "auto"` (the default); written as TOML for vkcurves and as SVG for
+/// resvg (and the cubics themselves, for vello_cpu).
+fn write_cubics(dir: &Path) -> (PathBuf, PathBuf, Vec<Cubic>) {
+    let cubics = random_cubics(5000, 5000, 2048.0);
+    let (t, s) = write_cubic_scene(dir, "cubics-5000", &cubics, 2048, None);
+    (t, s, cubics)
+}
+
+/// Worker threads vello_cpu renders with (its `multithreading` feature; the thread that
+/// records the scene comes on top): two, one per core of this machine.
+const VELLO_THREADS: u16 = 2;
+
+/// vello_cpu (0.5) strokes `cubics` as the cubics they are (its own flattening), 2 px wide
+/// with round caps and joins, over a white `side` x `side` canvas: the same drawing as the
+/// SVG resvg renders. Straight-alpha RGBA out (opaque here, so the same bytes).
+fn vello_render(cubics: &[Cubic], side: u32) -> image::RgbaImage {
+    use vello_cpu::color::AlphaColor;
+    use vello_cpu::kurbo::{BezPath, Cap, Join, Rect, Stroke};
+    let s = u16::try_from(side).expect("vello_cpu images are at most 65535 a side");
+    let settings = vello_cpu::RenderSettings {
+        num_threads: VELLO_THREADS,
+        ..Default::default()
+    };
+    let mut ctx = vello_cpu::RenderContext::new_with(s, s, settings);
+    ctx.set_paint(AlphaColor::from_rgba8(255, 255, 255, 255));
+    ctx.fill_rect(&Rect::new(0.0, 0.0, f64::from(side), f64::from(side)));
+    ctx.set_stroke(
+        Stroke::new(2.0)
+            .with_caps(Cap::Round)
+            .with_join(Join::Round),
+    );
+    let y = |v: f64| f64::from(side) - v;
+    for c in cubics {
+        let [r, g, b] = c.color;
+        ctx.set_paint(AlphaColor::from_rgba8(r, g, b, 255));
+        let p = c.p;
+        let mut path = BezPath::new();
+        path.move_to((p[0].0, y(p[0].1)));
+        path.curve_to(
+            (p[1].0, y(p[1].1)),
+            (p[2].0, y(p[2].1)),
+            (p[3].0, y(p[3].1)),
+        );
+        ctx.stroke_path(&path);
+    }
+    ctx.flush();
+    let mut pixmap = vello_cpu::Pixmap::new(s, s);
+    ctx.render(&mut pixmap, &mut vello_cpu::Resources::new());
+    let rgba = pixmap.take_rgba8(vello_cpu::peniko::ImageAlphaType::Alpha);
+    image::RgbaImage::from_raw(side, side, rgba).unwrap()
+}
+
+/// The whole-process vello_cpu anchor: this benchmark binary run as `perf --vello-anchor
+/// IN.cubics OUT.png` reads the cubics (as [`write_cubic_list`] wrote them), renders them
+/// with [`vello_render`], encodes the PNG as vkcurves does and writes it.
+fn vello_anchor(input: &Path, output: &Path) {
+    let text = std::fs::read_to_string(input).unwrap();
+    let mut lines = text.lines();
+    let side: u32 = lines.next().unwrap().parse().unwrap();
+    let cubics: Vec<Cubic> = lines
+        .map(|l| {
+            let v: Vec<f64> = l.split(' ').map(|x| x.parse().unwrap()).collect();
+            Cubic {
+                p: [(v[0], v[1]), (v[2], v[3]), (v[4], v[5]), (v[6], v[7])],
+                color: [v[8] as u8, v[9] as u8, v[10] as u8],
+            }
+        })
+        .collect();
+    let image = vello_render(&cubics, side);
+    let mut png = std::io::BufWriter::new(std::fs::File::create(output).unwrap());
+    encode_png(&mut png, &image, &[], PngCompression::Fast).unwrap();
+    std::io::Write::flush(&mut png).unwrap();
+}
+
+/// `cubics` as the vello anchor's input: the side, then one cubic a line (8 coordinates, +y
+/// up, and 3 color bytes).
+fn write_cubic_list(path: &Path, cubics: &[Cubic], side: u32) {
+    use std::fmt::Write as _;
+    let mut text = format!("{side}\n");
+    for c in cubics {
+        let p = c.p;
+        let [r, g, b] = c.color;
+        let _ = writeln!(
+            text,
+            "{} {} {} {} {} {} {} {} {r} {g} {b}",
+            p[0].0, p[0].1, p[1].0, p[1].1, p[2].0, p[2].1, p[3].0, p[3].1
+        );
+    }
+    std::fs::write(path, text).unwrap();
+}
+
+/// A scene of the render section; `cubics` when vello_cpu draws it too.
+struct RenderCase<'a> {
+    name: &'a str,
+    path: PathBuf,
+    cubics: Option<&'a [Cubic]>,
+}
+
+fn render_section(ctx: &Context, rounds: usize, scenes: &[RenderCase<'_>]) {
     let renderer = Renderer::new(ctx).unwrap();
     let options = RenderOptions::default();
     println!(
-        "\n## render in one process: Renderer::render + PNG (fast) vs tiny-skia + the same PNG encoding"
+        "\n## render in one process: Renderer::render + PNG (fast) vs tiny-skia (our samples) \
+         and vello_cpu ({VELLO_THREADS} worker threads, the cubics themselves), each + the same PNG encoding"
     );
-    println!("| scene | size | samples | ours ms | tiny-skia ms | speed-up |");
-    println!("|---|---|---|---|---|---|");
-    for (name, path) in scenes {
+    println!(
+        "| scene | size | samples | ours ms | tiny-skia ms | speed-up | vello_cpu ms | speed-up |"
+    );
+    println!("|---|---|---|---|---|---|---|---|");
+    let mut vello_apart = None;
+    for RenderCase { name, path, cubics } in scenes {
         let scene = Scene::load(path).unwrap();
         let samples: u64 = scene
             .curves
@@ -321,15 +460,47 @@ fn render_section(ctx: &Context, rounds: usize, scenes: &[(&str, PathBuf)]) {
                     encode_png(&mut png, &img, &[], PngCompression::Fast).unwrap();
                     std::hint::black_box(png);
                 },
+                &mut || {
+                    let Some(cubics) = cubics else { return };
+                    let img = vello_render(cubics, scene.canvas.width);
+                    let mut png = Vec::new();
+                    encode_png(&mut png, &img, &[], PngCompression::Fast).unwrap();
+                    std::hint::black_box(png);
+                },
             ],
         );
+        let vello = if let Some(cubics) = cubics {
+            // The same drawing: how many pixels differ visibly from ours.
+            let ours = renderer.render(&scene, &options).unwrap();
+            let theirs = vello_render(cubics, scene.canvas.width);
+            let apart = ours
+                .pixels()
+                .zip(theirs.pixels())
+                .filter(|(a, b)| a.0.iter().zip(b.0).any(|(x, y)| x.abs_diff(y) > 64))
+                .count();
+            vello_apart = Some(apart as f64 / f64::from(ours.width() * ours.height()));
+            format!(
+                "{:.1} | {:.2}x",
+                ms(t[2]),
+                t[2].as_secs_f64() / t[0].as_secs_f64()
+            )
+        } else {
+            "- | -".into()
+        };
         println!(
-            "| {name} | {}x{} | {samples} | {:.1} | {:.1} | {:.2}x |",
+            "| {name} | {}x{} | {samples} | {:.1} | {:.1} | {:.2}x | {vello} |",
             scene.canvas.width,
             scene.canvas.height,
             ms(t[0]),
             ms(t[1]),
             t[1].as_secs_f64() / t[0].as_secs_f64()
+        );
+    }
+    if let Some(f) = vello_apart {
+        println!(
+            "(the same drawing: {:.3}% of the pixels of vello_cpu's cubics-5000 differ from ours by \
+             more than 64 in a channel)",
+            f * 100.0
         );
     }
 }
@@ -490,7 +661,13 @@ fn spline_svg(scene: &Scene, path: &Path) {
     .unwrap();
 }
 
-fn process_section(rounds: usize, dir: &Path, cubics: (&Path, &Path)) {
+/// This benchmark's own executable, run as the whole-process vello_cpu anchor
+/// ([`vello_anchor`]).
+fn vello_binary() -> PathBuf {
+    std::env::current_exe().expect("the benchmark's path")
+}
+
+fn process_section(rounds: usize, dir: &Path, cubics: (&Path, &Path, &[Cubic])) {
     let bin = env!("CARGO_BIN_EXE_vkcurves");
     let out = dir.join("out.png");
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
@@ -514,17 +691,38 @@ fn process_section(rounds: usize, dir: &Path, cubics: (&Path, &Path)) {
             |p| p.display().to_string()
         )
     );
-    println!("| scene | vkcurves ms | peak MiB | resvg ms | peak MiB | speed-up |");
-    println!("|---|---|---|---|---|---|");
-    let cases: [(&str, &Path, Option<&Path>); 3] = [
-        ("one-spline 600x600", &spline, Some(&spline_svg_path)),
-        ("cubics-5000 2048x2048", cubics.0, Some(cubics.1)),
-        ("one cubic at 2^20 samples", &big, None),
+    println!(
+        "vello_cpu: this benchmark run as `perf --vello-anchor IN OUT.png` ({VELLO_THREADS} worker \
+         threads): reads the cubics from a plain list (no SVG parsing), strokes them, encodes \
+         the PNG as vkcurves does (fast)"
+    );
+    println!("| scene | vkcurves ms | peak MiB | resvg ms | peak MiB | speed-up | vello_cpu ms | peak MiB | speed-up |");
+    println!("|---|---|---|---|---|---|---|---|---|");
+    let list = dir.join("cubics-5000.cubics");
+    write_cubic_list(&list, cubics.2, 2048);
+    let cases: [(&str, &Path, Option<&Path>, Option<&Path>); 3] = [
+        ("one-spline 600x600", &spline, Some(&spline_svg_path), None),
+        (
+            "cubics-5000 2048x2048",
+            cubics.0,
+            Some(cubics.1),
+            Some(&list),
+        ),
+        ("one cubic at 2^20 samples", &big, None, None),
     ];
-    for (name, toml, svg) in cases {
+    let vello = vello_binary();
+    for (name, toml, svg, vello_input) in cases {
         let mut ours = Vec::new();
         let mut theirs = Vec::new();
-        let (mut ours_mem, mut theirs_mem) = (0, 0);
+        let mut vellos = Vec::new();
+        let (mut ours_mem, mut theirs_mem, mut vello_mem) = (0, 0, 0);
+        let vello_args = vello_input.map(|i| {
+            [
+                std::ffi::OsStr::new("--vello-anchor"),
+                i.as_os_str(),
+                out.as_os_str(),
+            ]
+        });
         // One untimed run each: Mesa's shader cache and the page cache.
         let args = [
             "render".as_ref(),
@@ -533,6 +731,9 @@ fn process_section(rounds: usize, dir: &Path, cubics: (&Path, &Path)) {
             out.as_os_str(),
         ];
         run_measured(bin.as_ref(), &args);
+        if let Some(a) = &vello_args {
+            run_measured(&vello, a);
+        }
         for _ in 0..rounds.min(5) {
             let (t, m) = run_measured(bin.as_ref(), &args);
             ours.push(t);
@@ -542,25 +743,33 @@ fn process_section(rounds: usize, dir: &Path, cubics: (&Path, &Path)) {
                 theirs.push(t);
                 theirs_mem = theirs_mem.max(m);
             }
+            if let Some(a) = &vello_args {
+                let (t, m) = run_measured(&vello, a);
+                vellos.push(t);
+                vello_mem = vello_mem.max(m);
+            }
         }
         let o = median(ours);
-        if theirs.is_empty() {
-            println!(
-                "| {name} | {:.0} | {:.0} | - | - | - |",
-                ms(o),
-                ours_mem as f64 / 1024.0
-            );
-        } else {
-            let r = median(theirs);
-            println!(
-                "| {name} | {:.0} | {:.0} | {:.0} | {:.0} | {:.2}x |",
-                ms(o),
-                ours_mem as f64 / 1024.0,
-                ms(r),
-                theirs_mem as f64 / 1024.0,
-                r.as_secs_f64() / o.as_secs_f64()
-            );
-        }
+        let mib = |kib: u64| kib as f64 / 1024.0;
+        let anchor = |times: Vec<Duration>, mem: u64| {
+            if times.is_empty() {
+                return "- | - | -".to_string();
+            }
+            let t = median(times);
+            format!(
+                "{:.0} | {:.0} | {:.2}x",
+                ms(t),
+                mib(mem),
+                t.as_secs_f64() / o.as_secs_f64()
+            )
+        };
+        println!(
+            "| {name} | {:.0} | {:.0} | {} | {} |",
+            ms(o),
+            mib(ours_mem),
+            anchor(theirs, theirs_mem),
+            anchor(vellos, vello_mem)
+        );
     }
     // Marginal time per small scene: 1 vs 21 scenes in one process.
     let mut small: Vec<PathBuf> = std::fs::read_dir(root.join("scenes"))
@@ -912,7 +1121,322 @@ fn suite_scale_section(rounds: usize, dir: &Path) {
     }
 }
 
+/// One whole process for the scaling table: its wall time and peak resident memory (KiB, GNU
+/// time), or the last line of its stderr when it failed (a scene a limit refuses).
+fn run_row(program: &Path, args: &[&std::ffi::OsStr]) -> Result<(Duration, u64), String> {
+    let mem_file =
+        std::env::temp_dir().join(format!("vkcurves-scaling-{}.mem", std::process::id()));
+    let _ = std::fs::remove_file(&mem_file);
+    let mut cmd = Command::new("/usr/bin/time");
+    cmd.arg("-f")
+        .arg("%M")
+        .arg("-o")
+        .arg(&mem_file)
+        .arg(program);
+    cmd.args(args)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped());
+    let start = Instant::now();
+    let output = cmd.output().expect("spawn /usr/bin/time");
+    let elapsed = start.elapsed();
+    if !output.status.success() {
+        let err = String::from_utf8_lossy(&output.stderr);
+        let line = err
+            .lines()
+            .rev()
+            .find(|l| !l.trim().is_empty() && !l.starts_with("Command exited"))
+            .unwrap_or("(no message)");
+        return Err(line.trim().to_string());
+    }
+    let mem = std::fs::read_to_string(&mem_file)
+        .ok()
+        .and_then(|s| s.lines().last().and_then(|l| l.trim().parse().ok()))
+        .unwrap_or(0);
+    Ok((elapsed, mem))
+}
+
+/// `rounds` runs of `program args` (an untimed one first when `warm`): the median time and
+/// the largest peak, or the first refusal.
+fn measure_row(
+    program: &Path,
+    args: &[&std::ffi::OsStr],
+    rounds: usize,
+) -> Result<(Duration, u64), String> {
+    let mut times = Vec::new();
+    let mut peak = 0;
+    for _ in 0..rounds.max(1) {
+        let (t, m) = run_row(program, args)?;
+        times.push(t);
+        peak = peak.max(m);
+    }
+    Ok((median(times), peak))
+}
+
+/// The least-squares slope of log(y) against log(x): 1 is linear.
+fn log_log_slope(points: &[(f64, f64)]) -> Option<f64> {
+    let pts: Vec<(f64, f64)> = points
+        .iter()
+        .filter(|(x, y)| *x > 0.0 && *y > 0.0)
+        .map(|&(x, y)| (x.ln(), y.ln()))
+        .collect();
+    if pts.len() < 2 {
+        return None;
+    }
+    let n = pts.len() as f64;
+    let (mx, my) = (
+        pts.iter().map(|p| p.0).sum::<f64>() / n,
+        pts.iter().map(|p| p.1).sum::<f64>() / n,
+    );
+    let sxx: f64 = pts.iter().map(|p| (p.0 - mx).powi(2)).sum();
+    let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+    (sxx > 0.0).then(|| sxy / sxx)
+}
+
+/// A long path for the dash rows: an Archimedean spiral about the centre of a 2048x2048
+/// canvas, from radius 40 to 1000 px in `turns` turns, as a Catmull-Rom spline through a
+/// point every 15 degrees; 2 px wide, `dash` if any. Returns the scene's text.
+fn spiral_scene(turns: f64, dash: Option<f64>) -> String {
+    use std::fmt::Write as _;
+    let steps = (turns * 24.0).round() as usize;
+    let mut points = String::new();
+    for i in 0..=steps {
+        let a = i as f64 / steps as f64;
+        let (r, theta) = (40.0 + 960.0 * a, a * turns * std::f64::consts::TAU);
+        let _ = write!(
+            points,
+            "{}[{:.3}, {:.3}]",
+            if i == 0 { "" } else { ", " },
+            1024.0 + r * theta.cos(),
+            1024.0 + r * theta.sin()
+        );
+    }
+    let dash = dash.map_or(String::new(), |d| format!("dash = [{d}, {d}]\n"));
+    format!(
+        "[canvas]\nwidth = 2048\nheight = 2048\nbackground = \"#ffffff\"\n\
+         view = {{ left = 0.0, right = 2048.0, bottom = 0.0, top = 2048.0 }}\n\n\
+         [[curve]]\nkind = \"catmull-rom\"\npoints = [{points}]\ncolor = \"#1f77b4\"\n\
+         width = 2.0\n{dash}"
+    )
+}
+
+/// A row of the scaling table: the axis, what varies (for the fit), a label, and the inputs.
+struct ScalingRow {
+    axis: &'static str,
+    x: f64,
+    label: String,
+    toml: PathBuf,
+    svg: PathBuf,
+    /// Left out of the axis's fit (a row beside the axis, e.g. the issue's scene).
+    extra: bool,
+}
+
+/// Issue 23 item 6 (`VKCURVES_BENCH_ONLY=scaling`): whole-process time and peak memory of
+/// `vkcurves render` beside `resvg` on the same input, one axis at a time: curve count (500 /
+/// 5,000 / 50,000 random cubics at 2048x2048, and the 50,000 at 4096x4096 of the issue),
+/// canvas side (the 5,000 cubics spread over 1024 / 2048 / 4096 / 8192 a side), dash count
+/// on one long spiral (none / 3,000 / 10,000 / 100,000 dashes) and samples per curve (the
+/// 5,000 cubics at 16 / 64 / 256 / 1024 samples each; resvg flattens by itself, so its row
+/// is the same work each time). A row a limit refuses prints `refused: <error>`.
+/// `VKCURVES_BENCH_SCALING_ROUNDS` (default 1) sets the rounds of each row.
+fn scaling_section(dir: &Path) {
+    let rounds: usize = std::env::var("VKCURVES_BENCH_SCALING_ROUNDS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(1);
+    let bin = Path::new(env!("CARGO_BIN_EXE_vkcurves"));
+    let base = dir.join("scaling");
+    std::fs::create_dir_all(&base).unwrap();
+    let out = base.join("out.png");
+    let resvg = resvg_binary();
+    let mut rows = Vec::new();
+    let mut cubic_row = |axis, x: f64, label: String, n, side: u32, samples: Option<u32>, extra| {
+        let stem = format!("cubics-{n}-{side}-{}", samples.unwrap_or(0));
+        let cubics = random_cubics(5000, n, f64::from(side));
+        let (toml, svg) = write_cubic_scene(&base, &stem, &cubics, side, samples);
+        rows.push(ScalingRow {
+            axis,
+            x,
+            label,
+            toml,
+            svg,
+            extra,
+        });
+    };
+    for n in [500usize, 5000, 50_000] {
+        cubic_row(
+            "curves",
+            n as f64,
+            format!("{n} cubics, 2048x2048"),
+            n,
+            2048,
+            None,
+            false,
+        );
+    }
+    cubic_row(
+        "curves",
+        50_000.0,
+        "50000 cubics, 4096x4096 (the issue's)".into(),
+        50_000,
+        4096,
+        None,
+        true,
+    );
+    for side in [1024u32, 2048, 4096, 8192] {
+        let label = format!("5000 cubics, {side}x{side}");
+        cubic_row(
+            "canvas side",
+            f64::from(side),
+            label,
+            5000,
+            side,
+            None,
+            false,
+        );
+    }
+    for samples in [16u32, 64, 256, 1024] {
+        let label = format!("5000 cubics, 2048x2048, {samples} samples each");
+        cubic_row(
+            "samples per curve",
+            f64::from(samples),
+            label,
+            5000,
+            2048,
+            Some(samples),
+            false,
+        );
+    }
+    // The spiral: its length fixes the dash period for each count.
+    let turns = 92.0;
+    let undashed = spiral_scene(turns, None);
+    let spiral = Scene::parse(&undashed, "spiral.toml").unwrap();
+    let length = vkcurves::cpu::arclength::ArcLength::new(&spiral.curves[0].curve).total();
+    for dashes in [0u32, 3000, 10_000, 100_000] {
+        let stem = format!("dashes-{dashes}");
+        let toml = base.join(format!("{stem}.toml"));
+        let svg = base.join(format!("{stem}.svg"));
+        // An on-off pair per dash: period = length / dashes, half on.
+        let dash = (dashes > 0).then(|| length / f64::from(dashes) / 2.0);
+        std::fs::write(&toml, spiral_scene(turns, dash)).unwrap();
+        // resvg's input is vkcurves' own SVG export of the scene.
+        run_measured(
+            bin,
+            &[
+                "render".as_ref(),
+                toml.as_os_str(),
+                "-o".as_ref(),
+                svg.as_os_str(),
+            ],
+        );
+        let label = match dash {
+            Some(d) => format!("spiral {length:.0} px, {dashes} dashes of {d:.2} px"),
+            None => format!("spiral {length:.0} px, no dashes"),
+        };
+        rows.push(ScalingRow {
+            axis: "dash count",
+            x: f64::from(dashes),
+            label,
+            toml,
+            svg,
+            extra: false,
+        });
+    }
+    println!(
+        "\n## scaling: whole process, `vkcurves render X.toml -o X.png` vs `resvg X.svg X.png` on the same input ({} round(s) each, medians; peak resident memory by GNU time; {})",
+        rounds,
+        resvg.as_ref().map_or("resvg not found: install with `cargo install resvg@0.45.1`".into(), |p| p.display().to_string())
+    );
+    // Mesa's shader cache and the page cache, before any row.
+    run_measured(
+        bin,
+        &[
+            "render".as_ref(),
+            rows[0].toml.as_os_str(),
+            "-o".as_ref(),
+            out.as_os_str(),
+        ],
+    );
+    println!(
+        "| axis | input | vkcurves ms | peak MiB | resvg ms | peak MiB | resvg time / vkcurves |"
+    );
+    println!("|---|---|---|---|---|---|---|");
+    let mib = |kib: u64| kib as f64 / 1024.0;
+    let mut fits: Vec<(&str, Vec<(f64, f64, f64)>, Vec<(f64, f64, f64)>)> = Vec::new();
+    for row in &rows {
+        let ours = measure_row(
+            bin,
+            &[
+                "render".as_ref(),
+                row.toml.as_os_str(),
+                "-o".as_ref(),
+                out.as_os_str(),
+            ],
+            rounds,
+        );
+        let theirs = resvg
+            .as_ref()
+            .map(|r| measure_row(r, &[row.svg.as_os_str(), out.as_os_str()], rounds));
+        let cell = |r: &Result<(Duration, u64), String>| match r {
+            Ok((t, m)) => format!("{:.0} | {:.0}", ms(*t), mib(*m)),
+            Err(e) => format!("refused: {e} | -"),
+        };
+        let ratio = match (&ours, &theirs) {
+            (Ok((o, _)), Some(Ok((t, _)))) => format!("{:.2}x", t.as_secs_f64() / o.as_secs_f64()),
+            _ => "-".into(),
+        };
+        println!(
+            "| {} | {}{} | {} | {} | {ratio} |",
+            row.axis,
+            row.label,
+            if row.extra { " (not in the fit)" } else { "" },
+            cell(&ours),
+            theirs.as_ref().map_or("- | -".into(), cell),
+        );
+        if row.extra {
+            continue;
+        }
+        let entry = match fits.iter().position(|f| f.0 == row.axis) {
+            Some(i) => &mut fits[i],
+            None => {
+                fits.push((row.axis, Vec::new(), Vec::new()));
+                fits.last_mut().unwrap()
+            }
+        };
+        if let Ok((t, m)) = &ours {
+            entry.1.push((row.x, t.as_secs_f64(), *m as f64));
+        }
+        if let Some(Ok((t, m))) = &theirs {
+            entry.2.push((row.x, t.as_secs_f64(), *m as f64));
+        }
+    }
+    println!("\nfitted log-log slopes per axis (1 = linear; the rows that rendered; the dash axis without the undashed row):");
+    println!("| axis | vkcurves time | vkcurves memory | resvg time | resvg memory |");
+    println!("|---|---|---|---|---|");
+    let slope = |pts: &[(f64, f64, f64)], time: bool| {
+        let xy: Vec<(f64, f64)> = pts
+            .iter()
+            .map(|&(x, t, m)| (x, if time { t } else { m }))
+            .collect();
+        log_log_slope(&xy).map_or("-".into(), |s| format!("{s:.2}"))
+    };
+    for (axis, ours, theirs) in &fits {
+        println!(
+            "| {axis} | {} | {} | {} | {} |",
+            slope(ours, true),
+            slope(ours, false),
+            slope(theirs, true),
+            slope(theirs, false)
+        );
+    }
+}
+
 fn main() {
+    // The whole-process vello_cpu anchor (process_section runs this binary so).
+    let args: Vec<std::ffi::OsString> = std::env::args_os().collect();
+    if args.get(1).is_some_and(|a| a == "--vello-anchor") {
+        vello_anchor(Path::new(&args[2]), Path::new(&args[3]));
+        return;
+    }
     let rounds: usize = std::env::var("VKCURVES_BENCH_ROUNDS")
         .ok()
         .and_then(|s| s.parse().ok())
@@ -927,7 +1451,7 @@ fn main() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let dir = root.join("target/bench");
     std::fs::create_dir_all(&dir).unwrap();
-    let (cubics_toml, cubics_svg) = write_cubics(&dir);
+    let (cubics_toml, cubics_svg, cubics) = write_cubics(&dir);
     let only = std::env::var("VKCURVES_BENCH_ONLY").unwrap_or_default();
     let run = |name: &str| only.is_empty() || only.split(',').any(|s| s == name);
     if run("eval") {
@@ -941,13 +1465,21 @@ fn main() {
             &ctx,
             rounds,
             &[
-                ("one-spline", root.join("scenes/bench/one-spline.toml")),
-                ("cubics-5000", cubics_toml.clone()),
+                RenderCase {
+                    name: "one-spline",
+                    path: root.join("scenes/bench/one-spline.toml"),
+                    cubics: None,
+                },
+                RenderCase {
+                    name: "cubics-5000",
+                    path: cubics_toml.clone(),
+                    cubics: Some(&cubics),
+                },
             ],
         );
     }
     if run("process") {
-        process_section(rounds, &dir, (&cubics_toml, &cubics_svg));
+        process_section(rounds, &dir, (&cubics_toml, &cubics_svg, &cubics));
     }
     if run("suite") {
         suite_section(rounds, &dir);
@@ -960,5 +1492,9 @@ fn main() {
     }
     if run("suite-scale") {
         suite_scale_section(rounds, &dir);
+    }
+    // Minutes of work: only when asked for.
+    if only.split(',').any(|s| s == "scaling") {
+        scaling_section(&dir);
     }
 }
