@@ -1146,7 +1146,15 @@ fn run_row(program: &Path, args: &[&std::ffi::OsStr]) -> Result<(Duration, u64),
             .rev()
             .find(|l| !l.trim().is_empty() && !l.starts_with("Command exited"))
             .unwrap_or("(no message)");
-        return Err(line.trim().to_string());
+        // `vkcurves: error: SCENE: message`: the message is the news.
+        let line = line.trim().trim_start_matches("vkcurves: error: ");
+        let scene = args
+            .iter()
+            .find_map(|a| a.to_str().filter(|a| a.ends_with(".toml")));
+        let line = scene
+            .and_then(|s| line.strip_prefix(s))
+            .map_or(line, |rest| rest.trim_start_matches(": "));
+        return Err(line.to_string());
     }
     let mem = std::fs::read_to_string(&mem_file)
         .ok()
@@ -1361,7 +1369,9 @@ fn scaling_section(dir: &Path) {
     );
     println!("|---|---|---|---|---|---|---|");
     let mib = |kib: u64| kib as f64 / 1024.0;
-    let mut fits: Vec<(&str, Vec<(f64, f64, f64)>, Vec<(f64, f64, f64)>)> = Vec::new();
+    // Per axis: (x, seconds, peak KiB) of ours and of resvg, for the fits.
+    type Points = Vec<(f64, f64, f64)>;
+    let mut fits: Vec<(&str, Points, Points)> = Vec::new();
     for row in &rows {
         let ours = measure_row(
             bin,
