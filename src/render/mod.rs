@@ -237,6 +237,7 @@ pub struct Renderer<'c> {
     band_entries: u64,
     /// Most image bytes one raster band binds.
     band_bytes: u64,
+    timings: Option<Arc<crate::Timings>>,
 }
 
 impl<'c> Renderer<'c> {
@@ -277,6 +278,7 @@ impl<'c> Renderer<'c> {
             chunk_samples: Self::device_chunk_limits(ctx)[0],
             band_entries: Self::device_chunk_limits(ctx)[1],
             band_bytes: Self::device_chunk_limits(ctx)[2],
+            timings: None,
         })
     }
 
@@ -307,6 +309,35 @@ impl<'c> Renderer<'c> {
         // One tile row of the widest image, with the alignment's slack.
         let row = u64::from(crate::tiles::TILE) * u64::from(MAX_CANVAS) * 4 + align;
         self.band_bytes = bytes.clamp(row.min(b), b);
+    }
+
+    /// Records this renderer's stages into `timings` from now on (`sampling`, `pipelines`,
+    /// `upload`, `eval`, `binning`, `raster`, `readback`, with GPU times where the device has
+    /// timestamps; see [`crate::timings`]); `None` stops.
+    ///
+    /// ```
+    /// # let ctx = vkcurves::Context::new(&vkcurves::ContextOptions::from_env()?)?;
+    /// # let scene = vkcurves::Scene::parse(
+    /// #     "[canvas]\nwidth = 40\nheight = 30\nview = { left = 0.0, right = 4.0, bottom = 0.0, top = 3.0 }\n[[curve]]\nkind = \"line\"\npoints = [[0, 0], [4, 3]]\n",
+    /// #     "s.toml",
+    /// # )?;
+    /// let timings = std::sync::Arc::new(vkcurves::Timings::new());
+    /// let mut renderer = vkcurves::Renderer::new(&ctx)?;
+    /// renderer.set_timings(Some(timings.clone()));
+    /// renderer.render(&scene, &vkcurves::RenderOptions::default())?;
+    /// let names: Vec<_> = timings.stages().iter().map(|s| s.name).collect();
+    /// assert!(names.contains(&"binning") && names.contains(&"raster"), "{names:?}");
+    /// eprint!("{}", timings.report());
+    /// # Ok::<(), vkcurves::Error>(())
+    /// ```
+    pub fn set_timings(&mut self, timings: Option<Arc<crate::Timings>>) {
+        self.kernel.timings.clone_from(&timings);
+        self.timings = timings;
+    }
+
+    /// The timings this renderer records into ([`Renderer::set_timings`]).
+    pub fn timings(&self) -> Option<&crate::Timings> {
+        self.timings.as_deref()
     }
 
     /// Sample counts usable for both color and depth; 1 is analytic coverage.
@@ -366,7 +397,9 @@ impl<'c> Renderer<'c> {
         };
         let mut png: Option<crate::io::PngRows> = None;
         let mut failed = None;
+        let timings = self.timings();
         let mut sink = |height: u32, rows: ImageView<'_>| {
+            let _t = crate::timings::stage(timings, "encode");
             let written = match &mut png {
                 Some(p) => p.write(rows.as_raw()),
                 None => crate::io::PngRows::new(out, rows.width(), height, text, compression)
@@ -378,7 +411,8 @@ impl<'c> Renderer<'c> {
         if let Some(e) = failed {
             return Err(e.into());
         }
-        Ok(png.expect("a render draws at least one row").finish()?)
+        let png = png.expect("a render draws at least one row");
+        Ok(crate::timings::time(timings, "encode", || png.finish())?)
     }
 
     /// Renders what `list` builds into an owned image.
@@ -440,7 +474,7 @@ impl<'c> Renderer<'c> {
             options.scale,
             self.ctx.limits().max_image_dimension2_d,
         )?;
-        let list = list();
+        let list = crate::timings::time(self.timings(), "sampling", list);
         if list.too_many || list.batch.descs.len() > MAX_DRAWN_CURVES {
             let pieces = list.batch.descs.len().max(MAX_DRAWN_CURVES + 1);
             return Err(RenderError::TooManyCurves(pieces));

@@ -12,7 +12,6 @@ use crate::shader_types::{EvalPush, RasterPush};
 use crate::shaders::{self, Variant};
 use crate::tiles::{self, CurveSpan};
 use crate::vk::command::scopes::{HOST_AND_COMPUTE_READ, HOST_READ, SHADER_WRITE};
-use crate::vk::command::submit_and_wait;
 use crate::vk::pipeline::{BindingKind, Pipeline, PipelineLayoutDesc, Resource};
 use crate::vk::{Buffer, VkError};
 use ash::vk;
@@ -33,6 +32,7 @@ impl<'c> Renderer<'c> {
         if let Some(p) = self.raster.get() {
             return Ok(p);
         }
+        let _t = crate::timings::stage(self.timings(), "pipelines");
         let p = Pipeline::compute(
             self.ctx,
             shaders::spirv("raster.comp", Variant::Fixed),
@@ -73,6 +73,7 @@ impl<'c> Renderer<'c> {
         if list.batch.descs.is_empty() {
             return Ok(false);
         }
+        let _t = crate::timings::stage(self.timings(), "upload");
         let batch = &list.batch;
         let kernel = &self.kernel;
         let inputs = KernelInputs::new(ctx, kernel, batch)?;
@@ -86,7 +87,7 @@ impl<'c> Renderer<'c> {
         )?;
         let eval = self.bind_stroke_eval(&inputs, batch, &samples)?;
         let viewport = [width as f32, height as f32];
-        submit_and_wait(ctx, |rec| {
+        crate::timings::submit(ctx, self.timings(), ("eval", "eval"), |rec| {
             self.record_stroke_eval(
                 rec,
                 &eval,
@@ -113,7 +114,8 @@ impl<'c> Renderer<'c> {
             })
             .collect();
         let positions = &samples.mapped_as::<Vec4>()[..total];
-        let Some(mut bins) = tiles::bin(positions, &spans, width, height, MAX_TILE_ENTRIES) else {
+        let binning = || tiles::bin(positions, &spans, width, height, MAX_TILE_ENTRIES);
+        let Some(mut bins) = crate::timings::time(self.timings(), "binning", binning) else {
             return Ok(false);
         };
         drop(spans);
@@ -176,10 +178,12 @@ impl<'c> Renderer<'c> {
                 texel,
                 MemoryLocation::CpuToGpu,
             )?;
-            bins.write_rows(
-                band.rows.clone(),
-                &mut bytemuck::cast_slice_mut(entries.mapped_mut())[..n],
-            );
+            crate::timings::time(self.timings(), "binning", || {
+                bins.write_rows(
+                    band.rows.clone(),
+                    &mut bytemuck::cast_slice_mut(entries.mapped_mut())[..n],
+                )
+            });
             let pixels = band.pixel_end - band.pixel_base;
             let set = pipeline.bind(vec![
                 Resource::Texel(samples.texel_view(
@@ -208,7 +212,7 @@ impl<'c> Renderer<'c> {
                     range: pixels * 4,
                 },
             ])?;
-            submit_and_wait(ctx, |rec| {
+            crate::timings::submit(ctx, self.timings(), ("raster", "raster"), |rec| {
                 rec.bind(pipeline, &set);
                 rec.push_constants(
                     pipeline,
@@ -228,9 +232,12 @@ impl<'c> Renderer<'c> {
             })?;
             drop(set);
             let rows = (pixels / u64::from(width)) as u32;
-            let bytes = &mut image.mapped_mut()[..pixels as usize * 4];
-            unpremultiply(bytes);
-            let view = ImageView::from_raw(width, rows, &*bytes).expect("whole rows");
+            let bytes = pixels as usize * 4;
+            crate::timings::time(self.timings(), "readback", || {
+                unpremultiply(&mut image.mapped_mut()[..bytes]);
+            });
+            let view =
+                ImageView::from_raw(width, rows, &image.mapped()[..bytes]).expect("whole rows");
             if !sink(height, view) {
                 break;
             }
