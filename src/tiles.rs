@@ -218,7 +218,7 @@ fn bin_with_threads(
         runs.push(&curves[start..]);
     }
     // Step 1: each run lists its entries in the rows they reach, and counts its tiles'.
-    let listed: Vec<Option<(Vec<Vec<Listing>>, Vec<u32>)>> = std::thread::scope(|scope| {
+    let listed: Vec<Option<Listed>> = std::thread::scope(|scope| {
         let handles: Vec<_> = runs
             .iter()
             .map(|run| scope.spawn(move || list_rows(samples, run, tiles_x, tiles_y, max_entries)))
@@ -255,17 +255,19 @@ fn bin_with_threads(
     })
 }
 
+/// One run of curves' listings per tile row, and its entry count per tile.
+type Listed = (Vec<Vec<Listing>>, Vec<u32>);
+
 /// Step 1 of binning for one run of curves: per tile row, the listings of the entries (a
 /// segment's first sample, or a disc's sample with [`DISC`]) reaching it, and the run's entry
 /// count per tile. None past `max_entries` entries.
-#[allow(clippy::type_complexity)]
 fn list_rows(
     samples: &[Vec4],
     curves: &[CurveSpan],
     tiles_x: u32,
     tiles_y: u32,
     max_entries: usize,
-) -> Option<(Vec<Vec<Listing>>, Vec<u32>)> {
+) -> Option<Listed> {
     let mut rows = vec![Vec::new(); tiles_y as usize];
     let mut counts = vec![0u32; (tiles_x * tiles_y) as usize];
     let mut entries = 0usize;

@@ -303,11 +303,10 @@ impl<'c> Renderer<'c> {
     /// and to what keeps one curve or one tile row drawable.
     pub fn set_chunk_limits(&mut self, samples: u64, entries: u64, bytes: u64) {
         let [s, e, b] = Self::device_chunk_limits(self.ctx);
-        let align = u64::from(self.ctx.limits().min_storage_buffer_offset_alignment.max(4));
         self.chunk_samples = samples.clamp(1, s);
         self.band_entries = entries.clamp(1, e);
-        // One tile row of the widest image, with the alignment's slack.
-        let row = u64::from(crate::tiles::TILE) * u64::from(MAX_CANVAS) * 4 + align;
+        // One tile row of the widest image.
+        let row = u64::from(crate::tiles::TILE) * u64::from(MAX_CANVAS) * 4;
         self.band_bytes = bytes.clamp(row.min(b), b);
     }
 
