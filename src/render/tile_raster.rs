@@ -18,9 +18,9 @@ use ash::vk;
 use glam::Vec4;
 use gpu_allocator::MemoryLocation;
 
-/// Most tile-list entries the tile rasterizer keeps (1 GiB of lists, on the host while they
-/// are binned and again in the bands' buffers); beyond it (very wide strokes over many
-/// samples) the renderer draws quads instead.
+/// Most tile-list entries the tile rasterizer accepts (1 GiB of lists, counted before any is
+/// written; the row listings they are filled from are freed as each band is written); beyond
+/// it (very wide strokes over many samples) the renderer draws quads instead.
 const MAX_TILE_ENTRIES: usize = 1 << 28;
 
 /// Most pixels of one band of the image (4 MiB of RGBA8): the image is rasterized and handed
