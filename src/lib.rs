@@ -87,6 +87,7 @@ pub mod testing;
 mod tiles;
 #[allow(unsafe_code)]
 pub mod vk;
+pub mod width;
 
 pub use curve::{Curve, CurveError, CurveKind};
 pub use error::Error;

@@ -20,6 +20,8 @@ pub const MAX_SCENE_BYTES: u64 = 128 << 20;
 pub const MAX_CURVE_POINTS: usize = 3 * MAX_SEGMENTS + 1;
 /// Most entries of one `dash` pattern.
 pub const MAX_DASH_ENTRIES: usize = 65_536;
+/// Most entries of one curve's `width` profile (per-weld widths or `[s, w]` stops).
+pub const MAX_WIDTH_STOPS: usize = 65_536;
 /// Most entries of any other array in a scene file (none of the scene's keys takes more).
 pub const MAX_ARRAY_ENTRIES: usize = MAX_CURVE_POINTS;
 /// Largest scene file read whole rather than table by table (keys before the first table,
@@ -112,6 +114,7 @@ mod tests {
                 "MAX_DASH_ENTRIES",
                 format!("{MAX_DASH_ENTRIES} dash entries"),
             ),
+            ("MAX_WIDTH_STOPS", format!("{MAX_WIDTH_STOPS} width stops")),
             (
                 "MAX_ARRAY_ENTRIES",
                 format!("{MAX_ARRAY_ENTRIES} entries in any other array"),

@@ -14,7 +14,7 @@
 //! An array holding anything else (strings, booleans, tables) is left to `toml`.
 
 use super::*;
-use crate::limits::{MAX_ARRAY_ENTRIES, MAX_CURVE_POINTS, MAX_DASH_ENTRIES};
+use crate::limits::{MAX_ARRAY_ENTRIES, MAX_CURVE_POINTS, MAX_DASH_ENTRIES, MAX_WIDTH_STOPS};
 use std::cell::RefCell;
 
 /// Arrays shorter than this many bytes of text are left to `toml` (they cost it little).
@@ -43,6 +43,7 @@ pub(super) fn entry_limit(key: &str) -> usize {
     match key {
         "points" | "velocities" => MAX_CURVE_POINTS,
         "dash" => MAX_DASH_ENTRIES,
+        "width" => MAX_WIDTH_STOPS,
         _ => MAX_ARRAY_ENTRIES,
     }
 }
@@ -546,6 +547,82 @@ impl<'de> Deserialize<'de> for Rows {
                     })
                     .collect();
                 Ok(Rows(out))
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
+/// A curve's `width`: a number, or an array of numbers (one per weld) or of `[s, w]` pairs
+/// (stops): from `toml`, or extracted.
+#[derive(Debug, PartialEq)]
+pub(super) enum RawWidth {
+    Number(f64),
+    Numbers(Vec<f64>),
+    Rows(Vec<Vec<f64>>),
+}
+
+impl<'de> Deserialize<'de> for RawWidth {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        /// One entry of the array: a number or an array of numbers.
+        #[derive(Deserialize)]
+        #[serde(untagged)]
+        enum Entry {
+            Number(f64),
+            Row(Vec<f64>),
+        }
+        struct V;
+        impl<'de> serde::de::Visitor<'de> for V {
+            type Value = RawWidth;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a number, an array of numbers (one per weld) or of [s, w] stops")
+            }
+            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<RawWidth, E> {
+                Ok(RawWidth::Number(v as f64))
+            }
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<RawWidth, E> {
+                Ok(RawWidth::Number(v as f64))
+            }
+            fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<RawWidth, E> {
+                Ok(RawWidth::Number(v))
+            }
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(
+                self,
+                mut s: A,
+            ) -> Result<RawWidth, A::Error> {
+                let (mut numbers, mut rows) = (Vec::new(), Vec::new());
+                while let Some(e) = s.next_element::<Entry>()? {
+                    match e {
+                        Entry::Number(v) => numbers.push(v),
+                        Entry::Row(r) => rows.push(r),
+                    }
+                }
+                match (numbers.is_empty(), rows.is_empty()) {
+                    (false, false) => Err(serde::de::Error::custom(
+                        "width mixes numbers and [s, w] stops: give one number per weld, or \
+                         stops only",
+                    )),
+                    (true, false) => Ok(RawWidth::Rows(rows)),
+                    _ => Ok(RawWidth::Numbers(numbers)),
+                }
+            }
+            fn visit_str<E: serde::de::Error>(self, s: &str) -> Result<RawWidth, E> {
+                let x = take::<E>(s)?;
+                Ok(match x.rows {
+                    None => RawWidth::Numbers(x.values),
+                    Some(rows) => {
+                        let mut at = 0;
+                        RawWidth::Rows(
+                            rows.iter()
+                                .map(|&n| {
+                                    let row = x.values[at..at + usize::from(n)].to_vec();
+                                    at += usize::from(n);
+                                    row
+                                })
+                                .collect(),
+                        )
+                    }
+                })
             }
         }
         d.deserialize_any(V)

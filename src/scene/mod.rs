@@ -43,7 +43,8 @@ mod tables;
 mod validate;
 mod write;
 
-use arrays::{parse_toml, Numbers, Rows};
+use crate::width::{WidthInterp, WidthProfile, WidthStops};
+use arrays::{parse_toml, Numbers, RawWidth, Rows};
 use locate::*;
 pub use locate::{read_text, table_headers, test_table, Locator, SceneError};
 pub use plan::{EvalPlan, PlanError, PlanOptions};
@@ -107,8 +108,10 @@ pub struct SceneCurve {
     pub curve: Curve,
     /// Stroke color.
     pub color: Color,
-    /// Stroke width in pixels.
+    /// Stroke width in pixels; with a [`SceneCurve::profile`], the widest it gets.
     pub width: f32,
+    /// A width that changes along the curve (`width` given as a list), if any.
+    pub profile: Option<crate::width::WidthProfile>,
     /// How many samples it is evaluated at (the canvas's default unless given).
     pub samples: SampleCount,
     /// Draw the control polygon of this curve.

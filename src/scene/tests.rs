@@ -600,3 +600,69 @@ fn integers_are_asked_for_in_plain_words() {
         "{e}"
     );
 }
+
+/// Width profiles (issue 19): each form parses to its profile, and every error names the
+/// file, line and column of the `width` (or `width_interp`) and the curve.
+#[test]
+fn width_profiles_parse_and_errors_have_places() {
+    let head =
+        "[canvas]\nwidth = 100\nheight = 50\n[[curve]]\nkind = \"line\"\npoints = [[0,0],[1,1]]\n";
+    let spline = "[canvas]\nwidth = 100\nheight = 50\n[[curve]]\nkind = \"hermite\"\npoints = [[0,0],[1,1],[2,0]]\nvelocities = [[1,0],[1,0],[1,0]]\n";
+    let s = Scene::parse(&format!("{head}width = 3\n"), "s.toml").unwrap();
+    assert_eq!(
+        (s.curves[0].width, s.curves[0].profile.is_none()),
+        (3.0, true)
+    );
+    let s = Scene::parse(&format!("{spline}width = [1, 8, 0]\n"), "s.toml").unwrap();
+    let p = s.curves[0].profile.as_ref().unwrap();
+    assert_eq!(p.stops, WidthStops::Welds(vec![1.0, 8.0, 0.0]));
+    assert_eq!(p.interp, WidthInterp::Linear);
+    assert_eq!(s.curves[0].width, 8.0);
+    let s = Scene::parse(
+        &format!("{head}width = [[0, 1], [0.5, 6], [1, 1]]\nwidth_interp = \"smooth\"\n"),
+        "s.toml",
+    )
+    .unwrap();
+    let p = s.curves[0].profile.as_ref().unwrap();
+    assert_eq!(
+        p.stops,
+        WidthStops::Stops(vec![[0.0, 1.0], [0.5, 6.0], [1.0, 1.0]])
+    );
+    assert_eq!(p.interp, WidthInterp::Smooth);
+    // A long list (extracted before toml sees it) reads the same.
+    let long: Vec<String> = (0..100)
+        .map(|i| format!("[{}, {}]", f64::from(i) / 99.0, 1 + i % 7))
+        .collect();
+    let s = Scene::parse(&format!("{head}width = [{}]\n", long.join(", ")), "s.toml").unwrap();
+    match &s.curves[0].profile.as_ref().unwrap().stops {
+        WidthStops::Stops(v) => assert_eq!(v.len(), 100),
+        other => panic!("{other:?}"),
+    }
+    let cases: [(&str, &str, &str); 10] = [
+        (spline, "width = [1, 2]\n", "s.toml:8:9: curve 0: width has 2 entries, but a hermite curve has 3 welds"),
+        (spline, "width = [1, 0, 2]\n", "s.toml:8:9: curve 0: width (entry 2) must be above 0"),
+        (head, "width = [[0.5, 1], [0.4, 2]]\n", "s.toml:7:9: curve 0: width stop 2: stops must be sorted by s"),
+        (head, "width = [[0, 1], [1.5, 2]]\n", "s.toml:7:9: curve 0: width stop 2: s must be 0 to 1"),
+        (head, "width = [[0, 1], [1, 2, 3]]\n", "s.toml:7:9: curve 0: a width stop is [s, w], two numbers"),
+        (head, "width = [[0.2, 0], [1, 2]]\n", "s.toml:7:9: curve 0: width (entry 1) must be above 0 and at most 1000 pixels (0 at an end"),
+        (head, "width = [[0, 1], [1, 2000]]\n", "s.toml:7:9: curve 0: width (entry 2) must be above 0 and at most 1000"),
+        (head, "width = [1, [1, 2]]\n", "s.toml:7:9"),
+        (head, "width = 2\nwidth_interp = \"smooth\"\n", "s.toml:8:16: curve 0: width_interp needs a width profile"),
+        (head, "width = [1, 2]\nwidth_interp = \"cubic\"\n", "s.toml:8:16: curve 0: width_interp must be \"linear\" or \"smooth\""),
+    ];
+    for (base, key, want) in cases {
+        let e = error(&format!("{base}{key}"));
+        assert!(e.starts_with(want), "{key}: {e}");
+    }
+    let e = error(&format!("{head}width = [1, [1, 2]]\n"));
+    assert!(e.contains("mixes numbers and [s, w] stops"), "{e}");
+    let e = error(&format!("{head}width = []\n"));
+    assert!(e.contains("curve 0: width has 0 entries"), "{e}");
+    let e = error(&format!("{head}width = [0, 0]\n"));
+    assert!(e.contains("curve 0: width is 0 everywhere"), "{e}");
+    let e = error(&format!("{head}width_interp = \"smooth\"\n"));
+    assert!(
+        e.contains("s.toml:7:16: curve 0: width_interp needs"),
+        "{e}"
+    );
+}

@@ -354,23 +354,7 @@ impl Scene {
                 )
             })?,
         };
-        let width = match &raw.width {
-            None => 2.0,
-            Some(w) => {
-                let v = *w.get_ref();
-                // Checked as f32 too: 1e-300 is above 0 but rounds to a stroke of nothing.
-                if !(v > 0.0 && v <= f64::from(MAX_STROKE_WIDTH) && (v as f32) > 0.0) {
-                    return Err(src.err(
-                        Some(w.span()),
-                        here,
-                        format!(
-                            "width must be above 0 and at most {MAX_STROKE_WIDTH} pixels, got {v:?}"
-                        ),
-                    ));
-                }
-                v as f32
-            }
-        };
+        let (width, profile) = stroke_width(src, &raw, &curve, here)?;
         // A curve's tolerance overrides the canvas's, for the canvas default and its own auto.
         let own_tolerance = raw
             .tolerance
@@ -400,6 +384,7 @@ impl Scene {
             curve,
             color,
             width,
+            profile,
             samples,
             show_control: raw.show_control.unwrap_or(false),
             param: match &raw.param {
@@ -440,6 +425,94 @@ impl Scene {
         };
         Ok((curve, note))
     }
+}
+
+/// A curve's `width` and `width_interp`: the constant width, or the widest of its profile
+/// and the profile ([`crate::width`]).
+fn stroke_width(
+    src: &Source<'_>,
+    raw: &RawCurve,
+    curve: &Curve,
+    here: Option<usize>,
+) -> Result<(f32, Option<WidthProfile>), SceneError> {
+    let interp = match &raw.width_interp {
+        None => None,
+        Some(i) => Some((
+            WidthInterp::from_name(i.get_ref()).ok_or_else(|| {
+                src.err(
+                    Some(i.span()),
+                    here,
+                    format!(
+                        "width_interp must be \"linear\" or \"smooth\", got {:?}",
+                        i.get_ref()
+                    ),
+                )
+            })?,
+            i.span(),
+        )),
+    };
+    let Some(w) = &raw.width else {
+        if let Some((_, span)) = interp {
+            return Err(src.err(
+                Some(span),
+                here,
+                "width_interp needs a width profile: a list of widths or [s, w] stops".into(),
+            ));
+        }
+        return Ok((2.0, None));
+    };
+    let stops = match w.get_ref() {
+        RawWidth::Number(v) => {
+            let v = *v;
+            // Checked as f32 too: 1e-300 is above 0 but rounds to a stroke of nothing.
+            if !(v > 0.0 && v <= f64::from(MAX_STROKE_WIDTH) && (v as f32) > 0.0) {
+                return Err(src.err(
+                    Some(w.span()),
+                    here,
+                    format!(
+                        "width must be above 0 and at most {MAX_STROKE_WIDTH} pixels, got {v:?}"
+                    ),
+                ));
+            }
+            if let Some((_, span)) = interp {
+                return Err(src.err(
+                    Some(span),
+                    here,
+                    "width_interp needs a width profile: a list of widths or [s, w] stops".into(),
+                ));
+            }
+            return Ok((v as f32, None));
+        }
+        RawWidth::Numbers(v) => WidthStops::Welds(v.iter().map(|&x| narrow(x)).collect()),
+        RawWidth::Rows(rows) => {
+            if let Some(r) = rows.iter().find(|r| r.len() != 2) {
+                return Err(src.err(
+                    Some(w.span()),
+                    here,
+                    format!(
+                        "a width stop is [s, w], two numbers; got {} numbers",
+                        r.len()
+                    ),
+                ));
+            }
+            WidthStops::Stops(rows.iter().map(|r| [narrow(r[0]), narrow(r[1])]).collect())
+        }
+    };
+    let profile = WidthProfile {
+        stops,
+        interp: interp.map_or(WidthInterp::Linear, |i| i.0),
+    };
+    let kind = curve.kind();
+    profile
+        .validate(crate::width::weld_count(curve), kind.name())
+        .map_err(|m| src.err(Some(w.span()), here, m))?;
+    Ok((profile.max_width(), Some(profile)))
+}
+
+/// An f64 from the file as f32, keeping "not a number" and "too large" visible to the checks
+/// (a finite value past f32's range becomes infinite, which they refuse).
+fn narrow(v: f64) -> f32 {
+    v as f32
 }
 
 /// What a path that has no length draws (see [`crate::svg_path`]'s rules).

@@ -158,7 +158,24 @@ impl SceneCurve {
             }
         }
         let _ = writeln!(out, "color = \"{}\"", color_hex(self.color));
-        let _ = writeln!(out, "width = {}", num(self.width));
+        match &self.profile {
+            None => {
+                let _ = writeln!(out, "width = {}", num(self.width));
+            }
+            Some(p) => {
+                let list: Vec<String> = match &p.stops {
+                    WidthStops::Welds(w) => w.iter().map(|&v| num(v)).collect(),
+                    WidthStops::Stops(s) => s
+                        .iter()
+                        .map(|&[a, w]| format!("[{}, {}]", num(a), num(w)))
+                        .collect(),
+                };
+                let _ = writeln!(out, "width = [{}]", list.join(", "));
+                if p.interp != WidthInterp::Linear {
+                    let _ = writeln!(out, "width_interp = \"{}\"", p.interp.name());
+                }
+            }
+        }
         if self.samples != canvas_samples {
             samples(self.samples, &mut out);
         }

@@ -109,6 +109,7 @@ pub(crate) fn fit(
             curve: fitted.curve,
             color,
             width,
+            profile: None,
             samples,
             show_control: false,
             param: Default::default(),

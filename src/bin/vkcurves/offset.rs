@@ -48,6 +48,7 @@ pub(crate) fn offset(
             curve,
             color: sc.color,
             width: sc.width,
+            profile: None,
             samples: c.samples,
             show_control: false,
             param: Default::default(),

@@ -17,6 +17,13 @@ pub(crate) fn split(scene_path: &Path, index: usize, at: &[f64], output: &Path) 
             scene.curves.len().saturating_sub(1)
         );
     };
+    if original.profile.is_some() {
+        anyhow::bail!(
+            "{}: curve {index}: split does not carry a width profile to the pieces yet: give \
+             the curve a constant width first",
+            scene_path.display()
+        );
+    }
     let pieces = original
         .curve
         .split_at(at)

@@ -1,0 +1,519 @@
+//! Variable stroke widths: a width profile along a curve's arc length (issue 19).
+//!
+//! A scene's `width` is a number (a constant stroke), a list of numbers (one per weld), or a
+//! list of `[s, w]` stops, `s` the fraction of the curve's arc length in output pixels (as
+//! dashes measure it), `w` pixels; the width is constant before the first stop and after the
+//! last. Between stops it is interpolated in `s`:
+//!
+//! * `"linear"`: straight lines between stops;
+//! * `"smooth"`: the monotone piecewise cubic Hermite interpolant of Fritsch and Carlson
+//!   ("Monotone Piecewise Cubic Interpolation", SIAM J. Numer. Anal. 17(2), 1980): tangents
+//!   start as the mean of the neighbouring secants (zero where the data turn, and at the two
+//!   ends, so the curve meets the constant extensions with slope 0), then each interval's
+//!   pair (alpha, beta) of tangent-to-secant ratios is pulled back into the circle
+//!   alpha^2 + beta^2 <= 9, which their Theorem 2 / section 4 shows keeps each cubic piece
+//!   monotone. So the width is C1 and never leaves the range of the two stops around it.
+//!
+//! The renderer strokes the polyline of samples as tapered capsules (the convex hull of the
+//! discs at two consecutive samples, `glsl/taper.glsl`), whose width is linear between
+//! samples; [`sample_params`] places samples at every stop and, for smooth profiles, as many
+//! more as keep the linear pieces within [`WIDTH_TOLERANCE`] of the profile.
+
+use crate::cpu::arclength::ArcLength;
+use crate::cpu::curve::range_param;
+use crate::limits::{MAX_SAMPLES, MAX_STROKE_WIDTH};
+use crate::{Curve, CurveKind};
+
+/// Welds a per-weld `width` list has one entry for: a spline's k + 1 segment ends; a single
+/// Bezier curve's, a line's or a path's two ends.
+pub fn weld_count(curve: &Curve) -> usize {
+    match curve.kind() {
+        CurveKind::BezierSpline
+        | CurveKind::Hermite
+        | CurveKind::CatmullRom
+        | CurveKind::BSpline => curve.segments() as usize + 1,
+        CurveKind::Line
+        | CurveKind::Quadratic
+        | CurveKind::Cubic
+        | CurveKind::Quintic
+        | CurveKind::Path => 2,
+    }
+}
+
+/// The global parameter of each weld ([`weld_count`]): `i / k`.
+pub fn weld_params(curve: &Curve) -> Vec<f64> {
+    let n = weld_count(curve);
+    (0..n).map(|i| i as f64 / (n - 1) as f64).collect()
+}
+
+/// How a profile's width runs between its stops.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum WidthInterp {
+    /// Straight between stops (`width_interp = "linear"`, the default).
+    #[default]
+    Linear,
+    /// C1, monotone between stops, no overshoot (Fritsch-Carlson; `"smooth"`).
+    Smooth,
+}
+
+impl WidthInterp {
+    /// The scene's name for it.
+    pub fn name(self) -> &'static str {
+        match self {
+            WidthInterp::Linear => "linear",
+            WidthInterp::Smooth => "smooth",
+        }
+    }
+
+    /// The interpolation named `name` in a scene.
+    pub fn from_name(name: &str) -> Option<Self> {
+        match name {
+            "linear" => Some(WidthInterp::Linear),
+            "smooth" => Some(WidthInterp::Smooth),
+            _ => None,
+        }
+    }
+}
+
+/// Where a profile's widths sit along the curve, as written in the scene.
+#[derive(Clone, Debug, PartialEq)]
+pub enum WidthStops {
+    /// One width per weld (splines: k + 1; other curves: their two ends), pixels; each
+    /// weld's `s` is its share of the arc length.
+    Welds(Vec<f32>),
+    /// `[s, w]` stops: `s` in [0, 1] of the arc length, strictly increasing; `w` pixels.
+    Stops(Vec<[f32; 2]>),
+}
+
+/// A stroke width that changes along the curve.
+///
+/// ```
+/// use vkcurves::width::{WidthInterp, WidthProfile, WidthStops};
+/// let p = WidthProfile { stops: WidthStops::Stops(vec![[0.0, 1.0], [0.5, 9.0], [1.0, 1.0]]), interp: WidthInterp::Linear };
+/// let r = p.resolve(&[]);
+/// assert_eq!(r.at(0.25), 5.0);
+/// assert_eq!(p.max_width(), 9.0);
+/// ```
+#[derive(Clone, Debug, PartialEq)]
+pub struct WidthProfile {
+    /// The widths and where they sit.
+    pub stops: WidthStops,
+    /// How the width runs between them.
+    pub interp: WidthInterp,
+}
+
+/// Largest difference, in pixels of width, between the profile and the width the renderer
+/// draws between two samples (the issue's 0.1 px along the stroke).
+pub const WIDTH_TOLERANCE: f64 = 0.1;
+
+impl WidthProfile {
+    fn widths(&self) -> Vec<f32> {
+        match &self.stops {
+            WidthStops::Welds(w) => w.clone(),
+            WidthStops::Stops(s) => s.iter().map(|p| p[1]).collect(),
+        }
+    }
+
+    /// The widest the stroke gets, pixels.
+    pub fn max_width(&self) -> f32 {
+        self.widths().into_iter().fold(0.0, f32::max)
+    }
+
+    /// The narrowest, pixels.
+    pub fn min_width(&self) -> f32 {
+        self.widths().into_iter().fold(f32::INFINITY, f32::min)
+    }
+
+    /// Checks the profile for a curve with `welds` welds; the message names what is wrong.
+    pub fn validate(&self, welds: usize, kind: &str) -> Result<(), String> {
+        let bad_width = |i: usize, n: usize, w: f32, at_end: bool| -> Option<String> {
+            let ok = w.is_finite() && w <= MAX_STROKE_WIDTH && (w > 0.0 || (w == 0.0 && at_end));
+            (!ok).then(|| {
+                let which = if n > 1 {
+                    format!(" (entry {})", i + 1)
+                } else {
+                    String::new()
+                };
+                format!(
+                    "width{which} must be above 0 and at most {MAX_STROKE_WIDTH} pixels (0 at an \
+                     end of the curve only), got {w:?}"
+                )
+            })
+        };
+        match &self.stops {
+            WidthStops::Welds(w) => {
+                if w.len() != welds {
+                    return Err(format!(
+                        "width has {} entries, but a {kind} curve has {welds} welds: give one \
+                         width per weld, or [s, w] stops",
+                        w.len()
+                    ));
+                }
+                for (i, &v) in w.iter().enumerate() {
+                    if let Some(e) = bad_width(i, w.len(), v, i == 0 || i + 1 == w.len()) {
+                        return Err(e);
+                    }
+                }
+            }
+            WidthStops::Stops(s) => {
+                if s.is_empty() {
+                    return Err("width stops are empty: give at least one [s, w]".into());
+                }
+                for (i, &[at, w]) in s.iter().enumerate() {
+                    if !(0.0..=1.0).contains(&at) {
+                        return Err(format!(
+                            "width stop {}: s must be 0 to 1 (a fraction of the arc length), got {at:?}",
+                            i + 1
+                        ));
+                    }
+                    if i > 0 && at <= s[i - 1][0] {
+                        return Err(format!(
+                            "width stop {}: stops must be sorted by s, each above the last \
+                             ({at} after {})",
+                            i + 1,
+                            s[i - 1][0]
+                        ));
+                    }
+                    let at_end = (i == 0 && at == 0.0) || (i + 1 == s.len() && at == 1.0);
+                    if let Some(e) = bad_width(i, s.len(), w, at_end) {
+                        return Err(e);
+                    }
+                }
+            }
+        }
+        if self.max_width() <= 0.0 {
+            return Err("width is 0 everywhere: the stroke would draw nothing".into());
+        }
+        Ok(())
+    }
+
+    /// The profile as stops in f64 with their interpolant; `weld_s` is each weld's share of
+    /// the arc length (for [`WidthStops::Welds`]; spaced evenly where it is not given).
+    pub fn resolve(&self, weld_s: &[f64]) -> Resolved {
+        let (s, w): (Vec<f64>, Vec<f64>) = match &self.stops {
+            WidthStops::Welds(w) => w
+                .iter()
+                .enumerate()
+                .map(|(i, &v)| {
+                    let at = weld_s.get(i).copied().unwrap_or_else(|| {
+                        if w.len() > 1 {
+                            i as f64 / (w.len() - 1) as f64
+                        } else {
+                            0.0
+                        }
+                    });
+                    (at, f64::from(v))
+                })
+                .unzip(),
+            WidthStops::Stops(st) => st
+                .iter()
+                .map(|&[a, v]| (f64::from(a), f64::from(v)))
+                .unzip(),
+        };
+        let m = match self.interp {
+            WidthInterp::Linear => Vec::new(),
+            WidthInterp::Smooth => fritsch_carlson(&s, &w),
+        };
+        Resolved { s, w, m }
+    }
+}
+
+/// Tangents of the monotone cubic Hermite interpolant through (s, w) (module doc). Zero at
+/// both ends and wherever the data turn or stay level.
+fn fritsch_carlson(s: &[f64], w: &[f64]) -> Vec<f64> {
+    let n = s.len();
+    let mut m = vec![0.0; n];
+    if n < 3 {
+        return m;
+    }
+    let secant = |k: usize| {
+        let h = s[k + 1] - s[k];
+        if h > 0.0 {
+            (w[k + 1] - w[k]) / h
+        } else {
+            0.0
+        }
+    };
+    for k in 1..n - 1 {
+        let (a, b) = (secant(k - 1), secant(k));
+        m[k] = if a * b > 0.0 { (a + b) / 2.0 } else { 0.0 };
+    }
+    for k in 0..n - 1 {
+        let d = secant(k);
+        if d == 0.0 {
+            m[k] = 0.0;
+            m[k + 1] = 0.0;
+            continue;
+        }
+        let (alpha, beta) = (m[k] / d, m[k + 1] / d);
+        let r = alpha * alpha + beta * beta;
+        if r > 9.0 {
+            let tau = 3.0 / r.sqrt();
+            m[k] = tau * alpha * d;
+            m[k + 1] = tau * beta * d;
+        }
+    }
+    m
+}
+
+/// A profile in f64, ready to evaluate ([`WidthProfile::resolve`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Resolved {
+    s: Vec<f64>,
+    w: Vec<f64>,
+    /// Hermite tangents (smooth); empty for linear.
+    m: Vec<f64>,
+}
+
+impl Resolved {
+    /// The stops' positions along the arc length, fractions.
+    pub fn stops(&self) -> &[f64] {
+        &self.s
+    }
+
+    /// Whether it is smooth (cubic) between stops.
+    pub fn is_smooth(&self) -> bool {
+        !self.m.is_empty()
+    }
+
+    /// The width (pixels) at `s`, the fraction of the arc length.
+    pub fn at(&self, s: f64) -> f64 {
+        let n = self.s.len();
+        if s <= self.s[0] || n == 1 {
+            return self.w[0];
+        }
+        if s >= self.s[n - 1] {
+            return self.w[n - 1];
+        }
+        let k = self.s.partition_point(|&x| x <= s) - 1;
+        let h = self.s[k + 1] - self.s[k];
+        if h <= 0.0 {
+            return self.w[k + 1];
+        }
+        let u = (s - self.s[k]) / h;
+        let (w0, w1) = (self.w[k], self.w[k + 1]);
+        if self.m.is_empty() {
+            return w0 + (w1 - w0) * u;
+        }
+        // The cubic Hermite basis on [0, 1].
+        let (u2, u3) = (u * u, u * u * u);
+        let h00 = 2.0 * u3 - 3.0 * u2 + 1.0;
+        let h10 = u3 - 2.0 * u2 + u;
+        let h01 = -2.0 * u3 + 3.0 * u2;
+        let h11 = u3 - u2;
+        h00 * w0 + h10 * h * self.m[k] + h01 * w1 + h11 * h * self.m[k + 1]
+    }
+}
+
+/// A curve's profile measured along it: the curve's arc length in output pixels, where the
+/// stroked part starts within the whole (a subpath after others), and the whole's length.
+pub struct Along<'a> {
+    /// The profile.
+    pub profile: &'a Resolved,
+    /// Arc length of the part being stroked, in output pixels.
+    pub arc: &'a ArcLength,
+    /// Arc length before this part (earlier subpaths), pixels.
+    pub offset: f64,
+    /// The whole curve's arc length, pixels.
+    pub total: f64,
+}
+
+impl Along<'_> {
+    fn s_at(&self, t: f64) -> f64 {
+        if self.total > 0.0 {
+            ((self.offset + self.arc.length_at(t)) / self.total).clamp(0.0, 1.0)
+        } else {
+            0.0
+        }
+    }
+
+    fn t_at(&self, s: f64) -> f64 {
+        self.arc.param_at(s * self.total - self.offset)
+    }
+}
+
+/// The sample parameters and half widths (pixels, times `scale`) of a piece `range` of a
+/// curve stroked with a profile: its `n` uniform samples (as `glsl/curve.glsl`'s
+/// `curve_param` places them), every stop within the range, and for a smooth profile more
+/// samples (at midpoints in arc length) until every linear piece is within
+/// [`WIDTH_TOLERANCE`] of the profile, at most [`MAX_SAMPLES`] in all.
+pub fn sample_params(
+    along: &Along<'_>,
+    range: [f32; 2],
+    n: u32,
+    scale: f32,
+) -> (Vec<f32>, Vec<f32>) {
+    let mut ts: Vec<f32> = (0..n).map(|i| range_param(range, i, n)).collect();
+    let (s0, s1) = (
+        along.s_at(f64::from(range[0])),
+        along.s_at(f64::from(range[1])),
+    );
+    if range[1] > range[0] {
+        for &s in along.profile.stops() {
+            if s > s0 && s < s1 {
+                ts.push(along.t_at(s) as f32);
+            }
+        }
+    }
+    ts.retain(|t| *t >= range[0] && *t <= range[1]);
+    ts.sort_by(f32::total_cmp);
+    ts.dedup();
+    let mut s: Vec<f64> = ts.iter().map(|&t| along.s_at(f64::from(t))).collect();
+    if along.profile.is_smooth() && range[1] > range[0] {
+        let scale64 = f64::from(scale);
+        let mut i = 0;
+        while i + 1 < ts.len() && ts.len() < MAX_SAMPLES as usize {
+            let mid = (s[i] + s[i + 1]) / 2.0;
+            let lin = (along.profile.at(s[i]) + along.profile.at(s[i + 1])) / 2.0;
+            let err = (along.profile.at(mid) - lin).abs() * scale64;
+            let t = along.t_at(mid) as f32;
+            if err > WIDTH_TOLERANCE / 2.0 && t > ts[i] && t < ts[i + 1] {
+                ts.insert(i + 1, t);
+                s.insert(i + 1, along.s_at(f64::from(t)));
+            } else {
+                i += 1;
+            }
+        }
+    }
+    let radii = s
+        .iter()
+        .map(|&v| (along.profile.at(v) * f64::from(scale) / 2.0) as f32)
+        .collect();
+    (ts, radii)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn stops(s: &[[f32; 2]], interp: WidthInterp) -> WidthProfile {
+        WidthProfile {
+            stops: WidthStops::Stops(s.to_vec()),
+            interp,
+        }
+    }
+
+    #[test]
+    fn linear_between_and_constant_outside() {
+        let p = stops(&[[0.2, 2.0], [0.6, 10.0]], WidthInterp::Linear).resolve(&[]);
+        assert_eq!(p.at(0.0), 2.0);
+        assert_eq!(p.at(0.2), 2.0);
+        assert!((p.at(0.4) - 6.0).abs() < 1e-5);
+        assert_eq!(p.at(0.9), 10.0);
+    }
+
+    /// Fritsch-Carlson: C1 (checked by finite differences at the stops), monotone between
+    /// stops and never outside them, on random data; a plain Catmull-Rom-like Hermite with
+    /// mean tangents does overshoot on the same data (negative control).
+    #[test]
+    fn smooth_is_monotone_c1_and_never_overshoots() {
+        let mut rng = 0x9e3779b97f4a7c15u64;
+        let mut next = || {
+            rng ^= rng << 13;
+            rng ^= rng >> 7;
+            rng ^= rng << 17;
+            (rng >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut overshoots_without = 0;
+        for _ in 0..200 {
+            let n = 3 + (next() * 6.0) as usize;
+            let mut s: Vec<f32> = (0..n).map(|_| next() as f32).collect();
+            s.sort_by(f32::total_cmp);
+            s.dedup();
+            let st: Vec<[f32; 2]> = s.iter().map(|&x| [x, 0.5 + 20.0 * next() as f32]).collect();
+            let r = stops(&st, WidthInterp::Smooth).resolve(&[]);
+            for k in 0..st.len() - 1 {
+                let (a, b) = (f64::from(st[k][0]), f64::from(st[k + 1][0]));
+                let (wa, wb) = (f64::from(st[k][1]), f64::from(st[k + 1][1]));
+                let (lo, hi) = (wa.min(wb), wa.max(wb));
+                let mut prev = wa;
+                for j in 1..=50 {
+                    let x = a + (b - a) * f64::from(j) / 50.0;
+                    let v = r.at(x);
+                    assert!(v >= lo - 1e-9 && v <= hi + 1e-9, "{v} outside [{lo}, {hi}]");
+                    assert!((v - prev) * (wb - wa) >= -1e-9, "not monotone");
+                    prev = v;
+                }
+            }
+            // Finite differences a small share of the shortest interval wide; the slopes
+            // reach 20 / that interval, so the bound is relative to the steepest secant.
+            let gaps: Vec<f64> = st
+                .windows(2)
+                .map(|p| f64::from(p[1][0] - p[0][0]))
+                .collect();
+            let hmin = gaps.iter().copied().fold(f64::INFINITY, f64::min);
+            let steep = 20.0 / hmin;
+            for k in 0..st.len() {
+                let x = f64::from(st[k][0]);
+                let e = 1e-6 * hmin;
+                let left = (r.at(x) - r.at(x - e)) / e;
+                let right = (r.at(x + e) - r.at(x)) / e;
+                assert!(
+                    (left - right).abs() < 1e-4 * steep,
+                    "kink at {x}: {left} vs {right}"
+                );
+            }
+            // The same tangents without the circle's limit.
+            let (sv, wv): (Vec<f64>, Vec<f64>) = st
+                .iter()
+                .map(|p| (f64::from(p[0]), f64::from(p[1])))
+                .unzip();
+            let mut m = vec![0.0; sv.len()];
+            for k in 1..sv.len() - 1 {
+                m[k] = ((wv[k] - wv[k - 1]) / (sv[k] - sv[k - 1])
+                    + (wv[k + 1] - wv[k]) / (sv[k + 1] - sv[k]))
+                    / 2.0;
+            }
+            let plain = Resolved {
+                s: sv.clone(),
+                w: wv.clone(),
+                m,
+            };
+            'outer: for k in 0..sv.len() - 1 {
+                let (lo, hi) = (wv[k].min(wv[k + 1]), wv[k].max(wv[k + 1]));
+                for j in 1..50 {
+                    let v = plain.at(sv[k] + (sv[k + 1] - sv[k]) * f64::from(j) / 50.0);
+                    if v < lo - 1e-6 || v > hi + 1e-6 {
+                        overshoots_without += 1;
+                        break 'outer;
+                    }
+                }
+            }
+        }
+        assert!(overshoots_without > 20, "{overshoots_without}");
+    }
+
+    #[test]
+    fn validation_messages() {
+        let w = |v: Vec<f32>| WidthProfile {
+            stops: WidthStops::Welds(v),
+            interp: WidthInterp::Linear,
+        };
+        assert!(w(vec![1.0, 2.0, 3.0]).validate(3, "hermite").is_ok());
+        assert!(w(vec![0.0, 2.0, 0.0]).validate(3, "hermite").is_ok());
+        let e = w(vec![1.0, 2.0]).validate(3, "hermite").unwrap_err();
+        assert!(e.contains("2 entries") && e.contains("3 welds"), "{e}");
+        let e = w(vec![1.0, 0.0, 1.0]).validate(3, "hermite").unwrap_err();
+        assert!(e.contains("entry 2") && e.contains("0 at an end"), "{e}");
+        assert!(w(vec![1.0, 1001.0]).validate(2, "line").is_err());
+        assert!(w(vec![0.0, 0.0]).validate(2, "line").is_err());
+        let l = WidthInterp::Linear;
+        assert!(stops(&[[0.0, 0.0], [1.0, 3.0]], l)
+            .validate(2, "line")
+            .is_ok());
+        let e = stops(&[[0.1, 0.0], [1.0, 3.0]], l)
+            .validate(2, "line")
+            .unwrap_err();
+        assert!(e.contains("0 at an end"), "{e}");
+        let e = stops(&[[0.5, 1.0], [0.5, 3.0]], l)
+            .validate(2, "line")
+            .unwrap_err();
+        assert!(e.contains("sorted"), "{e}");
+        let e = stops(&[[0.5, 1.0], [1.5, 3.0]], l)
+            .validate(2, "line")
+            .unwrap_err();
+        assert!(e.contains("0 to 1"), "{e}");
+        assert!(stops(&[], l).validate(2, "line").is_err());
+        assert!(stops(&[[0.5, f32::NAN]], l).validate(2, "line").is_err());
+    }
+}
