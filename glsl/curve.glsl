@@ -35,6 +35,17 @@ float curve_param(CurveDesc c, uint i)
     return t;
 }
 
+// Sample i's parameter: explicit (FLAG_EXPLICIT_T, four to a vec4 from first_param: the
+// samples of a width profile, src/width.rs) or curve_param's. For the vertex stage, which
+// has no EXPLICIT_T pipelines; eval.comp reads the same parameters by its specialization.
+float sample_t(CurveDesc c, uint i)
+{
+    if ((c.flags & FLAG_EXPLICIT_T) != 0u) {
+        return curve_point(int(c.first_param + i / 4u))[i % 4u];
+    }
+    return curve_param(c, i);
+}
+
 // A build of eval.comp for one kind defines VKCURVES_ONLY_KIND (build.rs): its module then
 // holds that kind's code alone. Specialization would remove the rest too, but lavapipe
 // translates the whole module at every pipeline creation first, so each kind's code there

@@ -18,8 +18,9 @@ const uint TILE = 8u;
 
 // (pixel x, pixel y, depth as float bits, curve index) per sample.
 layout(set = 0, binding = 0) uniform usamplerBuffer samples;
-// Per curve: straight RGBA8 color (packUnorm4x8) and the half width's float bits; one fetch,
-// since lavapipe runs the curve-change branch below for every entry.
+// Per curve: straight RGBA8 color (packUnorm4x8) and the half width's float bits (unused
+// here: `radii` has every sample's); one fetch, since lavapipe runs the curve-change branch
+// below for every entry.
 layout(set = 0, binding = 1) uniform usamplerBuffer styles;
 // tile_start[t] .. tile_start[t + 1] index `entries` for tile t (row-major).
 layout(set = 0, binding = 2) uniform usamplerBuffer tile_start;
@@ -27,6 +28,11 @@ layout(set = 0, binding = 2) uniform usamplerBuffer tile_start;
 layout(set = 0, binding = 3) uniform usamplerBuffer entries;
 // Premultiplied RGBA8 per pixel, row-major.
 layout(std430, set = 0, binding = 4) writeonly buffer Image { uint pixels[]; };
+// Per sample, by the index `samples` has: its half width in pixels (constant along a curve,
+// or its width profile's: src/width.rs). A segment is the tapered capsule of its two.
+layout(set = 0, binding = 5) uniform samplerBuffer radii;
+
+#include "taper.glsl"
 
 layout(push_constant) uniform RasterPush { RASTER_PUSH_MEMBERS } pc;
 
@@ -48,14 +54,16 @@ void main()
     }
     uint current = 0xffffffffu;
     vec4 color = vec4(0.0);
-    float radius = 0.0;
     for (uint k = begin; k < end; k++) {
         uint e = texelFetch(entries, int(k)).x;
         uint g = e & ~DISC;
         uvec4 sa = texelFetch(samples, int(g));
         uint id = sa.w;
         vec2 a = uintBitsToFloat(sa.xy);
-        vec2 b = (e & DISC) != 0u ? a : uintBitsToFloat(texelFetch(samples, int(g + 1u)).xy);
+        bool disc = (e & DISC) != 0u;
+        vec2 b = disc ? a : uintBitsToFloat(texelFetch(samples, int(g + 1u)).xy);
+        float ra = texelFetch(radii, int(g)).x;
+        float rb = disc ? ra : texelFetch(radii, int(g + 1u)).x;
         if (id != current) {
             for (uint j = 0u; j < TILE; j++) {
                 dst[j] = color * coverage[j] + dst[j] * (1.0 - color.a * coverage[j]);
@@ -65,17 +73,13 @@ void main()
             uvec2 style = texelFetch(styles, int(id)).xy;
             vec4 straight = unpackUnorm4x8(style.x);
             color = vec4(straight.rgb * straight.a, straight.a);
-            radius = uintBitsToFloat(style.y);
         }
-        vec2 ba = b - a;
-        float inv = 1.0 / max(dot(ba, ba), 1e-12);
+        // The segment's tapered capsule (a capsule where the width is constant), and for each
+        // pixel the share of a one-pixel box across its edge it covers (as stroke.frag's).
+        Taper seg = taper_segment(a, b, ra, rb);
         for (uint j = 0u; j < TILE; j++) {
-            vec2 pa = vec2(float(x0 + j) + 0.5, py) - a;
-            float h = clamp(dot(pa, ba) * inv, 0.0, 1.0);
-            float d = length(pa - ba * h);
-            // The share of a one-pixel box across the edge that the band of half-width r at
-            // distance d covers (as stroke.frag's analytic coverage).
-            coverage[j] = max(coverage[j], clamp(min(d + radius, 0.5) - max(d - radius, -0.5), 0.0, 1.0));
+            vec2 p = vec2(float(x0 + j) + 0.5, py);
+            coverage[j] = max(coverage[j], band_coverage(taper_disc(seg, p)));
         }
     }
     for (uint j = 0u; j < TILE; j++) {

@@ -17,37 +17,31 @@ layout(location = 0) sample in vec2 v_pixel;
 layout(location = 1) flat in vec4 v_segment;    // a.xy, b.xy
 layout(location = 2) flat in vec4 v_neighbours; // prev.xy, next.xy
 layout(location = 3) flat in vec4 v_color;
-layout(location = 4) flat in vec2 v_radius_depth;
+layout(location = 4) flat in vec4 v_radii;       // at prev, a, b, next
+layout(location = 5) flat in float v_depth;
 
 layout(location = 0) out vec4 out_color;
 
-// Distance from p to the segment a-b (a point when a == b).
-float segment_distance(vec2 p, vec2 a, vec2 b)
-{
-    vec2 pa = p - a;
-    vec2 ba = b - a;
-    float h = clamp(dot(pa, ba) / max(dot(ba, ba), 1e-12), 0.0, 1.0);
-    return length(pa - ba * h);
-}
+#include "taper.glsl"
 
 void main()
 {
     vec2 a = v_segment.xy, b = v_segment.zw;
-    float d = min(segment_distance(v_pixel, a, b),
-                  min(segment_distance(v_pixel, v_neighbours.xy, a),
-                      segment_distance(v_pixel, b, v_neighbours.zw)));
-    float r = v_radius_depth.x;
+    // Each segment is a tapered capsule (taper.glsl; a capsule where the width is constant).
+    vec2 d0 = taper_disc(taper_segment(a, b, v_radii.y, v_radii.z), v_pixel);
+    vec2 d1 = taper_disc(taper_segment(v_neighbours.xy, a, v_radii.x, v_radii.y), v_pixel);
+    vec2 d2 = taper_disc(taper_segment(b, v_neighbours.zw, v_radii.z, v_radii.w), v_pixel);
     float coverage;
     if (ANALYTIC) {
-        // The share of a one-pixel box, across the edge, that the band of half-width r at
-        // distance d covers: 1 inside, 1/2 on the edge, 0 half a pixel outside. Exact for a
-        // straight edge crossing the pixel perpendicular to an axis, close to it otherwise.
-        coverage = clamp(min(d + r, 0.5) - max(d - r, -0.5), 0.0, 1.0);
+        // The share of a one-pixel box, across the edge, that the band covers: 1 inside, 1/2
+        // on the edge, 0 half a pixel outside. Exact for a straight edge crossing the pixel
+        // perpendicular to an axis, close to it otherwise. The stroke's: the most of the three.
+        coverage = max(band_coverage(d0), max(band_coverage(d1), band_coverage(d2)));
         if (coverage <= 0.0) {
             discard;
         }
     } else {
-        if (d > r) {
+        if (min(d0.x - d0.y, min(d1.x - d1.y, d2.x - d2.y)) > 0.0) {
             discard;
         }
         coverage = 1.0;
@@ -61,5 +55,5 @@ void main()
     // coverage, so partial edges of short capsules cannot leave holes. Translucent curves keep
     // the first fragment, so they blend once.
     float level = (ANALYTIC && v_color.a == 1.0) ? round(coverage * 255.0) : 0.0;
-    gl_FragDepth = v_radius_depth.y - level * (1.0 / 16777216.0);
+    gl_FragDepth = v_depth - level * (1.0 / 16777216.0);
 }

@@ -23,6 +23,9 @@ layout(set = 0, binding = 0) uniform samplerBuffer points;
 layout(set = 0, binding = 1) uniform usamplerBuffer curves;
 // EVAL_IN_VERTEX false: eval.comp's output, (pixel x, pixel y, depth as float bits, curve).
 layout(set = 0, binding = 2) uniform usamplerBuffer samples;
+// Every sample's half width in pixels, by the same index (CurveDesc.first_sample + i): the
+// curve's constant one, or its width profile's (src/width.rs).
+layout(set = 0, binding = 3) uniform samplerBuffer radii;
 
 vec4 curve_point(int index)
 {
@@ -41,12 +44,14 @@ layout(location = 1) flat out vec4 v_segment;    // a.xy, b.xy
 // The neighbouring segments' far ends (equal to a / b at a curve's ends).
 layout(location = 2) flat out vec4 v_neighbours; // prev.xy, next.xy
 layout(location = 3) flat out vec4 v_color;
-layout(location = 4) flat out vec2 v_radius_depth;
+// The half widths at prev, a, b and next: each segment is a tapered capsule (taper.glsl).
+layout(location = 4) flat out vec4 v_radii;
+layout(location = 5) flat out float v_depth;
 
 vec3 evaluate_pixel(CurveDesc c, uint i)
 {
     vec4 p, d1, d2;
-    evaluate_curve(c.kind, c, i, curve_param(c, i), p, d1, d2);
+    evaluate_curve(c.kind, c, i, sample_t(c, i), p, d1, d2);
     return pixel_from_world(pc.clip_from_world, pc.viewport, p);
 }
 
@@ -59,6 +64,8 @@ void main()
     uint id;
     vec3 a, b;
     vec2 prev, next;
+    // Sample indices of prev, a, b and next in `radii`.
+    uvec4 r;
     bool draw = true;
     if (EVAL_IN_VERTEX) {
         id = pc.curve;
@@ -69,8 +76,11 @@ void main()
         uint i1 = discs ? i0 : min(quad_index + 1u, last);
         a = evaluate_pixel(c, i0);
         b = i1 == i0 ? a : evaluate_pixel(c, i1);
-        prev = discs || i0 == 0u ? a.xy : evaluate_pixel(c, i0 - 1u).xy;
-        next = discs || i1 == last ? b.xy : evaluate_pixel(c, i1 + 1u).xy;
+        uint ip = discs || i0 == 0u ? i0 : i0 - 1u;
+        uint in_ = discs || i1 == last ? i1 : i1 + 1u;
+        prev = ip == i0 ? a.xy : evaluate_pixel(c, ip).xy;
+        next = in_ == i1 ? b.xy : evaluate_pixel(c, in_).xy;
+        r = c.first_sample + uvec4(ip, i0, i1, in_);
     } else {
         uint n = pc.sample_total;
         uvec4 sa = texelFetch(samples, int(quad_index));
@@ -80,6 +90,7 @@ void main()
         b = a;
         prev = a.xy;
         next = a.xy;
+        r = uvec4(quad_index);
         if ((c.flags & FLAG_DISCS) == 0u && c.sample_count > 1u) {
             uvec4 sb = texelFetch(samples, int(min(quad_index + 1u, n - 1u)));
             // A curve's last sample starts no segment.
@@ -87,21 +98,29 @@ void main()
             b = uintBitsToFloat(sb.xyz);
             uvec4 sp = texelFetch(samples, int(max(quad_index, 1u) - 1u));
             uvec4 sn = texelFetch(samples, int(min(quad_index + 2u, n - 1u)));
-            prev = quad_index > 0u && sp.w == id ? uintBitsToFloat(sp.xy) : a.xy;
-            next = quad_index + 2u < n && sn.w == id ? uintBitsToFloat(sn.xy) : b.xy;
+            bool has_prev = quad_index > 0u && sp.w == id;
+            bool has_next = quad_index + 2u < n && sn.w == id;
+            prev = has_prev ? uintBitsToFloat(sp.xy) : a.xy;
+            next = has_next ? uintBitsToFloat(sn.xy) : b.xy;
+            uint ib = min(quad_index + 1u, n - 1u);
+            r = uvec4(has_prev ? quad_index - 1u : quad_index, quad_index, ib,
+                      has_next ? quad_index + 2u : ib);
         }
     }
     CurveDesc style = load_curve(id);
-    float half_width = style.half_width;
+    vec4 radius = vec4(texelFetch(radii, int(r.x)).x, texelFetch(radii, int(r.y)).x,
+                       texelFetch(radii, int(r.z)).x, texelFetch(radii, int(r.w)).x);
 
-    vec2 pixel = capsule_corner(a.xy, b.xy, half_width, ANALYTIC, q);
+    // The quad of the capsule of the larger radius holds the tapered one.
+    vec2 pixel = capsule_corner(a.xy, b.xy, max(radius.y, radius.z), ANALYTIC, q);
     float depth = capsule_corner_at_end(q) ? b.z : a.z;
 
     v_pixel = pixel;
     v_segment = vec4(a.xy, b.xy);
     v_neighbours = vec4(prev, next);
     v_color = style.color;
-    v_radius_depth = vec2(half_width, style.depth);
+    v_radii = radius;
+    v_depth = style.depth;
     // A skipped quad collapses to a point: no fragments. The point is inside the view volume,
     // since a primitive that needs clipping sends lavapipe down its slow path.
     gl_Position = draw ? vec4(pixel / pc.viewport * 2.0 - 1.0, depth, 1.0) : vec4(0.0, 0.0, 0.5, 1.0);

@@ -61,10 +61,17 @@ impl GpuBatch {
     /// Appends the last curve's sample parameters (one per sample), four to a vec4, for a
     /// batch evaluated with explicit parameters.
     pub fn push_params(&mut self, params: &[f32]) {
-        let desc = self
+        let last = self
             .descs
-            .last_mut()
+            .len()
+            .checked_sub(1)
             .expect("a curve to give parameters to");
+        self.push_params_of(last, params);
+    }
+
+    /// Appends desc `index`'s sample parameters (one per sample), four to a vec4.
+    pub fn push_params_of(&mut self, index: usize, params: &[f32]) {
+        let desc = &mut self.descs[index];
         debug_assert_eq!(params.len(), desc.sample_count as usize);
         desc.first_param = self.points.len() as u32;
         self.points.extend(params.chunks(4).map(|c| {

@@ -12,6 +12,9 @@ use bytemuck::{Pod, Zeroable};
 pub const KIND_POLYLINE: u32 = crate::CurveKind::COUNT as u32;
 /// `CurveDesc::flags` (`glsl/curve.glsl`): one disc per sample instead of segments.
 pub const FLAG_DISCS: u32 = 1;
+/// `CurveDesc::flags`: the sample parameters are explicit (`first_param`), for the vertex
+/// stage, which evaluates a batch whose pieces have width profiles (`src/width.rs`).
+pub const FLAG_EXPLICIT_T: u32 = 2;
 
 /// One curve in the `curves` texel buffer (`glsl/curve.glsl`): four RGBA32UI texels.
 #[repr(C)]

@@ -305,30 +305,37 @@ impl Resolved {
     }
 }
 
-/// A curve's profile measured along it: the curve's arc length in output pixels, where the
-/// stroked part starts within the whole (a subpath after others), and the whole's length.
+/// A curve's profile measured along it, for one part (a subpath) of it: s at a part's
+/// parameter t is the whole curve's arc length (output pixels) up to its global parameter
+/// `span[0] + t (span[1] - span[0])`, over the whole length.
 pub struct Along<'a> {
     /// The profile.
     pub profile: &'a Resolved,
-    /// Arc length of the part being stroked, in output pixels.
+    /// The whole curve's arc length, in output pixels.
     pub arc: &'a ArcLength,
-    /// Arc length before this part (earlier subpaths), pixels.
-    pub offset: f64,
-    /// The whole curve's arc length, pixels.
-    pub total: f64,
+    /// The whole curve's parameter range the part spans ([0, 1] for most curves).
+    pub span: [f64; 2],
 }
 
 impl Along<'_> {
     fn s_at(&self, t: f64) -> f64 {
-        if self.total > 0.0 {
-            ((self.offset + self.arc.length_at(t)) / self.total).clamp(0.0, 1.0)
+        let total = self.arc.total();
+        if total > 0.0 {
+            let g = self.span[0] + t * (self.span[1] - self.span[0]);
+            (self.arc.length_at(g) / total).clamp(0.0, 1.0)
         } else {
             0.0
         }
     }
 
     fn t_at(&self, s: f64) -> f64 {
-        self.arc.param_at(s * self.total - self.offset)
+        let g = self.arc.param_at(s * self.arc.total());
+        let w = self.span[1] - self.span[0];
+        if w > 0.0 {
+            ((g - self.span[0]) / w).clamp(0.0, 1.0)
+        } else {
+            0.0
+        }
     }
 }
 

@@ -25,6 +25,7 @@ pub mod path;
 pub mod schedule;
 pub mod spline;
 pub mod stroke;
+pub mod taper;
 
 use glam::{DVec4, Vec4};
 use std::ops::{Add, Mul, Sub};

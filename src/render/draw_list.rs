@@ -9,7 +9,8 @@ use crate::packing::GpuBatch;
 use crate::render::palette::Palette;
 use crate::render::MAX_DRAWN_CURVES;
 use crate::scene::{Color, Scene, SceneCurve};
-use crate::shader_types::{CurveDesc, FLAG_DISCS, KIND_POLYLINE};
+use crate::shader_types::{CurveDesc, FLAG_DISCS, FLAG_EXPLICIT_T, KIND_POLYLINE};
+use crate::width::{Along, Resolved};
 use glam::Vec4;
 
 /// Overlay styles, in pixels at scale 1.
@@ -59,6 +60,11 @@ pub struct DrawList {
     pub batch: GpuBatch,
     /// Per desc, the quads the vertex stage draws (one per segment, or per sample for discs).
     pub quads: Vec<u32>,
+    /// Per desc, its samples' half widths (pixels) where they vary (a width profile,
+    /// [`crate::width`]); None: the desc's `half_width` at every sample.
+    pub radii: Vec<Option<Vec<f32>>>,
+    /// Per desc, its explicit sample parameters (a width profile's), if any.
+    params: Vec<Option<Vec<f32>>>,
 }
 
 impl DrawList {
@@ -72,6 +78,43 @@ impl DrawList {
             n.saturating_sub(1).max(1)
         };
         self.quads.push(quads);
+        self.radii.push(None);
+        self.params.push(None);
+    }
+
+    /// Every sample's half width, pixels, in sample order: what the rasterizers read.
+    pub fn sample_radii(&self) -> Vec<f32> {
+        let mut out = Vec::with_capacity(self.batch.total_samples as usize);
+        for (d, r) in self.batch.descs.iter().zip(&self.radii) {
+            match r {
+                Some(r) => out.extend_from_slice(r),
+                None => out.extend(std::iter::repeat(d.half_width).take(d.sample_count as usize)),
+            }
+        }
+        out
+    }
+
+    /// Where any piece has explicit sample parameters (a width profile), gives every desc
+    /// its own: eval.comp's pipelines take them batch by batch. The others get exactly the
+    /// parameters `curve_param` computes (`cpu::curve::range_param`), so they draw the same
+    /// bits; each desc is flagged for the vertex stage (`glsl/curve.glsl`, `sample_t`).
+    pub(super) fn finish_params(&mut self) {
+        if self.params.iter().all(Option::is_none) {
+            return;
+        }
+        let params = std::mem::take(&mut self.params);
+        for (i, p) in params.iter().enumerate() {
+            let d = self.batch.descs[i];
+            let p = p.clone().unwrap_or_else(|| {
+                (0..d.sample_count)
+                    .map(|k| crate::cpu::curve::range_param(d.t_range, k, d.sample_count))
+                    .collect()
+            });
+            self.batch.push_params_of(i, &p);
+            self.batch.descs[i].flags |= FLAG_EXPLICIT_T;
+        }
+        self.params = params;
+        self.batch.explicit_params = true;
     }
 
     pub(super) fn curve(&mut self, curve: &Curve, samples: u32, color: Color, half_width: f32) {
@@ -138,6 +181,7 @@ impl DrawList {
         }
         let middles = vec![0.5; scene.curves.len()];
         list.analysis_overlays(scene, &options.overlays, scale, &middles, &mut palette);
+        list.finish_params();
         list.set_depths();
         list
     }
@@ -185,6 +229,12 @@ impl DrawList {
         scale: f32,
     ) {
         let half_width = c.width * scale / 2.0;
+        let profile = profile_of(scene, c, part, scale);
+        let along = profile.as_ref().map(|(p, arc, span)| Along {
+            profile: p,
+            arc,
+            span: *span,
+        });
         // The first piece brings the curve's points; later ones (dashes) share them.
         let mut shared = false;
         let mut piece = |list: &mut Self, r: [f32; 2], dot: bool| {
@@ -198,16 +248,29 @@ impl DrawList {
             } else {
                 return;
             };
+            // A profile places samples at its stops (and more where it curves) and gives
+            // each its own half width.
+            let varying = along
+                .as_ref()
+                .map(|a| crate::width::sample_params(a, r, n, scale));
+            let n = varying.as_ref().map_or(n, |v| v.0.len() as u32);
+            let piece_width = varying
+                .as_ref()
+                .map_or(half_width, |v| v.1.iter().copied().fold(0.0, f32::max));
             if shared {
                 let desc = list.batch.push_piece_of_last(n);
                 desc.color = color;
-                desc.half_width = half_width;
+                desc.half_width = piece_width;
                 list.count_quads();
             } else {
-                list.curve(part, n, color, half_width);
+                list.curve(part, n, color, piece_width);
                 shared = true;
             }
             list.batch.descs.last_mut().expect("just pushed").t_range = r;
+            if let Some((params, radii)) = varying {
+                *list.params.last_mut().expect("just pushed") = Some(params);
+                *list.radii.last_mut().expect("just pushed") = Some(radii);
+            }
         };
         if c.dash.is_empty() {
             piece(self, range, false);
@@ -224,19 +287,66 @@ impl DrawList {
     }
 }
 
-/// The parameter ranges of `curve`'s dashes (a part of `c`), laid along its arc length in
-/// output pixels at `scale`. At most [`MAX_DRAWN_CURVES`] + 1 of them: the renderer refuses
-/// more than it can draw.
-fn dashes(scene: &Scene, c: &SceneCurve, curve: &Curve, scale: f32) -> Vec<[f32; 2]> {
+/// `c`'s width profile along `part` (one of its subpaths), if it has one: the profile with
+/// its welds placed along the whole curve's arc length in output pixels at `scale`, that
+/// arc length, and the whole curve's parameter range `part` spans.
+fn profile_of(
+    scene: &Scene,
+    c: &SceneCurve,
+    part: &Curve,
+    scale: f32,
+) -> Option<(Resolved, ArcLength, [f64; 2])> {
+    let profile = c.profile.as_ref()?;
+    let arc = ArcLength::in_space(&c.curve, pixel_metric(scene, scale));
+    let total = arc.total();
+    let weld_s: Vec<f64> = crate::width::weld_params(&c.curve)
+        .into_iter()
+        .map(|t| {
+            if total > 0.0 {
+                arc.length_at(t) / total
+            } else {
+                t
+            }
+        })
+        .collect();
+    // A subpath spans segments a..b of the path's k: global t from a / k to b / k.
+    let k = f64::from(c.curve.segments());
+    let subpaths = c.curve.subpaths();
+    let span = if subpaths.len() <= 1 {
+        [0.0, 1.0]
+    } else {
+        // The subpath whose points these are (subpath_curves copies them).
+        let n = part.points().len();
+        let a = subpaths
+            .iter()
+            .copied()
+            .find(|&s| {
+                c.curve.points().get(4 * s as usize..4 * s as usize + n) == Some(part.points())
+            })
+            .unwrap_or(0);
+        let b = a + part.segments();
+        [f64::from(a) / k, f64::from(b) / k]
+    };
+    Some((profile.resolve(&weld_s), arc, span))
+}
+
+/// The world-to-output-pixel scale of each axis at `scale` (lengths in output pixels).
+fn pixel_metric(scene: &Scene, scale: f32) -> glam::DVec3 {
     let v = &scene.canvas.view;
     let px = scene.canvas.viewport(scale);
-    let metric = glam::DVec3::new(
+    glam::DVec3::new(
         f64::from(px.x) / (f64::from(v.right) - f64::from(v.left)),
         f64::from(px.y) / (f64::from(v.top) - f64::from(v.bottom)),
         0.0,
     )
-    .abs();
-    let arc = ArcLength::in_space(curve, metric);
+    .abs()
+}
+
+/// The parameter ranges of `curve`'s dashes (a part of `c`), laid along its arc length in
+/// output pixels at `scale`. At most [`MAX_DRAWN_CURVES`] + 1 of them: the renderer refuses
+/// more than it can draw.
+fn dashes(scene: &Scene, c: &SceneCurve, curve: &Curve, scale: f32) -> Vec<[f32; 2]> {
+    let arc = ArcLength::in_space(curve, pixel_metric(scene, scale));
     let pattern: Vec<f32> = c.dash.iter().map(|d| d * scale).collect();
     dash_intervals(
         arc.total(),

@@ -115,6 +115,7 @@ impl DrawList {
             .collect();
         list.analysis_overlays(scene, &options.overlays, scale, &frame.t, &mut palette);
         list.polyline(&markers, marker_color, MARKER_RADIUS * scale, true);
+        list.finish_params();
         list.set_depths();
         list
     }

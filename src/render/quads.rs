@@ -99,7 +99,7 @@ impl<'c> Renderer<'c> {
                 blend: PREMULTIPLIED_OVER,
             },
             &PipelineLayoutDesc {
-                bindings: &[BindingKind::UniformTexelBuffer; 3],
+                bindings: &[BindingKind::UniformTexelBuffer; 4],
                 stages: vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT,
                 push_constant_size: std::mem::size_of::<StrokePush>() as u32,
             },
@@ -180,7 +180,19 @@ impl<'c> Renderer<'c> {
             vk::ImageAspectFlags::DEPTH,
         )?;
         self.quad_indices()?;
+        // Every sample's half width, by sample index (one texel at least).
+        let mut radii = list.sample_radii();
+        if radii.is_empty() {
+            radii.push(0.0);
+        }
+        let radii = Buffer::with_data(
+            ctx,
+            "stroke radii",
+            vk::BufferUsageFlags::UNIFORM_TEXEL_BUFFER,
+            &radii,
+        )?;
         Ok(QuadInputs {
+            radii,
             push: StrokePush {
                 clip_from_world,
                 viewport,
@@ -218,10 +230,14 @@ impl<'c> Renderer<'c> {
         let sample_view =
             q.sample_buffer
                 .texel_view(vk::Format::R32G32B32A32_UINT, 0, q.sample_bytes)?;
+        let radii_view = q
+            .radii
+            .texel_view(vk::Format::R32_SFLOAT, 0, q.radii.size())?;
         let draw = q.pipeline.bind(vec![
             Resource::Texel(points_view),
             Resource::Texel(curves_view),
             Resource::Texel(sample_view),
+            Resource::Texel(radii_view),
         ])?;
         Ok(QuadSets { eval, draw })
     }
@@ -360,6 +376,8 @@ pub(crate) struct QuadInputs<'c> {
     compute: bool,
     sample_bytes: u64,
     sample_buffer: Buffer<'c>,
+    /// Every sample's half width (`DrawList::sample_radii`).
+    radii: Buffer<'c>,
     multisampled: Option<Image<'c>>,
     depth: Image<'c>,
     pipeline: Arc<Pipeline<'c>>,

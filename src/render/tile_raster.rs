@@ -39,6 +39,7 @@ impl<'c> Renderer<'c> {
                     BindingKind::UniformTexelBuffer,
                     BindingKind::UniformTexelBuffer,
                     BindingKind::StorageBuffer,
+                    BindingKind::UniformTexelBuffer,
                 ],
                 stages: vk::ShaderStageFlags::COMPUTE,
                 push_constant_size: std::mem::size_of::<RasterPush>() as u32,
@@ -143,6 +144,9 @@ impl<'c> Renderer<'c> {
         )?;
         bins.write_entries(&mut bytemuck::cast_slice_mut(entries_buf.mapped_mut())[..bins.len()]);
         drop(bins);
+        // Every sample's half width (the tapered capsules' radii).
+        let radii = list.sample_radii();
+        let radii_buf = Buffer::with_data(ctx, "raster radii", texel, &radii)?;
         let image = Buffer::new(
             ctx,
             "raster image",
@@ -155,15 +159,17 @@ impl<'c> Renderer<'c> {
             styles_buf.texel_view(vk::Format::R32G32_UINT, 0, styles.len() as u64 * 8)?,
             start_buf.texel_view(vk::Format::R32_UINT, 0, starts.len() as u64 * 4)?,
             entries_buf.texel_view(vk::Format::R32_UINT, 0, entry_count as u64 * 4)?,
+            radii_buf.texel_view(vk::Format::R32_SFLOAT, 0, radii.len() as u64 * 4)?,
         ];
         let pipeline = self.raster_pipeline()?;
-        let [samples_view, styles_view, starts_view, entries_view] = views;
+        let [samples_view, styles_view, starts_view, entries_view, radii_view] = views;
         let set = pipeline.bind(vec![
             Resource::Texel(samples_view),
             Resource::Texel(styles_view),
             Resource::Texel(starts_view),
             Resource::Texel(entries_view),
             Resource::WholeStorage(&image),
+            Resource::Texel(radii_view),
         ])?;
         submit_and_wait(ctx, |rec| {
             rec.bind(pipeline, &set);

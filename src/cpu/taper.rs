@@ -1,0 +1,168 @@
+//! Mirror of `glsl/taper.glsl`: the tapered capsule (the convex hull of two discs) a
+//! variable-width stroke draws between two samples, and its analytic coverage. Same names and
+//! the same f32 operations in the same order; the geometry is derived in the GLSL file's
+//! header.
+
+use glam::Vec2;
+
+/// One segment's tapered capsule, set up once for all the pixels it is tested against.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Taper {
+    /// Start (the larger disc's center when it holds the other).
+    pub a: Vec2,
+    /// `b - a` (zero when one disc holds the other).
+    pub ba: Vec2,
+    /// Unit chord.
+    pub u: Vec2,
+    /// Radius at `a`.
+    pub ra: f32,
+    /// `rb - ra`.
+    pub dr: f32,
+    /// `sin(th) = (ra - rb) / L`.
+    pub sn: f32,
+    /// `cos(th)`.
+    pub cs: f32,
+    /// `1 / (L cos(th))`, 0 for a single disc.
+    pub inv: f32,
+}
+
+/// The tapered capsule of the discs of radius `ra` at `a` and `rb` at `b` (pixels).
+pub fn taper_segment(a: Vec2, b: Vec2, ra: f32, rb: f32) -> Taper {
+    let ba = b - a;
+    let len = (ba.x * ba.x + ba.y * ba.y).sqrt();
+    let sn = (ra - rb) / len.max(1e-30);
+    let cs = (1.0 - sn * sn).max(0.0).sqrt();
+    let lc = len * cs;
+    if lc > 1e-6 {
+        Taper {
+            a,
+            ba,
+            u: ba / len,
+            ra,
+            dr: rb - ra,
+            sn,
+            cs,
+            inv: 1.0 / lc,
+        }
+    } else {
+        Taper {
+            a: if ra >= rb { a } else { b },
+            ba: Vec2::ZERO,
+            u: Vec2::new(1.0, 0.0),
+            ra: ra.max(rb),
+            dr: 0.0,
+            sn: 0.0,
+            cs: 1.0,
+            inv: 0.0,
+        }
+    }
+}
+
+/// `(d, r)`: the distance from `p` to the center of the disc whose boundary is nearest `p`,
+/// and that disc's radius; `d - r` is the signed distance to the hull outside it.
+pub fn taper_disc(t: &Taper, p: Vec2) -> Vec2 {
+    let pa = p - t.a;
+    let x = pa.x * t.u.x + pa.y * t.u.y;
+    let y = (pa.y * t.u.x - pa.x * t.u.y).abs();
+    let l = ((x * t.cs - y * t.sn) * t.inv).clamp(0.0, 1.0);
+    let c = pa - t.ba * l;
+    let d = (c.x * c.x + c.y * c.y).sqrt();
+    let r = t.ra + t.dr * l;
+    Vec2::new(d, r)
+}
+
+/// The share of a one-pixel box across the edge that the band of half-width `r` around a
+/// center at distance `d` covers.
+pub fn band_coverage(dr: Vec2) -> f32 {
+    ((dr.x + dr.y).min(0.5) - (dr.x - dr.y).max(-0.5)).clamp(0.0, 1.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::DVec2;
+
+    /// Signed distance to the convex hull of two discs by brute force in f64: the hull is the
+    /// union of the discs c(l), r(l) for l in [0, 1] (densely sampled), so outside it the
+    /// distance is the least |p - c(l)| - r(l).
+    fn brute(p: DVec2, a: DVec2, b: DVec2, ra: f64, rb: f64) -> f64 {
+        (0..=20_000)
+            .map(|i| {
+                let l = f64::from(i) / 20_000.0;
+                (p - (a + (b - a) * l)).length() - (ra + (rb - ra) * l)
+            })
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    #[test]
+    fn signed_distance_matches_brute_force_outside_and_signs_inside() {
+        let mut rng = 0x2545f4914f6cdd1du64;
+        let mut next = || {
+            rng ^= rng << 13;
+            rng ^= rng >> 7;
+            rng ^= rng << 17;
+            (rng >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut worst = 0.0f64;
+        for _ in 0..300 {
+            let a = DVec2::new(next() * 40.0, next() * 40.0);
+            let b = a + DVec2::new(next() * 20.0 - 10.0, next() * 20.0 - 10.0);
+            let (ra, rb) = (next() * 8.0, next() * 8.0);
+            let t = taper_segment(a.as_vec2(), b.as_vec2(), ra as f32, rb as f32);
+            for _ in 0..20 {
+                let p = DVec2::new(next() * 60.0 - 10.0, next() * 60.0 - 10.0);
+                let dr = taper_disc(&t, p.as_vec2());
+                let sd = f64::from(dr.x - dr.y);
+                let want = brute(p, a, b, ra, rb);
+                if want > 0.0 {
+                    worst = worst.max((sd - want).abs());
+                } else {
+                    assert!(sd <= 1e-3, "inside, got {sd}");
+                }
+            }
+        }
+        assert!(worst < 2e-3, "{worst}");
+    }
+
+    /// Negative control: the plain capsule of the mean radius is far from the hull.
+    #[test]
+    fn a_constant_capsule_is_not_the_taper() {
+        let (a, b) = (Vec2::new(0.0, 0.0), Vec2::new(10.0, 0.0));
+        let t = taper_segment(a, b, 1.0, 5.0);
+        let near_a = taper_disc(&t, Vec2::new(0.0, 2.0));
+        assert!(near_a.x - near_a.y > 0.5, "{near_a}");
+        let near_b = taper_disc(&t, Vec2::new(10.0, 4.5));
+        assert!(near_b.x - near_b.y < 0.0, "{near_b}");
+    }
+
+    #[test]
+    fn degenerate_shapes_are_finite_discs() {
+        let a = Vec2::new(3.0, 4.0);
+        for (b, ra, rb, want_r) in [
+            (a, 2.0, 2.0, 2.0),
+            (a, 0.0, 0.0, 0.0),
+            (a + Vec2::new(1.0, 0.0), 5.0, 1.0, 5.0),
+            (a + Vec2::new(1.0, 0.0), 1.0, 5.0, 5.0),
+            (a + Vec2::new(1e-7, 0.0), 1.0, 1.0, 1.0),
+            (a + Vec2::new(4.0, 0.0), 4.0, 0.0, 4.0),
+        ] {
+            let t = taper_segment(a, b, ra, rb);
+            for p in [a, b, Vec2::new(-3.0, 9.0)] {
+                let dr = taper_disc(&t, p);
+                assert!(dr.is_finite(), "{t:?} {p}");
+                assert!(band_coverage(dr).is_finite());
+            }
+            let far = taper_disc(&t, Vec2::new(100.0, 4.0));
+            assert!((far.y - want_r).abs() < 1e-6, "{t:?}: {far}");
+        }
+    }
+
+    #[test]
+    fn band_is_the_capsules() {
+        assert_eq!(band_coverage(Vec2::new(2.0, 2.0)), 0.5);
+        assert_eq!(band_coverage(Vec2::new(0.0, 2.0)), 1.0);
+        assert_eq!(band_coverage(Vec2::new(2.6, 2.0)), 0.0);
+        // A stroke thinner than a pixel covers its width.
+        assert_eq!(band_coverage(Vec2::new(0.0, 0.25)), 0.5);
+    }
+}
