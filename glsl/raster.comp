@@ -79,7 +79,7 @@ void main()
         Taper seg = taper_segment(a, b, ra, rb);
         for (uint j = 0u; j < TILE; j++) {
             vec2 p = vec2(float(x0 + j) + 0.5, py);
-            coverage[j] = max(coverage[j], band_coverage(taper_disc(seg, p)));
+            coverage[j] = max(coverage[j], band_coverage(taper_disc(seg, p, false)));
         }
     }
     for (uint j = 0u; j < TILE; j++) {

@@ -28,9 +28,9 @@ void main()
 {
     vec2 a = v_segment.xy, b = v_segment.zw;
     // Each segment is a tapered capsule (taper.glsl; a capsule where the width is constant).
-    vec2 d0 = taper_disc(taper_segment(a, b, v_radii.y, v_radii.z), v_pixel);
-    vec2 d1 = taper_disc(taper_segment(v_neighbours.xy, a, v_radii.x, v_radii.y), v_pixel);
-    vec2 d2 = taper_disc(taper_segment(b, v_neighbours.zw, v_radii.z, v_radii.w), v_pixel);
+    vec2 d0 = taper_disc(taper_segment(a, b, v_radii.y, v_radii.z), v_pixel, true);
+    vec2 d1 = taper_disc(taper_segment(v_neighbours.xy, a, v_radii.x, v_radii.y), v_pixel, true);
+    vec2 d2 = taper_disc(taper_segment(b, v_neighbours.zw, v_radii.z, v_radii.w), v_pixel, true);
     float coverage;
     if (ANALYTIC) {
         // The share of a one-pixel box, across the edge, that the band covers: 1 inside, 1/2

@@ -1,7 +1,9 @@
 // The tapered capsule: the convex hull of the discs of radius ra at a and rb at b, the piece a
 // variable-width stroke draws between two samples (src/width.rs), and its analytic coverage.
 // Shared by raster.comp (tiles) and stroke.frag (quads); mirror: src/cpu/taper.rs, same
-// operations in the same order (`precise`: no fused multiply-add or reassociation).
+// operations in the same order. Where ra = rb these are, operation for operation, the
+// capsule code each rasterizer had before (no `precise`, raster.comp multiplying by the
+// inverse and stroke.frag dividing), so constant-width strokes keep their bits.
 //
 // The hull is the envelope of the discs whose centers and radii interpolate linearly,
 // c(l) = a + (b - a) l, r(l) = ra + (rb - ra) l, l in [0, 1]. With u the unit chord, L its
@@ -19,68 +21,69 @@
 #ifndef VKCURVES_TAPER_GLSL
 #define VKCURVES_TAPER_GLSL
 
-// One segment's tapered capsule, set up once for all the pixels it is tested against.
+// One segment's tapered capsule, set up once for all the pixels it is tested against. With
+// X = dot(p - a, b - a) = L x and Y = |cross(b - a, p - a)| = L y, l = (X - Y tan(th)) / L^2.
 struct Taper {
     vec2 a;    // start (the larger disc's center when it holds the other)
     vec2 ba;   // b - a (zero when one disc holds the other)
-    vec2 u;    // unit chord
     float ra;  // radius at a
     float dr;  // rb - ra
-    float sn;  // sin(th) = (ra - rb) / L
-    float cs;  // cos(th)
-    float inv; // 1 / (L cos(th)), 0 for a single disc
+    float tn;  // tan(th), th the tangent lines' tilt: sin(th) = (ra - rb) / L
+    float den; // max(L^2, 1e-12)
+    float inv; // 1 / den
 };
 
 Taper taper_segment(vec2 a, vec2 b, float ra, float rb)
 {
-    vec2 ba = b - a;
-    precise float len = sqrt(ba.x * ba.x + ba.y * ba.y);
-    precise float sn = (ra - rb) / max(len, 1e-30);
-    precise float cs = sqrt(max(1.0 - sn * sn, 0.0));
-    precise float lc = len * cs;
     Taper t;
-    if (lc > 1e-6) {
-        t.a = a;
-        t.ba = ba;
-        t.u = ba / len;
-        t.ra = ra;
-        t.dr = rb - ra;
-        t.sn = sn;
-        t.cs = cs;
-        t.inv = 1.0 / lc;
-    } else {
-        // One disc holds the other (or the segment has no length): the larger disc.
-        t.a = ra >= rb ? a : b;
-        t.ba = vec2(0.0);
-        t.u = vec2(1.0, 0.0);
-        t.ra = max(ra, rb);
-        t.dr = 0.0;
-        t.sn = 0.0;
-        t.cs = 1.0;
-        t.inv = 0.0;
+    t.a = a;
+    t.ba = b - a;
+    t.ra = ra;
+    t.dr = rb - ra;
+    t.tn = 0.0;
+    t.den = max(dot(t.ba, t.ba), 1e-12);
+    t.inv = 1.0 / t.den;
+    if (ra != rb) {
+        float len = sqrt(dot(t.ba, t.ba));
+        float sn = (ra - rb) / max(len, 1e-30);
+        float cs = sqrt(max(1.0 - sn * sn, 0.0));
+        if (len * cs > 1e-6) {
+            t.tn = sn / cs;
+        } else {
+            // One disc holds the other (or the segment has no length): the larger disc.
+            t.a = ra >= rb ? a : b;
+            t.ba = vec2(0.0);
+            t.ra = max(ra, rb);
+            t.dr = 0.0;
+        }
     }
     return t;
 }
 
-// (distance from p to the center of the disc whose boundary is nearest p, that disc's radius).
-vec2 taper_disc(Taper t, vec2 p)
+// The parameter l of the disc whose boundary is nearest p (pa = p - a), by the inverse
+// (raster.comp) or by division (stroke.frag).
+float taper_param(Taper t, vec2 pa, bool divide)
+{
+    float y = abs(pa.y * t.ba.x - pa.x * t.ba.y);
+    float k = dot(pa, t.ba) - y * t.tn;
+    return clamp(divide ? k / t.den : k * t.inv, 0.0, 1.0);
+}
+
+// (distance from p to the center of the disc whose boundary is nearest p, that disc's radius);
+// their difference is the signed distance to the hull outside it.
+vec2 taper_disc(Taper t, vec2 p, bool divide)
 {
     vec2 pa = p - t.a;
-    precise float x = pa.x * t.u.x + pa.y * t.u.y;
-    precise float y = abs(pa.y * t.u.x - pa.x * t.u.y);
-    precise float l = clamp((x * t.cs - y * t.sn) * t.inv, 0.0, 1.0);
-    precise vec2 c = pa - t.ba * l;
-    precise float d = sqrt(c.x * c.x + c.y * c.y);
-    precise float r = t.ra + t.dr * l;
-    return vec2(d, r);
+    float l = taper_param(t, pa, divide);
+    return vec2(length(pa - t.ba * l), t.ra + t.dr * l);
 }
 
 // The share of a one-pixel box across the edge that the band of half-width r around a
 // center at distance d covers: 1 inside, 1/2 on the edge, 0 half a pixel outside.
 float band_coverage(vec2 dr)
 {
-    precise float c = clamp(min(dr.x + dr.y, 0.5) - max(dr.x - dr.y, -0.5), 0.0, 1.0);
-    return c;
+    float d = dr.x, r = dr.y;
+    return clamp(min(d + r, 0.5) - max(d - r, -0.5), 0.0, 1.0);
 }
 
 #endif

@@ -1,7 +1,9 @@
 //! Mirror of `glsl/taper.glsl`: the tapered capsule (the convex hull of two discs) a
 //! variable-width stroke draws between two samples, and its analytic coverage. Same names and
 //! the same f32 operations in the same order; the geometry is derived in the GLSL file's
-//! header.
+//! header. The GLSL has no `precise` (so constant widths keep the capsules' bits), so a
+//! driver may fuse its multiply-adds: this mirror is the CPU's form of the geometry, tested
+//! against brute force, not a bit-for-bit twin.
 
 use glam::Vec2;
 
@@ -12,69 +14,68 @@ pub struct Taper {
     pub a: Vec2,
     /// `b - a` (zero when one disc holds the other).
     pub ba: Vec2,
-    /// Unit chord.
-    pub u: Vec2,
     /// Radius at `a`.
     pub ra: f32,
     /// `rb - ra`.
     pub dr: f32,
-    /// `sin(th) = (ra - rb) / L`.
-    pub sn: f32,
-    /// `cos(th)`.
-    pub cs: f32,
-    /// `1 / (L cos(th))`, 0 for a single disc.
+    /// `tan(th)`, `sin(th) = (ra - rb) / L`.
+    pub tn: f32,
+    /// `max(L^2, 1e-12)`.
+    pub den: f32,
+    /// `1 / den`.
     pub inv: f32,
 }
 
 /// The tapered capsule of the discs of radius `ra` at `a` and `rb` at `b` (pixels).
 pub fn taper_segment(a: Vec2, b: Vec2, ra: f32, rb: f32) -> Taper {
     let ba = b - a;
-    let len = (ba.x * ba.x + ba.y * ba.y).sqrt();
-    let sn = (ra - rb) / len.max(1e-30);
-    let cs = (1.0 - sn * sn).max(0.0).sqrt();
-    let lc = len * cs;
-    if lc > 1e-6 {
-        Taper {
-            a,
-            ba,
-            u: ba / len,
-            ra,
-            dr: rb - ra,
-            sn,
-            cs,
-            inv: 1.0 / lc,
-        }
-    } else {
-        Taper {
-            a: if ra >= rb { a } else { b },
-            ba: Vec2::ZERO,
-            u: Vec2::new(1.0, 0.0),
-            ra: ra.max(rb),
-            dr: 0.0,
-            sn: 0.0,
-            cs: 1.0,
-            inv: 0.0,
+    let den = ba.dot(ba).max(1e-12);
+    let mut t = Taper {
+        a,
+        ba,
+        ra,
+        dr: rb - ra,
+        tn: 0.0,
+        den,
+        inv: 1.0 / den,
+    };
+    if ra != rb {
+        let len = ba.dot(ba).sqrt();
+        let sn = (ra - rb) / len.max(1e-30);
+        let cs = (1.0 - sn * sn).max(0.0).sqrt();
+        if len * cs > 1e-6 {
+            t.tn = sn / cs;
+        } else {
+            t.a = if ra >= rb { a } else { b };
+            t.ba = Vec2::ZERO;
+            t.ra = ra.max(rb);
+            t.dr = 0.0;
         }
     }
+    t
+}
+
+/// The parameter of the disc whose boundary is nearest `pa + a`, by the inverse or by
+/// division (as `glsl/taper.glsl`'s two rasterizers).
+pub fn taper_param(t: &Taper, pa: Vec2, divide: bool) -> f32 {
+    let y = (pa.y * t.ba.x - pa.x * t.ba.y).abs();
+    let k = pa.dot(t.ba) - y * t.tn;
+    (if divide { k / t.den } else { k * t.inv }).clamp(0.0, 1.0)
 }
 
 /// `(d, r)`: the distance from `p` to the center of the disc whose boundary is nearest `p`,
 /// and that disc's radius; `d - r` is the signed distance to the hull outside it.
-pub fn taper_disc(t: &Taper, p: Vec2) -> Vec2 {
+pub fn taper_disc(t: &Taper, p: Vec2, divide: bool) -> Vec2 {
     let pa = p - t.a;
-    let x = pa.x * t.u.x + pa.y * t.u.y;
-    let y = (pa.y * t.u.x - pa.x * t.u.y).abs();
-    let l = ((x * t.cs - y * t.sn) * t.inv).clamp(0.0, 1.0);
-    let c = pa - t.ba * l;
-    let d = (c.x * c.x + c.y * c.y).sqrt();
-    let r = t.ra + t.dr * l;
-    Vec2::new(d, r)
+    let l = taper_param(t, pa, divide);
+    Vec2::new((pa - t.ba * l).length(), t.ra + t.dr * l)
 }
 
 /// The share of a one-pixel box across the edge that the band of half-width `r` around a
 /// center at distance `d` covers.
 pub fn band_coverage(dr: Vec2) -> f32 {
-    ((dr.x + dr.y).min(0.5) - (dr.x - dr.y).max(-0.5)).clamp(0.0, 1.0)
+    let (d, r) = (dr.x, dr.y);
+    ((d + r).min(0.5) - (d - r).max(-0.5)).clamp(0.0, 1.0)
 }
 
 #[cfg(test)]
@@ -111,7 +112,7 @@ mod tests {
             let t = taper_segment(a.as_vec2(), b.as_vec2(), ra as f32, rb as f32);
             for _ in 0..20 {
                 let p = DVec2::new(next() * 60.0 - 10.0, next() * 60.0 - 10.0);
-                let dr = taper_disc(&t, p.as_vec2());
+                let dr = taper_disc(&t, p.as_vec2(), false);
                 let sd = f64::from(dr.x - dr.y);
                 let want = brute(p, a, b, ra, rb);
                 if want > 0.0 {
@@ -129,9 +130,9 @@ mod tests {
     fn a_constant_capsule_is_not_the_taper() {
         let (a, b) = (Vec2::new(0.0, 0.0), Vec2::new(10.0, 0.0));
         let t = taper_segment(a, b, 1.0, 5.0);
-        let near_a = taper_disc(&t, Vec2::new(0.0, 2.0));
+        let near_a = taper_disc(&t, Vec2::new(0.0, 2.0), true);
         assert!(near_a.x - near_a.y > 0.5, "{near_a}");
-        let near_b = taper_disc(&t, Vec2::new(10.0, 4.5));
+        let near_b = taper_disc(&t, Vec2::new(10.0, 4.5), true);
         assert!(near_b.x - near_b.y < 0.0, "{near_b}");
     }
 
@@ -148,11 +149,11 @@ mod tests {
         ] {
             let t = taper_segment(a, b, ra, rb);
             for p in [a, b, Vec2::new(-3.0, 9.0)] {
-                let dr = taper_disc(&t, p);
+                let dr = taper_disc(&t, p, false);
                 assert!(dr.is_finite(), "{t:?} {p}");
                 assert!(band_coverage(dr).is_finite());
             }
-            let far = taper_disc(&t, Vec2::new(100.0, 4.0));
+            let far = taper_disc(&t, Vec2::new(100.0, 4.0), false);
             assert!((far.y - want_r).abs() < 1e-6, "{t:?}: {far}");
         }
     }
