@@ -15,3 +15,4 @@ mod suite;
 mod svg;
 mod teardown;
 mod view;
+mod width;

@@ -98,7 +98,7 @@ pub(crate) fn mismatches(a: &RgbaImage, b: &RgbaImage) -> (usize, usize, usize) 
 
 /// Our render of `s` covers `reference`'s inked pixels within 1 px both ways, with at least
 /// `min_ink` inked, on the tile rasterizer, the quads at MSAA 4 and the vertex stage.
-fn assert_matches_tiny_skia(
+pub(crate) fn assert_matches_tiny_skia(
     g: &crate::common::GpuGuard,
     what: &str,
     s: &Scene,
