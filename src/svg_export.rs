@@ -12,7 +12,9 @@
 //! * a quintic (degree 4) and any segment whose points have different w (a rational curve,
 //!   whose projection is no polynomial) as cubics within [`TOLERANCE`] pixels of it;
 //! * `stroke`/`stroke-opacity` from its color, `stroke-width`, round caps and joins, and its
-//!   dash pattern as `stroke-dasharray`/`stroke-dashoffset` (pixels times `scale`);
+//!   dash pattern as `stroke-dasharray`/`stroke-dashoffset` (pixels times `scale`); a curve
+//!   with a width profile is filled instead, as the outline of its tapered capsules
+//!   (`profile_outline`);
 //! * with `control_polygon` (or the curve's `show_control`), the overlay `render
 //!   --control-polygon` draws: the polygon under the curve, then rings at interior control
 //!   points and dots on the curve, in the renderer's colors and sizes.
@@ -21,7 +23,8 @@ use crate::analysis::at;
 use crate::cpu::curve::CurveF64;
 use crate::cubic_fit::approximate;
 use crate::render::{
-    ControlStyle, RenderOptions, HANDLE_HOLE, HANDLE_RADIUS, POLYGON_WIDTH, WELD_RADIUS,
+    profile_pieces, ControlStyle, RenderOptions, HANDLE_HOLE, HANDLE_RADIUS, POLYGON_WIDTH,
+    WELD_RADIUS,
 };
 use crate::scene::{color_hex, Color, Scene, SceneCurve};
 use glam::{DVec2, DVec4};
@@ -124,6 +127,88 @@ fn path_data(curve: &crate::Curve, px: &Pixels) -> String {
     d
 }
 
+/// The outline of a variable-width stroke (a curve with a width profile, [`crate::width`]):
+/// SVG strokes have one width, so it is filled instead, as the union of the tapered capsules
+/// the renderer draws between the same samples: per sample a disc (two arcs), per segment the
+/// quad of the points where its two outer tangent lines touch the discs, every piece wound
+/// the same way, so the nonzero rule fills the union once (a translucent one has no seams).
+fn profile_outline(
+    scene: &Scene,
+    c: &SceneCurve,
+    part: &crate::Curve,
+    samples: u32,
+    scale: f32,
+    px: &Pixels,
+) -> String {
+    let f = CurveF64::new(part);
+    let mut d = String::new();
+    for (params, radii) in profile_pieces(scene, c, part, samples, scale) {
+        let pts: Vec<DVec2> = params
+            .iter()
+            .map(|&t| px.of(f.evaluate(f64::from(t)).p))
+            .collect();
+        let r: Vec<f64> = radii.iter().map(|&v| f64::from(v)).collect();
+        for i in 0..pts.len() {
+            if r[i] > 0.0 {
+                // Both arcs with sweep 1: the angle increasing, as the quads below.
+                let (p, ri) = (pts[i], r[i]);
+                let _ = write!(
+                    d,
+                    "M {} {} A {r} {r} 0 1 1 {} {} A {r} {r} 0 1 1 {} {} Z ",
+                    n(p.x + ri),
+                    n(p.y),
+                    n(p.x - ri),
+                    n(p.y),
+                    n(p.x + ri),
+                    n(p.y),
+                    r = n(ri)
+                );
+            }
+            if let Some(q) = pts
+                .get(i + 1)
+                .and_then(|&b| tangent_quad(pts[i], r[i], b, r[i + 1]))
+            {
+                let _ = write!(
+                    d,
+                    "M {} {} L {} {} L {} {} L {} {} Z ",
+                    n(q[0].x),
+                    n(q[0].y),
+                    n(q[1].x),
+                    n(q[1].y),
+                    n(q[2].x),
+                    n(q[2].y),
+                    n(q[3].x),
+                    n(q[3].y)
+                );
+            }
+        }
+    }
+    d.trim_end().to_string()
+}
+
+/// The quad between the discs `(a, ra)` and `(b, rb)` bounded by their two outer tangent
+/// lines (the tapered capsule less the discs), wound with the angle increasing; None when
+/// one disc holds the other. The tangent lines' normals are `sin(th) u +- cos(th) n`,
+/// `sin(th) = (ra - rb) / |b - a|` (derived in `glsl/taper.glsl`).
+fn tangent_quad(a: DVec2, ra: f64, b: DVec2, rb: f64) -> Option<[DVec2; 4]> {
+    let len = (b - a).length();
+    if len <= (ra - rb).abs() || len == 0.0 {
+        return None;
+    }
+    let u = (b - a) / len;
+    let normal = DVec2::new(-u.y, u.x);
+    let sn = (ra - rb) / len;
+    let cs = (1.0 - sn * sn).sqrt();
+    let (m1, m2) = (u * sn + normal * cs, u * sn - normal * cs);
+    let q = [a + m2 * ra, b + m2 * rb, b + m1 * rb, a + m1 * ra];
+    let area: f64 = (0..4).map(|i| q[i].perp_dot(q[(i + 1) % 4])).sum();
+    Some(if area < 0.0 {
+        [q[3], q[2], q[1], q[0]]
+    } else {
+        q
+    })
+}
+
 /// Discs of radius `r` at `points`, filled with `color`.
 fn discs(out: &mut String, points: &[DVec2], r: f64, color: Color) {
     for p in points {
@@ -208,12 +293,26 @@ impl Scene {
                         n(f64::from(POLYGON_WIDTH) * scale)
                     );
                 }
-                let _ = writeln!(
-                    out,
-                    "<path d=\"{}\" fill=\"none\" {}/>",
-                    path_data(&part, &px),
-                    stroke(c, scale)
-                );
+                if c.profile.is_some() {
+                    let samples = c.samples.resolve(
+                        &part,
+                        &crate::projection::ortho_vk(&self.canvas.view),
+                        self.canvas.viewport(options.scale),
+                    );
+                    let d = profile_outline(self, c, &part, samples, options.scale, &px);
+                    let _ = writeln!(
+                        out,
+                        "<path d=\"{d}\" fill-rule=\"nonzero\" {}/>",
+                        paint("fill", c.color)
+                    );
+                } else {
+                    let _ = writeln!(
+                        out,
+                        "<path d=\"{}\" fill=\"none\" {}/>",
+                        path_data(&part, &px),
+                        stroke(c, scale)
+                    );
+                }
                 if overlay {
                     let pick = |on: bool| -> Vec<DVec2> {
                         poly.iter().filter(|p| p.1 == on).map(|p| p.0).collect()

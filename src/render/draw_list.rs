@@ -237,17 +237,7 @@ impl DrawList {
         });
         // The first piece brings the curve's points; later ones (dashes) share them.
         let mut shared = false;
-        let mut piece = |list: &mut Self, r: [f32; 2], dot: bool| {
-            let n = if r == [0.0, 1.0] {
-                samples
-            } else if r[1] > r[0] {
-                ((f64::from(r[1] - r[0]) * f64::from(samples)).ceil() as u32)
-                    .clamp(2, samples.max(2))
-            } else if dot {
-                1
-            } else {
-                return;
-            };
+        for (r, n) in piece_ranges(scene, c, part, samples, range, scale) {
             // A profile places samples at its stops (and more where it curves) and gives
             // each its own half width.
             let varying = along
@@ -258,33 +248,85 @@ impl DrawList {
                 .as_ref()
                 .map_or(half_width, |v| v.1.iter().copied().fold(0.0, f32::max));
             if shared {
-                let desc = list.batch.push_piece_of_last(n);
+                let desc = self.batch.push_piece_of_last(n);
                 desc.color = color;
                 desc.half_width = piece_width;
-                list.count_quads();
+                self.count_quads();
             } else {
-                list.curve(part, n, color, piece_width);
+                self.curve(part, n, color, piece_width);
                 shared = true;
             }
-            list.batch.descs.last_mut().expect("just pushed").t_range = r;
+            self.batch.descs.last_mut().expect("just pushed").t_range = r;
             if let Some((params, radii)) = varying {
-                *list.params.last_mut().expect("just pushed") = Some(params);
-                *list.radii.last_mut().expect("just pushed") = Some(radii);
-            }
-        };
-        if c.dash.is_empty() {
-            piece(self, range, false);
-            return;
-        }
-        for [a, b] in dashes(scene, c, part, scale) {
-            let (a0, b0) = (a.max(range[0]), b.min(range[1]));
-            if a == b && a >= range[0] && a <= range[1] {
-                piece(self, [a, a], true);
-            } else if a0 < b0 {
-                piece(self, [a0, b0], false);
+                *self.params.last_mut().expect("just pushed") = Some(params);
+                *self.radii.last_mut().expect("just pushed") = Some(radii);
             }
         }
     }
+}
+
+/// The pieces [`DrawList::stroke`] draws of `range` of `part`: each parameter range with its
+/// sample count (before a width profile adds its own).
+fn piece_ranges(
+    scene: &Scene,
+    c: &SceneCurve,
+    part: &Curve,
+    samples: u32,
+    range: [f32; 2],
+    scale: f32,
+) -> Vec<([f32; 2], u32)> {
+    let count = |r: [f32; 2], dot: bool| {
+        if r == [0.0, 1.0] {
+            Some(samples)
+        } else if r[1] > r[0] {
+            Some(
+                ((f64::from(r[1] - r[0]) * f64::from(samples)).ceil() as u32)
+                    .clamp(2, samples.max(2)),
+            )
+        } else if dot {
+            Some(1)
+        } else {
+            None
+        }
+    };
+    let mut out = Vec::new();
+    if c.dash.is_empty() {
+        out.extend(count(range, false).map(|n| (range, n)));
+        return out;
+    }
+    for [a, b] in dashes(scene, c, part, scale) {
+        let (a0, b0) = (a.max(range[0]), b.min(range[1]));
+        if a == b && a >= range[0] && a <= range[1] {
+            out.extend(count([a, a], true).map(|n| ([a, a], n)));
+        } else if a0 < b0 {
+            out.extend(count([a0, b0], false).map(|n| ([a0, b0], n)));
+        }
+    }
+    out
+}
+
+/// The pieces a still draws of `part` (a subpath of `c`, which has a width profile, with
+/// `samples` samples): each piece's sample parameters and half widths in pixels at `scale`,
+/// as the renderer draws them (the SVG export fills their outlines).
+pub(crate) fn profile_pieces(
+    scene: &Scene,
+    c: &SceneCurve,
+    part: &Curve,
+    samples: u32,
+    scale: f32,
+) -> Vec<(Vec<f32>, Vec<f32>)> {
+    let Some((p, arc, span)) = profile_of(scene, c, part, scale) else {
+        return Vec::new();
+    };
+    let along = Along {
+        profile: &p,
+        arc: &arc,
+        span,
+    };
+    piece_ranges(scene, c, part, samples, [0.0, 1.0], scale)
+        .into_iter()
+        .map(|(r, n)| crate::width::sample_params(&along, r, n, scale))
+        .collect()
 }
 
 /// `c`'s width profile along `part` (one of its subpaths), if it has one: the profile with

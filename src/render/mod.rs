@@ -40,7 +40,9 @@ mod tile_raster;
 
 pub use draw_list::DrawList;
 // The control polygon's style, which the SVG export draws too (src/svg_export.rs).
-pub(crate) use draw_list::{ControlStyle, HANDLE_HOLE, HANDLE_RADIUS, POLYGON_WIDTH, WELD_RADIUS};
+pub(crate) use draw_list::{
+    profile_pieces, ControlStyle, HANDLE_HOLE, HANDLE_RADIUS, POLYGON_WIDTH, WELD_RADIUS,
+};
 #[cfg(any(test, feature = "testing"))]
 pub use frame_list::{LEVEL_COLORS, MARKER_COLOR};
 pub use overlays::{Overlays, Show};
