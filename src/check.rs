@@ -103,6 +103,18 @@ pub struct CurveReport {
     pub extrema: Extrema,
     /// The largest `|curvature|` away from cusps and where; null for a straight curve.
     pub curvature: Option<MaxCurvature>,
+    /// `[min, max]` of a width profile's stroke width, pixels (absent for a constant width:
+    /// a scene's, not the curve's, so set by the caller; see [`CurveReport::with_profile`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub width: Option<[f32; 2]>,
+}
+
+impl CurveReport {
+    /// The report with the range of `profile`'s widths (the scene curve's `profile`).
+    pub fn with_profile(mut self, profile: Option<&crate::width::WidthProfile>) -> Self {
+        self.width = profile.map(|p| [p.min_width(), p.max_width()]);
+        self
+    }
 }
 
 fn near(a: DVec3, b: DVec3, scale: f64) -> bool {
@@ -304,6 +316,7 @@ pub fn check(index: usize, curve: &Curve) -> CurveReport {
         },
         // A curve that never moves has no curvature anywhere.
         curvature: crate::analysis::max_curvature(curve).filter(|c| !in_stretch(&still, c.t)),
+        width: None,
         stationary: still,
     }
 }
@@ -364,6 +377,9 @@ pub fn to_text(reports: &[CurveReport], intersections: &[SceneIntersection]) -> 
         }
         if let Some(c) = r.curvature {
             out += &format!("  largest |curvature| {:.6} at t = {:.7}\n", c.max_abs, c.t);
+        }
+        if let Some([lo, hi]) = r.width {
+            out += &format!("  width: [{lo}, {hi}] px (a width profile)\n");
         }
     }
     for x in intersections {

@@ -104,14 +104,23 @@ fn width_at(p: &WidthProfile, weld_s: &[f64], s: f64) -> f64 {
     stops.last().unwrap().1
 }
 
-/// Welds a per-weld list has (splines: segments + 1).
-fn welds(c: &vkcurves::Curve) -> usize {
-    vkcurves::width::weld_count(c)
+/// A point of a Bezier segment (homogeneous control points) by de Casteljau, in f64.
+fn bezier_at(p: &[glam::DVec4], u: f64) -> glam::DVec4 {
+    let mut q = p.to_vec();
+    for level in (1..q.len()).rev() {
+        for i in 0..level {
+            q[i] = q[i] * (1.0 - u) + q[i + 1] * u;
+        }
+    }
+    q[0]
 }
 
-/// tiny-skia filling, per curve, the union of the tapered capsules between `n` dense f64
-/// samples (black on white), the profile read at `s + shift` and its widths times `scale`.
-fn reference(s: &Scene, shift: f64, scale: f64) -> RgbaImage {
+/// tiny-skia filling, per curve, the union of the tapered capsules between dense f64
+/// samples (about 0.1 px apart; black on white) of its Bezier segments, split at its
+/// subpaths, up to the global parameter `t_max`, and only along its dashes (laid along each
+/// subpath's length, as SVG does); the profile read at `s + shift` (s the fraction of the
+/// whole curve's length) and its widths times `scale`.
+fn reference(s: &Scene, shift: f64, scale: f64, t_max: f64) -> RgbaImage {
     let (w, h) = (s.canvas.width, s.canvas.height);
     let mut pixmap = tiny_skia::Pixmap::new(w, h).unwrap();
     pixmap.fill(tiny_skia::Color::WHITE);
@@ -123,35 +132,81 @@ fn reference(s: &Scene, shift: f64, scale: f64) -> RgbaImage {
         )
     };
     for c in &s.curves {
-        let f = CurveF64::new(&c.curve);
-        let k = welds(&c.curve) - 1;
-        let n = 600 * k.max(1) * 4;
-        let pts: Vec<DVec2> = (0..=n)
-            .map(|i| px(f.evaluate(i as f64 / n as f64).p))
-            .collect();
-        let mut len = vec![0.0];
-        for p in pts.windows(2) {
-            len.push(len.last().unwrap() + (p[1] - p[0]).length());
-        }
-        let total = *len.last().unwrap();
-        let weld_s: Vec<f64> = (0..=k).map(|j| len[j * n / k.max(1)] / total).collect();
-        let profile = c.profile.as_ref().expect("a profile");
-        let r: Vec<f64> = len
-            .iter()
-            .map(|l| width_at(profile, &weld_s, (l / total + shift).clamp(0.0, 1.0)) * scale / 2.0)
-            .collect();
-        let mut pb = tiny_skia::PathBuilder::new();
-        for i in 0..pts.len() {
-            if r[i] > 0.0 {
-                circle(&mut pb, pts[i], r[i]);
+        let segments = CurveF64::new(&c.curve).bezier_segments();
+        let k = segments.len();
+        // Per subpath: its samples (point, length along the whole curve, global t).
+        let mut runs: Vec<Vec<(DVec2, f64, f64)>> = Vec::new();
+        let mut seg_start_len = Vec::new();
+        let mut total = 0.0;
+        for (j, (_, p)) in segments.iter().enumerate() {
+            if j == 0 || c.curve.subpaths().contains(&(j as u32)) {
+                runs.push(Vec::new());
             }
-            if i + 1 < pts.len() {
-                if let Some(q) = tangent_quad(pts[i], r[i], pts[i + 1], r[i + 1]) {
-                    pb.move_to(q[0].x as f32, q[0].y as f32);
-                    for p in &q[1..] {
-                        pb.line_to(p.x as f32, p.y as f32);
+            seg_start_len.push(total);
+            let run = runs.last_mut().unwrap();
+            let rough = (px(p[p.len() - 1]) - px(p[0])).length()
+                + p.windows(2)
+                    .map(|q| (px(q[1]) - px(q[0])).length())
+                    .sum::<f64>();
+            let n = ((rough * 10.0) as usize).max(50);
+            for i in 0..=n {
+                if i == 0 && !run.is_empty() {
+                    continue;
+                }
+                let u = i as f64 / n as f64;
+                let q = px(bezier_at(p, u));
+                if let Some(&(last, _, _)) = run.last() {
+                    total += (q - last).length();
+                }
+                run.push((q, total, (j as f64 + u) / k as f64));
+            }
+        }
+        seg_start_len.push(total);
+        let profile = c.profile.as_ref().expect("a profile");
+        let weld_s: Vec<f64> = if vkcurves::width::weld_count(&c.curve) == k + 1 {
+            seg_start_len.iter().map(|l| l / total).collect()
+        } else {
+            vec![0.0, 1.0]
+        };
+        let radius =
+            |l: f64| width_at(profile, &weld_s, (l / total + shift).clamp(0.0, 1.0)) * scale / 2.0;
+        let period: f64 = c.dash.iter().map(|&d| f64::from(d)).sum();
+        let mut pb = tiny_skia::PathBuilder::new();
+        for run in &runs {
+            let start = run[0].1;
+            // Whether arc length l (along the whole curve) falls in a dash.
+            let on = |l: f64| {
+                if c.dash.is_empty() {
+                    return true;
+                }
+                let mut at = (l - start + f64::from(c.dash_offset)).rem_euclid(period);
+                for (i, &d) in c.dash.iter().enumerate() {
+                    if at < f64::from(d) {
+                        return i % 2 == 0;
                     }
-                    pb.close();
+                    at -= f64::from(d);
+                }
+                false
+            };
+            for i in 0..run.len() {
+                let (p, l, t) = run[i];
+                if t > t_max || !on(l) {
+                    continue;
+                }
+                let r = radius(l);
+                if r > 0.0 {
+                    circle(&mut pb, p, r);
+                }
+                if let Some(&(q, lq, tq)) = run.get(i + 1) {
+                    if tq <= t_max && on(lq) && on((l + lq) / 2.0) {
+                        if let Some(quad) = tangent_quad(p, r, q, radius(lq)) {
+                            pb.move_to(quad[0].x as f32, quad[0].y as f32);
+                            for p in &quad[1..] {
+                                pb.line_to(p.x as f32, p.y as f32);
+                            }
+                            pb.close();
+                        }
+                    }
                 }
             }
         }
@@ -244,10 +299,10 @@ fn variable_widths_match_tiny_skia_outlines() {
         let text = random_scene(seed);
         let s = Scene::parse(&text, "random.toml").unwrap_or_else(|e| panic!("{e}\n{text}"));
         let what = format!("profiles-{seed:x}");
-        assert_matches_tiny_skia(&g, &what, &s, &reference(&s, 0.0, 1.0), 2000);
+        assert_matches_tiny_skia(&g, &what, &s, &reference(&s, 0.0, 1.0, 1.0), 2000);
         let img = g.renderer.render(&s, &RenderOptions::default()).unwrap();
-        let shifted = mismatches(&img, &reference(&s, 0.05, 1.0));
-        let scaled = mismatches(&img, &reference(&s, 0.0, 1.1));
+        let shifted = mismatches(&img, &reference(&s, 0.05, 1.0, 1.0));
+        let scaled = mismatches(&img, &reference(&s, 0.0, 1.1, 1.0));
         println!("{what}: shifted {shifted:?}, scaled {scaled:?}");
         assert!(
             shifted.0 + shifted.1 > 0,
@@ -299,7 +354,6 @@ fn supersampled_difference(img: &RgbaImage, big: &RgbaImage, k: u32) -> u8 {
 #[test]
 fn variable_widths_match_an_8x_supersampled_render() {
     let g = gpu();
-    let text = random_scene(0x9e37_79b9_7f4a_7c15);
     let s = Scene::load(std::path::Path::new(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/scenes/brush.toml"
@@ -451,4 +505,85 @@ fn translucent_profiles_have_no_seams() {
         )
         .unwrap();
     assert!(darkest(&img) < 100, "overlapping pieces: {}", darkest(&img));
+}
+
+const PIECES: &str = r##"
+[canvas]
+width = 320
+height = 240
+view = { left = 0.0, right = 8.0, bottom = 0.0, top = 6.0 }
+
+[[curve]]
+kind = "hermite"
+points = [[0.8, 4.5], [4, 3.5], [7.2, 5]]
+velocities = [[4, -3], [6, 0], [4, 3]]
+width = [4, 30, 2]
+dash = [40, 14]
+dash_offset = 6
+
+[[curve]]
+kind = "path"                  # two subpaths: s runs along both, the gap not counted
+d = "M 40 200 C 80 140 120 260 160 200 M 190 200 C 230 140 270 260 300 180"
+width = [[0, 2], [0.5, 26], [1, 6]]
+width_interp = "smooth"
+"##;
+
+/// A dashed profile (each dash takes its range's widths, round caps at their local radius)
+/// and a path's subpaths (s along the whole path) cover tiny-skia's union within 1 px both
+/// ways on all three paths; the same pattern 8 px further along fails (negative control).
+#[test]
+fn dashes_and_subpaths_keep_their_profile() {
+    let g = gpu();
+    let s = Scene::parse(PIECES, "pieces.toml").unwrap();
+    assert_matches_tiny_skia(
+        &g,
+        "profile-pieces",
+        &s,
+        &reference(&s, 0.0, 1.0, 1.0),
+        3000,
+    );
+    let img = g.renderer.render(&s, &RenderOptions::default()).unwrap();
+    let mut moved = s.clone();
+    moved.curves[0].dash_offset += 8.0;
+    let m = mismatches(&img, &reference(&moved, 0.0, 1.0, 1.0));
+    assert!(
+        m.0 > 0 && m.1 > 0,
+        "dashes 8 px further must not match: {m:?}"
+    );
+}
+
+/// `--at` (an animation frame) traces part of each curve with the widths it has there: the
+/// frame at t = 0.6 covers the reference's union up to t = 0.6 (the marker's disc masked);
+/// the whole curve's union does not. (`--scale`: the 8x supersampled test renders at 8.)
+#[test]
+fn a_traced_frame_keeps_its_widths() {
+    let g = gpu();
+    let s = Scene::parse(PIECES, "pieces.toml").unwrap();
+    let mut one = s.clone();
+    one.curves.truncate(1);
+    one.curves[0].dash.clear();
+    let t = 0.6f32;
+    let frame = vkcurves::animate::frame_at(&one, t, vkcurves::animate::FrameStyle::default());
+    assert_eq!(frame.t, vec![t]);
+    let img = g
+        .renderer
+        .render_frame(&one, &RenderOptions::default(), &frame)
+        .unwrap();
+    // The marker: a disc at P(t); mask 12 px around it in both images.
+    let p = vkcurves::cpu::curve::evaluate(&one.curves[0].curve, t).p;
+    let (mx, my) = (f64::from(p.x) * 40.0, (6.0 - f64::from(p.y)) * 40.0);
+    let mask = |mut im: RgbaImage| {
+        for (x, y, q) in im.enumerate_pixels_mut() {
+            if (f64::from(x) + 0.5 - mx).hypot(f64::from(y) + 0.5 - my) < 12.0 {
+                q.0 = [255, 255, 255, 255];
+            }
+        }
+        im
+    };
+    let ours = mask(img);
+    let m = mismatches(&ours, &mask(reference(&one, 0.0, 1.0, f64::from(t))));
+    println!("frame at t = {t}: {m:?}");
+    assert_eq!((m.0, m.1), (0, 0), "{m:?}");
+    let whole = mismatches(&ours, &mask(reference(&one, 0.0, 1.0, 1.0)));
+    assert!(whole.1 > 0, "{whole:?}");
 }

@@ -10,7 +10,7 @@ pub(crate) fn check(path: &Path, json: bool) -> Result<()> {
         .curves
         .iter()
         .enumerate()
-        .map(|(i, c)| vkcurves::check::check(i, &c.curve))
+        .map(|(i, c)| vkcurves::check::check(i, &c.curve).with_profile(c.profile.as_ref()))
         .collect();
     let curves: Vec<&vkcurves::Curve> = scene.curves.iter().map(|c| &c.curve).collect();
     let intersections = vkcurves::check::scene_intersections(&curves);
