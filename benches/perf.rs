@@ -16,12 +16,16 @@
 //!   renderer, APNG and GIF) vs 60 stills of the same scene rendered and PNG-encoded in one
 //!   process.
 //!
+//! * width: variable-width strokes (issue 19): scenes with width profiles vs the same scenes
+//!   at constant widths (their widest), and the 5,000-cubic scene with a random profile per
+//!   curve vs resvg (in process) filling the same outlines (the SVG export's tapered
+//!   capsules), both + PNG encoding.
 //! * analysis: intersections of 1,000 random cubics, and `nearest` throughput (no anchor).
 //! * suite scale: 250 vs 1,000 small cases in one `vkcurves test` process (marginal cost per
 //!   case, peak memory), and `--jobs 1` vs `--jobs 2` on 200 failing cases.
 //!
 //! `VKCURVES_BENCH_ROUNDS` sets the rounds (default 9); `VKCURVES_BENCH_ONLY=eval,csv,render,
-//! process,suite,animate,analysis,suite-scale` runs some sections only.
+//! process,suite,animate,width,analysis,suite-scale` runs some sections only.
 
 use glam::Vec4;
 use std::path::{Path, PathBuf};
@@ -332,6 +336,102 @@ fn render_section(ctx: &Context, rounds: usize, scenes: &[(&str, PathBuf)]) {
             t[1].as_secs_f64() / t[0].as_secs_f64()
         );
     }
+}
+
+/// `scene` with every curve at a constant width (its profile's widest).
+fn constant_widths(scene: &Scene) -> Scene {
+    let mut s = scene.clone();
+    for c in &mut s.curves {
+        c.profile = None;
+    }
+    s
+}
+
+/// The 5,000-cubic scene with a random profile per curve: three stops (ends and a middle),
+/// 0.5 to 6 px, linear or smooth.
+fn with_random_profiles(scene: &Scene) -> Scene {
+    use vkcurves::width::{WidthInterp, WidthProfile, WidthStops};
+    let mut rng = Rng::new(19);
+    let mut s = scene.clone();
+    for c in &mut s.curves {
+        let mid = 0.3 + 0.4 * rng.range(0.0, 1.0) as f32;
+        let mut w = || rng.range(0.5, 6.0) as f32;
+        let stops = vec![[0.0, w()], [mid, w()], [1.0, w()]];
+        let p = WidthProfile {
+            stops: WidthStops::Stops(stops),
+            interp: if rng.next_u64() % 2 == 0 {
+                WidthInterp::Linear
+            } else {
+                WidthInterp::Smooth
+            },
+        };
+        c.width = p.max_width();
+        c.profile = Some(p);
+    }
+    s
+}
+
+fn width_section(ctx: &Context, rounds: usize, scenes: &[(&str, PathBuf)], cubics: &Path) {
+    let renderer = Renderer::new(ctx).unwrap();
+    let options = RenderOptions::default();
+    let ours = |scene: &Scene| {
+        let img = renderer.render(scene, &options).unwrap();
+        let mut png = Vec::new();
+        encode_png(&mut png, &img, &[], PngCompression::Fast).unwrap();
+        std::hint::black_box(png);
+    };
+    println!(
+        "
+## width profiles: Renderer::render + PNG, profile vs the same scene at constant (widest) widths"
+    );
+    println!("| scene | size | profile ms | constant ms | ratio |");
+    println!("|---|---|---|---|---|");
+    let cubic_scene = Scene::load(cubics).unwrap();
+    let random = with_random_profiles(&cubic_scene);
+    let mut all: Vec<(String, Scene)> = scenes
+        .iter()
+        .map(|(n, p)| (n.to_string(), Scene::load(p).unwrap()))
+        .collect();
+    all.push(("cubics-5000, random profiles".into(), random.clone()));
+    for (name, scene) in &all {
+        let constant = constant_widths(scene);
+        let t = alternate(rounds, &mut [&mut || ours(scene), &mut || ours(&constant)]);
+        println!(
+            "| {name} | {}x{} | {:.1} | {:.1} | {:.2}x |",
+            scene.canvas.width,
+            scene.canvas.height,
+            ms(t[0]),
+            ms(t[1]),
+            t[0].as_secs_f64() / t[1].as_secs_f64()
+        );
+    }
+    // resvg fills the SVG export's outlines (parsed beforehand: only drawing is timed).
+    let svg = random.to_svg(&options);
+    let tree = resvg::usvg::Tree::from_str(&svg, &resvg::usvg::Options::default()).unwrap();
+    let size = tree.size().to_int_size();
+    let t = alternate(
+        rounds,
+        &mut [&mut || ours(&random), &mut || {
+            let mut pixmap = tiny_skia::Pixmap::new(size.width(), size.height()).unwrap();
+            resvg::render(
+                &tree,
+                tiny_skia::Transform::identity(),
+                &mut pixmap.as_mut(),
+            );
+            let img =
+                image::RgbaImage::from_raw(pixmap.width(), pixmap.height(), pixmap.take()).unwrap();
+            let mut png = Vec::new();
+            encode_png(&mut png, &img, &[], PngCompression::Fast).unwrap();
+            std::hint::black_box(png);
+        }],
+    );
+    println!(
+        "\ncubics-5000 with random profiles: ours {:.1} ms, resvg filling the same outlines ({} KiB of SVG) {:.1} ms: {:.2}x",
+        ms(t[0]),
+        svg.len() / 1024,
+        ms(t[1]),
+        t[1].as_secs_f64() / t[0].as_secs_f64()
+    );
 }
 
 fn animate_section(ctx: &Context, rounds: usize, scene: &Path) {
@@ -954,6 +1054,17 @@ fn main() {
     }
     if run("animate") {
         animate_section(&ctx, rounds, &root.join("scenes/fig-4-15-cubic.toml"));
+    }
+    if run("width") {
+        width_section(
+            &ctx,
+            rounds,
+            &[
+                ("brush", root.join("scenes/brush.toml")),
+                ("tapers", root.join("scenes/tapers.toml")),
+            ],
+            &cubics_toml,
+        );
     }
     if run("analysis") {
         analysis_section(rounds);

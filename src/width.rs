@@ -19,10 +19,10 @@
 //! samples; [`sample_params`] places samples at every stop and, for smooth profiles, as many
 //! more as keep the linear pieces within [`WIDTH_TOLERANCE`] of the profile.
 
-use crate::cpu::arclength::ArcLength;
 use crate::cpu::curve::range_param;
 use crate::limits::{MAX_SAMPLES, MAX_STROKE_WIDTH};
 use crate::{Curve, CurveKind};
+use glam::{DVec2, DVec4};
 
 /// Welds a per-weld `width` list has one entry for: a spline's k + 1 segment ends; a single
 /// Bezier curve's, a line's or a path's two ends.
@@ -305,6 +305,98 @@ impl Resolved {
     }
 }
 
+/// A curve's arc length in output pixels as a table over its global parameter: the length
+/// of its f64 Bezier form's polyline, each segment at enough points (at least one per
+/// `spacing` pixels of its control polygon, and `per_segment`) that chords and arcs agree far
+/// within [`WIDTH_TOLERANCE`]; a path's move-tos add nothing. Lengths and parameters between
+/// entries are interpolated linearly. A table, not [`crate::cpu::arclength`]'s adaptive
+/// quadrature: a profile asks the length at every sample, and 5,000 curves' quadrature
+/// tables took seconds.
+#[derive(Clone, Debug)]
+pub struct LengthTable {
+    t: Vec<f64>,
+    len: Vec<f64>,
+}
+
+impl LengthTable {
+    /// The table of `curve` mapped to pixels by `to_px` (world, homogeneous, to pixels).
+    pub fn new(
+        curve: &Curve,
+        to_px: &dyn Fn(DVec4) -> DVec2,
+        per_segment: usize,
+        spacing: f64,
+    ) -> Self {
+        let segments = crate::cpu::curve::CurveF64::new(curve).bezier_segments();
+        let k = segments.len() as f64;
+        let mut t = Vec::new();
+        let mut len = Vec::new();
+        let mut total = 0.0;
+        for (j, (_, p)) in segments.iter().enumerate() {
+            let polygon: f64 = p
+                .windows(2)
+                .map(|q| (to_px(q[1]) - to_px(q[0])).length())
+                .sum();
+            let m = ((polygon / spacing).ceil() as usize).clamp(per_segment.max(1), 1 << 16);
+            let mut prev = to_px(p[0]);
+            for i in 0..=m {
+                let u = i as f64 / m as f64;
+                let q = to_px(bezier_at(p, u));
+                total += (q - prev).length();
+                prev = q;
+                t.push((j as f64 + u) / k);
+                len.push(total);
+            }
+        }
+        LengthTable { t, len }
+    }
+
+    /// The whole length, pixels.
+    pub fn total(&self) -> f64 {
+        self.len.last().copied().unwrap_or(0.0)
+    }
+
+    /// Length from 0 to global parameter `t`.
+    pub fn length_at(&self, t: f64) -> f64 {
+        let i = self.t.partition_point(|&x| x <= t);
+        if i == 0 {
+            return 0.0;
+        }
+        if i >= self.t.len() {
+            return self.total();
+        }
+        let (t0, t1) = (self.t[i - 1], self.t[i]);
+        let u = if t1 > t0 { (t - t0) / (t1 - t0) } else { 0.0 };
+        self.len[i - 1] + (self.len[i] - self.len[i - 1]) * u
+    }
+
+    /// The global parameter at length `l` (the first, where a stretch has no length).
+    pub fn param_at(&self, l: f64) -> f64 {
+        let i = self.len.partition_point(|&x| x < l);
+        if i == 0 {
+            return self.t.first().copied().unwrap_or(0.0);
+        }
+        if i >= self.len.len() {
+            return self.t.last().copied().unwrap_or(1.0);
+        }
+        let (l0, l1) = (self.len[i - 1], self.len[i]);
+        let u = if l1 > l0 { (l - l0) / (l1 - l0) } else { 0.0 };
+        self.t[i - 1] + (self.t[i] - self.t[i - 1]) * u
+    }
+}
+
+/// A point of a Bezier segment (homogeneous control points) by de Casteljau.
+fn bezier_at(p: &[DVec4], u: f64) -> DVec4 {
+    // Degree 4 at most (the quintic's form); on the stack, as it runs for every table entry.
+    let mut q = [DVec4::ZERO; 8];
+    q[..p.len()].copy_from_slice(p);
+    for level in (1..p.len()).rev() {
+        for i in 0..level {
+            q[i] = q[i] * (1.0 - u) + q[i + 1] * u;
+        }
+    }
+    q[0]
+}
+
 /// A curve's profile measured along it, for one part (a subpath) of it: s at a part's
 /// parameter t is the whole curve's arc length (output pixels) up to its global parameter
 /// `span[0] + t (span[1] - span[0])`, over the whole length.
@@ -312,7 +404,7 @@ pub struct Along<'a> {
     /// The profile.
     pub profile: &'a Resolved,
     /// The whole curve's arc length, in output pixels.
-    pub arc: &'a ArcLength,
+    pub arc: &'a LengthTable,
     /// The whole curve's parameter range the part spans ([0, 1] for most curves).
     pub span: [f64; 2],
 }
@@ -366,25 +458,30 @@ pub fn sample_params(
     ts.sort_by(f32::total_cmp);
     ts.dedup();
     let mut s: Vec<f64> = ts.iter().map(|&t| along.s_at(f64::from(t))).collect();
+    let mut w: Vec<f64> = s.iter().map(|&v| along.profile.at(v)).collect();
     if along.profile.is_smooth() && range[1] > range[0] {
         let scale64 = f64::from(scale);
         let mut i = 0;
         while i + 1 < ts.len() && ts.len() < MAX_SAMPLES as usize {
             let mid = (s[i] + s[i + 1]) / 2.0;
-            let lin = (along.profile.at(s[i]) + along.profile.at(s[i + 1])) / 2.0;
-            let err = (along.profile.at(mid) - lin).abs() * scale64;
-            let t = along.t_at(mid) as f32;
-            if err > WIDTH_TOLERANCE / 2.0 && t > ts[i] && t < ts[i + 1] {
-                ts.insert(i + 1, t);
-                s.insert(i + 1, along.s_at(f64::from(t)));
-            } else {
-                i += 1;
+            let wm = along.profile.at(mid);
+            let err = (wm - (w[i] + w[i + 1]) / 2.0).abs() * scale64;
+            if err > WIDTH_TOLERANCE / 2.0 {
+                let t = along.t_at(mid) as f32;
+                if t > ts[i] && t < ts[i + 1] {
+                    let st = along.s_at(f64::from(t));
+                    ts.insert(i + 1, t);
+                    s.insert(i + 1, st);
+                    w.insert(i + 1, along.profile.at(st));
+                    continue;
+                }
             }
+            i += 1;
         }
     }
-    let radii = s
+    let radii = w
         .iter()
-        .map(|&v| (along.profile.at(v) * f64::from(scale) / 2.0) as f32)
+        .map(|&v| (v * f64::from(scale) / 2.0) as f32)
         .collect();
     (ts, radii)
 }
@@ -488,6 +585,109 @@ mod tests {
             }
         }
         assert!(overshoots_without > 20, "{overshoots_without}");
+    }
+
+    fn cubic() -> Curve {
+        let p = [[0.0, 0.0], [1.0, 3.0], [4.0, -1.0], [5.0, 2.0]]
+            .map(|[x, y]| glam::Vec4::new(x, y, 0.0, 1.0));
+        Curve::new(CurveKind::Cubic, p.to_vec(), Vec::new()).unwrap()
+    }
+
+    /// The length table against the f64 adaptive quadrature of `cpu::arclength` (an
+    /// independent method), in pixels of 40 per world unit.
+    #[test]
+    fn length_table_matches_quadrature() {
+        let c = cubic();
+        let to_px = |p: DVec4| DVec2::new(p.x / p.w * 40.0, -p.y / p.w * 40.0);
+        let table = LengthTable::new(&c, &to_px, 128, 16.0);
+        let arc = crate::cpu::arclength::ArcLength::in_space(&c, glam::DVec3::new(40.0, 40.0, 0.0));
+        assert!(
+            (table.total() - arc.total()).abs() < 0.02,
+            "{} {}",
+            table.total(),
+            arc.total()
+        );
+        for i in 0..=20 {
+            let t = f64::from(i) / 20.0;
+            assert!(
+                (table.length_at(t) - arc.length_at(t)).abs() < 0.03,
+                "t = {t}"
+            );
+            let l = arc.total() * t;
+            assert!(
+                (table.param_at(l) - arc.param_at(l)).abs() < 1e-3,
+                "l = {l}"
+            );
+        }
+    }
+
+    /// Samples land on every stop inside the range, and between consecutive samples the
+    /// linear width the renderer draws stays within WIDTH_TOLERANCE of the profile (checked
+    /// at 20 points per piece) for smooth profiles; linear ones need the stops alone.
+    /// Negative control: the uniform samples alone miss the 0.1 px bound.
+    #[test]
+    fn samples_follow_the_profile_within_a_tenth_of_a_pixel() {
+        let c = cubic();
+        let to_px = |p: DVec4| DVec2::new(p.x / p.w * 40.0, -p.y / p.w * 40.0);
+        let table = LengthTable::new(&c, &to_px, 64, 16.0);
+        for interp in [WidthInterp::Linear, WidthInterp::Smooth] {
+            let p = stops(
+                &[
+                    [0.0, 0.0],
+                    [0.13, 30.0],
+                    [0.5, 4.0],
+                    [0.77, 22.0],
+                    [1.0, 1.0],
+                ],
+                interp,
+            )
+            .resolve(&[]);
+            let along = Along {
+                profile: &p,
+                arc: &table,
+                span: [0.0, 1.0],
+            };
+            for range in [[0.0, 1.0], [0.2, 0.9]] {
+                let (ts, radii) = sample_params(&along, range, 24, 1.0);
+                let s: Vec<f64> = ts.iter().map(|&t| along.s_at(f64::from(t))).collect();
+                for &stop in p.stops() {
+                    let inside = stop > s[0] && stop < *s.last().unwrap();
+                    assert!(
+                        !inside || s.iter().any(|&x| (x - stop).abs() < 1e-6),
+                        "stop {stop}"
+                    );
+                }
+                let mut worst = 0.0f64;
+                for i in 0..ts.len() - 1 {
+                    for j in 1..20 {
+                        let u = f64::from(j) / 20.0;
+                        let at = s[i] + (s[i + 1] - s[i]) * u;
+                        let drawn =
+                            2.0 * (f64::from(radii[i]) * (1.0 - u) + f64::from(radii[i + 1]) * u);
+                        worst = worst.max((drawn - p.at(at)).abs());
+                    }
+                }
+                assert!(
+                    worst <= WIDTH_TOLERANCE + 1e-4,
+                    "{interp:?} {range:?}: {worst}"
+                );
+                // The uniform samples alone, with the profile at each.
+                let n = 24;
+                let uni: Vec<f64> = (0..n)
+                    .map(|i| along.s_at(f64::from(range_param(range, i, n))))
+                    .collect();
+                let mut off = 0.0f64;
+                for i in 0..uni.len() - 1 {
+                    for j in 1..20 {
+                        let u = f64::from(j) / 20.0;
+                        let at = uni[i] + (uni[i + 1] - uni[i]) * u;
+                        let drawn = p.at(uni[i]) * (1.0 - u) + p.at(uni[i + 1]) * u;
+                        off = off.max((drawn - p.at(at)).abs());
+                    }
+                }
+                assert!(off > WIDTH_TOLERANCE, "{interp:?}: {off}");
+            }
+        }
     }
 
     #[test]
