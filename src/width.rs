@@ -234,9 +234,9 @@ fn fritsch_carlson(s: &[f64], w: &[f64]) -> Vec<f64> {
             0.0
         }
     };
-    for k in 1..n - 1 {
+    for (k, mk) in m.iter_mut().enumerate().take(n - 1).skip(1) {
         let (a, b) = (secant(k - 1), secant(k));
-        m[k] = if a * b > 0.0 { (a + b) / 2.0 } else { 0.0 };
+        *mk = if a * b > 0.0 { (a + b) / 2.0 } else { 0.0 };
     }
     for k in 0..n - 1 {
         let d = secant(k);
@@ -547,8 +547,8 @@ mod tests {
                 .collect();
             let hmin = gaps.iter().copied().fold(f64::INFINITY, f64::min);
             let steep = 20.0 / hmin;
-            for k in 0..st.len() {
-                let x = f64::from(st[k][0]);
+            for stop in &st {
+                let x = f64::from(stop[0]);
                 let e = 1e-6 * hmin;
                 let left = (r.at(x) - r.at(x - e)) / e;
                 let right = (r.at(x + e) - r.at(x)) / e;
