@@ -1,6 +1,7 @@
 //! The stroke renderer: every curve of a [`Scene`] evaluated (in a compute pass by default,
-//! or in the vertex stage) and stroked as the union of capsules between its samples, read
-//! back as an [`RgbaImage`]. Two rasterizers:
+//! or in the vertex stage) and stroked as the union of capsules between its samples (tapered
+//! capsules, `glsl/taper.glsl`, where a width profile gives each sample its own radius:
+//! [`DrawList::sample_radii`]), read back as an [`RgbaImage`]. Two rasterizers:
 //!
 //! * tiles (the default: analytic coverage, samples from the compute pass): the CPU bins
 //!   segments into 8x8-pixel tiles ([`crate::tiles`]) and `glsl/raster.comp` strokes every
