@@ -384,6 +384,84 @@ impl LengthTable {
     }
 }
 
+/// Scene curve `c` measured in output pixels at `scale` (as the renderer and dashes measure
+/// it): its length table and each weld's share of the length. The table has twice the
+/// samples the curve is drawn with per segment and at least one entry per 16 px of its
+/// control polygon (for small fixed counts): auto counts keep the polyline within the
+/// tolerance of the curve, so its chords measure the arc closely.
+pub fn measure(
+    canvas: &crate::Canvas,
+    c: &crate::SceneCurve,
+    scale: f32,
+) -> (LengthTable, Vec<f64>) {
+    let v = &canvas.view;
+    let px = canvas.viewport(scale);
+    let (sx, sy) = (
+        (f64::from(px.x) / (f64::from(v.right) - f64::from(v.left))).abs(),
+        (f64::from(px.y) / (f64::from(v.top) - f64::from(v.bottom))).abs(),
+    );
+    let (left, top) = (f64::from(v.left), f64::from(v.top));
+    let to_px = |p: DVec4| DVec2::new((p.x / p.w - left) * sx, (top - p.y / p.w) * sy);
+    let samples = c
+        .samples
+        .resolve(&c.curve, &crate::projection::ortho_vk(v), px);
+    let per_segment = 2 * (samples / c.curve.segments().max(1)) as usize + 1;
+    let arc = LengthTable::new(&c.curve, &to_px, per_segment, 16.0);
+    let total = arc.total();
+    let weld_s = weld_params(&c.curve)
+        .into_iter()
+        .map(|t| {
+            if total > 0.0 {
+                arc.length_at(t) / total
+            } else {
+                t
+            }
+        })
+        .collect();
+    (arc, weld_s)
+}
+
+impl WidthProfile {
+    /// The profile of the part of the curve between global parameters `t0 < t1` (a piece
+    /// `split` cuts), as stops along the piece's own length: the widths at its two ends and
+    /// every stop between, placed by `arc` (the whole curve's [`measure`]). Exact for linear
+    /// profiles; a smooth one keeps its stops' widths, but its cubics next to a cut start
+    /// level there (Fritsch-Carlson's ends).
+    pub fn restricted(
+        &self,
+        arc: &LengthTable,
+        weld_s: &[f64],
+        [t0, t1]: [f64; 2],
+    ) -> WidthProfile {
+        let r = self.resolve(weld_s);
+        let total = arc.total();
+        let frac = |t: f64| {
+            if total > 0.0 {
+                arc.length_at(t) / total
+            } else {
+                t
+            }
+        };
+        let (sa, sb) = (frac(t0), frac(t1));
+        let mut stops = vec![[0.0f32, r.at(sa) as f32]];
+        if sb > sa {
+            for (&s, &w) in r.s.iter().zip(&r.w) {
+                if s > sa && s < sb {
+                    let at = ((s - sa) / (sb - sa)) as f32;
+                    if at > stops.last().expect("one")[0] && at < 1.0 {
+                        stops.push([at, w as f32]);
+                    }
+                }
+            }
+            stops.push([1.0, r.at(sb) as f32]);
+        }
+        WidthProfile {
+            stops: WidthStops::Stops(stops),
+            interp: self.interp,
+        }
+    }
+}
+
 /// A point of a Bezier segment (homogeneous control points) by de Casteljau.
 fn bezier_at(p: &[DVec4], u: f64) -> DVec4 {
     // Degree 4 at most (the quintic's form); on the stack, as it runs for every table entry.
@@ -688,6 +766,35 @@ mod tests {
                 assert!(off > WIDTH_TOLERANCE, "{interp:?}: {off}");
             }
         }
+    }
+
+    /// A linear profile restricted to a piece gives, along the piece, the whole's widths.
+    #[test]
+    fn restricted_profiles_keep_their_widths() {
+        let c = cubic();
+        let to_px = |p: DVec4| DVec2::new(p.x / p.w * 40.0, -p.y / p.w * 40.0);
+        let arc = LengthTable::new(&c, &to_px, 128, 16.0);
+        let p = stops(
+            &[[0.0, 1.0], [0.3, 12.0], [0.6, 3.0], [1.0, 8.0]],
+            WidthInterp::Linear,
+        );
+        let whole = p.resolve(&[]);
+        let (t0, t1) = (0.25, 0.8);
+        let piece = p.restricted(&arc, &[], [t0, t1]);
+        assert!(piece.validate(2, "cubic").is_ok(), "{piece:?}");
+        let part = piece.resolve(&[]);
+        let total = arc.total();
+        let (sa, sb) = (arc.length_at(t0) / total, arc.length_at(t1) / total);
+        for i in 0..=50 {
+            let u = f64::from(i) / 50.0;
+            let s = sa + (sb - sa) * u;
+            assert!((part.at(u) - whole.at(s)).abs() < 1e-4, "u = {u}");
+        }
+        // Negative control: the whole profile read along the piece is not the piece's.
+        let off = (0..=50)
+            .map(|i| (whole.at(f64::from(i) / 50.0) - part.at(f64::from(i) / 50.0)).abs())
+            .fold(0.0, f64::max);
+        assert!(off > 1.0, "{off}");
     }
 
     #[test]

@@ -339,32 +339,7 @@ fn profile_of(
     scale: f32,
 ) -> Option<(Resolved, LengthTable, [f64; 2])> {
     let profile = c.profile.as_ref()?;
-    let v = &scene.canvas.view;
-    let m = pixel_metric(scene, scale);
-    let (left, top) = (f64::from(v.left), f64::from(v.top));
-    let to_px =
-        |p: glam::DVec4| glam::DVec2::new((p.x / p.w - left) * m.x, (top - p.y / p.w) * m.y);
-    // Twice the samples the curve is drawn with (per segment), and at least one per 16 px of
-    // its control polygon (for small fixed counts): auto counts keep the polyline within the
-    // tolerance of the curve, so its chords measure the arc closely.
-    let samples = c.samples.resolve(
-        &c.curve,
-        &crate::projection::ortho_vk(v),
-        scene.canvas.viewport(scale),
-    );
-    let per_segment = 2 * (samples / c.curve.segments().max(1)) as usize + 1;
-    let arc = LengthTable::new(&c.curve, &to_px, per_segment, 16.0);
-    let total = arc.total();
-    let weld_s: Vec<f64> = crate::width::weld_params(&c.curve)
-        .into_iter()
-        .map(|t| {
-            if total > 0.0 {
-                arc.length_at(t) / total
-            } else {
-                t
-            }
-        })
-        .collect();
+    let (arc, weld_s) = crate::width::measure(&scene.canvas, c, scale);
     // A subpath spans segments a..b of the path's k: global t from a / k to b / k.
     let k = f64::from(c.curve.segments());
     let subpaths = c.curve.subpaths();

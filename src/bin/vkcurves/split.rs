@@ -17,20 +17,28 @@ pub(crate) fn split(scene_path: &Path, index: usize, at: &[f64], output: &Path) 
             scene.curves.len().saturating_sub(1)
         );
     };
-    if original.profile.is_some() {
-        anyhow::bail!(
-            "{}: curve {index}: split does not carry a width profile to the pieces yet: give \
-             the curve a constant width first",
-            scene_path.display()
-        );
-    }
+    // A width profile goes with the pieces, each its stretch of it.
+    let measured = original
+        .profile
+        .as_ref()
+        .map(|_| vkcurves::width::measure(&scene.canvas, &original, 1.0));
     let pieces = original
         .curve
         .split_at(at)
         .map_err(|e| anyhow::anyhow!("{}: curve {index}: --at: {e}", scene_path.display()))?;
-    let pieces = pieces.into_iter().map(|p| vkcurves::SceneCurve {
-        curve: p.curve,
-        ..original.clone()
+    let pieces = pieces.into_iter().map(|p| {
+        let ends = [p.knots[0], *p.knots.last().expect("two knots at least")];
+        let profile = original
+            .profile
+            .as_ref()
+            .zip(measured.as_ref())
+            .map(|(w, (arc, weld_s))| w.restricted(arc, weld_s, ends));
+        vkcurves::SceneCurve {
+            curve: p.curve,
+            width: profile.as_ref().map_or(original.width, |w| w.max_width()),
+            profile,
+            ..original.clone()
+        }
     });
     scene.curves.splice(index..=index, pieces);
     commit_scene(out, &scene)
