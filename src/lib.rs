@@ -89,6 +89,7 @@ mod tiles;
 pub mod timings;
 #[allow(unsafe_code)]
 pub mod vk;
+pub mod width;
 
 pub use curve::{Curve, CurveError, CurveKind};
 pub use error::Error;

@@ -13,7 +13,8 @@ use crate::render::MAX_DRAWN_CURVES;
 /// the depth range, exact in D32, with room above and below (`glsl/stroke.frag`).
 pub(crate) const DEPTH_PASS: usize = (1 << 16) - 2;
 use crate::scene::{Color, Scene, SceneCurve};
-use crate::shader_types::{CurveDesc, FLAG_DISCS, KIND_POLYLINE};
+use crate::shader_types::{CurveDesc, FLAG_DISCS, FLAG_EXPLICIT_T, KIND_POLYLINE};
+use crate::width::{Along, LengthTable, Resolved};
 use glam::Vec4;
 
 /// Overlay styles, in pixels at scale 1.
@@ -66,6 +67,11 @@ pub struct DrawList {
     /// A curve had more dashes than [`MAX_DRAWN_CURVES`]: none of them was added (the
     /// renderer refuses the list before its pieces take memory and time).
     pub too_many: bool,
+    /// Per desc, its samples' half widths (pixels) where they vary (a width profile,
+    /// [`crate::width`]); None: the desc's `half_width` at every sample.
+    pub radii: Vec<Option<Vec<f32>>>,
+    /// Per desc, its explicit sample parameters (a width profile's), if any.
+    params: Vec<Option<Vec<f32>>>,
 }
 
 impl DrawList {
@@ -79,6 +85,43 @@ impl DrawList {
             n.saturating_sub(1).max(1)
         };
         self.quads.push(quads);
+        self.radii.push(None);
+        self.params.push(None);
+    }
+
+    /// Every sample's half width, pixels, in sample order: what the rasterizers read.
+    pub fn sample_radii(&self) -> Vec<f32> {
+        let mut out = Vec::with_capacity(self.batch.total_samples as usize);
+        for (d, r) in self.batch.descs.iter().zip(&self.radii) {
+            match r {
+                Some(r) => out.extend_from_slice(r),
+                None => out.extend(std::iter::repeat(d.half_width).take(d.sample_count as usize)),
+            }
+        }
+        out
+    }
+
+    /// Where any piece has explicit sample parameters (a width profile), gives every desc
+    /// its own: eval.comp's pipelines take them batch by batch. The others get exactly the
+    /// parameters `curve_param` computes (`cpu::curve::range_param`), so they draw the same
+    /// bits; each desc is flagged for the vertex stage (`glsl/curve.glsl`, `sample_t`).
+    pub(super) fn finish_params(&mut self) {
+        if self.params.iter().all(Option::is_none) {
+            return;
+        }
+        let params = std::mem::take(&mut self.params);
+        for (i, p) in params.iter().enumerate() {
+            let d = self.batch.descs[i];
+            let p = p.clone().unwrap_or_else(|| {
+                (0..d.sample_count)
+                    .map(|k| crate::cpu::curve::range_param(d.t_range, k, d.sample_count))
+                    .collect()
+            });
+            self.batch.push_params_of(i, &p);
+            self.batch.descs[i].flags |= FLAG_EXPLICIT_T;
+        }
+        self.params = params;
+        self.batch.explicit_params = true;
     }
 
     pub(super) fn curve(&mut self, curve: &Curve, samples: u32, color: Color, half_width: f32) {
@@ -146,6 +189,7 @@ impl DrawList {
         }
         let middles = vec![0.5; scene.curves.len()];
         list.analysis_overlays(scene, &options.overlays, scale, &middles, &mut palette);
+        list.finish_params();
         list.set_depths();
         list
     }
@@ -193,62 +237,160 @@ impl DrawList {
         scale: f32,
     ) {
         let half_width = c.width * scale / 2.0;
+        let profile = profile_of(scene, c, part, scale);
+        let along = profile.as_ref().map(|(p, arc, span)| Along {
+            profile: p,
+            arc,
+            span: *span,
+        });
         // The first piece brings the curve's points; later ones (dashes) share them.
         let mut shared = false;
-        let mut piece = |list: &mut Self, r: [f32; 2], dot: bool| {
-            let n = if r == [0.0, 1.0] {
-                samples
-            } else if r[1] > r[0] {
-                ((f64::from(r[1] - r[0]) * f64::from(samples)).ceil() as u32)
-                    .clamp(2, samples.max(2))
-            } else if dot {
-                1
-            } else {
-                return;
-            };
-            if shared {
-                let desc = list.batch.push_piece_of_last(n);
-                desc.color = color;
-                desc.half_width = half_width;
-                list.count_quads();
-            } else {
-                list.curve(part, n, color, half_width);
-                shared = true;
-            }
-            list.batch.descs.last_mut().expect("just pushed").t_range = r;
-        };
-        if c.dash.is_empty() {
-            piece(self, range, false);
-            return;
-        }
-        let Some(dashes) = dashes(scene, c, part, scale) else {
+        let Some(pieces) = piece_ranges(scene, c, part, samples, range, scale) else {
             self.too_many = true;
             return;
         };
-        for [a, b] in dashes {
-            let (a0, b0) = (a.max(range[0]), b.min(range[1]));
-            if a == b && a >= range[0] && a <= range[1] {
-                piece(self, [a, a], true);
-            } else if a0 < b0 {
-                piece(self, [a0, b0], false);
+        for (r, n) in pieces {
+            // A profile places samples at its stops (and more where it curves) and gives
+            // each its own half width.
+            let varying = along
+                .as_ref()
+                .map(|a| crate::width::sample_params(a, r, n, scale));
+            let n = varying.as_ref().map_or(n, |v| v.0.len() as u32);
+            let piece_width = varying
+                .as_ref()
+                .map_or(half_width, |v| v.1.iter().copied().fold(0.0, f32::max));
+            if shared {
+                let desc = self.batch.push_piece_of_last(n);
+                desc.color = color;
+                desc.half_width = piece_width;
+                self.count_quads();
+            } else {
+                self.curve(part, n, color, piece_width);
+                shared = true;
+            }
+            self.batch.descs.last_mut().expect("just pushed").t_range = r;
+            if let Some((params, radii)) = varying {
+                *self.params.last_mut().expect("just pushed") = Some(params);
+                *self.radii.last_mut().expect("just pushed") = Some(radii);
             }
         }
     }
+}
+
+/// The pieces [`DrawList::stroke`] draws of `range` of `part`: each parameter range with its
+/// sample count (before a width profile adds its own). None past [`MAX_DRAWN_CURVES`] dashes.
+fn piece_ranges(
+    scene: &Scene,
+    c: &SceneCurve,
+    part: &Curve,
+    samples: u32,
+    range: [f32; 2],
+    scale: f32,
+) -> Option<Vec<([f32; 2], u32)>> {
+    let count = |r: [f32; 2], dot: bool| {
+        if r == [0.0, 1.0] {
+            Some(samples)
+        } else if r[1] > r[0] {
+            Some(
+                ((f64::from(r[1] - r[0]) * f64::from(samples)).ceil() as u32)
+                    .clamp(2, samples.max(2)),
+            )
+        } else if dot {
+            Some(1)
+        } else {
+            None
+        }
+    };
+    let mut out = Vec::new();
+    if c.dash.is_empty() {
+        out.extend(count(range, false).map(|n| (range, n)));
+        return Some(out);
+    }
+    for [a, b] in dashes(scene, c, part, scale)? {
+        let (a0, b0) = (a.max(range[0]), b.min(range[1]));
+        if a == b && a >= range[0] && a <= range[1] {
+            out.extend(count([a, a], true).map(|n| ([a, a], n)));
+        } else if a0 < b0 {
+            out.extend(count([a0, b0], false).map(|n| ([a0, b0], n)));
+        }
+    }
+    Some(out)
+}
+
+/// The pieces a still draws of `part` (a subpath of `c`, which has a width profile, with
+/// `samples` samples): each piece's sample parameters and half widths in pixels at `scale`,
+/// as the renderer draws them (the SVG export fills their outlines).
+pub(crate) fn profile_pieces(
+    scene: &Scene,
+    c: &SceneCurve,
+    part: &Curve,
+    samples: u32,
+    scale: f32,
+) -> Vec<(Vec<f32>, Vec<f32>)> {
+    let Some((p, arc, span)) = profile_of(scene, c, part, scale) else {
+        return Vec::new();
+    };
+    let along = Along {
+        profile: &p,
+        arc: &arc,
+        span,
+    };
+    piece_ranges(scene, c, part, samples, [0.0, 1.0], scale)
+        .unwrap_or_default()
+        .into_iter()
+        .map(|(r, n)| crate::width::sample_params(&along, r, n, scale))
+        .collect()
+}
+
+/// `c`'s width profile along `part` (one of its subpaths), if it has one: the profile with
+/// its welds placed along the whole curve's arc length in output pixels at `scale`, that
+/// arc length, and the whole curve's parameter range `part` spans.
+fn profile_of(
+    scene: &Scene,
+    c: &SceneCurve,
+    part: &Curve,
+    scale: f32,
+) -> Option<(Resolved, LengthTable, [f64; 2])> {
+    let profile = c.profile.as_ref()?;
+    let (arc, weld_s) = crate::width::measure(&scene.canvas, c, scale);
+    // A subpath spans segments a..b of the path's k: global t from a / k to b / k.
+    let k = f64::from(c.curve.segments());
+    let subpaths = c.curve.subpaths();
+    let span = if subpaths.len() <= 1 {
+        [0.0, 1.0]
+    } else {
+        // The subpath whose points these are (subpath_curves copies them).
+        let n = part.points().len();
+        let a = subpaths
+            .iter()
+            .copied()
+            .find(|&s| {
+                c.curve.points().get(4 * s as usize..4 * s as usize + n) == Some(part.points())
+            })
+            .unwrap_or(0);
+        let b = a + part.segments();
+        [f64::from(a) / k, f64::from(b) / k]
+    };
+    Some((profile.resolve(&weld_s), arc, span))
+}
+
+/// The world-to-output-pixel scale of each axis at `scale` (lengths in output pixels).
+fn pixel_metric(scene: &Scene, scale: f32) -> glam::DVec3 {
+    let v = &scene.canvas.view;
+    let px = scene.canvas.viewport(scale);
+    glam::DVec3::new(
+        f64::from(px.x) / (f64::from(v.right) - f64::from(v.left)),
+        f64::from(px.y) / (f64::from(v.top) - f64::from(v.bottom)),
+        0.0,
+    )
+    .abs()
 }
 
 /// The parameter ranges of `curve`'s dashes (a part of `c`), laid along its arc length in
 /// output pixels at `scale`; None past [`MAX_DRAWN_CURVES`] of them (found before any is
 /// mapped to parameters, which costs a root-find each).
 fn dashes(scene: &Scene, c: &SceneCurve, curve: &Curve, scale: f32) -> Option<Vec<[f32; 2]>> {
-    let v = &scene.canvas.view;
-    let px = scene.canvas.viewport(scale);
-    let metric = glam::DVec3::new(
-        f64::from(px.x) / (f64::from(v.right) - f64::from(v.left)),
-        f64::from(px.y) / (f64::from(v.top) - f64::from(v.bottom)),
-        0.0,
-    )
-    .abs();
-    let arc = ArcLength::in_space(curve, metric);
+    let arc = ArcLength::in_space(curve, pixel_metric(scene, scale));
     let pattern: Vec<f32> = c.dash.iter().map(|d| d * scale).collect();
     let intervals = dash_intervals(
         arc.total(),

@@ -1,6 +1,7 @@
 //! The stroke renderer: every curve of a [`Scene`] evaluated (in a compute pass by default,
-//! or in the vertex stage) and stroked as the union of capsules between its samples, read
-//! back as an [`RgbaImage`]. Two rasterizers:
+//! or in the vertex stage) and stroked as the union of capsules between its samples (tapered
+//! capsules, `glsl/taper.glsl`, where a width profile gives each sample its own radius:
+//! [`DrawList::sample_radii`]), read back as an [`RgbaImage`]. Two rasterizers:
 //!
 //! * tiles (the default: analytic coverage, samples from the compute pass): the CPU bins
 //!   segments into 8x8-pixel tiles ([`crate::tiles`]) and `glsl/raster.comp` strokes every
@@ -42,7 +43,9 @@ mod tile_raster;
 
 pub use draw_list::DrawList;
 // The control polygon's style, which the SVG export draws too (src/svg_export.rs).
-pub(crate) use draw_list::{ControlStyle, HANDLE_HOLE, HANDLE_RADIUS, POLYGON_WIDTH, WELD_RADIUS};
+pub(crate) use draw_list::{
+    profile_pieces, ControlStyle, HANDLE_HOLE, HANDLE_RADIUS, POLYGON_WIDTH, WELD_RADIUS,
+};
 #[cfg(any(test, feature = "testing"))]
 pub use frame_list::{LEVEL_COLORS, MARKER_COLOR};
 pub use overlays::{Overlays, Show};

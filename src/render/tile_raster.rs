@@ -44,6 +44,7 @@ impl<'c> Renderer<'c> {
                     BindingKind::UniformTexelBuffer,
                     BindingKind::UniformTexelBuffer,
                     BindingKind::StorageBuffer,
+                    BindingKind::UniformTexelBuffer,
                 ],
                 stages: vk::ShaderStageFlags::COMPUTE,
                 push_constant_size: std::mem::size_of::<RasterPush>() as u32,
@@ -164,6 +165,9 @@ impl<'c> Renderer<'c> {
             vk::BufferUsageFlags::STORAGE_BUFFER,
             MemoryLocation::GpuToCpu,
         )?;
+        // Every sample's half width (the tapered capsules' radii).
+        let radii = list.sample_radii();
+        let radii_buf = Buffer::with_data(ctx, "raster radii", texel, &radii)?;
         let pipeline = self.raster_pipeline()?;
         let background = premultiplied(scene.canvas.background);
         // Band by band, top to bottom: its lists written (and their listings freed) straight
@@ -211,6 +215,11 @@ impl<'c> Renderer<'c> {
                     offset: 0,
                     range: pixels * 4,
                 },
+                Resource::Texel(radii_buf.texel_view(
+                    vk::Format::R32_SFLOAT,
+                    0,
+                    radii.len() as u64 * 4,
+                )?),
             ])?;
             crate::timings::submit(ctx, self.timings(), ("raster", "raster"), |rec| {
                 rec.bind(pipeline, &set);

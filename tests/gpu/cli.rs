@@ -729,7 +729,8 @@ fn signal_leaves_no_temporary_file(signal: &str, code: i32) {
 
 /// An 8192x8192 render under an address-space cap: 1 GiB succeeds (the image is streamed to
 /// the PNG band by band: a whole one is 256 MiB, and lavapipe maps much more address space
-/// than it uses), 512 MiB fails with one line; neither aborts (exit 134) or panics.
+/// than it uses); 24 curves of 2^20 samples each (384 MiB of samples) under 512 MiB fail with
+/// one line when their buffer is refused; neither aborts (exit 134) or panics.
 #[test]
 fn big_render_under_a_memory_cap() {
     let dir = tempfile::tempdir().unwrap();
@@ -741,7 +742,7 @@ fn big_render_under_a_memory_cap() {
     )
     .unwrap();
     let out = dir.path().join("big.png");
-    let run = |kib: u32| {
+    let run = |kib: u32, scene: &std::path::Path| {
         // Without validation: the layer's own memory would make the figure about it.
         Command::new("bash")
             .arg("-c")
@@ -749,17 +750,28 @@ fn big_render_under_a_memory_cap() {
                 "ulimit -v {kib} && exec \"$0\" render \"$1\" -o \"$2\""
             ))
             .arg(env!("CARGO_BIN_EXE_vkcurves"))
-            .arg(&scene)
+            .arg(scene)
             .arg(&out)
             .env("VKCURVES_VALIDATION", "0")
             .output()
             .unwrap()
     };
-    let o = run(1 << 20);
+    let o = run(1 << 20, &scene);
     assert_eq!(o.status.code(), Some(0), "1 GiB: {}", stderr(&o));
     assert!(out.exists());
     std::fs::remove_file(&out).unwrap();
-    let o = run(512 << 10);
+    let many = dir.path().join("many.toml");
+    let mut text = String::from(
+        "[canvas]\nwidth = 8192\nheight = 8192\nview = { left = 0, right = 8, bottom = 0, top = 8 }\n",
+    );
+    for i in 0..24 {
+        text += &format!(
+            "[[curve]]\nkind = \"cubic\"\npoints = [[1, 1], [2, 7], [6, 7], [7, {}]]\nsamples = 1048576\n",
+            1 + i % 6
+        );
+    }
+    std::fs::write(&many, text).unwrap();
+    let o = run(512 << 10, &many);
     let e = stderr(&o);
     assert_eq!(o.status.code(), Some(1), "512 MiB: {e}");
     assert!(

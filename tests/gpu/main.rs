@@ -16,3 +16,4 @@ mod svg;
 mod teardown;
 mod timings;
 mod view;
+mod width;

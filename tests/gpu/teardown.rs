@@ -79,9 +79,12 @@ fn resident_kib() -> u64 {
 
 /// Contexts made and closed repeatedly, and hundreds of renders and evaluations in one
 /// process, with validation on: no message at any teardown, and resident memory stops
-/// growing once pipelines and caches are warm.
+/// growing once pipelines and caches are warm. Resident memory is the whole test process's,
+/// so the shared GPU's lock is held throughout: the other GPU tests' renders (threads of this
+/// process) would otherwise count (a full run once measured 41 MiB of theirs).
 #[test]
 fn repeated_contexts_and_many_scenes_stay_clean_and_bounded() {
+    let _others_wait = crate::common::gpu();
     for _ in 0..3 {
         let ctx = context();
         drop(Renderer::new(&ctx).unwrap());
