@@ -401,12 +401,26 @@ fn dashes(scene: &Scene, c: &SceneCurve, curve: &Curve, scale: f32) -> Option<Ve
     if intervals.len() > MAX_DRAWN_CURVES {
         return None;
     }
-    Some(
-        intervals
-            .into_iter()
-            .map(|[a, b]| [arc.param_at(a) as f32, arc.param_at(b) as f32])
-            .collect(),
-    )
+    // Each end is a root find on the arc-length table (most of a long dashed path's time):
+    // runs of dashes on every core, each written in place, so the result is the same.
+    let mut params = vec![[0.0f32; 2]; intervals.len()];
+    let threads = if intervals.len() < 4096 {
+        1
+    } else {
+        std::thread::available_parallelism().map_or(1, |n| n.get().min(8))
+    };
+    let per = intervals.len().div_ceil(threads).max(1);
+    std::thread::scope(|scope| {
+        for (out, ends) in params.chunks_mut(per).zip(intervals.chunks(per)) {
+            let arc = &arc;
+            scope.spawn(move || {
+                for (o, &[a, b]) in out.iter_mut().zip(ends) {
+                    *o = [arc.param_at(a) as f32, arc.param_at(b) as f32];
+                }
+            });
+        }
+    });
+    Some(params)
 }
 
 #[cfg(test)]
