@@ -64,15 +64,15 @@ pub(super) fn eval_chunks(descs: &[CurveDesc], max_samples: u64, align: u64) -> 
     chunks
 }
 
-/// A band of tile rows rasterized by one dispatch: its tiles' entries (one buffer of their
-/// own) and its image rows, bound from pixel `pixel_base`.
+/// A band of tile rows rasterized by one dispatch: its tiles' entries and its image rows, each
+/// in a buffer of their own.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub(super) struct Band {
     /// Tile rows.
     pub rows: Range<u32>,
     /// Indices of the band's entries among all tiles' (`tile_start` values).
     pub entries: Range<u32>,
-    /// First pixel of the image binding (the band's first, aligned down).
+    /// The band's first pixel.
     pub pixel_base: u64,
     /// One past the band's last pixel.
     pub pixel_end: u64,
@@ -92,10 +92,8 @@ pub(super) struct Grid {
 pub(super) struct BandLimits {
     /// Entries of one band's lists (one texel buffer).
     pub entries: u64,
-    /// Pixels of one band's image range (one storage-buffer range, 4 bytes a pixel).
+    /// Pixels of one band's image (one storage-buffer range, 4 bytes a pixel).
     pub pixels: u64,
-    /// Image bindings start at multiples of this many pixels.
-    pub pixel_align: u64,
 }
 
 /// Consecutive bands of whole tile rows covering the grid, as few as the limits allow
@@ -108,7 +106,7 @@ pub(super) fn bands(starts: &[u32], grid: Grid, limits: BandLimits) -> Option<Ve
     let mut bands = Vec::new();
     let mut r0 = 0;
     while r0 < grid.tiles_y {
-        let pixel_base = pixel(r0) - pixel(r0) % limits.pixel_align;
+        let pixel_base = pixel(r0);
         let fits = |r1: u32| {
             u64::from(row_start(r1) - row_start(r0)) <= limits.entries
                 && pixel(r1) - pixel_base <= limits.pixels
@@ -220,7 +218,6 @@ mod tests {
         let wide = BandLimits {
             entries: 100,
             pixels: 1 << 20,
-            pixel_align: 1,
         };
         let one = bands(&starts, grid, wide).unwrap();
         assert_eq!(
@@ -249,20 +246,18 @@ mod tests {
         assert_eq!((b[2].pixel_base, b[2].pixel_end), (384, 480));
         // A row of 10 entries cannot go into bands of 9.
         assert!(bands(&starts, grid, BandLimits { entries: 9, ..wide }).is_none());
-        // Image ranges bound from aligned pixels: 176 pixels hold one tile row (128) and
-        // the alignment's slack, not two rows.
+        // 128 pixels a band: one tile row of 16 pixels each.
         let b = bands(
             &starts,
             grid,
             BandLimits {
-                pixels: 176,
-                pixel_align: 48,
+                pixels: 128,
                 ..wide
             },
         )
         .unwrap();
         assert_eq!(b.len(), 4);
-        assert_eq!((b[1].pixel_base, b[1].pixel_end), (96, 256));
-        assert!(b.iter().all(|b| b.pixel_end - b.pixel_base <= 176));
+        assert_eq!((b[1].pixel_base, b[1].pixel_end), (128, 256));
+        assert!(b.iter().all(|b| b.pixel_end - b.pixel_base <= 128));
     }
 }

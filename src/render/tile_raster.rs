@@ -126,8 +126,6 @@ impl<'c> Renderer<'c> {
             entries: self.band_entries,
             // Bands are also what is streamed to the caller: a few MiB of image at a time.
             pixels: (self.band_bytes / 4).min(STREAM_PIXELS),
-            // Each band's image is a buffer of its own, bound from its start.
-            pixel_align: 1,
         };
         let grid = Grid {
             tiles_x,

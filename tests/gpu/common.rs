@@ -5,6 +5,7 @@ use vkcurves::testing::Variant;
 use vkcurves::Curve;
 use vkcurves::Renderer;
 use vkcurves::{Context, ContextOptions};
+use vkcurves::{EvalStage, RenderOptions};
 use vkcurves::{Evaluator, Samples};
 
 pub struct Gpu {
@@ -198,4 +199,19 @@ pub fn vkcurves_capped(kib: u64, cwd: &std::path::Path, args: &[&str]) -> std::p
         .env("VKCURVES_VALIDATION", "0")
         .output()
         .expect("run vkcurves")
+}
+
+/// The renderer's three paths: the tile rasterizer (samples from the compute pass), MSAA 4
+/// quads from the compute pass, and the vertex stage (MSAA 4), as options.
+pub fn three_paths() -> [RenderOptions; 3] {
+    [
+        (1, EvalStage::Compute),
+        (4, EvalStage::Compute),
+        (4, EvalStage::Vertex),
+    ]
+    .map(|(msaa, eval_stage)| RenderOptions {
+        msaa,
+        eval_stage,
+        ..RenderOptions::default()
+    })
 }

@@ -572,16 +572,8 @@ fn chunked_renders_equal_unchunked() {
     let mut chunked = vkcurves::Renderer::new(g.ctx).unwrap();
     // 100 samples an evaluation range, 700 entries and 2 tile rows of pixels a band.
     chunked.set_chunk_limits(100, 700, 2 * 8 * 300 * 4);
-    for (msaa, eval_stage) in [
-        (1, EvalStage::Compute),
-        (4, EvalStage::Compute),
-        (4, EvalStage::Vertex),
-    ] {
-        let o = RenderOptions {
-            msaa,
-            eval_stage,
-            ..RenderOptions::default()
-        };
+    for o in crate::common::three_paths() {
+        let (msaa, eval_stage) = (o.msaa, o.eval_stage);
         let whole = g.renderer.render(&s, &o).unwrap();
         let parts = chunked.render(&s, &o).unwrap();
         assert!(

@@ -470,16 +470,8 @@ fn translucent_profiles_have_no_seams() {
     let g = gpu();
     // One coat of 50% black over white: 127 or 128.
     let darkest = |img: &RgbaImage| img.pixels().map(|p| p.0[0]).min().unwrap();
-    for (msaa, eval_stage) in [
-        (1, EvalStage::Compute),
-        (4, EvalStage::Compute),
-        (4, EvalStage::Vertex),
-    ] {
-        let o = RenderOptions {
-            msaa,
-            eval_stage,
-            ..RenderOptions::default()
-        };
+    for o in crate::common::three_paths() {
+        let (msaa, eval_stage) = (o.msaa, o.eval_stage);
         let img = g.renderer.render(&s, &o).unwrap();
         let d = darkest(&img);
         assert!(
