@@ -62,9 +62,13 @@ enum Wake {
 /// The running loop's proxy, for [`interrupt`].
 static PROXY: std::sync::Mutex<Option<EventLoopProxy<Wake>>> = std::sync::Mutex::new(None);
 
+/// Set by [`interrupt`]: the signal has removed unfinished outputs (`main::on_signals`).
+static INTERRUPTED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
 /// Ctrl+C / SIGTERM (from the signal thread): ends the loop, which then tears the window and
 /// the Vulkan objects down and exits 0; before the loop exists, exits at once.
 pub(crate) fn interrupt() {
+    INTERRUPTED.store(true, std::sync::atomic::Ordering::SeqCst);
     let proxy = PROXY.lock().ok().and_then(|p| p.clone());
     match proxy {
         Some(p) if p.send_event(Wake::Quit).is_ok() => {}
@@ -420,7 +424,11 @@ impl App<'_, '_> {
                 self.shown = Some(self.serial);
                 if let (Some(shot), Some(pixels)) = (shot, pixels) {
                     if let Err(e) = self.write_shot(event_loop, shot, &pixels) {
-                        self.fail(event_loop, e);
+                        // A closing signal removes unfinished outputs, so a screenshot being
+                        // written then fails: that is the close (exit 0), not an error.
+                        if !INTERRUPTED.load(std::sync::atomic::Ordering::SeqCst) {
+                            self.fail(event_loop, e);
+                        }
                     }
                 }
             }
