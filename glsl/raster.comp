@@ -18,9 +18,8 @@ const uint TILE = 8u;
 
 // (pixel x, pixel y, depth as float bits, curve index) per sample.
 layout(set = 0, binding = 0) uniform usamplerBuffer samples;
-// Per curve: straight RGBA8 color (packUnorm4x8) and the half width's float bits (unused
-// here: `radii` has every sample's); one fetch, since lavapipe runs the curve-change branch
-// below for every entry.
+// Per curve: straight RGBA8 color (packUnorm4x8) and the half width's float bits (its
+// segments' radius when no curve is TAPERED).
 layout(set = 0, binding = 1) uniform usamplerBuffer styles;
 // tile_start[t] .. tile_start[t + 1] index `entries` for tile t (row-major).
 layout(set = 0, binding = 2) uniform usamplerBuffer tile_start;
@@ -29,8 +28,14 @@ layout(set = 0, binding = 3) uniform usamplerBuffer entries;
 // Premultiplied RGBA8 per pixel, row-major.
 layout(std430, set = 0, binding = 4) writeonly buffer Image { uint pixels[]; };
 // Per sample, by the index `samples` has: its half width in pixels (constant along a curve,
-// or its width profile's: src/width.rs). A segment is the tapered capsule of its two.
+// or its width profile's: src/width.rs). A segment is the tapered capsule of its two. Read
+// only when TAPERED.
 layout(set = 0, binding = 5) uniform samplerBuffer radii;
+
+// Some curve of the scene has a width profile. When none has, every segment is a capsule of
+// its curve's half width: two radius fetches an entry and the taper's terms a pixel fewer,
+// the same bits (taper.glsl, capsule_*), about a fifth of the raster time of thin strokes.
+layout(constant_id = RASTER_SPEC_TAPERED) const bool TAPERED = true;
 
 #include "taper.glsl"
 
@@ -71,6 +76,7 @@ void main()
         uvec2 style = texelFetch(styles, int(id)).xy;
         vec4 straight = unpackUnorm4x8(style.x);
         vec4 color = vec4(straight.rgb * straight.a, straight.a);
+        float half_width = uintBitsToFloat(style.y);
         for (uint j = 0u; j < TILE; j++) {
             coverage[j] = 0.0;
         }
@@ -79,15 +85,23 @@ void main()
             vec2 a = uintBitsToFloat(sa.xy);
             bool disc = (e & DISC) != 0u;
             vec2 b = disc ? a : uintBitsToFloat(texelFetch(samples, int(g + 1u)).xy);
-            float ra = texelFetch(radii, int(g)).x;
-            float rb = disc ? ra : texelFetch(radii, int(g + 1u)).x;
             // The segment's tapered capsule (a capsule where the width is constant), and for
             // each pixel the share of a one-pixel box across its edge it covers (as
             // stroke.frag's).
-            Taper seg = taper_segment(a, b, ra, rb);
-            for (uint j = 0u; j < TILE; j++) {
-                vec2 p = vec2(float(x0 + j) + 0.5, py);
-                coverage[j] = max(coverage[j], band_coverage(taper_disc(seg, p, false)));
+            if (TAPERED) {
+                float ra = texelFetch(radii, int(g)).x;
+                float rb = disc ? ra : texelFetch(radii, int(g + 1u)).x;
+                Taper seg = taper_segment(a, b, ra, rb);
+                for (uint j = 0u; j < TILE; j++) {
+                    vec2 p = vec2(float(x0 + j) + 0.5, py);
+                    coverage[j] = max(coverage[j], band_coverage(taper_disc(seg, p, false)));
+                }
+            } else {
+                Taper seg = capsule_segment(a, b, half_width);
+                for (uint j = 0u; j < TILE; j++) {
+                    vec2 p = vec2(float(x0 + j) + 0.5, py);
+                    coverage[j] = max(coverage[j], band_coverage(capsule_disc(seg, p)));
+                }
             }
             k++;
             if (k >= end) {

@@ -78,6 +78,29 @@ vec2 taper_disc(Taper t, vec2 p, bool divide)
     return vec2(length(pa - t.ba * l), t.ra + t.dr * l);
 }
 
+// The constant-width capsule (ra = rb = r): taper_segment's and taper_disc's results without
+// the taper's terms, which are then exact zeros (tn = dr = 0), so the same bits for less work
+// (raster.comp's TAPERED = false, where no curve has a width profile).
+Taper capsule_segment(vec2 a, vec2 b, float r)
+{
+    Taper t;
+    t.a = a;
+    t.ba = b - a;
+    t.ra = r;
+    t.dr = 0.0;
+    t.tn = 0.0;
+    t.den = max(dot(t.ba, t.ba), 1e-12);
+    t.inv = 1.0 / t.den;
+    return t;
+}
+
+vec2 capsule_disc(Taper t, vec2 p)
+{
+    vec2 pa = p - t.a;
+    float l = clamp(dot(pa, t.ba) * t.inv, 0.0, 1.0);
+    return vec2(length(pa - t.ba * l), t.ra);
+}
+
 // The share of a one-pixel box across the edge that the band of half-width r around a
 // center at distance d covers: 1 inside, 1/2 on the edge, 0 half a pixel outside.
 float band_coverage(vec2 dr)

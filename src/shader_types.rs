@@ -91,6 +91,13 @@ pub mod stroke_spec {
     pub const ANALYTIC: u32 = 1;
 }
 
+/// Specialization constant ids of `glsl/raster.comp`.
+pub mod raster_spec {
+    /// Some curve has a width profile: every segment reads its two samples' radii (else
+    /// each curve's one half width, and the capsule code without the taper's terms).
+    pub const TAPERED: u32 = 0;
+}
+
 /// Push constants of `glsl/eval.comp`.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
@@ -329,6 +336,10 @@ mod spirv_reflection {
         assert_eq!(
             spec_ids("stroke.frag").get("ANALYTIC"),
             Some(&stroke_spec::ANALYTIC)
+        );
+        assert_eq!(
+            spec_ids("raster.comp").get("TAPERED"),
+            Some(&raster_spec::TAPERED)
         );
     }
 }

@@ -71,6 +71,30 @@ pub fn taper_disc(t: &Taper, p: Vec2, divide: bool) -> Vec2 {
     Vec2::new((pa - t.ba * l).length(), t.ra + t.dr * l)
 }
 
+/// The constant-width capsule of radius `r` (`taper_segment(a, b, r, r)`, whose taper terms
+/// are then exact zeros).
+pub fn capsule_segment(a: Vec2, b: Vec2, r: f32) -> Taper {
+    let ba = b - a;
+    let den = ba.dot(ba).max(1e-12);
+    Taper {
+        a,
+        ba,
+        ra: r,
+        dr: 0.0,
+        tn: 0.0,
+        den,
+        inv: 1.0 / den,
+    }
+}
+
+/// [`taper_disc`] by the inverse for a constant-width capsule: the same bits without the
+/// taper's terms (`y * tn` and `dr * l` are zeros there).
+pub fn capsule_disc(t: &Taper, p: Vec2) -> Vec2 {
+    let pa = p - t.a;
+    let l = (pa.dot(t.ba) * t.inv).clamp(0.0, 1.0);
+    Vec2::new((pa - t.ba * l).length(), t.ra)
+}
+
 /// The share of a one-pixel box across the edge that the band of half-width `r` around a
 /// center at distance `d` covers.
 pub fn band_coverage(dr: Vec2) -> f32 {
@@ -156,6 +180,35 @@ mod tests {
             let far = taper_disc(&t, Vec2::new(100.0, 4.0), false);
             assert!((far.y - want_r).abs() < 1e-6, "{t:?}: {far}");
         }
+    }
+
+    /// The constant-width shortcut is the taper at ra = rb bit for bit (raster.comp picks it
+    /// by specialization, and the goldens hold it at threshold 0); a different radius is not.
+    #[test]
+    fn capsule_is_the_taper_of_equal_radii_bit_for_bit() {
+        let mut rng = crate::cpu::testing::Rng::new(19);
+        let mut rng = move |lo: f32, hi: f32| rng.range(lo.into(), hi.into()) as f32;
+        for _ in 0..2000 {
+            let a = Vec2::new(rng(-50.0, 50.0), rng(-50.0, 50.0));
+            let b = a + Vec2::new(rng(-20.0, 20.0), rng(-20.0, 20.0));
+            let r = rng(0.0, 6.0);
+            let (c, t) = (capsule_segment(a, b, r), taper_segment(a, b, r, r));
+            assert_eq!(c, t);
+            for _ in 0..8 {
+                let p = Vec2::new(rng(-60.0, 60.0), rng(-60.0, 60.0));
+                let got = capsule_disc(&c, p);
+                assert_eq!(
+                    got.to_array().map(f32::to_bits),
+                    taper_disc(&t, p, false).to_array().map(f32::to_bits)
+                );
+            }
+        }
+        let t = taper_segment(Vec2::ZERO, Vec2::new(10.0, 0.0), 1.0, 1.5);
+        let p = Vec2::new(5.0, 2.0);
+        assert_ne!(
+            capsule_disc(&capsule_segment(Vec2::ZERO, Vec2::new(10.0, 0.0), 1.0), p),
+            taper_disc(&t, p, false)
+        );
     }
 
     #[test]

@@ -233,7 +233,8 @@ pub struct Renderer<'c> {
     pipelines: Mutex<HashMap<(u32, Variant, EvalStage), Arc<Pipeline<'c>>>>,
     variant: Variant,
     kernel: EvalKernel<'c>,
-    raster: std::sync::OnceLock<Pipeline<'c>>,
+    /// The tile rasterizer's pipelines, without and with width profiles (`TAPERED`).
+    raster: [std::sync::OnceLock<Pipeline<'c>>; 2],
     /// Most samples one `eval.comp` binding writes ([`Renderer::set_chunk_limits`]).
     chunk_samples: u64,
     /// Most tile-list entries one raster band binds.
@@ -277,7 +278,7 @@ impl<'c> Renderer<'c> {
             pipelines: Mutex::new(HashMap::new()),
             variant,
             kernel: EvalKernel::new(ctx, variant),
-            raster: std::sync::OnceLock::new(),
+            raster: Default::default(),
             chunk_samples: Self::device_chunk_limits(ctx)[0],
             band_entries: Self::device_chunk_limits(ctx)[1],
             band_bytes: Self::device_chunk_limits(ctx)[2],

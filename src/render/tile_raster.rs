@@ -8,7 +8,7 @@ use super::{premultiplied, unpremultiply, DrawList, ImageView, RenderError, Rend
 use crate::eval::KernelInputs;
 use crate::projection::ortho_vk;
 use crate::scene::Scene;
-use crate::shader_types::{EvalPush, RasterPush};
+use crate::shader_types::{raster_spec, EvalPush, RasterPush};
 use crate::shaders::{self, Variant};
 use crate::tiles::{self, CurveSpan};
 use crate::vk::command::scopes::{HOST_AND_COMPUTE_READ, HOST_READ, SHADER_WRITE};
@@ -28,15 +28,17 @@ const MAX_TILE_ENTRIES: usize = 1 << 28;
 const STREAM_PIXELS: u64 = 1 << 20;
 
 impl<'c> Renderer<'c> {
-    fn raster_pipeline(&self) -> Result<&Pipeline<'c>, VkError> {
-        if let Some(p) = self.raster.get() {
+    /// raster.comp for scenes with width profiles (`tapered`) or without.
+    fn raster_pipeline(&self, tapered: bool) -> Result<&Pipeline<'c>, VkError> {
+        let cell = &self.raster[usize::from(tapered)];
+        if let Some(p) = cell.get() {
             return Ok(p);
         }
         let _t = crate::timings::stage(self.timings(), "pipelines");
         let p = Pipeline::compute(
             self.ctx,
             shaders::spirv("raster.comp", Variant::Fixed),
-            &[],
+            &[(raster_spec::TAPERED, u32::from(tapered))],
             &PipelineLayoutDesc {
                 bindings: &[
                     BindingKind::UniformTexelBuffer,
@@ -50,8 +52,8 @@ impl<'c> Renderer<'c> {
                 push_constant_size: std::mem::size_of::<RasterPush>() as u32,
             },
         )?;
-        let _ = self.raster.set(p);
-        Ok(self.raster.get().expect("set above"))
+        let _ = cell.set(p);
+        Ok(cell.get().expect("set above"))
     }
 
     /// The tile rasterizer (`glsl/raster.comp`): samples from eval.comp into host-visible
@@ -163,10 +165,16 @@ impl<'c> Renderer<'c> {
             vk::BufferUsageFlags::STORAGE_BUFFER,
             MemoryLocation::GpuToCpu,
         )?;
-        // Every sample's half width (the tapered capsules' radii).
-        let radii = list.sample_radii();
+        // Every sample's half width (the tapered capsules' radii), where some curve has a
+        // width profile; else raster.comp reads each curve's from `styles` (one texel bound).
+        let tapered = list.radii.iter().any(Option::is_some);
+        let radii = if tapered {
+            list.sample_radii()
+        } else {
+            vec![0.0]
+        };
         let radii_buf = Buffer::with_data(ctx, "raster radii", texel, &radii)?;
-        let pipeline = self.raster_pipeline()?;
+        let pipeline = self.raster_pipeline(tapered)?;
         let background = premultiplied(scene.canvas.background);
         // Band by band, top to bottom: its lists written (and their listings freed) straight
         // into a buffer of its own (one texel at least, read from the band's first entry,
