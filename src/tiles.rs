@@ -33,6 +33,76 @@ struct Listing {
     x1: u16,
 }
 
+/// One tile row's listings from one run of curves, packed as three LEB128 numbers each,
+/// relative to the listing before: the step in sample index (at least 1, since a row's
+/// listings come in sample order) with [`DISC`] in its low bit, the zigzagged step in `x0`,
+/// and `x1 - x0`. A listing then takes about 3 bytes instead of 8: the lists of the
+/// 5,000-cubic benchmark held 16.7 MB of listings at once. (Hand-written: the coding is a
+/// dozen lines, less than a crate's import would bring.)
+#[derive(Clone, Debug, Default, PartialEq)]
+struct Listings {
+    bytes: Vec<u8>,
+    /// The last listing pushed: its sample index and `x0`.
+    last: (u32, u16),
+}
+
+impl Listings {
+    fn push(&mut self, l: Listing) {
+        let g = l.entry & !DISC;
+        debug_assert!(g > self.last.0 || self.bytes.is_empty());
+        let step = u64::from(g.wrapping_sub(self.last.0)) << 1 | u64::from(l.entry >> 31);
+        let dx = i32::from(l.x0) - i32::from(self.last.1);
+        put_leb128(&mut self.bytes, step);
+        put_leb128(&mut self.bytes, u64::from(((dx << 1) ^ (dx >> 31)) as u32));
+        put_leb128(&mut self.bytes, u64::from(l.x1 - l.x0));
+        self.last = (g, l.x0);
+    }
+
+    /// The listings in the order pushed.
+    fn iter(&self) -> impl Iterator<Item = Listing> + '_ {
+        let mut at = 0;
+        let mut last = (0u32, 0u16);
+        std::iter::from_fn(move || {
+            if at == self.bytes.len() {
+                return None;
+            }
+            let step = get_leb128(&self.bytes, &mut at);
+            let zx = get_leb128(&self.bytes, &mut at) as u32;
+            let span = get_leb128(&self.bytes, &mut at) as u16;
+            let g = last.0.wrapping_add((step >> 1) as u32);
+            let x0 = (i32::from(last.1) + ((zx >> 1) as i32 ^ -((zx & 1) as i32))) as u16;
+            last = (g, x0);
+            Some(Listing {
+                entry: g | if step & 1 != 0 { DISC } else { 0 },
+                x0,
+                x1: x0 + span,
+            })
+        })
+    }
+}
+
+fn put_leb128(out: &mut Vec<u8>, mut v: u64) {
+    while v >= 0x80 {
+        out.push(v as u8 | 0x80);
+        v >>= 7;
+    }
+    out.push(v as u8);
+}
+
+fn get_leb128(bytes: &[u8], at: &mut usize) -> u64 {
+    let mut v = 0u64;
+    let mut shift = 0;
+    loop {
+        let b = bytes[*at];
+        *at += 1;
+        v |= u64::from(b & 0x7f) << shift;
+        if b < 0x80 {
+            return v;
+        }
+        shift += 7;
+    }
+}
+
 /// The tile lists (row-major tiles), binned in two steps so that neither scatters memory
 /// accesses over the whole image: every segment is first listed, with its run of tiles, in
 /// each tile row it reaches (per run of curves, one per thread, in draw order; the tiles are
@@ -46,7 +116,7 @@ pub struct Bins {
     /// Tile rows.
     pub tiles_y: u32,
     /// Per tile row, per run of curves: the listings reaching the row (taken when written).
-    rows: Vec<Vec<Vec<Listing>>>,
+    rows: Vec<Vec<Listings>>,
     /// `starts[t]..starts[t + 1]` index tile t's entries.
     starts: Vec<u32>,
 }
@@ -109,11 +179,11 @@ impl Bins {
 
 /// Fills one row's tiles' entries into `out` (the row's part of the lists) from its
 /// listings (per run of curves, in draw order); `starts` are the row's tiles' starts.
-fn fill_row(starts: &[u32], listings: Vec<Vec<Listing>>, out: &mut [u32]) {
+fn fill_row(starts: &[u32], listings: Vec<Listings>, out: &mut [u32]) {
     let base = starts[0];
     let mut next: Vec<u32> = starts.iter().map(|s| s - base).collect();
     for run in listings {
-        for l in run {
+        for l in run.iter() {
             for at in &mut next[usize::from(l.x0)..=usize::from(l.x1)] {
                 out[*at as usize] = l.entry;
                 *at += 1;
@@ -241,7 +311,7 @@ fn bin_with_threads(
         starts.push(at as u32);
     }
     // Rows by run to runs by row, so that each row's listings go (and are freed) together.
-    let mut rows: Vec<Vec<Vec<Listing>>> = (0..tiles_y).map(|_| Vec::new()).collect();
+    let mut rows: Vec<Vec<Listings>> = (0..tiles_y).map(|_| Vec::new()).collect();
     for (run_rows, _) in listed {
         for (row, l) in rows.iter_mut().zip(run_rows) {
             row.push(l);
@@ -256,7 +326,7 @@ fn bin_with_threads(
 }
 
 /// One run of curves' listings per tile row, and its entry count per tile.
-type Listed = (Vec<Vec<Listing>>, Vec<u32>);
+type Listed = (Vec<Listings>, Vec<u32>);
 
 /// Step 1 of binning for one run of curves: per tile row, the listings of the entries (a
 /// segment's first sample, or a disc's sample with [`DISC`]) reaching it, and the run's entry
@@ -268,7 +338,7 @@ fn list_rows(
     tiles_y: u32,
     max_entries: usize,
 ) -> Option<Listed> {
-    let mut rows = vec![Vec::new(); tiles_y as usize];
+    let mut rows = vec![Listings::default(); tiles_y as usize];
     let mut counts = vec![0u32; (tiles_x * tiles_y) as usize];
     let mut entries = 0usize;
     let mut visit = |e: u32, a: Vec4, b: Vec4, r: f32| -> bool {
@@ -369,6 +439,46 @@ mod tests {
         assert_eq!(tile(1, 1), [4 | DISC]);
         assert_eq!(tile(0, 1), Vec::<u32>::new());
         assert!(bin(&samples, &curves, 24, 16, 4).is_none());
+    }
+
+    /// Packed listings decode to what was pushed: discs, long steps in sample index, `x0`
+    /// moving either way by the most a row allows, wide runs.
+    #[test]
+    fn listings_round_trip() {
+        let want = [
+            Listing {
+                entry: 0,
+                x0: 5,
+                x1: 5,
+            },
+            Listing {
+                entry: 1 | DISC,
+                x0: 2047,
+                x1: 2047,
+            },
+            Listing {
+                entry: 2,
+                x0: 0,
+                x1: 2047,
+            },
+            Listing {
+                entry: (1 << 30) - 1,
+                x0: 1000,
+                x1: 1003,
+            },
+            Listing {
+                entry: 1 << 30 | DISC,
+                x0: 999,
+                x1: 999,
+            },
+        ];
+        let mut l = Listings::default();
+        for w in want {
+            l.push(w);
+        }
+        assert_eq!(l.iter().collect::<Vec<_>>(), want);
+        // Mostly a byte a number.
+        assert!(l.bytes.len() < want.len() * 3 + 12, "{}", l.bytes.len());
     }
 
     /// Random curves: the lists equal a brute-force binning (every entry tested against every

@@ -23,9 +23,10 @@ use gpu_allocator::MemoryLocation;
 /// it (very wide strokes over many samples) the renderer draws quads instead.
 const MAX_TILE_ENTRIES: usize = 1 << 28;
 
-/// Most pixels of one band of the image (4 MiB of RGBA8): the image is rasterized and handed
+/// Most pixels of one band of the image (2 MiB of RGBA8; 4 MiB cost the 5,000-cubic benchmark
+/// 5.5 MiB more peak memory for no measurable time): the image is rasterized and handed
 /// on band by band, so a large one is never held whole on the GPU side.
-const STREAM_PIXELS: u64 = 1 << 20;
+const STREAM_PIXELS: u64 = 1 << 19;
 
 impl<'c> Renderer<'c> {
     /// raster.comp for scenes with width profiles (`tapered`) or without.
