@@ -30,9 +30,13 @@
 //!   memory against curve count, canvas side, dash count and samples per curve, each beside
 //!   resvg on the same input, with the fitted log-log slopes (issue 23 item 6).
 //!
+//! * scale accuracy (only with `VKCURVES_BENCH_ONLY=scale-accuracy`, minutes): the issue's
+//!   50,000 cubics at 4096x4096 and its long dashed spiral against tiny-skia, with negative
+//!   controls (issue 23's "done when").
+//!
 //! `VKCURVES_BENCH_ROUNDS` sets the rounds (default 9; `VKCURVES_BENCH_SCALING_ROUNDS` those
 //! of the scaling rows, default 1); `VKCURVES_BENCH_ONLY=eval,csv,render,process,suite,
-//! animate,width,analysis,suite-scale,scaling` runs some sections only.
+//! animate,width,analysis,suite-scale,scaling,scale-accuracy` runs some sections only.
 
 use glam::Vec4;
 use std::path::{Path, PathBuf};
@@ -1449,6 +1453,27 @@ fn scaling_section(dir: &Path) {
             extra: false,
         });
     }
+    // The issue's own long dashed path, beside the axis.
+    let toml = base.join("issue-spiral.toml");
+    let svg = base.join("issue-spiral.svg");
+    std::fs::write(&toml, issue_spiral()).unwrap();
+    run_measured(
+        bin,
+        &[
+            "render".as_ref(),
+            toml.as_os_str(),
+            "-o".as_ref(),
+            svg.as_os_str(),
+        ],
+    );
+    rows.push(ScalingRow {
+        axis: "dash count",
+        x: 11_500.0,
+        label: "the issue's spiral, 69,000 px, dash [3, 3] (~11,500 dashes)".into(),
+        toml,
+        svg,
+        extra: true,
+    });
     println!(
         "\n## scaling: whole process, `vkcurves render X.toml -o X.png` vs `resvg X.svg X.png` on the same input ({} round(s) each, medians; peak resident memory by GNU time; {})",
         rounds,
@@ -1540,6 +1565,198 @@ fn scaling_section(dir: &Path) {
     }
 }
 
+/// The issue's long dashed path (issue 23 item 2): a Catmull-Rom spiral of 21 turns through
+/// 2,001 points (radius 50 to 1,000 px, about 69,000 px long), 2 px wide, `dash = [3, 3]`
+/// (about 11,500 dashes) on 2048x2048.
+fn issue_spiral() -> String {
+    use std::fmt::Write as _;
+    let n = 2001;
+    let mut points = String::new();
+    for i in 0..n {
+        let a = i as f64 / (n - 1) as f64;
+        let (r, theta) = (50.0 + 950.0 * a, a * 21.0 * std::f64::consts::TAU);
+        let _ = write!(
+            points,
+            "{}[{:.3}, {:.3}]",
+            if i == 0 { "" } else { ", " },
+            1024.0 + r * theta.cos(),
+            1024.0 + r * theta.sin()
+        );
+    }
+    format!(
+        "[canvas]\nwidth = 2048\nheight = 2048\nbackground = \"#ffffff\"\n\
+         view = {{ left = 0.0, right = 2048.0, bottom = 0.0, top = 2048.0 }}\n\n\
+         [[curve]]\nkind = \"catmull-rom\"\npoints = [{points}]\ncolor = \"#202080\"\n\
+         width = 2.0\ndash = [3, 3]\n"
+    )
+}
+
+/// tiny-skia stroking `cubics` itself (its own flattening), 2 px, round caps and joins, on a
+/// white `side` x `side` canvas, moved by `shift` pixels (the negative control's).
+fn tiny_skia_cubics(cubics: &[Cubic], side: u32, shift: f32) -> image::RgbaImage {
+    let mut pixmap = tiny_skia::Pixmap::new(side, side).unwrap();
+    pixmap.fill(tiny_skia::Color::WHITE);
+    let stroke = tiny_skia::Stroke {
+        width: 2.0,
+        line_cap: tiny_skia::LineCap::Round,
+        line_join: tiny_skia::LineJoin::Round,
+        ..Default::default()
+    };
+    let at = |q: (f64, f64)| (q.0 as f32 + shift, (f64::from(side) - q.1) as f32);
+    for c in cubics {
+        let mut pb = tiny_skia::PathBuilder::new();
+        let p = c.p.map(at);
+        pb.move_to(p[0].0, p[0].1);
+        pb.cubic_to(p[1].0, p[1].1, p[2].0, p[2].1, p[3].0, p[3].1);
+        let mut paint = tiny_skia::Paint::default();
+        let [r, g, b] = c.color;
+        paint.set_color_rgba8(r, g, b, 255);
+        paint.anti_alias = true;
+        let path = pb.finish().unwrap();
+        pixmap.stroke_path(
+            &path,
+            &paint,
+            &stroke,
+            tiny_skia::Transform::identity(),
+            None,
+        );
+    }
+    image::RgbaImage::from_raw(side, side, pixmap.data().to_vec()).unwrap()
+}
+
+/// The scene's one curve dashed in f64 by kurbo (`kurbo::dash`, arc length to 1e-6) from its
+/// Bezier form in pixels, every dash then stroked by tiny-skia (2 px, round caps). Not
+/// tiny-skia's own dashing of a dense polyline: it sums the pieces' lengths in f32, which
+/// over this spiral's 69,000 px puts its dashes out of phase with the curve's arc length.
+fn kurbo_dashed_curve(s: &Scene, offset: f64) -> image::RgbaImage {
+    let (w, h) = (s.canvas.width, s.canvas.height);
+    let m = vkcurves::testing::ortho_vk(&s.canvas.view);
+    let px = |p: Vec4| {
+        let clip = m * p;
+        kurbo::Point::new(
+            f64::from((clip.x / clip.w * 0.5 + 0.5) * w as f32),
+            f64::from((clip.y / clip.w * 0.5 + 0.5) * h as f32),
+        )
+    };
+    let c = &s.curves[0];
+    let mut path = kurbo::BezPath::new();
+    for (i, (degree, q)) in c.curve.bezier_segments().into_iter().enumerate() {
+        if i == 0 {
+            path.move_to(px(q[0]));
+        }
+        match degree {
+            1 => path.line_to(px(q[1])),
+            2 => path.quad_to(px(q[1]), px(q[2])),
+            _ => path.curve_to(px(q[1]), px(q[2]), px(q[3])),
+        }
+    }
+    let dashes: Vec<f64> = c.dash.iter().map(|&d| f64::from(d)).collect();
+    let mut pb = tiny_skia::PathBuilder::new();
+    let f = |p: kurbo::Point| (p.x as f32, p.y as f32);
+    for el in kurbo::dash(path.iter(), f64::from(c.dash_offset) + offset, &dashes) {
+        match el {
+            kurbo::PathEl::MoveTo(p) => pb.move_to(f(p).0, f(p).1),
+            kurbo::PathEl::LineTo(p) => pb.line_to(f(p).0, f(p).1),
+            kurbo::PathEl::QuadTo(a, b) => pb.quad_to(f(a).0, f(a).1, f(b).0, f(b).1),
+            kurbo::PathEl::CurveTo(a, b, p) => {
+                pb.cubic_to(f(a).0, f(a).1, f(b).0, f(b).1, f(p).0, f(p).1)
+            }
+            kurbo::PathEl::ClosePath => pb.close(),
+        }
+    }
+    let mut pixmap = tiny_skia::Pixmap::new(w, h).unwrap();
+    pixmap.fill(tiny_skia::Color::WHITE);
+    let mut paint = tiny_skia::Paint::default();
+    let [r, g, b, a] = c.color.map(|v| (v * 255.0).round() as u8);
+    paint.set_color_rgba8(r, g, b, a);
+    paint.anti_alias = true;
+    let stroke = tiny_skia::Stroke {
+        width: c.width,
+        line_cap: tiny_skia::LineCap::Round,
+        line_join: tiny_skia::LineJoin::Round,
+        ..Default::default()
+    };
+    let path = pb.finish().unwrap();
+    pixmap.stroke_path(
+        &path,
+        &paint,
+        &stroke,
+        tiny_skia::Transform::identity(),
+        None,
+    );
+    image::RgbaImage::from_raw(w, h, pixmap.data().to_vec()).unwrap()
+}
+
+/// Share of pixels where some channel differs by more than 64, and the mean absolute channel
+/// difference.
+fn color_apart(a: &image::RgbaImage, b: &image::RgbaImage) -> (f64, f64) {
+    let (mut apart, mut sum) = (0usize, 0u64);
+    for (p, q) in a.pixels().zip(b.pixels()) {
+        let d = p.0.iter().zip(q.0).map(|(x, y)| x.abs_diff(y));
+        let mut most = 0;
+        for v in d {
+            sum += u64::from(v);
+            most = most.max(v);
+        }
+        apart += usize::from(most > 64);
+    }
+    let n = a.pixels().len() as f64;
+    (apart as f64 / n, sum as f64 / (4.0 * n))
+}
+
+/// Issue 23's "done when" (`VKCURVES_BENCH_ONLY=scale-accuracy`, minutes): its two big
+/// scenes against tiny-skia. The 50,000 random cubics at 4096x4096 (the scaling table's
+/// scene) beside tiny-skia stroking the cubics itself; the long dashed spiral
+/// ([`issue_spiral`]) beside kurbo's f64 dashes of the same curve stroked by tiny-skia
+/// (tiny-skia's own dashing of a 512,000-point polyline drifted: 1.35% of the pixels more than
+/// 64 apart from ours, none within 200 px of the spiral's start, most past 600). Inked pixels within 1 px
+/// both ways ([`vkcurves::testing::coverage::mismatches`]; every pixel of the dense scene is
+/// ink, so there the colors say more: the share more than 64 apart in a channel), each beside
+/// a negative control (tiny-skia's cubics 1 px to the right; its dashes shifted 3 px along
+/// the curve, where ours are gaps).
+fn scale_accuracy_section(ctx: &Context, dir: &Path) {
+    use vkcurves::testing::coverage::mismatches;
+    let renderer = Renderer::new(ctx).unwrap();
+    let base = dir.join("scaling");
+    std::fs::create_dir_all(&base).unwrap();
+    println!("\n## the issue's big scenes against tiny-skia (in process; ours by `Renderer::render`, the tile rasterizer)");
+    println!("| scene | inked (ours) | ours-only beyond 1 px | tiny-skia-only beyond 1 px | pixels > 64 apart | mean channel difference | negative control |");
+    println!("|---|---|---|---|---|---|---|");
+    let cubics = random_cubics(5000, 50_000, 4096.0);
+    let (toml, _) = write_cubic_scene(&base, "cubics-50000-4096-0", &cubics, 4096, None);
+    let scene = Scene::load(&toml).unwrap();
+    let ours = renderer.render(&scene, &RenderOptions::default()).unwrap();
+    let theirs = tiny_skia_cubics(&cubics, 4096, 0.0);
+    let (o, t, inked) = mismatches(&ours, &theirs);
+    let (apart, mean) = color_apart(&ours, &theirs);
+    let shifted = tiny_skia_cubics(&cubics, 4096, 1.0);
+    let (apart_shifted, mean_shifted) = color_apart(&ours, &shifted);
+    println!(
+        "| 50,000 cubics, 4096x4096 | {inked} | {o} | {t} | {:.3}% | {mean:.2} | 1 px to the right: {:.2}% > 64 apart, mean {mean_shifted:.2} |",
+        apart * 100.0,
+        apart_shifted * 100.0
+    );
+    let text = issue_spiral();
+    std::fs::write(base.join("issue-spiral.toml"), &text).unwrap();
+    let scene = Scene::parse(&text, "issue-spiral.toml").unwrap();
+    let ours = renderer.render(&scene, &RenderOptions::default()).unwrap();
+    let theirs = kurbo_dashed_curve(&scene, 0.0);
+    let (o, t, inked) = mismatches(&ours, &theirs);
+    let (apart, mean) = color_apart(&ours, &theirs);
+    let shifted = kurbo_dashed_curve(&scene, 3.0);
+    let (apart_shifted, mean_shifted) = color_apart(&ours, &shifted);
+    println!(
+        "| spiral, 69,000 px, dash [3, 3] | {inked} | {o} | {t} | {:.3}% | {mean:.2} | dashes 3 px along (on for off; within 1 px the 1 px gaps between round caps vanish, so only the colors can tell): {:.2}% > 64 apart, mean {mean_shifted:.2} |",
+        apart * 100.0,
+        apart_shifted * 100.0
+    );
+    // Kept for a look: ours and tiny-skia's.
+    ours.save(base.join("issue-spiral-ours.png")).unwrap();
+    theirs
+        .save(base.join("issue-spiral-tiny-skia.png"))
+        .unwrap();
+}
+
 fn main() {
     // The whole-process vello_cpu anchor (process_section runs this binary so).
     let args: Vec<std::ffi::OsString> = std::env::args_os().collect();
@@ -1617,5 +1834,8 @@ fn main() {
     // Minutes of work: only when asked for.
     if only.split(',').any(|s| s == "scaling") {
         scaling_section(&dir);
+    }
+    if only.split(',').any(|s| s == "scale-accuracy") {
+        scale_accuracy_section(&ctx, &dir);
     }
 }

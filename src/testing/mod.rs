@@ -2,6 +2,7 @@
 //! enable): not part of the library's API, and free to change.
 //!
 //! * [`book`]: the chapter's formulas as published, errata included, for negative controls;
+//! * [`coverage`]: where two renders' inked pixels differ by more than a pixel;
 //! * [`probes`]: compute shaders that run one piece of stage code on a list of inputs;
 //! * [`fuzzing`]: the bodies of the fuzz targets;
 //! * [`Variant`]: shaders built with the book's `fract(t)` bug put back
@@ -9,6 +10,7 @@
 //! * internals that tests check directly.
 
 pub mod book;
+pub mod coverage;
 pub mod fuzzing;
 pub mod geometry;
 pub mod probes;
