@@ -227,15 +227,80 @@ fn reach(a: Vec4, b: Vec4, r: f32, tiles_x: u32, tiles_y: u32) -> Option<[u32; 4
     ])
 }
 
-/// Whether the capsule `a`-`b` of coverage radius `pad` can reach tile (x, y): the distance
-/// from the tile's center to the segment is at most `pad` plus the tile's half-diagonal. Cuts
-/// the bounding rectangle of a diagonal segment down to the tiles along it.
-fn touches(a: glam::Vec2, b: glam::Vec2, pad: f32, x: u32, y: u32) -> bool {
-    let half = TILE as f32 / 2.0;
-    let c = glam::Vec2::new(x as f32, y as f32) * TILE as f32 + half;
-    let ab = b - a;
-    let h = ((c - a).dot(ab) / ab.length_squared().max(1e-12)).clamp(0.0, 1.0);
-    (c - a - ab * h).length() <= pad + half * std::f32::consts::SQRT_2
+/// Which tiles the capsule `a`-`b` of coverage radius `pad` can reach (raster.comp's coverage
+/// is nonzero at a pixel center closer to the segment than the half width + 1/2, and `pad` is
+/// that), by two tests that hold for every such tile: in its row, the tile's pixel centers
+/// lie within `pad` across of the part of the segment within `pad` of the row
+/// ([`Reach::row_span`]); and its center lies within `pad` plus the centers' extent along the
+/// segment's normal of the segment's line. Both are convex in the tile's column, so a row's
+/// tiles that pass form one run. A 1/64 px margin covers the shader's rounding.
+#[derive(Clone, Copy, Debug)]
+struct Reach {
+    a: glam::Vec2,
+    b: glam::Vec2,
+    pad: f32,
+    /// The segment's unit normal (none for a disc), and how far across it a reached tile's
+    /// center may lie.
+    normal: Option<(glam::Vec2, f32)>,
+}
+
+impl Reach {
+    fn new(a: glam::Vec2, b: glam::Vec2, pad: f32) -> Reach {
+        let d = b - a;
+        let len = d.length();
+        let normal = (len > 1e-6).then(|| {
+            let n = glam::Vec2::new(-d.y, d.x) / len;
+            // A tile's pixel centers lie within 3.5 px of its center in x and in y.
+            let across = pad + 1.0 / 64.0 + 3.5 * (n.x.abs() + n.y.abs());
+            (n, across)
+        });
+        Reach { a, b, pad, normal }
+    }
+
+    /// Whether tile (x, y) passes the normal's test.
+    fn across(&self, x: u32, y: u32) -> bool {
+        self.normal.map_or(true, |(n, across)| {
+            let c = glam::Vec2::new(x as f32, y as f32) * TILE as f32 + TILE as f32 / 2.0;
+            n.dot(c - self.a).abs() <= across
+        })
+    }
+
+    /// Whether the capsule can reach tile (x, y).
+    #[cfg(test)]
+    fn touches(&self, x: u32, y: u32) -> bool {
+        self.row_span(y)
+            .is_some_and(|(lo, hi)| (lo..=hi).contains(&x))
+            && self.across(x, y)
+    }
+
+    /// The tile columns `lo..=hi` (perhaps beyond the image) that the capsule can reach in
+    /// tile row `y`: those whose pixel centers come within `pad` in x of the part of the
+    /// segment within `pad` in y of the row's (with the margin), or None where no part is.
+    fn row_span(&self, y: u32) -> Option<(u32, u32)> {
+        let (a, b) = (self.a, self.b);
+        let reach = self.pad + 1.0 / 64.0;
+        let size = TILE as f32;
+        let (ylo, yhi) = (y as f32 * size + 0.5 - reach, y as f32 * size + 7.5 + reach);
+        let d = b - a;
+        let (t0, t1) = if d.y == 0.0 {
+            if a.y < ylo || a.y > yhi {
+                return None;
+            }
+            (0.0, 1.0)
+        } else {
+            let (u, v) = ((ylo - a.y) / d.y, (yhi - a.y) / d.y);
+            (u.min(v).max(0.0), u.max(v).min(1.0))
+        };
+        if t0 > t1 {
+            return None;
+        }
+        let (xa, xb) = (a.x + d.x * t0, a.x + d.x * t1);
+        let (xmin, xmax) = (xa.min(xb) - reach, xa.max(xb) + reach);
+        // Tile x's centers span x*8 + 0.5 ..= x*8 + 7.5.
+        let lo = ((xmin - 7.5) / size).ceil().max(0.0);
+        let hi = ((xmax - 0.5) / size).floor();
+        (hi >= lo).then(|| (lo as u32, hi.min(f32::from(u16::MAX)) as u32))
+    }
 }
 
 /// Bins every segment and disc of `curves` (in order) for a `width` x `height` image.
@@ -346,14 +411,19 @@ fn list_rows(
             return true;
         };
         let (a2, b2) = (a.truncate().truncate(), b.truncate().truncate());
-        // A capsule within 2x2 tiles reaches them all (no test needed).
-        let small = x1 - x0 <= 1 && y1 - y0 <= 1;
+        let capsule = Reach::new(a2, b2, r + 0.5);
         for y in y0..=y1 {
-            let hit = |x: u32| small || touches(a2, b2, r + 0.5, x, y);
-            let Some(first) = (x0..=x1).find(|&x| hit(x)) else {
+            let Some((lo, hi)) = capsule.row_span(y) else {
                 continue;
             };
-            let last = (first..=x1).rev().find(|&x| hit(x)).unwrap_or(first);
+            let hit = |x: u32| capsule.across(x, y);
+            let Some(first) = (lo.max(x0)..=hi.min(x1)).find(|&x| hit(x)) else {
+                continue;
+            };
+            let last = (first..=hi.min(x1))
+                .rev()
+                .find(|&x| hit(x))
+                .unwrap_or(first);
             rows[y as usize].push(Listing {
                 entry: e,
                 x0: first as u16,
@@ -441,6 +511,60 @@ mod tests {
         assert!(bin(&samples, &curves, 24, 16, 4).is_none());
     }
 
+    /// Conservative binning: every pixel that raster.comp's coverage reaches (its capsule,
+    /// as the CPU mirror computes it) lies in a tile listed for the segment, for segments,
+    /// discs and widths of all sizes; a reach a quarter pixel shorter misses some (negative
+    /// control), so the test is tight.
+    #[test]
+    fn listed_tiles_hold_every_covered_pixel() {
+        use crate::cpu::taper::{band_coverage, capsule_disc, capsule_segment};
+        use glam::Vec2;
+        let mut rng = crate::cpu::testing::Rng::new(23);
+        let mut f = |lo: f32, hi: f32| rng.range(lo.into(), hi.into()) as f32;
+        let (w, h) = (96u32, 80u32);
+        let tx = w.div_ceil(TILE);
+        let (mut covered, mut missed_tight) = (0u64, 0u64);
+        for i in 0..3000 {
+            let a = Vec2::new(f(-10.0, 106.0), f(-10.0, 90.0));
+            let b = if i % 10 == 0 {
+                a
+            } else {
+                a + Vec2::new(f(-40.0, 40.0), f(-40.0, 40.0))
+            };
+            let r = f(0.05, 6.0);
+            let samples = [at(a.x, a.y, 0.5, 0), at(b.x, b.y, 0.5, 0)];
+            let curves = [CurveSpan {
+                first_sample: 0,
+                sample_count: 2,
+                half_width: r,
+                flags: 0,
+            }];
+            let Some(tiles) = bin(&samples, &curves, w, h, usize::MAX).map(Bins::tiles) else {
+                continue;
+            };
+            let seg = capsule_segment(a, b, r);
+            for py in 0..h {
+                for px in 0..w {
+                    let p = Vec2::new(px as f32 + 0.5, py as f32 + 0.5);
+                    if band_coverage(capsule_disc(&seg, p)) > 0.0 {
+                        covered += 1;
+                        let (x, y) = (px / TILE, py / TILE);
+                        assert!(
+                            !tiles[(y * tx + x) as usize].is_empty(),
+                            "pixel ({px}, {py}) of {a}-{b} r {r} in an unlisted tile"
+                        );
+                        missed_tight += u64::from(!Reach::new(a, b, r + 0.25).touches(x, y));
+                    }
+                }
+            }
+        }
+        assert!(covered > 100_000, "{covered}");
+        assert!(
+            missed_tight > 0,
+            "a tighter reach should miss covered pixels"
+        );
+    }
+
     /// Packed listings decode to what was pushed: discs, long steps in sample index, `x0`
     /// moving either way by the most a row allows, wide runs.
     #[test]
@@ -522,18 +646,11 @@ mod tests {
                 let Some([x0, x1, y0, y1]) = reach(a, b, r, tx, ty) else {
                     continue;
                 };
-                let small = x1 - x0 <= 1 && y1 - y0 <= 1;
+                let (a, b) = (a.truncate().truncate(), b.truncate().truncate());
+                let capsule = Reach::new(a, b, r + 0.5);
                 for y in y0..=y1 {
                     for x in x0..=x1 {
-                        if small
-                            || touches(
-                                a.truncate().truncate(),
-                                b.truncate().truncate(),
-                                r + 0.5,
-                                x,
-                                y,
-                            )
-                        {
+                        if capsule.touches(x, y) {
                             brute[(y * tx + x) as usize].push(e);
                         }
                     }
