@@ -218,7 +218,8 @@ fn reach(a: Vec4, b: Vec4, r: f32, tiles_x: u32, tiles_y: u32) -> Option<[u32; 4
     if !(hi.x >= 0.0 && hi.y >= 0.0 && lo.x < w && lo.y < h) {
         return None;
     }
-    let t = |v: f32, n: u32| ((v / size).floor().max(0.0) as u32).min(n - 1);
+    // (Non-negative values truncate to their floor: no call to floorf.)
+    let t = |v: f32, n: u32| ((v / size).max(0.0) as u32).min(n - 1);
     Some([
         t(lo.x, tiles_x),
         t(hi.x, tiles_x),
@@ -242,6 +243,8 @@ struct Reach {
     /// The segment's unit normal (none for a disc), and how far across it a reached tile's
     /// center may lie.
     normal: Option<(glam::Vec2, f32)>,
+    /// `1 / (b - a).y` (infinite for a level segment).
+    inv_dy: f32,
 }
 
 impl Reach {
@@ -254,7 +257,13 @@ impl Reach {
             let across = pad + 1.0 / 64.0 + 3.5 * (n.x.abs() + n.y.abs());
             (n, across)
         });
-        Reach { a, b, pad, normal }
+        Reach {
+            a,
+            b,
+            pad,
+            normal,
+            inv_dy: 1.0 / d.y,
+        }
     }
 
     /// Whether tile (x, y) passes the normal's test.
@@ -288,7 +297,7 @@ impl Reach {
             }
             (0.0, 1.0)
         } else {
-            let (u, v) = ((ylo - a.y) / d.y, (yhi - a.y) / d.y);
+            let (u, v) = ((ylo - a.y) * self.inv_dy, (yhi - a.y) * self.inv_dy);
             (u.min(v).max(0.0), u.max(v).min(1.0))
         };
         if t0 > t1 {
@@ -296,10 +305,18 @@ impl Reach {
         }
         let (xa, xb) = (a.x + d.x * t0, a.x + d.x * t1);
         let (xmin, xmax) = (xa.min(xb) - reach, xa.max(xb) + reach);
-        // Tile x's centers span x*8 + 0.5 ..= x*8 + 7.5.
-        let lo = ((xmin - 7.5) / size).ceil().max(0.0);
-        let hi = ((xmax - 0.5) / size).floor();
-        (hi >= lo).then(|| (lo as u32, hi.min(f32::from(u16::MAX)) as u32))
+        // Tile x's centers span x*8 + 0.5 ..= x*8 + 7.5: the columns from the first whose
+        // last center reaches xmin to the last whose first center is within xmax (ceil and
+        // floor by truncation of clamped values, which cost no calls to ceilf and floorf).
+        let most = f32::from(u16::MAX);
+        let first = ((xmin - 7.5) / size).clamp(0.0, most);
+        let lo = first as u32 + u32::from((first as u32 as f32) < first);
+        let last = (xmax - 0.5) / size;
+        if last.is_nan() || last < 0.0 {
+            return None;
+        }
+        let hi = last.min(most) as u32;
+        (hi >= lo).then_some((lo, hi))
     }
 }
 
