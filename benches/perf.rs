@@ -1594,34 +1594,50 @@ fn issue_spiral() -> String {
 /// tiny-skia stroking `cubics` itself (its own flattening), 2 px, round caps and joins, on a
 /// white `side` x `side` canvas, moved by `shift` pixels (the negative control's).
 fn tiny_skia_cubics(cubics: &[Cubic], side: u32, shift: f32) -> image::RgbaImage {
-    let mut pixmap = tiny_skia::Pixmap::new(side, side).unwrap();
-    pixmap.fill(tiny_skia::Color::WHITE);
-    let stroke = tiny_skia::Stroke {
-        width: 2.0,
-        line_cap: tiny_skia::LineCap::Round,
-        line_join: tiny_skia::LineJoin::Round,
-        ..Default::default()
-    };
+    let mut pixmap = white_pixmap(side, side);
     let at = |q: (f64, f64)| (q.0 as f32 + shift, (f64::from(side) - q.1) as f32);
     for c in cubics {
         let mut pb = tiny_skia::PathBuilder::new();
         let p = c.p.map(at);
         pb.move_to(p[0].0, p[0].1);
         pb.cubic_to(p[1].0, p[1].1, p[2].0, p[2].1, p[3].0, p[3].1);
-        let mut paint = tiny_skia::Paint::default();
         let [r, g, b] = c.color;
-        paint.set_color_rgba8(r, g, b, 255);
-        paint.anti_alias = true;
-        let path = pb.finish().unwrap();
-        pixmap.stroke_path(
-            &path,
-            &paint,
-            &stroke,
-            tiny_skia::Transform::identity(),
-            None,
-        );
+        round_stroke(&mut pixmap, pb, [r, g, b, 255], 2.0);
     }
     image::RgbaImage::from_raw(side, side, pixmap.data().to_vec()).unwrap()
+}
+
+/// A white tiny-skia canvas.
+fn white_pixmap(w: u32, h: u32) -> tiny_skia::Pixmap {
+    let mut pixmap = tiny_skia::Pixmap::new(w, h).unwrap();
+    pixmap.fill(tiny_skia::Color::WHITE);
+    pixmap
+}
+
+/// Strokes `path` into `pixmap` anti-aliased, `width` px, round caps and joins.
+fn round_stroke(
+    pixmap: &mut tiny_skia::Pixmap,
+    path: tiny_skia::PathBuilder,
+    rgba: [u8; 4],
+    width: f32,
+) {
+    let mut paint = tiny_skia::Paint::default();
+    paint.set_color_rgba8(rgba[0], rgba[1], rgba[2], rgba[3]);
+    paint.anti_alias = true;
+    let stroke = tiny_skia::Stroke {
+        width,
+        line_cap: tiny_skia::LineCap::Round,
+        line_join: tiny_skia::LineJoin::Round,
+        ..Default::default()
+    };
+    let path = path.finish().unwrap();
+    pixmap.stroke_path(
+        &path,
+        &paint,
+        &stroke,
+        tiny_skia::Transform::identity(),
+        None,
+    );
 }
 
 /// The scene's one curve dashed in f64 by kurbo (`kurbo::dash`, arc length to 1e-6) from its
@@ -1664,25 +1680,12 @@ fn kurbo_dashed_curve(s: &Scene, offset: f64) -> image::RgbaImage {
             kurbo::PathEl::ClosePath => pb.close(),
         }
     }
-    let mut pixmap = tiny_skia::Pixmap::new(w, h).unwrap();
-    pixmap.fill(tiny_skia::Color::WHITE);
-    let mut paint = tiny_skia::Paint::default();
-    let [r, g, b, a] = c.color.map(|v| (v * 255.0).round() as u8);
-    paint.set_color_rgba8(r, g, b, a);
-    paint.anti_alias = true;
-    let stroke = tiny_skia::Stroke {
-        width: c.width,
-        line_cap: tiny_skia::LineCap::Round,
-        line_join: tiny_skia::LineJoin::Round,
-        ..Default::default()
-    };
-    let path = pb.finish().unwrap();
-    pixmap.stroke_path(
-        &path,
-        &paint,
-        &stroke,
-        tiny_skia::Transform::identity(),
-        None,
+    let mut pixmap = white_pixmap(w, h);
+    round_stroke(
+        &mut pixmap,
+        pb,
+        c.color.map(|v| (v * 255.0).round() as u8),
+        c.width,
     );
     image::RgbaImage::from_raw(w, h, pixmap.data().to_vec()).unwrap()
 }
