@@ -24,8 +24,7 @@ pub struct CurveSpan {
 }
 
 /// A segment's or disc's entry in one tile row: the run of tiles `x0..=x1` of the row its
-/// capsule reaches (a run, since the tiles whose centers lie within a distance of a segment
-/// are those inside a convex region, and a row of centers meets it in one interval).
+/// capsule reaches (a run: [`Reach`]'s tests are convex in the tile's column).
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Listing {
     entry: u32,
@@ -34,8 +33,8 @@ struct Listing {
 }
 
 /// One tile row's listings from one run of curves, packed as three LEB128 numbers each,
-/// relative to the listing before: the step in sample index (at least 1, since a row's
-/// listings come in sample order) with [`DISC`] in its low bit, the zigzagged step in `x0`,
+/// relative to the listing before: the step in sample index (at least 1 after the first, since
+/// a row's listings come in sample order) with [`DISC`] in its low bit, the zigzagged step in `x0`,
 /// and `x1 - x0`. A listing then takes about 3 bytes instead of 8: the lists of the
 /// 5,000-cubic benchmark held 16.7 MB of listings at once. (Hand-written: the coding is a
 /// dozen lines, less than a crate's import would bring.)
@@ -240,6 +239,8 @@ struct Reach {
     a: glam::Vec2,
     b: glam::Vec2,
     pad: f32,
+    /// The rounding margin added to `pad`.
+    margin: f32,
     /// The segment's unit normal (none for a disc), and how far across it a reached tile's
     /// center may lie.
     normal: Option<(glam::Vec2, f32)>,
@@ -251,16 +252,18 @@ impl Reach {
     fn new(a: glam::Vec2, b: glam::Vec2, pad: f32) -> Reach {
         let d = b - a;
         let len = d.length();
+        let margin = 1.0 / 64.0 + 1e-6 * (a.abs().max_element() + b.abs().max_element());
         let normal = (len > 1e-6).then(|| {
             let n = glam::Vec2::new(-d.y, d.x) / len;
             // A tile's pixel centers lie within 3.5 px of its center in x and in y.
-            let across = pad + 1.0 / 64.0 + 3.5 * (n.x.abs() + n.y.abs());
+            let across = pad + margin + 3.5 * (n.x.abs() + n.y.abs());
             (n, across)
         });
         Reach {
             a,
             b,
             pad,
+            margin,
             normal,
             inv_dy: 1.0 / d.y,
         }
@@ -287,7 +290,7 @@ impl Reach {
     /// segment within `pad` in y of the row's (with the margin), or None where no part is.
     fn row_span(&self, y: u32) -> Option<(u32, u32)> {
         let (a, b) = (self.a, self.b);
-        let reach = self.pad + 1.0 / 64.0;
+        let reach = self.pad + self.margin;
         let size = TILE as f32;
         let (ylo, yhi) = (y as f32 * size + 0.5 - reach, y as f32 * size + 7.5 + reach);
         let d = b - a;
@@ -529,8 +532,8 @@ mod tests {
     }
 
     /// Conservative binning: every pixel that raster.comp's coverage reaches (its capsule,
-    /// as the CPU mirror computes it) lies in a tile listed for the segment, for segments,
-    /// discs and widths of all sizes; a reach a quarter pixel shorter misses some (negative
+    /// as the CPU mirror computes it) lies in a tile listed for the segment, for segments
+    /// (some from 2e6 px away), discs and widths of all sizes; a reach a quarter pixel shorter misses some (negative
     /// control), so the test is tight.
     #[test]
     fn listed_tiles_hold_every_covered_pixel() {
@@ -543,10 +546,20 @@ mod tests {
         let (mut covered, mut missed_tight) = (0u64, 0u64);
         for i in 0..3000 {
             let a = Vec2::new(f(-10.0, 106.0), f(-10.0, 90.0));
-            let b = if i % 10 == 0 {
-                a
-            } else {
-                a + Vec2::new(f(-40.0, 40.0), f(-40.0, 40.0))
+            let (a, b) = match i % 10 {
+                0 => (a, a),
+                1 => {
+                    // A long segment from far away (up to 2e6 px: a zoomed view) through the
+                    // image, where f32 differences of far points lose their low bits.
+                    let dir = Vec2::from_angle(f(0.0, std::f32::consts::TAU));
+                    let (p, q) = (a - dir * f(1e3, 2e6), a + dir * f(0.0, 200.0));
+                    if i % 20 == 1 {
+                        (p, q)
+                    } else {
+                        (q, p)
+                    }
+                }
+                _ => (a, a + Vec2::new(f(-40.0, 40.0), f(-40.0, 40.0))),
             };
             let r = f(0.05, 6.0);
             let samples = [at(a.x, a.y, 0.5, 0), at(b.x, b.y, 0.5, 0)];
