@@ -233,7 +233,8 @@ fn reach(a: Vec4, b: Vec4, r: f32, tiles_x: u32, tiles_y: u32) -> Option<[u32; 4
 /// lie within `pad` across of the part of the segment within `pad` of the row
 /// ([`Reach::row_span`]); and its center lies within `pad` plus the centers' extent along the
 /// segment's normal of the segment's line. Both are convex in the tile's column, so a row's
-/// tiles that pass form one run. A 1/64 px margin covers the shader's rounding.
+/// tiles that pass form one run. A margin of 1/64 px plus 1e-6 of the ends' coordinates covers
+/// the shader's rounding (f32 differences of far-away points cancel their low bits).
 #[derive(Clone, Copy, Debug)]
 struct Reach {
     a: glam::Vec2,
