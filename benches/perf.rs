@@ -1423,57 +1423,53 @@ fn scaling_section(dir: &Path) {
     let undashed = spiral_scene(turns, None);
     let spiral = Scene::parse(&undashed, "spiral.toml").unwrap();
     let length = vkcurves::cpu::arclength::ArcLength::new(&spiral.curves[0].curve).total();
-    for dashes in [0u32, 3000, 10_000, 100_000] {
-        let stem = format!("dashes-{dashes}");
+    // A dashed spiral's row: the scene written, and resvg's input as vkcurves' own SVG
+    // export of it.
+    let spiral_row = |stem: &str, text: String, x: f64, label: String, extra: bool| {
         let toml = base.join(format!("{stem}.toml"));
         let svg = base.join(format!("{stem}.svg"));
-        // An on-off pair per dash: period = length / dashes, half on.
-        let dash = (dashes > 0).then(|| length / f64::from(dashes) / 2.0);
-        std::fs::write(&toml, spiral_scene(turns, dash)).unwrap();
-        // resvg's input is vkcurves' own SVG export of the scene.
-        run_measured(
-            bin,
-            &[
-                "render".as_ref(),
-                toml.as_os_str(),
-                "-o".as_ref(),
-                svg.as_os_str(),
-            ],
-        );
-        let label = match dash {
-            Some(d) => format!("spiral {length:.0} px, {dashes} dashes of {d:.2} px"),
-            None => format!("spiral {length:.0} px, no dashes"),
-        };
-        rows.push(ScalingRow {
-            axis: "dash count",
-            x: f64::from(dashes),
-            label,
-            toml,
-            svg,
-            extra: false,
-        });
-    }
-    // The issue's own long dashed path, beside the axis.
-    let toml = base.join("issue-spiral.toml");
-    let svg = base.join("issue-spiral.svg");
-    std::fs::write(&toml, issue_spiral()).unwrap();
-    run_measured(
-        bin,
-        &[
+        std::fs::write(&toml, text).unwrap();
+        let args = [
             "render".as_ref(),
             toml.as_os_str(),
             "-o".as_ref(),
             svg.as_os_str(),
-        ],
-    );
-    rows.push(ScalingRow {
-        axis: "dash count",
-        x: 11_500.0,
-        label: "the issue's spiral, 69,000 px, dash [3, 3] (~11,500 dashes)".into(),
-        toml,
-        svg,
-        extra: true,
-    });
+        ];
+        run_measured(bin, &args);
+        ScalingRow {
+            axis: "dash count",
+            x,
+            label,
+            toml,
+            svg,
+            extra,
+        }
+    };
+    for dashes in [0u32, 3000, 10_000, 100_000] {
+        // An on-off pair per dash: period = length / dashes, half on.
+        let dash = (dashes > 0).then(|| length / f64::from(dashes) / 2.0);
+        let label = match dash {
+            Some(d) => format!("spiral {length:.0} px, {dashes} dashes of {d:.2} px"),
+            None => format!("spiral {length:.0} px, no dashes"),
+        };
+        let text = spiral_scene(turns, dash);
+        rows.push(spiral_row(
+            &format!("dashes-{dashes}"),
+            text,
+            f64::from(dashes),
+            label,
+            false,
+        ));
+    }
+    // The issue's own long dashed path, beside the axis.
+    let label = "the issue's spiral, 69,000 px, dash [3, 3] (~11,500 dashes)".to_string();
+    rows.push(spiral_row(
+        "issue-spiral",
+        issue_spiral(),
+        11_500.0,
+        label,
+        true,
+    ));
     println!(
         "\n## scaling: whole process, `vkcurves render X.toml -o X.png` vs `resvg X.svg X.png` on the same input ({} round(s) each, medians; peak resident memory by GNU time; {})",
         rounds,
