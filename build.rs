@@ -15,7 +15,7 @@ use std::path::{Path, PathBuf};
 use std::rc::Rc;
 
 /// Shader variants: every stage is compiled once per entry with these macros defined.
-/// Each name is a `Variant` in src/shaders.rs (the generated table names it, so a mismatch
+/// Each name is a `Variant` in src/gpu/shaders.rs (the generated table names it, so a mismatch
 /// fails to compile).
 const VARIANTS: &[(&str, &[&str])] = &[
     ("Fixed", &[]),
@@ -34,7 +34,7 @@ fn main() {
 
     let manifest = Path::new(env!("CARGO_MANIFEST_DIR"));
     let sources = [
-        "src/cpu/kind.rs",
+        "src/geometry/cpu/kind.rs",
         "src/shader_types.rs",
         "build-support/contract.rs",
     ];

@@ -1,6 +1,6 @@
 // The signed curvature of the projected curve q = (x, y) / w at one sample, from the
 // homogeneous point and its first two derivatives (eval.comp, OUTPUT_CURVATURE). Mirror:
-// src/cpu/curvature.rs, operation for operation.
+// src/geometry/cpu/curvature.rs, operation for operation.
 #ifndef VKCURVES_CURVATURE_GLSL
 #define VKCURVES_CURVATURE_GLSL
 

@@ -1,6 +1,6 @@
 // One curve of any kind, as laid out in the `curves` texel buffer, and its evaluation.
 // The includer defines `vec4 curve_point(int index)` (see curves/spline.glsl) and
-// `usamplerBuffer curves`. Mirror: src/cpu/curve.rs.
+// `usamplerBuffer curves`. Mirror: src/geometry/cpu/curve.rs.
 #ifndef VKCURVES_CURVE_GLSL
 #define VKCURVES_CURVE_GLSL
 
@@ -36,7 +36,7 @@ float curve_param(CurveDesc c, uint i)
 }
 
 // Sample i's parameter: explicit (FLAG_EXPLICIT_T, four to a vec4 from first_param: the
-// samples of a width profile, src/width.rs) or curve_param's. For the vertex stage, which
+// samples of a width profile, src/geometry/width.rs) or curve_param's. For the vertex stage, which
 // has no EXPLICIT_T pipelines; eval.comp reads the same parameters by its specialization.
 float sample_t(CurveDesc c, uint i)
 {

@@ -4,11 +4,11 @@
 // invocation per row of it, eight pixels each: all invocations of a tile read the same list
 // entry, so each load serves 64 pixels (lavapipe gathers a load for every invocation, and
 // loads, not arithmetic, bounded the one-pixel-per-invocation version). The CPU has binned the segments (pairs of consecutive samples from
-// eval.comp, OUTPUT_STROKE) into the tiles their capsules reach, in draw order (src/tiles.rs).
+// eval.comp, OUTPUT_STROKE) into the tiles their capsules reach, in draw order (src/draw/tiles.rs).
 // A pixel walks its tile's list: within a curve it keeps the largest coverage of any of the
 // curve's capsules (the stroke's coverage, whatever the segment lengths), and when the curve
 // changes it composites that curve once, premultiplied "over" (the once-per-curve rule:
-// src/render/mod.rs). No fixed-function rasterizer is involved: on lavapipe triangle setup,
+// src/gpu/render/mod.rs). No fixed-function rasterizer is involved: on lavapipe triangle setup,
 // binning and per-fragment overhead run largely on one thread and dominate thin strokes.
 // The push-constant block (RasterPush: premultiplied background, image size, tiles per row)
 // comes from contract.glsl, generated from src/shader_types.rs.
@@ -28,7 +28,7 @@ layout(set = 0, binding = 3) uniform usamplerBuffer entries;
 // Premultiplied RGBA8 per pixel, row-major.
 layout(std430, set = 0, binding = 4) writeonly buffer Image { uint pixels[]; };
 // Per sample, by the index `samples` has: its half width in pixels (constant along a curve,
-// or its width profile's: src/width.rs). A segment is the tapered capsule of its two. Read
+// or its width profile's: src/geometry/width.rs). A segment is the tapered capsule of its two. Read
 // only when TAPERED.
 layout(set = 0, binding = 5) uniform samplerBuffer radii;
 
@@ -46,7 +46,7 @@ const uint DISC = 0x80000000u;
 void main()
 {
     // A dispatch covers a band of tile rows from row_base; its entries view and image range
-    // start at entry_base and pixel_base (src/render/tile_raster.rs: bands keep each binding
+    // start at entry_base and pixel_base (src/gpu/render/tile_raster.rs: bands keep each binding
     // within the device's limits).
     uint tile_y = pc.row_base + gl_WorkGroupID.y;
     uint row = tile_y * TILE + gl_LocalInvocationID.x;

@@ -1,5 +1,5 @@
 // Which sample of its tile's curve an eval.comp invocation evaluates. Mirror:
-// src/cpu/schedule.rs (with eval.comp's loop around it), whose tests show that the schedule
+// src/geometry/cpu/schedule.rs (with eval.comp's loop around it), whose tests show that the schedule
 // of eval::Packed has every sample of every curve written exactly once.
 #ifndef VKCURVES_SCHEDULE_GLSL
 #define VKCURVES_SCHEDULE_GLSL

@@ -2,7 +2,7 @@
 #include "contract.glsl"
 // Keeps the pixels (or MSAA samples) within half the stroke width of the segment: a capsule
 // with round ends. Each curve blends into a pixel once, by depth (written here): the rule and
-// why are in src/render/mod.rs, "Each curve once per pixel".
+// why are in src/gpu/render/mod.rs, "Each curve once per pixel".
 //
 // Because the first fragment wins, its coverage must be the stroke's, not its own capsule's:
 // near a join the neighbouring capsule may cover a pixel more. So the distance is the least to

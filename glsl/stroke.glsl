@@ -2,7 +2,7 @@
 // samples for it (eval.comp, OUTPUT_STROKE) and the vertex stage that evaluates them itself
 // (stroke.vert, EVAL_IN_VERTEX), so both paths place every sample on the same bits; and the
 // quad stroke.vert puts around each segment (capsule_corner), which glsl/probe/capsule.comp
-// runs for tests. Mirror of capsule_corner: src/cpu/stroke.rs (pixel_from_world has none).
+// runs for tests. Mirror of capsule_corner: src/geometry/cpu/stroke.rs (pixel_from_world has none).
 #ifndef VKCURVES_STROKE_GLSL
 #define VKCURVES_STROKE_GLSL
 

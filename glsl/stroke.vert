@@ -24,7 +24,7 @@ layout(set = 0, binding = 1) uniform usamplerBuffer curves;
 // EVAL_IN_VERTEX false: eval.comp's output, (pixel x, pixel y, depth as float bits, curve).
 layout(set = 0, binding = 2) uniform usamplerBuffer samples;
 // Every sample's half width in pixels, by the same index (CurveDesc.first_sample + i): the
-// curve's constant one, or its width profile's (src/width.rs).
+// curve's constant one, or its width profile's (src/geometry/width.rs).
 layout(set = 0, binding = 3) uniform samplerBuffer radii;
 
 vec4 curve_point(int index)

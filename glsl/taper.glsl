@@ -1,6 +1,6 @@
 // The tapered capsule: the convex hull of the discs of radius ra at a and rb at b, the piece a
-// variable-width stroke draws between two samples (src/width.rs), and its analytic coverage.
-// Shared by raster.comp (tiles) and stroke.frag (quads); mirror: src/cpu/taper.rs, same
+// variable-width stroke draws between two samples (src/geometry/width.rs), and its analytic coverage.
+// Shared by raster.comp (tiles) and stroke.frag (quads); mirror: src/geometry/cpu/taper.rs, same
 // operations in the same order. Where ra = rb these are, operation for operation, the
 // capsule code each rasterizer had before (no `precise`, raster.comp multiplying by the
 // inverse and stroke.frag dividing), so constant-width strokes keep their bits.

@@ -42,7 +42,7 @@ pub enum Error {
     Output(#[from] crate::io::OutputError),
     /// An animation that cannot be written.
     #[error(transparent)]
-    Animate(#[from] crate::animate::AnimateError),
+    Animate(#[from] crate::io::animate::AnimateError),
     /// An I/O failure elsewhere.
     #[error(transparent)]
     Io(#[from] std::io::Error),

@@ -54,53 +54,37 @@
 #![deny(unsafe_code)]
 #![warn(missing_docs)]
 
-pub mod analysis;
-pub mod animate;
-pub mod check;
-pub mod compare;
-mod construction;
-pub mod cpu;
-mod cubic_fit;
-mod curve;
-mod dash;
+// The layers, bottom to top (ARCHITECTURE.md, "Layers"; tests/layers.rs enforces the rule
+// that a file imports only its own layer and those below it).
+pub mod draw;
 mod error;
-mod eval;
-pub mod fit;
+pub mod geometry;
+pub mod gpu;
 pub mod io;
+#[cfg(test)]
+mod layers;
 pub mod limits;
-pub mod offset;
-mod output_file;
-mod packing;
-mod png_io;
-mod projection;
-mod render;
-mod samples_io;
-pub mod sampling;
 mod scene;
 mod shader_types;
-mod shaders;
-pub mod split;
 pub mod suite;
-mod svg_export;
-mod svg_path;
 #[cfg(any(test, feature = "testing"))]
 pub mod testing;
-mod tiles;
-pub mod timings;
-#[allow(unsafe_code)]
-pub mod vk;
-pub mod width;
 
-pub use curve::{Curve, CurveError, CurveKind};
+// The public modules under their short names.
+pub use geometry::{analysis, check, cpu, fit, offset, sampling, split, width};
+pub use gpu::{timings, vk};
+pub use io::animate;
+pub use suite::compare;
+
+pub use draw::{EvalStage, Overlays, RenderOptions, Show};
 pub use error::Error;
-pub use eval::{EvalError, EvalInputs, EvalOutput, Evaluator, Readback, Samples};
-pub use projection::View;
-pub use render::{
-    DrawInputs, EvalStage, Overlays, Recorded, RenderError, RenderOptions, Renderer, Show,
-};
+pub use geometry::curve::{Curve, CurveError, CurveKind};
+pub use geometry::projection::View;
+pub use gpu::eval::{EvalError, EvalInputs, EvalOutput, Evaluator, Readback, Samples};
+pub use gpu::render::{DrawInputs, Recorded, RenderError, Renderer};
+pub use gpu::timings::Timings;
+pub use gpu::vk::context::{Context, ContextOptions, DeviceInfo, Probe, RawDevice};
+pub use gpu::vk::VkError;
 pub use scene::{
     Animation, Canvas, Color, EvalPlan, PlanError, PlanOptions, Scene, SceneCurve, SceneError,
 };
-pub use timings::Timings;
-pub use vk::context::{Context, ContextOptions, DeviceInfo, Probe, RawDevice};
-pub use vk::VkError;

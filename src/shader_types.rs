@@ -13,7 +13,7 @@ pub const KIND_POLYLINE: u32 = crate::CurveKind::COUNT as u32;
 /// `CurveDesc::flags` (`glsl/curve.glsl`): one disc per sample instead of segments.
 pub const FLAG_DISCS: u32 = 1;
 /// `CurveDesc::flags`: the sample parameters are explicit (`first_param`), for the vertex
-/// stage, which evaluates a batch whose pieces have width profiles (`src/width.rs`).
+/// stage, which evaluates a batch whose pieces have width profiles (`src/geometry/width.rs`).
 pub const FLAG_EXPLICIT_T: u32 = 2;
 
 /// One curve in the `curves` texel buffer (`glsl/curve.glsl`): four RGBA32UI texels.
@@ -143,7 +143,7 @@ pub struct RasterPush {
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct StrokePush {
-    /// World to Vulkan clip space, column-major (`crate::projection::ortho_vk`).
+    /// World to Vulkan clip space, column-major (`crate::geometry::projection::ortho_vk`).
     pub clip_from_world: [[f32; 4]; 4],
     /// Render target size in pixels.
     pub viewport: [f32; 2],
@@ -206,7 +206,7 @@ mod tests {
 #[cfg(test)]
 mod spirv_reflection {
     use super::*;
-    use crate::shaders::{spirv, Variant};
+    use crate::gpu::shaders::{spirv, Variant};
     use std::collections::HashMap;
     use std::mem::offset_of;
 

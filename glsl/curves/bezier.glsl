@@ -2,7 +2,7 @@
 // SuperBible ch. 4, "Curves" (figs. 4.14, 4.15). Each degree calls the one below it.
 // Derivatives use the hodograph: the derivative of a degree-n Bezier curve on points P_j is
 // n times the degree-(n-1) Bezier curve on the differences (P_{j+1} - P_j).
-// Mirror: src/cpu/bezier.rs (same names, same operation order; tests/gpu/eval.rs checks the two
+// Mirror: src/geometry/cpu/bezier.rs (same names, same operation order; tests/gpu/eval.rs checks the two
 // agree bit for bit on lavapipe).
 //
 // The derivatives are `precise`: without it Mesa folds the differences algebraically, e.g. a

@@ -6,7 +6,7 @@
 // Neighbouring segments share B3 = B0 and, unlike the book's Bezier spline, their first and
 // second derivatives there: the curve is C2. It does not pass through its control points;
 // tripling an end point pins the curve to it.
-// Mirror: src/cpu/bspline.rs (same names, same operation order; tests/gpu/eval.rs checks the two
+// Mirror: src/geometry/cpu/bspline.rs (same names, same operation order; tests/gpu/eval.rs checks the two
 // agree bit for bit on lavapipe).
 #ifndef VKCURVES_BSPLINE_GLSL
 #define VKCURVES_BSPLINE_GLSL

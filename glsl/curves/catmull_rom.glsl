@@ -2,7 +2,7 @@
 // centripetal or chordal by its knot exponent alpha (Yuksel, Schaefer and Keyser,
 // "Parameterization and applications of Catmull-Rom curves", Computer-Aided Design 43(7), 2011).
 //
-// Inputs, prepared on the CPU (src/curve.rs):
+// Inputs, prepared on the CPU (src/geometry/curve.rs):
 // * points E_0 .. E_(k+2): the welds with a reflected neighbour at each end,
 //   E_0 = 2 P_0 - P_1 and E_(k+2) = 2 P_k - P_(k-1); segment i runs from E_(i+1) to E_(i+2);
 // * per segment one vec4 (a, b, c, 0): the knot intervals |E_(j+1) - E_j|^alpha of its three
@@ -15,7 +15,7 @@
 // For alpha = 0 (a = b = c = 1) this is V = (E2 - E0) / 2 at every weld. The spline is C1 in the
 // knot parameter; with unequal intervals the global t (which spans segments equally) sees the
 // speed change at a weld: G1 there, not C1.
-// Mirror: src/cpu/catmull_rom.rs (same names, same operation order; tests/gpu/eval.rs checks the two
+// Mirror: src/geometry/cpu/catmull_rom.rs (same names, same operation order; tests/gpu/eval.rs checks the two
 // agree bit for bit on lavapipe).
 #ifndef VKCURVES_CATMULL_ROM_GLSL
 #define VKCURVES_CATMULL_ROM_GLSL

@@ -2,7 +2,7 @@
 // segment is the cubic Bezier curve (P0, P0 + V0/3, P1 - V1/3, P1): a cubic Bezier's derivative
 // at s = 0 is 3 (B - A), so handles at V/3 make dP/ds = V at every weld. The book's D +- V gives
 // a velocity of 3V (erratum 5). Shared velocities make the spline C1, not C2 (erratum 4).
-// Mirror: src/cpu/hermite.rs (same names, same operation order; tests/gpu/eval.rs checks the two
+// Mirror: src/geometry/cpu/hermite.rs (same names, same operation order; tests/gpu/eval.rs checks the two
 // agree bit for bit on lavapipe).
 #ifndef VKCURVES_HERMITE_GLSL
 #define VKCURVES_HERMITE_GLSL

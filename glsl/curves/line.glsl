@@ -1,5 +1,5 @@
 // Linear interpolation: the degree-1 Bezier curve (SuperBible ch. 4, "Interpolation", fig. 4.13).
-// Mirror: src/cpu/line.rs (same names, same operation order; tests/gpu/eval.rs checks the two
+// Mirror: src/geometry/cpu/line.rs (same names, same operation order; tests/gpu/eval.rs checks the two
 // agree bit for bit on lavapipe).
 #ifndef VKCURVES_LINE_GLSL
 #define VKCURVES_LINE_GLSL

@@ -1,8 +1,8 @@
 // SVG path data (beyond the book) as k cubic Bezier segments of four points each,
-// curve_point(first + 4i) .. curve_point(first + 4i + 3). The parser (src/svg_path.rs) raises
+// curve_point(first + 4i) .. curve_point(first + 4i + 3). The parser (src/geometry/svg_path.rs) raises
 // lines and quadratics to cubics exactly (degree elevation, in f64), and a move-to starts a new
 // subpath: its segments follow on, the renderer strokes each subpath apart.
-// Mirror: src/cpu/path.rs (same names, same operation order; tests/gpu/eval.rs checks the two
+// Mirror: src/geometry/cpu/path.rs (same names, same operation order; tests/gpu/eval.rs checks the two
 // agree bit for bit on lavapipe).
 #ifndef VKCURVES_PATH_GLSL
 #define VKCURVES_PATH_GLSL

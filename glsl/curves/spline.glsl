@@ -1,7 +1,7 @@
 // Composite cubic Bezier splines (SuperBible ch. 4, "Splines", fig. 4.16). The book calls the
 // ten-point curve a "cubic B-spline"; it is a piecewise cubic Bezier curve (erratum 3): it passes
 // through its welds and is only C0 there unless the neighbouring handles are aligned.
-// Mirror: src/cpu/spline.rs (same names, same operation order; tests/gpu/eval.rs checks the two
+// Mirror: src/geometry/cpu/spline.rs (same names, same operation order; tests/gpu/eval.rs checks the two
 // agree bit for bit on lavapipe).
 #ifndef VKCURVES_SPLINE_GLSL
 #define VKCURVES_SPLINE_GLSL

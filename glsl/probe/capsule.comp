@@ -2,7 +2,7 @@
 #include "contract.glsl"
 // Test probe, not used for rendering: runs stroke.glsl's capsule_corner, the vertex stage's
 // quad expansion, on a list of inputs so tests can compare the GPU's vertex positions with
-// the CPU mirror (src/cpu/stroke.rs) without capturing a draw. Run by src/probes.rs.
+// the CPU mirror (src/geometry/cpu/stroke.rs) without capturing a draw. Run by src/probes.rs.
 
 layout(local_size_x = 64) in;
 

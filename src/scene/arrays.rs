@@ -641,7 +641,7 @@ mod tests {
         struct One {
             v: f64,
         }
-        let mut rng = crate::cpu::testing::Rng::new(3);
+        let mut rng = crate::geometry::cpu::testing::Rng::new(3);
         let parts = [
             "0",
             "1",

@@ -17,18 +17,18 @@
 //!
 //! Errors name the file, the line and column, and the curve index where they apply.
 
-use crate::cpu::kind::Extra;
-use crate::curve::{Curve, CurveKind};
+use crate::geometry::cpu::kind::Extra;
+use crate::geometry::curve::{Curve, CurveKind};
+pub use crate::geometry::projection::View;
+pub use crate::geometry::sampling::Param;
+use crate::geometry::sampling::{SampleCount, DEFAULT_TOLERANCE};
 use crate::limits::MAX_SAMPLES;
 use crate::limits::MIN_TOLERANCE;
 use crate::limits::{
     MAX_CANVAS, MAX_FPS, MAX_FRAMES, MAX_POINTS, MAX_SCENE_BYTES, MAX_STROKE_WIDTH,
     MAX_UNSPLIT_SCENE_BYTES,
 };
-pub use crate::projection::View;
-pub use crate::sampling::Param;
-use crate::sampling::{SampleCount, DEFAULT_TOLERANCE};
-use glam::Vec4;
+use glam::{DVec2, DVec4, Vec4};
 use serde::Deserialize;
 use std::ops::Range;
 use std::path::Path;
@@ -43,7 +43,7 @@ mod tables;
 mod validate;
 mod write;
 
-use crate::width::{WidthInterp, WidthProfile, WidthStops};
+use crate::geometry::width::{weld_params, LengthTable, WidthInterp, WidthProfile, WidthStops};
 use arrays::{parse_toml, Numbers, RawWidth, Rows};
 use locate::*;
 pub use locate::{read_text, table_headers, test_table, Locator, SceneError};
@@ -111,7 +111,7 @@ pub struct SceneCurve {
     /// Stroke width in pixels; with a [`SceneCurve::profile`], the widest it gets.
     pub width: f32,
     /// A width that changes along the curve (`width` given as a list), if any.
-    pub profile: Option<crate::width::WidthProfile>,
+    pub profile: Option<crate::geometry::width::WidthProfile>,
     /// How many samples it is evaluated at (the canvas's default unless given).
     pub samples: SampleCount,
     /// Draw the control polygon of this curve.
@@ -276,11 +276,45 @@ impl Canvas {
 }
 
 impl SceneCurve {
+    /// This curve measured in output pixels at `scale` (as the renderer and dashes measure
+    /// it): its length table and each weld's share of the length. The table has twice the
+    /// samples the curve is drawn with per segment and at least one entry per 16 px of its
+    /// control polygon (for small fixed counts): auto counts keep the polyline within the
+    /// tolerance of the curve, so its chords measure the arc closely.
+    pub fn measure(&self, canvas: &Canvas, scale: f32) -> (LengthTable, Vec<f64>) {
+        let c = self;
+        let v = &canvas.view;
+        let px = canvas.viewport(scale);
+        let (sx, sy) = (
+            (f64::from(px.x) / (f64::from(v.right) - f64::from(v.left))).abs(),
+            (f64::from(px.y) / (f64::from(v.top) - f64::from(v.bottom))).abs(),
+        );
+        let (left, top) = (f64::from(v.left), f64::from(v.top));
+        let to_px = |p: DVec4| DVec2::new((p.x / p.w - left) * sx, (top - p.y / p.w) * sy);
+        let samples = c
+            .samples
+            .resolve(&c.curve, &crate::geometry::projection::ortho_vk(v), px);
+        let per_segment = 2 * (samples / c.curve.segments().max(1)) as usize + 1;
+        let arc = LengthTable::new(&c.curve, &to_px, per_segment, 16.0);
+        let total = arc.total();
+        let weld_s = weld_params(&c.curve)
+            .into_iter()
+            .map(|t| {
+                if total > 0.0 {
+                    arc.length_at(t) / total
+                } else {
+                    t
+                }
+            })
+            .collect();
+        (arc, weld_s)
+    }
+
     /// This curve's sample count when drawn at `scale` (or evaluated, at scale 1).
     pub fn sample_count(&self, canvas: &Canvas, scale: f32) -> u32 {
         self.samples.resolve(
             &self.curve,
-            &crate::projection::ortho_vk(&canvas.view),
+            &crate::geometry::projection::ortho_vk(&canvas.view),
             canvas.viewport(scale),
         )
     }

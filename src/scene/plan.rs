@@ -1,9 +1,9 @@
 //! What `eval` evaluates for a scene: each curve's sample count (its own, or one for all)
 //! within a budget, and, where samples sit at equal arc length, their parameters, found on
-//! the CPU in f64 ([`crate::cpu::arclength`]) and then evaluated like any others.
+//! the CPU in f64 ([`crate::geometry::cpu::arclength`]) and then evaluated like any others.
 
 use super::*;
-use crate::sampling::sample_params;
+use crate::geometry::sampling::sample_params;
 
 /// How to plan an evaluation ([`Scene::eval_plan`]).
 #[derive(Clone, Copy, Debug, PartialEq)]

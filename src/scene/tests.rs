@@ -91,7 +91,7 @@ fn mutated_scenes_give_one_line_errors() {
         .map(|p| std::fs::read_to_string(p).unwrap())
         .collect();
     texts.sort();
-    let mut rng = crate::cpu::testing::Rng::new(77);
+    let mut rng = crate::geometry::cpu::testing::Rng::new(77);
     let alphabet = b"[]{}=,.\"#-+0123456789eEaz \n_";
     let (mut ok, mut errors) = (0, 0);
     for round in 0..3000 {
@@ -531,7 +531,7 @@ fn drawn_outside(scene: &Scene) -> Vec<String> {
         }
     };
     for (i, c) in scene.curves.iter().enumerate() {
-        let b = crate::check::tight_bbox(&c.curve);
+        let b = crate::geometry::check::tight_bbox(&c.curve);
         let half = f64::from(c.width) / 2.0;
         for (x, y) in [(b[0], b[1]), (b[2], b[3])] {
             test(i, "the curve", x, y, half);

@@ -150,7 +150,7 @@ impl Scene {
         ))
     }
 
-    /// `view = "auto"` (or no view): the curves' tight box ([`crate::check::tight_bbox`]; a
+    /// `view = "auto"` (or no view): the curves' tight box ([`crate::geometry::check::tight_bbox`]; a
     /// curve that shows its control polygon adds its points), centred with square pixels
     /// and a margin of [`AUTO_VIEW_MARGIN`] of the shorter side plus half the widest stroke.
     /// A box of one point gets one world unit across the shorter side; near/far stay -1, 1.
@@ -163,7 +163,7 @@ impl Scene {
         ];
         let mut widest = 0.0f32;
         for c in &scene.curves {
-            let t = crate::check::tight_bbox(&c.curve);
+            let t = crate::geometry::check::tight_bbox(&c.curve);
             b = [
                 b[0].min(t[0]),
                 b[1].min(t[1]),
@@ -266,7 +266,7 @@ impl Scene {
                 .map_err(|m| src.err(Some(list.span()), here, m))
         };
         let kind_span = Some(raw.kind.span());
-        // What the kind reads besides points: its row of the kind table (src/cpu/kind.rs).
+        // What the kind reads besides points: its row of the kind table (src/geometry/cpu/kind.rs).
         let extra = kind.facts().extra;
         let is_path = extra == Extra::PathData;
         let curve = match (is_path, &raw.points, &raw.d) {
@@ -428,7 +428,7 @@ impl Scene {
 }
 
 /// A curve's `width` and `width_interp`: the constant width, or the widest of its profile
-/// and the profile ([`crate::width`]).
+/// and the profile ([`crate::geometry::width`]).
 fn stroke_width(
     src: &Source<'_>,
     raw: &RawCurve,
@@ -504,7 +504,7 @@ fn stroke_width(
     };
     let kind = curve.kind();
     profile
-        .validate(crate::width::weld_count(curve), kind.name())
+        .validate(crate::geometry::width::weld_count(curve), kind.name())
         .map_err(|m| src.err(Some(w.span()), here, m))?;
     Ok((profile.max_width(), Some(profile)))
 }
@@ -515,7 +515,7 @@ fn narrow(v: f64) -> f32 {
     v as f32
 }
 
-/// What a path that has no length draws (see [`crate::svg_path`]'s rules).
+/// What a path that has no length draws (see [`crate::geometry::svg_path`]'s rules).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(super) enum PathNote {
     /// Zero-length subpaths only: dots.
@@ -546,27 +546,29 @@ pub(super) fn path_curve(
     curve: Option<usize>,
     d: &Spanned<String>,
 ) -> Result<(Curve, Option<PathNote>), SceneError> {
-    let data = crate::svg_path::parse(d.get_ref(), crate::limits::MAX_SEGMENTS).map_err(|e| {
-        // The value's text in the file: the error's character is at the same place inside
-        // the quotes when the string has no escapes (else point at the string).
-        let span = d.span();
-        let raw = src
-            .text
-            .get(span.start + src.base..span.end + src.base)
-            .unwrap_or("");
-        let open = if raw.starts_with("\"\"\"") || raw.starts_with("'''") {
-            3 + usize::from(raw[3..].starts_with('\n'))
-        } else {
-            1
-        };
-        let plain = !raw.starts_with('"') || !raw.contains('\\');
-        let at = match d.get_ref().char_indices().nth(e.at) {
-            Some((byte, _)) if plain => span.start + open + byte,
-            None if plain => span.start + open + d.get_ref().len(),
-            _ => span.start,
-        };
-        src.err(Some(at..at + 1), curve, format!("path data: {}", e.message))
-    })?;
+    let data = crate::geometry::svg_path::parse(d.get_ref(), crate::limits::MAX_SEGMENTS).map_err(
+        |e| {
+            // The value's text in the file: the error's character is at the same place inside
+            // the quotes when the string has no escapes (else point at the string).
+            let span = d.span();
+            let raw = src
+                .text
+                .get(span.start + src.base..span.end + src.base)
+                .unwrap_or("");
+            let open = if raw.starts_with("\"\"\"") || raw.starts_with("'''") {
+                3 + usize::from(raw[3..].starts_with('\n'))
+            } else {
+                1
+            };
+            let plain = !raw.starts_with('"') || !raw.contains('\\');
+            let at = match d.get_ref().char_indices().nth(e.at) {
+                Some((byte, _)) if plain => span.start + open + byte,
+                None if plain => span.start + open + d.get_ref().len(),
+                _ => span.start,
+            };
+            src.err(Some(at..at + 1), curve, format!("path data: {}", e.message))
+        },
+    )?;
     let v = |q: glam::DVec2| Vec4::new(q.x as f32, q.y as f32, 0.0, 1.0);
     let (points, subpaths, note) = if data.segments.is_empty() {
         (

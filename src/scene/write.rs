@@ -4,7 +4,7 @@
 //! Keys that hold their default are left out.
 
 use super::*;
-use crate::sampling::SampleCount;
+use crate::geometry::sampling::SampleCount;
 use std::fmt::Write as _;
 
 /// The shortest decimal that reads back as `v` (finite; `1e30`, not 31 digits: TOML's

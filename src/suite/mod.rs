@@ -12,13 +12,14 @@
 
 pub mod report;
 
-use crate::compare::{compare, diff_image, Budget, Comparison, Threshold};
-use crate::construction::{frame_at, FrameStyle};
+use crate::draw::frame::{frame_at, FrameStyle};
+use crate::draw::RenderOptions;
+use crate::gpu::render::Renderer;
+use crate::gpu::vk::Context;
+use crate::io::png::{decode_png, encode_png, png_header, PngCompression};
 use crate::limits::MAX_JOBS;
-use crate::png_io::{decode_png, encode_png, png_header, PngCompression};
-use crate::render::{RenderOptions, Renderer};
 use crate::scene::{self, Locator, Scene, SceneError};
-use crate::vk::Context;
+use crate::suite::compare::{compare, diff_image, Budget, Comparison, Threshold};
 use image::RgbaImage;
 use serde::Deserialize;
 use std::fmt;
@@ -114,6 +115,7 @@ impl Driver {
     }
 }
 
+pub mod compare;
 mod discover;
 #[cfg(feature = "flip")]
 #[path = "flip.rs"]

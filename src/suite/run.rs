@@ -105,7 +105,7 @@ fn run_as(
                 let case = &suite.cases[r.index];
                 let started = Instant::now();
                 let judge = || check(suite, case, r.image, options, driver);
-                let mut result = crate::timings::time(renderer.timings(), "compare", judge);
+                let mut result = crate::gpu::timings::time(renderer.timings(), "compare", judge);
                 result.render_seconds = r.render_seconds;
                 result.check_seconds = started.elapsed().as_secs_f64();
                 deliver(r.index, result);
@@ -156,7 +156,7 @@ fn render_case(ctx: &Context, renderer: &Renderer<'_>, case: &Case) -> Result<Rg
     }
     let load = || Scene::load(&case.scene_file);
     let scene =
-        crate::timings::time(renderer.timings(), "parse", load).map_err(|e| e.to_string())?;
+        crate::gpu::timings::time(renderer.timings(), "parse", load).map_err(|e| e.to_string())?;
     if let Some(e) = &case.error {
         return Err(e.clone());
     }
@@ -191,7 +191,7 @@ pub(super) fn write_file(path: &Path, bytes: &[u8]) -> Result<(), String> {
     if let Some(dir) = path.parent() {
         std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     }
-    let mut out = crate::output_file::OutputFile::create(path).map_err(|e| e.to_string())?;
+    let mut out = crate::io::output_file::OutputFile::create(path).map_err(|e| e.to_string())?;
     out.file()
         .write_all(bytes)
         .map_err(|e| format!("{}: {e}", path.display()))?;

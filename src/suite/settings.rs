@@ -6,7 +6,7 @@ use crate::limits::MAX_IGNORE_REGIONS;
 /// How a render is compared with its reference.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Metric {
-    /// [`crate::compare`]: pixels over a per-channel tolerance, within a budget.
+    /// [`crate::suite::compare`]: pixels over a per-channel tolerance, within a budget.
     #[default]
     Tolerance,
     /// NVIDIA FLIP's mean perceptual error, at most `flip_threshold`.
@@ -133,7 +133,7 @@ impl Settings {
         &self,
         renderer: &Renderer<'_>,
         scene: &Scene,
-    ) -> Result<RgbaImage, crate::render::RenderError> {
+    ) -> Result<RgbaImage, crate::gpu::render::RenderError> {
         let options = self.render_options();
         match self.at {
             None => renderer.render(scene, &options),

@@ -389,7 +389,7 @@ fn first_zoom_shows_at_least_320_px() {
 fn json_report_reads_back() {
     let mut results = sample_results();
     results[0].measure = Some(Measure::Tolerance {
-        comparison: crate::compare::compare(
+        comparison: crate::suite::compare::compare(
             &RgbaImage::new(4, 4),
             &RgbaImage::new(4, 4),
             Threshold::default(),

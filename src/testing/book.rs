@@ -3,9 +3,9 @@
 //! published form from here, so the control is a production function, not arithmetic written
 //! inside the test. Nothing outside tests uses these.
 
-use crate::cpu::bezier::cubic_bezier;
-use crate::cpu::Vector;
-use crate::projection::View;
+use crate::geometry::cpu::bezier::cubic_bezier;
+use crate::geometry::cpu::Vector;
+use crate::geometry::projection::View;
 use glam::Mat4;
 
 /// The book's segment lookup (erratum 1): segment `min(floor(t k), k - 1)`, but the segment's
@@ -33,7 +33,7 @@ pub fn hermite_segment_full_handles<V: Vector>(p0: V, v0: V, p1: V, v1: V, s: V:
 /// The published vmath `ortho` (erratum 8): depth translation `+(f + n) / (f - n)`, right
 /// only when `n = -f`.
 pub fn vmath_ortho(v: &View) -> Mat4 {
-    let mut m = crate::projection::ortho_gl(v);
+    let mut m = crate::geometry::projection::ortho_gl(v);
     m.w_axis.z = (v.far + v.near) / (v.far - v.near);
     m
 }
@@ -42,5 +42,5 @@ pub fn vmath_ortho(v: &View) -> Mat4 {
 /// written as the difference of control points makes): a derivative that must fail a
 /// finite-difference check.
 pub fn cubic_bezier_d1_without_factor<V: Vector>(a: V, b: V, c: V, d: V, t: V::S) -> V {
-    crate::cpu::bezier::quadratic_bezier(b - a, c - b, d - c, t)
+    crate::geometry::cpu::bezier::quadratic_bezier(b - a, c - b, d - c, t)
 }

@@ -3,10 +3,10 @@
 //!
 //! Each function panics only when a property fails, which is what a fuzzer reports.
 
-use crate::compare::{compare, Threshold};
-use crate::cpu::curve::evaluate_samples;
-use crate::png_io::decode_png;
+use crate::geometry::cpu::curve::evaluate_samples;
+use crate::io::png::decode_png;
 use crate::scene::Scene;
+use crate::suite::compare::{compare, Threshold};
 use std::path::Path;
 
 /// Longest one-line error the scene parser may give (its cap plus the file name and place).
@@ -30,12 +30,16 @@ pub fn scene(data: &[u8]) {
                     let _ = e;
                 }
                 // `check` and the dash layout terminate on whatever the parser accepts.
-                let report = crate::check::check(0, &c.curve);
+                let report = crate::geometry::check::check(0, &c.curve);
                 assert_eq!(report.welds.len() + 1, c.curve.segments() as usize);
                 if !c.dash.is_empty() {
-                    let arc = crate::cpu::arclength::ArcLength::new(&c.curve);
-                    let dashes =
-                        crate::dash::dash_intervals(arc.total(), &c.dash, c.dash_offset, 1000);
+                    let arc = crate::geometry::cpu::arclength::ArcLength::new(&c.curve);
+                    let dashes = crate::geometry::dash::dash_intervals(
+                        arc.total(),
+                        &c.dash,
+                        c.dash_offset,
+                        1000,
+                    );
                     assert!(dashes.len() <= 1000);
                     for [a, b] in dashes {
                         assert!(a <= b, "dash [{a}, {b}]");
@@ -113,7 +117,7 @@ pub fn test_table(text: &str) {
                         assert!(s.scale > 0.0 && s.scale <= crate::limits::MAX_SCALE);
                         assert!(s.at.map_or(true, |t| (0.0..=1.0).contains(&t)));
                         assert!(s.flip_threshold.is_finite() && s.flip_threshold >= 0.0);
-                        if let crate::compare::Budget::Percent(p) = s.threshold.budget {
+                        if let crate::suite::compare::Budget::Percent(p) = s.threshold.budget {
                             assert!((0.0..=100.0).contains(&p), "budget {p}%");
                         }
                     }
@@ -129,7 +133,7 @@ pub fn test_table(text: &str) {
 /// of them; or an error at a character of the data, one line.
 pub fn path_data(d: &str) {
     const MAX: usize = 1000;
-    match crate::svg_path::parse(d, MAX) {
+    match crate::geometry::svg_path::parse(d, MAX) {
         Ok(p) => {
             assert!(p.segments.len() <= MAX);
             for q in p.segments.iter().flatten().chain([&p.first_move]) {
@@ -172,7 +176,7 @@ pub fn path_data(d: &str) {
 
 #[cfg(test)]
 mod tests {
-    use crate::cpu::testing::Rng;
+    use crate::geometry::cpu::testing::Rng;
 
     /// Random edits of `seeds`: replaced, removed and inserted bytes from `alphabet`, cuts.
     fn mutations(seeds: &[&str], alphabet: &[u8], rounds: usize, seed: u64) -> Vec<String> {
@@ -231,7 +235,7 @@ mod tests {
         let (mut ok, mut errors) = (0, 0);
         for d in mutations(&paths, b"MmLlHhVvCcSsQqTtZzA0123456789.,-+eE \n", 4000, 12) {
             super::path_data(&d);
-            match crate::svg_path::parse(&d, 1000) {
+            match crate::geometry::svg_path::parse(&d, 1000) {
                 Ok(_) => ok += 1,
                 Err(_) => errors += 1,
             }

@@ -15,9 +15,9 @@ pub mod fuzzing;
 pub mod geometry;
 pub mod probes;
 
-pub use crate::projection::{ortho_gl, ortho_vk};
-pub use crate::render::{DrawList, LEVEL_COLORS, MARKER_COLOR};
-pub use crate::shaders::Variant;
+pub use crate::draw::{DrawList, LEVEL_COLORS, MARKER_COLOR};
+pub use crate::geometry::projection::{ortho_gl, ortho_vk};
+pub use crate::gpu::shaders::Variant;
 
 /// `overlays` with the curvature comb's teeth on the wrong side (towards the centre of
 /// curvature): the golden comb case's negative control.
@@ -29,9 +29,9 @@ pub fn flip_comb(mut overlays: crate::Overlays) -> crate::Overlays {
 /// The engine's recording internals, for the `compile_fail` doctests that show their
 /// lifetimes at work (`Pipeline::bind`, the `command` module).
 pub mod vk {
-    pub use crate::vk::command::{submit_and_wait, Recorder};
-    pub use crate::vk::pipeline::{DescriptorSet, Pipeline, Resource};
-    pub use crate::vk::Buffer;
+    pub use crate::gpu::vk::command::{submit_and_wait, Recorder};
+    pub use crate::gpu::vk::pipeline::{DescriptorSet, Pipeline, Resource};
+    pub use crate::gpu::vk::Buffer;
     pub use ash::vk::BufferUsageFlags as BufferUsage;
     pub use gpu_allocator::MemoryLocation as Location;
 }

@@ -2,18 +2,18 @@
 //! of inputs and return its raw results, so tests can compare a stage with its CPU mirror
 //! without capturing a draw. Not used for rendering.
 
+use crate::gpu::shaders::{self, Variant};
+use crate::gpu::vk::command::scopes::{HOST_READ, SHADER_WRITE};
+use crate::gpu::vk::command::submit_and_wait;
+use crate::gpu::vk::pipeline::{BindingKind, Pipeline, PipelineLayoutDesc, Resource};
+use crate::gpu::vk::{Buffer, Context, VkError};
 use crate::shader_types::CapsuleProbePush;
-use crate::shaders::{self, Variant};
-use crate::vk::command::scopes::{HOST_READ, SHADER_WRITE};
-use crate::vk::command::submit_and_wait;
-use crate::vk::pipeline::{BindingKind, Pipeline, PipelineLayoutDesc, Resource};
-use crate::vk::{Buffer, Context, VkError};
 use ash::vk;
 use glam::Vec2;
 use gpu_allocator::MemoryLocation;
 
 /// The arguments of one `capsule_corner` call (`glsl/stroke.glsl`, mirrored by
-/// [`crate::cpu::stroke::capsule_corner`]).
+/// [`crate::geometry::cpu::stroke::capsule_corner`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CapsuleInput {
     /// The segment's start, pixels.

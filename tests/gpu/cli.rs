@@ -949,7 +949,7 @@ fn gif_palette_overflow_is_reported() {
 
 /// `check` reports inflections, extrema and the largest curvature; `nearest` answers one
 /// query or a file of them as CSV or JSON. (The values are checked against independent
-/// references in src/analysis.rs.)
+/// references in src/geometry/analysis.rs.)
 #[test]
 fn check_analysis_and_nearest() {
     let root = env!("CARGO_MANIFEST_DIR");

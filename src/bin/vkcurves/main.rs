@@ -7,6 +7,7 @@ mod check;
 mod compare;
 mod eval;
 mod fit;
+mod flags;
 mod info;
 mod io;
 mod offset;

@@ -1,6 +1,6 @@
 //! `vkcurves render`.
 
-use crate::args::FrameFlags;
+use crate::flags::FrameFlags;
 use crate::io::{close, create_output, one_line, progress};
 use anyhow::{bail, Context as _, Result};
 use std::path::{Path, PathBuf};

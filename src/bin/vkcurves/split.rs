@@ -21,7 +21,7 @@ pub(crate) fn split(scene_path: &Path, index: usize, at: &[f64], output: &Path) 
     let measured = original
         .profile
         .as_ref()
-        .map(|_| vkcurves::width::measure(&scene.canvas, &original, 1.0));
+        .map(|_| original.measure(&scene.canvas, 1.0));
     let pieces = original
         .curve
         .split_at(at)

@@ -37,7 +37,7 @@
 //! of the same schema; none is removed or changes meaning without a new schema name.
 
 use super::About;
-use crate::compare::Budget;
+use crate::suite::compare::Budget;
 use crate::suite::{CaseResult, Measure, Metric, Outcome, Summary};
 use serde_json::{json, Value};
 use std::path::Path;

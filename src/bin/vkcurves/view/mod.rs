@@ -6,7 +6,7 @@ mod input;
 mod save;
 mod vulkan;
 
-use crate::args::FrameFlags;
+use crate::flags::FrameFlags;
 use anyhow::{bail, Context as _, Result};
 use image::RgbaImage;
 use input::{Action, Hit};
