@@ -28,9 +28,13 @@ float sample_param(uint i, uint n)
 
 // Sample i of the curve's uniform samples over t_range = [t0, t1]: t0 (1 - u) + t1 u at u = t_i, which
 // is u itself, bit for bit, on [0, 1]. `precise`: no fused multiply-add, as in the CPU mirror.
+// A fill's ring (FLAG_RING) spreads all but its last sample so, and evaluates the last at the
+// first's parameter: the ring closes on the same bits. Mirror: range_param, ring_param.
 float curve_param(CurveDesc c, uint i)
 {
-    float u = sample_param(i, c.sample_count);
+    bool ring = (c.flags & FLAG_RING) != 0u;
+    uint n = ring ? c.sample_count - 1u : c.sample_count;
+    float u = sample_param(ring && i == n ? 0u : i, n);
     precise float t = c.t_range.x * (1.0 - u) + c.t_range.y * u;
     return t;
 }

@@ -93,8 +93,8 @@ void main()
         r = uvec4(quad_index);
         if ((c.flags & FLAG_DISCS) == 0u && c.sample_count > 1u) {
             uvec4 sb = texelFetch(samples, int(min(quad_index + 1u, n - 1u)));
-            // A curve's last sample starts no segment.
-            draw = quad_index + 1u < n && sb.w == id;
+            // A curve's last sample starts no segment; a fill's ring is never stroked.
+            draw = quad_index + 1u < n && sb.w == id && (c.flags & FLAG_RING) == 0u;
             b = uintBitsToFloat(sb.xyz);
             uvec4 sp = texelFetch(samples, int(max(quad_index, 1u) - 1u));
             uvec4 sn = texelFetch(samples, int(min(quad_index + 2u, n - 1u)));

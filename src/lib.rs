@@ -86,5 +86,6 @@ pub use gpu::timings::Timings;
 pub use gpu::vk::context::{Context, ContextOptions, DeviceInfo, Probe, RawDevice};
 pub use gpu::vk::VkError;
 pub use scene::{
-    Animation, Canvas, Color, EvalPlan, PlanError, PlanOptions, Scene, SceneCurve, SceneError,
+    Animation, Canvas, Color, EvalPlan, Fill, FillRule, PlanError, PlanOptions, Scene, SceneCurve,
+    SceneError,
 };

@@ -15,6 +15,28 @@ pub const FLAG_DISCS: u32 = 1;
 /// `CurveDesc::flags`: the sample parameters are explicit (`first_param`), for the vertex
 /// stage, which evaluates a batch whose pieces have width profiles (`src/geometry/width.rs`).
 pub const FLAG_EXPLICIT_T: u32 = 2;
+/// `CurveDesc::flags`: a fill's ring: its last sample is evaluated at its first's parameter
+/// (the first `sample_count - 1` samples spread over `t_range` as usual), so the ring closes
+/// on the same bits (`glsl/curve.glsl`, `curve_param`).
+pub const FLAG_RING: u32 = 4;
+
+/// The words of raster.comp's tile lists (`src/draw/tiles.rs` writes them): a stroke's
+/// segment is its first sample's index `g` (the segment g -> g + 1), a disc `ENTRY_DISC | g`,
+/// a fill's edge `ENTRY_FILL_EDGE | g`, and a fill's header `ENTRY_FILL_HEADER | f` (f
+/// indexes the fills; with `ENTRY_FILL_CROSSED` where its edges cross) followed by one word: the winding number the tile starts from, as i32
+/// bits (`src/draw/fill_tiles.rs`). A disc at sample g alone:
+pub const ENTRY_DISC: u32 = 0x8000_0000;
+/// A fill's edge from sample g to g + 1.
+pub const ENTRY_FILL_EDGE: u32 = 0x4000_0000;
+/// A fill's header (both kind bits).
+pub const ENTRY_FILL_HEADER: u32 = 0xC000_0000;
+/// The index bits below the kind.
+pub const ENTRY_INDEX: u32 = 0x3FFF_FFFF;
+/// In a fill's header: two of the fill's edges cross within the tile (raster.comp applies
+/// the rule to 4x4 cells of each pixel there).
+pub const ENTRY_FILL_CROSSED: u32 = 0x2000_0000;
+/// A fill header's fill index bits.
+pub const ENTRY_FILL_INDEX: u32 = 0x1FFF_FFFF;
 
 /// One curve in the `curves` texel buffer (`glsl/curve.glsl`): four RGBA32UI texels.
 #[repr(C)]
@@ -96,6 +118,8 @@ pub mod raster_spec {
     /// Some curve has a width profile: every segment reads its two samples' radii (else
     /// each curve's one half width, and the capsule code without the taper's terms).
     pub const TAPERED: u32 = 0;
+    /// Some curve is filled: tile lists hold fill headers and edges.
+    pub const FILLS: u32 = 1;
 }
 
 /// Push constants of `glsl/eval.comp`.

@@ -12,10 +12,18 @@ use crate::limits::MAX_DRAWN_CURVES;
 /// Curves one depth pass of the quad path draws: each gets its own depth in 2^-16 steps of
 /// the depth range, exact in D32, with room above and below (`glsl/stroke.frag`).
 pub(crate) const DEPTH_PASS: usize = (1 << 16) - 2;
+use crate::geometry::sampling::SampleCount;
 use crate::geometry::width::{Along, LengthTable, Resolved};
-use crate::scene::{Color, Scene, SceneCurve};
-use crate::shader_types::{CurveDesc, FLAG_DISCS, FLAG_EXPLICIT_T, KIND_POLYLINE};
+use crate::limits::MAX_SAMPLES;
+use crate::scene::{Color, FillRule, Scene, SceneCurve};
+use crate::shader_types::{CurveDesc, FLAG_DISCS, FLAG_EXPLICIT_T, FLAG_RING, KIND_POLYLINE};
 use glam::Vec4;
+use std::ops::Range;
+
+/// The most a fill's boundary polyline strays from the curve, pixels (at most; a curve's own
+/// tolerance may be finer): half the stroke default, since a fill's edge pixels take the
+/// chord's error as colour where a stroke's round caps and widths hide it.
+pub(crate) const FILL_TOLERANCE: f32 = 0.05;
 
 /// Overlay styles, in pixels at scale 1.
 pub(crate) const POLYGON_COLOR: Color = [0.55, 0.55, 0.55, 1.0];
@@ -72,6 +80,28 @@ pub struct DrawList {
     pub radii: Vec<Option<Vec<f32>>>,
     /// Per desc, its explicit sample parameters (a width profile's), if any.
     params: Vec<Option<Vec<f32>>>,
+    /// The fills, in drawing order, each before its curve's stroke.
+    pub fills: Vec<FillGroup>,
+    /// Per desc, the first desc of its run: the pieces of one stroke (its dashes, and its
+    /// subpaths drawn one after another) share a run, which both rasterizers composite
+    /// once ([`crate::gpu::render`], "Each curve once per pixel").
+    runs: Vec<u32>,
+    /// While [`DrawList::stroke`] pushes pieces: whose (the curve's address) and in what
+    /// colour; a piece continues the run before it when both came from the same.
+    stroking: Option<(usize, [u32; 4])>,
+    last_stroked: Option<(usize, [u32; 4])>,
+}
+
+/// One curve's fill in a draw list: its rings (one desc per subpath, consecutive, each
+/// [`FLAG_RING`]), whose windings add, and its colour and rule.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FillGroup {
+    /// The ring descs.
+    pub descs: Range<u32>,
+    /// Straight RGBA.
+    pub color: Color,
+    /// The fill rule.
+    pub rule: FillRule,
 }
 
 impl DrawList {
@@ -87,6 +117,25 @@ impl DrawList {
         self.quads.push(quads);
         self.radii.push(None);
         self.params.push(None);
+        let i = self.batch.descs.len() - 1;
+        let start = match (self.stroking, self.last_stroked) {
+            (Some(now), Some(before)) if now == before => self.runs[i - 1],
+            _ => i as u32,
+        };
+        self.runs.push(start);
+        self.last_stroked = self.stroking;
+    }
+
+    /// Per desc, the last desc of its run (see `runs`).
+    pub fn run_last(&self) -> Vec<u32> {
+        let mut last = vec![0; self.runs.len()];
+        for i in (0..self.runs.len()).rev() {
+            last[i] = match self.runs.get(i + 1) {
+                Some(&next) if next == self.runs[i] => last[i + 1],
+                _ => i as u32,
+            };
+        }
+        last
     }
 
     /// Every sample's half width, pixels, in sample order: what the rasterizers read.
@@ -113,8 +162,13 @@ impl DrawList {
         for (i, p) in params.iter().enumerate() {
             let d = self.batch.descs[i];
             let p = p.clone().unwrap_or_else(|| {
+                let param = if d.flags & FLAG_RING != 0 {
+                    crate::geometry::cpu::curve::ring_param
+                } else {
+                    crate::geometry::cpu::curve::range_param
+                };
                 (0..d.sample_count)
-                    .map(|k| crate::geometry::cpu::curve::range_param(d.t_range, k, d.sample_count))
+                    .map(|k| param(d.t_range, k, d.sample_count))
                     .collect()
             });
             self.batch.push_params_of(i, &p);
@@ -153,9 +207,17 @@ impl DrawList {
     /// Later curves nearer, 2^-16 apart: the quad path's depth test lets each curve blend into
     /// a pixel once ([`crate::gpu::render`], "Each curve once per pixel"). The steps restart every
     /// [`DEPTH_PASS`] curves, where the quad path clears depth between passes.
+    /// The pieces of one run share their first's depth (within a depth pass), so that a
+    /// translucent stroke's dashes and subpaths blend into a pixel once too.
     pub(crate) fn set_depths(&mut self) {
         for (i, d) in self.batch.descs.iter_mut().enumerate() {
-            d.depth = 1.0 - (i % DEPTH_PASS + 1) as f32 * (1.0 / 65536.0);
+            let start = self.runs[i] as usize;
+            let from = if start / DEPTH_PASS == i / DEPTH_PASS {
+                start
+            } else {
+                i - i % DEPTH_PASS
+            };
+            d.depth = 1.0 - (from % DEPTH_PASS + 1) as f32 * (1.0 / 65536.0);
         }
     }
 
@@ -168,6 +230,7 @@ impl DrawList {
         let mut palette = Palette::for_scene(scene);
         let style = ControlStyle::pick(&mut palette, scene, options);
         for c in &scene.curves {
+            list.fill(scene, c, scale);
             let overlay = options.control_polygon || c.show_control;
             // A path's subpaths are stroked apart (no stroke crosses a move-to's gap), each
             // with its own polygon.
@@ -181,7 +244,9 @@ impl DrawList {
                     &crate::geometry::projection::ortho_vk(&scene.canvas.view),
                     scene.canvas.viewport(scale),
                 );
-                list.stroke(scene, c, &part, samples, [0.0, 1.0], c.color, scale);
+                if c.stroked {
+                    list.stroke(scene, c, &part, samples, [0.0, 1.0], c.color, scale);
+                }
                 if overlay {
                     list.overlay_points(&poly, scale, &style);
                 }
@@ -192,6 +257,43 @@ impl DrawList {
         list.finish_params();
         list.set_depths();
         list
+    }
+
+    /// `c`'s fill, if it has one: a ring per subpath (closed by a straight segment from its
+    /// last sample to its first), sampled within [`FILL_TOLERANCE`].
+    pub(crate) fn fill(&mut self, scene: &Scene, c: &SceneCurve, scale: f32) {
+        let Some(fill) = c.fill else {
+            return;
+        };
+        let samples = match c.samples {
+            SampleCount::Auto { tolerance } => SampleCount::Auto {
+                tolerance: tolerance.min(FILL_TOLERANCE),
+            },
+            fixed => fixed,
+        };
+        let first = self.batch.descs.len() as u32;
+        for part in c.curve.subpath_curves() {
+            let n = samples.resolve(
+                &part,
+                &crate::geometry::projection::ortho_vk(&scene.canvas.view),
+                scene.canvas.viewport(scale),
+            );
+            // One more: the ring's closing sample.
+            self.curve(&part, n.clamp(2, MAX_SAMPLES - 1) + 1, fill.color, 0.0);
+            self.batch.descs.last_mut().expect("just pushed").flags |= FLAG_RING;
+            // Never stroked: the quad path draws no quads for it.
+            *self.quads.last_mut().expect("just pushed") = 0;
+        }
+        self.fills.push(FillGroup {
+            descs: first..self.batch.descs.len() as u32,
+            color: fill.color,
+            rule: fill.rule,
+        });
+    }
+
+    /// Whether desc `i` is a fill's ring (drawn only by its fill, never stroked).
+    pub fn is_ring(&self, i: usize) -> bool {
+        self.batch.descs[i].flags & FLAG_RING != 0
     }
 
     /// A curve's control polygon (drawn under it).
@@ -249,6 +351,7 @@ impl DrawList {
             self.too_many = true;
             return;
         };
+        self.stroking = Some((c as *const SceneCurve as usize, color.map(f32::to_bits)));
         for (r, n) in pieces {
             // A profile places samples at its stops (and more where it curves) and gives
             // each its own half width.
@@ -274,6 +377,7 @@ impl DrawList {
                 *self.radii.last_mut().expect("just pushed") = Some(radii);
             }
         }
+        self.stroking = None;
     }
 }
 

@@ -6,8 +6,10 @@
 
 pub(crate) mod chunks;
 pub(crate) mod draw_list;
+pub(crate) mod fill_tiles;
 pub(crate) mod frame;
 pub(crate) mod frame_list;
+pub(crate) mod listings;
 mod options;
 pub(crate) mod overlays;
 pub(crate) mod packing;

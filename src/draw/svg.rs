@@ -273,7 +273,23 @@ impl Scene {
         let style = ControlStyle::for_still(self, options);
         for c in &self.curves {
             let overlay = options.control_polygon || c.show_control;
-            for part in c.curve.subpath_curves() {
+            let parts = c.curve.subpath_curves();
+            // The fill first, under the stroke: every subpath closed, one path, the rule's
+            // windings over all of them.
+            if let Some(f) = c.fill {
+                let d: Vec<String> = parts.iter().map(|p| path_data(p, &px) + " Z").collect();
+                let _ = writeln!(
+                    out,
+                    "<path d=\"{}\" fill-rule=\"{}\" {} stroke=\"none\"/>",
+                    d.join(" "),
+                    f.rule.name(),
+                    paint("fill", f.color)
+                );
+            }
+            // Without overlays between them, a stroke's subpaths are one path, composited
+            // once as the renderer does.
+            let mut joined = Vec::new();
+            for part in &parts {
                 let poly: Vec<(DVec2, bool)> = part
                     .control_polygon()
                     .into_iter()
@@ -293,25 +309,28 @@ impl Scene {
                         n(f64::from(POLYGON_WIDTH) * scale)
                     );
                 }
-                if c.profile.is_some() {
+                if !c.stroked {
+                } else if c.profile.is_some() {
                     let samples = c.samples.resolve(
-                        &part,
+                        part,
                         &crate::geometry::projection::ortho_vk(&self.canvas.view),
                         self.canvas.viewport(options.scale),
                     );
-                    let d = profile_outline(self, c, &part, samples, options.scale, &px);
+                    let d = profile_outline(self, c, part, samples, options.scale, &px);
                     let _ = writeln!(
                         out,
                         "<path d=\"{d}\" fill-rule=\"nonzero\" {}/>",
                         paint("fill", c.color)
                     );
-                } else {
+                } else if overlay {
                     let _ = writeln!(
                         out,
                         "<path d=\"{}\" fill=\"none\" {}/>",
-                        path_data(&part, &px),
+                        path_data(part, &px),
                         stroke(c, scale)
                     );
+                } else {
+                    joined.push(path_data(part, &px));
                 }
                 if overlay {
                     let pick = |on: bool| -> Vec<DVec2> {
@@ -323,6 +342,14 @@ impl Scene {
                     discs(&mut out, &interior, r(HANDLE_HOLE), style.hole);
                     discs(&mut out, &pick(true), r(WELD_RADIUS), style.weld);
                 }
+            }
+            if !joined.is_empty() {
+                let _ = writeln!(
+                    out,
+                    "<path d=\"{}\" fill=\"none\" {}/>",
+                    joined.join(" "),
+                    stroke(c, scale)
+                );
             }
         }
         out + "</svg>\n"

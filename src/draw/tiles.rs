@@ -2,105 +2,12 @@
 //! (two consecutive samples of a curve) or disc (a lone sample, or a sample of a dot overlay),
 //! the tiles its capsule's coverage can reach, listed per tile in draw order.
 
+use super::fill_tiles::list_fill;
+pub use super::fill_tiles::FillSpan;
+use super::listings::{is_header, Listing, Listings};
+pub use super::listings::{CurveSpan, DISC, TILE};
 use crate::shader_types::FLAG_DISCS;
 use glam::Vec4;
-
-/// Tile side in pixels (`raster.comp`'s workgroup size).
-pub const TILE: u32 = 8;
-/// Entry flag: a disc at this sample alone.
-pub const DISC: u32 = 0x8000_0000;
-
-/// One curve as the binner sees it: where its samples are and how wide it is drawn.
-#[derive(Clone, Copy, Debug)]
-pub struct CurveSpan {
-    /// Index of its first sample in the samples buffer.
-    pub first_sample: u32,
-    /// Its samples.
-    pub sample_count: u32,
-    /// Half its stroke width, pixels: how far its capsules reach.
-    pub half_width: f32,
-    /// `CurveDesc::flags` ([`crate::shader_types::FLAG_DISCS`]: a disc per sample, no segments).
-    pub flags: u32,
-}
-
-/// A segment's or disc's entry in one tile row: the run of tiles `x0..=x1` of the row its
-/// capsule reaches (a run: [`Reach`]'s tests are convex in the tile's column).
-#[derive(Clone, Copy, Debug, PartialEq)]
-struct Listing {
-    entry: u32,
-    x0: u16,
-    x1: u16,
-}
-
-/// One tile row's listings from one run of curves, packed as three LEB128 numbers each,
-/// relative to the listing before: the step in sample index (at least 1 after the first, since
-/// a row's listings come in sample order) with [`DISC`] in its low bit, the zigzagged step in `x0`,
-/// and `x1 - x0`. A listing then takes about 3 bytes instead of 8: the lists of the
-/// 5,000-cubic benchmark held 16.7 MB of listings at once. (Hand-written: the coding is a
-/// dozen lines, less than a crate's import would bring.)
-#[derive(Clone, Debug, Default, PartialEq)]
-struct Listings {
-    bytes: Vec<u8>,
-    /// The last listing pushed: its sample index and `x0`.
-    last: (u32, u16),
-}
-
-impl Listings {
-    fn push(&mut self, l: Listing) {
-        let g = l.entry & !DISC;
-        debug_assert!(g > self.last.0 || self.bytes.is_empty());
-        let step = u64::from(g.wrapping_sub(self.last.0)) << 1 | u64::from(l.entry >> 31);
-        let dx = i32::from(l.x0) - i32::from(self.last.1);
-        put_leb128(&mut self.bytes, step);
-        put_leb128(&mut self.bytes, u64::from(((dx << 1) ^ (dx >> 31)) as u32));
-        put_leb128(&mut self.bytes, u64::from(l.x1 - l.x0));
-        self.last = (g, l.x0);
-    }
-
-    /// The listings in the order pushed.
-    fn iter(&self) -> impl Iterator<Item = Listing> + '_ {
-        let mut at = 0;
-        let mut last = (0u32, 0u16);
-        std::iter::from_fn(move || {
-            if at == self.bytes.len() {
-                return None;
-            }
-            let step = get_leb128(&self.bytes, &mut at);
-            let zx = get_leb128(&self.bytes, &mut at) as u32;
-            let span = get_leb128(&self.bytes, &mut at) as u16;
-            let g = last.0.wrapping_add((step >> 1) as u32);
-            let x0 = (i32::from(last.1) + ((zx >> 1) as i32 ^ -((zx & 1) as i32))) as u16;
-            last = (g, x0);
-            Some(Listing {
-                entry: g | if step & 1 != 0 { DISC } else { 0 },
-                x0,
-                x1: x0 + span,
-            })
-        })
-    }
-}
-
-fn put_leb128(out: &mut Vec<u8>, mut v: u64) {
-    while v >= 0x80 {
-        out.push(v as u8 | 0x80);
-        v >>= 7;
-    }
-    out.push(v as u8);
-}
-
-fn get_leb128(bytes: &[u8], at: &mut usize) -> u64 {
-    let mut v = 0u64;
-    let mut shift = 0;
-    loop {
-        let b = bytes[*at];
-        *at += 1;
-        v |= u64::from(b & 0x7f) << shift;
-        if b < 0x80 {
-            return v;
-        }
-        shift += 7;
-    }
-}
 
 /// The tile lists (row-major tiles), binned in two steps so that neither scatters memory
 /// accesses over the whole image: every segment is first listed, with its run of tiles, in
@@ -183,9 +90,14 @@ fn fill_row(starts: &[u32], listings: Vec<Listings>, out: &mut [u32]) {
     let mut next: Vec<u32> = starts.iter().map(|s| s - base).collect();
     for run in listings {
         for l in run.iter() {
+            let header = is_header(l.entry);
             for at in &mut next[usize::from(l.x0)..=usize::from(l.x1)] {
                 out[*at as usize] = l.entry;
                 *at += 1;
+                if header {
+                    out[*at as usize] = l.winding as u32;
+                    *at += 1;
+                }
             }
         }
     }
@@ -332,6 +244,7 @@ impl Reach {
 pub fn bin(
     samples: &[Vec4],
     curves: &[CurveSpan],
+    fills: &[FillSpan],
     width: u32,
     height: u32,
     max_entries: usize,
@@ -340,6 +253,7 @@ pub fn bin(
     bin_with_threads(
         samples,
         curves,
+        fills,
         width,
         height,
         max_entries,
@@ -351,6 +265,7 @@ pub fn bin(
 fn bin_with_threads(
     samples: &[Vec4],
     curves: &[CurveSpan],
+    fills: &[FillSpan],
     width: u32,
     height: u32,
     max_entries: usize,
@@ -365,19 +280,26 @@ fn bin_with_threads(
     let mut acc = 0u64;
     for (i, c) in curves.iter().enumerate() {
         acc += u64::from(c.sample_count);
-        if acc * threads as u64 >= total * (runs.len() as u64 + 1) {
-            runs.push(&curves[start..=i]);
+        // A fill's rings stay in one run: its headers count all of them.
+        let mid_fill = c.fill != 0 && curves.get(i + 1).is_some_and(|n| n.fill == c.fill);
+        if acc * threads as u64 >= total * (runs.len() as u64 + 1) && !mid_fill {
+            runs.push(start..i + 1);
             start = i + 1;
         }
     }
     if start < curves.len() || runs.is_empty() {
-        runs.push(&curves[start..]);
+        runs.push(start..curves.len());
     }
     // Step 1: each run lists its entries in the rows they reach, and counts its tiles'.
     let listed: Vec<Option<Listed>> = std::thread::scope(|scope| {
         let handles: Vec<_> = runs
             .iter()
-            .map(|run| scope.spawn(move || list_rows(samples, run, tiles_x, tiles_y, max_entries)))
+            .map(|run| {
+                let run = run.clone();
+                scope.spawn(move || {
+                    list_rows(samples, curves, run, fills, tiles_x, tiles_y, max_entries)
+                })
+            })
             .collect();
         handles
             .into_iter()
@@ -419,7 +341,9 @@ type Listed = (Vec<Listings>, Vec<u32>);
 /// count per tile. None past `max_entries` entries.
 fn list_rows(
     samples: &[Vec4],
-    curves: &[CurveSpan],
+    all: &[CurveSpan],
+    run: std::ops::Range<usize>,
+    fills: &[FillSpan],
     tiles_x: u32,
     tiles_y: u32,
     max_entries: usize,
@@ -427,7 +351,14 @@ fn list_rows(
     let mut rows = vec![Listings::default(); tiles_y as usize];
     let mut counts = vec![0u32; (tiles_x * tiles_y) as usize];
     let mut entries = 0usize;
-    let mut visit = |e: u32, a: Vec4, b: Vec4, r: f32| -> bool {
+    let visit = |rows: &mut [Listings],
+                 counts: &mut [u32],
+                 entries: &mut usize,
+                 e: u32,
+                 a: Vec4,
+                 b: Vec4,
+                 r: f32|
+     -> bool {
         let Some([x0, x1, y0, y1]) = reach(a, b, r, tiles_x, tiles_y) else {
             return true;
         };
@@ -445,33 +376,60 @@ fn list_rows(
                 .rev()
                 .find(|&x| hit(x))
                 .unwrap_or(first);
-            rows[y as usize].push(Listing {
-                entry: e,
-                x0: first as u16,
-                x1: last as u16,
-            });
+            rows[y as usize].push(Listing::of(e, first as u16, last as u16));
             let row = (y * tiles_x) as usize;
             for c in &mut counts[row + first as usize..=row + last as usize] {
                 *c += 1;
             }
-            entries += (last - first + 1) as usize;
+            *entries += (last - first + 1) as usize;
         }
-        entries <= max_entries
+        *entries <= max_entries
     };
-    for c in curves {
+    for i in run {
+        let c = &all[i];
+        if c.fill != 0 {
+            // A fill, whole, at its first ring.
+            let f = &fills[c.fill as usize - 1];
+            if f.rings.start as usize == i {
+                let rings = &all[f.rings.start as usize..f.rings.end as usize];
+                list_fill(
+                    samples,
+                    rings,
+                    c.fill - 1,
+                    f.even_odd,
+                    tiles_x,
+                    tiles_y,
+                    &mut rows,
+                    &mut counts,
+                    &mut entries,
+                );
+                if entries > max_entries {
+                    return None;
+                }
+            }
+            continue;
+        }
         let first = c.first_sample;
         let n = c.sample_count;
         if c.flags & FLAG_DISCS != 0 || n <= 1 {
             for g in first..first + n {
                 let s = samples[g as usize];
-                if !visit(g | DISC, s, s, c.half_width) {
+                if !visit(
+                    &mut rows,
+                    &mut counts,
+                    &mut entries,
+                    g | DISC,
+                    s,
+                    s,
+                    c.half_width,
+                ) {
                     return None;
                 }
             }
         } else {
             for g in first..first + n - 1 {
                 let (a, b) = (samples[g as usize], samples[g as usize + 1]);
-                if !visit(g, a, b, c.half_width) {
+                if !visit(&mut rows, &mut counts, &mut entries, g, a, b, c.half_width) {
                     return None;
                 }
             }
@@ -510,6 +468,7 @@ mod tests {
             sample_count,
             half_width: 1.0,
             flags,
+            fill: 0,
         };
         let curves = [
             span(0, 2, 0),
@@ -518,7 +477,7 @@ mod tests {
             span(5, 2, 0),
             span(7, 2, 0),
         ];
-        let b = bin(&samples, &curves, 24, 16, 1000).unwrap();
+        let b = bin(&samples, &curves, &[], 24, 16, 1000).unwrap();
         assert_eq!((b.tiles_x, b.tiles_y), (3, 2));
         assert_eq!(b.starts(), [0, 2, 3, 4, 4, 5, 5]);
         let tiles = b.tiles();
@@ -529,7 +488,7 @@ mod tests {
         // The disc at (12, 12) with radius 1.5 reaches x 10.5..13.5: tile (1, 1) only.
         assert_eq!(tile(1, 1), [4 | DISC]);
         assert_eq!(tile(0, 1), Vec::<u32>::new());
-        assert!(bin(&samples, &curves, 24, 16, 4).is_none());
+        assert!(bin(&samples, &curves, &[], 24, 16, 4).is_none());
     }
 
     /// Conservative binning: every pixel that raster.comp's coverage reaches (its capsule,
@@ -569,8 +528,9 @@ mod tests {
                 sample_count: 2,
                 half_width: r,
                 flags: 0,
+                fill: 0,
             }];
-            let Some(tiles) = bin(&samples, &curves, w, h, usize::MAX).map(Bins::tiles) else {
+            let Some(tiles) = bin(&samples, &curves, &[], w, h, usize::MAX).map(Bins::tiles) else {
                 continue;
             };
             let seg = capsule_segment(a, b, r);
@@ -598,44 +558,6 @@ mod tests {
 
     /// Packed listings decode to what was pushed: discs, long steps in sample index, `x0`
     /// moving either way by the most a row allows, wide runs.
-    #[test]
-    fn listings_round_trip() {
-        let want = [
-            Listing {
-                entry: 0,
-                x0: 5,
-                x1: 5,
-            },
-            Listing {
-                entry: 1 | DISC,
-                x0: 2047,
-                x1: 2047,
-            },
-            Listing {
-                entry: 2,
-                x0: 0,
-                x1: 2047,
-            },
-            Listing {
-                entry: (1 << 30) - 1,
-                x0: 1000,
-                x1: 1003,
-            },
-            Listing {
-                entry: 1 << 30 | DISC,
-                x0: 999,
-                x1: 999,
-            },
-        ];
-        let mut l = Listings::default();
-        for w in want {
-            l.push(w);
-        }
-        assert_eq!(l.iter().collect::<Vec<_>>(), want);
-        // Mostly a byte a number.
-        assert!(l.bytes.len() < want.len() * 3 + 12, "{}", l.bytes.len());
-    }
-
     /// Random curves: the lists equal a brute-force binning (every entry tested against every
     /// tile with the same reach and touch rules, in draw order), with one thread and with
     /// four, whole and written by bands of rows.
@@ -651,6 +573,7 @@ mod tests {
                 sample_count: n,
                 half_width: rng.range(0.2, 6.0) as f32,
                 flags: if i % 97 == 0 { FLAG_DISCS } else { 0 },
+                fill: 0,
             });
             let mut p = glam::Vec2::new(rng.range(0.0, 300.0) as f32, rng.range(0.0, 200.0) as f32);
             for _ in 0..n {
@@ -691,7 +614,8 @@ mod tests {
         let expected: Vec<u32> = brute.concat();
         assert!(expected.len() > 100_000);
         for threads in [1, 4] {
-            let mut b = bin_with_threads(&samples, &curves, w, h, usize::MAX, threads).unwrap();
+            let mut b =
+                bin_with_threads(&samples, &curves, &[], w, h, usize::MAX, threads).unwrap();
             assert_eq!(b.len(), expected.len());
             let mut whole = vec![0; b.len()];
             b.clone().write_rows(0..ty, &mut whole);
@@ -708,7 +632,8 @@ mod tests {
             assert!(banded == expected);
             // The limit counts all runs together.
             assert!(
-                bin_with_threads(&samples, &curves, w, h, expected.len() - 1, threads).is_none()
+                bin_with_threads(&samples, &curves, &[], w, h, expected.len() - 1, threads)
+                    .is_none()
             );
         }
     }

@@ -85,6 +85,8 @@ mod tests {
             stages,
             [
                 "eval.comp",
+                "fill.frag",
+                "fill.vert",
                 "probe/capsule.comp",
                 "raster.comp",
                 "stroke.frag",

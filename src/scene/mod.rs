@@ -122,6 +122,75 @@ pub struct SceneCurve {
     pub dash: Vec<f32>,
     /// Where along the pattern the curve starts, in output pixels.
     pub dash_offset: f32,
+    /// Whether the curve is stroked (false for `color = "none"`: a fill-only shape).
+    pub stroked: bool,
+    /// The curve's fill, painted under its stroke, if any.
+    pub fill: Option<Fill>,
+}
+
+/// Which points a self-crossing boundary encloses (SVG's `fill-rule`): where the boundary
+/// winds around a point a nonzero number of times, or an odd number of times.
+///
+/// ```
+/// let star = "[[curve]]\nkind = \"path\"\nd = \"M 0 -1 L 0.59 0.81 L -0.95 -0.31 L 0.95 -0.31 L -0.59 0.81 Z\"\nfill = \"red\"\nfill_rule = \"evenodd\"\n";
+/// let scene = vkcurves::Scene::parse(star, "star.toml")?;
+/// assert_eq!(scene.curves[0].fill.unwrap().rule, vkcurves::FillRule::EvenOdd);
+/// # Ok::<(), vkcurves::SceneError>(())
+/// ```
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum FillRule {
+    /// Inside where the winding number is not 0 (SVG's default).
+    #[default]
+    NonZero,
+    /// Inside where the winding number is odd.
+    EvenOdd,
+}
+
+impl FillRule {
+    /// The scene file's word for it.
+    pub fn name(self) -> &'static str {
+        match self {
+            FillRule::NonZero => "nonzero",
+            FillRule::EvenOdd => "evenodd",
+        }
+    }
+
+    /// The rule a scene file's word names.
+    pub fn from_name(s: &str) -> Option<FillRule> {
+        match s {
+            "nonzero" => Some(FillRule::NonZero),
+            "evenodd" => Some(FillRule::EvenOdd),
+            _ => None,
+        }
+    }
+}
+
+/// A curve's fill: every subpath of a `path`, and any other curve from its first point to its
+/// last, is closed by a straight segment (as SVG closes open subpaths), and the region the
+/// subpaths enclose together under `rule` is painted in `color`, under the curve's stroke.
+///
+/// ```
+/// let heart = "[[curve]]\nkind = \"path\"\nd = \"M 0 0 C 0 1 1 1 1 0 C 1 -1 0 -1 0 0\"\nfill = \"#ff000080\"\ncolor = \"none\"\n";
+/// let scene = vkcurves::Scene::parse(heart, "heart.toml")?;
+/// let c = &scene.curves[0];
+/// assert_eq!(c.fill, Some(vkcurves::Fill::new([1.0, 0.0, 0.0, 128.0 / 255.0], vkcurves::FillRule::NonZero)));
+/// assert!(!c.stroked);
+/// # Ok::<(), vkcurves::SceneError>(())
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
+pub struct Fill {
+    /// Straight (not premultiplied) RGBA.
+    pub color: Color,
+    /// The fill rule.
+    pub rule: FillRule,
+}
+
+impl Fill {
+    /// A fill of `color` under `rule`.
+    pub fn new(color: Color, rule: FillRule) -> Fill {
+        Fill { color, rule }
+    }
 }
 
 /// A parsed scene file: the canvas, and the curves in drawing order.

@@ -110,4 +110,8 @@ pub(super) struct RawCurve {
     pub(super) param: Option<Spanned<String>>,
     pub(super) dash: Option<Spanned<Numbers>>,
     pub(super) dash_offset: Option<Spanned<f64>>,
+    /// Fill colour (any `color` form, or "none").
+    pub(super) fill: Option<Spanned<String>>,
+    /// "nonzero" or "evenodd".
+    pub(super) fill_rule: Option<Spanned<String>>,
 }

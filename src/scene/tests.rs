@@ -410,7 +410,7 @@ fn colors() {
     .unwrap_err()
     .to_string();
     assert!(
-        e.contains("is not #rrggbb, #rrggbbaa or a CSS color name"),
+        e.contains("is not #rrggbb, #rrggbbaa, a CSS color name"),
         "{e}"
     );
 }
@@ -665,4 +665,51 @@ fn width_profiles_parse_and_errors_have_places() {
         e.contains("s.toml:7:16: curve 0: width_interp needs"),
         "{e}"
     );
+}
+
+/// Fills (issue 29): `fill` takes every colour form, `color = "none"` leaves the stroke out,
+/// `fill_rule` names a rule; each mistake is an error at its place; no key means no fill,
+/// the stroke on and the nonzero rule; the keys round-trip through `to_toml`.
+#[test]
+fn fills_and_their_errors() {
+    let with = |keys: &str| GOOD.replace("width = 4.0", &format!("width = 4.0\n{keys}"));
+    let s = Scene::parse(GOOD, "s.toml").unwrap();
+    assert_eq!((s.curves[0].fill, s.curves[0].stroked), (None, true));
+    let none = with("fill = \"steelblue\"\nfill_rule = \"evenodd\"")
+        .replace("color = \"#1f77b4\"", "color = \"none\"");
+    let s = Scene::parse(&none, "s.toml").unwrap();
+    let c = &s.curves[0];
+    assert_eq!(
+        c.fill,
+        Some(Fill::new(
+            [70.0 / 255.0, 130.0 / 255.0, 180.0 / 255.0, 1.0],
+            FillRule::EvenOdd
+        ))
+    );
+    assert!(!c.stroked);
+    let back = Scene::parse(&s.to_toml(), "back.toml").unwrap();
+    assert_eq!(
+        (back.curves[0].fill, back.curves[0].stroked),
+        (c.fill, false)
+    );
+    let e = error(&with("fill_rule = \"evenodd\""));
+    assert!(
+        e.starts_with("s.toml:14:13: curve 0: fill_rule needs a fill"),
+        "{e}"
+    );
+    let e = error(&with("fill = \"red\"\nfill_rule = \"odd\""));
+    assert!(
+        e.starts_with(
+            "s.toml:15:13: curve 0: fill_rule must be \"nonzero\" or \"evenodd\", got \"odd\""
+        ),
+        "{e}"
+    );
+    let e = error(&with("fill = \"#12345\""));
+    assert!(
+        e.starts_with("s.toml:14:8: curve 0: fill \"#12345\" is not"),
+        "{e}"
+    );
+    // "none" is no fill.
+    let s = Scene::parse(&with("fill = \"none\""), "s.toml").unwrap();
+    assert_eq!(s.curves[0].fill, None);
 }

@@ -344,16 +344,47 @@ impl Scene {
                 ))
             }
         };
-        let mut color = match &raw.color {
-            None => [0.0, 0.0, 0.0, 1.0],
-            Some(s) => parse_color(s.get_ref()).ok_or_else(|| {
+        // `color = "none"`: not stroked (a fill-only shape).
+        let stroked = raw.color.as_ref().map_or(true, |s| s.get_ref() != "none");
+        let paint = |key: &str, s: &Spanned<String>| {
+            parse_color(s.get_ref()).ok_or_else(|| {
                 src.err(
                     Some(s.span()),
                     here,
-                    format!("color {:?} is not #rrggbb, #rrggbbaa or a CSS color name like \"steelblue\"", s.get_ref()),
+                    format!("{key} {:?} is not #rrggbb, #rrggbbaa, a CSS color name like \"steelblue\" or \"none\"", s.get_ref()),
+                )
+            })
+        };
+        let mut color = match &raw.color {
+            None => [0.0, 0.0, 0.0, 1.0],
+            Some(_) if !stroked => [0.0; 4],
+            Some(s) => paint("color", s)?,
+        };
+        let fill_color = match &raw.fill {
+            Some(s) if s.get_ref() != "none" => Some(paint("fill", s)?),
+            _ => None,
+        };
+        let fill_rule = match &raw.fill_rule {
+            None => FillRule::NonZero,
+            Some(r) if fill_color.is_none() => {
+                return Err(src.err(
+                    Some(r.span()),
+                    here,
+                    "fill_rule needs a fill (fill = COLOR)".into(),
+                ))
+            }
+            Some(r) => FillRule::from_name(r.get_ref()).ok_or_else(|| {
+                src.err(
+                    Some(r.span()),
+                    here,
+                    format!(
+                        "fill_rule must be \"nonzero\" or \"evenodd\", got {:?}",
+                        r.get_ref()
+                    ),
                 )
             })?,
         };
+        let mut fill = fill_color.map(|c| Fill::new(c, fill_rule));
         let (width, profile) = stroke_width(src, &raw, &curve, here)?;
         // A curve's tolerance overrides the canvas's, for the canvas default and its own auto.
         let own_tolerance = raw
@@ -375,6 +406,7 @@ impl Scene {
         };
         if note == Some(PathNote::Nothing) {
             color[3] = 0.0;
+            fill = None;
         }
         let note = note.map(|n| {
             let span = raw.d.as_ref().map(|d| d.span());
@@ -422,6 +454,8 @@ impl Scene {
                     ))
                 }
             },
+            stroked,
+            fill,
         };
         Ok((curve, note))
     }

@@ -157,7 +157,17 @@ impl SceneCurve {
                 }
             }
         }
-        let _ = writeln!(out, "color = \"{}\"", color_hex(self.color));
+        if self.stroked {
+            let _ = writeln!(out, "color = \"{}\"", color_hex(self.color));
+        } else {
+            out += "color = \"none\"\n";
+        }
+        if let Some(f) = &self.fill {
+            let _ = writeln!(out, "fill = \"{}\"", color_hex(f.color));
+            if f.rule != FillRule::NonZero {
+                let _ = writeln!(out, "fill_rule = \"{}\"", f.rule.name());
+            }
+        }
         match &self.profile {
             None => {
                 let _ = writeln!(out, "width = {}", num(self.width));

@@ -7,6 +7,7 @@ mod cli;
 mod common;
 mod eval;
 mod examples;
+mod fill;
 mod golden;
 mod making;
 mod render;

@@ -230,3 +230,43 @@ fn render_writes_svg() {
     assert!(stderr(&o).contains("broken.toml:3:10"), "{}", stderr(&o));
     assert!(!bad.exists(), "nothing written on error");
 }
+
+/// Fills in the export (issue 29): `scenes/fills.toml`'s fills (both rules, rings, open curves
+/// closed for filling, a translucent one) written as SVG and drawn by resvg match our render
+/// in colour within 1 px (tolerance 32/255); the export with the rules swapped does not.
+/// (Its strokes are left out here: their coverage is checked in ink by
+/// `svg_export_matches_the_renderer`, and tiny-skia draws the 1.5 px outline darker than
+/// the analytic coverage, by up to 57/255.)
+#[test]
+fn svg_export_fills_match_the_renderer_in_colour() {
+    use vkcurves::testing::coverage::color_mismatches;
+    let g = gpu();
+    let root = env!("CARGO_MANIFEST_DIR");
+    let mut scene = Scene::load(&std::path::Path::new(root).join("scenes/fills.toml")).unwrap();
+    for c in &mut scene.curves {
+        c.stroked = false;
+    }
+    let o = RenderOptions::default();
+    let ours = g.renderer.render(&scene, &o).unwrap();
+    let svg = scene.to_svg(&o);
+    assert!(
+        svg.contains("fill-rule=\"evenodd\"") && svg.contains("stroke=\"none\""),
+        "{svg}"
+    );
+    let theirs = resvg_render(&svg, (0.0, 0.0));
+    let (a, b, total) = color_mismatches(&ours, &theirs, 32);
+    println!("fills.toml: {a} ours-only, {b} resvg-only of {total} pixels in colour");
+    if (a, b) != (0, 0) {
+        let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"));
+        ours.save(dir.join("svg-fills-ours.png")).unwrap();
+        theirs.save(dir.join("svg-fills-resvg.png")).unwrap();
+        panic!("fills.toml: images in {}", dir.display());
+    }
+    let swapped = svg
+        .replace("fill-rule=\"evenodd\"", "fill-rule=\"x\"")
+        .replace("fill-rule=\"nonzero\"", "fill-rule=\"evenodd\"")
+        .replace("fill-rule=\"x\"", "fill-rule=\"nonzero\"");
+    let (a, b, _) = color_mismatches(&ours, &resvg_render(&swapped, (0.0, 0.0)), 32);
+    println!("rules swapped: {a} / {b} pixels differ");
+    assert!(a + b > 500, "the other rules must fail: {a} {b}");
+}

@@ -115,6 +115,8 @@ pub(crate) fn fit(
             param: Default::default(),
             dash: Vec::new(),
             dash_offset: 0.0,
+            stroked: true,
+            fill: None,
         }],
         animation: Default::default(),
         notes: Vec::new(),

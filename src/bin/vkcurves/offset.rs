@@ -54,6 +54,8 @@ pub(crate) fn offset(
             param: Default::default(),
             dash: Vec::new(),
             dash_offset: 0.0,
+            stroked: true,
+            fill: None,
         });
     }
     let written = Scene {

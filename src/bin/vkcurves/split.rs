@@ -26,6 +26,13 @@ pub(crate) fn split(scene_path: &Path, index: usize, at: &[f64], output: &Path) 
         .curve
         .split_at(at)
         .map_err(|e| anyhow::anyhow!("{}: curve {index}: --at: {e}", scene_path.display()))?;
+    // A piece filled on its own would close its own region, not the original's: pieces are
+    // strokes only.
+    if original.fill.is_some() {
+        eprintln!(
+            "vkcurves: note: curve {index}'s fill is not kept: each piece would close a region of its own"
+        );
+    }
     let pieces = pieces.into_iter().map(|p| {
         let ends = [p.knots[0], *p.knots.last().expect("two knots at least")];
         let profile = original
@@ -37,6 +44,8 @@ pub(crate) fn split(scene_path: &Path, index: usize, at: &[f64], output: &Path) 
             curve: p.curve,
             width: profile.as_ref().map_or(original.width, |w| w.max_width()),
             profile,
+            fill: None,
+            stroked: true,
             ..original.clone()
         }
     });

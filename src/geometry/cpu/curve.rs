@@ -39,6 +39,14 @@ pub fn range_param([t0, t1]: [f32; 2], i: u32, n: u32) -> f32 {
     t0 * (1.0 - u) + t1 * u
 }
 
+/// Sample `i` of a fill's ring of `n` samples over `[t0, t1]` (`FLAG_RING`): the first `n - 1`
+/// as [`range_param`] spreads `n - 1`, the last at the first's parameter, so the ring closes
+/// on the same bits (`curve_param` in `glsl/curve.glsl`).
+pub fn ring_param(t_range: [f32; 2], i: u32, n: u32) -> f32 {
+    let n = n.saturating_sub(1);
+    range_param(t_range, if i == n { 0 } else { i }, n)
+}
+
 /// The same parameter in f64, for accurate reference values.
 pub fn sample_param_f64(i: u32, n: u32) -> f64 {
     if n <= 1 {

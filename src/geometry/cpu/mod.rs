@@ -16,6 +16,7 @@ pub mod bspline;
 pub mod catmull_rom;
 pub mod curvature;
 pub mod curve;
+pub mod fill;
 pub mod hermite;
 pub(crate) mod kind;
 

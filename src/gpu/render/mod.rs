@@ -146,6 +146,9 @@ pub fn output_size(scene: &Scene, scale: f32, side_limit: u32) -> Result<(u32, u
     Ok((w as u32, h as u32))
 }
 
+/// A quad pipeline's states: MSAA samples, shader variant, eval stage, what it draws.
+type QuadKey = (u32, Variant, EvalStage, quads::QuadKind);
+
 /// Renders scenes; keeps its pipelines for reuse.
 ///
 /// ```
@@ -163,13 +166,16 @@ pub fn output_size(scene: &Scene, scale: f32, side_limit: u32) -> Result<(u32, u
 pub struct Renderer<'c> {
     ctx: &'c Context,
     depth_format: vk::Format,
+    /// `depth_format` has a stencil aspect (for the quad path's fills).
+    stencil: bool,
     /// Made at first use of the quad path (1.5 MiB).
     quad_indices: std::sync::OnceLock<Buffer<'c>>,
-    pipelines: Mutex<HashMap<(u32, Variant, EvalStage), Arc<Pipeline<'c>>>>,
+    pipelines: Mutex<HashMap<QuadKey, Arc<Pipeline<'c>>>>,
     variant: Variant,
     kernel: EvalKernel<'c>,
-    /// The tile rasterizer's pipelines, without and with width profiles (`TAPERED`).
-    raster: [std::sync::OnceLock<Pipeline<'c>>; 2],
+    /// The tile rasterizer's pipelines, without and with width profiles (`TAPERED`, bit 0)
+    /// and fills (`FILLS`, bit 1).
+    raster: [std::sync::OnceLock<Pipeline<'c>>; 4],
     /// Most samples one `eval.comp` binding writes ([`Renderer::set_chunk_limits`]).
     chunk_samples: u64,
     /// Most tile-list entries one raster band binds.
@@ -197,18 +203,26 @@ impl<'c> Renderer<'c> {
         if !ctx.sample_rate_shading() {
             return Err(VkError::MissingFeature("sampleRateShading"));
         }
-        // Every Vulkan device supports one of these as a depth attachment. Depth-only
-        // formats, so DEPTH_STENCIL_ATTACHMENT_OPTIMAL serves without
-        // separateDepthStencilLayouts.
-        let depth_format = [vk::Format::D32_SFLOAT, vk::Format::X8_D24_UNORM_PACK32]
-            .into_iter()
-            .find(|&f| {
-                ctx.optimal_tiling_supports(f, vk::FormatFeatureFlags::DEPTH_STENCIL_ATTACHMENT)
-            })
-            .ok_or(VkError::MissingFeature("a depth attachment format"))?;
+        // Every Vulkan device supports one of the first two as a depth and stencil
+        // attachment (the quad path's fills are stencil-then-cover); one layout serves both
+        // aspects, so DEPTH_STENCIL_ATTACHMENT_OPTIMAL needs no separateDepthStencilLayouts.
+        let depth_format = [
+            vk::Format::D32_SFLOAT_S8_UINT,
+            vk::Format::D24_UNORM_S8_UINT,
+            vk::Format::D32_SFLOAT,
+            vk::Format::X8_D24_UNORM_PACK32,
+        ]
+        .into_iter()
+        .find(|&f| ctx.optimal_tiling_supports(f, vk::FormatFeatureFlags::DEPTH_STENCIL_ATTACHMENT))
+        .ok_or(VkError::MissingFeature("a depth attachment format"))?;
+        let stencil = matches!(
+            depth_format,
+            vk::Format::D32_SFLOAT_S8_UINT | vk::Format::D24_UNORM_S8_UINT
+        );
         Ok(Renderer {
             ctx,
             depth_format,
+            stencil,
             quad_indices: std::sync::OnceLock::new(),
             pipelines: Mutex::new(HashMap::new()),
             variant,
@@ -401,7 +415,8 @@ impl<'c> Renderer<'c> {
         width: u32,
         height: u32,
     ) -> Result<quads::QuadInputs<'c>, RenderError> {
-        let translucent = scene.curves.iter().any(|c| c.color[3] < 1.0);
+        // Fills too: their stencil is per sample, so one sample would alias their edges.
+        let translucent = scene.curves.iter().any(|c| c.color[3] < 1.0) || !list.fills.is_empty();
         let msaa = if options.msaa == 1 && translucent && self.supported_msaa().contains(&4) {
             4
         } else {
@@ -411,7 +426,12 @@ impl<'c> Renderer<'c> {
             msaa,
             ..options.clone()
         };
-        let pipeline = self.pipeline(options.msaa, self.variant, options.eval_stage)?;
+        let pipeline = self.pipeline(
+            options.msaa,
+            self.variant,
+            options.eval_stage,
+            quads::QuadKind::Stroke,
+        )?;
         let extent = vk::Extent2D { width, height };
         self.upload_quads(pipeline, scene, list, extent, options)
     }

@@ -8,7 +8,7 @@ use super::{
     premultiplied, unpremultiply, DrawList, EvalStage, ImageView, RenderError, RenderOptions,
     Renderer, RowSink, COLOR_FORMAT,
 };
-use crate::draw::draw_list::DEPTH_PASS;
+use crate::draw::draw_list::{FillGroup, DEPTH_PASS};
 use crate::geometry::projection::ortho_vk;
 use crate::gpu::eval::{texel_views, KernelInputs};
 use crate::gpu::shaders::{self, Variant};
@@ -20,7 +20,7 @@ use crate::gpu::vk::pipeline::{
     BindingKind, DescriptorSet, GraphicsDesc, Pipeline, PipelineLayoutDesc, Resource,
 };
 use crate::gpu::vk::{conv, Buffer, Image, VkError};
-use crate::scene::Scene;
+use crate::scene::{FillRule, Scene};
 use crate::shader_types::{stroke_spec, EvalPush, StrokePush};
 use ash::vk;
 use gpu_allocator::MemoryLocation;
@@ -50,6 +50,35 @@ const PREMULTIPLIED_OVER: vk::PipelineColorBlendAttachmentState =
 /// depth half of the once-per-curve rule ([`super`], "Each curve once per pixel").
 const ONCE_PER_CURVE_DEPTH_TEST: vk::CompareOp = vk::CompareOp::LESS;
 
+/// What a quad-path pipeline draws: strokes (`stroke.vert`/`.frag`), or one of a fill's two
+/// passes (`fill.vert`/`.frag`): stencil-then-cover.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub(crate) enum QuadKind {
+    /// The capsules of strokes.
+    Stroke,
+    /// A fill's fans into the stencil, colour writes off: front faces increment, back faces
+    /// decrement (wrapping), so a sample's count is its winding number mod 256.
+    StencilNonZero,
+    /// The same, but each fan inverts the count's low bit: its parity.
+    StencilEvenOdd,
+    /// The fans again where the count is not 0, in the fill's colour, zeroing the count: each
+    /// sample of the shape blends once, and the stencil is clear for the next fill.
+    Cover,
+}
+
+/// A stencil op state: `pass` where the test (`compare` against 0 under `mask`) passes.
+fn stencil(compare: vk::CompareOp, pass: vk::StencilOp, mask: u32) -> vk::StencilOpState {
+    vk::StencilOpState {
+        fail_op: vk::StencilOp::KEEP,
+        pass_op: pass,
+        depth_fail_op: vk::StencilOp::KEEP,
+        compare_op: compare,
+        compare_mask: 0xFF,
+        write_mask: mask,
+        reference: 0,
+    }
+}
+
 impl<'c> Renderer<'c> {
     /// The quad pipeline for these states, made at first use. The cache's lock is held only
     /// to look up or insert, never while a pipeline is created or drawn with: callers get an
@@ -59,8 +88,9 @@ impl<'c> Renderer<'c> {
         msaa: u32,
         variant: Variant,
         stage: EvalStage,
+        kind: QuadKind,
     ) -> Result<Arc<Pipeline<'c>>, VkError> {
-        let key = (msaa, variant, stage);
+        let key = (msaa, variant, stage, kind);
         if let Some(p) = self
             .pipelines
             .lock()
@@ -69,7 +99,7 @@ impl<'c> Renderer<'c> {
         {
             return Ok(Arc::clone(p));
         }
-        let p = Arc::new(self.create_pipeline(msaa, variant, stage)?);
+        let p = Arc::new(self.create_pipeline(msaa, variant, stage, kind)?);
         let mut map = self.pipelines.lock().unwrap_or_else(|e| e.into_inner());
         Ok(Arc::clone(map.entry(key).or_insert(p)))
     }
@@ -79,13 +109,56 @@ impl<'c> Renderer<'c> {
         msaa: u32,
         variant: Variant,
         stage: EvalStage,
+        kind: QuadKind,
     ) -> Result<Pipeline<'c>, VkError> {
         let _t = crate::gpu::timings::stage(self.timings(), "pipelines");
+        let always = vk::CompareOp::ALWAYS;
+        let (vertex, fragment, depth_test, stencil, blend) = match kind {
+            QuadKind::Stroke => (
+                "stroke.vert",
+                "stroke.frag",
+                Some(ONCE_PER_CURVE_DEPTH_TEST),
+                None,
+                PREMULTIPLIED_OVER,
+            ),
+            QuadKind::StencilNonZero | QuadKind::StencilEvenOdd => {
+                let (front, back, mask) = if kind == QuadKind::StencilNonZero {
+                    (
+                        vk::StencilOp::INCREMENT_AND_WRAP,
+                        vk::StencilOp::DECREMENT_AND_WRAP,
+                        0xFF,
+                    )
+                } else {
+                    (vk::StencilOp::INVERT, vk::StencilOp::INVERT, 0x01)
+                };
+                let off = vk::PipelineColorBlendAttachmentState {
+                    color_write_mask: vk::ColorComponentFlags::empty(),
+                    ..PREMULTIPLIED_OVER
+                };
+                let faces = (stencil(always, front, mask), stencil(always, back, mask));
+                ("fill.vert", "fill.frag", None, Some(faces), off)
+            }
+            QuadKind::Cover => {
+                let cover = stencil(vk::CompareOp::NOT_EQUAL, vk::StencilOp::ZERO, 0xFF);
+                (
+                    "fill.vert",
+                    "fill.frag",
+                    None,
+                    Some((cover, cover)),
+                    PREMULTIPLIED_OVER,
+                )
+            }
+        };
+        if stencil.is_some() && !self.stencil {
+            return Err(VkError::MissingFeature(
+                "a depth and stencil attachment format",
+            ));
+        }
         Pipeline::graphics(
             self.ctx,
             &GraphicsDesc {
-                vertex: shaders::spirv("stroke.vert", variant),
-                fragment: shaders::spirv("stroke.frag", variant),
+                vertex: shaders::spirv(vertex, variant),
+                fragment: shaders::spirv(fragment, variant),
                 specialization: &[
                     (
                         stroke_spec::EVAL_IN_VERTEX,
@@ -95,10 +168,12 @@ impl<'c> Renderer<'c> {
                 ],
                 color_format: COLOR_FORMAT,
                 depth_format: Some(self.depth_format),
+                stencil_format: self.stencil.then_some(self.depth_format),
                 samples: conv::sample_count_flags(msaa).unwrap(),
-                sample_shading: msaa > 1,
-                depth_test: Some(ONCE_PER_CURVE_DEPTH_TEST),
-                blend: PREMULTIPLIED_OVER,
+                sample_shading: msaa > 1 && kind == QuadKind::Stroke,
+                depth_test,
+                stencil,
+                blend,
             },
             &PipelineLayoutDesc {
                 bindings: &[BindingKind::UniformTexelBuffer; 4],
@@ -180,8 +255,24 @@ impl<'c> Renderer<'c> {
             samples,
             vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT
                 | vk::ImageUsageFlags::TRANSIENT_ATTACHMENT,
-            vk::ImageAspectFlags::DEPTH,
+            if self.stencil {
+                vk::ImageAspectFlags::DEPTH | vk::ImageAspectFlags::STENCIL
+            } else {
+                vk::ImageAspectFlags::DEPTH
+            },
         )?;
+        // A fill's two passes, where the list has fills.
+        let fills = if list.fills.is_empty() {
+            None
+        } else {
+            let stage = options.eval_stage;
+            let make = |kind| self.pipeline(msaa, self.variant, stage, kind);
+            Some(FillPipelines {
+                nonzero: make(QuadKind::StencilNonZero)?,
+                even_odd: make(QuadKind::StencilEvenOdd)?,
+                cover: make(QuadKind::Cover)?,
+            })
+        };
         self.quad_indices()?;
         // Every sample's half width, by sample index (one texel at least).
         let mut radii = list.sample_radii();
@@ -211,6 +302,7 @@ impl<'c> Renderer<'c> {
             multisampled,
             depth,
             pipeline,
+            fills,
             extent,
         })
     }
@@ -287,10 +379,10 @@ impl<'c> Renderer<'c> {
             color: q.multisampled.as_ref().map_or(resolved, Attachment::Image),
             resolve: q.multisampled.as_ref().map(|_| resolved),
             depth: &q.depth,
+            stencil: self.stencil,
             clear: q.clear,
             extent: q.extent,
         });
-        rec.bind(pipeline, &sets.draw);
         rec.bind_index_buffer(self.quad_indices.get().expect("made by upload_quads"));
         // Quads from..to, as indexed draws of at most QUADS_PER_DRAW.
         let draw_quads = |from: u32, to: u32| {
@@ -301,21 +393,20 @@ impl<'c> Renderer<'c> {
                 done += n;
             }
         };
-        // Depth passes of DEPTH_PASS curves (DrawList::set_depths restarts its steps there),
-        // with depth cleared between them: a later pass's curves draw over the earlier ones.
         let descs = &batch.descs;
-        for (p, first) in (0..descs.len()).step_by(DEPTH_PASS).enumerate() {
-            let last = (first + DEPTH_PASS).min(descs.len());
-            if p > 0 {
-                rec.clear_depth(q.extent);
+        // The strokes of descs from..to: in the compute path a quad per sample (none after
+        // a curve's last, none of a fill's ring), else one draw per desc.
+        let strokes = |from: usize, to: usize| {
+            if from >= to {
+                return;
             }
+            rec.bind(pipeline, &sets.draw);
             if q.compute {
-                // The pass's curves at once: a quad per sample (none after a curve's last).
                 rec.push_constants(pipeline, &q.push);
-                let end = descs[last - 1].first_sample + descs[last - 1].sample_count;
-                draw_quads(descs[first].first_sample, end);
+                let end = descs[to - 1].first_sample + descs[to - 1].sample_count;
+                draw_quads(descs[from].first_sample, end);
             } else {
-                for (i, &quads) in q.list.quads.iter().enumerate().take(last).skip(first) {
+                for (i, &quads) in q.list.quads.iter().enumerate().take(to).skip(from) {
                     rec.push_constants(
                         pipeline,
                         &StrokePush {
@@ -326,6 +417,45 @@ impl<'c> Renderer<'c> {
                     draw_quads(0, quads);
                 }
             }
+        };
+        // A fill: its rings' fans into the stencil, then again through it in its colour.
+        let fill = |f: &FillGroup| {
+            let fp = q
+                .fills
+                .as_ref()
+                .expect("fill pipelines for a list with fills");
+            let stencil = match f.rule {
+                FillRule::NonZero => &fp.nonzero,
+                FillRule::EvenOdd => &fp.even_odd,
+            };
+            for p in [&**stencil, &*fp.cover] {
+                rec.bind(p, &sets.draw);
+                for r in f.descs.clone() {
+                    let n = descs[r as usize].sample_count;
+                    rec.push_constants(p, &StrokePush { curve: r, ..q.push });
+                    rec.draw(3 * n.saturating_sub(2), 0);
+                }
+            }
+        };
+        // Depth passes of DEPTH_PASS curves (DrawList::set_depths restarts its steps there),
+        // with depth cleared between them: a later pass's curves draw over the earlier ones.
+        // Within a pass, strokes and fills in drawing order (fills ignore depth: a fill paints
+        // over the strokes before it, and the strokes after it over it).
+        let mut fills = q.list.fills.iter().peekable();
+        let mut at = 0;
+        for (p, first) in (0..descs.len()).step_by(DEPTH_PASS).enumerate() {
+            let last = (first + DEPTH_PASS).min(descs.len());
+            if p > 0 {
+                rec.clear_depth(q.extent);
+            }
+            at = at.max(first);
+            while let Some(f) = fills.next_if(|f| (f.descs.start as usize) < last) {
+                strokes(at, f.descs.start as usize);
+                fill(f);
+                at = f.descs.end as usize;
+            }
+            strokes(at, last);
+            at = at.max(last);
         }
         rec.end_rendering();
     }
@@ -400,7 +530,16 @@ pub(crate) struct QuadInputs<'c> {
     multisampled: Option<Image<'c>>,
     depth: Image<'c>,
     pipeline: Arc<Pipeline<'c>>,
+    /// The fills' pipelines, where the list has fills.
+    fills: Option<FillPipelines<'c>>,
     pub(super) extent: vk::Extent2D,
+}
+
+/// A fill's stencil passes (by rule) and its cover pass on the quad path.
+struct FillPipelines<'c> {
+    nonzero: Arc<Pipeline<'c>>,
+    even_odd: Arc<Pipeline<'c>>,
+    cover: Arc<Pipeline<'c>>,
 }
 
 /// The descriptor sets of a quad draw, borrowing its [`QuadInputs`].

@@ -5,13 +5,14 @@
 
 use super::{premultiplied, unpremultiply, DrawList, ImageView, RenderError, Renderer, RowSink};
 use crate::draw::chunks::{self, BandLimits, Grid};
-use crate::draw::tiles::{self, CurveSpan};
+use crate::draw::tiles::{self, CurveSpan, FillSpan};
 use crate::geometry::projection::ortho_vk;
 use crate::gpu::eval::KernelInputs;
 use crate::gpu::shaders::{self, Variant};
 use crate::gpu::vk::command::scopes::{HOST_AND_COMPUTE_READ, HOST_READ, SHADER_WRITE};
 use crate::gpu::vk::pipeline::{BindingKind, Pipeline, PipelineLayoutDesc, Resource};
 use crate::gpu::vk::{Buffer, VkError};
+use crate::scene::FillRule;
 use crate::scene::Scene;
 use crate::shader_types::{raster_spec, EvalPush, RasterPush};
 use ash::vk;
@@ -29,9 +30,10 @@ const MAX_TILE_ENTRIES: usize = 1 << 28;
 const STREAM_PIXELS: u64 = 1 << 19;
 
 impl<'c> Renderer<'c> {
-    /// raster.comp for scenes with width profiles (`tapered`) or without.
-    fn raster_pipeline(&self, tapered: bool) -> Result<&Pipeline<'c>, VkError> {
-        let cell = &self.raster[usize::from(tapered)];
+    /// raster.comp for scenes with width profiles (`tapered`) or without, with fills or
+    /// without.
+    fn raster_pipeline(&self, tapered: bool, fills: bool) -> Result<&Pipeline<'c>, VkError> {
+        let cell = &self.raster[usize::from(tapered) | usize::from(fills) << 1];
         if let Some(p) = cell.get() {
             return Ok(p);
         }
@@ -39,7 +41,10 @@ impl<'c> Renderer<'c> {
         let p = Pipeline::compute(
             self.ctx,
             shaders::spirv("raster.comp", Variant::Fixed),
-            &[(raster_spec::TAPERED, u32::from(tapered))],
+            &[
+                (raster_spec::TAPERED, u32::from(tapered)),
+                (raster_spec::FILLS, u32::from(fills)),
+            ],
             &PipelineLayoutDesc {
                 bindings: &[
                     BindingKind::UniformTexelBuffer,
@@ -47,6 +52,7 @@ impl<'c> Renderer<'c> {
                     BindingKind::UniformTexelBuffer,
                     BindingKind::UniformTexelBuffer,
                     BindingKind::StorageBuffer,
+                    BindingKind::UniformTexelBuffer,
                     BindingKind::UniformTexelBuffer,
                 ],
                 stages: vk::ShaderStageFlags::COMPUTE,
@@ -107,7 +113,7 @@ impl<'c> Renderer<'c> {
         })?;
         drop(eval);
         drop(inputs);
-        let spans: Vec<CurveSpan> = batch
+        let mut spans: Vec<CurveSpan> = batch
             .descs
             .iter()
             .map(|d| CurveSpan {
@@ -115,10 +121,25 @@ impl<'c> Renderer<'c> {
                 sample_count: d.sample_count,
                 half_width: d.half_width,
                 flags: d.flags,
+                fill: 0,
+            })
+            .collect();
+        let fills: Vec<FillSpan> = list
+            .fills
+            .iter()
+            .enumerate()
+            .map(|(f, g)| {
+                for s in &mut spans[g.descs.start as usize..g.descs.end as usize] {
+                    s.fill = f as u32 + 1;
+                }
+                FillSpan {
+                    rings: g.descs.clone(),
+                    even_odd: g.rule == FillRule::EvenOdd,
+                }
             })
             .collect();
         let positions = &samples.mapped_as::<Vec4>()[..total];
-        let binning = || tiles::bin(positions, &spans, width, height, MAX_TILE_ENTRIES);
+        let binning = || tiles::bin(positions, &spans, &fills, width, height, MAX_TILE_ENTRIES);
         let Some(mut bins) = crate::gpu::timings::time(self.timings(), "binning", binning) else {
             return Ok(false);
         };
@@ -140,19 +161,30 @@ impl<'c> Renderer<'c> {
             return Ok(false);
         };
         // Scene colors are 8 bits a channel, so RGBA8 loses nothing.
-        let styles: Vec<[u32; 2]> = batch
+        let rgba8 = |c: [f32; 4]| {
+            let c = c.map(|v| (v.clamp(0.0, 1.0) * 255.0).round() as u32);
+            c[0] | c[1] << 8 | c[2] << 16 | c[3] << 24
+        };
+        let run_last = list.run_last();
+        let styles: Vec<[u32; 4]> = batch
             .descs
             .iter()
-            .map(|d| {
-                let c = d.color.map(|v| (v.clamp(0.0, 1.0) * 255.0).round() as u32);
-                [
-                    c[0] | c[1] << 8 | c[2] << 16 | c[3] << 24,
-                    d.half_width.to_bits(),
-                ]
-            })
+            .zip(&run_last)
+            .map(|(d, &last)| [rgba8(d.color), d.half_width.to_bits(), last, 0])
             .collect();
+        let fill_styles: Vec<[u32; 2]> = list
+            .fills
+            .iter()
+            .map(|f| [rgba8(f.color), u32::from(f.rule == FillRule::EvenOdd)])
+            .collect();
+        let fill_styles = if fill_styles.is_empty() {
+            vec![[0, 0]]
+        } else {
+            fill_styles
+        };
         let texel = vk::BufferUsageFlags::UNIFORM_TEXEL_BUFFER;
         let styles_buf = Buffer::with_data(ctx, "raster styles", texel, &styles)?;
+        let fill_styles_buf = Buffer::with_data(ctx, "raster fill styles", texel, &fill_styles)?;
         let start_buf = Buffer::with_data(ctx, "raster tile starts", texel, &starts)?;
         let most_pixels = bands
             .iter()
@@ -175,7 +207,7 @@ impl<'c> Renderer<'c> {
             vec![0.0]
         };
         let radii_buf = Buffer::with_data(ctx, "raster radii", texel, &radii)?;
-        let pipeline = self.raster_pipeline(tapered)?;
+        let pipeline = self.raster_pipeline(tapered, !list.fills.is_empty())?;
         let background = premultiplied(scene.canvas.background);
         // Band by band, top to bottom: its lists written (and their listings freed) straight
         // into a buffer of its own (one texel at least, read from the band's first entry,
@@ -203,9 +235,9 @@ impl<'c> Renderer<'c> {
                     total as u64 * 16,
                 )?),
                 Resource::Texel(styles_buf.texel_view(
-                    vk::Format::R32G32_UINT,
+                    vk::Format::R32G32B32A32_UINT,
                     0,
-                    styles.len() as u64 * 8,
+                    styles.len() as u64 * 16,
                 )?),
                 Resource::Texel(start_buf.texel_view(
                     vk::Format::R32_UINT,
@@ -226,6 +258,11 @@ impl<'c> Renderer<'c> {
                     vk::Format::R32_SFLOAT,
                     0,
                     radii.len() as u64 * 4,
+                )?),
+                Resource::Texel(fill_styles_buf.texel_view(
+                    vk::Format::R32G32_UINT,
+                    0,
+                    fill_styles.len() as u64 * 8,
                 )?),
             ])?;
             crate::gpu::timings::submit(ctx, self.timings(), ("raster", "raster"), |rec| {

@@ -285,6 +285,8 @@ pub struct Target<'a> {
     pub resolve: Option<Attachment<'a>>,
     /// The depth attachment.
     pub depth: &'a Image<'a>,
+    /// `depth` is the stencil attachment too (a combined format, cleared to 0).
+    pub stencil: bool,
     /// The color cleared to, premultiplied.
     pub clear: [f32; 4],
     /// The render area, from the origin.
@@ -533,11 +535,14 @@ impl<'a> Recorder<'a> {
             extent: target.extent,
         };
         let colors = [color];
-        let info = vk::RenderingInfo::default()
+        let mut info = vk::RenderingInfo::default()
             .render_area(area)
             .layer_count(1)
             .color_attachments(&colors)
             .depth_attachment(&depth);
+        if target.stencil {
+            info = info.stencil_attachment(&depth);
+        }
         let viewport = vk::Viewport {
             x: 0.0,
             y: 0.0,
@@ -600,6 +605,12 @@ impl<'a> Recorder<'a> {
 
     /// Draws `count` indices from the start of the bound index buffer, each offset by
     /// `vertex_offset`, one instance, without vertex buffers.
+    pub fn draw(&self, count: u32, first_vertex: u32) {
+        // SAFETY: `cmd` is recording and every handle is borrowed for 'a, past the submission.
+        unsafe { self.device.cmd_draw(self.cmd, count, 1, first_vertex, 0) };
+    }
+
+    /// Draws `count` indices of the bound index buffer, from vertex `vertex_offset` on.
     pub fn draw_indexed(&self, count: u32, vertex_offset: i32) {
         // SAFETY: `cmd` is recording and every handle is borrowed for 'a, past the submission.
         unsafe {

@@ -145,6 +145,11 @@ pub struct GraphicsDesc<'a> {
     pub sample_shading: bool,
     /// Depth test with this compare op, depth writes on.
     pub depth_test: Option<vk::CompareOp>,
+    /// The stencil attachment's format (the depth attachment's, a combined format), if the
+    /// rendering has one.
+    pub stencil_format: Option<vk::Format>,
+    /// The stencil test for front- and back-facing triangles, if any.
+    pub stencil: Option<(vk::StencilOpState, vk::StencilOpState)>,
     /// The color attachment's blend state.
     pub blend: vk::PipelineColorBlendAttachmentState,
 }
@@ -283,6 +288,12 @@ impl<'c> Pipeline<'c> {
                 .depth_write_enable(true)
                 .depth_compare_op(op);
         }
+        if let Some((front, back)) = desc.stencil {
+            depth_stencil = depth_stencil
+                .stencil_test_enable(true)
+                .front(front)
+                .back(back);
+        }
         let attachments = [desc.blend];
         let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&attachments);
         let dynamic_states = [vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];
@@ -292,6 +303,9 @@ impl<'c> Pipeline<'c> {
             vk::PipelineRenderingCreateInfo::default().color_attachment_formats(&formats);
         if let Some(f) = desc.depth_format {
             rendering = rendering.depth_attachment_format(f);
+        }
+        if let Some(f) = desc.stencil_format {
+            rendering = rendering.stencil_attachment_format(f);
         }
         let info = [vk::GraphicsPipelineCreateInfo::default()
             .stages(&stages)

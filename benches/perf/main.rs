@@ -26,6 +26,10 @@
 //! * suite scale: 250 vs 1,000 small cases in one `vkcurves test` process (marginal cost per
 //!   case, peak memory), and `--jobs 1` vs `--jobs 2` on 200 failing cases.
 //!
+//! * fills: 10,000 fixed-seed filled shapes at 2048x2048 (issue 29), whole process, beside
+//!   resvg (the same shapes as SVG) and vello_cpu (`--vello-fills`, 2 worker threads), with
+//!   peak memory (`fills.rs`).
+//!
 //! * scaling (only with `VKCURVES_BENCH_ONLY=scaling`, minutes): whole-process time and peak
 //!   memory against curve count, canvas side, dash count and samples per curve, each beside
 //!   resvg on the same input, with the fitted log-log slopes (issue 23 item 6).
@@ -35,8 +39,10 @@
 //!   controls (issue 23's "done when").
 //!
 //! `VKCURVES_BENCH_ROUNDS` sets the rounds (default 9; `VKCURVES_BENCH_SCALING_ROUNDS` those
-//! of the scaling rows, default 1); `VKCURVES_BENCH_ONLY=eval,csv,render,process,suite,
-//! animate,width,analysis,suite-scale,scaling,scale-accuracy` runs some sections only.
+//! of the scaling rows, default 1); `VKCURVES_BENCH_ONLY=eval,csv,render,process,fills,
+//! suite,animate,width,analysis,suite-scale,scaling,scale-accuracy` runs some sections only.
+
+mod fills;
 
 use glam::Vec4;
 use std::path::{Path, PathBuf};
@@ -1763,6 +1769,10 @@ fn main() {
         vello_anchor(Path::new(&args[2]), Path::new(&args[3]));
         return;
     }
+    if args.get(1).is_some_and(|a| a == "--vello-fills") {
+        fills::vello_fills(Path::new(&args[2]), Path::new(&args[3]));
+        return;
+    }
     let rounds: usize = std::env::var("VKCURVES_BENCH_ROUNDS")
         .ok()
         .and_then(|s| s.parse().ok())
@@ -1806,6 +1816,9 @@ fn main() {
     }
     if run("process") {
         process_section(rounds, &dir, (&cubics_toml, &cubics_svg, &cubics));
+    }
+    if run("fills") {
+        fills::fills_section(rounds, &dir);
     }
     if run("suite") {
         suite_section(rounds, &dir);
