@@ -56,10 +56,10 @@
 
 // The layers, bottom to top (ARCHITECTURE.md, "Layers"; tests/layers.rs enforces the rule
 // that a file imports only its own layer and those below it).
-pub mod draw;
+mod draw;
 mod error;
-pub mod geometry;
-pub mod gpu;
+mod geometry;
+mod gpu;
 pub mod io;
 #[cfg(test)]
 mod layers;

@@ -10,7 +10,8 @@
 //! The grid is the bound of what is found: two roots closer than a grid step apart with the
 //! same sign on both sides of the pair are not seen.
 
-use crate::geometry::bezier::{minima, sign_changes, Segments, GRID, TOLERANCE};
+use crate::geometry::bezier::{at, minima, sign_changes, Segments, GRID, TOLERANCE};
+use crate::geometry::cpu::curve::CurveF64;
 use crate::geometry::curve::Curve;
 use glam::{DVec2, DVec3, DVec4};
 use serde::Serialize;
@@ -144,25 +145,44 @@ pub fn segment_frames(curve: &Curve, per_segment: usize) -> Vec<Vec<Option<Local
         .collect()
 }
 
-/// The tight bounding box `[x0, y0, x1, y1]` of the projected curve: its segments' ends and
-/// the points where `x'` or `y'` changes sign ([`extrema`]).
+/// The tight bounding box `[x0, y0, x1, y1]` of the projected curve, the one every part uses
+/// (`check`, `view = "auto"`, the bbox overlay): the segment ends plus every point inside a
+/// segment where `x'` or `y'` changes sign. A segment whose Bezier points all lie within
+/// the box of its two ends (the curve stays in its points' hull) needs no search.
 pub fn bounding_box(curve: &Curve) -> [f64; 4] {
-    let s = Segments::new(curve);
-    let e = extrema(curve);
-    let ends = (0..s.segments.len()).flat_map(|i| [s.at(i, 0.0)[0], s.at(i, 1.0)[0]]);
-    let inner = e.x.iter().chain(&e.y).map(|&t| {
-        let (i, u) = s.local(t);
-        s.at(i, u)[0]
-    });
-    ends.chain(inner).fold(
-        [
-            f64::INFINITY,
-            f64::INFINITY,
-            f64::NEG_INFINITY,
-            f64::NEG_INFINITY,
-        ],
-        |b, q| [b[0].min(q.x), b[1].min(q.y), b[2].max(q.x), b[3].max(q.y)],
-    )
+    let segments = CurveF64::new(curve).bezier_segments();
+    let k = segments.len() as f64;
+    let mut bbox = [
+        f64::INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::NEG_INFINITY,
+    ];
+    let mut grow = |q: DVec3| {
+        bbox[0] = bbox[0].min(q.x);
+        bbox[1] = bbox[1].min(q.y);
+        bbox[2] = bbox[2].max(q.x);
+        bbox[3] = bbox[3].max(q.y);
+    };
+    for (_, seg) in &segments {
+        let (a, b) = (at(seg, 0.0, k)[0], at(seg, 1.0, k)[0]);
+        grow(a);
+        grow(b);
+        let (lo, hi) = (a.min(b), a.max(b));
+        let inside = seg.iter().all(|p| {
+            let q = p.truncate() / p.w;
+            q.x >= lo.x && q.x <= hi.x && q.y >= lo.y && q.y <= hi.y
+        });
+        if inside {
+            continue;
+        }
+        for axis in 0..2 {
+            for s in sign_changes(|s| at(seg, s, k)[1][axis]) {
+                grow(at(seg, s, k)[0]);
+            }
+        }
+    }
+    bbox
 }
 
 /// Where `dx/dt` and `dy/dt` change sign, sorted; a zero exactly at a weld or an end is not a
@@ -828,7 +848,7 @@ impl Curve {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::cpu::curve::{evaluate_f64, CurveF64};
+    use crate::geometry::cpu::curve::evaluate_f64;
     use crate::geometry::cpu::testing::{random_curve, Rng};
     use crate::CurveKind;
     use glam::Vec4;

@@ -25,7 +25,7 @@
 //! to see that it is C1 (Hermite, aligned handles) or only C0/G1 in general.
 
 use crate::geometry::analysis::{Extrema, MaxCurvature};
-use crate::geometry::bezier::{at, minima, sign_changes};
+use crate::geometry::bezier::{at, minima};
 use crate::geometry::cpu::arclength::ArcLength;
 use crate::geometry::cpu::curve::CurveF64;
 use crate::geometry::curve::{Curve, CurveKind};
@@ -202,45 +202,6 @@ fn in_stretch(stretches: &[[f64; 2]], t: f64) -> bool {
     stretches.iter().any(|r| (r[0]..=r[1]).contains(&t))
 }
 
-/// `[x0, y0, x1, y1]` of the projected curve: the segment ends plus every zero of `x'` and
-/// `y'` inside a segment (see the module doc). A segment whose Bezier points all lie within
-/// the box of its two ends (the curve stays in its points' hull) needs no search.
-pub fn tight_bbox(curve: &Curve) -> [f64; 4] {
-    let segments = CurveF64::new(curve).bezier_segments();
-    let k = segments.len() as f64;
-    let mut bbox = [
-        f64::INFINITY,
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-        f64::NEG_INFINITY,
-    ];
-    let mut grow = |q: DVec3| {
-        bbox[0] = bbox[0].min(q.x);
-        bbox[1] = bbox[1].min(q.y);
-        bbox[2] = bbox[2].max(q.x);
-        bbox[3] = bbox[3].max(q.y);
-    };
-    for (_, seg) in &segments {
-        let (a, b) = (at(seg, 0.0, k)[0], at(seg, 1.0, k)[0]);
-        grow(a);
-        grow(b);
-        let (lo, hi) = (a.min(b), a.max(b));
-        let inside = seg.iter().all(|p| {
-            let q = p.truncate() / p.w;
-            q.x >= lo.x && q.x <= hi.x && q.y >= lo.y && q.y <= hi.y
-        });
-        if inside {
-            continue;
-        }
-        for axis in 0..2 {
-            for s in sign_changes(|s| at(seg, s, k)[1][axis]) {
-                grow(at(seg, s, k)[0]);
-            }
-        }
-    }
-    bbox
-}
-
 /// Checks one curve.
 pub fn check(index: usize, curve: &Curve) -> CurveReport {
     let c = CurveF64::new(curve);
@@ -306,7 +267,7 @@ pub fn check(index: usize, curve: &Curve) -> CurveReport {
         kind: curve.kind().name().to_string(),
         segments: curve.segments(),
         length: ArcLength::new(curve).total(),
-        bbox: tight_bbox(curve),
+        bbox: crate::geometry::analysis::bounding_box(curve),
         welds,
         cusps,
         inflections: outside(crate::geometry::analysis::inflections(curve)),

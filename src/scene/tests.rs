@@ -531,7 +531,7 @@ fn drawn_outside(scene: &Scene) -> Vec<String> {
         }
     };
     for (i, c) in scene.curves.iter().enumerate() {
-        let b = crate::geometry::check::tight_bbox(&c.curve);
+        let b = crate::geometry::analysis::bounding_box(&c.curve);
         let half = f64::from(c.width) / 2.0;
         for (x, y) in [(b[0], b[1]), (b[2], b[3])] {
             test(i, "the curve", x, y, half);

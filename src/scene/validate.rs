@@ -150,7 +150,7 @@ impl Scene {
         ))
     }
 
-    /// `view = "auto"` (or no view): the curves' tight box ([`crate::geometry::check::tight_bbox`]; a
+    /// `view = "auto"` (or no view): the curves' tight box ([`crate::geometry::analysis::bounding_box`]; a
     /// curve that shows its control polygon adds its points), centred with square pixels
     /// and a margin of [`AUTO_VIEW_MARGIN`] of the shorter side plus half the widest stroke.
     /// A box of one point gets one world unit across the shorter side; near/far stay -1, 1.
@@ -163,7 +163,7 @@ impl Scene {
         ];
         let mut widest = 0.0f32;
         for c in &scene.curves {
-            let t = crate::geometry::check::tight_bbox(&c.curve);
+            let t = crate::geometry::analysis::bounding_box(&c.curve);
             b = [
                 b[0].min(t[0]),
                 b[1].min(t[1]),

@@ -18,10 +18,15 @@
 //! composite over each other in drawing order (scene order). This is the rule's home; the shaders and
 //! `DrawList::set_depths` point here.
 //!
+//! A curve's pieces that are drawn one after another (its dashes, its subpaths) are one run
+//! ([`DrawList::run_last`]) and composite together, once; a fill composites once under its
+//! curve's stroke (tiles: the winding integral of all its rings resolved per pixel; quads:
+//! stencil-then-cover, each sample blended once).
+//!
 //! * Tiles (`raster.comp`): a tile's list keeps drawing order; a pixel keeps the largest
-//!   coverage of the current curve's capsules and composites the curve once, premultiplied
-//!   "over", when the curve changes. Exact for any segment lengths.
-//! * Quads (`stroke.frag`): each curve has its own depth, later curves nearer and 2^-16 apart
+//!   coverage of the current run's capsules and composites the run once, premultiplied
+//!   "over", when the run ends. Exact for any segment lengths.
+//! * Quads (`stroke.frag`): each run has its own depth, later runs nearer and 2^-16 apart
 //!   (`DrawList::set_depths`), and the depth test is LESS with writes on, so a curve's first
 //!   fragment at a pixel (or MSAA sample) blends and its other capsules there fail. That first
 //!   fragment's coverage must then be the stroke's, so it measures the distance to its segment
