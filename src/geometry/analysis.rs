@@ -5,12 +5,14 @@
 //! Surfaces", 1.5: the signed curvature of a plane curve is `(x'y'' - y'x'') / |q'|^3`).
 //!
 //! Each segment is taken in its Bezier form ([`CurveF64::bezier_segments`]) and evaluated by
-//! de Casteljau, so every kind is handled alike. Roots are bracketed on a grid of
-//! 128 steps per segment (`bezier::GRID`) and refined by bisection; minima by golden-section search.
-//! The grid is the bound of what is found: two roots closer than a grid step apart with the
-//! same sign on both sides of the pair are not seen.
+//! de Casteljau, so every kind is handled alike. Sign changes are searched along the whole
+//! curve, welds included, on a grid of 128 steps per segment (`bezier::GRID`) and refined by
+//! bisection; values within a noise bound relative to the point's own derivatives are zero,
+//! and a zero counts only with opposite signs on its two sides. Minima are found by
+//! golden-section search. The grid is the bound of what is found: two roots closer than a
+//! grid step apart with the same sign on both sides of the pair are not seen.
 
-use crate::geometry::bezier::{minima, sign_changes, Segments, GRID, TOLERANCE};
+use crate::geometry::bezier::{minima, sign_changes, Segments, Signed, TOLERANCE};
 use crate::geometry::curve::Curve;
 use glam::{DVec2, DVec3, DVec4};
 use serde::Serialize;
@@ -165,26 +167,50 @@ pub fn bounding_box(curve: &Curve) -> [f64; 4] {
     )
 }
 
-/// Where `dx/dt` and `dy/dt` change sign, sorted; a zero exactly at a weld or an end is not a
-/// sign change inside a segment and is left out.
+/// Noise bounds of the searches, relative to each point's own derivatives and its segment's
+/// coordinates (so the same answer at every scale): a derivative component within `1e-12`
+/// of the speed (plus the rounding of the derivative, [`Segments::rounding`]) is an
+/// axis-aligned tangent; a cross product within `1e-6` of `|q'| |q''|` (the angle between
+/// them, below the f32 resolution of the points: control points collinear but for their
+/// rounding to f32), plus `|q'|` times the rounding of `q''`, a straight piece.
+const AXIS_NOISE: f64 = 1e-12;
+const STRAIGHT_NOISE: f64 = 1e-6;
+
+/// Where `dx/dt` and `dy/dt` change sign along the whole curve, sorted
+/// ([`bezier::sign_changes`](crate::geometry::bezier::sign_changes)): inside segments, and at
+/// a weld whose two sides have opposite signs. A derivative that is zero all along a straight
+/// or axis-aligned piece has no extrema, nor does one that touches zero without changing
+/// sign; a component within `1e-12` of the speed counts as zero.
+///
+/// ```
+/// use glam::Vec4;
+/// let p = |x, y| Vec4::new(x, y, 0.0, 1.0);
+/// let flat = vkcurves::Curve::new(vkcurves::CurveKind::Line, vec![p(0.0, 1.0), p(3.0, 1.0)], vec![])?;
+/// assert_eq!(vkcurves::analysis::extrema(&flat), Default::default());
+/// # Ok::<(), vkcurves::CurveError>(())
+/// ```
 pub fn extrema(curve: &Curve) -> Extrema {
     let s = Segments::new(curve);
-    let mut e = Extrema::default();
-    for i in 0..s.segments.len() {
-        for (axis, out) in [(0, &mut e.x), (1, &mut e.y)] {
-            out.extend(
-                sign_changes(|u| s.at(i, u)[1][axis])
-                    .into_iter()
-                    .map(|u| s.global(i, u)),
-            );
-        }
+    let search = |axis: usize| {
+        sign_changes(s.segments.len(), |i, u| {
+            let d = s.at(i, u)[1];
+            Signed {
+                value: d[axis],
+                noise: AXIS_NOISE * d.truncate().length() + s.rounding(i, 1),
+            }
+        })
+    };
+    Extrema {
+        x: search(0),
+        y: search(1),
     }
-    e
 }
 
-/// Where the signed curvature changes sign, sorted, each once: inside segments (sign
-/// changes of `x'y'' - y'x''`), and at a weld only where the sign really differs on its two
-/// sides. None for lines and quadratics (their curvature keeps its sign).
+/// Where the signed curvature changes sign along the whole curve, sorted: sign changes of
+/// `x'y'' - y'x''` inside segments and across welds. A straight piece (the cross product
+/// within `1e-6` of `|q'| |q''|`) has no sign; a curvature that reaches zero without
+/// changing sign (at an end, or touching) is no inflection. None for lines and quadratics
+/// (their curvature keeps its sign).
 ///
 /// ```
 /// use glam::Vec4;
@@ -198,41 +224,14 @@ pub fn extrema(curve: &Curve) -> Extrema {
 /// ```
 pub fn inflections(curve: &Curve) -> Vec<f64> {
     let s = Segments::new(curve);
-    let mut out: Vec<f64> = Vec::new();
-    // A cross product that stays within rounding of zero (a line, a straight segment) has no
-    // sign to change.
-    let scale = |i: usize| {
-        (0..=16)
-            .map(|j| {
-                let d = s.at(i, f64::from(j) / 16.0);
-                d[1].truncate().length() * d[2].truncate().length()
-            })
-            .fold(0.0, f64::max)
-    };
-    let mut last_sign: Option<bool> = None;
-    for i in 0..s.segments.len() {
-        let f = |u: f64| cross(&s.at(i, u));
-        let grid: Vec<f64> = (0..=GRID)
-            .map(|j| f(f64::from(j) / f64::from(GRID)))
-            .collect();
-        let tiny = 1e-9 * scale(i);
-        if grid.iter().all(|c| c.abs() <= tiny) {
-            continue; // straight: no sign
+    sign_changes(s.segments.len(), |i, u| {
+        let d = s.at(i, u);
+        let (q1, q2) = (d[1].truncate().length(), d[2].truncate().length());
+        Signed {
+            value: cross(&d),
+            noise: q1 * (STRAIGHT_NOISE * q2 + s.rounding(i, 2)),
         }
-        let signed = |c: &&f64| c.abs() > tiny;
-        // The sign at the segment's start against the previous segment's end: a weld.
-        if let (Some(prev), Some(&c)) = (last_sign, grid.iter().find(signed)) {
-            if prev != (c < 0.0) {
-                out.push(s.global(i, 0.0));
-            }
-        }
-        out.extend(sign_changes(f).into_iter().map(|u| s.global(i, u)));
-        if let Some(&c) = grid.iter().rev().find(signed) {
-            last_sign = Some(c < 0.0);
-        }
-    }
-    out.dedup_by(|a, b| (*a - *b).abs() < 1e-12);
-    out
+    })
 }
 
 /// The largest `|curvature|` and where, leaving out the neighbourhood of cusps (where it
@@ -287,7 +286,7 @@ impl Smaller for Option<MaxCurvature> {
 
 /// The point of the projected curve (x, y) nearest to `query`: the global minimum of the
 /// distance over the whole curve, end points included. Every local minimum of the squared
-/// distance on a grid of [`GRID`] steps per segment is refined by golden-section search, and
+/// distance on a grid of [`GRID`](crate::geometry::bezier::GRID) steps per segment is refined by golden-section search, and
 /// the best kept; a minimum narrower than a grid step could be missed.
 ///
 /// ```
@@ -971,6 +970,340 @@ mod tests {
             &[p(0.0, 0.0), p(1.0, 1.0), p(2.0, 0.0)]
         ))
         .is_empty());
+    }
+
+    /// The independent reference of issue 32 item 5: sign changes of dense samples of the
+    /// kind's own evaluation ([`point`]), no derivatives and no Bezier form. `sign` gives the
+    /// sign of each window of consecutive points (0 within rounding); a change is between two
+    /// nonzero signs, at the middle of the window pair (and of any zeros between).
+    fn brute_changes(
+        c: &Curve,
+        per_segment: u32,
+        window: usize,
+        sign: impl Fn(&[DVec2]) -> i8,
+    ) -> Vec<f64> {
+        let n = per_segment * c.segments();
+        let pts: Vec<DVec2> = (0..=n)
+            .map(|j| point(c, f64::from(j) / f64::from(n)))
+            .collect();
+        // Window j covers points j..j + window; its parameter is its middle.
+        let mid = |j: usize| (j as f64 + (window - 1) as f64 / 2.0) / f64::from(n);
+        let mut out = Vec::new();
+        let mut last: Option<(usize, i8)> = None;
+        for (j, w) in pts.windows(window).enumerate() {
+            let s = sign(w);
+            if s == 0 {
+                continue;
+            }
+            if let Some((l, ls)) = last {
+                if ls != s {
+                    out.push((mid(l) + mid(j)) / 2.0);
+                }
+            }
+            last = Some((j, s));
+        }
+        out
+    }
+
+    fn signum(v: f64, noise: f64) -> i8 {
+        if v.abs() <= noise {
+            0
+        } else if v < 0.0 {
+            -1
+        } else {
+            1
+        }
+    }
+
+    /// Extrema: sign changes of each coordinate's differences between neighbours (zero within
+    /// 1e-9 of the step's length).
+    fn brute_extrema(c: &Curve, per_segment: u32) -> Extrema {
+        let axis = |a: usize| {
+            brute_changes(c, per_segment, 2, |w| {
+                let d = w[1] - w[0];
+                signum(d[a], 1e-9 * d.length())
+            })
+        };
+        Extrema {
+            x: axis(0),
+            y: axis(1),
+        }
+    }
+
+    /// Inflections: sign changes of the turn between consecutive chords (zero within 1e-7 of
+    /// their lengths' product: rounding of the points, not curvature).
+    fn brute_inflections(c: &Curve, per_segment: u32) -> Vec<f64> {
+        brute_changes(c, per_segment, 3, |w| {
+            let (a, b) = (w[1] - w[0], w[2] - w[1]);
+            signum(a.perp_dot(b), 1e-7 * a.length() * b.length())
+        })
+    }
+
+    #[track_caller]
+    fn assert_matches(what: &str, got: &[f64], want: &[f64], tol: f64) {
+        assert_eq!(
+            got.len(),
+            want.len(),
+            "{what}: {got:?} vs brute force {want:?}"
+        );
+        for (g, w) in got.iter().zip(want) {
+            assert!(
+                (g - w).abs() <= tol,
+                "{what}: {got:?} vs brute force {want:?}"
+            );
+        }
+    }
+
+    fn hermite(points: &[[f32; 2]], velocities: &[[f32; 2]]) -> Curve {
+        let v = velocities
+            .iter()
+            .map(|v| Vec4::new(v[0], v[1], 0.0, 0.0))
+            .collect();
+        Curve::new(
+            CurveKind::Hermite,
+            points.iter().map(|q| p(q[0], q[1])).collect(),
+            v,
+        )
+        .unwrap()
+    }
+
+    fn pts(q: &[[f32; 2]]) -> Vec<Vec4> {
+        q.iter().map(|q| p(q[0], q[1])).collect()
+    }
+
+    /// Issue 32 item 5: extrema and inflections of every kind are the sign changes a dense
+    /// brute-force sampling sees: random curves, straight and axis-aligned ones (no extrema
+    /// along a zero derivative), welds with a zero or a jump of the derivative, and touches
+    /// of zero that are no change. The reference is first checked on answers known by hand.
+    #[test]
+    fn extrema_and_inflections_are_the_dense_sign_changes() {
+        const N: u32 = 4096;
+        let tol = |c: &Curve| 3.0 / f64::from(N * c.segments());
+        let check = |what: &str, c: &Curve| {
+            let (e, want) = (extrema(c), brute_extrema(c, N));
+            assert_matches(&format!("{what}: x extrema"), &e.x, &want.x, tol(c));
+            assert_matches(&format!("{what}: y extrema"), &e.y, &want.y, tol(c));
+            assert_matches(
+                &format!("{what}: inflections"),
+                &inflections(c),
+                &brute_inflections(c, N),
+                tol(c),
+            );
+        };
+        // Hand-made cases, with what each must give (so the reference is checked too).
+        let cr = Curve::new(
+            CurveKind::CatmullRom,
+            pts(&[
+                [1.0, 1.0],
+                [4.0, 4.0],
+                [7.0, 1.2],
+                [10.0, 4.0],
+                [13.0, 1.0],
+                [15.0, 3.0],
+            ]),
+            vec![],
+        )
+        .unwrap()
+        .with_alpha(0.5)
+        .unwrap();
+        let tapers_hermite = hermite(
+            &[[1.0, 5.5], [6.0, 7.5], [11.0, 5.0], [15.0, 7.0]],
+            &[[6.0, 3.0], [5.0, 0.0], [5.0, -1.0], [4.0, 4.0]],
+        );
+        let path = |q: &[[f32; 2]]| Curve::new(CurveKind::Path, pts(q), vec![]).unwrap();
+        let third = 1.0 / 3.0;
+        #[allow(clippy::type_complexity)]
+        let known: Vec<(&str, Curve, [Vec<f64>; 3])> = vec![
+            (
+                "horizontal line",
+                curve(CurveKind::Line, &pts(&[[0.0, 1.0], [3.0, 1.0]])),
+                [vec![], vec![], vec![]],
+            ),
+            (
+                "vertical line",
+                curve(CurveKind::Line, &pts(&[[2.0, -1.0], [2.0, 5.0]])),
+                [vec![], vec![], vec![]],
+            ),
+            (
+                "horizontal cubic",
+                curve(
+                    CurveKind::Cubic,
+                    &pts(&[[0.0, 1.0], [1.0, 1.0], [2.0, 1.0], [3.0, 1.0]]),
+                ),
+                [vec![], vec![], vec![]],
+            ),
+            (
+                "horizontal quadratic",
+                curve(
+                    CurveKind::Quadratic,
+                    &pts(&[[0.0, 2.5], [1.0, 2.5], [3.0, 2.5]]),
+                ),
+                [vec![], vec![], vec![]],
+            ),
+            (
+                "diagonal cubic",
+                curve(
+                    CurveKind::Cubic,
+                    &pts(&[[0.0, 0.0], [0.5, 0.5], [2.5, 2.5], [3.0, 3.0]]),
+                ),
+                [vec![], vec![], vec![]],
+            ),
+            (
+                "horizontal spline",
+                curve(
+                    CurveKind::BezierSpline,
+                    &pts(&[
+                        [0.0, 1.0],
+                        [1.0, 1.0],
+                        [2.0, 1.0],
+                        [3.0, 1.0],
+                        [4.0, 1.0],
+                        [5.0, 1.0],
+                        [6.0, 1.0],
+                        [7.0, 1.0],
+                        [8.0, 1.0],
+                        [9.0, 1.0],
+                    ]),
+                ),
+                [vec![], vec![], vec![]],
+            ),
+            // Straight but doubling back: x' = 3 (3 (1 - s)^2 - 8 s (1 - s) + 3 s^2) has two
+            // roots, y' none.
+            (
+                "horizontal cubic doubling back",
+                curve(
+                    CurveKind::Cubic,
+                    &pts(&[[0.0, 1.0], [3.0, 1.0], [-1.0, 1.0], [2.0, 1.0]]),
+                ),
+                [vec![f64::NAN; 2], vec![], vec![]],
+            ),
+            // y' = 0 at t = 0.5 without changing sign: monotone, yet one inflection there.
+            (
+                "monotone cubic",
+                curve(
+                    CurveKind::Cubic,
+                    &pts(&[[0.0, -1.0], [1.0, 1.0], [2.0, -1.0], [3.0, 1.0]]),
+                ),
+                [vec![], vec![], vec![0.5]],
+            ),
+            // A corner at the weld: y' jumps from + to -.
+            (
+                "roof path",
+                path(&[
+                    [0.0, 0.0],
+                    [0.3, 0.3],
+                    [0.7, 0.7],
+                    [1.0, 1.0],
+                    [1.0, 1.0],
+                    [1.3, 0.7],
+                    [1.7, 0.3],
+                    [2.0, 0.0],
+                ]),
+                [vec![], vec![0.5], vec![]],
+            ),
+            // Flat, then down: y' is zero along the first segment, no sign.
+            (
+                "step path",
+                path(&[
+                    [0.0, 1.0],
+                    [1.0, 1.0],
+                    [2.0, 1.0],
+                    [3.0, 1.0],
+                    [3.0, 1.0],
+                    [3.0, 0.5],
+                    [3.0, 0.2],
+                    [3.0, 0.0],
+                ]),
+                [vec![], vec![], vec![]],
+            ),
+            // y' = 0 exactly at the weld, + before and - after: a maximum at t = 1/3.
+            (
+                "tapers.toml hermite",
+                tapers_hermite,
+                [vec![], vec![third, f64::NAN], vec![f64::NAN; 2]],
+            ),
+            // y' = 0 at the weld with the same sign on both sides: no extremum.
+            (
+                "hermite touching",
+                hermite(
+                    &[[0.0, 0.0], [1.0, 1.0], [2.0, 2.0]],
+                    &[[1.0, 1.0], [1.0, 0.0], [1.0, 1.0]],
+                ),
+                [vec![], vec![], vec![]],
+            ),
+            // The troughs at the welds t = 0.4 and 0.8, the peaks between.
+            (
+                "tapers.toml catmull-rom",
+                cr,
+                [vec![], vec![f64::NAN, 0.4, f64::NAN, 0.8], vec![]],
+            ),
+        ];
+        for (what, c, [x, y, infl]) in &known {
+            let e = extrema(c);
+            let same = |got: &[f64], want: &[f64], which: &str| {
+                let ok = got.len() == want.len()
+                    && got
+                        .iter()
+                        .zip(want)
+                        .all(|(g, w)| w.is_nan() || (g - w).abs() < 1e-9);
+                assert!(ok, "{what}: {which} {got:?}, want {want:?} (NaN: any)");
+            };
+            same(&e.x, x, "x extrema");
+            same(&e.y, y, "y extrema");
+            // (An empty list of inflections here: not stated, the reference decides.)
+            if !infl.is_empty() {
+                same(&inflections(c), infl, "inflections");
+            }
+            // And the reference agrees (so it is a reference).
+            let b = brute_extrema(c, N);
+            same(&b.x, x, "the reference's x extrema");
+            same(&b.y, y, "the reference's y extrema");
+            check(what, c);
+        }
+        // Every kind, random.
+        let mut rng = Rng::new(32);
+        let mut found = 0;
+        for kind in CurveKind::ALL {
+            for segments in [1, 3] {
+                for _ in 0..12 {
+                    let c = random_curve(&mut rng, kind, segments);
+                    check(&format!("{kind} {:?}", c.points()), &c);
+                    let e = extrema(&c);
+                    found += e.x.len() + e.y.len() + inflections(&c).len();
+                }
+            }
+        }
+        assert!(found > 200, "{found}");
+    }
+
+    /// Issue 32 item 5, the weld zeros the issue names: the Catmull-Rom's troughs at t = 0.4
+    /// and 0.8 of `scenes/tapers.toml` and the Hermite's y extremum at t = 1/3 are there,
+    /// and the Hermite's curvature reaching 0 at its end (t = 1) is no inflection.
+    #[test]
+    fn tapers_scene_extrema_and_inflections() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/tapers.toml");
+        let scene = crate::Scene::load(std::path::Path::new(path)).unwrap();
+        let h = &scene.curves[0].curve;
+        assert!(
+            extrema(h).y.iter().any(|t| (t - 1.0 / 3.0).abs() < 1e-12),
+            "{:?}",
+            extrema(h)
+        );
+        assert!(
+            inflections(h).iter().all(|&t| t < 0.999),
+            "{:?}",
+            inflections(h)
+        );
+        let cr = &scene.curves[2].curve;
+        for t in [0.4, 0.8] {
+            assert!(
+                extrema(cr).y.iter().any(|y| (y - t).abs() < 1e-12),
+                "{:?}",
+                extrema(cr)
+            );
+        }
+        let line = &scene.curves[1].curve;
+        assert_eq!(extrema(line), Extrema::default());
     }
 
     #[test]

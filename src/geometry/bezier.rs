@@ -3,8 +3,8 @@
 //! 4.1 and 4.3: the derivative of a degree-n curve is n times the difference of the last
 //! level's two points), the projection `q = (x, y, z) / w` with the quotient rule
 //! ([`project`]), a curve's segments in its Bezier form with the global-t scale
-//! ([`Segments`]), and the root and minimum searches on (0, 1) ([`sign_changes`],
-//! [`minima`]). `analysis`, `check` and the rest import it; it imports only the mirror.
+//! ([`Segments`]), the search for sign changes along a whole curve, welds included
+//! ([`sign_changes`]), and the minimum search on (0, 1) ([`minima`]). `analysis`, `check` and the rest import it; it imports only the mirror.
 
 use crate::geometry::cpu::curve::CurveF64;
 use crate::geometry::curve::Curve;
@@ -74,6 +74,8 @@ pub(crate) fn at(seg: &[DVec4], s: f64, k: f64) -> [DVec3; 3] {
 pub(crate) struct Segments {
     pub(crate) segments: Vec<Vec<DVec4>>,
     pub(crate) k: f64,
+    /// Per segment, the largest projected coordinate of its Bezier points.
+    magnitude: Vec<f64>,
 }
 
 impl Segments {
@@ -84,7 +86,27 @@ impl Segments {
             .map(|(_, p)| p)
             .collect();
         let k = segments.len() as f64;
-        Segments { segments, k }
+        let magnitude = segments
+            .iter()
+            .map(|seg| {
+                seg.iter()
+                    .map(|p| (p.truncate() / p.w).abs().max_element())
+                    .fold(0.0, f64::max)
+            })
+            .collect();
+        Segments {
+            segments,
+            k,
+            magnitude,
+        }
+    }
+
+    /// A bound of the rounding of segment `i`'s `j`-th derivative (global t) where its true
+    /// value is zero: `1e4` ulps of its coordinates' magnitude, times `k^j` (about `2e-12`
+    /// of the magnitude; de Casteljau's differences of a degree-5 segment, and the quotient
+    /// of a rational one, stay well inside it).
+    pub(crate) fn rounding(&self, i: usize, j: i32) -> f64 {
+        1e4 * f64::EPSILON * self.magnitude[i] * self.k.powi(j)
     }
 
     /// Segment `i`'s projected value and derivatives at its own `s`.
@@ -104,29 +126,98 @@ impl Segments {
     }
 }
 
-/// Parameters in (0, 1) where `f` changes sign, refined by bisection.
-pub(crate) fn sign_changes(f: impl Fn(f64) -> f64) -> Vec<f64> {
-    let mut out = Vec::new();
-    let mut prev = f(0.0);
-    for i in 1..=GRID {
-        let b = f64::from(i) / f64::from(GRID);
-        let fb = f(b);
-        if fb == 0.0 && i < GRID {
-            out.push(b);
-        } else if prev != 0.0 && fb != 0.0 && (prev < 0.0) != (fb < 0.0) {
-            let (mut lo, mut hi) = (f64::from(i - 1) / f64::from(GRID), b);
-            let neg_lo = prev < 0.0;
-            for _ in 0..60 {
-                let m = (lo + hi) / 2.0;
-                if (f(m) < 0.0) == neg_lo {
-                    lo = m;
-                } else {
-                    hi = m;
+/// A sampled value and the bound below which it is rounding, not a sign: `|value| <= noise`
+/// counts as zero.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Signed {
+    pub(crate) value: f64,
+    pub(crate) noise: f64,
+}
+
+impl Signed {
+    /// `-1`, `0` or `1`: the sign, with anything within the noise bound as zero.
+    fn sign(self) -> i8 {
+        if !(self.value.abs() > self.noise) {
+            0 // also NaN: no sign
+        } else if self.value < 0.0 {
+            -1
+        } else {
+            1
+        }
+    }
+}
+
+/// Where `f(i, s)` (segment `i` of `segments`, its own `s` in [0, 1]) changes sign along the
+/// whole curve, as sorted global parameters `(i + s) / segments`.
+///
+/// A sign change is a change between two *nonzero* signs (values within their noise bound
+/// are zero): the samples are a grid of [`GRID`] steps per segment, each segment's both ends
+/// included (a weld has two samples, one per side), and
+///
+/// * two neighbours of opposite signs inside one segment bracket a root, refined by
+///   bisection (on the value's own sign);
+/// * a weld whose two sides have opposite signs is a change at the weld (a corner);
+/// * a run of zeros between opposite signs is one change: inside one segment bisected
+///   between the two signed samples, across welds at the middle of the run (a zero at a weld
+///   with opposite signs on its two sides is there);
+/// * zeros with the same sign on both sides, or at the curve's ends, are no change: a
+///   derivative that is zero all along a straight or axis-aligned segment has no root, and
+///   a touch of zero is not a crossing.
+///
+/// Two changes closer than a grid step with the same sign outside the pair are not seen.
+pub(crate) fn sign_changes(segments: usize, f: impl Fn(usize, f64) -> Signed) -> Vec<f64> {
+    let k = segments as f64;
+    let g = f64::from(GRID);
+    let global = |i: usize, s: f64| (i as f64 + s) / k;
+    let mut out: Vec<f64> = Vec::new();
+    // The last signed sample: segment, grid index, sign; and where the zeros after it began.
+    let mut last: Option<(usize, u32, i8)> = None;
+    let mut zeros_from: Option<f64> = None;
+    let mut zeros_to = 0.0;
+    for i in 0..segments {
+        for j in 0..=GRID {
+            let s = f64::from(j) / g;
+            let v = f(i, s);
+            let sign = v.sign();
+            if sign == 0 {
+                zeros_from.get_or_insert(global(i, s));
+                zeros_to = global(i, s);
+                continue;
+            }
+            if let Some((li, lj, ls)) = last {
+                if ls != sign {
+                    let t = if li == i {
+                        // Inside one segment (zeros between or not): bisect on the value's
+                        // own sign between the two signed samples.
+                        let (mut lo, mut hi) = (f64::from(lj) / g, s);
+                        let neg_lo = ls < 0;
+                        for _ in 0..60 {
+                            let m = (lo + hi) / 2.0;
+                            let fm = f(i, m).value;
+                            if fm == 0.0 {
+                                (lo, hi) = (m, m);
+                                break;
+                            }
+                            if (fm < 0.0) == neg_lo {
+                                lo = m;
+                            } else {
+                                hi = m;
+                            }
+                        }
+                        global(i, (lo + hi) / 2.0)
+                    } else if let Some(z0) = zeros_from {
+                        (z0 + zeros_to) / 2.0
+                    } else {
+                        global(i, 0.0) // the two sides of a weld
+                    };
+                    if out.last().map_or(true, |&l| t > l) {
+                        out.push(t);
+                    }
                 }
             }
-            out.push((lo + hi) / 2.0);
+            last = Some((i, j, sign));
+            zeros_from = None;
         }
-        prev = fb;
     }
     out
 }

@@ -25,7 +25,7 @@
 //! to see that it is C1 (Hermite, aligned handles) or only C0/G1 in general.
 
 use crate::geometry::analysis::{Extrema, MaxCurvature};
-use crate::geometry::bezier::{at, minima, sign_changes};
+use crate::geometry::bezier::{at, minima, sign_changes, Signed};
 use crate::geometry::cpu::arclength::ArcLength;
 use crate::geometry::cpu::curve::CurveF64;
 use crate::geometry::curve::{Curve, CurveKind};
@@ -233,7 +233,11 @@ pub fn tight_bbox(curve: &Curve) -> [f64; 4] {
             continue;
         }
         for axis in 0..2 {
-            for s in sign_changes(|s| at(seg, s, k)[1][axis]) {
+            let d = |_: usize, s: f64| Signed {
+                value: at(seg, s, k)[1][axis],
+                noise: 0.0,
+            };
+            for s in sign_changes(1, d) {
                 grow(at(seg, s, k)[0]);
             }
         }

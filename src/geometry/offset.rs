@@ -27,7 +27,7 @@
 //!   down its right is a right turn, so the left offset rounds the spike's tip;
 //! * a curve of no length has no offset (an error).
 
-use crate::geometry::bezier::{at, minima, sign_changes};
+use crate::geometry::bezier::{at, minima, sign_changes, Signed};
 use crate::geometry::cpu::curve::CurveF64;
 use crate::geometry::cubic_fit::{approximate, Cubic};
 use crate::geometry::curve::{Curve, CurveError};
@@ -176,9 +176,12 @@ fn stretches(segments: &[Vec<DVec4>], d: f64) -> Vec<Stretch<'_>> {
         // The offset's own cusps: 1 - D kappa changes sign.
         let mut cuts: Vec<(f64, bool)> = cusps.iter().map(|&s| (s, true)).collect();
         cuts.extend(
-            sign_changes(|s| {
+            sign_changes(1, |_, s| {
                 let [_, q1, q2] = plane(seg, s);
-                q1.length().powi(3) - d * cross(q1, q2)
+                Signed {
+                    value: q1.length().powi(3) - d * cross(q1, q2),
+                    noise: 0.0,
+                }
             })
             .into_iter()
             .filter(|&s| s > 1e-9 && s < 1.0 - 1e-9 && cusps.iter().all(|c| (c - s).abs() > 1e-9))
