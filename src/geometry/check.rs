@@ -156,13 +156,27 @@ fn continuity(l: [DVec3; 3], r: [DVec3; 3], size: f64, k: f64) -> Continuity {
     }
 }
 
-/// The coordinate scale of a curve's points.
+/// The curve's own size: the extent (largest side of the box) of its projected points, so a
+/// curve means the same at every scale (issue 32: an S-cubic scaled by 1e-13 is no point).
+/// At least `1/64` of the points' magnitude, where rounding of the coordinates themselves
+/// (64 ulps of them, against the `1e-12` of [`stands_still`]) is what remains of a curve
+/// that does not move.
 fn scale(curve: &Curve) -> f64 {
-    curve
-        .points()
-        .iter()
-        .map(|p| f64::from(p.abs().max_element()))
-        .fold(1e-30, f64::max)
+    let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
+    let mut magnitude: f64 = 0.0;
+    for p in curve.points() {
+        let q = p.as_dvec4().truncate() / f64::from(p.w);
+        lo = lo.min(q);
+        hi = hi.max(q);
+        magnitude = magnitude.max(q.abs().max_element());
+    }
+    let extent = (hi - lo).max_element();
+    let size = extent.max(magnitude / 64.0);
+    if size.is_finite() && size > 0.0 {
+        size
+    } else {
+        f64::MIN_POSITIVE
+    }
 }
 
 /// Whether a segment's largest speed (global t) is nothing at the curve's scale: below
@@ -657,6 +671,57 @@ mod tests {
         assert_eq!(r.extrema.y.len(), 1, "{:?}", r.extrema);
         // Negative control: a moving curve has no stationary stretch.
         assert!(check(0, &book_spline()).stationary.is_empty());
+    }
+
+    /// Issue 32 item 9: a curve means the same at every scale. An S-cubic scaled by 1e-13
+    /// (normal f32 values) was "one point" with no inflection or extrema, because the
+    /// still-test's scale was its largest coordinate, w = 1 included: now the curve's own
+    /// extent. Scaled by 1e-13, 1e-30 and 1e13, and moved far from the origin, the report
+    /// is the unscaled one's (within the f32 rounding of the scaled points); a point stays a point at every scale (the negative control).
+    #[test]
+    fn a_curve_reports_the_same_at_every_scale() {
+        let s_cubic = |scale: f32, shift: f32| {
+            let q = [(0., 0.), (1., 1.), (2., -1.), (3., 0.)];
+            Curve::new(
+                CurveKind::Cubic,
+                q.iter()
+                    .map(|&(x, y)| v(x * scale + shift, y * scale))
+                    .collect(),
+                vec![],
+            )
+            .unwrap()
+        };
+        let base = check(0, &s_cubic(1.0, 0.0));
+        assert_eq!(base.inflections.len(), 1);
+        assert_eq!(base.extrema.y.len(), 2);
+        for (scale, shift) in [(1e-13, 0.0), (1e-30, 0.0), (1e13, 0.0), (1.0, 1000.0)] {
+            let r = check(0, &s_cubic(scale, shift));
+            let what = format!("scale {scale:e}, shift {shift}");
+            assert!(
+                r.stationary.is_empty() && r.cusps.is_empty(),
+                "{what}: {r:?}"
+            );
+            assert_eq!(r.inflections.len(), 1, "{what}: {r:?}");
+            assert!(
+                (r.inflections[0] - base.inflections[0]).abs() < 1e-6,
+                "{what}: {r:?} vs {base:?}"
+            );
+            assert_eq!(r.extrema.y.len(), 2, "{what}: {r:?}");
+            for (a, b) in r.extrema.y.iter().zip(&base.extrema.y) {
+                assert!((a - b).abs() < 1e-6, "{what}: {r:?}");
+            }
+            let rel = (r.length / f64::from(scale) - base.length).abs() / base.length;
+            assert!(rel < 1e-6, "{what}: length {}", r.length);
+            let k = r.curvature.expect("curved");
+            assert!(
+                (k.max_abs * f64::from(scale) / base.curvature.unwrap().max_abs - 1.0).abs() < 1e-6
+            );
+        }
+        for scale in [1e-13f32, 1.0, 1e13] {
+            let point =
+                Curve::new(CurveKind::Cubic, vec![v(2. * scale, 3. * scale); 4], vec![]).unwrap();
+            assert_eq!(check(0, &point).stationary, vec![[0.0, 1.0]], "{scale:e}");
+        }
     }
 
     #[test]
