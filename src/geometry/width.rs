@@ -476,61 +476,144 @@ impl Along<'_> {
 /// The sample parameters and half widths (pixels, times `scale`) of a piece `range` of a
 /// curve stroked with a profile: its `n` uniform samples (as `glsl/curve.glsl`'s
 /// `curve_param` places them), every stop within the range, and for a smooth profile more
-/// samples (at midpoints in arc length) until every linear piece is within
-/// [`WIDTH_TOLERANCE`] of the profile, at most [`MAX_SAMPLES`] in all.
+/// samples until every linear piece is within [`WIDTH_TOLERANCE`] of the profile, at most
+/// [`MAX_SAMPLES`] in all (past that the pieces are left as they are).
+///
+/// A linear piece is tested where the profile leaves its chord most ([`worst_deviation`]:
+/// the extremum of the cubic's distance to the chord, not only its midpoint, where an
+/// antisymmetric smoothstep meets the chord) and split there, depth first, each sample
+/// appended once: linear in the samples (times the logarithmic look-ups of s and t), where
+/// an insertion per refinement was quadratic (65,536 smooth stops took minutes).
 pub fn sample_params(
     along: &Along<'_>,
     range: [f32; 2],
     n: u32,
     scale: f32,
 ) -> (Vec<f32>, Vec<f32>) {
-    let mut ts: Vec<f32> = (0..n).map(|i| range_param(range, i, n)).collect();
-    let (s0, s1) = (
-        along.s_at(f64::from(range[0])),
-        along.s_at(f64::from(range[1])),
-    );
+    // The uniform samples and the stops' parameters, both ascending: merged.
+    let uniform = (0..n).map(|i| range_param(range, i, n));
+    let mut stops: Vec<f32> = Vec::new();
     if range[1] > range[0] {
-        for &s in along.profile.stops() {
-            if s > s0 && s < s1 {
-                ts.push(along.t_at(s) as f32);
-            }
+        let (s0, s1) = (
+            along.s_at(f64::from(range[0])),
+            along.s_at(f64::from(range[1])),
+        );
+        stops.extend(
+            along
+                .profile
+                .stops()
+                .iter()
+                .filter(|&&s| s > s0 && s < s1)
+                .map(|&s| along.t_at(s) as f32),
+        );
+    }
+    let mut base: Vec<f32> = Vec::with_capacity(n as usize + stops.len());
+    let (mut a, mut b) = (uniform.peekable(), stops.into_iter().peekable());
+    loop {
+        let next = match (a.peek(), b.peek()) {
+            (Some(&x), Some(&y)) if y < x => b.next(),
+            (Some(_), _) => a.next(),
+            (None, _) => b.next(),
+        };
+        let Some(t) = next else { break };
+        // Monotone by construction; a stop's parameter may repeat a sample's.
+        if t >= range[0] && t <= range[1] && base.last().map_or(true, |&l| t > l) {
+            base.push(t);
         }
     }
-    ts.retain(|t| *t >= range[0] && *t <= range[1]);
-    ts.sort_by(f32::total_cmp);
-    ts.dedup();
-    let mut s: Vec<f64> = ts.iter().map(|&t| along.s_at(f64::from(t))).collect();
-    let mut w: Vec<f64> = s.iter().map(|&v| along.profile.at(v)).collect();
-    if along.profile.is_smooth() && range[1] > range[0] {
-        let scale64 = f64::from(scale);
-        let mut i = 0;
-        while i + 1 < ts.len() && ts.len() < MAX_SAMPLES as usize {
-            let mid = (s[i] + s[i + 1]) / 2.0;
-            let wm = along.profile.at(mid);
-            let err = (wm - (w[i] + w[i + 1]) / 2.0).abs() * scale64;
-            if err > WIDTH_TOLERANCE / 2.0 {
-                let t = along.t_at(mid) as f32;
-                if t > ts[i] && t < ts[i + 1] {
-                    let st = along.s_at(f64::from(t));
-                    ts.insert(i + 1, t);
-                    s.insert(i + 1, st);
-                    w.insert(i + 1, along.profile.at(st));
-                    continue;
+    let sample = |t: f32| {
+        let s = along.s_at(f64::from(t));
+        (t, s, along.profile.at(s))
+    };
+    let mut out: Vec<(f32, f64, f64)> = Vec::with_capacity(base.len());
+    let refine = along.profile.is_smooth() && range[1] > range[0];
+    let scale64 = f64::from(scale);
+    let mut budget = (MAX_SAMPLES as usize).saturating_sub(base.len());
+    let mut stack: Vec<(f32, f64, f64)> = Vec::new();
+    for t in base {
+        let right = sample(t);
+        let Some(&first) = out.last() else {
+            out.push(right);
+            continue;
+        };
+        if !refine {
+            out.push(right);
+            continue;
+        }
+        // Depth first from the last sample towards `right`: the stack holds the right ends
+        // still to reach, nearest on top.
+        let mut left = first;
+        stack.push(right);
+        while let Some(&r) = stack.last() {
+            let split = (budget > 0)
+                .then(|| worst_deviation(along.profile, (left.1, left.2), (r.1, r.2)))
+                .filter(|&(_, err)| err * scale64 > WIDTH_TOLERANCE / 2.0)
+                .map(|(s, _)| along.t_at(s) as f32)
+                .filter(|&tm| tm > left.0 && tm < r.0);
+            match split {
+                Some(tm) => {
+                    budget -= 1;
+                    stack.push(sample(tm));
+                }
+                None => {
+                    stack.pop();
+                    out.push(r);
+                    left = r;
                 }
             }
-            i += 1;
         }
     }
-    let radii = w
-        .iter()
-        .map(|&v| (v * f64::from(scale) / 2.0) as f32)
-        .collect();
+    let ts = out.iter().map(|v| v.0).collect();
+    let radii = out.iter().map(|v| (v.2 * scale64 / 2.0) as f32).collect();
     (ts, radii)
+}
+
+/// Where between `(s0, w0)` and `(s1, w1)` the profile is farthest from the chord, and how
+/// far (pixels of width). Inside one cubic piece the difference is a cubic vanishing at both
+/// ends, `u (1 - u) (a + b u)`: fitted at u = 1/3 and 2/3, its extrema are the roots of
+/// `a + 2 (b - a) u - 3 b u^2`; the profile itself is evaluated there (and at 1/3, 1/2, 2/3),
+/// so a piece that spans a stop is still measured, not extrapolated.
+fn worst_deviation(p: &Resolved, (s0, w0): (f64, f64), (s1, w1): (f64, f64)) -> (f64, f64) {
+    let e = |u: f64| p.at(s0 + (s1 - s0) * u) - (w0 + (w1 - w0) * u);
+    let (e1, e2) = (e(1.0 / 3.0), e(2.0 / 3.0));
+    let (big1, big2) = (e1 * 4.5, e2 * 4.5);
+    let b = 3.0 * (big2 - big1);
+    let a = 2.0 * big1 - big2;
+    // a + 2 (b - a) u - 3 b u^2 = 0.
+    let (qa, qb, qc) = (-3.0 * b, 2.0 * (b - a), a);
+    let mut roots = [f64::NAN; 2];
+    if qa.abs() <= 1e-12 * (qb.abs() + qc.abs()) {
+        if qb != 0.0 {
+            roots[0] = -qc / qb;
+        }
+    } else {
+        let disc = qb * qb - 4.0 * qa * qc;
+        if disc >= 0.0 {
+            let q = -0.5 * (qb + qb.signum() * disc.sqrt());
+            roots = [q / qa, if q != 0.0 { qc / q } else { f64::NAN }];
+        }
+    }
+    let mut best = (0.5, e(0.5).abs());
+    for (u, v) in [(1.0 / 3.0, e1.abs()), (2.0 / 3.0, e2.abs())] {
+        if v > best.1 {
+            best = (u, v);
+        }
+    }
+    for u in roots {
+        if u > 0.0 && u < 1.0 {
+            let v = e(u).abs();
+            if v > best.1 {
+                best = (u, v);
+            }
+        }
+    }
+    (s0 + (s1 - s0) * best.0, best.1)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use glam::Vec4;
 
     fn stops(s: &[[f32; 2]], interp: WidthInterp) -> WidthProfile {
         WidthProfile {
@@ -732,6 +815,115 @@ mod tests {
                 }
                 assert!(off > WIDTH_TOLERANCE, "{interp:?}: {off}");
             }
+        }
+    }
+
+    /// The drawn width (linear between samples) against `want` at 10,001 s across the piece:
+    /// the largest difference, pixels.
+    fn worst_against(
+        along: &Along<'_>,
+        ts: &[f32],
+        radii: &[f32],
+        want: &dyn Fn(f64) -> f64,
+    ) -> f64 {
+        let s: Vec<f64> = ts.iter().map(|&t| along.s_at(f64::from(t))).collect();
+        let (lo, hi) = (s[0], *s.last().unwrap());
+        let mut worst = 0.0f64;
+        for j in 0..=10_000 {
+            let at = lo + (hi - lo) * f64::from(j) / 10_000.0;
+            let i = s.partition_point(|&x| x <= at).clamp(1, s.len() - 1) - 1;
+            let u = if s[i + 1] > s[i] {
+                (at - s[i]) / (s[i + 1] - s[i])
+            } else {
+                0.0
+            };
+            let drawn = 2.0 * (f64::from(radii[i]) * (1.0 - u) + f64::from(radii[i + 1]) * u);
+            worst = worst.max((drawn - want(at)).abs());
+        }
+        worst
+    }
+
+    /// Issue 32 item 6: a smooth profile on a straight line, `[[0, 2], [1, 100]]`, is the
+    /// smoothstep `2 + 98 (3 s^2 - 2 s^3)` (two stops: level ends), which meets the chord at
+    /// its midpoint: refinement that tested only midpoints drew it linear (76.2 px where it
+    /// says 84.8). Now every s is within the tolerance of that closed form, on a line's few
+    /// uniform samples and on more.
+    #[test]
+    fn a_smooth_profile_on_a_line_follows_its_closed_form() {
+        let line = Curve::new(
+            CurveKind::Line,
+            vec![
+                Vec4::new(0.0, 0.0, 0.0, 1.0),
+                Vec4::new(400.0, 0.0, 0.0, 1.0),
+            ],
+            vec![],
+        )
+        .unwrap();
+        let to_px = |p: DVec4| DVec2::new(p.x / p.w, p.y / p.w);
+        let table = LengthTable::new(&line, &to_px, 64, 16.0);
+        let p = stops(&[[0.0, 2.0], [1.0, 100.0]], WidthInterp::Smooth).resolve(&[]);
+        let along = Along {
+            profile: &p,
+            arc: &table,
+            span: [0.0, 1.0],
+        };
+        let closed = |s: f64| 2.0 + 98.0 * (3.0 * s * s - 2.0 * s * s * s);
+        assert!((closed(0.75) - 84.6875).abs() < 1e-12);
+        for n in [2, 3, 24] {
+            let (ts, radii) = sample_params(&along, [0.0, 1.0], n, 1.0);
+            let worst = worst_against(&along, &ts, &radii, &closed);
+            assert!(
+                worst <= WIDTH_TOLERANCE + 1e-4,
+                "{n} samples: {worst} px ({} samples)",
+                ts.len()
+            );
+            // Not by brute force: the sample count stays near the smoothstep's need.
+            assert!(ts.len() < 400, "{}", ts.len());
+        }
+    }
+
+    /// Issue 32 item 6: 65,536 smooth stops of random widths on a 400 px line (each stop a
+    /// fraction of a pixel from the next) sample in linear time, bounded by MAX_SAMPLES, and
+    /// within the tolerance of the profile wherever it is not at that bound (before: a
+    /// `Vec::insert` per refinement, over 300 s).
+    #[test]
+    fn many_smooth_stops_sample_in_linear_time() {
+        let line = Curve::new(
+            CurveKind::Line,
+            vec![
+                Vec4::new(0.0, 0.0, 0.0, 1.0),
+                Vec4::new(400.0, 0.0, 0.0, 1.0),
+            ],
+            vec![],
+        )
+        .unwrap();
+        let to_px = |p: DVec4| DVec2::new(p.x / p.w, p.y / p.w);
+        let table = LengthTable::new(&line, &to_px, 64, 16.0);
+        let mut rng = crate::geometry::cpu::testing::Rng::new(6);
+        let n = crate::limits::MAX_WIDTH_STOPS;
+        let st: Vec<[f32; 2]> = (0..n)
+            .map(|i| [i as f32 / (n - 1) as f32, rng.range(1.0, 100.0) as f32])
+            .collect();
+        let p = stops(&st, WidthInterp::Smooth).resolve(&[]);
+        let along = Along {
+            profile: &p,
+            arc: &table,
+            span: [0.0, 1.0],
+        };
+        let start = std::time::Instant::now();
+        let (ts, radii) = sample_params(&along, [0.0, 1.0], 2, 1.0);
+        let took = start.elapsed();
+        assert!(ts.len() <= MAX_SAMPLES as usize + 2, "{}", ts.len());
+        assert!(ts.windows(2).all(|w| w[0] < w[1]));
+        assert!(
+            took.as_secs_f64() < 20.0,
+            "{took:?} for {} samples",
+            ts.len()
+        );
+        eprintln!("65,536 smooth stops: {} samples in {took:?}", ts.len());
+        if ts.len() < MAX_SAMPLES as usize {
+            let worst = worst_against(&along, &ts, &radii, &|s| p.at(s));
+            assert!(worst <= WIDTH_TOLERANCE + 1e-3, "{worst}");
         }
     }
 
