@@ -818,19 +818,20 @@ mod tests {
         }
     }
 
-    /// The drawn width (linear between samples) against `want` at 10,001 s across the piece:
+    /// The drawn width (linear between samples) against `want` at `at + 1` s across the piece:
     /// the largest difference, pixels.
     fn worst_against(
         along: &Along<'_>,
         ts: &[f32],
         radii: &[f32],
         want: &dyn Fn(f64) -> f64,
+        at: u32,
     ) -> f64 {
         let s: Vec<f64> = ts.iter().map(|&t| along.s_at(f64::from(t))).collect();
         let (lo, hi) = (s[0], *s.last().unwrap());
         let mut worst = 0.0f64;
-        for j in 0..=10_000 {
-            let at = lo + (hi - lo) * f64::from(j) / 10_000.0;
+        for j in 0..=at {
+            let at = lo + (hi - lo) * f64::from(j) / f64::from(at);
             let i = s.partition_point(|&x| x <= at).clamp(1, s.len() - 1) - 1;
             let u = if s[i + 1] > s[i] {
                 (at - s[i]) / (s[i + 1] - s[i])
@@ -871,7 +872,7 @@ mod tests {
         assert!((closed(0.75) - 84.6875).abs() < 1e-12);
         for n in [2, 3, 24] {
             let (ts, radii) = sample_params(&along, [0.0, 1.0], n, 1.0);
-            let worst = worst_against(&along, &ts, &radii, &closed);
+            let worst = worst_against(&along, &ts, &radii, &closed, 10_000);
             assert!(
                 worst <= WIDTH_TOLERANCE + 1e-4,
                 "{n} samples: {worst} px ({} samples)",
@@ -901,29 +902,37 @@ mod tests {
         let table = LengthTable::new(&line, &to_px, 64, 16.0);
         let mut rng = crate::geometry::cpu::testing::Rng::new(6);
         let n = crate::limits::MAX_WIDTH_STOPS;
-        let st: Vec<[f32; 2]> = (0..n)
-            .map(|i| [i as f32 / (n - 1) as f32, rng.range(1.0, 100.0) as f32])
-            .collect();
-        let p = stops(&st, WidthInterp::Smooth).resolve(&[]);
-        let along = Along {
-            profile: &p,
-            arc: &table,
-            span: [0.0, 1.0],
-        };
-        let start = std::time::Instant::now();
-        let (ts, radii) = sample_params(&along, [0.0, 1.0], 2, 1.0);
-        let took = start.elapsed();
-        assert!(ts.len() <= MAX_SAMPLES as usize + 2, "{}", ts.len());
-        assert!(ts.windows(2).all(|w| w[0] < w[1]));
-        assert!(
-            took.as_secs_f64() < 20.0,
-            "{took:?} for {} samples",
-            ts.len()
-        );
-        eprintln!("65,536 smooth stops: {} samples in {took:?}", ts.len());
-        if ts.len() < MAX_SAMPLES as usize {
-            let worst = worst_against(&along, &ts, &radii, &|s| p.at(s));
-            assert!(worst <= WIDTH_TOLERANCE + 1e-3, "{worst}");
+        // Widths of 1 to 100 px a fraction of a pixel apart need more than the bound; 10 to
+        // 12 px fit under it, and are then within the tolerance everywhere.
+        for (lo, hi) in [(1.0, 100.0), (10.0, 12.0)] {
+            let st: Vec<[f32; 2]> = (0..n)
+                .map(|i| [i as f32 / (n - 1) as f32, rng.range(lo, hi) as f32])
+                .collect();
+            let p = stops(&st, WidthInterp::Smooth).resolve(&[]);
+            let along = Along {
+                profile: &p,
+                arc: &table,
+                span: [0.0, 1.0],
+            };
+            let start = std::time::Instant::now();
+            let (ts, radii) = sample_params(&along, [0.0, 1.0], 2, 1.0);
+            let took = start.elapsed();
+            assert!(ts.len() <= MAX_SAMPLES as usize, "{}", ts.len());
+            assert!(ts.windows(2).all(|w| w[0] < w[1]));
+            assert!(
+                took.as_secs_f64() < 20.0,
+                "{took:?} for {} samples",
+                ts.len()
+            );
+            eprintln!(
+                "65,536 smooth stops of {lo} to {hi} px: {} samples in {took:?}",
+                ts.len()
+            );
+            if hi - lo < 10.0 {
+                assert!(ts.len() < MAX_SAMPLES as usize, "{}", ts.len());
+                let worst = worst_against(&along, &ts, &radii, &|s| p.at(s), 400_000);
+                assert!(worst <= WIDTH_TOLERANCE + 1e-3, "{worst}");
+            }
         }
     }
 
