@@ -376,14 +376,7 @@ fn profile_of(
 
 /// The world-to-output-pixel scale of each axis at `scale` (lengths in output pixels).
 fn pixel_metric(scene: &Scene, scale: f32) -> glam::DVec3 {
-    let v = &scene.canvas.view;
-    let px = scene.canvas.viewport(scale);
-    glam::DVec3::new(
-        f64::from(px.x) / (f64::from(v.right) - f64::from(v.left)),
-        f64::from(px.y) / (f64::from(v.top) - f64::from(v.bottom)),
-        0.0,
-    )
-    .abs()
+    scene.canvas.pixel_metric(scale)
 }
 
 /// The parameter ranges of `curve`'s dashes (a part of `c`), laid along its arc length in

@@ -36,6 +36,7 @@ use thiserror::Error;
 
 mod arrays;
 mod css_colors;
+mod derive;
 mod locate;
 mod plan;
 mod schema;

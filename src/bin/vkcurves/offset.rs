@@ -3,7 +3,7 @@
 use crate::io::{commit_scene, create_output, say};
 use anyhow::{bail, Context as _, Result};
 use std::path::Path;
-use vkcurves::{Scene, SceneCurve};
+use vkcurves::Scene;
 
 /// Writes the offset of every curve (or curve `only`) at `distance` world units within
 /// `tolerance_px` output pixels, and says how many cubics each took.
@@ -41,20 +41,11 @@ pub(crate) fn offset(
         if only.is_some_and(|o| o != i) {
             continue;
         }
-        let curve = vkcurves::offset::offset(&sc.curve, distance, tolerance)
+        let curve = sc
+            .offset(c, distance, tolerance)
             .with_context(|| format!("{}: curve {i}", scene_path.display()))?;
-        report += &format!("curve {i}: {} cubics\n", curve.segments());
-        curves.push(SceneCurve {
-            curve,
-            color: sc.color,
-            width: sc.width,
-            profile: None,
-            samples: c.samples,
-            show_control: false,
-            param: Default::default(),
-            dash: Vec::new(),
-            dash_offset: 0.0,
-        });
+        report += &format!("curve {i}: {} cubics\n", curve.curve.segments());
+        curves.push(curve);
     }
     let written = Scene {
         canvas: scene.canvas.clone(),

@@ -17,29 +17,16 @@ pub(crate) fn split(scene_path: &Path, index: usize, at: &[f64], output: &Path) 
             scene.curves.len().saturating_sub(1)
         );
     };
-    // A width profile goes with the pieces, each its stretch of it.
-    let measured = original
-        .profile
-        .as_ref()
-        .map(|_| original.measure(&scene.canvas, 1.0));
+    // A width profile and the dashes go with the pieces, each its stretch of them.
     let pieces = original
-        .curve
-        .split_at(at)
+        .split_at(&scene.canvas, at)
         .map_err(|e| anyhow::anyhow!("{}: curve {index}: --at: {e}", scene_path.display()))?;
-    let pieces = pieces.into_iter().map(|p| {
-        let ends = [p.knots[0], *p.knots.last().expect("two knots at least")];
-        let profile = original
-            .profile
-            .as_ref()
-            .zip(measured.as_ref())
-            .map(|(w, (arc, weld_s))| w.restricted(arc, weld_s, ends));
-        vkcurves::SceneCurve {
-            curve: p.curve,
-            width: profile.as_ref().map_or(original.width, |w| w.max_width()),
-            profile,
-            ..original.clone()
-        }
-    });
+    if original.split_restarts_dashes(at) {
+        eprintln!(
+            "vkcurves: note: a piece starts inside a subpath of curve {index} and holds later \
+             subpaths: their dashes start at the piece's dash_offset, not the original's"
+        );
+    }
     scene.curves.splice(index..=index, pieces);
     commit_scene(out, &scene)
 }
