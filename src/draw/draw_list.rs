@@ -131,10 +131,25 @@ impl DrawList {
         self.count_quads();
     }
 
+    /// A polyline overlay (or, with `discs`, a disc at every point). One piece holds at most
+    /// [`MAX_SAMPLES`](crate::limits::MAX_SAMPLES) samples, so longer lists go as several
+    /// pieces: discs apart, a line's pieces sharing their end points (issue 32: 1.6 M
+    /// intersection rings were one polyline, and the render failed on its sample count).
     pub(crate) fn polyline(&mut self, points: &[Vec4], color: Color, half_width: f32, discs: bool) {
-        if points.is_empty() {
-            return;
+        let max = crate::limits::MAX_SAMPLES as usize;
+        let step = if discs { max } else { max - 1 };
+        let mut start = 0;
+        while start < points.len() {
+            let end = (start + max).min(points.len());
+            self.polyline_piece(&points[start..end], color, half_width, discs);
+            if end == points.len() {
+                break;
+            }
+            start += step;
         }
+    }
+
+    fn polyline_piece(&mut self, points: &[Vec4], color: Color, half_width: f32, discs: bool) {
         self.batch.push_points(
             points,
             CurveDesc {
@@ -437,6 +452,41 @@ mod tests {
         assert!(descs.iter().all(|d| d.first_point == 0));
         // Each dash its own range, in order.
         assert!(descs.windows(2).all(|w| w[0].t_range[1] <= w[1].t_range[0]));
+    }
+
+    /// Issue 32 item 10: an overlay of more points than one piece's MAX_SAMPLES goes as
+    /// several pieces (all the discs once each; a line's pieces share their ends), so a
+    /// scene with 1.6 M intersections renders its rings.
+    #[test]
+    fn long_overlays_go_as_several_pieces() {
+        let max = crate::limits::MAX_SAMPLES as usize;
+        let points: Vec<Vec4> = (0..2 * max + 5)
+            .map(|i| Vec4::new(i as f32, 0.0, 0.0, 1.0))
+            .collect();
+        for discs in [true, false] {
+            let mut l = DrawList::default();
+            l.polyline(&points, Color::default(), 1.0, discs);
+            let descs = &l.batch.descs;
+            assert_eq!(descs.len(), 3, "{discs}");
+            assert!(descs.iter().all(|d| d.sample_count as usize <= max));
+            let total: usize = descs.iter().map(|d| d.sample_count as usize).sum();
+            let shared = if discs { 0 } else { descs.len() - 1 };
+            assert_eq!(total, points.len() + shared, "{discs}");
+            // Each piece starts where the last one ended (a line) or after it (discs).
+            for w in descs.windows(2) {
+                let end = w[0].first_point + w[0].sample_count;
+                assert_eq!(w[1].first_point, end, "{discs}");
+                let (last, next) = (
+                    l.batch.points[end as usize - 1],
+                    l.batch.points[w[1].first_point as usize],
+                );
+                assert_eq!(last == next, !discs, "{discs}");
+            }
+        }
+        // Short ones stay one piece.
+        let mut l = DrawList::default();
+        l.polyline(&points[..10], Color::default(), 1.0, true);
+        assert_eq!(l.batch.descs.len(), 1);
     }
 
     #[test]

@@ -114,7 +114,8 @@ fn path_data(curve: &crate::Curve, px: &Pixels) -> String {
                     )
                 };
                 let mut cubics = Vec::new();
-                approximate(&f, [0.0, 1.0], TOLERANCE, &mut cubics);
+                // Bounded by the bisection's depth (2^20 cubics), not by a count.
+                let _ = approximate(&f, [0.0, 1.0], TOLERANCE, &mut cubics, usize::MAX);
                 for c in cubics {
                     d.push_str(" C");
                     for &q in &c[1..] {

@@ -363,15 +363,22 @@ fn tangent(f: &dyn Fn(f64) -> (DVec2, DVec2), t: f64, toward: f64) -> DVec2 {
 
 /// `f` on `[a, b]` (smooth inside; f returns the point and its derivative) as G1 cubics
 /// appended to `out`, each within `tolerance` of `f` both ways ([`distance_both_ways`]):
-/// bisected in t until the best of the least-squares and the Hermite cubic fits.
+/// bisected in t until the best of the least-squares and the Hermite cubic fits. `out` holds
+/// at most `limit` cubics: where more would be needed it stops as soon as that is known
+/// (`Err(Exceeded)`), so the work is bounded by the limit, not by the tolerance.
 pub(crate) fn approximate(
     f: &dyn Fn(f64) -> (DVec2, DVec2),
     [a, b]: [f64; 2],
     tolerance: f64,
     out: &mut Vec<Cubic>,
-) {
-    approximate_at(f, [a, b], tolerance, out, 0);
+    limit: usize,
+) -> Result<(), Exceeded> {
+    approximate_at(f, [a, b], tolerance, out, 0, limit)
 }
+
+/// [`approximate`] would need more than its limit of cubics (it stopped there).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct Exceeded;
 
 fn approximate_at(
     f: &dyn Fn(f64) -> (DVec2, DVec2),
@@ -379,7 +386,12 @@ fn approximate_at(
     tolerance: f64,
     out: &mut Vec<Cubic>,
     depth: u32,
-) {
+    limit: usize,
+) -> Result<(), Exceeded> {
+    // Every call ends in at least one more cubic: none may come past the limit.
+    if out.len() >= limit {
+        return Err(Exceeded);
+    }
     let (p0, d0) = f(a);
     let (p3, d3) = f(b);
     let t0 = tangent(f, a, b);
@@ -421,11 +433,11 @@ fn approximate_at(
     }
     if best.0 <= tolerance || depth >= MAX_DEPTH {
         out.push(best.1);
-        return;
+        return Ok(());
     }
     let m = 0.5 * (a + b);
-    approximate_at(f, [a, m], tolerance, out, depth + 1);
-    approximate_at(f, [m, b], tolerance, out, depth + 1);
+    approximate_at(f, [a, m], tolerance, out, depth + 1, limit)?;
+    approximate_at(f, [m, b], tolerance, out, depth + 1, limit)
 }
 
 #[cfg(test)]
@@ -493,6 +505,36 @@ mod tests {
         assert!(bad.error > 1e-2, "{}", bad.error);
     }
 
+    /// Issue 32 item 10: an approximation that cannot meet its tolerance (0 here) stops at
+    /// its limit of cubics, after work proportional to the limit: before, it bisected to
+    /// depth 20 (2^20 cubics) whatever the limit, and offset checked the count afterwards.
+    #[test]
+    fn approximation_stops_at_its_limit() {
+        let calls = std::cell::Cell::new(0u64);
+        let f = |t: f64| {
+            calls.set(calls.get() + 1);
+            let a = t * std::f64::consts::FRAC_PI_2;
+            (
+                DVec2::new(a.cos(), a.sin()),
+                DVec2::new(-a.sin(), a.cos()) * std::f64::consts::FRAC_PI_2,
+            )
+        };
+        let mut out = Vec::new();
+        assert_eq!(
+            approximate(&f, [0.0, 1.0], 0.0, &mut out, 1000),
+            Err(Exceeded)
+        );
+        assert_eq!(out.len(), 1000);
+        // Each bisection node evaluates f a bounded number of times (about 1,400: samples,
+        // tangents, the distance both ways); a node per cubic and fewer inner ones. Without
+        // the limit: 2^21 nodes.
+        assert!(calls.get() < 2 * 1000 * 2000, "{}", calls.get());
+        // Within the limit it completes.
+        let mut out = Vec::new();
+        assert_eq!(approximate(&f, [0.0, 1.0], 1e-6, &mut out, 1000), Ok(()));
+        assert!(!out.is_empty() && out.len() < 1000);
+    }
+
     /// A circle's quarter (r = 1) as cubics within 1e-4 and 1e-7: checked against the
     /// circle itself (|p| = 1) at dense samples, and a tighter tolerance needs more cubics.
     #[test]
@@ -507,7 +549,7 @@ mod tests {
         let mut counts = Vec::new();
         for tol in [5e-4, 1e-7] {
             let mut out = Vec::new();
-            approximate(&f, [0.0, 1.0], tol, &mut out);
+            approximate(&f, [0.0, 1.0], tol, &mut out, usize::MAX).unwrap();
             let worst = out
                 .iter()
                 .flat_map(|c| {

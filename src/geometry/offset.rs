@@ -29,7 +29,7 @@
 
 use crate::geometry::bezier::{at, minima, sign_changes, Signed};
 use crate::geometry::cpu::curve::CurveF64;
-use crate::geometry::cubic_fit::{approximate, Cubic};
+use crate::geometry::cubic_fit::{approximate, Cubic, Exceeded};
 use crate::geometry::curve::{Curve, CurveError};
 use crate::limits::MAX_SEGMENTS;
 use glam::{DVec2, DVec4};
@@ -51,11 +51,21 @@ pub enum OffsetError {
     /// Every point of the curve is the same.
     #[error("the curve has no length, so no direction to offset along")]
     NoLength,
-    /// More cubics than a path may hold.
+    /// More cubics than a path may hold (the search stops at the first one past the limit).
+    #[error("the offset needs more than a path's {MAX_SEGMENTS} cubics: give a larger tolerance")]
+    TooManySegments,
+    /// A tolerance finer than the output's f32 points can hold at the offset's coordinates.
     #[error(
-        "the offset needs {0} cubics, more than a path's {MAX_SEGMENTS}: give a larger tolerance"
+        "the tolerance {tolerance:e} is finer than the f32 points of this offset can hold \
+         ({precision:e} world units at its coordinates and distance): give at least that"
     )]
-    TooManySegments(usize),
+    BelowPrecision {
+        /// The tolerance asked for (world units).
+        tolerance: f64,
+        /// The finest the output holds: 8 f32 ulps of the curve's largest coordinate plus
+        /// the distance.
+        precision: f64,
+    },
     /// The cubics rounded to f32 are not a valid path.
     #[error("the offset is not a valid curve: {0}")]
     Curve(#[from] CurveError),
@@ -205,8 +215,19 @@ fn stretches(segments: &[Vec<DVec4>], d: f64) -> Vec<Stretch<'_>> {
     out
 }
 
-/// The offset of one subpath (its segments' Bezier form) as cubics, in order.
-fn offset_subpath(segments: &[Vec<DVec4>], d: f64, tolerance: f64) -> Vec<Cubic> {
+/// The finest tolerance [`offset`] accepts, in f32 ulps of the offset's coordinates: the
+/// output's points are f32, and its cubics are fitted to 0.9 of the tolerance, so rounding
+/// (at most ~0.7 ulp per point) stays within the rest.
+const PRECISION_ULPS: f64 = 8.0;
+
+/// The offset of one subpath (its segments' Bezier form) as cubics, in order; `Exceeded`
+/// as soon as it would take more than `limit`.
+fn offset_subpath(
+    segments: &[Vec<DVec4>],
+    d: f64,
+    tolerance: f64,
+    limit: usize,
+) -> Result<Vec<Cubic>, Exceeded> {
     let pieces = stretches(segments, d);
     let mut out: Vec<Cubic> = Vec::new();
     for (i, piece) in pieces.iter().enumerate() {
@@ -231,18 +252,18 @@ fn offset_subpath(segments: &[Vec<DVec4>], d: f64, tolerance: f64) -> Vec<Cubic>
                     (c + d * perp(t), d * perp(perp(t)) * theta)
                 };
                 let arc_at = |u: f64| arc(u * theta);
-                approximate(&arc_at, [0.0, 1.0], tolerance, &mut out);
+                approximate(&arc_at, [0.0, 1.0], tolerance, &mut out, limit)?;
             }
         }
         let f = |s: f64| piece.offset(d, s);
-        approximate(&f, piece.s, tolerance, &mut out);
+        approximate(&f, piece.s, tolerance, &mut out, limit)?;
     }
     // Each cubic starts where the one before it ends (they agree within the tolerance of
     // the ends' own rounding; the path shares the point).
     for i in 1..out.len() {
         out[i][0] = out[i - 1][3];
     }
-    out
+    Ok(out)
 }
 
 /// The offset of `curve` (projected to the plane, world units) at signed `distance`
@@ -269,6 +290,23 @@ pub fn offset(curve: &Curve, distance: f64, tolerance: f64) -> Result<Curve, Off
             tolerance,
         });
     }
+    // The output's points are f32: a tolerance finer than their rounding at the offset's
+    // coordinates cannot be met (and the bisection would run to its depth on every piece).
+    let magnitude = CurveF64::new(curve)
+        .bezier_segments()
+        .iter()
+        .flat_map(|(_, p)| {
+            p.iter()
+                .map(|q| (q.truncate().truncate() / q.w).abs().max_element())
+        })
+        .fold(0.0, f64::max);
+    let precision = PRECISION_ULPS * f64::from(f32::EPSILON) * (magnitude + distance.abs());
+    if !(tolerance >= precision) {
+        return Err(OffsetError::BelowPrecision {
+            tolerance,
+            precision,
+        });
+    }
     let mut points = Vec::new();
     let mut subpaths = Vec::new();
     for part in curve.subpath_curves() {
@@ -278,7 +316,10 @@ pub fn offset(curve: &Curve, distance: f64, tolerance: f64) -> Result<Curve, Off
             .map(|(_, p)| p)
             .collect();
         // The cubics are fitted to 0.9 of the tolerance: their error is measured at samples.
-        let cubics = offset_subpath(&segments, distance, 0.9 * tolerance);
+        // At most MAX_SEGMENTS in all: the search stops as soon as more are needed.
+        let limit = MAX_SEGMENTS - points.len() / 4;
+        let cubics = offset_subpath(&segments, distance, 0.9 * tolerance, limit)
+            .map_err(|Exceeded| OffsetError::TooManySegments)?;
         if cubics.is_empty() {
             continue;
         }
@@ -289,9 +330,6 @@ pub fn offset(curve: &Curve, distance: f64, tolerance: f64) -> Result<Curve, Off
     }
     if points.is_empty() {
         return Err(OffsetError::NoLength);
-    }
-    if points.len() / 4 > MAX_SEGMENTS {
-        return Err(OffsetError::TooManySegments(points.len() / 4));
     }
     Ok(Curve::path(points, subpaths)?)
 }
@@ -334,6 +372,45 @@ mod tests {
             }
         }
         out
+    }
+
+    /// Issue 32 item 10: tolerances finer than the f32 output can hold are refused up front
+    /// (1e-30 ran past 15 minutes, 1e-10 and a distance of 1e12 past 20 s), in well under a
+    /// second. Negative control: the finest accepted tolerance works.
+    #[test]
+    fn impossible_offsets_are_refused_quickly() {
+        let p = |x: f32, y: f32| glam::Vec4::new(x, y, 0.0, 1.0);
+        let arch = Curve::new(
+            CurveKind::Cubic,
+            vec![p(0.0, 0.0), p(1.0, 2.0), p(3.0, 2.0), p(4.0, 0.0)],
+            vec![],
+        )
+        .unwrap();
+        let start = std::time::Instant::now();
+        for (d, tol) in [(0.5, 1e-30), (0.5, 1e-10), (1e12, 1e-3), (1e12, 1e4)] {
+            match offset(&arch, d, tol) {
+                Err(OffsetError::BelowPrecision {
+                    tolerance,
+                    precision,
+                }) => {
+                    assert_eq!(tolerance, tol);
+                    assert!(
+                        precision > tol && precision < 1e-5 * (4.0 + d),
+                        "{precision}"
+                    );
+                }
+                other => panic!("{d} {tol}: {other:?}"),
+            }
+        }
+        assert!(start.elapsed().as_secs_f64() < 1.0, "{:?}", start.elapsed());
+        // The finest accepted: 8 f32 ulps of 4.5.
+        let finest = 8.0 * f64::from(f32::EPSILON) * 4.5;
+        assert!(offset(&arch, 0.5, finest).is_ok());
+        assert!(matches!(
+            offset(&arch, 0.5, finest * 0.99),
+            Err(OffsetError::BelowPrecision { .. })
+        ));
+        // The limit of cubics: cubic_fit's approximation_stops_at_its_limit.
     }
 
     /// The output path sampled as densely, by its own evaluation.
