@@ -8,6 +8,7 @@
 pub mod animate;
 pub(crate) mod output_file;
 pub(crate) mod png;
+mod points_csv;
 mod render_png;
 pub(crate) mod samples;
 
@@ -16,4 +17,5 @@ pub use crate::io::png::{
     decode_png, encode_png, read_png, write_png, write_png_atomic, PngCompression, PngError,
     PngRows,
 };
+pub use crate::io::points_csv::{parse_points_csv, PointsCsvError};
 pub use crate::io::samples::{write_csv, write_npy};

@@ -441,7 +441,7 @@ A case that reuses another scene, my-plots/spline-msaa4.toml:\n  \
         /// Only curve I (its index in file order)
         #[arg(long, value_name = "I")]
         curve: Option<usize>,
-        /// Many queries: a CSV file of x,y rows (a header line is allowed)
+        /// Many queries: a CSV file of x,y rows (a first line with no number is a header)
         #[arg(long, value_name = "FILE.csv", conflicts_with_all = ["x", "y"])]
         points: Option<PathBuf>,
         /// Print a JSON array of {"query","curve","t","x","y","distance"} instead
@@ -515,7 +515,7 @@ A case that reuses another scene, my-plots/spline-msaa4.toml:\n  \
     ///
     /// Example: vkcurves fit samples.csv --tolerance 0.05 -o fitted.toml
     Fit {
-        /// CSV of x,y rows in order along the curve (a header line is allowed)
+        /// CSV of x,y rows in order along the curve (a first line with no number is a header)
         #[arg(value_name = "POINTS.csv", required_unless_present = "points_from")]
         points: Option<PathBuf>,
         /// Refit a curve's own samples instead: curve --curve I of this scene, at the

@@ -22,30 +22,11 @@ pub(crate) fn check(path: &Path, json: bool) -> Result<()> {
     say(format_args!("{}", text.trim_end()))
 }
 
-/// Reads `x,y` rows (a first line that is not two numbers is a header).
+/// Reads `x,y` rows ([`vkcurves::io::parse_points_csv`]: a first line with no number is a
+/// header, any other bad line an error at its line).
 pub(crate) fn read_points(path: &Path) -> Result<Vec<glam::DVec2>> {
     let text = std::fs::read_to_string(path).with_context(|| path.display().to_string())?;
-    let mut out = Vec::new();
-    for (i, line) in text.lines().enumerate() {
-        let line = line.trim();
-        if line.is_empty() {
-            continue;
-        }
-        let nums: Vec<Option<f64>> = line.split(',').map(|v| v.trim().parse().ok()).collect();
-        match nums[..] {
-            [Some(x), Some(y)] if x.is_finite() && y.is_finite() => {
-                out.push(glam::DVec2::new(x, y))
-            }
-            _ if i == 0 => {} // a header
-            _ => bail!(
-                "{}:{}: expected two numbers x,y, got {:?}",
-                path.display(),
-                i + 1,
-                line.chars().take(60).collect::<String>()
-            ),
-        }
-    }
-    Ok(out)
+    vkcurves::io::parse_points_csv(&text).with_context(|| path.display().to_string())
 }
 
 /// `vkcurves nearest`.
