@@ -1,8 +1,21 @@
 //! SVG path data (`d`, SVG 1.1 section 8.3) as cubic Bezier segments, for `kind = "path"`.
 //!
-//! Supported: M L H V C S Q T Z, absolute and relative, implicit repeats (pairs after a
-//! move-to are line-tos), and SVG's run-together numbers (`10-5`, `.5.5`). Arcs (A) are
-//! refused.
+//! Supported: M L H V C S Q T A Z, absolute and relative, implicit repeats (pairs after a
+//! move-to are line-tos), and SVG's run-together numbers (`10-5`, `.5.5`) and flags
+//! (`a1 1 0 1150 50`).
+//!
+//! An elliptical arc (`A rx ry x-axis-rotation large-arc-flag sweep-flag x y`) is taken as SVG
+//! 1.1's implementation notes define it (Appendix F.6, "Elliptical arc implementation
+//! notes"): identical end points omit the arc (F.6.2); a zero radius makes it a straight
+//! line (F.6.2); negative radii are taken as their absolute values and radii too small to
+//! reach the end point are scaled up by `sqrt(Lambda)`, `Lambda = x1'^2/rx^2 + y1'^2/ry^2`
+//! (F.6.6); the end points are converted to the centre parameterization by F.6.5's
+//! formulas (F.6.5.1 to F.6.5.6: the sign of the centre's root from the two flags, the
+//! start angle and the sweep, adjusted to the sweep flag's direction). The arc is then cut
+//! into pieces of at most a quarter turn, each the standard cubic of an elliptical arc
+//! through its two end points with tangent handles `4/3 tan(delta/4)` of the derivative
+//! (radial error at most 2.7e-4 of the radius for a quarter turn: drawing accuracy, like
+//! every curve's polyline), the last ending exactly at the given end point.
 //!
 //! Degenerate subpaths follow SVG's stroking rules (SVG 1.1 section 11.4) for round caps,
 //! vkcurves' only caps: a zero-length subpath (`M 3 4 Z`, `M 3 4 L 3 4`) is stroked as a
@@ -141,6 +154,24 @@ impl Lexer<'_> {
         Ok(v)
     }
 
+    /// An arc's flag: one character, `0` or `1` (SVG's grammar lets flags run together with
+    /// what follows: `11` is two flags).
+    fn flag(&mut self) -> Result<bool, PathError> {
+        self.skip_separators()?;
+        let v = match self.chars.get(self.pos).map(|&(_, c)| c) {
+            Some('0') => false,
+            Some('1') => true,
+            Some(c) => return Err(self.err(format!("an arc flag must be 0 or 1, found {c:?}"))),
+            None => {
+                return Err(self.err("expected an arc flag (0 or 1), found the end of the data"))
+            }
+        };
+        self.pos += 1;
+        self.comma_allowed = true;
+        self.comma_pending = false;
+        Ok(v)
+    }
+
     fn pair(&mut self) -> Result<DVec2, PathError> {
         let x = self.number()?;
         let y = self.number()?;
@@ -270,10 +301,14 @@ pub fn parse(d: &str, max_segments: usize) -> Result<PathData, PathError> {
                 started = false;
             }
             'A' => {
-                lx.pos -= 1;
-                return Err(lx.err(
-                    "arcs (A, a) are not supported: approximate them with cubic Beziers (C)",
-                ));
+                let (rx, ry) = (lx.number()?, lx.number()?);
+                let rotation = lx.number()?;
+                let (large, sweep) = (lx.flag()?, lx.flag()?);
+                let p = base + lx.pair()?;
+                for seg in arc_cubics(current, DVec2::new(rx, ry), rotation, large, sweep, p) {
+                    push(&mut out, &mut started, seg, &lx)?;
+                }
+                current = p;
             }
             _ => {
                 lx.pos -= 1;
@@ -285,6 +320,123 @@ pub fn parse(d: &str, max_segments: usize) -> Result<PathData, PathError> {
         command = Some(cmd);
     }
     Ok(out)
+}
+
+/// An SVG arc's centre parameterization (SVG 1.1, F.6.5): centre, radii (after F.6.6's
+/// correction), the x axis's rotation (radians), the start angle and the signed sweep.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct ArcCenter {
+    pub(crate) center: DVec2,
+    pub(crate) radii: DVec2,
+    pub(crate) phi: f64,
+    pub(crate) theta1: f64,
+    pub(crate) dtheta: f64,
+}
+
+impl ArcCenter {
+    /// The arc's point at angle `theta` and its derivative in `theta` (F.6.3).
+    fn at(&self, theta: f64) -> (DVec2, DVec2) {
+        let rot = DVec2::from_angle(self.phi);
+        let (s, c) = theta.sin_cos();
+        let p = self.center + rot.rotate(DVec2::new(self.radii.x * c, self.radii.y * s));
+        let d = rot.rotate(DVec2::new(-self.radii.x * s, self.radii.y * c));
+        (p, d)
+    }
+}
+
+/// The centre parameterization of the arc from `p1` to `p2` (SVG 1.1, F.6.5 and F.6.6), or
+/// None where F.6.2 makes it no arc: equal end points (omitted) or a zero radius (a line).
+/// `rotation` in degrees, as path data gives it.
+pub(crate) fn arc_center(
+    p1: DVec2,
+    radii: DVec2,
+    rotation: f64,
+    large: bool,
+    sweep: bool,
+    p2: DVec2,
+) -> Option<ArcCenter> {
+    if p1 == p2 || radii.x == 0.0 || radii.y == 0.0 {
+        return None;
+    }
+    // F.6.6 step 1: the absolute radii.
+    let (mut rx, mut ry) = (radii.x.abs(), radii.y.abs());
+    let phi = (rotation % 360.0).to_radians();
+    let (sin, cos) = phi.sin_cos();
+    // F.6.5.1: (x1', y1'), the half chord rotated by -phi.
+    let h = (p1 - p2) / 2.0;
+    let x1 = cos * h.x + sin * h.y;
+    let y1 = -sin * h.x + cos * h.y;
+    // F.6.6 steps 2 and 3: radii too small to reach are scaled up.
+    let lambda = (x1 * x1) / (rx * rx) + (y1 * y1) / (ry * ry);
+    if lambda > 1.0 {
+        let k = lambda.sqrt();
+        rx *= k;
+        ry *= k;
+    }
+    // F.6.5.2: (cx', cy'), the sign + where the flags differ.
+    let num = rx * rx * ry * ry - rx * rx * y1 * y1 - ry * ry * x1 * x1;
+    let den = rx * rx * y1 * y1 + ry * ry * x1 * x1;
+    let sign = if large != sweep { 1.0 } else { -1.0 };
+    let coef = sign * (num / den).max(0.0).sqrt();
+    let (cx1, cy1) = (coef * rx * y1 / ry, -coef * ry * x1 / rx);
+    // F.6.5.3: the centre.
+    let mid = (p1 + p2) / 2.0;
+    let center = DVec2::new(cos * cx1 - sin * cy1 + mid.x, sin * cx1 + cos * cy1 + mid.y);
+    // F.6.5.5 and F.6.5.6: the start angle and the sweep, of the sweep flag's sign.
+    let angle = |u: DVec2, v: DVec2| u.perp_dot(v).atan2(u.dot(v));
+    let u = DVec2::new((x1 - cx1) / rx, (y1 - cy1) / ry);
+    let v = DVec2::new((-x1 - cx1) / rx, (-y1 - cy1) / ry);
+    let theta1 = angle(DVec2::X, u);
+    let mut dtheta = angle(u, v) % std::f64::consts::TAU;
+    if !sweep && dtheta > 0.0 {
+        dtheta -= std::f64::consts::TAU;
+    } else if sweep && dtheta < 0.0 {
+        dtheta += std::f64::consts::TAU;
+    }
+    Some(ArcCenter {
+        center,
+        radii: DVec2::new(rx, ry),
+        phi,
+        theta1,
+        dtheta,
+    })
+}
+
+/// The arc from `p1` to `p2` as cubics (module doc): none for equal end points, a line for
+/// a zero radius.
+fn arc_cubics(
+    p1: DVec2,
+    radii: DVec2,
+    rotation: f64,
+    large: bool,
+    sweep: bool,
+    p2: DVec2,
+) -> Vec<[DVec2; 4]> {
+    if p1 == p2 {
+        return Vec::new();
+    }
+    let Some(a) = arc_center(p1, radii, rotation, large, sweep, p2) else {
+        return vec![[p1, p1 + (p2 - p1) / 3.0, p1 + (p2 - p1) * (2.0 / 3.0), p2]];
+    };
+    let n = (a.dtheta.abs() / std::f64::consts::FRAC_PI_2)
+        .ceil()
+        .max(1.0) as usize;
+    let delta = a.dtheta / n as f64;
+    let k = 4.0 / 3.0 * (delta / 4.0).tan();
+    let mut out = Vec::with_capacity(n);
+    let mut from = p1;
+    for i in 0..n {
+        let (t0, t1) = (
+            a.theta1 + delta * i as f64,
+            a.theta1 + delta * (i + 1) as f64,
+        );
+        let (_, d0) = a.at(t0);
+        let (e, d1) = a.at(t1);
+        let to = if i + 1 == n { p2 } else { e };
+        out.push([from, from + d0 * k, to - d1 * k, to]);
+        from = to;
+    }
+    out
 }
 
 #[cfg(test)]
@@ -362,11 +514,120 @@ mod tests {
         assert_eq!(d.segments[4][3], p(6., 6.));
     }
 
+    /// Issue 32 item 15: arcs as SVG 1.1's implementation notes define them (F.6), against
+    /// kurbo 0.11's `Arc::from_svg_arc` (an independent implementation of the same notes):
+    /// the centre and radii (within 1e-6 of the arc's size) and the angles (1e-6) of 2,000
+    /// seeded arcs (both flags, any rotation, radii
+    /// too small, negative), and the cubics on the ellipse (radial error within 3e-4 of the
+    /// radius), starting and ending at the given points, turning the way kurbo's sweep does.
+    #[test]
+    fn arcs_follow_the_svg_implementation_notes() {
+        let mut rng = crate::geometry::cpu::testing::Rng::new(15);
+        for _ in 0..2000 {
+            let p1 = p(rng.range(-50.0, 50.0), rng.range(-50.0, 50.0));
+            let p2 = p(rng.range(-50.0, 50.0), rng.range(-50.0, 50.0));
+            let radii = p(rng.range(-60.0, 60.0), rng.range(-60.0, 60.0));
+            let rotation = rng.range(-400.0, 400.0);
+            let (large, sweep) = (rng.range(0.0, 1.0) < 0.5, rng.range(0.0, 1.0) < 0.5);
+            let k = kurbo::Arc::from_svg_arc(&kurbo::SvgArc {
+                from: kurbo::Point::new(p1.x, p1.y),
+                to: kurbo::Point::new(p2.x, p2.y),
+                radii: kurbo::Vec2::new(radii.x, radii.y),
+                x_rotation: rotation.to_radians(),
+                large_arc: large,
+                sweep,
+            })
+            .expect("an arc");
+            let a = arc_center(p1, radii, rotation, large, sweep, p2).expect("an arc");
+            let what = format!("{p1} {p2} {radii} {rotation} {large} {sweep}: {a:?} vs {k:?}");
+            // Within 1e-6: where the radii are scaled up the centre's root is of a rounding
+            // difference (kurbo takes its absolute value, we clamp it at 0), so both are
+            // within sqrt(eps) of the chord's middle.
+            let size = 1.0 + k.radii.x.max(k.radii.y) + k.center.x.abs().max(k.center.y.abs());
+            let close = |x: f64, y: f64| (x - y).abs() <= 1e-6 * size;
+            assert!(
+                close(a.center.x, k.center.x) && close(a.center.y, k.center.y),
+                "{what}"
+            );
+            assert!(
+                close(a.radii.x, k.radii.x) && close(a.radii.y, k.radii.y),
+                "{what}"
+            );
+            assert!((a.dtheta - k.sweep_angle).abs() < 1e-6, "{what}");
+            // Angles of the same direction.
+            let turn = (a.theta1 - k.start_angle).rem_euclid(std::f64::consts::TAU);
+            assert!(turn < 1e-6 || turn > std::f64::consts::TAU - 1e-6, "{what}");
+            let cubics = arc_cubics(p1, radii, rotation, large, sweep, p2);
+            assert_eq!(cubics[0][0], p1);
+            assert_eq!(cubics.last().unwrap()[3], p2);
+            assert!(cubics.len() <= 4 && cubics.len() as f64 >= a.dtheta.abs() / 1.5708);
+            // On kurbo's ellipse: in the ellipse's own frame |(x/rx, y/ry)| = 1.
+            let (kc, kr) = (p(k.center.x, k.center.y), p(k.radii.x, k.radii.y));
+            let frame = DVec2::from_angle(-k.x_rotation);
+            for c in &cubics {
+                for i in 0..=16 {
+                    let t = f64::from(i) / 16.0;
+                    let mt = 1.0 - t;
+                    let q = c[0] * (mt * mt * mt)
+                        + c[1] * (3.0 * mt * mt * t)
+                        + c[2] * (3.0 * mt * t * t)
+                        + c[3] * (t * t * t);
+                    let l = frame.rotate(q - kc);
+                    let r = (l / kr).length();
+                    assert!((r - 1.0).abs() < 3e-4, "{what}: {r}");
+                }
+            }
+            // The middle of the arc, where kurbo's sweep puts it.
+            let mid_angle = k.start_angle + k.sweep_angle / 2.0;
+            let rot = DVec2::from_angle(k.x_rotation);
+            let want = kc + rot.rotate(p(kr.x * mid_angle.cos(), kr.y * mid_angle.sin()));
+            let nearest = cubics
+                .iter()
+                .flat_map(|c| {
+                    (0..=64).map(move |i| {
+                        let t = f64::from(i) / 64.0;
+                        let mt = 1.0 - t;
+                        c[0] * (mt * mt * mt)
+                            + c[1] * (3.0 * mt * mt * t)
+                            + c[2] * (3.0 * mt * t * t)
+                            + c[3] * (t * t * t)
+                    })
+                })
+                .map(|q| q.distance(want))
+                .fold(f64::INFINITY, f64::min);
+            assert!(nearest < 0.05 * kr.max_element(), "{what}: {nearest}");
+        }
+        // F.6.2: equal end points omit the arc, a zero radius is a line.
+        let d = parse("M 1 1 A 5 5 0 0 1 1 1 L 2 2", 10).unwrap();
+        assert_eq!(d.segments.len(), 1);
+        let d = parse("M 0 0 A 0 5 30 1 0 3 0", 10).unwrap();
+        assert_eq!(
+            d.segments,
+            vec![[p(0., 0.), p(1., 0.), p(2., 0.), p(3., 0.)]]
+        );
+        // Flags run together with the numbers after them, relative arcs move from the
+        // current point: a half circle of radius 1 from (2, 0) to (4, 0), then back.
+        let d = parse("M2 0a1 1 0 112 0 1 1 0 01-2 0", 10).unwrap();
+        assert_eq!(d.segments.len(), 4);
+        assert_eq!(d.segments[1][3], p(4., 0.));
+        assert_eq!(d.segments.last().unwrap()[3], p(2., 0.));
+        let d = parse("M 0 0 a 1 1 0 0 1 2 0", 10).unwrap();
+        assert_eq!(d.segments.len(), 2);
+        // A half turn: two quarter cubics meeting at the top or the bottom of the circle.
+        let top = d.segments[0][3];
+        assert!(
+            (top - p(1., -1.)).length() < 1e-12 || (top - p(1., 1.)).length() < 1e-12,
+            "{top}"
+        );
+    }
+
     #[test]
     fn errors_point_at_the_character() {
         let e = |d: &str| parse(d, 100).unwrap_err();
-        assert_eq!(e("M 0 0 A 1 1 0 0 1 2 2").at, 6);
-        assert!(e("M 0 0 A 1 1 0 0 1 2 2").message.contains("arcs"));
+        assert_eq!(e("M 0 0 A 1 1 0 2 1 2 2").at, 14);
+        assert!(e("M 0 0 A 1 1 0 2 1 2 2")
+            .message
+            .contains("arc flag must be 0 or 1"));
         assert_eq!(e("L 1 1").at, 0);
         assert_eq!(e("M 0 0 L 1 x").at, 10);
         assert!(e("M 0 0 L 1").message.contains("end of the data"));

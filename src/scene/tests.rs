@@ -206,8 +206,8 @@ fn new_keys_are_checked() {
             "s.toml:3:5: curve 0: `d` is for paths only",
         ),
         (
-            "kind = \"path\"\nd = \"M 0 0 L 1 1 A 1 1 0 0 1 2 2\"",
-            "s.toml:3:18: curve 0: path data: arcs",
+            "kind = \"path\"\nd = \"M 0 0 L 1 1 A 1 1 0 3 1 2 2\"",
+            "s.toml:3:26: curve 0: path data: an arc flag must be 0 or 1",
         ),
         (
             "kind = \"path\"\nd = \"M 0 0 L 1 x\"",
