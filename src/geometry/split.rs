@@ -24,6 +24,14 @@
 //!
 //! A spline's piece has a segment per original (part of a) segment, so its own global
 //! parameter `u` maps to the original's `t` piecewise linearly ([`Piece::original_t`]).
+//!
+//! Precision: the f64 pieces ([`Piece::exact`]) equal the original at the matching t within
+//! 1e-12 relative (issue 20's bound; measured 2.2e-15). A scene holds its points as f32, so
+//! [`Piece::curve`], and the scene `vkcurves split` writes, are those pieces rounded to f32,
+//! about 6e-8 relative per coordinate: fine for drawing, but within f32 rounding of the
+//! original, not 1e-12. It shows most in the kinds converted to cubics (`catmull-rom`,
+//! `bspline`), whose written points are all new: a cut at x = 3.5859232332641975 is written
+//! 3.5859232. For the f64 pieces, use [`Curve::split_at`] from the library.
 
 use crate::geometry::cpu::curve::CurveF64;
 use crate::geometry::curve::{Curve, CurveError, CurveKind};
