@@ -392,6 +392,52 @@ fn variable_widths_match_an_8x_supersampled_render() {
     assert!(dw > 24, "the negative control must fail: {dw}");
 }
 
+/// Issue 32 item 12: a Catmull-Rom with per-weld widths `[4, 4, 24, 2]` (here the all-kinds
+/// one), smooth and linear, within issue 19's 24/255 of its 8x supersampled render (11/255
+/// measured). The issue's own scene, 28 to 36/255, is not known: this one measures 11/255
+/// with midpoint-only refinement too, so it guards the bound rather than reproducing the
+/// report. Negative control: the 8x render of the profile 1.1 times as wide is farther.
+#[test]
+fn a_steep_profile_at_a_bend_matches_an_8x_supersampled_render() {
+    let g = gpu();
+    let mut s = Scene::load(std::path::Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/scenes/all-kinds.toml"
+    )))
+    .unwrap();
+    s.curves
+        .retain(|c| c.curve.kind() == vkcurves::CurveKind::CatmullRom);
+    assert_eq!(s.curves.len(), 1);
+    let big_options = RenderOptions {
+        scale: 8.0,
+        ..RenderOptions::default()
+    };
+    for interp in [WidthInterp::Smooth, WidthInterp::Linear] {
+        let with = |widths: Vec<f32>| {
+            let mut t = s.clone();
+            t.curves[0].profile = Some(WidthProfile {
+                stops: WidthStops::Welds(widths),
+                interp,
+            });
+            t.curves[0].width = 24.0;
+            t
+        };
+        let profiled = with(vec![4.0, 4.0, 24.0, 2.0]);
+        let img = g
+            .renderer
+            .render(&profiled, &RenderOptions::default())
+            .unwrap();
+        let big = g.renderer.render(&profiled, &big_options).unwrap();
+        let d = supersampled_difference(&img, &big, 8);
+        let wider = with(vec![4.4, 4.4, 26.4, 2.2]);
+        let dw =
+            supersampled_difference(&img, &g.renderer.render(&wider, &big_options).unwrap(), 8);
+        println!("{interp:?} [4, 4, 24, 2]: 8x supersampled {d}/255, 1.1x wider {dw}/255");
+        assert!(d <= 24, "{interp:?}: {d}");
+        assert!(dw > 24, "{interp:?}: the negative control must fail: {dw}");
+    }
+}
+
 /// Degenerate profiles and shapes: a disc swallowing the next (a widening far faster than
 /// the curve's length), a zero-width end, stops at s = 0 and 1 only, a profile on a cusp, a
 /// curve of no length: every path draws them without NaN (no validation message: the shared
