@@ -137,8 +137,8 @@ pub(crate) struct Signed {
 impl Signed {
     /// `-1`, `0` or `1`: the sign, with anything within the noise bound as zero.
     fn sign(self) -> i8 {
-        if !(self.value.abs() > self.noise) {
-            0 // also NaN: no sign
+        if self.value.is_nan() || self.value.abs() <= self.noise {
+            0 // NaN too: no sign
         } else if self.value < 0.0 {
             -1
         } else {

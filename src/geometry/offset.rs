@@ -301,7 +301,7 @@ pub fn offset(curve: &Curve, distance: f64, tolerance: f64) -> Result<Curve, Off
         })
         .fold(0.0, f64::max);
     let precision = PRECISION_ULPS * f64::from(f32::EPSILON) * (magnitude + distance.abs());
-    if !(tolerance >= precision) {
+    if tolerance < precision {
         return Err(OffsetError::BelowPrecision {
             tolerance,
             precision,

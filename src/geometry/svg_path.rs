@@ -556,11 +556,17 @@ mod tests {
             assert!((a.dtheta - k.sweep_angle).abs() < 1e-6, "{what}");
             // Angles of the same direction.
             let turn = (a.theta1 - k.start_angle).rem_euclid(std::f64::consts::TAU);
-            assert!(turn < 1e-6 || turn > std::f64::consts::TAU - 1e-6, "{what}");
+            assert!(
+                !(1e-6..=std::f64::consts::TAU - 1e-6).contains(&turn),
+                "{what}"
+            );
             let cubics = arc_cubics(p1, radii, rotation, large, sweep, p2);
             assert_eq!(cubics[0][0], p1);
             assert_eq!(cubics.last().unwrap()[3], p2);
-            assert!(cubics.len() <= 4 && cubics.len() as f64 >= a.dtheta.abs() / 1.5708);
+            assert!(
+                cubics.len() <= 4
+                    && cubics.len() as f64 >= a.dtheta.abs() / std::f64::consts::FRAC_PI_2 - 1e-9
+            );
             // On kurbo's ellipse: in the ellipse's own frame |(x/rx, y/ry)| = 1.
             let (kc, kr) = (p(k.center.x, k.center.y), p(k.radii.x, k.radii.y));
             let frame = DVec2::from_angle(-k.x_rotation);
