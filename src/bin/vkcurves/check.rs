@@ -26,7 +26,9 @@ pub(crate) fn check(path: &Path, json: bool) -> Result<()> {
 /// header, any other bad line an error at its line).
 pub(crate) fn read_points(path: &Path) -> Result<Vec<glam::DVec2>> {
     let text = std::fs::read_to_string(path).with_context(|| path.display().to_string())?;
-    vkcurves::io::parse_points_csv(&text).with_context(|| path.display().to_string())
+    vkcurves::io::parse_points_csv(&text).map_err(|e| {
+        anyhow::anyhow!("{}:{}: {}, got {:?}", path.display(), e.line, e.reason, e.text)
+    })
 }
 
 /// `vkcurves nearest`.
