@@ -553,13 +553,25 @@ fn refine(
     Some(([s, u], tangent))
 }
 
-/// The scale of coordinates the curves share, for tolerances.
+/// The scale of the curves, for tolerances: the largest side of the box of their projected
+/// points (their own size, so a curve scaled by 1e-13 meets itself where it does at scale 1:
+/// issue 32), at least 1/64 of the points' magnitude (what rounding of the coordinates
+/// themselves leaves).
 fn extent(curves: &[&Segments]) -> f64 {
-    curves
-        .iter()
-        .flat_map(|s| s.segments.iter().flatten())
-        .map(|p| (p.x / p.w).abs().max((p.y / p.w).abs()))
-        .fold(1.0, f64::max)
+    let (mut lo, mut hi) = (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY));
+    let mut magnitude: f64 = 0.0;
+    for p in curves.iter().flat_map(|s| s.segments.iter().flatten()) {
+        let q = DVec2::new(p.x / p.w, p.y / p.w);
+        lo = lo.min(q);
+        hi = hi.max(q);
+        magnitude = magnitude.max(q.abs().max_element());
+    }
+    let size = (hi - lo).max_element().max(magnitude / 64.0);
+    if size.is_finite() && size > 0.0 {
+        size
+    } else {
+        f64::MIN_POSITIVE
+    }
 }
 
 /// Where `a` and `b` (the same curve when `same`) meet, with tolerances for coordinates of

@@ -717,6 +717,11 @@ mod tests {
                 (k.max_abs * f64::from(scale) / base.curvature.unwrap().max_abs - 1.0).abs() < 1e-6
             );
         }
+        // Nor does it meet itself at any scale (intersection tolerances were absolute below 1).
+        for scale in [1e-13f32, 1.0, 1e13] {
+            let c = s_cubic(scale, 0.0);
+            assert!(scene_intersections(&[&c]).is_empty(), "{scale:e}");
+        }
         for scale in [1e-13f32, 1.0, 1e13] {
             let point =
                 Curve::new(CurveKind::Cubic, vec![v(2. * scale, 3. * scale); 4], vec![]).unwrap();

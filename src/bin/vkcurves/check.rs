@@ -27,7 +27,13 @@ pub(crate) fn check(path: &Path, json: bool) -> Result<()> {
 pub(crate) fn read_points(path: &Path) -> Result<Vec<glam::DVec2>> {
     let text = std::fs::read_to_string(path).with_context(|| path.display().to_string())?;
     vkcurves::io::parse_points_csv(&text).map_err(|e| {
-        anyhow::anyhow!("{}:{}: {}, got {:?}", path.display(), e.line, e.reason, e.text)
+        anyhow::anyhow!(
+            "{}:{}: {}, got {:?}",
+            path.display(),
+            e.line,
+            e.reason,
+            e.text
+        )
     })
 }
 
