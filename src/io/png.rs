@@ -110,19 +110,80 @@ pub fn write_png<C: Deref<Target = [u8]>>(
 }
 
 /// Encodes `image` as PNG into `out`, streamed a few rows at a time (no filtered or
-/// compressed copy of the whole image is held).
+/// compressed copy of the whole image is held). Every write error of `out` is returned, also
+/// those the encoder's destructors would drop ([`Trap`]).
 pub fn encode_png<C: Deref<Target = [u8]>>(
     out: impl Write,
     image: &ImageBuffer<Rgba<u8>, C>,
     text: &[(&str, &str)],
     compression: PngCompression,
 ) -> Result<(), png::EncodingError> {
-    let mut writer =
-        png_encoder(out, image.width(), image.height(), text, compression)?.write_header()?;
-    let mut stream = writer.stream_writer_with_size(STREAM_BYTES)?;
-    stream.write_all(image.as_raw())?;
-    stream.finish()?;
-    writer.finish()
+    let trap = Trap::new(out);
+    let error = trap.error.clone();
+    let encoded = (|| {
+        let mut writer =
+            png_encoder(trap, image.width(), image.height(), text, compression)?.write_header()?;
+        let mut stream = writer.stream_writer_with_size(STREAM_BYTES)?;
+        stream.write_all(image.as_raw())?;
+        stream.finish()?;
+        writer.finish()
+    })();
+    match take_error(&error) {
+        Some(e) => Err(e.into()),
+        None => encoded,
+    }
+}
+
+/// A writer that keeps the first error of the writer it wraps and fails every write after
+/// it. png's `StreamWriter::finish` drops its chunk writer, whose `Drop` writes the last
+/// IDAT chunk and ignores the error, and an owned `png::Writer` writes IEND in its `Drop`:
+/// the image data of a whole small image goes out in that first flush, so on a full disk
+/// the encoder reported success over a truncated file (issue 32 item 1). The error is shared
+/// so the owner reads it after the encoder is gone.
+struct Trap<W> {
+    inner: W,
+    error: std::sync::Arc<std::sync::Mutex<Option<std::io::Error>>>,
+}
+
+impl<W: Write> Trap<W> {
+    fn new(inner: W) -> Trap<W> {
+        Trap {
+            inner,
+            error: Default::default(),
+        }
+    }
+
+    fn check<T>(&mut self, r: std::io::Result<T>) -> std::io::Result<T> {
+        let mut kept = self.error.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(e) = kept.as_ref() {
+            // Nothing after a failed write: the file would have a hole.
+            return Err(std::io::Error::new(e.kind(), e.to_string()));
+        }
+        r.map_err(|e| {
+            let copy = std::io::Error::new(e.kind(), e.to_string());
+            *kept = Some(e);
+            copy
+        })
+    }
+}
+
+/// The first error a [`Trap`] kept, if any.
+fn take_error(error: &std::sync::Mutex<Option<std::io::Error>>) -> Option<std::io::Error> {
+    error.lock().unwrap_or_else(|e| e.into_inner()).take()
+}
+
+impl<W: Write> Write for Trap<W> {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        self.check(Ok(()))?;
+        let r = self.inner.write(buf);
+        self.check(r)
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.check(Ok(()))?;
+        let r = self.inner.flush();
+        self.check(r)
+    }
 }
 
 /// Bytes the PNG stream buffers before it compresses and writes a chunk.
@@ -153,8 +214,10 @@ fn png_encoder<W: Write>(
 
 /// A PNG written into an [`OutputFile`] a band of rows at a time, as a renderer finishes them
 /// ([`crate::Renderer::render_png`]): only the stream's buffer is held, never the image.
-pub struct PngRows {
-    stream: png::StreamWriter<'static, std::fs::File>,
+pub struct PngRows<W: Write + 'static = std::fs::File> {
+    stream: png::StreamWriter<'static, Trap<W>>,
+    /// The first write error of the file ([`Trap`]).
+    error: std::sync::Arc<std::sync::Mutex<Option<std::io::Error>>>,
     path: String,
 }
 
@@ -168,31 +231,83 @@ impl PngRows {
         compression: PngCompression,
     ) -> Result<Self, PngError> {
         let path = out.path().display().to_string();
-        let io = |source| PngError::Io {
-            path: path.clone(),
-            source,
-        };
         // A handle of its own on the same file; the stream buffers STREAM_BYTES itself, so
         // the file needs no BufWriter (whose drop would lose a write error).
-        let file = out.file().try_clone().map_err(io)?;
-        let stream = png_encoder(file, width, height, text, compression)
-            .and_then(|e| e.write_header()?.into_stream_writer_with_size(STREAM_BYTES))
-            .map_err(|e| encode_error(&path, e))?;
-        Ok(PngRows { stream, path })
+        let file = out.file().try_clone().map_err(|source| PngError::Io {
+            path: path.clone(),
+            source,
+        })?;
+        PngRows::to_writer(file, path, width, height, text, compression)
+    }
+}
+
+impl<W: Write + 'static> PngRows<W> {
+    /// Starts a PNG in any writer; `path` names it in errors.
+    pub(crate) fn to_writer(
+        out: W,
+        path: String,
+        width: u32,
+        height: u32,
+        text: &[(&str, &str)],
+        compression: PngCompression,
+    ) -> Result<Self, PngError> {
+        let trap = Trap::new(out);
+        let error = trap.error.clone();
+        let stream = png_encoder(trap, width, height, text, compression)
+            .and_then(|e| e.write_header()?.into_stream_writer_with_size(STREAM_BYTES));
+        let mut rows = PngRows {
+            stream: match stream {
+                Ok(s) => s,
+                Err(e) => {
+                    return Err(match take_error(&error) {
+                        Some(source) => PngError::Io { path, source },
+                        None => encode_error(&path, e),
+                    })
+                }
+            },
+            error,
+            path,
+        };
+        rows.failed()?;
+        Ok(rows)
+    }
+
+    /// The first write error, if the file had one.
+    fn failed(&mut self) -> Result<(), PngError> {
+        match take_error(&self.error) {
+            Some(source) => Err(PngError::Io {
+                path: self.path.clone(),
+                source,
+            }),
+            None => Ok(()),
+        }
     }
 
     /// Appends whole rows (straight RGBA8, top to bottom).
     pub fn write(&mut self, rows: &[u8]) -> Result<(), PngError> {
-        self.stream.write_all(rows).map_err(|source| PngError::Io {
+        let written = self.stream.write_all(rows);
+        self.failed()?;
+        written.map_err(|source| PngError::Io {
             path: self.path.clone(),
             source,
         })
     }
 
-    /// Ends the image (an error if rows are missing).
+    /// Ends the image: writes the last image data and IEND, and returns any write error on
+    /// the way (an error too if rows are missing).
     pub fn finish(self) -> Result<(), PngError> {
-        let path = self.path;
-        self.stream.finish().map_err(|e| encode_error(&path, e))
+        let PngRows {
+            stream,
+            error,
+            path,
+        } = self;
+        // The encoder's last writes happen in destructors that drop their errors: read them
+        // from the trap once the stream is gone.
+        let finished = stream.finish();
+        match take_error(&error) {
+            Some(source) => Err(PngError::Io { path, source }),
+            None => finished.map_err(|e| encode_error(&path, e)),
+        }
     }
 }
 
@@ -335,6 +450,126 @@ mod tests {
             small,
             RgbaImage::from_pixel(3, 2, image::Rgba([0, 0, 0, 255]))
         );
+    }
+
+    /// A writer that takes `left` bytes and then fails, as a full disk does.
+    struct FailAfter {
+        written: Vec<u8>,
+        left: usize,
+    }
+
+    impl Write for FailAfter {
+        fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+            if self.left == 0 {
+                return Err(std::io::Error::new(
+                    std::io::ErrorKind::StorageFull,
+                    "disk full (test)",
+                ));
+            }
+            let n = buf.len().min(self.left);
+            self.written.extend_from_slice(&buf[..n]);
+            self.left -= n;
+            Ok(n)
+        }
+
+        fn flush(&mut self) -> std::io::Result<()> {
+            Ok(())
+        }
+    }
+
+    /// Issue 32 item 1: a write that fails at any byte of a PNG fails the encoding, for both
+    /// writers (`encode_png`, and `PngRows`, which `render_png` and `write_png` use) and every
+    /// compression. The cuts include the image data (which png's stream writer sends in a
+    /// flush from a destructor that dropped the error) and IEND (an owned `png::Writer`
+    /// writes it in its `Drop`); with room for every byte the file is whole.
+    #[test]
+    fn a_write_error_at_any_byte_fails_the_png() {
+        let mut rng = crate::geometry::cpu::testing::Rng::new(32);
+        let image = RgbaImage::from_fn(120, 90, |x, y| {
+            let n = rng.next_u64() as u8 & 0x0f;
+            image::Rgba([x as u8 ^ n, y as u8, (x + y) as u8, 255])
+        });
+        let text = [("Software", "vkcurves")];
+        let rows = |w: FailAfter, compression| -> (Result<(), PngError>, Vec<u8>) {
+            let mut out = std::sync::Arc::new(std::sync::Mutex::new(w));
+            let shared = Shared(out.clone());
+            let r = PngRows::to_writer(shared, "t.png".into(), 120, 90, &text, compression)
+                .and_then(|mut p| {
+                    // In bands, as a render writes them.
+                    for band in image.as_raw().chunks(120 * 4 * 16) {
+                        p.write(band)?;
+                    }
+                    p.finish()
+                });
+            let bytes = std::mem::take(
+                &mut std::sync::Arc::get_mut(&mut out)
+                    .unwrap()
+                    .get_mut()
+                    .unwrap()
+                    .written,
+            );
+            (r, bytes)
+        };
+        let mut wrong = Vec::new();
+        for compression in [
+            PngCompression::Fast,
+            PngCompression::Balanced,
+            PngCompression::High,
+        ] {
+            let mut whole = Vec::new();
+            encode_png(&mut whole, &image, &text, compression).unwrap();
+            let len = whole.len();
+            assert!(len > 1000, "{len} bytes");
+            let (r, bytes) = rows(
+                FailAfter {
+                    written: Vec::new(),
+                    left: len,
+                },
+                compression,
+            );
+            r.unwrap();
+            assert_eq!(
+                bytes, whole,
+                "{compression:?}: PngRows and encode_png differ"
+            );
+            assert_eq!(decode_png(&whole, Path::new("t.png")).unwrap().0, image);
+            for cut in [0, 8, 40, len / 2, len - 13, len - 12, len - 1] {
+                let mut fail = FailAfter {
+                    written: Vec::new(),
+                    left: cut,
+                };
+                match encode_png(&mut fail, &image, &text, compression) {
+                    Err(e) if e.to_string().contains("disk full") => {}
+                    r => wrong.push(format!(
+                        "{compression:?} encode_png, cut at {cut} of {len}: {r:?}"
+                    )),
+                }
+                let fail = FailAfter {
+                    written: Vec::new(),
+                    left: cut,
+                };
+                match rows(fail, compression).0 {
+                    Err(e) if e.to_string() == "t.png: disk full (test)" => {}
+                    r => wrong.push(format!(
+                        "{compression:?} PngRows, cut at {cut} of {len}: {r:?}"
+                    )),
+                }
+            }
+        }
+        assert!(wrong.is_empty(), "{}", wrong.join("\n"));
+    }
+
+    /// A writer shared with the test, which reads what was written after the encoder is gone.
+    struct Shared(std::sync::Arc<std::sync::Mutex<FailAfter>>);
+
+    impl Write for Shared {
+        fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+            self.0.lock().unwrap().write(buf)
+        }
+
+        fn flush(&mut self) -> std::io::Result<()> {
+            self.0.lock().unwrap().flush()
+        }
     }
 
     #[test]

@@ -7,6 +7,7 @@ mod cli;
 mod common;
 mod eval;
 mod examples;
+mod full_disk;
 mod golden;
 mod making;
 mod render;
