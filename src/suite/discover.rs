@@ -157,10 +157,18 @@ pub fn discover(dir: &Path, filter: Option<&str>) -> Result<Suite, SuiteError> {
     let mut files = Vec::new();
     collect(dir, dir, &mut files)?;
     files.sort();
+    let clashes = reference_clashes(&files);
     let cases: Vec<Case> = files
         .into_iter()
         .filter(|(name, _)| !filter.is_some_and(|f| !filter_matches(f, name)))
-        .map(|(name, path)| read_case(name, path, &defaults))
+        .map(|(name, path)| {
+            let clash = clashes.get(&name).cloned();
+            let mut case = read_case(name, path, &defaults);
+            if let Some(m) = clash {
+                case.error = Some(m);
+            }
+            case
+        })
         .collect();
     if cases.is_empty() {
         return Err(setup(
@@ -175,6 +183,65 @@ pub fn discover(dir: &Path, filter: Option<&str>) -> Result<Suite, SuiteError> {
         dir: dir.to_path_buf(),
         cases,
     })
+}
+
+/// Cases whose names collide with per-driver reference names, and why (issue 32 item 2).
+/// `@` marks a per-driver reference (`NAME@DRIVER.png`), so a case whose file name has one
+/// is refused: `x@llvmpipe.toml`'s reference `x@llvmpipe.png` is also case `x`'s reference on
+/// llvmpipe, which `x` would silently use and whose bless would overwrite the other case's
+/// image. Such a case `x` is refused too, while the other case is there. Found over every
+/// case, before `--filter`, so a filter does not hide a collision.
+fn reference_clashes(files: &[(String, PathBuf)]) -> std::collections::HashMap<String, String> {
+    use std::collections::HashMap;
+    let paths: HashMap<&str, &Path> = files
+        .iter()
+        .map(|(n, p)| (n.as_str(), p.as_path()))
+        .collect();
+    let mut clashes = HashMap::new();
+    for (name, path) in files {
+        let file = name.rsplit('/').next().unwrap_or(name);
+        if !file.contains('@') {
+            continue;
+        }
+        let dir_len = name.len() - file.len();
+        let reference = path.with_extension("png");
+        // The cases this one's name is a per-driver reference name of: `x` for `x@tag`.
+        let shadowed: Vec<(&str, &Path)> = file
+            .match_indices('@')
+            .filter(|&(i, _)| i > 0)
+            .filter_map(|(i, _)| paths.get_key_value(&name[..dir_len + i]))
+            .map(|(n, p)| (*n, *p))
+            .collect();
+        let mut message = format!(
+            "{}: a case name cannot have an '@', which marks per-driver references \
+             (NAME@DRIVER.png): its reference {} ",
+            path.display(),
+            reference.display()
+        );
+        match shadowed.first() {
+            Some((other, _)) => {
+                message += &format!(
+                    "is also case {other}'s reference for the driver {}",
+                    &name[other.len() + 1..]
+                )
+            }
+            None => message += "would be read as a per-driver reference",
+        }
+        message += "; rename the case and its PNG without '@'";
+        clashes.insert(name.clone(), message);
+        for (other, other_path) in shadowed {
+            clashes.entry(other.to_string()).or_insert_with(|| {
+                format!(
+                    "{}: the case {name} is this case's name and an '@', so its reference {} \
+                     would be taken for this case's per-driver one (and blessing this case \
+                     would overwrite it): rename that case and its PNG without '@'",
+                    other_path.display(),
+                    reference.display()
+                )
+            });
+        }
+    }
+    clashes
 }
 
 /// The suite's defaults from `path` (none there: the built-in ones).

@@ -719,3 +719,64 @@ fn summary_counts_in_words() {
     assert_eq!(s(0).to_string(), "1 passed, 0 failed, 0 errors");
     assert_eq!(s(2).to_string(), "1 passed, 0 failed, 2 errors");
 }
+
+/// Issue 32 item 2: `x@llvmpipe.toml`'s reference is also case `x`'s per-driver reference on
+/// llvmpipe. Both cases are errors (with a filter selecting one of them too), as is any case
+/// name with an '@'; other cases are untouched.
+#[test]
+fn case_names_never_collide_with_per_driver_references() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    for name in [
+        "x.toml",
+        "x@llvmpipe.toml",
+        "y@2x.toml",
+        "sub/z.toml",
+        "sub/z@radv.toml",
+        "a@b/ok.toml",
+        "ok.toml",
+    ] {
+        write(d, name, LINE);
+    }
+    let s = discover(d, None).unwrap();
+    let errors: Vec<(&str, &str)> = s
+        .cases
+        .iter()
+        .map(|c| (c.name.as_str(), c.error.as_deref().unwrap_or("")))
+        .collect();
+    let error = |n: &str| errors.iter().find(|(c, _)| *c == n).unwrap().1;
+    for ok in ["ok", "a@b/ok"] {
+        assert_eq!(error(ok), "", "{ok}");
+    }
+    let shown = |n: &str| d.join(n).display().to_string();
+    assert_eq!(
+        error("x@llvmpipe"),
+        format!(
+            "{}: a case name cannot have an '@', which marks per-driver references \
+             (NAME@DRIVER.png): its reference {} is also case x's reference for the driver \
+             llvmpipe; rename the case and its PNG without '@'",
+            shown("x@llvmpipe.toml"),
+            shown("x@llvmpipe.png")
+        )
+    );
+    assert_eq!(
+        error("x"),
+        format!(
+            "{}: the case x@llvmpipe is this case's name and an '@', so its reference {} \
+             would be taken for this case's per-driver one (and blessing this case would \
+             overwrite it): rename that case and its PNG without '@'",
+            shown("x.toml"),
+            shown("x@llvmpipe.png")
+        )
+    );
+    assert!(error("y@2x").contains("would be read as a per-driver reference"));
+    assert!(error("sub/z@radv").contains("is also case sub/z's reference for the driver radv"));
+    assert!(error("sub/z").contains("the case sub/z@radv is this case's name"));
+    // A filter that selects only `x` still sees the other case.
+    let s = discover(d, Some("=x")).unwrap();
+    assert_eq!(s.cases.len(), 1);
+    assert!(s.cases[0]
+        .error
+        .as_deref()
+        .is_some_and(|e| e.contains("x@llvmpipe")));
+}

@@ -1216,3 +1216,45 @@ fn review_page_in_chromium() {
         "{v:#}"
     );
 }
+
+/// Issue 32 item 2: with cases `x` and `x@DRIVER` (DRIVER this run's), neither is judged nor
+/// blessed: before, `x` silently used `x@DRIVER.png` as its per-driver reference and a plain
+/// `--bless` wrote that file twice. Both are errors (exit 1) and neither reference is written.
+#[test]
+fn a_case_named_like_a_per_driver_reference_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let tag = driver_tag();
+    let other = format!("x@{tag}");
+    write(d, "x.toml", &scene("#ff0000"));
+    write(d, &format!("{other}.toml"), &scene("#0000ff"));
+    write(d, "ok.toml", &scene("#00ff00"));
+    let failures = tempfile::tempdir().unwrap();
+    let out_dir = failures.path().to_str().unwrap();
+    let o = vkcurves(&["test", ".", "--bless", "--out", out_dir], d);
+    let out = text(&o.stdout);
+    assert_eq!(code(&o), 1, "{out}{}", text(&o.stderr));
+    assert_eq!(lines_of(&out, "ERROR").len(), 2, "{out}");
+    assert!(
+        out.contains(&format!("the case {other} is this case's name")),
+        "{out}"
+    );
+    assert!(
+        out.contains(&format!("is also case x's reference for the driver {tag}")),
+        "{out}"
+    );
+    let mut pngs: Vec<String> = std::fs::read_dir(d)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .filter(|n| n.ends_with(".png"))
+        .collect();
+    pngs.sort();
+    assert_eq!(pngs, ["ok.png"]);
+    // Judged, `x` does not take the other case's reference for its own.
+    std::fs::copy(d.join("ok.png"), d.join(format!("{other}.png"))).unwrap();
+    std::fs::copy(d.join("ok.png"), d.join("x.png")).unwrap();
+    let o = vkcurves(&["test", ".", "--filter", "=x", "--out", out_dir], d);
+    let out = text(&o.stdout);
+    assert_eq!(code(&o), 1, "{out}{}", text(&o.stderr));
+    assert!(out.starts_with("ERROR   x: "), "{out}");
+}
