@@ -1258,3 +1258,58 @@ fn a_case_named_like_a_per_driver_reference_is_refused() {
     assert_eq!(code(&o), 1, "{out}{}", text(&o.stderr));
     assert!(out.starts_with("ERROR   x: "), "{out}");
 }
+
+/// Issue 32 item 11: `test --bless all` killed (SIGTERM) at moments through the run: no
+/// temporary file is left in the suite or --out, and every reference that was replaced is
+/// either on a BLESSED line or in the handler's "written before the signal" list (a kill
+/// used to leave `.NAME.png.XXXX.tmp` files, and printed 6 BLESSED where 7 were replaced).
+/// The library's `closing_*` tests pin the interleavings down deterministically.
+#[test]
+fn a_killed_bless_leaves_no_temporary_file_and_reports_every_reference() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let all_kinds = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/all-kinds.toml"),
+    )
+    .unwrap();
+    let names: Vec<String> = (0..12).map(|i| format!("c{i:02}")).collect();
+    let failures = tempfile::tempdir().unwrap();
+    for delay_ms in [150u64, 300, 450, 600, 750, 900, 1050, 1200] {
+        for n in &names {
+            write(d, &format!("{n}.toml"), &all_kinds);
+            write(d, &format!("{n}.png"), "stale");
+        }
+        let mut child = Command::new(env!("CARGO_BIN_EXE_vkcurves"))
+            .args(["test", ".", "--bless", "all", "--jobs", "4", "--out"])
+            .arg(failures.path())
+            .current_dir(d)
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        std::thread::sleep(std::time::Duration::from_millis(delay_ms));
+        let _ = Command::new("kill")
+            .args(["-TERM", &child.id().to_string()])
+            .status();
+        let o = child.wait_with_output().unwrap();
+        let (out, err) = (text(&o.stdout), text(&o.stderr));
+        let leftovers: Vec<String> = [d, failures.path()]
+            .iter()
+            .flat_map(|p| std::fs::read_dir(p).unwrap())
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .filter(|n| n.ends_with(".tmp"))
+            .collect();
+        assert!(leftovers.is_empty(), "{delay_ms} ms: {leftovers:?}\n{err}");
+        for n in &names {
+            let replaced = std::fs::read(d.join(format!("{n}.png"))).unwrap() != b"stale";
+            let said = out.contains(&format!("BLESSED {n}:"))
+                || err.lines().any(|l| {
+                    l.contains("written before the signal") && l.contains(&format!("{n}.png"))
+                });
+            assert!(
+                !replaced || said,
+                "{delay_ms} ms: {n}.png was replaced but not reported\n{out}\n{err}"
+            );
+        }
+    }
+}

@@ -55,12 +55,25 @@ fn main() {
     }
 }
 
-/// SIGINT (Ctrl-C), SIGTERM or SIGHUP mid-write: remove the unfinished temporary files and
-/// exit 128 + the signal's number (130, 143, 129), as a shell reports a process the signal
-/// killed. A viewer is closed by them (that is how it ends): it tears down and exits 0.
+/// SIGINT (Ctrl-C), SIGTERM or SIGHUP mid-write: remove the unfinished temporary files (no
+/// output is created or put in place after that, on any thread), say on stderr which files
+/// were written before the signal (a `test --bless` may have replaced references whose lines
+/// were not printed yet), and exit 128 + the signal's number (130, 143, 129), as a shell
+/// reports a process the signal killed. A viewer is closed by them (that is how it ends): it
+/// tears down and exits 0.
 fn on_signals(view: bool) {
     let interrupted = move |code: i32| {
-        vkcurves::io::remove_unfinished();
+        let written = vkcurves::io::remove_unfinished();
+        if !written.is_empty() && !view {
+            use std::io::Write as _;
+            let list: Vec<String> = written.iter().map(|p| p.display().to_string()).collect();
+            let _ = writeln!(
+                std::io::stderr().lock(),
+                "vkcurves: interrupted; written before the signal ({}): {}",
+                list.len(),
+                list.join(" ")
+            );
+        }
         #[cfg(feature = "view")]
         if view {
             return view::interrupt();
