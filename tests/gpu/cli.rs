@@ -1065,7 +1065,8 @@ fn first_use_guesses() {
     };
     one_line(
         &["render", ex, "-o", &at("out.jpg")],
-        "render writes PNG or SVG; give a name ending in .png or .svg",
+        "render writes PNG or SVG, by the name's extension (`-o -`: a PNG on stdout), and a \
+         .jpg name would say otherwise; give a name ending in .png or .svg",
     );
     assert!(!Path::new(&at("out.jpg")).exists());
     let o = vkcurves(&["render", ex, "-o", &at("OUT.PNG")]);
@@ -1551,4 +1552,112 @@ fn scene_memory_is_bounded_under_a_cap() {
         &inline("big-inline.toml", 9 << 20),
         "a scene over 8 MiB must be written as [canvas], [[curve]], [animation] and [test] tables",
     );
+}
+
+/// Issue 32 item 13: `-o -` is standard output for every command that can write there (a PNG
+/// from render, TOML from split, offset and fit; CSV from eval as before), with the report
+/// lines on stderr; the others refuse it; and a name whose extension says another format is
+/// refused (`render -o noext`, `split -o split.png`, `eval -o out.json`). No file named `-`
+/// (or anything else) appears in the working directory.
+#[test]
+fn dash_is_stdout_and_extensions_name_the_format() {
+    let cwd = tempfile::tempdir().unwrap();
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let scene = |name: &str| root.join("scenes").join(name).to_str().unwrap().to_string();
+    let run = |args: &[&str]| {
+        Command::new(env!("CARGO_BIN_EXE_vkcurves"))
+            .args(args)
+            .env("VKCURVES_VALIDATION", "1")
+            .current_dir(cwd.path())
+            .output()
+            .unwrap()
+    };
+    let cubic = scene("fig-4-15-cubic.toml");
+    // render -o -: the PNG, the same pixels as a file.
+    let o = run(&["render", &cubic, "-o", "-"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let piped = vkcurves::io::decode_png(&o.stdout, Path::new("-"))
+        .unwrap()
+        .0;
+    let file = cwd.path().join("file.png");
+    let o = run(&["render", &cubic, "-o", file.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(piped == vkcurves::io::read_png(&file).unwrap().0);
+    std::fs::remove_file(&file).unwrap();
+    let o = run(&["render", &cubic, "--at", "0.5", "--construction", "-o", "-"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(vkcurves::io::decode_png(&o.stdout, Path::new("-")).is_ok());
+    // TOML on stdout; the reports on stderr.
+    let points = cwd.path().join("points.csv");
+    std::fs::write(&points, "0,0\n1,1\n2,0\n3,1\n4,0\n").unwrap();
+    let spline = scene("fig-4-16-spline.toml");
+    for args in [
+        vec!["split", spline.as_str(), "--at", "0.5", "-o", "-"],
+        vec!["offset", cubic.as_str(), "--distance", "0.5", "-o", "-"],
+        vec!["fit", points.to_str().unwrap(), "-o", "-"],
+    ] {
+        let o = run(&args);
+        assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+        let parsed = vkcurves::Scene::parse(&stdout(&o), "-");
+        assert!(
+            parsed.is_ok(),
+            "{args:?}: {:?}\n{}",
+            parsed.err(),
+            stdout(&o)
+        );
+        if args[0] != "split" {
+            assert!(
+                !stderr(&o).is_empty(),
+                "{args:?}: the report goes to stderr"
+            );
+        }
+    }
+    // Refused: names whose extension says another format, and `-` where only a file works.
+    let out = |n: &str| cwd.path().join(n).to_str().unwrap().to_string();
+    let refused: Vec<(Vec<String>, &str)> = vec![
+        (
+            vec!["render".into(), cubic.clone(), "-o".into(), out("noext")],
+            "render writes PNG or SVG, by the name's extension (`-o -`: a PNG on stdout), and a name without an extension would say otherwise; give a name ending in .png or .svg",
+        ),
+        (
+            vec!["render".into(), cubic.clone(), "-o".into(), out("x.jpg")],
+            "and a .jpg name would say otherwise; give a name ending in .png or .svg",
+        ),
+        (
+            vec!["split".into(), spline.clone(), "--at".into(), "0.5".into(), "-o".into(), out("split.png")],
+            "this writes a scene (TOML), and a .png name would say otherwise; give a name ending in .toml",
+        ),
+        (
+            vec!["offset".into(), cubic.clone(), "--distance".into(), "1".into(), "-o".into(), out("o.svg")],
+            "and a .svg name would say otherwise; give a name ending in .toml",
+        ),
+        (
+            vec!["fit".into(), points.to_str().unwrap().into(), "-o".into(), out("f.csv")],
+            "and a .csv name would say otherwise; give a name ending in .toml",
+        ),
+        (
+            vec!["eval".into(), cubic.clone(), "-o".into(), out("out.json")],
+            "eval writes CSV or NPY (`-o -`: stdout), and a .json name would say otherwise; give a name ending in .csv or .npy",
+        ),
+        (
+            vec!["animate".into(), cubic.clone(), "-o".into(), "-".into()],
+            "-o -: animate writes a file (an APNG or a GIF, by the name's extension); give a file name",
+        ),
+        (
+            vec!["compare".into(), root.join("tests/golden/kind-line.png").to_str().unwrap().into(), root.join("tests/golden/kind-line.png").to_str().unwrap().into(), "--diff".into(), "-".into()],
+            "--diff -: stdout carries the verdict; give a file name",
+        ),
+    ];
+    for (args, message) in &refused {
+        let args: Vec<&str> = args.iter().map(|s| s.as_str()).collect();
+        let o = run(&args);
+        assert!(!o.status.success(), "{args:?}: accepted");
+        assert!(stderr(&o).contains(message), "{args:?}: {}", stderr(&o));
+    }
+    let left: Vec<_> = std::fs::read_dir(cwd.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .filter(|n| n != "points.csv")
+        .collect();
+    assert!(left.is_empty(), "{left:?}");
 }

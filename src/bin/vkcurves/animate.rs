@@ -18,6 +18,11 @@ pub(crate) fn animate(
     render_options: RenderOptions,
     compression: PngCompression,
 ) -> Result<()> {
+    crate::io::refuse_stdout(
+        "-o",
+        output,
+        "animate writes a file (an APNG or a GIF, by the name's extension)",
+    )?;
     let Some(container) = Container::for_path(output) else {
         bail!(
             "{}: the output's name must end in .png (APNG) or .gif, e.g. out.png",

@@ -12,6 +12,8 @@ pub(crate) fn compare(
     diff: Option<&std::path::Path>,
 ) -> Result<i32> {
     if let Some(d) = diff {
+        crate::io::refuse_stdout("--diff", d, "stdout carries the verdict")?;
+        crate::io::check_extension("--diff", d, &["png"], "the diff is a PNG", false)?;
         for input in [expected, actual] {
             if same_file(d, input) {
                 bail!(

@@ -103,7 +103,8 @@ pub(crate) fn eval(
 }
 
 /// The format asked for, else the one `output`'s extension names (`.csv`, `.npy`, any case),
-/// else CSV; a name ending in the other format's extension is an error.
+/// else CSV; a name ending in the other format's extension is an error, and so is one whose
+/// extension names neither (`-o out.json`).
 fn format_for(output: Option<&Path>, asked: Option<Format>) -> Result<Format> {
     let named = output
         .and_then(|o| o.extension())
@@ -113,6 +114,15 @@ fn format_for(output: Option<&Path>, asked: Option<Format>) -> Result<Format> {
             "npy" => Some(Format::Npy),
             _ => None,
         });
+    if let Some(o) = output {
+        crate::io::check_extension(
+            "-o",
+            o,
+            &["csv", "npy"],
+            "eval writes CSV or NPY (`-o -`: stdout)",
+            false,
+        )?;
+    }
     let name = |f: Format| match f {
         Format::Csv => "csv",
         Format::Npy => "npy",

@@ -1,6 +1,6 @@
 //! `vkcurves fit`.
 
-use crate::io::{commit_scene, create_output, say};
+use crate::io::{commit_scene, SceneOut};
 use anyhow::{bail, Context as _, Result};
 use glam::DVec2;
 use std::path::{Path, PathBuf};
@@ -61,7 +61,7 @@ pub(crate) fn fit(
     let input = match source {
         Source::Csv(p) | Source::Scene { scene: p, .. } => p.clone(),
     };
-    let out = create_output(output, &[input])?;
+    let out = SceneOut::open(output, &[input])?;
     let (points, canvas, style) = match source {
         Source::Csv(path) => {
             let points = crate::check::read_points(path)?;
@@ -119,12 +119,16 @@ pub(crate) fn fit(
         animation: Default::default(),
         notes: Vec::new(),
     };
+    let to_stdout = out.is_stdout();
     commit_scene(out, &scene)?;
-    say(format_args!(
-        "{} points: {segments} segments, largest distance {:e} (tolerance {:e}), {} corners",
-        points.len(),
-        fitted.max_distance,
-        options.tolerance,
-        fitted.corners.len()
-    ))
+    crate::io::report(
+        to_stdout,
+        format_args!(
+            "{} points: {segments} segments, largest distance {:e} (tolerance {:e}), {} corners",
+            points.len(),
+            fitted.max_distance,
+            options.tolerance,
+            fitted.corners.len()
+        ),
+    )
 }

@@ -208,13 +208,106 @@ pub(crate) fn hint(e: &anyhow::Error) -> &'static str {
     }
 }
 
-/// Writes `scene` as a scene file to `out` (opened by [`create_output`] before the work) and
-/// puts it in place: complete or absent.
-pub(crate) fn commit_scene(mut out: OutputFile, scene: &vkcurves::Scene) -> Result<()> {
-    out.file()
-        .write_all(scene.to_toml().as_bytes())
-        .context("writing the scene")?;
-    Ok(out.commit()?)
+/// Whether an output path is `-`: standard output.
+pub(crate) fn is_stdout(path: &Path) -> bool {
+    path.as_os_str() == "-"
+}
+
+/// Refuses `FLAG NAME` whose extension names another format than `formats` (lower case,
+/// without the dot; any case matches); with `required`, a name without one too (a command
+/// that picks its format by the extension). `what` says what the command writes.
+pub(crate) fn check_extension(
+    flag: &str,
+    path: &Path,
+    formats: &[&str],
+    what: &str,
+    required: bool,
+) -> Result<()> {
+    let ext = path
+        .extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase());
+    let ok = match &ext {
+        Some(e) => formats.contains(&e.as_str()),
+        None => !required,
+    };
+    if !ok {
+        let names: Vec<String> = formats.iter().map(|f| format!(".{f}")).collect();
+        let found = match &ext {
+            Some(e) => format!("a .{e} name"),
+            None => "a name without an extension".into(),
+        };
+        bail!(
+            "{flag} {}: {what}, and {found} would say otherwise; give a name ending in {}",
+            path.display(),
+            names.join(" or ")
+        );
+    }
+    Ok(())
+}
+
+/// Refuses `FLAG -` for an output that only goes to a file (`why` says so).
+pub(crate) fn refuse_stdout(flag: &str, path: &Path, why: &str) -> Result<()> {
+    if is_stdout(path) {
+        bail!("{flag} -: {why}; give a file name");
+    }
+    Ok(())
+}
+
+/// Where a scene file goes: a file ([`create_output`]) or, for `-o -`, standard output.
+pub(crate) enum SceneOut {
+    /// Written atomically.
+    File(OutputFile),
+    /// `-o -`.
+    Stdout,
+}
+
+impl SceneOut {
+    /// `-o OUT.toml` (or `-`) for the scene a command writes, checked before any work: a
+    /// name whose extension says another format (`split -o cut.png`) is refused.
+    pub(crate) fn open(path: &Path, inputs: &[PathBuf]) -> Result<SceneOut> {
+        if is_stdout(path) {
+            return Ok(SceneOut::Stdout);
+        }
+        check_extension("-o", path, &["toml"], "this writes a scene (TOML)", false)?;
+        Ok(SceneOut::File(create_output(path, inputs)?))
+    }
+
+    /// Whether the scene goes to standard output (the command's report then goes to
+    /// stderr: [`report`]).
+    pub(crate) fn is_stdout(&self) -> bool {
+        matches!(self, SceneOut::Stdout)
+    }
+}
+
+/// Prints a command's report: on stdout, or on stderr when stdout carries its output.
+pub(crate) fn report(stdout_taken: bool, text: std::fmt::Arguments<'_>) -> Result<()> {
+    if stdout_taken {
+        eprintln!("{text}");
+        Ok(())
+    } else {
+        say(text)
+    }
+}
+
+/// Writes `scene` as a scene file to `out` (opened by [`SceneOut::open`] before the work):
+/// a file is put in place complete or not at all.
+pub(crate) fn commit_scene(out: SceneOut, scene: &vkcurves::Scene) -> Result<()> {
+    let text = scene.to_toml();
+    match out {
+        SceneOut::File(mut out) => {
+            out.file()
+                .write_all(text.as_bytes())
+                .context("writing the scene")?;
+            Ok(out.commit()?)
+        }
+        SceneOut::Stdout => {
+            let mut stdout = std::io::stdout().lock();
+            stdout
+                .write_all(text.as_bytes())
+                .and_then(|()| stdout.flush())
+                .context("writing to stdout")
+        }
+    }
 }
 
 #[cfg(test)]

@@ -1,6 +1,6 @@
 //! `vkcurves offset`.
 
-use crate::io::{commit_scene, create_output, say};
+use crate::io::{commit_scene, SceneOut};
 use anyhow::{bail, Context as _, Result};
 use std::path::Path;
 use vkcurves::{Scene, SceneCurve};
@@ -17,7 +17,7 @@ pub(crate) fn offset(
     if !(tolerance_px > 0.0 && tolerance_px.is_finite() && distance.is_finite()) {
         bail!("--distance must be finite and --tolerance above 0 (output pixels)");
     }
-    let out = create_output(output, &[scene_path.to_path_buf()])?;
+    let out = SceneOut::open(output, &[scene_path.to_path_buf()])?;
     let scene = Scene::load(scene_path)?;
     if let Some(i) = only {
         if i >= scene.curves.len() {
@@ -62,6 +62,7 @@ pub(crate) fn offset(
         animation: Default::default(),
         notes: Vec::new(),
     };
+    let to_stdout = out.is_stdout();
     commit_scene(out, &written)?;
-    say(format_args!("{}", report.trim_end()))
+    crate::io::report(to_stdout, format_args!("{}", report.trim_end()))
 }

@@ -25,6 +25,9 @@ pub(crate) fn render(
             scenes.len()
         );
     }
+    if output.is_some_and(crate::io::is_stdout) {
+        return render_to_stdout(options, &scenes[0], at, render_options, compression).map(|()| 0);
+    }
     if let Some(o) = output {
         if o.extension().is_some_and(|e| e.eq_ignore_ascii_case("svg")) {
             if at.is_some() {
@@ -43,14 +46,13 @@ pub(crate) fn render(
             }
             return write_svg(&scenes[0], o, render_options).map(|()| 0);
         }
-        if o.extension()
-            .is_some_and(|e| !e.eq_ignore_ascii_case("png"))
-        {
-            bail!(
-                "-o {}: render writes PNG or SVG; give a name ending in .png or .svg",
-                o.display()
-            );
-        }
+        crate::io::check_extension(
+            "-o",
+            o,
+            &["png", "svg"],
+            "render writes PNG or SVG, by the name's extension (`-o -`: a PNG on stdout)",
+            true,
+        )?;
     }
     if let Some(dir) = out_dir {
         prepare_out_dir(dir)?;
@@ -101,6 +103,57 @@ pub(crate) fn render(
         return Ok(1);
     }
     Ok(0)
+}
+
+/// `render -o -`: the PNG on standard output (not a terminal), rendered whole and then
+/// encoded (a pipe is not a file to stream bands into atomically).
+fn render_to_stdout(
+    options: &ContextOptions,
+    scene_path: &Path,
+    at: Option<(f32, FrameFlags)>,
+    render_options: &RenderOptions,
+    compression: PngCompression,
+) -> Result<()> {
+    use std::io::{IsTerminal, Write};
+    if std::io::stdout().is_terminal() {
+        bail!(
+            "-o -: stdout is a terminal; pipe the PNG somewhere (`| display`) or give a file name"
+        );
+    }
+    let ctx = crate::io::context(options)?;
+    let image = (|| -> Result<image::RgbaImage> {
+        let mut renderer = Renderer::new(&ctx)?;
+        renderer.set_timings(crate::io::timings());
+        if let Some(image) = crate::test::render_case_file(&renderer, scene_path)? {
+            return Ok(image);
+        }
+        let scene = crate::io::load_scene(scene_path)?;
+        let image = match at {
+            None => renderer.render(&scene, render_options),
+            Some((t, flags)) => {
+                let mut frame = vkcurves::animate::frame_at(&scene, t, flags.style(&scene));
+                frame.construction_of = flags.construction_of(&scene)?;
+                renderer.render_frame(&scene, render_options, &frame)
+            }
+        };
+        image.with_context(|| scene_path.display().to_string())
+    })();
+    let driver = ctx.info().driver_description();
+    let written = image.and_then(|image| {
+        let text = [("Software", "vkcurves"), ("vkcurves-driver", &driver)];
+        let mut stdout = std::io::stdout().lock();
+        crate::io::timed("encode", || {
+            vkcurves::io::encode_png(&mut stdout, &image, &text, compression)
+        })
+        .map_err(|e| match e {
+            png::EncodingError::IoError(io) => anyhow::Error::from(io),
+            e => anyhow::Error::from(e),
+        })
+        .and_then(|()| Ok(stdout.flush()?))
+        .context("writing the PNG to stdout")
+    });
+    let closed = close(ctx);
+    written.and(closed)
 }
 
 /// `render -o OUT.svg`: the scene as SVG ([`Scene::to_svg`]), on the CPU, atomically.

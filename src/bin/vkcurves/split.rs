@@ -1,13 +1,13 @@
 //! `vkcurves split`.
 
-use crate::io::{commit_scene, create_output};
+use crate::io::{commit_scene, SceneOut};
 use anyhow::{bail, Result};
 use std::path::Path;
 use vkcurves::Scene;
 
 /// Cuts curve `index` of the scene at `at` and writes the scene with the pieces in its place.
 pub(crate) fn split(scene_path: &Path, index: usize, at: &[f64], output: &Path) -> Result<()> {
-    let out = create_output(output, &[scene_path.to_path_buf()])?;
+    let out = SceneOut::open(output, &[scene_path.to_path_buf()])?;
     let mut scene = Scene::load(scene_path)?;
     let Some(original) = scene.curves.get(index).cloned() else {
         bail!(

@@ -78,6 +78,7 @@ pub(crate) fn test(
         ("--html", request.html),
     ] {
         let Some(path) = path else { continue };
+        crate::io::refuse_stdout(flag, path, "stdout carries the cases' lines")?;
         let real = resolved(path);
         if inputs.contains(&real) {
             bail!(
