@@ -1223,8 +1223,9 @@ fn check_intersections_and_show_flags() {
 /// `render tests/golden/*.toml --out-dir D`: the case files that only name a scene
 /// (`[test] scene = ...`) render it with their own options, pixel for pixel their golden
 /// reference on lavapipe (a case with `msaa = 4` differs from the scene at the defaults: the
-/// options are really applied); the suite's defaults file is refused in one line saying
-/// what it is, and every other file is still written.
+/// options are really applied); the suite's defaults file is skipped with a note among
+/// several files and refused in one line saying what it is alone, and every other file is
+/// written.
 #[test]
 fn render_draws_case_files_and_refuses_the_defaults_file() {
     let lavapipe = crate::common::gpu().ctx.info().is_lavapipe();
@@ -1242,22 +1243,17 @@ fn render_draws_case_files_and_refuses_the_defaults_file() {
     let args: Vec<&str> = args.iter().map(String::as_str).collect();
     let o = vkcurves(&args);
     let err = stderr(&o);
-    assert_eq!(o.status.code(), Some(1), "{err}");
+    // Issue 32 item 16: among several scenes the suite's defaults file is skipped with a
+    // note (it failed the run, exit 1, as "1 of N scenes failed").
+    assert_eq!(o.status.code(), Some(0), "{err}");
     let defaults = golden.join("vkcurves-test.toml");
     assert_eq!(
         err.lines().collect::<Vec<_>>(),
-        [
-            format!(
-                "vkcurves: error: {}: this is a suite's defaults file (vkcurves-test.toml: the \
-                 [test] settings of every case in its directory), not a scene; run `vkcurves \
-                 test DIR` on the suite",
-                defaults.display()
-            ),
-            format!(
-                "vkcurves: 1 of {} scenes failed; the others were written",
-                files.len()
-            )
-        ]
+        [format!(
+            "vkcurves: note: skipped {}: a suite's defaults file (the [test] settings of the \
+             cases beside it), not a scene",
+            defaults.display()
+        )]
     );
     let mut pointers = 0;
     for f in files.iter().filter(|f| **f != defaults) {

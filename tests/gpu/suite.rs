@@ -139,6 +139,17 @@ fn suite_lifecycle() {
     assert_eq!(code(&o), 1, "{out}{}", text(&o.stderr));
     assert!(out.contains("FAIL    b: "), "{out}");
     assert!(out.contains("target/vkcurves-test/b-diff.png"), "{out}");
+    // Issue 32 item 16: the summary says where the default --out is.
+    let real = std::fs::canonicalize(cwd)
+        .unwrap()
+        .join("target/vkcurves-test");
+    assert!(
+        out.contains(&format!(
+            "failure images are in target/vkcurves-test (under the working directory: {}); ",
+            real.display()
+        )),
+        "{out}"
+    );
     let mut want = all_pass.clone();
     want[1].1 = "failure".into();
     assert_eq!(junit_cases(&cwd.join("r.xml")), want);

@@ -19,6 +19,32 @@ pub(crate) fn render(
     render_options: &RenderOptions,
     compression: PngCompression,
 ) -> Result<i32> {
+    // Several scenes (`render tests/golden/*.toml --out-dir D`): a suite's defaults file
+    // among them is skipped with a note; named alone it is an error (render_case_file).
+    let all = scenes;
+    let skipped: Vec<&PathBuf> = if all.len() > 1 {
+        all.iter()
+            .filter(|p| {
+                p.file_name()
+                    .is_some_and(|n| n == vkcurves::suite::DEFAULTS_FILE)
+            })
+            .collect()
+    } else {
+        Vec::new()
+    };
+    for p in &skipped {
+        eprintln!(
+            "vkcurves: note: skipped {}: a suite's defaults file (the [test] settings of the \
+             cases beside it), not a scene",
+            p.display()
+        );
+    }
+    let kept: Vec<PathBuf> = all
+        .iter()
+        .filter(|p| !skipped.contains(p))
+        .cloned()
+        .collect();
+    let scenes = &kept[..];
     if output.is_some() && scenes.len() > 1 {
         bail!(
             "{} scenes but one -o file: use --out-dir DIR for several",

@@ -167,9 +167,20 @@ pub(crate) fn test(
             },
             |c| format!("`{c}`"),
         );
+        // A relative --out (the default target/vkcurves-test) is under the working
+        // directory, not the suite: said so, with the absolute path.
+        let out = &run_options.out_dir;
+        let shown = if out.is_relative() {
+            format!(
+                "{} (under the working directory: {})",
+                out.display(),
+                crate::io::resolved(out).display()
+            )
+        } else {
+            out.display().to_string()
+        };
         tell(format_args!(
-            "failure images are in {}; bless intended changes with {bless}",
-            run_options.out_dir.display()
+            "failure images are in {shown}; bless intended changes with {bless}"
         ));
     }
     close(ctx)?;
