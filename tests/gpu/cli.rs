@@ -1657,3 +1657,68 @@ fn dash_is_stdout_and_extensions_name_the_format() {
         .collect();
     assert!(left.is_empty(), "{left:?}");
 }
+
+/// Issue 32 item 14: `--width W` / `--height H` scale a scene to that size (aspect kept;
+/// with --scale or each other a usage error); without -o or --out-dir the message names
+/// both; `check` says when a canvas gives one side and the other is the default.
+#[test]
+fn render_to_a_pixel_size_and_canvas_defaults() {
+    let dir = tempfile::tempdir().unwrap();
+    let at = |n: &str| dir.path().join(n).to_str().unwrap().to_string();
+    let ex = "scenes/fig-4-15-cubic.toml";
+    let scene =
+        vkcurves::Scene::load(Path::new(env!("CARGO_MANIFEST_DIR")).join(ex).as_path()).unwrap();
+    let (w, h) = (scene.canvas.width, scene.canvas.height);
+    for (flag, value, want) in [
+        ("--width", 200, (200, 200 * h / w)),
+        ("--height", 300, (300 * w / h, 300)),
+    ] {
+        let o = vkcurves(&["render", ex, flag, &value.to_string(), "-o", &at("s.png")]);
+        assert!(o.status.success(), "{flag}: {}", stderr(&o));
+        let (img, _) = vkcurves::io::read_png(Path::new(&at("s.png"))).unwrap();
+        assert_eq!(img.dimensions(), want, "{flag} {value}");
+        // The same pixels as the --scale it stands for.
+        let scale = (value as f32 / if flag == "--width" { w } else { h } as f32).to_string();
+        let o = vkcurves(&["render", ex, "--scale", &scale, "-o", &at("k.png")]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        assert!(img == vkcurves::io::read_png(Path::new(&at("k.png"))).unwrap().0);
+    }
+    for args in [
+        vec![
+            "render", ex, "--width", "200", "--scale", "2", "-o", "x.png",
+        ],
+        vec![
+            "render", ex, "--width", "200", "--height", "100", "-o", "x.png",
+        ],
+    ] {
+        let o = vkcurves(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains("cannot be used with"), "{}", stderr(&o));
+    }
+    let o = vkcurves(&["render", ex]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains(
+            "render needs -o OUT.png (or OUT.svg, or - for a PNG on stdout) for one scene, or \
+             --out-dir DIR to write each scene as DIR/NAME.png"
+        ),
+        "{}",
+        stderr(&o)
+    );
+    let partial = dir.path().join("partial.toml");
+    std::fs::write(
+        &partial,
+        "[canvas]\nwidth = 400\n[[curve]]\nkind = \"line\"\npoints = [[0, 0], [1, 1]]\n",
+    )
+    .unwrap();
+    let o = vkcurves(&["check", partial.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(
+        stderr(&o).trim(),
+        format!(
+            "vkcurves: note: {}: the canvas gives its width but not its height, which is the \
+             default 600: the image is 400x600 pixels (the defaults are 800x600)",
+            partial.display()
+        )
+    );
+}

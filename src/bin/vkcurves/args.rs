@@ -170,12 +170,7 @@ pub(crate) enum Command {
         /// Bezier segments, quintics and rational curves as cubics within 0.01 px; colors,
         /// widths, round caps and joins, dashes, --control-polygon; --scale applies), written
         /// on the CPU without a GPU
-        #[arg(
-            short,
-            long,
-            conflicts_with = "out_dir",
-            required_unless_present = "out_dir"
-        )]
+        #[arg(short, long, conflicts_with = "out_dir")]
         output: Option<PathBuf>,
         /// Output directory: each scene becomes DIR/NAME.png
         #[arg(long, value_name = "DIR")]
@@ -193,6 +188,14 @@ pub(crate) enum Command {
         /// Multiply the canvas size and stroke widths by K (e.g. 2 for a high-DPI image)
         #[arg(long, default_value_t = 1.0, value_name = "K", value_parser = parse_scale)]
         scale: f32,
+        /// Scale each scene to W pixels wide, its aspect kept (the --scale that gives W)
+        #[arg(long, value_name = "W", conflicts_with_all = ["scale", "height"],
+              value_parser = clap::value_parser!(u32).range(1..))]
+        width: Option<u32>,
+        /// Scale each scene to H pixels high, its aspect kept (the --scale that gives H)
+        #[arg(long, value_name = "H", conflicts_with_all = ["scale", "width"],
+              value_parser = clap::value_parser!(u32).range(1..))]
+        height: Option<u32>,
         /// Draw every curve's control polygon: dots at end points and welds, rings at
         /// interior control points (Hermite: the handles P +- V/3)
         #[arg(long)]

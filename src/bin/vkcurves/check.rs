@@ -6,6 +6,9 @@ use std::path::Path;
 
 pub(crate) fn check(path: &Path, json: bool) -> Result<()> {
     let scene = crate::io::load_scene(path)?;
+    if let Some(note) = partial_canvas(path, &scene) {
+        eprintln!("vkcurves: note: {note}");
+    }
     let reports: Vec<_> = scene
         .curves
         .iter()
@@ -20,6 +23,27 @@ pub(crate) fn check(path: &Path, json: bool) -> Result<()> {
         vkcurves::check::to_text(&reports, &intersections)
     };
     say(format_args!("{}", text.trim_end()))
+}
+
+/// A canvas given one side only takes the other's default (800x600): said, since the image
+/// then comes out another shape than the one side suggests (`width = 400`: 400x600).
+fn partial_canvas(path: &Path, scene: &vkcurves::Scene) -> Option<String> {
+    let text = std::fs::read_to_string(path).ok()?;
+    let value: toml::Table = toml::from_str(&text).ok()?;
+    let canvas = value.get("canvas")?.as_table()?;
+    let (w, h) = (canvas.contains_key("width"), canvas.contains_key("height"));
+    let (given, missing, default) = match (w, h) {
+        (true, false) => ("width", "height", 600),
+        (false, true) => ("height", "width", 800),
+        _ => return None,
+    };
+    Some(format!(
+        "{}: the canvas gives its {given} but not its {missing}, which is the default {default}: \
+         the image is {}x{} pixels (the defaults are 800x600)",
+        path.display(),
+        scene.canvas.width,
+        scene.canvas.height
+    ))
 }
 
 /// Reads `x,y` rows (a first line that is not two numbers is a header).

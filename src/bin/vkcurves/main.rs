@@ -138,12 +138,24 @@ fn run(cli: Cli) -> Result<i32> {
             eval_stage,
             png_compression,
             scale,
+            width,
+            height,
             control_polygon,
             at,
             frame,
             show,
             timings: _,
         } => {
+            if output.is_none() && out_dir.is_none() {
+                use clap::CommandFactory;
+                Cli::command()
+                    .error(
+                        clap::error::ErrorKind::MissingRequiredArgument,
+                        "render needs -o OUT.png (or OUT.svg, or - for a PNG on stdout) for one \
+                         scene, or --out-dir DIR to write each scene as DIR/NAME.png",
+                    )
+                    .exit();
+            }
             if at.is_none()
                 && (frame.construction
                     || frame.ghost
@@ -164,6 +176,11 @@ fn run(cli: Cli) -> Result<i32> {
                 &scenes,
                 output.as_deref(),
                 out_dir.as_deref(),
+                match (width, height) {
+                    (Some(w), _) => Some(render::Size::Width(w)),
+                    (_, Some(h)) => Some(render::Size::Height(h)),
+                    _ => None,
+                },
                 at.map(|t| (t, frame)),
                 &RenderOptions {
                     msaa,

@@ -15,6 +15,7 @@ pub(crate) fn render(
     scenes: &[PathBuf],
     output: Option<&Path>,
     out_dir: Option<&Path>,
+    size: Option<Size>,
     at: Option<(f32, FrameFlags)>,
     render_options: &RenderOptions,
     compression: PngCompression,
@@ -52,7 +53,8 @@ pub(crate) fn render(
         );
     }
     if output.is_some_and(crate::io::is_stdout) {
-        return render_to_stdout(options, &scenes[0], at, render_options, compression).map(|()| 0);
+        return render_to_stdout(options, &scenes[0], size, at, render_options, compression)
+            .map(|()| 0);
     }
     if let Some(o) = output {
         if o.extension().is_some_and(|e| e.eq_ignore_ascii_case("svg")) {
@@ -70,7 +72,7 @@ pub(crate) fn render(
                     o.display()
                 );
             }
-            return write_svg(&scenes[0], o, render_options).map(|()| 0);
+            return write_svg(&scenes[0], o, size, render_options).map(|()| 0);
         }
         crate::io::check_extension(
             "-o",
@@ -116,6 +118,7 @@ pub(crate) fn render(
         scenes,
         &target,
         first_out,
+        size,
         at,
         render_options,
         compression,
@@ -131,11 +134,66 @@ pub(crate) fn render(
     Ok(0)
 }
 
+/// `--width W` / `--height H`: the output's size in pixels, the scene's aspect kept.
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum Size {
+    /// `--width W`.
+    Width(u32),
+    /// `--height H`.
+    Height(u32),
+}
+
+/// `options` with the `--scale` that makes `scene` the asked size.
+fn sized(
+    options: &RenderOptions,
+    scene: &vkcurves::Scene,
+    size: Option<Size>,
+) -> Result<RenderOptions> {
+    let Some(size) = size else {
+        return Ok(options.clone());
+    };
+    let (flag, want, has) = match size {
+        Size::Width(w) => ("--width", w, scene.canvas.width),
+        Size::Height(h) => ("--height", h, scene.canvas.height),
+    };
+    let scale = want as f32 / has as f32;
+    let max = vkcurves::limits::MAX_SCALE;
+    if !(scale > 0.0 && scale <= max) {
+        bail!(
+            "{flag} {want}: the canvas is {}x{}, so that is a scale of {scale}, above the limit \
+             of {max}",
+            scene.canvas.width,
+            scene.canvas.height
+        );
+    }
+    Ok(RenderOptions {
+        scale,
+        ..options.clone()
+    })
+}
+
+/// A case file's image ([`crate::test::render_case_file`]); its own options set its size.
+fn case_file(
+    renderer: &Renderer<'_>,
+    path: &Path,
+    size: Option<Size>,
+) -> Result<Option<image::RgbaImage>> {
+    let image = crate::test::render_case_file(renderer, path)?;
+    if image.is_some() && size.is_some() {
+        bail!(
+            "{}: a case file renders at its own [test] scale; --width and --height are for scenes",
+            path.display()
+        );
+    }
+    Ok(image)
+}
+
 /// `render -o -`: the PNG on standard output (not a terminal), rendered whole and then
 /// encoded (a pipe is not a file to stream bands into atomically).
 fn render_to_stdout(
     options: &ContextOptions,
     scene_path: &Path,
+    size: Option<Size>,
     at: Option<(f32, FrameFlags)>,
     render_options: &RenderOptions,
     compression: PngCompression,
@@ -150,10 +208,12 @@ fn render_to_stdout(
     let image = (|| -> Result<image::RgbaImage> {
         let mut renderer = Renderer::new(&ctx)?;
         renderer.set_timings(crate::io::timings());
-        if let Some(image) = crate::test::render_case_file(&renderer, scene_path)? {
+        if let Some(image) = case_file(&renderer, scene_path, size)? {
             return Ok(image);
         }
         let scene = crate::io::load_scene(scene_path)?;
+        let sized = sized(render_options, &scene, size)?;
+        let render_options = &sized;
         let image = match at {
             None => renderer.render(&scene, render_options),
             Some((t, flags)) => {
@@ -183,10 +243,16 @@ fn render_to_stdout(
 }
 
 /// `render -o OUT.svg`: the scene as SVG ([`Scene::to_svg`]), on the CPU, atomically.
-fn write_svg(scene: &Path, output: &Path, options: &RenderOptions) -> Result<()> {
+fn write_svg(
+    scene: &Path,
+    output: &Path,
+    size: Option<Size>,
+    options: &RenderOptions,
+) -> Result<()> {
     let mut out = create_output(output, &[scene.to_path_buf()])?;
     let scene = crate::io::timed("parse", || vkcurves::Scene::load(scene))?;
-    let svg = crate::io::timed("encode", || scene.to_svg(options));
+    let options = sized(options, &scene, size)?;
+    let svg = crate::io::timed("encode", || scene.to_svg(&options));
     crate::io::timed("write", || {
         std::io::Write::write_all(out.file(), svg.as_bytes())
     })
@@ -224,6 +290,7 @@ pub(crate) fn render_all(
     scenes: &[PathBuf],
     target: &dyn Fn(&Path) -> PathBuf,
     mut first_out: Option<OutputFile>,
+    size: Option<Size>,
     at: Option<(f32, FrameFlags)>,
     render_options: &RenderOptions,
     compression: PngCompression,
@@ -246,12 +313,14 @@ pub(crate) fn render_all(
             };
             let mut out = out;
             // A suite's case file that names a scene draws it with the case's options.
-            if let Some(image) = crate::test::render_case_file(&renderer, scene_path)? {
+            if let Some(image) = case_file(&renderer, scene_path, size)? {
                 let text = [("Software", "vkcurves"), ("vkcurves-driver", &driver)];
                 crate::io::timed("encode", || write_png(&mut out, &image, &text, compression))?;
                 return crate::io::commit(out);
             }
             let scene = crate::io::load_scene_beside(scene_path, &bar)?;
+            let sized = sized(render_options, &scene, size)?;
+            let render_options = &sized;
             let text = [("Software", "vkcurves"), ("vkcurves-driver", &driver)];
             let frame = match at {
                 None => None,
