@@ -341,13 +341,21 @@ pub fn to_text(reports: &[CurveReport], intersections: &[SceneIntersection]) -> 
         if !r.welds.is_empty() {
             out += "  weld t      continuity  |dP|        |dP'|       |dP''|\n";
             for w in &r.welds {
+                // An exact 0 is `0`, not `0.0000e0`.
+                let jump = |x: f64| {
+                    if x == 0.0 {
+                        "0".to_string()
+                    } else {
+                        format!("{x:.4e}")
+                    }
+                };
                 out += &format!(
-                    "  {:<10.7} {:<11} {:<11.4e} {:<11.4e} {:.4e}\n",
+                    "  {:<10.7} {:<11} {:<11} {:<11} {}\n",
                     w.t,
                     w.continuity.to_string(),
-                    w.jump[0],
-                    w.jump[1],
-                    w.jump[2]
+                    jump(w.jump[0]),
+                    jump(w.jump[1]),
+                    jump(w.jump[2])
                 );
             }
         }

@@ -159,7 +159,7 @@ impl WidthProfile {
                 if s.is_empty() {
                     return Err("width stops are empty: give at least one [s, w]".into());
                 }
-                for (i, &[at, w]) in s.iter().enumerate() {
+                for (i, &[at, _]) in s.iter().enumerate() {
                     if !(0.0..=1.0).contains(&at) {
                         return Err(format!(
                             "width stop {}: s must be 0 to 1 (a fraction of the arc length), got {at:?}",
@@ -174,6 +174,10 @@ impl WidthProfile {
                             s[i - 1][0]
                         ));
                     }
+                }
+                // Widths after the order: in `[[1, 0], [0, 2]]` the stops are out of order,
+                // which is what to say (not that 0 is only allowed at an end).
+                for (i, &[at, w]) in s.iter().enumerate() {
                     let at_end = (i == 0 && at == 0.0) || (i + 1 == s.len() && at == 1.0);
                     if let Some(e) = bad_width(i, s.len(), w, at_end) {
                         return Err(e);

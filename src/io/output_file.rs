@@ -24,6 +24,9 @@ pub enum OutputError {
     /// The path is a symlink, device or other non-regular file, which is never replaced.
     #[error("{0}: exists and is not a regular file; refusing to replace it")]
     NotRegular(String),
+    /// The path is a read-only file, which is never replaced.
+    #[error("{0}: is read-only; refusing to replace it (make it writable, or give another path)")]
+    ReadOnly(String),
     /// The program is stopping (a signal): nothing is written after its handler ran.
     #[error("{0}: not written: the program was interrupted")]
     Interrupted(String),
@@ -129,6 +132,9 @@ impl OutputFile {
         let existing_mode = match std::fs::symlink_metadata(path) {
             Ok(m) if m.is_dir() => return Err(OutputError::IsDirectory(shown())),
             Ok(m) if !m.file_type().is_file() => return Err(OutputError::NotRegular(shown())),
+            // A read-only file (0444) is kept as a person marked it: the rename would replace
+            // it anyway (the directory's permissions decide), so refuse instead.
+            Ok(m) if m.permissions().readonly() => return Err(OutputError::ReadOnly(shown())),
             Ok(m) => Some(m.permissions()),
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => None,
             Err(e) => return Err(io(path)(e)),
@@ -358,6 +364,20 @@ mod tests {
             assert_eq!(mode(&new), mode(&plain));
             std::fs::remove_file(&plain).unwrap();
             std::fs::remove_file(&new).unwrap();
+        }
+        // Issue 32 item 17: a read-only target is refused, and left as it was.
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::PermissionsExt;
+            let kept = dir.path().join("kept.txt");
+            std::fs::write(&kept, "mine").unwrap();
+            std::fs::set_permissions(&kept, std::fs::Permissions::from_mode(0o444)).unwrap();
+            assert!(matches!(
+                OutputFile::create(&kept),
+                Err(OutputError::ReadOnly(_))
+            ));
+            assert_eq!(std::fs::read_to_string(&kept).unwrap(), "mine");
+            std::fs::remove_file(&kept).unwrap();
         }
         #[cfg(unix)]
         {

@@ -638,10 +638,12 @@ fn width_profiles_parse_and_errors_have_places() {
         WidthStops::Stops(v) => assert_eq!(v.len(), 100),
         other => panic!("{other:?}"),
     }
-    let cases: [(&str, &str, &str); 10] = [
+    let cases: [(&str, &str, &str); 11] = [
         (spline, "width = [1, 2]\n", "s.toml:8:9: curve 0: width has 2 entries, but a hermite curve has 3 welds"),
         (spline, "width = [1, 0, 2]\n", "s.toml:8:9: curve 0: width (entry 2) must be above 0"),
         (head, "width = [[0.5, 1], [0.4, 2]]\n", "s.toml:7:9: curve 0: width stop 2: stops must be sorted by s"),
+        // Issue 32 item 17: the order is named, not the 0 width of a stop out of order.
+        (head, "width = [[1, 0], [0, 2]]\n", "s.toml:7:9: curve 0: width stop 2: stops must be sorted by s, each above the last (0 after 1)"),
         (head, "width = [[0, 1], [1.5, 2]]\n", "s.toml:7:9: curve 0: width stop 2: s must be 0 to 1"),
         (head, "width = [[0, 1], [1, 2, 3]]\n", "s.toml:7:9: curve 0: a width stop is [s, w], two numbers"),
         (head, "width = [[0.2, 0], [1, 2]]\n", "s.toml:7:9: curve 0: width (entry 1) must be above 0 and at most 1000 pixels (0 at an end"),

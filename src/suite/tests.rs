@@ -305,6 +305,16 @@ fn junit_parses_back_with_hostile_names() {
     // A negative control: an unescaped name is not well-formed, so the parse above means
     // something.
     assert!(roxmltree::Document::parse(&xml.replace("&lt;b&gt;&amp;", "<b>&")).is_err());
+    // Issue 32 item 17: a newline, tab or CR in a name survives the attribute (raw, XML's
+    // attribute-value normalization read them back as spaces).
+    let name = "two\nlines\tand\rmore";
+    let xml = report::junit("s", &[result(name, Outcome::Pass, Pictures::default())]);
+    let doc = roxmltree::Document::parse(&xml).unwrap_or_else(|e| panic!("{e}\n{xml}"));
+    let case = doc
+        .descendants()
+        .find(|n| n.has_tag_name("testcase"))
+        .unwrap();
+    assert_eq!(case.attribute("name"), Some(name));
 }
 
 fn about() -> report::About {

@@ -1722,3 +1722,105 @@ fn render_to_a_pixel_size_and_canvas_defaults() {
         )
     );
 }
+
+/// Issue 32 item 17: messages. `fit` prints distances a person reads, no corners for a
+/// Catmull-Rom fit, "1 segment" and the palette's #1f77b4; `offset` says "1 cubic";
+/// `--msaa 8` is the flag's error, not the scene's; `--curve` without `--at` shows render's
+/// usage; `--corner-angle` outside (0, 180] is refused; `check` prints an exact 0 as `0`; an
+/// output over a read-only file is refused and the file kept.
+#[test]
+fn messages_a_person_reads() {
+    let dir = tempfile::tempdir().unwrap();
+    let at = |n: &str| dir.path().join(n).to_str().unwrap().to_string();
+    let points = at("points.csv");
+    let rows: String = (0..50)
+        .map(|i| {
+            let t = f64::from(i) / 49.0;
+            format!("{},{}\n", 4.0 * t, (3.0 * t).sin())
+        })
+        .collect();
+    std::fs::write(&points, rows).unwrap();
+    let o = vkcurves(&["fit", &points, "-o", &at("f.toml")]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let line = stdout(&o);
+    assert!(!line.contains("e-"), "{line}");
+    let re_corners = line.trim_end().ends_with(" corners") || line.trim_end().ends_with(" corner");
+    assert!(re_corners, "{line}");
+    let written = std::fs::read_to_string(at("f.toml")).unwrap();
+    assert!(written.contains("#1f77b4"), "{written}");
+    let o = vkcurves(&["fit", &points, "--kind", "catmull-rom", "-o", &at("c.toml")]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(!stdout(&o).contains("corner"), "{}", stdout(&o));
+    for bad in ["-5", "nan", "720", "0"] {
+        let o = vkcurves(&["fit", &points, "--corner-angle", bad, "-o", &at("x.toml")]);
+        assert_eq!(o.status.code(), Some(1), "{bad}: {}", stderr(&o));
+        assert!(
+            stderr(&o).contains("a turning angle in degrees, above 0 and at most 180"),
+            "{bad}: {}",
+            stderr(&o)
+        );
+    }
+    let line = dir.path().join("line.toml");
+    std::fs::write(
+        &line,
+        "[canvas]\nwidth = 100\nheight = 100\n[[curve]]\nkind = \"line\"\npoints = [[10, 10], [90, 90]]\n",
+    )
+    .unwrap();
+    let o = vkcurves(&[
+        "offset",
+        line.to_str().unwrap(),
+        "--distance",
+        "2",
+        "-o",
+        &at("o.toml"),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(stdout(&o).trim(), "curve 0: 1 cubic");
+    let o = vkcurves(&[
+        "render",
+        "scenes/fig-4-15-cubic.toml",
+        "--msaa",
+        "8",
+        "-o",
+        &at("m.png"),
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).starts_with("vkcurves: error: --msaa 8: this device offers 1"),
+        "{}",
+        stderr(&o)
+    );
+    let o = vkcurves(&[
+        "render",
+        "scenes/fig-4-15-cubic.toml",
+        "--curve",
+        "0",
+        "-o",
+        &at("m.png"),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("Usage: vkcurves render"),
+        "{}",
+        stderr(&o)
+    );
+    let o = vkcurves(&["check", "scenes/fig-4-16-spline.toml"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(!stdout(&o).contains("0.0000e0"), "{}", stdout(&o));
+    // A read-only output is kept.
+    let kept = at("kept.png");
+    std::fs::write(&kept, "mine").unwrap();
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        std::fs::set_permissions(&kept, std::fs::Permissions::from_mode(0o444)).unwrap();
+        let o = vkcurves(&["render", "scenes/fig-4-15-cubic.toml", "-o", &kept]);
+        assert_eq!(o.status.code(), Some(1));
+        assert!(
+            stderr(&o).contains("is read-only; refusing to replace it"),
+            "{}",
+            stderr(&o)
+        );
+        assert_eq!(std::fs::read_to_string(&kept).unwrap(), "mine");
+    }
+}

@@ -540,7 +540,12 @@ A case that reuses another scene, my-plots/spline-msaa4.toml:\n  \
         #[arg(long)]
         closed: bool,
         /// A turning angle above this many degrees is a corner (bezier-spline: a C0 weld)
-        #[arg(long, value_name = "DEGREES", default_value_t = 60.0)]
+        #[arg(
+            long,
+            value_name = "DEGREES",
+            default_value_t = 60.0,
+            allow_negative_numbers = true
+        )]
         corner_angle: f64,
         /// Output scene (TOML), written atomically
         #[arg(short, long, value_name = "OUT.toml")]

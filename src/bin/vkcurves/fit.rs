@@ -58,6 +58,9 @@ pub(crate) fn fit(
     corner_angle: f64,
     output: &Path,
 ) -> Result<()> {
+    if !(corner_angle > 0.0 && corner_angle <= 180.0) {
+        bail!("--corner-angle {corner_angle}: a turning angle in degrees, above 0 and at most 180");
+    }
     let input = match source {
         Source::Csv(p) | Source::Scene { scene: p, .. } => p.clone(),
     };
@@ -100,7 +103,10 @@ pub(crate) fn fit(
         Source::Csv(p) => p.display().to_string(),
         Source::Scene { scene, curve } => format!("{}: curve {curve}", scene.display()),
     })?;
-    let (color, width) = style.unwrap_or(([0.12, 0.47, 0.71, 1.0], 2.0));
+    // tab10's blue, #1f77b4 exactly (the first curve colour of the palette; 0.12, 0.47,
+    // 0.71 wrote #1f78b5).
+    let blue = [31.0 / 255.0, 119.0 / 255.0, 180.0 / 255.0, 1.0];
+    let (color, width) = style.unwrap_or((blue, 2.0));
     let samples = canvas.samples;
     let segments = fitted.curve.segments();
     let scene = Scene {
@@ -121,14 +127,42 @@ pub(crate) fn fit(
     };
     let to_stdout = out.is_stdout();
     commit_scene(out, &scene)?;
+    // Catmull-Rom fits have no corners to report (they are C1 through every weld).
+    let corners = match kind {
+        FitKind::BezierSpline => {
+            let n = fitted.corners.len();
+            format!(", {n} corner{}", if n == 1 { "" } else { "s" })
+        }
+        FitKind::CatmullRom => String::new(),
+    };
     crate::io::report(
         to_stdout,
         format_args!(
-            "{} points: {segments} segments, largest distance {:e} (tolerance {:e}), {} corners",
+            "{} points: {segments} segment{}, largest distance {} (tolerance {}){corners}",
             points.len(),
-            fitted.max_distance,
-            options.tolerance,
-            fitted.corners.len()
+            if segments == 1 { "" } else { "s" },
+            short(fitted.max_distance),
+            short(options.tolerance),
         ),
     )
+}
+
+/// A distance for people: four significant digits, e-notation only far from 1 (`0.04579`,
+/// `123.5`, `1.235e-7`).
+pub(crate) fn short(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return x.to_string();
+    }
+    let magnitude = x.abs().log10().floor() as i32;
+    if (-4..6).contains(&magnitude) {
+        let decimals = (3 - magnitude).max(0) as usize;
+        let s = format!("{x:.decimals$}");
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            s
+        }
+    } else {
+        format!("{x:.3e}")
+    }
 }

@@ -147,14 +147,11 @@ fn run(cli: Cli) -> Result<i32> {
             timings: _,
         } => {
             if output.is_none() && out_dir.is_none() {
-                use clap::CommandFactory;
-                Cli::command()
-                    .error(
-                        clap::error::ErrorKind::MissingRequiredArgument,
-                        "render needs -o OUT.png (or OUT.svg, or - for a PNG on stdout) for one \
-                         scene, or --out-dir DIR to write each scene as DIR/NAME.png",
-                    )
-                    .exit();
+                usage_error(
+                    "render",
+                    "render needs -o OUT.png (or OUT.svg, or - for a PNG on stdout) for one \
+                     scene, or --out-dir DIR to write each scene as DIR/NAME.png",
+                );
             }
             if at.is_none()
                 && (frame.construction
@@ -162,14 +159,11 @@ fn run(cli: Cli) -> Result<i32> {
                     || frame.constant_speed
                     || frame.curve.is_some())
             {
-                // A usage error: clap's message format and exit code 2.
-                use clap::CommandFactory;
-                Cli::command()
-                    .error(
-                        clap::error::ErrorKind::MissingRequiredArgument,
-                        "--construction, --ghost, --constant-speed and --curve draw a frame: give --at T",
-                    )
-                    .exit();
+                // A usage error: clap's message format and exit code 2, with render's usage.
+                usage_error(
+                    "render",
+                    "--construction, --ghost, --constant-speed and --curve draw a frame: give --at T",
+                );
             }
             render::render(
                 &options,
@@ -371,6 +365,21 @@ fn run(cli: Cli) -> Result<i32> {
                 keep_images: html.is_some(),
             },
         ),
+    }
+}
+
+/// A usage error of `command` (clap's format, that subcommand's usage line, exit code 2).
+fn usage_error(command: &str, message: &str) -> ! {
+    use clap::CommandFactory;
+    let mut cli = Cli::command();
+    cli.build();
+    match cli.find_subcommand_mut(command) {
+        Some(sub) => sub
+            .error(clap::error::ErrorKind::MissingRequiredArgument, message)
+            .exit(),
+        None => cli
+            .error(clap::error::ErrorKind::MissingRequiredArgument, message)
+            .exit(),
     }
 }
 

@@ -43,7 +43,8 @@ pub(crate) fn offset(
         }
         let curve = vkcurves::offset::offset(&sc.curve, distance, tolerance)
             .with_context(|| format!("{}: curve {i}", scene_path.display()))?;
-        report += &format!("curve {i}: {} cubics\n", curve.segments());
+        let n = curve.segments();
+        report += &format!("curve {i}: {n} cubic{}\n", if n == 1 { "" } else { "s" });
         curves.push(SceneCurve {
             curve,
             color: sc.color,

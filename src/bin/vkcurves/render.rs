@@ -134,6 +134,20 @@ pub(crate) fn render(
     Ok(0)
 }
 
+/// `--msaa N` that the device does not offer is the flag's error, not every scene's.
+fn check_msaa(renderer: &Renderer<'_>, options: &RenderOptions) -> Result<()> {
+    let supported = renderer.supported_msaa();
+    if !supported.contains(&options.msaa) {
+        let list: Vec<String> = supported.iter().map(u32::to_string).collect();
+        bail!(
+            "--msaa {}: this device offers {}",
+            options.msaa,
+            list.join(", ")
+        );
+    }
+    Ok(())
+}
+
 /// `--width W` / `--height H`: the output's size in pixels, the scene's aspect kept.
 #[derive(Clone, Copy, Debug)]
 pub(crate) enum Size {
@@ -208,6 +222,7 @@ fn render_to_stdout(
     let image = (|| -> Result<image::RgbaImage> {
         let mut renderer = Renderer::new(&ctx)?;
         renderer.set_timings(crate::io::timings());
+        check_msaa(&renderer, render_options)?;
         if let Some(image) = case_file(&renderer, scene_path, size)? {
             return Ok(image);
         }
@@ -297,6 +312,7 @@ pub(crate) fn render_all(
 ) -> Result<usize> {
     let mut renderer = Renderer::new(ctx)?;
     renderer.set_timings(crate::io::timings());
+    check_msaa(&renderer, render_options)?;
     let driver = ctx.info().driver_description();
     let mut failed = 0;
     // Many scenes: a progress bar (on a terminal only).
