@@ -1290,7 +1290,7 @@ fn a_killed_bless_leaves_no_temporary_file_and_reports_every_reference() {
             write(d, &format!("{n}.toml"), &all_kinds);
             write(d, &format!("{n}.png"), "stale");
         }
-        let mut child = Command::new(env!("CARGO_BIN_EXE_vkcurves"))
+        let child = Command::new(env!("CARGO_BIN_EXE_vkcurves"))
             .args(["test", ".", "--bless", "all", "--jobs", "4", "--out"])
             .arg(failures.path())
             .current_dir(d)

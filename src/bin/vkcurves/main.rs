@@ -170,12 +170,14 @@ fn run(cli: Cli) -> Result<i32> {
                 &scenes,
                 output.as_deref(),
                 out_dir.as_deref(),
-                match (width, height) {
-                    (Some(w), _) => Some(render::Size::Width(w)),
-                    (_, Some(h)) => Some(render::Size::Height(h)),
-                    _ => None,
+                render::Frame {
+                    size: match (width, height) {
+                        (Some(w), _) => Some(render::Size::Width(w)),
+                        (_, Some(h)) => Some(render::Size::Height(h)),
+                        _ => None,
+                    },
+                    at: at.map(|t| (t, frame)),
                 },
-                at.map(|t| (t, frame)),
                 &RenderOptions {
                     msaa,
                     scale,

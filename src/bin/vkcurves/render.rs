@@ -15,8 +15,7 @@ pub(crate) fn render(
     scenes: &[PathBuf],
     output: Option<&Path>,
     out_dir: Option<&Path>,
-    size: Option<Size>,
-    at: Option<(f32, FrameFlags)>,
+    Frame { size, at }: Frame,
     render_options: &RenderOptions,
     compression: PngCompression,
 ) -> Result<i32> {
@@ -118,8 +117,7 @@ pub(crate) fn render(
         scenes,
         &target,
         first_out,
-        size,
-        at,
+        Frame { size, at },
         render_options,
         compression,
     )?;
@@ -146,6 +144,15 @@ fn check_msaa(renderer: &Renderer<'_>, options: &RenderOptions) -> Result<()> {
         );
     }
     Ok(())
+}
+
+/// What each picture is: its size (`--width`, `--height`) and frame (`--at`).
+#[derive(Clone, Copy)]
+pub(crate) struct Frame {
+    /// `--width W` / `--height H`.
+    pub(crate) size: Option<Size>,
+    /// `--at T` and the frame's flags.
+    pub(crate) at: Option<(f32, FrameFlags)>,
 }
 
 /// `--width W` / `--height H`: the output's size in pixels, the scene's aspect kept.
@@ -305,8 +312,7 @@ pub(crate) fn render_all(
     scenes: &[PathBuf],
     target: &dyn Fn(&Path) -> PathBuf,
     mut first_out: Option<OutputFile>,
-    size: Option<Size>,
-    at: Option<(f32, FrameFlags)>,
+    Frame { size, at }: Frame,
     render_options: &RenderOptions,
     compression: PngCompression,
 ) -> Result<usize> {
