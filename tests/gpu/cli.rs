@@ -251,7 +251,8 @@ fn render_writes_atomically_and_rejects_bad_input() {
         (
             ex_text.clone(),
             vec!["--msaa", "3"],
-            "MSAA 3x is not supported",
+            // The flag's error, not the scene file's (issue 32 item 17).
+            "vkcurves: error: --msaa 3: this device offers 1",
         ),
     ];
     // Bad flag values are usage errors: clap's message, exit 2, nothing written.
@@ -1013,7 +1014,6 @@ fn eval_format_follows_the_output_name() {
         ("b.NPY", None, true),
         ("c.csv", None, false),
         ("d.txt", None, false),
-        ("e.txt", Some("npy"), true),
         ("f.npy", Some("npy"), true),
     ] {
         let path = at(name);
@@ -1029,7 +1029,8 @@ fn eval_format_follows_the_output_name() {
             assert!(bytes.starts_with(b"curve,sample,t,"), "{args:?}");
         }
     }
-    for (name, format) in [("g.csv", "npy"), ("h.npy", "csv")] {
+    // A text file does not hold NPY (issue 32 item 13: the name says the format).
+    for (name, format) in [("g.csv", "npy"), ("h.npy", "csv"), ("e.txt", "npy")] {
         let path = at(name);
         let o = vkcurves(&["eval", ex, "-o", &path, "--format", format]);
         assert_eq!(o.status.code(), Some(1), "{name}");
@@ -1633,7 +1634,7 @@ fn dash_is_stdout_and_extensions_name_the_format() {
         ),
         (
             vec!["eval".into(), cubic.clone(), "-o".into(), out("out.json")],
-            "eval writes CSV or NPY (`-o -`: stdout), and a .json name would say otherwise; give a name ending in .csv or .npy",
+            "eval writes CSV or NPY (`-o -`: stdout), and a .json name would say otherwise; give a name ending in .csv or .npy or .txt",
         ),
         (
             vec!["animate".into(), cubic.clone(), "-o".into(), "-".into()],

@@ -102,23 +102,26 @@ pub(crate) fn eval(
     ctx.map_or(Ok(()), close)
 }
 
-/// The format asked for, else the one `output`'s extension names (`.csv`, `.npy`, any case),
-/// else CSV; a name ending in the other format's extension is an error, and so is one whose
-/// extension names neither (`-o out.json`).
+/// The format asked for, else the one `output`'s extension names (`.csv` or `.txt`, `.npy`,
+/// any case), else CSV; a name ending in the other format's extension is an error, and so is
+/// one whose extension names neither (`-o out.json`).
 fn format_for(output: Option<&Path>, asked: Option<Format>) -> Result<Format> {
     let named = output
         .and_then(|o| o.extension())
         .and_then(|e| e.to_str())
-        .and_then(|e| match e.to_ascii_lowercase().as_str() {
-            "csv" => Some(Format::Csv),
-            "npy" => Some(Format::Npy),
-            _ => None,
+        .and_then(|e| {
+            let e = e.to_ascii_lowercase();
+            match e.as_str() {
+                "csv" | "txt" => Some((Format::Csv, e)),
+                "npy" => Some((Format::Npy, e)),
+                _ => None,
+            }
         });
     if let Some(o) = output {
         crate::io::check_extension(
             "-o",
             o,
-            &["csv", "npy"],
+            &["csv", "npy", "txt"],
             "eval writes CSV or NPY (`-o -`: stdout)",
             false,
         )?;
@@ -128,13 +131,12 @@ fn format_for(output: Option<&Path>, asked: Option<Format>) -> Result<Format> {
         Format::Npy => "npy",
     };
     match (asked, named) {
-        (Some(a), Some(n)) if a != n => bail!(
-            "-o {} names a .{} file but --format is {}: make them agree",
+        (Some(a), Some((n, ext))) if a != n => bail!(
+            "-o {} names a .{ext} file but --format is {}: make them agree",
             output.map_or_else(String::new, |o| o.display().to_string()),
-            name(n),
             name(a)
         ),
-        (Some(f), _) | (None, Some(f)) => Ok(f),
+        (Some(f), _) | (None, Some((f, _))) => Ok(f),
         (None, None) => Ok(Format::Csv),
     }
 }

@@ -223,6 +223,9 @@ pub(crate) fn check_extension(
     what: &str,
     required: bool,
 ) -> Result<()> {
+    if path.is_dir() {
+        return Ok(()); // said better by OutputFile::create: "is a directory"
+    }
     let ext = path
         .extension()
         .map(|e| e.to_string_lossy().to_ascii_lowercase());
