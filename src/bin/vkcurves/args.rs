@@ -169,7 +169,7 @@ pub(crate) enum Command {
         /// Output PNG (one scene), or OUT.svg: the scene as SVG 1.1 path data (exact
         /// Bezier segments, quintics and rational curves as cubics within 0.01 px; colors,
         /// widths, round caps and joins, dashes, --control-polygon; --scale applies), written
-        /// on the CPU without a GPU
+        /// on the CPU without a GPU; `-` writes the PNG to stdout
         #[arg(short, long, conflicts_with = "out_dir")]
         output: Option<PathBuf>,
         /// Output directory: each scene becomes DIR/NAME.png
@@ -471,7 +471,7 @@ A case that reuses another scene, my-plots/spline-msaa4.toml:\n  \
         /// Where: global t values strictly between 0 and 1, rising, comma-separated
         #[arg(long, value_name = "T1,T2,...", value_delimiter = ',', required = true)]
         at: Vec<f64>,
-        /// Output scene (TOML), written atomically
+        /// Output scene (TOML), written atomically; `-` is stdout (the report then on stderr)
         #[arg(short, long, value_name = "OUT.toml")]
         output: PathBuf,
     },
@@ -500,7 +500,7 @@ A case that reuses another scene, my-plots/spline-msaa4.toml:\n  \
         /// Only curve I (its index in file order)
         #[arg(long, value_name = "I")]
         curve: Option<usize>,
-        /// Output scene (TOML), written atomically
+        /// Output scene (TOML), written atomically; `-` is stdout (the report then on stderr)
         #[arg(short, long, value_name = "OUT.toml")]
         output: PathBuf,
     },
@@ -547,7 +547,7 @@ A case that reuses another scene, my-plots/spline-msaa4.toml:\n  \
             allow_negative_numbers = true
         )]
         corner_angle: f64,
-        /// Output scene (TOML), written atomically
+        /// Output scene (TOML), written atomically; `-` is stdout (the report then on stderr)
         #[arg(short, long, value_name = "OUT.toml")]
         output: PathBuf,
     },
