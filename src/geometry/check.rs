@@ -25,7 +25,7 @@
 //! to see that it is C1 (Hermite, aligned handles) or only C0/G1 in general.
 
 use crate::geometry::analysis::{Extrema, MaxCurvature};
-use crate::geometry::bezier::{at, minima, sign_changes, Signed};
+use crate::geometry::bezier::{at, minima};
 use crate::geometry::cpu::arclength::ArcLength;
 use crate::geometry::cpu::curve::CurveF64;
 use crate::geometry::curve::{Curve, CurveKind};
@@ -316,13 +316,21 @@ pub fn to_text(reports: &[CurveReport], intersections: &[SceneIntersection]) -> 
         if !r.welds.is_empty() {
             out += "  weld t      continuity  |dP|        |dP'|       |dP''|\n";
             for w in &r.welds {
+                // An exact 0 is `0`, not `0.0000e0`.
+                let jump = |x: f64| {
+                    if x == 0.0 {
+                        "0".to_string()
+                    } else {
+                        format!("{x:.4e}")
+                    }
+                };
                 out += &format!(
-                    "  {:<10.7} {:<11} {:<11.4e} {:<11.4e} {:.4e}\n",
+                    "  {:<10.7} {:<11} {:<11} {:<11} {}\n",
                     w.t,
                     w.continuity.to_string(),
-                    w.jump[0],
-                    w.jump[1],
-                    w.jump[2]
+                    jump(w.jump[0]),
+                    jump(w.jump[1]),
+                    jump(w.jump[2])
                 );
             }
         }

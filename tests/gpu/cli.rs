@@ -251,7 +251,8 @@ fn render_writes_atomically_and_rejects_bad_input() {
         (
             ex_text.clone(),
             vec!["--msaa", "3"],
-            "MSAA 3x is not supported",
+            // The flag's error, not the scene file's (issue 32 item 17).
+            "vkcurves: error: --msaa 3: this device offers 1",
         ),
     ];
     // Bad flag values are usage errors: clap's message, exit 2, nothing written.
@@ -1013,7 +1014,6 @@ fn eval_format_follows_the_output_name() {
         ("b.NPY", None, true),
         ("c.csv", None, false),
         ("d.txt", None, false),
-        ("e.txt", Some("npy"), true),
         ("f.npy", Some("npy"), true),
     ] {
         let path = at(name);
@@ -1029,7 +1029,8 @@ fn eval_format_follows_the_output_name() {
             assert!(bytes.starts_with(b"curve,sample,t,"), "{args:?}");
         }
     }
-    for (name, format) in [("g.csv", "npy"), ("h.npy", "csv")] {
+    // A text file does not hold NPY (issue 32 item 13: the name says the format).
+    for (name, format) in [("g.csv", "npy"), ("h.npy", "csv"), ("e.txt", "npy")] {
         let path = at(name);
         let o = vkcurves(&["eval", ex, "-o", &path, "--format", format]);
         assert_eq!(o.status.code(), Some(1), "{name}");
@@ -1065,7 +1066,8 @@ fn first_use_guesses() {
     };
     one_line(
         &["render", ex, "-o", &at("out.jpg")],
-        "render writes PNG or SVG; give a name ending in .png or .svg",
+        "render writes PNG or SVG, by the name's extension (`-o -`: a PNG on stdout), and a \
+         .jpg name would say otherwise; give a name ending in .png or .svg",
     );
     assert!(!Path::new(&at("out.jpg")).exists());
     let o = vkcurves(&["render", ex, "-o", &at("OUT.PNG")]);
@@ -1222,8 +1224,9 @@ fn check_intersections_and_show_flags() {
 /// `render tests/golden/*.toml --out-dir D`: the case files that only name a scene
 /// (`[test] scene = ...`) render it with their own options, pixel for pixel their golden
 /// reference on lavapipe (a case with `msaa = 4` differs from the scene at the defaults: the
-/// options are really applied); the suite's defaults file is refused in one line saying
-/// what it is, and every other file is still written.
+/// options are really applied); the suite's defaults file is skipped with a note among
+/// several files and refused in one line saying what it is alone, and every other file is
+/// written.
 #[test]
 fn render_draws_case_files_and_refuses_the_defaults_file() {
     let lavapipe = crate::common::gpu().ctx.info().is_lavapipe();
@@ -1241,22 +1244,17 @@ fn render_draws_case_files_and_refuses_the_defaults_file() {
     let args: Vec<&str> = args.iter().map(String::as_str).collect();
     let o = vkcurves(&args);
     let err = stderr(&o);
-    assert_eq!(o.status.code(), Some(1), "{err}");
+    // Issue 32 item 16: among several scenes the suite's defaults file is skipped with a
+    // note (it failed the run, exit 1, as "1 of N scenes failed").
+    assert_eq!(o.status.code(), Some(0), "{err}");
     let defaults = golden.join("vkcurves-test.toml");
     assert_eq!(
         err.lines().collect::<Vec<_>>(),
-        [
-            format!(
-                "vkcurves: error: {}: this is a suite's defaults file (vkcurves-test.toml: the \
-                 [test] settings of every case in its directory), not a scene; run `vkcurves \
-                 test DIR` on the suite",
-                defaults.display()
-            ),
-            format!(
-                "vkcurves: 1 of {} scenes failed; the others were written",
-                files.len()
-            )
-        ]
+        [format!(
+            "vkcurves: note: skipped {}: a suite's defaults file (the [test] settings of the \
+             cases beside it), not a scene",
+            defaults.display()
+        )]
     );
     let mut pointers = 0;
     for f in files.iter().filter(|f| **f != defaults) {
@@ -1551,4 +1549,279 @@ fn scene_memory_is_bounded_under_a_cap() {
         &inline("big-inline.toml", 9 << 20),
         "a scene over 8 MiB must be written as [canvas], [[curve]], [animation] and [test] tables",
     );
+}
+
+/// Issue 32 item 13: `-o -` is standard output for every command that can write there (a PNG
+/// from render, TOML from split, offset and fit; CSV from eval as before), with the report
+/// lines on stderr; the others refuse it; and a name whose extension says another format is
+/// refused (`render -o noext`, `split -o split.png`, `eval -o out.json`). No file named `-`
+/// (or anything else) appears in the working directory.
+#[test]
+fn dash_is_stdout_and_extensions_name_the_format() {
+    let cwd = tempfile::tempdir().unwrap();
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let scene = |name: &str| root.join("scenes").join(name).to_str().unwrap().to_string();
+    let run = |args: &[&str]| {
+        Command::new(env!("CARGO_BIN_EXE_vkcurves"))
+            .args(args)
+            .env("VKCURVES_VALIDATION", "1")
+            .current_dir(cwd.path())
+            .output()
+            .unwrap()
+    };
+    let cubic = scene("fig-4-15-cubic.toml");
+    // render -o -: the PNG, the same pixels as a file.
+    let o = run(&["render", &cubic, "-o", "-"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let piped = vkcurves::io::decode_png(&o.stdout, Path::new("-"))
+        .unwrap()
+        .0;
+    let file = cwd.path().join("file.png");
+    let o = run(&["render", &cubic, "-o", file.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(piped == vkcurves::io::read_png(&file).unwrap().0);
+    std::fs::remove_file(&file).unwrap();
+    let o = run(&["render", &cubic, "--at", "0.5", "--construction", "-o", "-"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(vkcurves::io::decode_png(&o.stdout, Path::new("-")).is_ok());
+    // TOML on stdout; the reports on stderr.
+    let points = cwd.path().join("points.csv");
+    std::fs::write(&points, "0,0\n1,1\n2,0\n3,1\n4,0\n").unwrap();
+    let spline = scene("fig-4-16-spline.toml");
+    for args in [
+        vec!["split", spline.as_str(), "--at", "0.5", "-o", "-"],
+        vec!["offset", cubic.as_str(), "--distance", "0.5", "-o", "-"],
+        vec!["fit", points.to_str().unwrap(), "-o", "-"],
+    ] {
+        let o = run(&args);
+        assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+        let parsed = vkcurves::Scene::parse(&stdout(&o), "-");
+        assert!(
+            parsed.is_ok(),
+            "{args:?}: {:?}\n{}",
+            parsed.err(),
+            stdout(&o)
+        );
+        if args[0] != "split" {
+            assert!(
+                !stderr(&o).is_empty(),
+                "{args:?}: the report goes to stderr"
+            );
+        }
+    }
+    // Refused: names whose extension says another format, and `-` where only a file works.
+    let out = |n: &str| cwd.path().join(n).to_str().unwrap().to_string();
+    let refused: Vec<(Vec<String>, &str)> = vec![
+        (
+            vec!["render".into(), cubic.clone(), "-o".into(), out("noext")],
+            "render writes PNG or SVG, by the name's extension (`-o -`: a PNG on stdout), and a name without an extension would say otherwise; give a name ending in .png or .svg",
+        ),
+        (
+            vec!["render".into(), cubic.clone(), "-o".into(), out("x.jpg")],
+            "and a .jpg name would say otherwise; give a name ending in .png or .svg",
+        ),
+        (
+            vec!["split".into(), spline.clone(), "--at".into(), "0.5".into(), "-o".into(), out("split.png")],
+            "this writes a scene (TOML), and a .png name would say otherwise; give a name ending in .toml",
+        ),
+        (
+            vec!["offset".into(), cubic.clone(), "--distance".into(), "1".into(), "-o".into(), out("o.svg")],
+            "and a .svg name would say otherwise; give a name ending in .toml",
+        ),
+        (
+            vec!["fit".into(), points.to_str().unwrap().into(), "-o".into(), out("f.csv")],
+            "and a .csv name would say otherwise; give a name ending in .toml",
+        ),
+        (
+            vec!["eval".into(), cubic.clone(), "-o".into(), out("out.json")],
+            "eval writes CSV or NPY (`-o -`: stdout), and a .json name would say otherwise; give a name ending in .csv or .npy or .txt",
+        ),
+        (
+            vec!["animate".into(), cubic.clone(), "-o".into(), "-".into()],
+            "-o -: animate writes a file (an APNG or a GIF, by the name's extension); give a file name",
+        ),
+        (
+            vec!["compare".into(), root.join("tests/golden/kind-line.png").to_str().unwrap().into(), root.join("tests/golden/kind-line.png").to_str().unwrap().into(), "--diff".into(), "-".into()],
+            "--diff -: stdout carries the verdict; give a file name",
+        ),
+    ];
+    for (args, message) in &refused {
+        let args: Vec<&str> = args.iter().map(|s| s.as_str()).collect();
+        let o = run(&args);
+        assert!(!o.status.success(), "{args:?}: accepted");
+        assert!(stderr(&o).contains(message), "{args:?}: {}", stderr(&o));
+    }
+    let left: Vec<_> = std::fs::read_dir(cwd.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .filter(|n| n != "points.csv")
+        .collect();
+    assert!(left.is_empty(), "{left:?}");
+}
+
+/// Issue 32 item 14: `--width W` / `--height H` scale a scene to that size (aspect kept;
+/// with --scale or each other a usage error); without -o or --out-dir the message names
+/// both; `check` says when a canvas gives one side and the other is the default.
+#[test]
+fn render_to_a_pixel_size_and_canvas_defaults() {
+    let dir = tempfile::tempdir().unwrap();
+    let at = |n: &str| dir.path().join(n).to_str().unwrap().to_string();
+    let ex = "scenes/fig-4-15-cubic.toml";
+    let scene =
+        vkcurves::Scene::load(Path::new(env!("CARGO_MANIFEST_DIR")).join(ex).as_path()).unwrap();
+    let (w, h) = (scene.canvas.width, scene.canvas.height);
+    for (flag, value, want) in [
+        ("--width", 200, (200, 200 * h / w)),
+        ("--height", 300, (300 * w / h, 300)),
+    ] {
+        let o = vkcurves(&["render", ex, flag, &value.to_string(), "-o", &at("s.png")]);
+        assert!(o.status.success(), "{flag}: {}", stderr(&o));
+        let (img, _) = vkcurves::io::read_png(Path::new(&at("s.png"))).unwrap();
+        assert_eq!(img.dimensions(), want, "{flag} {value}");
+        // The same pixels as the --scale it stands for.
+        let scale = (value as f32 / if flag == "--width" { w } else { h } as f32).to_string();
+        let o = vkcurves(&["render", ex, "--scale", &scale, "-o", &at("k.png")]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        assert!(img == vkcurves::io::read_png(Path::new(&at("k.png"))).unwrap().0);
+    }
+    for args in [
+        vec![
+            "render", ex, "--width", "200", "--scale", "2", "-o", "x.png",
+        ],
+        vec![
+            "render", ex, "--width", "200", "--height", "100", "-o", "x.png",
+        ],
+    ] {
+        let o = vkcurves(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains("cannot be used with"), "{}", stderr(&o));
+    }
+    let o = vkcurves(&["render", ex]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains(
+            "render needs -o OUT.png (or OUT.svg, or - for a PNG on stdout) for one scene, or \
+             --out-dir DIR to write each scene as DIR/NAME.png"
+        ),
+        "{}",
+        stderr(&o)
+    );
+    let partial = dir.path().join("partial.toml");
+    std::fs::write(
+        &partial,
+        "[canvas]\nwidth = 400\n[[curve]]\nkind = \"line\"\npoints = [[0, 0], [1, 1]]\n",
+    )
+    .unwrap();
+    let o = vkcurves(&["check", partial.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(
+        stderr(&o).trim(),
+        format!(
+            "vkcurves: note: {}: the canvas gives its width but not its height, which is the \
+             default 600: the image is 400x600 pixels (the defaults are 800x600)",
+            partial.display()
+        )
+    );
+}
+
+/// Issue 32 item 17: messages. `fit` prints distances a person reads, no corners for a
+/// Catmull-Rom fit, "1 segment" and the palette's #1f77b4; `offset` says "1 cubic";
+/// `--msaa 8` is the flag's error, not the scene's; `--curve` without `--at` shows render's
+/// usage; `--corner-angle` outside (0, 180] is refused; `check` prints an exact 0 as `0`; an
+/// output over a read-only file is refused and the file kept.
+#[test]
+fn messages_a_person_reads() {
+    let dir = tempfile::tempdir().unwrap();
+    let at = |n: &str| dir.path().join(n).to_str().unwrap().to_string();
+    let points = at("points.csv");
+    let rows: String = (0..50)
+        .map(|i| {
+            let t = f64::from(i) / 49.0;
+            format!("{},{}\n", 4.0 * t, (3.0 * t).sin())
+        })
+        .collect();
+    std::fs::write(&points, rows).unwrap();
+    let o = vkcurves(&["fit", &points, "-o", &at("f.toml")]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let line = stdout(&o);
+    assert!(!line.contains("e-"), "{line}");
+    let re_corners = line.trim_end().ends_with(" corners") || line.trim_end().ends_with(" corner");
+    assert!(re_corners, "{line}");
+    let written = std::fs::read_to_string(at("f.toml")).unwrap();
+    assert!(written.contains("#1f77b4"), "{written}");
+    let o = vkcurves(&["fit", &points, "--kind", "catmull-rom", "-o", &at("c.toml")]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(!stdout(&o).contains("corner"), "{}", stdout(&o));
+    for bad in ["-5", "nan", "720", "0"] {
+        let o = vkcurves(&["fit", &points, "--corner-angle", bad, "-o", &at("x.toml")]);
+        assert_eq!(o.status.code(), Some(1), "{bad}: {}", stderr(&o));
+        assert!(
+            stderr(&o).contains("a turning angle in degrees, above 0 and at most 180"),
+            "{bad}: {}",
+            stderr(&o)
+        );
+    }
+    let line = dir.path().join("line.toml");
+    std::fs::write(
+        &line,
+        "[canvas]\nwidth = 100\nheight = 100\n[[curve]]\nkind = \"line\"\npoints = [[10, 10], [90, 90]]\n",
+    )
+    .unwrap();
+    let o = vkcurves(&[
+        "offset",
+        line.to_str().unwrap(),
+        "--distance",
+        "2",
+        "-o",
+        &at("o.toml"),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(stdout(&o).trim(), "curve 0: 1 cubic");
+    let o = vkcurves(&[
+        "render",
+        "scenes/fig-4-15-cubic.toml",
+        "--msaa",
+        "8",
+        "-o",
+        &at("m.png"),
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).starts_with("vkcurves: error: --msaa 8: this device offers 1"),
+        "{}",
+        stderr(&o)
+    );
+    let o = vkcurves(&[
+        "render",
+        "scenes/fig-4-15-cubic.toml",
+        "--curve",
+        "0",
+        "-o",
+        &at("m.png"),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("Usage: vkcurves render"),
+        "{}",
+        stderr(&o)
+    );
+    let o = vkcurves(&["check", "scenes/fig-4-16-spline.toml"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(!stdout(&o).contains("0.0000e0"), "{}", stdout(&o));
+    // A read-only output is kept.
+    let kept = at("kept.png");
+    std::fs::write(&kept, "mine").unwrap();
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        std::fs::set_permissions(&kept, std::fs::Permissions::from_mode(0o444)).unwrap();
+        let o = vkcurves(&["render", "scenes/fig-4-15-cubic.toml", "-o", &kept]);
+        assert_eq!(o.status.code(), Some(1));
+        assert!(
+            stderr(&o).contains("is read-only; refusing to replace it"),
+            "{}",
+            stderr(&o)
+        );
+        assert_eq!(std::fs::read_to_string(&kept).unwrap(), "mine");
+    }
 }

@@ -8,6 +8,7 @@ mod common;
 mod eval;
 mod examples;
 mod fill;
+mod full_disk;
 mod golden;
 mod making;
 mod render;

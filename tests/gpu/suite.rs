@@ -139,6 +139,17 @@ fn suite_lifecycle() {
     assert_eq!(code(&o), 1, "{out}{}", text(&o.stderr));
     assert!(out.contains("FAIL    b: "), "{out}");
     assert!(out.contains("target/vkcurves-test/b-diff.png"), "{out}");
+    // Issue 32 item 16: the summary says where the default --out is.
+    let real = std::fs::canonicalize(cwd)
+        .unwrap()
+        .join("target/vkcurves-test");
+    assert!(
+        out.contains(&format!(
+            "failure images are in target/vkcurves-test (under the working directory: {}); ",
+            real.display()
+        )),
+        "{out}"
+    );
     let mut want = all_pass.clone();
     want[1].1 = "failure".into();
     assert_eq!(junit_cases(&cwd.join("r.xml")), want);
@@ -1215,4 +1226,101 @@ fn review_page_in_chromium() {
         console[0].as_str().unwrap().contains("nope is not defined"),
         "{v:#}"
     );
+}
+
+/// Issue 32 item 2: with cases `x` and `x@DRIVER` (DRIVER this run's), neither is judged nor
+/// blessed: before, `x` silently used `x@DRIVER.png` as its per-driver reference and a plain
+/// `--bless` wrote that file twice. Both are errors (exit 1) and neither reference is written.
+#[test]
+fn a_case_named_like_a_per_driver_reference_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let tag = driver_tag();
+    let other = format!("x@{tag}");
+    write(d, "x.toml", &scene("#ff0000"));
+    write(d, &format!("{other}.toml"), &scene("#0000ff"));
+    write(d, "ok.toml", &scene("#00ff00"));
+    let failures = tempfile::tempdir().unwrap();
+    let out_dir = failures.path().to_str().unwrap();
+    let o = vkcurves(&["test", ".", "--bless", "--out", out_dir], d);
+    let out = text(&o.stdout);
+    assert_eq!(code(&o), 1, "{out}{}", text(&o.stderr));
+    assert_eq!(lines_of(&out, "ERROR").len(), 2, "{out}");
+    assert!(
+        out.contains(&format!("the case {other} is this case's name")),
+        "{out}"
+    );
+    assert!(
+        out.contains(&format!("is also case x's reference for the driver {tag}")),
+        "{out}"
+    );
+    let mut pngs: Vec<String> = std::fs::read_dir(d)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .filter(|n| n.ends_with(".png"))
+        .collect();
+    pngs.sort();
+    assert_eq!(pngs, ["ok.png"]);
+    // Judged, `x` does not take the other case's reference for its own.
+    std::fs::copy(d.join("ok.png"), d.join(format!("{other}.png"))).unwrap();
+    std::fs::copy(d.join("ok.png"), d.join("x.png")).unwrap();
+    let o = vkcurves(&["test", ".", "--filter", "=x", "--out", out_dir], d);
+    let out = text(&o.stdout);
+    assert_eq!(code(&o), 1, "{out}{}", text(&o.stderr));
+    assert!(out.starts_with("ERROR   x: "), "{out}");
+}
+
+/// Issue 32 item 11: `test --bless all` killed (SIGTERM) at moments through the run: no
+/// temporary file is left in the suite or --out, and every reference that was replaced is
+/// either on a BLESSED line or in the handler's "written before the signal" list (a kill
+/// used to leave `.NAME.png.XXXX.tmp` files, and printed 6 BLESSED where 7 were replaced).
+/// The library's `closing_*` tests pin the interleavings down deterministically.
+#[test]
+fn a_killed_bless_leaves_no_temporary_file_and_reports_every_reference() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let all_kinds = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/all-kinds.toml"),
+    )
+    .unwrap();
+    let names: Vec<String> = (0..12).map(|i| format!("c{i:02}")).collect();
+    let failures = tempfile::tempdir().unwrap();
+    for delay_ms in [150u64, 300, 450, 600, 750, 900, 1050, 1200] {
+        for n in &names {
+            write(d, &format!("{n}.toml"), &all_kinds);
+            write(d, &format!("{n}.png"), "stale");
+        }
+        let child = Command::new(env!("CARGO_BIN_EXE_vkcurves"))
+            .args(["test", ".", "--bless", "all", "--jobs", "4", "--out"])
+            .arg(failures.path())
+            .current_dir(d)
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        std::thread::sleep(std::time::Duration::from_millis(delay_ms));
+        let _ = Command::new("kill")
+            .args(["-TERM", &child.id().to_string()])
+            .status();
+        let o = child.wait_with_output().unwrap();
+        let (out, err) = (text(&o.stdout), text(&o.stderr));
+        let leftovers: Vec<String> = [d, failures.path()]
+            .iter()
+            .flat_map(|p| std::fs::read_dir(p).unwrap())
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .filter(|n| n.ends_with(".tmp"))
+            .collect();
+        assert!(leftovers.is_empty(), "{delay_ms} ms: {leftovers:?}\n{err}");
+        for n in &names {
+            let replaced = std::fs::read(d.join(format!("{n}.png"))).unwrap() != b"stale";
+            let said = out.contains(&format!("BLESSED {n}:"))
+                || err.lines().any(|l| {
+                    l.contains("written before the signal") && l.contains(&format!("{n}.png"))
+                });
+            assert!(
+                !replaced || said,
+                "{delay_ms} ms: {n}.png was replaced but not reported\n{out}\n{err}"
+            );
+        }
+    }
 }

@@ -169,13 +169,8 @@ pub(crate) enum Command {
         /// Output PNG (one scene), or OUT.svg: the scene as SVG 1.1 path data (exact
         /// Bezier segments, quintics and rational curves as cubics within 0.01 px; colors,
         /// widths, round caps and joins, dashes, --control-polygon; --scale applies), written
-        /// on the CPU without a GPU
-        #[arg(
-            short,
-            long,
-            conflicts_with = "out_dir",
-            required_unless_present = "out_dir"
-        )]
+        /// on the CPU without a GPU; `-` writes the PNG to stdout
+        #[arg(short, long, conflicts_with = "out_dir")]
         output: Option<PathBuf>,
         /// Output directory: each scene becomes DIR/NAME.png
         #[arg(long, value_name = "DIR")]
@@ -193,6 +188,14 @@ pub(crate) enum Command {
         /// Multiply the canvas size and stroke widths by K (e.g. 2 for a high-DPI image)
         #[arg(long, default_value_t = 1.0, value_name = "K", value_parser = parse_scale)]
         scale: f32,
+        /// Scale each scene to W pixels wide, its aspect kept (the --scale that gives W)
+        #[arg(long, value_name = "W", conflicts_with_all = ["scale", "height"],
+              value_parser = clap::value_parser!(u32).range(1..))]
+        width: Option<u32>,
+        /// Scale each scene to H pixels high, its aspect kept (the --scale that gives H)
+        #[arg(long, value_name = "H", conflicts_with_all = ["scale", "width"],
+              value_parser = clap::value_parser!(u32).range(1..))]
+        height: Option<u32>,
         /// Draw every curve's control polygon: dots at end points and welds, rings at
         /// interior control points (Hermite: the handles P +- V/3)
         #[arg(long)]
@@ -468,7 +471,7 @@ A case that reuses another scene, my-plots/spline-msaa4.toml:\n  \
         /// Where: global t values strictly between 0 and 1, rising, comma-separated
         #[arg(long, value_name = "T1,T2,...", value_delimiter = ',', required = true)]
         at: Vec<f64>,
-        /// Output scene (TOML), written atomically
+        /// Output scene (TOML), written atomically; `-` is stdout (the report then on stderr)
         #[arg(short, long, value_name = "OUT.toml")]
         output: PathBuf,
     },
@@ -497,7 +500,7 @@ A case that reuses another scene, my-plots/spline-msaa4.toml:\n  \
         /// Only curve I (its index in file order)
         #[arg(long, value_name = "I")]
         curve: Option<usize>,
-        /// Output scene (TOML), written atomically
+        /// Output scene (TOML), written atomically; `-` is stdout (the report then on stderr)
         #[arg(short, long, value_name = "OUT.toml")]
         output: PathBuf,
     },
@@ -537,9 +540,14 @@ A case that reuses another scene, my-plots/spline-msaa4.toml:\n  \
         #[arg(long)]
         closed: bool,
         /// A turning angle above this many degrees is a corner (bezier-spline: a C0 weld)
-        #[arg(long, value_name = "DEGREES", default_value_t = 60.0)]
+        #[arg(
+            long,
+            value_name = "DEGREES",
+            default_value_t = 60.0,
+            allow_negative_numbers = true
+        )]
         corner_angle: f64,
-        /// Output scene (TOML), written atomically
+        /// Output scene (TOML), written atomically; `-` is stdout (the report then on stderr)
         #[arg(short, long, value_name = "OUT.toml")]
         output: PathBuf,
     },

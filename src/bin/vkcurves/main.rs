@@ -55,12 +55,25 @@ fn main() {
     }
 }
 
-/// SIGINT (Ctrl-C), SIGTERM or SIGHUP mid-write: remove the unfinished temporary files and
-/// exit 128 + the signal's number (130, 143, 129), as a shell reports a process the signal
-/// killed. A viewer is closed by them (that is how it ends): it tears down and exits 0.
+/// SIGINT (Ctrl-C), SIGTERM or SIGHUP mid-write: remove the unfinished temporary files (no
+/// output is created or put in place after that, on any thread), say on stderr which files
+/// were written before the signal (a `test --bless` may have replaced references whose lines
+/// were not printed yet), and exit 128 + the signal's number (130, 143, 129), as a shell
+/// reports a process the signal killed. A viewer is closed by them (that is how it ends): it
+/// tears down and exits 0.
 fn on_signals(view: bool) {
     let interrupted = move |code: i32| {
-        vkcurves::io::remove_unfinished();
+        let written = vkcurves::io::remove_unfinished();
+        if !written.is_empty() && !view {
+            use std::io::Write as _;
+            let list: Vec<String> = written.iter().map(|p| p.display().to_string()).collect();
+            let _ = writeln!(
+                std::io::stderr().lock(),
+                "vkcurves: interrupted; written before the signal ({}): {}",
+                list.len(),
+                list.join(" ")
+            );
+        }
         #[cfg(feature = "view")]
         if view {
             return view::interrupt();
@@ -125,33 +138,46 @@ fn run(cli: Cli) -> Result<i32> {
             eval_stage,
             png_compression,
             scale,
+            width,
+            height,
             control_polygon,
             at,
             frame,
             show,
             timings: _,
         } => {
+            if output.is_none() && out_dir.is_none() {
+                usage_error(
+                    "render",
+                    "render needs -o OUT.png (or OUT.svg, or - for a PNG on stdout) for one \
+                     scene, or --out-dir DIR to write each scene as DIR/NAME.png",
+                );
+            }
             if at.is_none()
                 && (frame.construction
                     || frame.ghost
                     || frame.constant_speed
                     || frame.curve.is_some())
             {
-                // A usage error: clap's message format and exit code 2.
-                use clap::CommandFactory;
-                Cli::command()
-                    .error(
-                        clap::error::ErrorKind::MissingRequiredArgument,
-                        "--construction, --ghost, --constant-speed and --curve draw a frame: give --at T",
-                    )
-                    .exit();
+                // A usage error: clap's message format and exit code 2, with render's usage.
+                usage_error(
+                    "render",
+                    "--construction, --ghost, --constant-speed and --curve draw a frame: give --at T",
+                );
             }
             render::render(
                 &options,
                 &scenes,
                 output.as_deref(),
                 out_dir.as_deref(),
-                at.map(|t| (t, frame)),
+                render::Frame {
+                    size: match (width, height) {
+                        (Some(w), _) => Some(render::Size::Width(w)),
+                        (_, Some(h)) => Some(render::Size::Height(h)),
+                        _ => None,
+                    },
+                    at: at.map(|t| (t, frame)),
+                },
                 &RenderOptions {
                     msaa,
                     scale,
@@ -341,6 +367,21 @@ fn run(cli: Cli) -> Result<i32> {
                 keep_images: html.is_some(),
             },
         ),
+    }
+}
+
+/// A usage error of `command` (clap's format, that subcommand's usage line, exit code 2).
+fn usage_error(command: &str, message: &str) -> ! {
+    use clap::CommandFactory;
+    let mut cli = Cli::command();
+    cli.build();
+    match cli.find_subcommand_mut(command) {
+        Some(sub) => sub
+            .error(clap::error::ErrorKind::MissingRequiredArgument, message)
+            .exit(),
+        None => cli
+            .error(clap::error::ErrorKind::MissingRequiredArgument, message)
+            .exit(),
     }
 }
 

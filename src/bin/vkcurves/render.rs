@@ -15,15 +15,45 @@ pub(crate) fn render(
     scenes: &[PathBuf],
     output: Option<&Path>,
     out_dir: Option<&Path>,
-    at: Option<(f32, FrameFlags)>,
+    Frame { size, at }: Frame,
     render_options: &RenderOptions,
     compression: PngCompression,
 ) -> Result<i32> {
+    // Several scenes (`render tests/golden/*.toml --out-dir D`): a suite's defaults file
+    // among them is skipped with a note; named alone it is an error (render_case_file).
+    let all = scenes;
+    let skipped: Vec<&PathBuf> = if all.len() > 1 {
+        all.iter()
+            .filter(|p| {
+                p.file_name()
+                    .is_some_and(|n| n == vkcurves::suite::DEFAULTS_FILE)
+            })
+            .collect()
+    } else {
+        Vec::new()
+    };
+    for p in &skipped {
+        eprintln!(
+            "vkcurves: note: skipped {}: a suite's defaults file (the [test] settings of the \
+             cases beside it), not a scene",
+            p.display()
+        );
+    }
+    let kept: Vec<PathBuf> = all
+        .iter()
+        .filter(|p| !skipped.contains(p))
+        .cloned()
+        .collect();
+    let scenes = &kept[..];
     if output.is_some() && scenes.len() > 1 {
         bail!(
             "{} scenes but one -o file: use --out-dir DIR for several",
             scenes.len()
         );
+    }
+    if output.is_some_and(crate::io::is_stdout) {
+        return render_to_stdout(options, &scenes[0], size, at, render_options, compression)
+            .map(|()| 0);
     }
     if let Some(o) = output {
         if o.extension().is_some_and(|e| e.eq_ignore_ascii_case("svg")) {
@@ -41,16 +71,15 @@ pub(crate) fn render(
                     o.display()
                 );
             }
-            return write_svg(&scenes[0], o, render_options).map(|()| 0);
+            return write_svg(&scenes[0], o, size, render_options).map(|()| 0);
         }
-        if o.extension()
-            .is_some_and(|e| !e.eq_ignore_ascii_case("png"))
-        {
-            bail!(
-                "-o {}: render writes PNG or SVG; give a name ending in .png or .svg",
-                o.display()
-            );
-        }
+        crate::io::check_extension(
+            "-o",
+            o,
+            &["png", "svg"],
+            "render writes PNG or SVG, by the name's extension (`-o -`: a PNG on stdout)",
+            true,
+        )?;
     }
     if let Some(dir) = out_dir {
         prepare_out_dir(dir)?;
@@ -88,7 +117,7 @@ pub(crate) fn render(
         scenes,
         &target,
         first_out,
-        at,
+        Frame { size, at },
         render_options,
         compression,
     )?;
@@ -103,11 +132,149 @@ pub(crate) fn render(
     Ok(0)
 }
 
+/// `--msaa N` that the device does not offer is the flag's error, not every scene's.
+fn check_msaa(renderer: &Renderer<'_>, options: &RenderOptions) -> Result<()> {
+    let supported = renderer.supported_msaa();
+    if !supported.contains(&options.msaa) {
+        let list: Vec<String> = supported.iter().map(u32::to_string).collect();
+        bail!(
+            "--msaa {}: this device offers {}",
+            options.msaa,
+            list.join(", ")
+        );
+    }
+    Ok(())
+}
+
+/// What each picture is: its size (`--width`, `--height`) and frame (`--at`).
+#[derive(Clone, Copy)]
+pub(crate) struct Frame {
+    /// `--width W` / `--height H`.
+    pub(crate) size: Option<Size>,
+    /// `--at T` and the frame's flags.
+    pub(crate) at: Option<(f32, FrameFlags)>,
+}
+
+/// `--width W` / `--height H`: the output's size in pixels, the scene's aspect kept.
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum Size {
+    /// `--width W`.
+    Width(u32),
+    /// `--height H`.
+    Height(u32),
+}
+
+/// `options` with the `--scale` that makes `scene` the asked size.
+fn sized(
+    options: &RenderOptions,
+    scene: &vkcurves::Scene,
+    size: Option<Size>,
+) -> Result<RenderOptions> {
+    let Some(size) = size else {
+        return Ok(options.clone());
+    };
+    let (flag, want, has) = match size {
+        Size::Width(w) => ("--width", w, scene.canvas.width),
+        Size::Height(h) => ("--height", h, scene.canvas.height),
+    };
+    let scale = want as f32 / has as f32;
+    let max = vkcurves::limits::MAX_SCALE;
+    if !(scale > 0.0 && scale <= max) {
+        bail!(
+            "{flag} {want}: the canvas is {}x{}, so that is a scale of {scale}, above the limit \
+             of {max}",
+            scene.canvas.width,
+            scene.canvas.height
+        );
+    }
+    Ok(RenderOptions {
+        scale,
+        ..options.clone()
+    })
+}
+
+/// A case file's image ([`crate::test::render_case_file`]); its own options set its size.
+fn case_file(
+    renderer: &Renderer<'_>,
+    path: &Path,
+    size: Option<Size>,
+) -> Result<Option<image::RgbaImage>> {
+    let image = crate::test::render_case_file(renderer, path)?;
+    if image.is_some() && size.is_some() {
+        bail!(
+            "{}: a case file renders at its own [test] scale; --width and --height are for scenes",
+            path.display()
+        );
+    }
+    Ok(image)
+}
+
+/// `render -o -`: the PNG on standard output (not a terminal), rendered whole and then
+/// encoded (a pipe is not a file to stream bands into atomically).
+fn render_to_stdout(
+    options: &ContextOptions,
+    scene_path: &Path,
+    size: Option<Size>,
+    at: Option<(f32, FrameFlags)>,
+    render_options: &RenderOptions,
+    compression: PngCompression,
+) -> Result<()> {
+    use std::io::{IsTerminal, Write};
+    if std::io::stdout().is_terminal() {
+        bail!(
+            "-o -: stdout is a terminal; pipe the PNG somewhere (`| display`) or give a file name"
+        );
+    }
+    let ctx = crate::io::context(options)?;
+    let image = (|| -> Result<image::RgbaImage> {
+        let mut renderer = Renderer::new(&ctx)?;
+        renderer.set_timings(crate::io::timings());
+        check_msaa(&renderer, render_options)?;
+        if let Some(image) = case_file(&renderer, scene_path, size)? {
+            return Ok(image);
+        }
+        let scene = crate::io::load_scene(scene_path)?;
+        let sized = sized(render_options, &scene, size)?;
+        let render_options = &sized;
+        let image = match at {
+            None => renderer.render(&scene, render_options),
+            Some((t, flags)) => {
+                let mut frame = vkcurves::animate::frame_at(&scene, t, flags.style(&scene));
+                frame.construction_of = flags.construction_of(&scene)?;
+                renderer.render_frame(&scene, render_options, &frame)
+            }
+        };
+        image.with_context(|| scene_path.display().to_string())
+    })();
+    let driver = ctx.info().driver_description();
+    let written = image.and_then(|image| {
+        let text = [("Software", "vkcurves"), ("vkcurves-driver", &driver)];
+        let mut stdout = std::io::stdout().lock();
+        crate::io::timed("encode", || {
+            vkcurves::io::encode_png(&mut stdout, &image, &text, compression)
+        })
+        .map_err(|e| match e {
+            png::EncodingError::IoError(io) => anyhow::Error::from(io),
+            e => anyhow::Error::from(e),
+        })
+        .and_then(|()| Ok(stdout.flush()?))
+        .context("writing the PNG to stdout")
+    });
+    let closed = close(ctx);
+    written.and(closed)
+}
+
 /// `render -o OUT.svg`: the scene as SVG ([`Scene::to_svg`]), on the CPU, atomically.
-fn write_svg(scene: &Path, output: &Path, options: &RenderOptions) -> Result<()> {
+fn write_svg(
+    scene: &Path,
+    output: &Path,
+    size: Option<Size>,
+    options: &RenderOptions,
+) -> Result<()> {
     let mut out = create_output(output, &[scene.to_path_buf()])?;
     let scene = crate::io::timed("parse", || vkcurves::Scene::load(scene))?;
-    let svg = crate::io::timed("encode", || scene.to_svg(options));
+    let options = sized(options, &scene, size)?;
+    let svg = crate::io::timed("encode", || scene.to_svg(&options));
     crate::io::timed("write", || {
         std::io::Write::write_all(out.file(), svg.as_bytes())
     })
@@ -145,12 +312,13 @@ pub(crate) fn render_all(
     scenes: &[PathBuf],
     target: &dyn Fn(&Path) -> PathBuf,
     mut first_out: Option<OutputFile>,
-    at: Option<(f32, FrameFlags)>,
+    Frame { size, at }: Frame,
     render_options: &RenderOptions,
     compression: PngCompression,
 ) -> Result<usize> {
     let mut renderer = Renderer::new(ctx)?;
     renderer.set_timings(crate::io::timings());
+    check_msaa(&renderer, render_options)?;
     let driver = ctx.info().driver_description();
     let mut failed = 0;
     // Many scenes: a progress bar (on a terminal only).
@@ -167,12 +335,14 @@ pub(crate) fn render_all(
             };
             let mut out = out;
             // A suite's case file that names a scene draws it with the case's options.
-            if let Some(image) = crate::test::render_case_file(&renderer, scene_path)? {
+            if let Some(image) = case_file(&renderer, scene_path, size)? {
                 let text = [("Software", "vkcurves"), ("vkcurves-driver", &driver)];
                 crate::io::timed("encode", || write_png(&mut out, &image, &text, compression))?;
                 return crate::io::commit(out);
             }
             let scene = crate::io::load_scene_beside(scene_path, &bar)?;
+            let sized = sized(render_options, &scene, size)?;
+            let render_options = &sized;
             let text = [("Software", "vkcurves"), ("vkcurves-driver", &driver)];
             let frame = match at {
                 None => None,
