@@ -55,6 +55,8 @@ pub struct FillSpan {
     pub rings: std::ops::Range<u32>,
     /// Even-odd (else nonzero).
     pub even_odd: bool,
+    /// Its colour is opaque: a tile it covers whole hides what was drawn there before.
+    pub opaque: bool,
 }
 
 /// An edge's reach in one tile row: its first sample and the columns `x0..=x1` its part in
@@ -77,13 +79,15 @@ pub(crate) fn list_fill(
     samples: &[Vec4],
     rings: &[CurveSpan],
     index: u32,
-    even_odd: bool,
+    fill: &FillSpan,
     tiles_x: u32,
     tiles_y: u32,
     rows: &mut [Listings],
     counts: &mut [u32],
+    cuts: &mut [u32],
     entries: &mut usize,
 ) {
+    let even_odd = fill.even_odd;
     assert!(
         index <= ENTRY_FILL_INDEX,
         "fill index {index} beyond a header's bits"
@@ -198,7 +202,9 @@ pub(crate) fn list_fill(
         // Headers, in runs of columns with the same winding: where an edge is listed or the
         // rule puts the tile inside.
         let row = &mut rows[ty as usize];
-        let counts = &mut counts[(ty * tiles_x) as usize..((ty + 1) * tiles_x) as usize];
+        let row_tiles = (ty * tiles_x) as usize..((ty + 1) * tiles_x) as usize;
+        let counts = &mut counts[row_tiles.clone()];
+        let cuts = &mut cuts[row_tiles];
         let inside = |w: i32| if even_odd { w % 2 != 0 } else { w != 0 };
         let mut w = base;
         // Runs of (first column, last column, winding, header entry).
@@ -219,6 +225,10 @@ pub(crate) fn list_fill(
                 w += delta[k];
             }
             if listed[k] || inside(w) {
+                // A tile inside an opaque fill with no edge of it: painted whole.
+                if fill.opaque && !listed[k] {
+                    cuts[c as usize] = counts[c as usize];
+                }
                 counts[c as usize] += 2;
                 *entries += 2;
                 let entry = FILL_HEADER | index | if crossed[k] { FILL_CROSSED } else { 0 };
@@ -465,6 +475,7 @@ mod tests {
             let fills = [FillSpan {
                 rings: 0..spans.len() as u32,
                 even_odd: case % 2 == 1,
+                opaque: true,
             }];
             let tiles = bin(&samples, &spans, &fills, w, h, usize::MAX)
                 .unwrap()
@@ -513,5 +524,52 @@ mod tests {
             checked > 100_000 && dropped_caught > 1000 && header_caught > 1000,
             "{checked} {dropped_caught} {header_caught}"
         );
+    }
+
+    /// An opaque fill covering a tile whole (no edge of it there) leaves out what came
+    /// before in that tile; a translucent one, or one whose edge is in the tile, does not.
+    #[test]
+    fn an_opaque_fill_hides_what_it_covers() {
+        let square = |x0: f32, y0: f32, x1: f32, y1: f32| {
+            vec![
+                Vec2::new(x0, y0),
+                Vec2::new(x0, y1),
+                Vec2::new(x1, y1),
+                Vec2::new(x1, y0),
+                Vec2::new(x0, y0),
+            ]
+        };
+        let (samples, mut spans) = rings_of(&[
+            square(4.0, 4.0, 30.0, 30.0),
+            square(-10.0, -10.0, 20.0, 60.0),
+        ]);
+        spans[1].fill = 2;
+        for opaque in [true, false] {
+            let fills = [
+                FillSpan {
+                    rings: 0..1,
+                    even_odd: false,
+                    opaque: true,
+                },
+                FillSpan {
+                    rings: 1..2,
+                    even_odd: false,
+                    opaque,
+                },
+            ];
+            let tiles = bin(&samples, &spans, &fills, 32, 32, usize::MAX)
+                .unwrap()
+                .tiles();
+            // Tile (1, 1): inside both, no edge of the second: its header alone if opaque.
+            let t = &tiles[4 + 1];
+            if opaque {
+                assert_eq!(t, &[FILL_HEADER | 1, (-1i32) as u32], "{t:x?}");
+            } else {
+                assert_eq!(t[0], FILL_HEADER, "{t:x?}");
+                assert_eq!(t[t.len() - 2], FILL_HEADER | 1, "{t:x?}");
+            }
+            // Tile (2, 1) holds the second's right edge (x = 20): nothing is left out.
+            assert_eq!(tiles[4 + 2][0], FILL_HEADER, "{:x?}", tiles[4 + 2]);
+        }
     }
 }

@@ -25,6 +25,10 @@ pub struct Bins {
     rows: Vec<Vec<Listings>>,
     /// `starts[t]..starts[t + 1]` index tile t's entries.
     starts: Vec<u32>,
+    /// Per tile, the words listed before its last opaque solid fill header, which are not
+    /// written: that header paints every pixel of the tile exactly (`dst = color`, whatever
+    /// was under it), so the tile's pixels are the same bits without them.
+    dropped: Vec<u32>,
 }
 
 impl Bins {
@@ -55,17 +59,23 @@ impl Bins {
             let row0 = r as usize * tx;
             let n = (starts[row0 + tx] - starts[row0]) as usize;
             let (part, tail) = rest.split_at_mut(n);
-            parts.push((&starts[row0..row0 + tx], std::mem::take(listings), part));
+            let dropped = &self.dropped[row0..row0 + tx];
+            parts.push((
+                &starts[row0..row0 + tx],
+                dropped,
+                std::mem::take(listings),
+                part,
+            ));
             rest = tail;
         }
         debug_assert!(rest.is_empty());
-        let work: usize = parts.iter().map(|(_, _, p)| p.len()).sum();
+        let work: usize = parts.iter().map(|(_, _, _, p)| p.len()).sum();
         let per = parts.len().div_ceil(worker_threads(work as u64)).max(1);
         std::thread::scope(|scope| {
             for group in parts.chunks_mut(per) {
                 scope.spawn(move || {
-                    for (starts, listings, part) in group.iter_mut() {
-                        fill_row(starts, std::mem::take(listings), part);
+                    for (starts, dropped, listings, part) in group.iter_mut() {
+                        fill_row(starts, dropped, std::mem::take(listings), part);
                     }
                 });
             }
@@ -84,14 +94,22 @@ impl Bins {
 }
 
 /// Fills one row's tiles' entries into `out` (the row's part of the lists) from its
-/// listings (per run of curves, in draw order); `starts` are the row's tiles' starts.
-fn fill_row(starts: &[u32], listings: Vec<Listings>, out: &mut [u32]) {
+/// listings (per run of curves, in draw order); `starts` are the row's tiles' starts, and
+/// each tile's first `dropped` words are left out.
+fn fill_row(starts: &[u32], dropped: &[u32], listings: Vec<Listings>, out: &mut [u32]) {
     let base = starts[0];
     let mut next: Vec<u32> = starts.iter().map(|s| s - base).collect();
+    let mut skip = dropped.to_vec();
     for run in listings {
         for l in run.iter() {
             let header = is_header(l.entry);
-            for at in &mut next[usize::from(l.x0)..=usize::from(l.x1)] {
+            let words = 1 + u32::from(header);
+            let (x0, x1) = (usize::from(l.x0), usize::from(l.x1));
+            for (at, skip) in next[x0..=x1].iter_mut().zip(&mut skip[x0..=x1]) {
+                if *skip > 0 {
+                    *skip -= words;
+                    continue;
+                }
                 out[*at as usize] = l.entry;
                 *at += 1;
                 if header {
@@ -309,10 +327,21 @@ fn bin_with_threads(
     let listed: Vec<_> = listed.into_iter().collect::<Option<_>>()?;
     let tiles = (tiles_x * tiles_y) as usize;
     let mut starts = Vec::with_capacity(tiles + 1);
+    let mut dropped = vec![0u32; tiles];
     let mut at = 0u64;
     starts.push(0);
     for t in 0..tiles {
-        at += listed.iter().map(|(_, c)| u64::from(c[t])).sum::<u64>();
+        // Everything before the last run's last opaque solid header is hidden by it.
+        let mut kept = 0u64;
+        for (_, counts, cuts) in &listed {
+            if cuts[t] != NO_CUT {
+                dropped[t] += kept as u32 + cuts[t];
+                kept = u64::from(counts[t] - cuts[t]);
+            } else {
+                kept += u64::from(counts[t]);
+            }
+        }
+        at += kept;
         if at > max_entries as u64 || at > u64::from(u32::MAX) {
             return None;
         }
@@ -320,7 +349,7 @@ fn bin_with_threads(
     }
     // Rows by run to runs by row, so that each row's listings go (and are freed) together.
     let mut rows: Vec<Vec<Listings>> = (0..tiles_y).map(|_| Vec::new()).collect();
-    for (run_rows, _) in listed {
+    for (run_rows, _, _) in listed {
         for (row, l) in rows.iter_mut().zip(run_rows) {
             row.push(l);
         }
@@ -330,11 +359,16 @@ fn bin_with_threads(
         tiles_y,
         rows,
         starts,
+        dropped,
     })
 }
 
-/// One run of curves' listings per tile row, and its entry count per tile.
-type Listed = (Vec<Listings>, Vec<u32>);
+/// No opaque solid fill header in a tile (see [`Bins`]'s `dropped`).
+pub(crate) const NO_CUT: u32 = u32::MAX;
+
+/// One run of curves' listings per tile row, its words per tile, and per tile the words it
+/// listed before its last opaque solid fill header ([`NO_CUT`]: none).
+type Listed = (Vec<Listings>, Vec<u32>, Vec<u32>);
 
 /// Step 1 of binning for one run of curves: per tile row, the listings of the entries (a
 /// segment's first sample, or a disc's sample with [`DISC`]) reaching it, and the run's entry
@@ -350,6 +384,7 @@ fn list_rows(
 ) -> Option<Listed> {
     let mut rows = vec![Listings::default(); tiles_y as usize];
     let mut counts = vec![0u32; (tiles_x * tiles_y) as usize];
+    let mut cuts = vec![NO_CUT; (tiles_x * tiles_y) as usize];
     let mut entries = 0usize;
     let visit = |rows: &mut [Listings],
                  counts: &mut [u32],
@@ -396,11 +431,12 @@ fn list_rows(
                     samples,
                     rings,
                     c.fill - 1,
-                    f.even_odd,
+                    f,
                     tiles_x,
                     tiles_y,
                     &mut rows,
                     &mut counts,
+                    &mut cuts,
                     &mut entries,
                 );
                 if entries > max_entries {
@@ -435,7 +471,7 @@ fn list_rows(
             }
         }
     }
-    Some((rows, counts))
+    Some((rows, counts, cuts))
 }
 
 #[cfg(test)]

@@ -589,3 +589,22 @@ fn pieces_of_one_curve_composite_once() {
         );
     }
 }
+
+/// The tile rasterizer leaves out what an opaque fill covers whole in a tile: the same bits
+/// as drawing it all (random overlapping scenes, translucent shapes among them).
+#[test]
+fn culling_under_opaque_fills_keeps_every_bit() {
+    let mut g = gpu();
+    for seed in [11, 12] {
+        let s = scene(&random_scene(seed, 80));
+        let o = options(1, EvalStage::Compute, 1.0);
+        let culled = g.renderer.render(&s, &o).unwrap();
+        g.renderer.set_opaque_culling(false);
+        let whole = g.renderer.render(&s, &o);
+        g.renderer.set_opaque_culling(true);
+        assert!(
+            culled == whole.unwrap(),
+            "seed {seed}: culling changed pixels"
+        );
+    }
+}

@@ -79,12 +79,32 @@ fn resident_kib() -> u64 {
 
 /// Contexts made and closed repeatedly, and hundreds of renders and evaluations in one
 /// process, with validation on: no message at any teardown, and resident memory stops
-/// growing once pipelines and caches are warm. Resident memory is the whole test process's,
-/// so the shared GPU's lock is held throughout: the other GPU tests' renders (threads of this
-/// process) would otherwise count (a full run once measured 41 MiB of theirs).
+/// growing once pipelines and caches are warm. Resident memory is the whole process's, and
+/// holding the shared GPU's lock did not keep the other tests' allocations out of it (tests
+/// that need no GPU run beside it: full runs measured 41 and 54 MiB of theirs), so the body
+/// runs in a process of its own: this test binary, filtered to it.
 #[test]
 fn repeated_contexts_and_many_scenes_stay_clean_and_bounded() {
-    let _others_wait = crate::common::gpu();
+    let out = std::process::Command::new(std::env::current_exe().expect("the test binary"))
+        .args([
+            "--ignored",
+            "--exact",
+            "teardown::bounded_in_a_process_of_its_own",
+            "--nocapture",
+            "--test-threads=1",
+        ])
+        .output()
+        .expect("run the test binary");
+    let text =
+        String::from_utf8_lossy(&out.stdout).into_owned() + &String::from_utf8_lossy(&out.stderr);
+    println!("{text}");
+    assert!(out.status.success(), "the body failed:\n{text}");
+    assert!(text.contains("1 passed"), "the body did not run:\n{text}");
+}
+
+#[test]
+#[ignore = "run by repeated_contexts_and_many_scenes_stay_clean_and_bounded, alone in a process"]
+fn bounded_in_a_process_of_its_own() {
     for _ in 0..3 {
         let ctx = context();
         drop(Renderer::new(&ctx).unwrap());

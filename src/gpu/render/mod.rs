@@ -173,6 +173,8 @@ pub struct Renderer<'c> {
     depth_format: vk::Format,
     /// `depth_format` has a stencil aspect (for the quad path's fills).
     stencil: bool,
+    /// Tiles leave out what an opaque fill covers whole (`Renderer::set_opaque_culling`).
+    opaque_culling: bool,
     /// Made at first use of the quad path (1.5 MiB).
     quad_indices: std::sync::OnceLock<Buffer<'c>>,
     pipelines: Mutex<HashMap<QuadKey, Arc<Pipeline<'c>>>>,
@@ -228,6 +230,7 @@ impl<'c> Renderer<'c> {
             ctx,
             depth_format,
             stencil,
+            opaque_culling: true,
             quad_indices: std::sync::OnceLock::new(),
             pipelines: Mutex::new(HashMap::new()),
             variant,
@@ -251,6 +254,14 @@ impl<'c> Renderer<'c> {
             u64::from(l.max_texel_buffer_elements),
             storage,
         ]
+    }
+
+    /// Whether the tile rasterizer leaves out what an opaque fill covers whole in a tile (on
+    /// by default; the pixels are the same bits either way, which tests show by turning it
+    /// off).
+    #[cfg(any(test, feature = "testing"))]
+    pub fn set_opaque_culling(&mut self, on: bool) {
+        self.opaque_culling = on;
     }
 
     /// Caps what one binding of a render holds below the device's limits: `samples` written

@@ -135,6 +135,7 @@ impl<'c> Renderer<'c> {
                 FillSpan {
                     rings: g.descs.clone(),
                     even_odd: g.rule == FillRule::EvenOdd,
+                    opaque: g.color[3] >= 1.0 && self.opaque_culling,
                 }
             })
             .collect();
