@@ -51,6 +51,20 @@ pub(crate) fn edit(
     if base.curves.len() != scene.curves.len() {
         bail!("the curves changed since the file was loaded");
     }
+    // The numbers go into the tables by position: the text on disk must still be the scene
+    // the drag started from, or a moved point would land in another curve (an edit above it,
+    // or one that does not load, since the viewer then keeps the last scene that did).
+    match Scene::parse(text, "the file") {
+        Ok(now) if now.curves == base.curves => {}
+        Ok(_) => bail!(
+            "the file changed on disk since it was loaded: not saved, so that no number goes \
+             into another curve (save again once the viewer has reloaded it)"
+        ),
+        Err(e) => bail!(
+            "the file on disk no longer loads ({e}): not saved, so that no number goes into \
+             another curve (fix the file, then save again)"
+        ),
+    }
     let mut changed = 0;
     // A velocity is 3 (H - P): a pixel's move of its handle H is three pixels' worth.
     let lists = [("points", "point", 1.0), ("velocities", "velocity", 3.0)];
@@ -164,5 +178,32 @@ velocities = [[6, 9], [9.0, 0], [6, -3]]  # dP/ds\n";
         let (out, n) = edit(text, &base, &scene, 0.025).unwrap().unwrap();
         assert_eq!(n, 1);
         assert_eq!(out, text.replace("[9.0, 0]", "[12, -1.5]"));
+    }
+
+    /// Save refuses when the text on disk is no longer the loaded scene (issue 32 item 3): a
+    /// curve inserted above the dragged one, broken or not, would have taken its numbers.
+    #[test]
+    fn a_changed_file_is_not_saved_into() {
+        let text = "[canvas]\nwidth = 800\nheight = 600\n\
+                    [[curve]]\nkind = \"line\"\npoints = [[0, 0], [1, 1]]\n\
+                    [[curve]]\nkind = \"line\"\npoints = [[2, 2], [3, 3]]\n";
+        let base = Scene::parse(text, "t.toml").unwrap();
+        let mut scene = base.clone();
+        let mut pts = scene.curves[1].curve.points().to_vec();
+        pts[1].x = 4.0;
+        scene.curves[1].curve =
+            vkcurves::Curve::new(vkcurves::CurveKind::Line, pts, vec![]).unwrap();
+        // Unchanged on disk: the second curve's number moves.
+        let (out, n) = edit(text, &base, &scene, 0.01).unwrap().unwrap();
+        assert_eq!((n, out.contains("[4, 3]")), (1, true), "{out}");
+        let above =
+            |curve: &str| text.replacen("[[curve]]", &format!("[[curve]]\n{curve}\n[[curve]]"), 1);
+        for changed in [
+            above("kind = \"cubic\"\npoints = [[0, 0]]"),
+            above("kind = \"line\"\npoints = [[5, 5], [6, 6]]"),
+        ] {
+            let e = edit(&changed, &base, &scene, 0.01).unwrap_err().to_string();
+            assert!(e.contains("not saved"), "{e}");
+        }
     }
 }
