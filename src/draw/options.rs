@@ -30,7 +30,7 @@ pub struct RenderOptions {
     /// 1: analytic coverage at one sample per pixel (the default: fast, 256 levels of
     /// anti-aliasing), by the tile rasterizer with [`EvalStage::Compute`]; with
     /// [`EvalStage::Vertex`] by quads, where scenes with translucent strokes are drawn with
-    /// 4x MSAA instead (see [`Renderer::render`]). 2 or more: MSAA with exact coverage at
+    /// 4x MSAA instead (see [`Renderer::render`](crate::Renderer::render)). 2 or more: MSAA with exact coverage at
     /// every sample (lavapipe offers 4).
     pub msaa: u32,
     /// Multiplies the canvas size and every stroke width.

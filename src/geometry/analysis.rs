@@ -201,7 +201,7 @@ const AXIS_NOISE: f64 = 1e-12;
 const STRAIGHT_NOISE: f64 = 1e-6;
 
 /// Where `dx/dt` and `dy/dt` change sign along the whole curve, sorted
-/// ([`bezier::sign_changes`](crate::geometry::bezier::sign_changes)): inside segments, and at
+/// (`bezier::sign_changes`): inside segments, and at
 /// a weld whose two sides have opposite signs. A derivative that is zero all along a straight
 /// or axis-aligned piece has no extrema, nor does one that touches zero without changing
 /// sign; a component within `1e-12` of the speed counts as zero.
@@ -310,7 +310,7 @@ impl Smaller for Option<MaxCurvature> {
 
 /// The point of the projected curve (x, y) nearest to `query`: the global minimum of the
 /// distance over the whole curve, end points included. Every local minimum of the squared
-/// distance on a grid of [`GRID`](crate::geometry::bezier::GRID) steps per segment is refined by golden-section search, and
+/// distance on a grid of 128 steps (`bezier::GRID`) per segment is refined by golden-section search, and
 /// the best kept; a minimum narrower than a grid step could be missed.
 ///
 /// ```

@@ -483,7 +483,7 @@ impl Along<'_> {
 /// samples until every linear piece is within [`WIDTH_TOLERANCE`] of the profile, at most
 /// [`MAX_SAMPLES`] in all (past that the pieces are left as they are).
 ///
-/// A linear piece is tested where the profile leaves its chord most ([`worst_deviation`]:
+/// A linear piece is tested where the profile leaves its chord most (`worst_deviation`:
 /// the extremum of the cubic's distance to the chord, not only its midpoint, where an
 /// antisymmetric smoothstep meets the chord) and split there, depth first, each sample
 /// appended once: linear in the samples (times the logarithmic look-ups of s and t), where

@@ -111,7 +111,7 @@ pub fn write_png<C: Deref<Target = [u8]>>(
 
 /// Encodes `image` as PNG into `out`, streamed a few rows at a time (no filtered or
 /// compressed copy of the whole image is held). Every write error of `out` is returned, also
-/// those the encoder's destructors would drop ([`Trap`]).
+/// those the encoder's destructors would drop (`Trap`).
 pub fn encode_png<C: Deref<Target = [u8]>>(
     out: impl Write,
     image: &ImageBuffer<Rgba<u8>, C>,

@@ -6,7 +6,7 @@ use super::*;
 /// What the metric measured.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Measure {
-    /// What [`crate::suite::compare`] found, over the pixels outside the case's ignore regions:
+    /// What [`compare`](crate::suite::compare::compare) found, over the pixels outside the case's ignore regions:
     /// `allowed` is the budget of the pixels counted.
     Tolerance {
         /// The comparison (ignored pixels made equal, so never differing).

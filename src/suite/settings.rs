@@ -6,7 +6,7 @@ use crate::limits::MAX_IGNORE_REGIONS;
 /// How a render is compared with its reference.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Metric {
-    /// [`crate::suite::compare`]: pixels over a per-channel tolerance, within a budget.
+    /// [`compare`](crate::suite::compare::compare): pixels over a per-channel tolerance, within a budget.
     #[default]
     Tolerance,
     /// NVIDIA FLIP's mean perceptual error, at most `flip_threshold`.
