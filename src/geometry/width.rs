@@ -848,8 +848,8 @@ mod tests {
         worst
     }
 
-    /// A 400 px horizontal line in pixel coordinates and its length table.
-    fn line_400px() -> (Curve, LengthTable) {
+    /// The length table of a 400 px horizontal line in pixel coordinates.
+    fn line_400px() -> LengthTable {
         let line = Curve::new(
             CurveKind::Line,
             vec![
@@ -860,8 +860,7 @@ mod tests {
         )
         .unwrap();
         let to_px = |p: DVec4| DVec2::new(p.x / p.w, p.y / p.w);
-        let table = LengthTable::new(&line, &to_px, 64, 16.0);
-        (line, table)
+        LengthTable::new(&line, &to_px, 64, 16.0)
     }
 
     /// Issue 32 item 6: a smooth profile on a straight line, `[[0, 2], [1, 100]]`, is the
@@ -871,7 +870,7 @@ mod tests {
     /// uniform samples and on more.
     #[test]
     fn a_smooth_profile_on_a_line_follows_its_closed_form() {
-        let (line, table) = line_400px();
+        let table = line_400px();
         let p = stops(&[[0.0, 2.0], [1.0, 100.0]], WidthInterp::Smooth).resolve(&[]);
         let along = Along {
             profile: &p,
@@ -899,7 +898,7 @@ mod tests {
     /// `Vec::insert` per refinement, over 300 s).
     #[test]
     fn many_smooth_stops_sample_in_linear_time() {
-        let (line, table) = line_400px();
+        let table = line_400px();
         let mut rng = crate::geometry::cpu::testing::Rng::new(6);
         let n = crate::limits::MAX_WIDTH_STOPS;
         // Widths of 1 to 100 px a fraction of a pixel apart need more than the bound; 10 to
